@@ -1,0 +1,15 @@
+# pybind11 module taskwrench._core, one source file per C++ area.
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.12 CONFIG REQUIRED)
+
+pybind11_add_module(_core MODULE
+  module.cpp
+  bind_errors.cpp
+  bind_contact.cpp
+  bind_coverage.cpp
+  bind_gws.cpp
+  bind_batch.cpp
+)
+target_link_libraries(_core PRIVATE taskwrench::core)
+target_compile_definitions(_core PRIVATE TASKWRENCH_VERSION="${PROJECT_VERSION}")
+install(TARGETS _core LIBRARY DESTINATION taskwrench)

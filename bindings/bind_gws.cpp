@@ -1,0 +1,228 @@
+#include <algorithm>
+#include <cctype>
+#include <taskwrench/coverage.hpp>
+#include <taskwrench/grasp_wrench_space.hpp>
+#include <taskwrench/task_metrics.hpp>
+
+#include "common.hpp"
+
+namespace taskwrench::bindings {
+
+Norm parse_norm(const std::string& text) {
+  std::string t;
+  for (char c : text) if (c != '-' && c != '_') t += static_cast<char>(std::tolower(c));
+  if (t == "l1") return Norm::L1;
+  if (t == "linf" || t == "inf" || t == "linfinity") return Norm::LInf;
+  throw py::value_error("norm: expected 'L1' or 'Linf', got '" + text + "'");
+}
+
+GwsOptions gws_options(const py::object& center, const py::object& torque_scale, int cone_edges,
+                       const std::string& norm, std::size_t max_minkowski_points) {
+  GwsOptions o;
+  o.center = vector_of(center, "center", 3, false);
+  if (!torque_scale.is_none()) o.torque_scale = torque_scale.cast<double>();
+  o.cone_edges = cone_edges;
+  o.norm = parse_norm(norm);
+  o.max_minkowski_points = max_minkowski_points;
+  return o;
+}
+
+namespace {
+
+using GwsPtr = std::shared_ptr<GraspWrenchSpace>;
+
+VectorX gauge_of(const GraspWrenchSpace& g, const Disturbances& d) {
+  py::gil_scoped_release release;
+  return gauge(g, d);
+}
+
+}  // namespace
+
+void bind_gws(py::module_& m) {
+  py::class_<GraspWrenchSpace, GwsPtr>(m, "GraspWrenchSpace", R"doc(
+The unit grasp wrench space (UGWS, paper eq. 4) of a contact set, built with Qhull.
+
+Hulls live in the scaled space [f, tau / rho]. A degenerate set (rank < 6: one or two
+contacts, collinear or coplanar contacts, mu = 0) is a normal result: it is not force closure,
+epsilon and volume are 0, and gauges are finite only inside its span.
+
+Parameters
+----------
+contacts : Contacts
+center : (3,) float, metres, default (0, 0, 0)
+    Reference point for torques; disturbance torques must be taken about the same point
+    (by convention the object's centre of mass).
+torque_scale : float, metres, optional
+    rho > 0. Default: the largest distance from center to a contact.
+cone_edges : int, default 8
+    Edges m >= 3 of each linearised friction cone.
+norm : {"L1", "Linf"}, default "L1"
+    L1: normal forces sum to at most 1 (eq. 4). Linf: each normal force at most 1 (the
+    Minkowski sum of per-contact sets; refused when (m + 1)^n > max_minkowski_points).
+max_minkowski_points : int, default 200000
+
+Raises
+------
+ValueError
+    Bad options. taskwrench.QhullError if Qhull fails (with Qhull's message).
+)doc")
+      .def(py::init([](const ContactSet& contacts, const py::object& center,
+                       const py::object& torque_scale, int cone_edges, const std::string& norm,
+                       std::size_t max_minkowski_points) {
+             GwsOptions o = gws_options(center, torque_scale, cone_edges, norm,
+                                        max_minkowski_points);
+             py::gil_scoped_release release;
+             return std::make_shared<GraspWrenchSpace>(contacts, o);
+           }),
+           py::arg("contacts"), py::arg("center") = py::make_tuple(0.0, 0.0, 0.0),
+           py::arg("torque_scale") = py::none(), py::arg("cone_edges") = 8,
+           py::arg("norm") = "L1", py::arg("max_minkowski_points") = 200000)
+      .def_property_readonly(
+          "contacts", [](const GraspWrenchSpace& g) { return g.contacts(); },
+          "Contacts: a copy of the contact set.")
+      .def_property_readonly("norm",
+                             [](const GraspWrenchSpace& g) {
+                               return g.norm() == Norm::L1 ? "L1" : "Linf";
+                             })
+      .def_property_readonly("center", [](const GraspWrenchSpace& g) { return Vec3(g.center()); },
+                             "(3,) float, metres: the torque reference point.")
+      .def_property_readonly("torque_scale", &GraspWrenchSpace::torque_scale,
+                             "rho in metres: hulls live in [f, tau / rho].")
+      .def_property_readonly("cone_edges", &GraspWrenchSpace::cone_edges)
+      .def_property_readonly(
+          "primitive_wrenches",
+          [](py::object self) {
+            return view_of(self.cast<GraspWrenchSpace&>().primitive_wrenches(), self);
+          },
+          "(n * m, 6) float: scaled primitive wrenches (read-only view).")
+      .def_property_readonly("rank", &GraspWrenchSpace::rank,
+                             "Dimension of the span of the UGWS (6 when full).")
+      .def_property_readonly(
+          "span_basis",
+          [](const GraspWrenchSpace& g) { return MatrixXr(g.span_basis()); },
+          "(6, rank) float: orthonormal basis of the span, in the scaled space.")
+      .def_property_readonly("force_closure", &GraspWrenchSpace::force_closure,
+                             "Whether the origin is strictly inside a full-rank UGWS.")
+      .def_property_readonly("epsilon", &GraspWrenchSpace::epsilon,
+                             "Ferrari-Canny epsilon: the smallest facet offset if force closure, "
+                             "else 0 (scaled space).")
+      .def_property_readonly("volume", &GraspWrenchSpace::volume,
+                             "Hull volume in the scaled space (0 when rank < 6).")
+      .def_property_readonly(
+          "facet_normals",
+          [](py::object self) {
+            return view_of(self.cast<GraspWrenchSpace&>().facet_normals(), self);
+          },
+          "(K, 6) float: unit outward facet normals a_j, scaled space (read-only view).")
+      .def_property_readonly(
+          "facet_offsets",
+          [](py::object self) {
+            return view_of(self.cast<GraspWrenchSpace&>().facet_offsets(), self);
+          },
+          "(K,) float: offsets b_j >= 0, UGWS = {y : a_j . y <= b_j} (read-only view).")
+      .def(
+          "gauge",
+          [](const GraspWrenchSpace& g, const py::object& disturbances) {
+            return gauge_of(g, *to_disturbances(disturbances, py::none()));
+          },
+          py::arg("disturbances"), R"doc(
+gamma(w) = min {k >= 0 : -w in k * UGWS} for each disturbance (DESIGN.md).
+
+Parameters
+----------
+disturbances : (L, 6) float or Disturbances
+    Physical units (N, N*m) about `center`.
+
+Returns
+-------
+(L,) float
+    The smallest contact-force scale that resists each disturbance; inf where none does.
+)doc")
+      .def(
+          "coverage",
+          [](const GraspWrenchSpace& g, const py::object& disturbances, double k,
+             const py::object& weights) {
+            check_scale(k);
+            auto d = to_disturbances(disturbances, weights);
+            py::gil_scoped_release release;
+            return coverage(g, *d, k);
+          },
+          py::arg("disturbances"), py::arg("k"), py::arg("weights") = py::none(), R"doc(
+Task coverage Q(k) (paper eq. 9): the (weighted) fraction of disturbances with gamma <= k.
+
+Parameters
+----------
+disturbances : (L, 6) float or Disturbances
+k : float > 0
+    Contact-force scale (N), e.g. from select_k (eq. 10).
+weights : (L,) float, optional
+
+Returns
+-------
+float in [0, 1]
+)doc")
+      .def(
+          "coverage_curve",
+          [](const GraspWrenchSpace& g, const py::object& disturbances, const py::object& ks,
+             const py::object& weights) {
+            VectorX kv = vector_of(ks, "ks", -1, false);
+            for (Eigen::Index i = 0; i < kv.size(); ++i) check_scale(kv[i], "ks");
+            auto d = to_disturbances(disturbances, weights);
+            py::gil_scoped_release release;
+            return CoverageCurve(g, *d).coverage(kv);
+          },
+          py::arg("disturbances"), py::arg("ks"), py::arg("weights") = py::none(), R"doc(
+The Q-k curve: Q at every k in `ks` from one gauge pass.
+
+Returns
+-------
+(len(ks),) float
+)doc")
+      .def(
+          "k_m",
+          [](const GraspWrenchSpace& g, const py::object& disturbances) {
+            auto d = to_disturbances(disturbances, py::none());
+            py::gil_scoped_release release;
+            return gauge(g, *d).maxCoeff();
+          },
+          py::arg("disturbances"),
+          "k_m = max gamma (eq. 6): the smallest k covering every disturbance (inf if none).")
+      .def("km_ball", &km_ball, py::arg("radius"),
+           "k_m of a ball of `radius` about the origin in the scaled space (eq. 6): "
+           "radius / epsilon, inf without force closure.")
+      .def(
+          "km_ellipsoid",
+          [](const GraspWrenchSpace& g, const py::object& center, const py::object& shape) {
+            Wrench c = vector_of(center, "center", 6, false);
+            DoubleArray s = as_array(shape, "shape");
+            auto rows = rows_of<6>(s, "shape", "6");
+            if (rows.rows() != 6)
+              throw py::value_error("shape: expected shape (6, 6), got (" +
+                                    std::to_string(rows.rows()) + ", 6)");
+            return km_ellipsoid(g, c, Mat6(rows));
+          },
+          py::arg("center"), py::arg("shape"), R"doc(
+k_m of the disturbance ellipsoid {w : (w - c)^T shape^+ (w - c) <= 1} (physical units).
+
+Parameters
+----------
+center : (6,) float
+shape : (6, 6) float, symmetric positive semi-definite
+)doc")
+      .def(
+          "km_polytope",
+          [](const GraspWrenchSpace& g, const py::object& vertices) {
+            DoubleArray v = as_array(vertices, "vertices");
+            return km_polytope(g, rows_of<6>(v, "vertices", "V"));
+          },
+          py::arg("vertices"),
+          "k_m of the disturbance polytope conv(vertices), (V, 6) physical units.")
+      .def("__repr__", [](const GraspWrenchSpace& g) {
+        return "<taskwrench.GraspWrenchSpace n=" + std::to_string(g.contacts().size()) +
+               " rank=" + std::to_string(g.rank()) + " facets=" +
+               std::to_string(g.facet_count()) +
+               (g.force_closure() ? " force-closure" : " not-force-closure") + ">";
+      });
+}
+
+}  // namespace taskwrench::bindings

@@ -1,0 +1,73 @@
+// Shared by the binding files: numpy <-> Eigen at the boundary, checked while the GIL is held.
+#pragma once
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <taskwrench/types.hpp>
+
+namespace taskwrench::bindings {
+
+namespace py = pybind11;
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+/// Converts obj to a C-contiguous float64 array (no copy when it already is one), or raises
+/// ValueError naming the argument.
+DoubleArray as_array(const py::handle& obj, const char* name);
+
+/// A (rows, cols) float64 array as a row-major Eigen map (no copy). cols = 3 or 6 here.
+/// Raises ValueError with the expected and the actual shape. Finite values are checked by the core.
+template <int Cols>
+Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Cols, Eigen::RowMajor>> rows_of(
+    const DoubleArray& array, const char* name, const char* what) {
+  if (array.ndim() != 2 || array.shape(1) != Cols) {
+    std::string got = "(";
+    for (py::ssize_t d = 0; d < array.ndim(); ++d)
+      got += (d ? ", " : "") + std::to_string(array.shape(d));
+    got += array.ndim() == 1 ? ",)" : ")";
+    throw py::value_error(std::string(name) + ": expected shape (" + what + ", " +
+                          std::to_string(Cols) + "), got " + got);
+  }
+  return {array.data(), array.shape(0), Cols};
+}
+
+/// A 1-D float64 array of `size` values (size < 0: any), or a scalar broadcast when allowed.
+VectorX vector_of(const py::handle& obj, const char* name, py::ssize_t size, bool scalar_ok);
+
+/// A read-only numpy view of an Eigen row-major matrix owned by `owner` (kept alive by the view).
+template <typename Matrix>
+py::array_t<double> view_of(const Matrix& m, const py::handle& owner) {
+  std::vector<py::ssize_t> shape, strides;
+  if constexpr (Matrix::ColsAtCompileTime == 1) {
+    shape = {m.rows()};
+    strides = {static_cast<py::ssize_t>(sizeof(double))};
+  } else {
+    static_assert(Matrix::IsRowMajor, "views are made of row-major matrices");
+    shape = {m.rows(), m.cols()};
+    strides = {static_cast<py::ssize_t>(sizeof(double) * m.cols()),
+               static_cast<py::ssize_t>(sizeof(double))};
+  }
+  py::array_t<double> out(shape, strides, m.data(), owner);
+  py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return out;
+}
+
+void bind_errors(py::module_& m);
+void bind_contact(py::module_& m);
+void bind_coverage(py::module_& m);
+void bind_gws(py::module_& m);
+void bind_batch(py::module_& m);
+
+}  // namespace taskwrench::bindings
+
+#include <memory>
+#include <taskwrench/coverage.hpp>
+
+namespace taskwrench::bindings {
+/// A Disturbances object as given, or one built from an (L, 6) array (and optional weights).
+std::shared_ptr<const Disturbances> to_disturbances(const py::object& obj,
+                                                    const py::object& weights);
+}  // namespace taskwrench::bindings

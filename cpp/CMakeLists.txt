@@ -1,0 +1,35 @@
+# The C++ core. One header per concept in include/taskwrench/, sources and private headers in src/.
+
+# --- Bullet as an imported target (its Debian config only sets variables) ---------------------
+if(NOT TARGET taskwrench::bullet)
+  add_library(taskwrench_bullet INTERFACE)
+  add_library(taskwrench::bullet ALIAS taskwrench_bullet)
+  target_include_directories(taskwrench_bullet SYSTEM INTERFACE "${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}")
+  target_compile_definitions(taskwrench_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
+  # Only the parts we use (the config also lists libraries Debian ships in other packages).
+  foreach(lib BulletDynamics-float64 BulletCollision-float64 LinearMath-float64)
+    find_library(_tw_bullet_${lib} NAMES ${lib} HINTS "${BULLET_ROOT_DIR}/${BULLET_LIBRARY_DIRS}" REQUIRED)
+    target_link_libraries(taskwrench_bullet INTERFACE "${_tw_bullet_${lib}}")
+  endforeach()
+endif()
+
+# --- grasp analysis: contacts, wrench spaces, coverage, batch evaluation ----------------------
+add_library(taskwrench_core
+  src/contact.cpp
+  src/qhull_backend.cpp
+  src/grasp_wrench_space.cpp
+  src/gauge_kernel.cpp
+  src/coverage.cpp
+  src/task_metrics.cpp
+  src/batch.cpp
+)
+add_library(taskwrench::core ALIAS taskwrench_core)
+target_include_directories(taskwrench_core
+  PUBLIC  "${CMAKE_CURRENT_SOURCE_DIR}/include"
+  PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+target_link_libraries(taskwrench_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE Qhull::qhull_r)
+target_compile_options(taskwrench_core PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+# The hot kernel: vectorise the block loop and fuse multiply-adds (portable ISA, clones per CPU).
+set_source_files_properties(src/gauge_kernel.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-ffp-contract=fast>")

@@ -1,0 +1,20 @@
+// Private: the one place that talks to reentrant Qhull (libqhull_r). No Qhull type leaves this file.
+#pragma once
+
+#include <taskwrench/types.hpp>
+
+namespace taskwrench::detail {
+
+struct Hull {
+  MatrixXr normals;  ///< (K, dim) unit outward normals
+  VectorX offsets;   ///< (K,) so that the hull is { x : normals * x <= offsets }
+  double volume = 0.0;
+  bool joggled = false;  ///< true if Qhull needed 'QJ' after a precision failure
+};
+
+/// Convex hull of `points` (N x dim, full rank in dim >= 2) through Qhull with its default merging.
+/// A precision failure is retried once with joggled input ('QJ'). Thread-safe: each call owns its
+/// Qhull state. Qhull's messages are captured, never printed; failures throw QhullError with them.
+Hull convex_hull(const MatrixXr& points, bool want_volume);
+
+}  // namespace taskwrench::detail

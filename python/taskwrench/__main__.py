@@ -1,0 +1,5 @@
+import sys
+
+from taskwrench.cli import main
+
+sys.exit(main())

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Installs whatever the project needs and is missing, then exits. Safe to run again: each step
+# checks first, so a second run takes seconds.
+#   1. Debian packages listed in debian-packages.txt (apt-get; needs root or sudo)
+#   2. a virtual environment in .venv with the build tools
+#   3. the package itself, editable, with the test extras
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PYTHON=${PYTHON:-python3}
+VENV=${VENV:-.venv}
+STAMP="$VENV/.taskwrench-installed"
+
+# --- 1. Debian packages -----------------------------------------------------------------------
+mapfile -t packages < <(sed -e 's/#.*//' -e 's/[[:space:]]//g' debian-packages.txt | grep -v '^$')
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing Debian packages: ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# --- 2. virtual environment -------------------------------------------------------------------
+if [ ! -x "$VENV/bin/python" ]; then
+  echo "setup: creating $VENV"
+  "$PYTHON" -m venv "$VENV"
+fi
+PIP="$VENV/bin/python -m pip"
+
+# --- 3. the package ---------------------------------------------------------------------------
+# Reinstall only when the build inputs changed since the last install (the stamp is older).
+needs_install=0
+[ -f "$STAMP" ] || needs_install=1
+if [ "$needs_install" -eq 0 ]; then
+  newer=$(find pyproject.toml CMakeLists.txt cpp bindings -newer "$STAMP" -type f 2>/dev/null | head -n 1)
+  [ -z "$newer" ] || needs_install=1
+fi
+if [ "$needs_install" -eq 1 ]; then
+  echo "setup: installing taskwrench (editable, with test extras)"
+  $PIP install -q --upgrade pip
+  # Build tools live in the venv so that rebuilds are incremental (no build isolation).
+  $PIP install -q "scikit-build-core>=0.10" "pybind11>=2.12" "cmake>=3.24" "ninja"
+  $PIP install -q --no-build-isolation -e ".[test]"
+  touch "$STAMP"
+fi
