@@ -4,6 +4,7 @@
 #include <taskwrench/grasp_wrench_space.hpp>
 #include <taskwrench/task_metrics.hpp>
 
+#include "../cpp/src/qhull_backend.hpp"
 #include "common.hpp"
 
 namespace taskwrench::bindings {
@@ -223,6 +224,22 @@ shape : (6, 6) float, symmetric positive semi-definite
                std::to_string(g.facet_count()) +
                (g.force_closure() ? " force-closure" : " not-force-closure") + ">";
       });
+
+  m.def(
+      "_convex_hull",
+      [](const py::object& points) {
+        DoubleArray a = as_array(points, "points");
+        if (a.ndim() != 2) throw py::value_error("points: expected a 2-D array");
+        MatrixXr p = Eigen::Map<const MatrixXr>(a.data(), a.shape(0), a.shape(1));
+        detail::Hull h;
+        {
+          py::gil_scoped_release release;
+          h = detail::convex_hull(p, true);
+        }
+        return py::make_tuple(h.normals, h.offsets, h.volume);
+      },
+      py::arg("points"),
+      "Testing hook: the raw Qhull backend, (normals, offsets, volume) of conv(points).");
 }
 
 }  // namespace taskwrench::bindings
