@@ -77,18 +77,22 @@ def gws_with_facets(target: int, rng) -> tw.GraspWrenchSpace:
 
 def numpy_default_threads(scaled: np.ndarray, a: np.ndarray, b: np.ndarray, repeat: int) -> float:
     """Time of the numpy reference in a child process with numpy's default BLAS threading."""
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")}
+    env = {
+        k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")
+    }
     env["TASKWRENCH_BENCH_CHILD"] = "1"
     with tempfile.TemporaryDirectory() as tmp:
         np.savez(f"{tmp}/d.npz", scaled=scaled, a=a, b=b)
+        here = os.path.dirname(os.path.abspath(__file__))
         code = (
-            "import numpy as np, sys, json; sys.path.insert(0, %r); from bench_core import best_time;"
-            "d = np.load(%r); s, a, b = d['scaled'], d['a'], d['b'];"
-            "print(json.dumps(best_time(lambda: (s @ a.T / b).max(1), %d)))"
-        ) % (os.path.dirname(os.path.abspath(__file__)), f"{tmp}/d.npz", repeat)
-        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                             text=True, check=True)
+            f"import numpy as np, sys, json; sys.path.insert(0, {here!r});"
+            "from bench_core import best_time;"
+            f"d = np.load({tmp + '/d.npz'!r}); s, a, b = d['scaled'], d['a'], d['b'];"
+            f"print(json.dumps(best_time(lambda: (s @ a.T / b).max(1), {repeat})))"
+        )
+        out = subprocess.run(
+            [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+        )
     return json.loads(out.stdout)
 
 
@@ -98,39 +102,45 @@ def main() -> None:
     args = parser.parse_args()
     repeat = 3 if args.quick else 7
     rng = np.random.default_rng(2015)
-    print(f"taskwrench {tw.__version__}, kernel {tw.gauge_kernel_variant()}, "
-          f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, numpy "
-          f"{np.__version__}")
+    print(
+        f"taskwrench {tw.__version__}, kernel {tw.gauge_kernel_variant()}, "
+        f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, numpy "
+        f"{np.__version__}"
+    )
 
     # 1. gauge throughput --------------------------------------------------------------------
     L = 10_000
     w = rng.normal(size=(L, 6)) * [1, 1, 1, 0.05, 0.05, 0.05]
     task = tw.Disturbances(w)
     print("\n1. gauge throughput, L = 10,000, one thread (evaluations = facets x disturbances)")
-    print(f"{'facets':>8} {'ours (G eval/s)':>16} {'numpy 1 thread':>15} {'ratio':>6}"
-          f" {'numpy default':>14} {'ratio':>6}")
+    print(
+        f"{'facets':>8} {'ours (G eval/s)':>16} {'numpy 1 thread':>15} {'ratio':>6}"
+        f" {'numpy default':>14} {'ratio':>6}"
+    )
     for target in (300, 1000, 3000):
         g = gws_with_facets(target, rng)
         a, b = g.facet_normals, g.facet_offsets
         rho = g.torque_scale
         scaled = -w / [1, 1, 1, rho, rho, rho]
         ours = best_time(lambda g=g: g.gauge(task), repeat)
-        ref = best_time(lambda a=a, b=b: (scaled @ a.T / b).max(1), repeat)
+        ref = best_time(lambda s=scaled, a=a, b=b: (s @ a.T / b).max(1), repeat)
         # Same numbers (the reference clamps nothing: every facet offset is > 0 here).
-        np.testing.assert_allclose(np.maximum((scaled @ a.T / b).max(1), 0), g.gauge(task),
-                                   rtol=1e-9)
+        np.testing.assert_allclose(
+            np.maximum((scaled @ a.T / b).max(1), 0), g.gauge(task), rtol=1e-9
+        )
         ref_mt = numpy_default_threads(scaled, a, b, repeat)
         k = len(b)
-        print(f"{k:>8} {k * L / ours / 1e9:>16.2f} {k * L / ref / 1e9:>15.3f} {ref / ours:>5.0f}x"
-              f" {k * L / ref_mt / 1e9:>14.3f} {ref_mt / ours:>5.0f}x")
+        print(
+            f"{k:>8} {k * L / ours / 1e9:>16.2f} {k * L / ref / 1e9:>15.3f} {ref / ours:>5.0f}x"
+            f" {k * L / ref_mt / 1e9:>14.3f} {ref_mt / ours:>5.0f}x"
+        )
 
     # 2. building a GWS ------------------------------------------------------------------------
     print("\n2. building a GWS (8 cone edges): time per hull")
     print(f"{'contacts':>8} {'facets':>7} {'ours (ms)':>10} {'scipy (ms)':>11} {'ratio':>7}")
     for n in (3, 4, 5):
         sets = [contacts(rng, n) for _ in range(20)]
-        points = [np.vstack([np.zeros(6), tw.GraspWrenchSpace(c).primitive_wrenches])
-                  for c in sets]
+        points = [np.vstack([np.zeros(6), tw.GraspWrenchSpace(c).primitive_wrenches]) for c in sets]
         facets = np.mean([len(tw.GraspWrenchSpace(c).facet_offsets) for c in sets])
         ours = best_time(lambda sets=sets: [tw.GraspWrenchSpace(c) for c in sets], repeat) / 20
         ref = best_time(lambda points=points: [ConvexHull(p) for p in points], repeat) / 20
@@ -143,8 +153,10 @@ def main() -> None:
     times = {}
     for threads in (1, os.cpu_count() or 1):
         times[threads] = best_time(
-            lambda t=threads: tw.evaluate_grasps(grasps, task5, 2.0, threads=t), max(2, repeat // 2),
-            min_time=0.0)
+            lambda t=threads: tw.evaluate_grasps(grasps, task5, 2.0, threads=t),
+            max(2, repeat // 2),
+            min_time=0.0,
+        )
     print(f"{'threads':>8} {'seconds':>8} {'grasps/s':>9} {'speed-up':>9}")
     for threads, t in times.items():
         print(f"{threads:>8} {t:>8.3f} {1000 / t:>9.0f} {times[1] / t:>8.2f}x")

@@ -1,6 +1,6 @@
 """Regenerates assets/tasks/pencil_writing_model.csv, the modelled writing task of the demo.
 
-    python scripts/make_example_task.py
+python scripts/make_example_task.py
 """
 
 from pathlib import Path

@@ -16,9 +16,18 @@ def generate() -> str:
     """The text of ``_core.pyi`` for the installed native module."""
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run(
-            [sys.executable, "-m", "pybind11_stubgen", "taskwrench._core", "-o", tmp,
-             "--numpy-array-use-type-var"],
-            check=True, capture_output=True, text=True,
+            [
+                sys.executable,
+                "-m",
+                "pybind11_stubgen",
+                "taskwrench._core",
+                "-o",
+                tmp,
+                "--numpy-array-use-type-var",
+            ],
+            check=True,
+            capture_output=True,
+            text=True,
         )
         return (Path(tmp) / "taskwrench" / "_core.pyi").read_text()
 

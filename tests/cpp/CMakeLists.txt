@@ -9,3 +9,19 @@ add_executable(taskwrench_core_tests
 )
 target_link_libraries(taskwrench_core_tests PRIVATE taskwrench::core GTest::gtest_main)
 gtest_discover_tests(taskwrench_core_tests DISCOVERY_TIMEOUT 60)
+
+# --- model tests (meshes, mass properties, thumb regions, hand model): suites named Model* ----
+add_executable(taskwrench_model_tests
+  test_mesh.cpp
+  test_hand_model.cpp
+)
+target_link_libraries(taskwrench_model_tests PRIVATE taskwrench::model GTest::gtest_main)
+# Test data: the bundled assets, found from the source tree.
+target_compile_definitions(taskwrench_model_tests PRIVATE
+  TASKWRENCH_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(taskwrench_model_tests DISCOVERY_TIMEOUT 60)
+
+# --- collision tests (Bullet contacts on analytic meshes): suites named Collision* -------------
+add_executable(taskwrench_collision_tests test_collision.cpp)
+target_link_libraries(taskwrench_collision_tests PRIVATE taskwrench::collision GTest::gtest_main)
+gtest_discover_tests(taskwrench_collision_tests DISCOVERY_TIMEOUT 60)

@@ -125,8 +125,12 @@ def test_bad_input_raises_value_error_naming_the_argument(rng):
     bad(lambda: tw.evaluate_grasps([], w, 1.0), "contact_sets")
     bad(lambda: tw.evaluate_grasps([good, "x"], w, 1.0), "contact_sets[1]")
     bad(lambda: tw.evaluate_grasps([good], w, 1.0, threads=0), "threads")
-    bad(lambda: tw.GraspWrenchSpace(tw.Contacts(np.tile(p, (3, 1)), np.tile(n, (3, 1))),
-                                    norm="Linf"), "max_minkowski_points")
+    bad(
+        lambda: tw.GraspWrenchSpace(
+            tw.Contacts(np.tile(p, (3, 1)), np.tile(n, (3, 1))), norm="Linf"
+        ),
+        "max_minkowski_points",
+    )
 
 
 def test_cli_version_and_quality(tmp_path, pencil_task):
@@ -137,22 +141,32 @@ def test_cli_version_and_quality(tmp_path, pencil_task):
     tw.io.save_contacts(pencil_pinch(-0.06), contacts)
     task = tmp_path / "task.csv"
     np.savetxt(task, pencil_task[:500], delimiter=",", header="fx,fy,fz,tx,ty,tz", comments="")
-    res = subprocess.run(exe + ["quality", "--contacts", str(contacts), "--disturbances",
-                                str(task), "--json"], capture_output=True, text=True, check=True)
+    res = subprocess.run(
+        exe + ["quality", "--contacts", str(contacts), "--disturbances", str(task), "--json"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     report = json.loads(res.stdout)
     gws = tw.GraspWrenchSpace(pencil_pinch(-0.06))
     k0 = tw.select_k(pencil_task[:500], 20.0)
     assert report["k"] == pytest.approx(k0)
     assert report["Q"] == pytest.approx(gws.coverage(pencil_task[:500], k0))
     assert report["epsilon"] == pytest.approx(gws.epsilon)
-    text = subprocess.run(exe + ["quality", "--contacts", str(contacts), "--disturbances",
-                                 str(task), "--k", "1.5"], capture_output=True, text=True)
+    text = subprocess.run(
+        exe + ["quality", "--contacts", str(contacts), "--disturbances", str(task), "--k", "1.5"],
+        capture_output=True,
+        text=True,
+    )
     assert text.returncode == 0 and "Q(k)" in text.stdout
     broken = tmp_path / "broken.csv"
     broken.write_text("fx,fy,fz,tx,ty\n1,2,3,4,5\n")
     before = broken.read_bytes()
-    res = subprocess.run(exe + ["quality", "--contacts", str(contacts), "--disturbances",
-                                str(broken)], capture_output=True, text=True)
+    res = subprocess.run(
+        exe + ["quality", "--contacts", str(contacts), "--disturbances", str(broken)],
+        capture_output=True,
+        text=True,
+    )
     assert res.returncode == 2
     assert "missing column(s) tz" in res.stderr and "Traceback" not in res.stderr
     assert broken.read_bytes() == before

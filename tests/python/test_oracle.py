@@ -91,9 +91,7 @@ def test_coverage_and_km_follow_from_the_lp_gauge():
     gws = tw.GraspWrenchSpace(contacts)
     w = disturbances_for(gws, rng)[:12]  # in-span rows only: finite gauges
     rho = gws.torque_scale
-    ref = np.array(
-        [lp_gauge(gws.primitive_wrenches, -x / [1, 1, 1, rho, rho, rho]) for x in w]
-    )
+    ref = np.array([lp_gauge(gws.primitive_wrenches, -x / [1, 1, 1, rho, rho, rho]) for x in w])
     for k in np.quantile(ref, [0.2, 0.5, 0.9]):
         # Q counts gamma <= k; keep away from ties at the quantiles themselves.
         k = k * (1 + 1e-4)
@@ -143,8 +141,15 @@ def test_linf_gauge_matches_its_lp():
             a_ub[i, i * m : (i + 1) * m] = 1
             a_ub[i, -1] = -1
         a_eq = np.column_stack([prim.T, np.zeros(6)])
-        res = linprog(c, A_ub=a_ub, b_ub=np.zeros(3), A_eq=a_eq,
-                      b_eq=-x / [1, 1, 1, rho, rho, rho], bounds=(0, None), method="highs")
+        res = linprog(
+            c,
+            A_ub=a_ub,
+            b_ub=np.zeros(3),
+            A_eq=a_eq,
+            b_eq=-x / [1, 1, 1, rho, rho, rho],
+            bounds=(0, None),
+            method="highs",
+        )
         if res.status == 2:
             assert np.isinf(ours)
         else:

@@ -18,9 +18,12 @@ F_MAX_BARRETT = 20.0  # N, FACTS.md
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("demo", help="run the bundled example",
-                       description="Two grasps on a pencil against a writing task: epsilon, "
-                                   "k_m and the Q-k curve of each, and a plot.")
+    p = sub.add_parser(
+        "demo",
+        help="run the bundled example",
+        description="Two grasps on a pencil against a writing task: epsilon, "
+        "k_m and the Q-k curve of each, and a plot.",
+    )
     p.add_argument("--out", default="build/demo", help="folder for the figure and JSON")
     p.set_defaults(run=run)
 
@@ -34,8 +37,10 @@ def run(args: argparse.Namespace) -> int:
     k0 = select_k(task, F_MAX_BARRETT)
     print(f"task: {task_file.name}, {len(task)} disturbances, k0 = min(max|f|, 20 N) = {k0:.3g} N")
 
-    grasps = {"near the tip (z = -60 mm)": pencil_pinch(-0.060),
-              "mid-shaft (z = +20 mm)": pencil_pinch(0.020)}
+    grasps = {
+        "near the tip (z = -60 mm)": pencil_pinch(-0.060),
+        "mid-shaft (z = +20 mm)": pencil_pinch(0.020),
+    }
     reports = {}
     for name, contacts in grasps.items():
         gws = GraspWrenchSpace(contacts)
