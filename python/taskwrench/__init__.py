@@ -16,6 +16,7 @@ Quick tour::
     gws.coverage(disturbances, k0)                      # Q(G), eq. 9
     gws.coverage_curve(disturbances, np.linspace(0.1, 10, 50))
     tw.evaluate_grasps([c1, c2, ...], disturbances, k0)  # many grasps over threads
+    twc = tw.load_twc("task.csv")                        # task wrench clusters (taskwrench.twc)
 """
 
 from taskwrench._core import (
@@ -32,6 +33,7 @@ from taskwrench._core import (
     select_k,
 )
 from taskwrench.coverage import evaluate_grasps, q_k_curve
+from taskwrench.twc import TaskWrenchCluster, TWCMetadata, load_twc
 
 __all__ = [
     "Cancelled",
@@ -39,11 +41,14 @@ __all__ = [
     "Disturbances",
     "GraspWrenchSpace",
     "QhullError",
+    "TWCMetadata",
+    "TaskWrenchCluster",
     "TaskwrenchError",
     "__version__",
     "default_torque_scale",
     "evaluate_grasps",
     "gauge_kernel_variant",
+    "load_twc",
     "primitive_wrenches",
     "q_k_curve",
     "select_k",

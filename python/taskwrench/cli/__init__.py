@@ -13,10 +13,10 @@ from collections.abc import Sequence
 
 from taskwrench import __version__
 from taskwrench._core import TaskwrenchError
-from taskwrench.cli import demo, quality
+from taskwrench.cli import demo, quality, twc
 
 # Subcommand modules, in the order `taskwrench --help` lists them.
-SUBCOMMANDS = [quality, demo]
+SUBCOMMANDS = [quality, demo, twc]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,90 @@
+"""Task wrench clusters (TWC, paper eq. 7): recordings to disturbance distributions.
+
+* :class:`TaskWrenchCluster` holds disturbance wrenches (N and N*m, object frame, torques about
+  the COM) with times, weights, demonstration labels and metadata; CSV/NPZ/JSON files.
+* :mod:`~taskwrench.twc.frames`: wrench adjoint, units, gravity and the non-contact wrench w_n.
+* :func:`ft_to_twc`: a 6-axis F/T sensor log to a TWC (frame, tare, units, gravity).
+* :mod:`~taskwrench.twc.analysis`: Q-Q against uniform / normal / another cluster and the
+  statistics beside it (section 2.3).
+* :mod:`~taskwrench.twc.resample`: Gaussian KDE resampling and its faithfulness (2.3.2, 3.1).
+* :mod:`~taskwrench.twc.plotting`: PNG figures like the paper's Figs. 5, 6, 10-12 and 14.
+"""
+
+from taskwrench.twc.analysis import (
+    QQ,
+    anderson_darling,
+    compare_clusters,
+    compare_to_model,
+    distribution_table,
+    energy_distance,
+    fit_model,
+    qq,
+    qq_two_sample,
+)
+from taskwrench.twc.cluster import (
+    COMPONENTS,
+    TaskWrenchCluster,
+    TWCMetadata,
+    concatenate,
+    load_twc,
+    sidecar_path,
+)
+from taskwrench.twc.frames import (
+    FORCE_UNITS,
+    STANDARD_GRAVITY,
+    TORQUE_UNITS,
+    angular_velocity_from_orientations,
+    check_rotation,
+    convert_units,
+    gravity_wrench,
+    invert_pose,
+    noncontact_wrench,
+    shift_reference,
+    transform_wrenches,
+    wrench_from_contact_forces,
+)
+from taskwrench.twc.ftlog import ft_to_twc, read_ft_log
+from taskwrench.twc.resample import (
+    WrenchKDE,
+    density_weights,
+    faithfulness,
+    resample,
+    subsample,
+)
+
+__all__ = [
+    "COMPONENTS",
+    "FORCE_UNITS",
+    "QQ",
+    "STANDARD_GRAVITY",
+    "TORQUE_UNITS",
+    "TWCMetadata",
+    "TaskWrenchCluster",
+    "WrenchKDE",
+    "anderson_darling",
+    "angular_velocity_from_orientations",
+    "check_rotation",
+    "compare_clusters",
+    "compare_to_model",
+    "concatenate",
+    "convert_units",
+    "density_weights",
+    "distribution_table",
+    "energy_distance",
+    "faithfulness",
+    "fit_model",
+    "ft_to_twc",
+    "gravity_wrench",
+    "invert_pose",
+    "load_twc",
+    "noncontact_wrench",
+    "qq",
+    "qq_two_sample",
+    "read_ft_log",
+    "resample",
+    "shift_reference",
+    "sidecar_path",
+    "subsample",
+    "transform_wrenches",
+    "wrench_from_contact_forces",
+]
