@@ -1,0 +1,227 @@
+// Contacts between hand links and one static object, computed with Bullet (issue 4, section 3).
+//
+// The object is a triangle mesh held in a Bullet BVH; hand links are convex shapes with poses the
+// planner moves freely. Everything is in the object frame (object frame = world frame), metres.
+// Bullet types stay behind the pimpl: this header speaks Eigen only.
+//
+// Conventions (shared with contact.hpp and DESIGN.md):
+// - A contact point lies ON THE OBJECT SURFACE; its normal is a unit vector pointing INTO the
+//   object (the way a finger pushes); depth > 0 means the link penetrates the object by that much,
+//   depth < 0 is a gap of -depth. The signed distance of a link is -depth: > 0 when apart.
+// - Margins. Bullet rounds shapes by a collision margin; we keep every margin small and correct
+//   for it, so reported points, distances and depths refer to the true geometry:
+//   * object triangles get kObjectMargin, added outside the triangle; it is subtracted again from
+//     each result (exact, because inflating a convex set by a ball of radius m lowers every signed
+//     distance by exactly m);
+//   * convex hull links get kLinkMargin outside the hull points, corrected the same way (exact);
+//   * box and cylinder links keep their margin inside the given size, so faces are exact and
+//     only edges and corners are rounded by kLinkMargin (at most 0.5 mm * (sqrt(3) - 1) at a box
+//     corner); sphere and capsule radii are their margins, so they are exact.
+// - Merge rule. Bullet yields one closest or deepest point per triangle the link touches. Points
+//   are merged greedily, deepest first: a point joins the first cluster whose seed (its deepest
+//   point) has a normal within ContactRequest::merge_angle and lies within merge_radius; a
+//   cluster reports the member point nearest the members' mean (so it stays on the surface),
+//   the normalised mean normal and the cluster's largest depth.
+// - Normals on a closed mesh. A per-triangle query can report a "ghost" normal, for example a
+//   sideways push out of a triangle that only slivers under the link. When the mesh is closed and
+//   consistently oriented (CollisionMesh::closed()), every normal is checked against the faces
+//   around the feature it touches (face, edge or vertex): a normal outside the cone of those face
+//   normals (plus 2 degrees) is replaced by the nearest face normal and the depth is measured
+//   again along it. Open meshes get Bullet's normals unchanged and no inside test.
+//
+// Threads: a CollisionMesh is immutable and may be shared between threads (shared_ptr); a
+// CollisionScene is NOT thread-safe (it owns Bullet solvers and mutable link poses): use one scene
+// per worker thread. Building a scene on a shared mesh costs little (no BVH is rebuilt).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <functional>
+#include <memory>
+#include <taskwrench/types.hpp>
+#include <vector>
+
+namespace taskwrench {
+
+/// (T, 3) vertex indices of a triangle mesh, row-major so int32 numpy arrays map without a copy.
+/// The same type as taskwrench::Triangles (mesh.hpp), so a loaded Mesh passes straight in.
+using TriangleIndices = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+namespace collision {
+/// Collision margin of the object's triangles, metres (corrected out of every result).
+inline constexpr double kObjectMargin = 0.5e-3;
+/// Collision margin of hand links, metres (inside boxes and cylinders, outside hulls, corrected).
+inline constexpr double kLinkMargin = 0.5e-3;
+/// A contact normal may leave the cone of the face normals around its feature by this much.
+inline constexpr double kNormalConeSlack = 2.0 * 3.14159265358979323846 / 180.0;
+}  // namespace collision
+
+/// An immutable triangle mesh with its Bullet BVH. Owns the vertex and index arrays Bullet points
+/// into. Shared edges must share vertex indices for the mesh to count as closed.
+class CollisionMesh {
+ public:
+  /// vertices: (V, 3) metres, object frame, finite. triangles: (T, 3) indices into vertices.
+  /// Throws InvalidArgument for an empty mesh, non-finite vertices or indices out of [0, V).
+  /// Triangles with a repeated index are kept for collision but ignored for topology.
+  CollisionMesh(const Eigen::Ref<const Points>& vertices,
+                const Eigen::Ref<const TriangleIndices>& triangles);
+  ~CollisionMesh();
+  CollisionMesh(const CollisionMesh&) = delete;
+  CollisionMesh& operator=(const CollisionMesh&) = delete;
+
+  /// Convenience: a shared mesh, for several scenes (threads).
+  static std::shared_ptr<const CollisionMesh> make(const Eigen::Ref<const Points>& vertices,
+                                                   const Eigen::Ref<const TriangleIndices>& triangles);
+
+  const Points& vertices() const;            ///< (V, 3), a view of the owned copy
+  const TriangleIndices& triangles() const;  ///< (T, 3), a view of the owned copy
+  /// (T, 3) unit face normals; outward when closed() (winding flipped if the volume was
+  /// negative), otherwise by winding. Zero rows for zero-area triangles.
+  const Points& face_normals() const;
+  /// True when every edge is shared by exactly two triangles traversing it in opposite directions
+  /// and the enclosed volume is non-zero: only then are "inside" and "outward" defined.
+  bool closed() const;
+  /// Enclosed volume (m^3) when closed(), else 0.
+  double volume() const;
+  /// Whether point lies inside a closed mesh (ray parity, majority of three rays). Throws
+  /// InvalidArgument if the mesh is not closed or point is not finite.
+  bool contains(const Vec3& point) const;
+
+  struct Impl;  // defined in src/collision_detail.hpp
+
+ private:
+  friend class CollisionScene;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Convex collision shape of one hand link, in the link's own frame.
+struct LinkShape {
+  enum class Type { Box, Sphere, Cylinder, Capsule, ConvexHull };
+  Type type = Type::Sphere;
+  Vec3 size = Vec3::Zero();  ///< box: half extents; sphere: (r, 0, 0); cylinder/capsule: (r, length, 0)
+  Points points;             ///< convex hull: (n, 3) points, link frame
+
+  /// Box centred at the origin. half_extents > 0 each.
+  static LinkShape box(const Vec3& half_extents);
+  /// Sphere centred at the origin. radius > 0.
+  static LinkShape sphere(double radius);
+  /// Cylinder along the local z axis, centred, of total length `length`. radius, length > 0.
+  static LinkShape cylinder(double radius, double length);
+  /// Capsule along the local z axis, centred: `length` between the two cap centres (>= 0, total
+  /// length length + 2 radius). radius > 0.
+  static LinkShape capsule(double radius, double length);
+  /// Convex hull of (n >= 1, 3) finite points.
+  static LinkShape convex_hull(const Eigen::Ref<const Points>& points);
+};
+
+/// Options of a contact query.
+struct ContactRequest {
+  /// Report points whose signed distance is at most this (metres): 0 reports touching and
+  /// penetrating points only; a small positive value also reports near contacts, as a closing
+  /// finger needs. Must be finite and >= 0 (see CollisionScene::first_contact tolerance).
+  double max_distance = 0.0;
+  /// Merge radius, metres (> 0): points within it of a cluster's seed may join it.
+  double merge_radius = 3e-3;
+  /// Merge angle, radians, in (0, pi]: normals within it of the cluster's seed may join it.
+  double merge_angle = 10.0 * 3.14159265358979323846 / 180.0;
+};
+
+/// Merged contacts of one link, deepest first. Rows of points/normals/depths belong together.
+struct LinkContacts {
+  int link = -1;
+  Points points;           ///< (k, 3) contact points on the object surface, object frame, metres
+  Points normals;          ///< (k, 3) unit inward object normals
+  VectorX depths;          ///< (k,) penetration depth, metres (> 0 penetrating, < 0 a gap)
+  Eigen::VectorXi merged;  ///< (k,) how many Bullet points each contact stands for
+  Eigen::Index size() const { return points.rows(); }
+  bool empty() const { return points.rows() == 0; }
+  /// Largest depth, or -infinity when there are no contacts.
+  double max_depth() const;
+};
+
+/// The closest points between a link and the object.
+struct ClosestPoints {
+  /// Signed distance, metres: > 0 apart, < 0 penetrating by -distance (also when the link lies
+  /// wholly inside a closed mesh: then the depth is the distance to the surface plus the link's
+  /// width along the way out).
+  double distance = 0.0;
+  Vec3 object_point = Vec3::Zero();  ///< on the object surface
+  Vec3 normal = Vec3::Zero();        ///< unit inward object normal at object_point
+};
+
+/// Where a link moving along a 1-D path first touches the object.
+struct FirstContact {
+  bool found = false;   ///< false: no contact anywhere in [lo, hi] (at the samples taken)
+  double param = 0.0;   ///< the parameter found (hi when not found)
+  double distance = 0.0;  ///< signed distance there: in [0, tolerance] unless touching at lo
+  bool at_start = false;  ///< the link already touches (distance <= 0) at lo
+};
+
+/// Options of CollisionScene::first_contact.
+struct FirstContactRequest {
+  /// Stop when the link is within this distance of the object, not penetrating (metres, > 0).
+  double tolerance = 1e-4;
+  /// Samples of [lo, hi] (>= 1 intervals) that bracket the first touch before bisection: the link
+  /// must not cross an object feature thinner than its motion over one interval.
+  int samples = 32;
+  /// Bisection stops when the bracket is narrower than this fraction of hi - lo (> 0).
+  double param_tolerance = 1e-12;
+};
+
+/// One static object and any number of convex hand links, with contact and distance queries.
+/// Not thread-safe: one scene per thread (see the file comment). Move-only.
+class CollisionScene {
+ public:
+  /// A scene on a (possibly shared) mesh. Throws InvalidArgument if mesh is null.
+  explicit CollisionScene(std::shared_ptr<const CollisionMesh> mesh);
+  /// A scene with its own copy of the mesh (see CollisionMesh for the checks).
+  CollisionScene(const Eigen::Ref<const Points>& vertices,
+                 const Eigen::Ref<const TriangleIndices>& triangles);
+  ~CollisionScene();
+  CollisionScene(CollisionScene&&) noexcept;
+  CollisionScene& operator=(CollisionScene&&) noexcept;
+
+  const CollisionMesh& mesh() const;
+  std::shared_ptr<const CollisionMesh> shared_mesh() const;
+
+  /// Adds a link and returns its id (0, 1, 2, ... in order of addition).
+  int add_link(const LinkShape& shape, const Eigen::Isometry3d& pose = Eigen::Isometry3d::Identity());
+  int num_links() const;
+  /// Moves a link (cheap: no allocation). pose must be finite with an orthonormal rotation
+  /// (within 1e-6); throws InvalidArgument naming "link" or "pose" otherwise.
+  void set_link_pose(int link, const Eigen::Isometry3d& pose);
+  const Eigen::Isometry3d& link_pose(int link) const;
+
+  /// Merged contacts of one link (see the merge rule in the file comment).
+  LinkContacts contacts(int link, const ContactRequest& request = {}) const;
+  /// Merged contacts of every link, indexed by link id.
+  std::vector<LinkContacts> contacts(const ContactRequest& request = {}) const;
+
+  /// Closest points and signed distance between a link and the object (exact for links apart;
+  /// any distance, however far).
+  ClosestPoints closest(int link) const;
+  /// closest(link).distance.
+  double distance(int link) const;
+
+  /// Penetration depth of one link, metres, >= 0 (0 when apart or just touching): the largest
+  /// per-contact depth, or for a link whose centre lies inside a closed mesh at least the
+  /// distance from that centre to the surface (the depth closest() reports if it touches no
+  /// triangle at all). Cheaper than closest() for a link that is apart.
+  double penetration(int link) const;
+  /// True if any link penetrates the object deeper than tolerance (metres, >= 0), including a
+  /// link wholly inside a closed mesh. For rejecting candidates in collision.
+  bool any_penetration(double tolerance) const;
+
+  /// Finds the first parameter t in [lo, hi] at which `link`, placed at path(t), touches the
+  /// object: samples the path, then bisects the first bracket until the link is within
+  /// request.tolerance of the object without penetrating. The link's pose is restored afterwards.
+  /// Throws InvalidArgument for a non-finite or empty range (lo > hi), bad request fields, or a
+  /// path returning a non-finite or non-rigid pose; exceptions from path propagate.
+  FirstContact first_contact(int link, const std::function<Eigen::Isometry3d(double)>& path,
+                             double lo, double hi, const FirstContactRequest& request = {});
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace taskwrench

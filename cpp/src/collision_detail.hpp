@@ -1,0 +1,39 @@
+// Private: the Bullet side of CollisionMesh, shared by collision_mesh.cpp and collision_scene.cpp.
+#pragma once
+
+#include <btBulletCollisionCommon.h>
+
+#include <array>
+#include <memory>
+#include <taskwrench/collision_scene.hpp>
+#include <vector>
+
+namespace taskwrench {
+
+inline btVector3 to_bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
+inline Vec3 from_bt(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+
+struct CollisionMesh::Impl {
+  // Bullet's mesh interface points into these two arrays, so they never move after construction.
+  Points vertices;
+  TriangleIndices triangles;
+  Points normals;  // outward when closed
+  // neighbours[t][k]: the triangle across edge (t[k], t[(k+1) % 3]), or -1 (open or non-manifold).
+  std::vector<std::array<int, 3>> neighbours;
+  // Triangles around each vertex, compressed: vertex_faces[vertex_offsets[v] .. vertex_offsets[v+1]).
+  std::vector<int> vertex_offsets;
+  std::vector<int> vertex_faces;
+  bool closed = false;
+  double volume = 0.0;
+  Vec3 aabb_min = Vec3::Zero();
+  Vec3 aabb_max = Vec3::Zero();
+  std::unique_ptr<btTriangleIndexVertexArray> arrays;
+  std::unique_ptr<btBvhTriangleMeshShape> shape;
+
+  Vec3 vertex(int triangle, int corner) const {
+    return vertices.row(triangles(triangle, corner)).transpose();
+  }
+  bool contains(const Vec3& point) const;
+};
+
+}  // namespace taskwrench

@@ -1,0 +1,618 @@
+// The narrowphase is ours: the BVH finds the triangles near a link and Bullet's GJK/EPA pair
+// detector measures the link against each triangle. A btCollisionWorld would add nothing with one
+// static object (the BVH is the broadphase), and its contactPairTest reports only points within
+// the contact threshold, in an A/B order that can swap, with margins baked in. Measuring each pair
+// ourselves keeps the roles fixed (link = A, triangle = B), gives distances at any range, and lets
+// us correct margins and ghost normals (see collision_scene.hpp).
+#include <BulletCollision/CollisionShapes/btTriangleShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "collision_detail.hpp"  // first: check.hpp expects Eigen already included
+#include "check.hpp"
+
+namespace taskwrench {
+
+namespace {
+
+using detail::fail;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+
+struct LinkData {
+  std::unique_ptr<btConvexShape> shape;
+  double inner = 0.0;  // margin inside the true surface (boxes, cylinders, spheres, capsules)
+  double outer = 0.0;  // margin outside the true surface (hulls): subtracted from distances
+  Vec3 centre = Vec3::Zero();  // link frame: the point used for the inside test
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  btTransform transform = btTransform::getIdentity();
+};
+
+// One link-triangle measurement, in true geometry (margins removed).
+struct Raw {
+  Vec3 point;         // on the triangle
+  Vec3 outward;       // unit object normal pointing from the surface towards the link
+  double signed_distance;
+  int triangle;
+};
+
+struct Collector : btTriangleCallback {
+  std::vector<int>& out;
+  explicit Collector(std::vector<int>& o) : out(o) {}
+  void processTriangle(btVector3*, int, int index) override { out.push_back(index); }
+};
+
+void require_rigid(const Eigen::Isometry3d& pose, const char* name) {
+  detail::require_finite(pose.matrix(), name);
+  const double error = (pose.linear().transpose() * pose.linear() - Eigen::Matrix3d::Identity())
+                           .cwiseAbs()
+                           .maxCoeff();
+  if (error > 1e-6 || pose.linear().determinant() < 0.0)
+    fail(name, ": expected a rigid transform (orthonormal rotation, det +1), got a linear part ",
+         "off by ", error, " with determinant ", pose.linear().determinant());
+}
+
+btTransform to_bt(const Eigen::Isometry3d& pose) {
+  const Eigen::Matrix3d& r = pose.linear();
+  return btTransform(btMatrix3x3(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0),
+                                 r(2, 1), r(2, 2)),
+                     taskwrench::to_bt(Vec3(pose.translation())));
+}
+
+double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + s * ab)).norm();
+}
+
+}  // namespace
+
+struct CollisionScene::Impl {
+  std::shared_ptr<const CollisionMesh> mesh;
+  std::vector<LinkData> links;
+  // Bullet's solvers keep state between calls: the reason a scene is not thread-safe.
+  mutable btVoronoiSimplexSolver simplex;
+  mutable btGjkEpaPenetrationDepthSolver epa;
+  mutable std::vector<int> candidates;
+  mutable std::vector<Raw> raws;
+
+  const CollisionMesh::Impl& m() const { return *mesh->impl_; }
+
+  const LinkData& link(int id) const {
+    if (id < 0 || id >= static_cast<int>(links.size()))
+      fail("link: expected an id in [0, ", links.size(), "), got ", id);
+    return links[static_cast<size_t>(id)];
+  }
+
+  // Triangles whose (conservative) BVH boxes meet the link's box grown by `grow`.
+  void gather(const LinkData& l, double grow) const {
+    candidates.clear();
+    btVector3 lo, hi;
+    l.shape->getAabb(l.transform, lo, hi);
+    const btVector3 g(grow, grow, grow);
+    lo -= g;
+    hi += g;
+    const CollisionMesh::Impl& mesh_impl = m();
+    if ((from_bt(hi).array() < mesh_impl.aabb_min.array()).any() ||
+        (from_bt(lo).array() > mesh_impl.aabb_max.array()).any())
+      return;
+    Collector collector(candidates);
+    mesh_impl.shape->processAllTriangles(&collector, lo, hi);
+  }
+
+  bool covers_mesh(const LinkData& l, double grow) const {
+    btVector3 lo, hi;
+    l.shape->getAabb(l.transform, lo, hi);
+    return (from_bt(lo).array() - grow <= m().aabb_min.array()).all() &&
+           (from_bt(hi).array() + grow >= m().aabb_max.array()).all();
+  }
+
+  // The point of the true link surface furthest along direction (world frame).
+  Vec3 support(const LinkData& l, const Vec3& direction) const {
+    const btVector3 local = l.transform.getBasis().transpose() * taskwrench::to_bt(direction);
+    btVector3 s = l.shape->localGetSupportingVertexWithoutMargin(local);
+    if (l.inner > 0.0 && local.length2() > 0.0) s += local.normalized() * l.inner;
+    return from_bt(l.transform(s));
+  }
+
+  // Signed distance from a point to the true link surface (< 0 inside).
+  double point_distance(const LinkData& l, const Vec3& p) const {
+    btSphereShape point(0.0);
+    btGjkPairDetector gjk(&point, l.shape.get(), &simplex, &epa);
+    btGjkPairDetector::ClosestPointInput input;
+    input.m_transformA = btTransform(btMatrix3x3::getIdentity(), taskwrench::to_bt(p));
+    input.m_transformB = l.transform;
+    btPointCollector result;
+    gjk.getClosestPoints(input, result, nullptr);
+    if (!result.m_hasResult) return 0.0;
+    return result.m_distance + l.outer;
+  }
+
+  // How far the link must move along +direction to release p (0 if p is outside it): the exit
+  // distance of the ray p - s * direction from the link, by bisection on point containment.
+  double release_depth(const LinkData& l, const Vec3& p, const Vec3& direction) const {
+    if (point_distance(l, p) >= 0.0) return 0.0;
+    double a = 0.0;
+    double b = (support(l, direction) - support(l, -direction)).dot(direction) + 1e-9;
+    for (int i = 0; i < 30; ++i) {
+      const double mid = 0.5 * (a + b);
+      (point_distance(l, p - mid * direction) < 0.0 ? a : b) = mid;
+    }
+    return 0.5 * (a + b);
+  }
+
+  // Measures the link against one triangle. Returns false when Bullet gives no answer.
+  bool measure(const LinkData& l, int t, Raw& out) const {
+    const CollisionMesh::Impl& mesh_impl = m();
+    btTriangleShape triangle(taskwrench::to_bt(mesh_impl.vertex(t, 0)),
+                             taskwrench::to_bt(mesh_impl.vertex(t, 1)),
+                             taskwrench::to_bt(mesh_impl.vertex(t, 2)));
+    triangle.setMargin(collision::kObjectMargin);
+    btGjkPairDetector gjk(l.shape.get(), &triangle, &simplex, &epa);
+    btGjkPairDetector::ClosestPointInput input;
+    input.m_transformA = l.transform;
+    input.m_transformB = btTransform::getIdentity();
+    btPointCollector result;
+    gjk.getClosestPoints(input, result, nullptr);
+    if (!result.m_hasResult) return false;
+    // Bullet: normalOnB points from B (the triangle) towards A (the link), pointInWorld lies on B
+    // inflated by its margin, and distance = |pA - pB| (< 0 when penetrating) between inflated
+    // shapes.
+    Vec3 n = from_bt(result.m_normalOnBInWorld);
+    const double length = n.norm();
+    if (!(length > 0.5) || !std::isfinite(length)) return false;
+    n /= length;
+    out.outward = n;
+    out.point = from_bt(result.m_pointInWorld) - collision::kObjectMargin * n;
+    out.signed_distance = result.m_distance + collision::kObjectMargin + l.outer;
+    out.triangle = t;
+    return true;
+  }
+
+  // On a closed mesh, checks raw's normal against the face normals around the feature its point
+  // lies on. Returns false for a non-penetrating point with a normal no face there can have (a
+  // neighbour reports the true closest point); re-measures a penetrating one along the nearest
+  // face normal.
+  bool admit(const LinkData& l, Raw& raw) const {
+    const CollisionMesh::Impl& mesh_impl = m();
+    if (!mesh_impl.closed) return true;
+    const int t = raw.triangle;
+    const Vec3 v[3] = {mesh_impl.vertex(t, 0), mesh_impl.vertex(t, 1), mesh_impl.vertex(t, 2)};
+    const double scale = std::max({(v[1] - v[0]).norm(), (v[2] - v[1]).norm(), (v[0] - v[2]).norm()});
+    const double feature_tol = 1e-6 * scale + 1e-9;
+    bool near_edge[3];
+    int count = 0;
+    for (int k = 0; k < 3; ++k) {
+      near_edge[k] = distance_to_segment(raw.point, v[k], v[(k + 1) % 3]) <= feature_tol;
+      count += near_edge[k];
+    }
+    int faces[64];
+    int num_faces = 0;
+    if (count == 0) {
+      faces[num_faces++] = t;
+    } else if (count == 1) {
+      const int k = near_edge[0] ? 0 : (near_edge[1] ? 1 : 2);
+      faces[num_faces++] = t;
+      if (mesh_impl.neighbours[static_cast<size_t>(t)][static_cast<size_t>(k)] >= 0)
+        faces[num_faces++] = mesh_impl.neighbours[static_cast<size_t>(t)][static_cast<size_t>(k)];
+    } else {
+      // Two (or, on a sliver, three) edges: the vertex they share, nearest to the point.
+      int corner = 0;
+      double best = kInf;
+      for (int k = 0; k < 3; ++k) {
+        const double d = (raw.point - v[k]).norm();
+        if (d < best) best = d, corner = k;
+      }
+      const int vertex = mesh_impl.triangles(t, corner);
+      for (int i = mesh_impl.vertex_offsets[static_cast<size_t>(vertex)];
+           i < mesh_impl.vertex_offsets[static_cast<size_t>(vertex) + 1] && num_faces < 64; ++i)
+        faces[num_faces++] = mesh_impl.vertex_faces[static_cast<size_t>(i)];
+    }
+    // The cone test: every face normal within the cone's own spread (+ slack) of the contact
+    // normal. Exact for a face (the normal itself) and an edge (the arc between its two faces);
+    // a slight superset of the true cone at a vertex.
+    double min_pair = 1.0;
+    for (int i = 0; i < num_faces; ++i)
+      for (int j = i + 1; j < num_faces; ++j)
+        min_pair = std::min(min_pair, Vec3(mesh_impl.normals.row(faces[i])).dot(mesh_impl.normals.row(faces[j])));
+    const double spread = std::acos(std::clamp(min_pair, -1.0, 1.0)) + collision::kNormalConeSlack;
+    const double cos_spread = std::cos(std::min(spread, kPi));
+    bool admissible = true;
+    int nearest = -1;
+    double nearest_dot = -kInf;
+    for (int i = 0; i < num_faces; ++i) {
+      const Vec3 face_normal = mesh_impl.normals.row(faces[i]).transpose();
+      if (face_normal.squaredNorm() == 0.0) continue;  // zero-area triangle: no opinion
+      const double dot = raw.outward.dot(face_normal);
+      if (dot < cos_spread) admissible = false;
+      if (dot > nearest_dot) nearest_dot = dot, nearest = faces[i];
+    }
+    if (admissible || nearest < 0) return true;
+    if (raw.signed_distance > 0.0) return false;
+    raw.outward = mesh_impl.normals.row(nearest).transpose();
+    raw.signed_distance = -release_depth(l, raw.point, raw.outward);
+    return true;
+  }
+
+  // Every admitted triangle measurement within max_distance, into raws.
+  void measure_all(const LinkData& l, double max_distance) const {
+    raws.clear();
+    gather(l, std::max(max_distance, 0.0) + 1e-9);
+    Raw raw;
+    for (const int t : candidates)
+      if (measure(l, t, raw) && raw.signed_distance <= max_distance && admit(l, raw) &&
+          raw.signed_distance <= max_distance)
+        raws.push_back(raw);
+  }
+
+  double triangle_penetration(const LinkData& l) const {
+    measure_all(l, 0.0);
+    double depth = 0.0;
+    for (const Raw& r : raws) depth = std::max(depth, -r.signed_distance);
+    return depth;
+  }
+
+  Vec3 world_centre(const LinkData& l) const { return l.pose * l.centre; }
+
+  // Smallest raw distance from the link to any triangle (margins removed, no normal checks): the
+  // exact separation of a link that touches nothing. Grows the search box until the best
+  // distance found lies inside it (then no triangle outside can be closer).
+  Raw nearest(const LinkData& l) const {
+    Raw best{Vec3::Zero(), Vec3::UnitZ(), kInf, -1};
+    for (double grow = 2e-3;; grow *= 4.0) {
+      const bool all = covers_mesh(l, grow);
+      if (all) {
+        candidates.resize(static_cast<size_t>(m().triangles.rows()));
+        for (size_t t = 0; t < candidates.size(); ++t) candidates[t] = static_cast<int>(t);
+      } else {
+        gather(l, grow);
+      }
+      Raw raw;
+      for (const int t : candidates)
+        if (measure(l, t, raw) && raw.signed_distance < best.signed_distance) best = raw;
+      if (all || best.signed_distance <= grow) return best;
+    }
+  }
+};
+
+double LinkContacts::max_depth() const { return depths.size() ? depths.maxCoeff() : -kInf; }
+
+LinkShape LinkShape::box(const Vec3& half_extents) {
+  detail::require_finite(half_extents, "half_extents");
+  if (!(half_extents.array() > 0.0).all())
+    fail("half_extents: expected three values > 0, got (", half_extents.x(), ", ", half_extents.y(),
+         ", ", half_extents.z(), ")");
+  LinkShape s;
+  s.type = Type::Box;
+  s.size = half_extents;
+  return s;
+}
+
+LinkShape LinkShape::sphere(double radius) {
+  detail::require_positive(radius, "radius");
+  LinkShape s;
+  s.type = Type::Sphere;
+  s.size = Vec3(radius, 0.0, 0.0);
+  return s;
+}
+
+LinkShape LinkShape::cylinder(double radius, double length) {
+  detail::require_positive(radius, "radius");
+  detail::require_positive(length, "length");
+  LinkShape s;
+  s.type = Type::Cylinder;
+  s.size = Vec3(radius, length, 0.0);
+  return s;
+}
+
+LinkShape LinkShape::capsule(double radius, double length) {
+  detail::require_positive(radius, "radius");
+  if (!(std::isfinite(length) && length >= 0.0))
+    fail("length: expected a finite value >= 0, got ", length);
+  LinkShape s;
+  s.type = Type::Capsule;
+  s.size = Vec3(radius, length, 0.0);
+  return s;
+}
+
+LinkShape LinkShape::convex_hull(const Eigen::Ref<const Points>& points) {
+  if (points.rows() < 1) fail("points: expected shape (n >= 1, 3), got (0, 3)");
+  detail::require_finite(points, "points");
+  LinkShape s;
+  s.type = Type::ConvexHull;
+  s.points = points;
+  return s;
+}
+
+CollisionScene::CollisionScene(std::shared_ptr<const CollisionMesh> mesh)
+    : impl_(std::make_unique<Impl>()) {
+  if (!mesh) fail("mesh: expected a collision mesh, got null");
+  impl_->mesh = std::move(mesh);
+}
+
+CollisionScene::CollisionScene(const Eigen::Ref<const Points>& vertices,
+                               const Eigen::Ref<const TriangleIndices>& triangles)
+    : CollisionScene(CollisionMesh::make(vertices, triangles)) {}
+
+CollisionScene::~CollisionScene() = default;
+CollisionScene::CollisionScene(CollisionScene&&) noexcept = default;
+CollisionScene& CollisionScene::operator=(CollisionScene&&) noexcept = default;
+
+const CollisionMesh& CollisionScene::mesh() const { return *impl_->mesh; }
+std::shared_ptr<const CollisionMesh> CollisionScene::shared_mesh() const { return impl_->mesh; }
+int CollisionScene::num_links() const { return static_cast<int>(impl_->links.size()); }
+
+int CollisionScene::add_link(const LinkShape& shape, const Eigen::Isometry3d& pose) {
+  require_rigid(pose, "pose");
+  LinkData l;
+  const double margin = collision::kLinkMargin;
+  switch (shape.type) {
+    case LinkShape::Type::Box: {
+      if (!(shape.size.array() > 0.0).all()) fail("shape: expected box half extents > 0");
+      auto box = std::make_unique<btBoxShape>(taskwrench::to_bt(shape.size));
+      // btBoxShape keeps its margin inside the given extents; a margin larger than the smallest
+      // half extent would invert it.
+      box->setMargin(std::min(margin, 0.5 * shape.size.minCoeff()));
+      l.inner = box->getMargin();
+      l.shape = std::move(box);
+      break;
+    }
+    case LinkShape::Type::Sphere: {
+      if (!(shape.size.x() > 0.0)) fail("shape: expected a sphere radius > 0");
+      l.shape = std::make_unique<btSphereShape>(shape.size.x());  // margin = radius: exact
+      l.inner = shape.size.x();
+      break;
+    }
+    case LinkShape::Type::Cylinder: {
+      if (!(shape.size.x() > 0.0 && shape.size.y() > 0.0))
+        fail("shape: expected a cylinder radius and length > 0");
+      auto cylinder = std::make_unique<btCylinderShapeZ>(
+          btVector3(shape.size.x(), shape.size.x(), 0.5 * shape.size.y()));
+      cylinder->setMargin(std::min({margin, 0.5 * shape.size.x(), 0.25 * shape.size.y()}));
+      l.inner = cylinder->getMargin();
+      l.shape = std::move(cylinder);
+      break;
+    }
+    case LinkShape::Type::Capsule: {
+      if (!(shape.size.x() > 0.0 && shape.size.y() >= 0.0))
+        fail("shape: expected a capsule radius > 0 and length >= 0");
+      l.shape = std::make_unique<btCapsuleShapeZ>(shape.size.x(), shape.size.y());  // margin = radius
+      l.inner = shape.size.x();
+      break;
+    }
+    case LinkShape::Type::ConvexHull: {
+      if (shape.points.rows() < 1) fail("shape: expected convex hull points, got none");
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (Eigen::Index i = 0; i < shape.points.rows(); ++i)
+        hull->addPoint(taskwrench::to_bt(Vec3(shape.points.row(i).transpose())), false);
+      hull->recalcLocalAabb();
+      hull->setMargin(margin);  // outside the hull: removed again from every distance
+      l.outer = margin;
+      l.centre = shape.points.colwise().mean().transpose();
+      l.shape = std::move(hull);
+      break;
+    }
+  }
+  l.pose = pose;
+  l.transform = to_bt(pose);
+  impl_->links.push_back(std::move(l));
+  return num_links() - 1;
+}
+
+void CollisionScene::set_link_pose(int link, const Eigen::Isometry3d& pose) {
+  impl_->link(link);
+  require_rigid(pose, "pose");
+  LinkData& l = impl_->links[static_cast<size_t>(link)];
+  l.pose = pose;
+  l.transform = to_bt(pose);
+}
+
+const Eigen::Isometry3d& CollisionScene::link_pose(int link) const { return impl_->link(link).pose; }
+
+LinkContacts CollisionScene::contacts(int link, const ContactRequest& request) const {
+  const LinkData& l = impl_->link(link);
+  if (!(std::isfinite(request.max_distance) && request.max_distance >= 0.0))
+    fail("request.max_distance: expected a finite value >= 0, got ", request.max_distance);
+  detail::require_positive(request.merge_radius, "request.merge_radius");
+  if (!(request.merge_angle > 0.0 && request.merge_angle <= kPi))
+    fail("request.merge_angle: expected radians in (0, pi], got ", request.merge_angle);
+
+  impl_->measure_all(l, request.max_distance);
+  std::vector<Raw>& raws = impl_->raws;
+  // Deepest first; ties by triangle so the result does not depend on the BVH's visiting order.
+  std::sort(raws.begin(), raws.end(), [](const Raw& a, const Raw& b) {
+    return a.signed_distance != b.signed_distance ? a.signed_distance < b.signed_distance
+                                                  : a.triangle < b.triangle;
+  });
+  struct Cluster {
+    const Raw* seed;
+    Vec3 point_sum, normal_sum;
+    int count;
+  };
+  std::vector<Cluster> clusters;
+  const double cos_angle = std::cos(request.merge_angle);
+  for (const Raw& r : raws) {
+    Cluster* home = nullptr;
+    for (Cluster& c : clusters)
+      if (r.outward.dot(c.seed->outward) >= cos_angle &&
+          (r.point - c.seed->point).norm() <= request.merge_radius) {
+        home = &c;
+        break;
+      }
+    if (!home) {
+      clusters.push_back({&r, Vec3::Zero(), Vec3::Zero(), 0});
+      home = &clusters.back();
+    }
+    home->point_sum += r.point;
+    home->normal_sum += r.outward;
+    ++home->count;
+  }
+  LinkContacts out;
+  out.link = link;
+  const auto k = static_cast<Eigen::Index>(clusters.size());
+  out.points.resize(k, 3);
+  out.normals.resize(k, 3);
+  out.depths.resize(k);
+  out.merged.resize(k);
+  // Second pass: each cluster's member nearest its mean position stands for it, so the reported
+  // point stays on the surface (a mean of points on a curved surface sinks below it).
+  std::vector<const Raw*> central(clusters.size(), nullptr);
+  std::vector<double> central_distance(clusters.size(), kInf);
+  for (const Raw& r : raws)
+    for (size_t i = 0; i < clusters.size(); ++i) {
+      const Cluster& c = clusters[i];
+      if (r.outward.dot(c.seed->outward) >= cos_angle &&
+          (r.point - c.seed->point).norm() <= request.merge_radius) {
+        const double d = (r.point - c.point_sum / c.count).norm();
+        if (d < central_distance[i]) central_distance[i] = d, central[i] = &r;
+        break;
+      }
+    }
+  for (Eigen::Index i = 0; i < k; ++i) {
+    const Cluster& c = clusters[static_cast<size_t>(i)];
+    out.points.row(i) = central[static_cast<size_t>(i)]->point.transpose();
+    out.normals.row(i) = (-c.normal_sum.normalized()).transpose();  // inward
+    out.depths(i) = -c.seed->signed_distance;
+    out.merged(i) = c.count;
+  }
+  return out;
+}
+
+std::vector<LinkContacts> CollisionScene::contacts(const ContactRequest& request) const {
+  std::vector<LinkContacts> all;
+  all.reserve(impl_->links.size());
+  for (int i = 0; i < num_links(); ++i) all.push_back(contacts(i, request));
+  return all;
+}
+
+double CollisionScene::penetration(int link) const {
+  const LinkData& l = impl_->link(link);
+  const double depth = impl_->triangle_penetration(l);
+  const CollisionMesh::Impl& mesh_impl = impl_->m();
+  if (!mesh_impl.closed || !mesh_impl.contains(impl_->world_centre(l))) return depth;
+  if (impl_->raws.empty()) return std::max(depth, -closest(link).distance);
+  // The centre must leave the object before the link can: a lower bound on the depth.
+  LinkData point;
+  point.shape = std::make_unique<btSphereShape>(0.0);
+  point.pose = Eigen::Isometry3d(Eigen::Translation3d(impl_->world_centre(l)));
+  point.transform = to_bt(point.pose);
+  return std::max(depth, impl_->nearest(point).signed_distance);
+}
+
+bool CollisionScene::any_penetration(double tolerance) const {
+  if (!(std::isfinite(tolerance) && tolerance >= 0.0))
+    fail("tolerance: expected a finite value >= 0, got ", tolerance);
+  for (int i = 0; i < num_links(); ++i)
+    if (penetration(i) > tolerance) return true;
+  return false;
+}
+
+ClosestPoints CollisionScene::closest(int link) const {
+  const LinkData& l = impl_->link(link);
+  ClosestPoints out;
+  impl_->measure_all(l, 0.0);
+  if (!impl_->raws.empty()) {
+    Raw deepest = impl_->raws.front();
+    for (const Raw& r : impl_->raws)
+      if (r.signed_distance < deepest.signed_distance) deepest = r;
+    out.object_point = deepest.point;
+    out.normal = -deepest.outward;
+    out.distance = -penetration(link);  // reuses raws: read them first
+    return out;
+  }
+  const Raw best = impl_->nearest(l);
+  out.distance = best.signed_distance;
+  out.object_point = best.point;
+  out.normal = -best.outward;
+  const CollisionMesh::Impl& mesh_impl = impl_->m();
+  if (mesh_impl.closed && mesh_impl.contains(impl_->world_centre(l))) {
+    // Wholly inside: the way out is from the link towards the nearest surface point (-outward),
+    // and the whole link must pass that point.
+    const Vec3 out_direction = -best.outward;
+    const double width =
+        (impl_->support(l, out_direction) - impl_->support(l, -out_direction)).dot(out_direction);
+    out.distance = -(best.signed_distance + width);
+    out.normal = best.outward;
+  }
+  return out;
+}
+
+double CollisionScene::distance(int link) const { return closest(link).distance; }
+
+FirstContact CollisionScene::first_contact(int link,
+                                           const std::function<Eigen::Isometry3d(double)>& path,
+                                           double lo, double hi,
+                                           const FirstContactRequest& request) {
+  impl_->link(link);
+  if (!path) fail("path: expected a callable param -> pose, got an empty function");
+  if (!(std::isfinite(lo) && std::isfinite(hi) && lo <= hi))
+    fail("lo, hi: expected finite values with lo <= hi, got [", lo, ", ", hi, "]");
+  detail::require_positive(request.tolerance, "request.tolerance");
+  if (request.samples < 1) fail("request.samples: expected an integer >= 1, got ", request.samples);
+  detail::require_positive(request.param_tolerance, "request.param_tolerance");
+
+  const Eigen::Isometry3d saved = impl_->links[static_cast<size_t>(link)].pose;
+  auto distance_at = [&](double t) {
+    const Eigen::Isometry3d pose = path(t);
+    require_rigid(pose, "path(t)");
+    set_link_pose(link, pose);
+    return distance(link);
+  };
+  FirstContact result;
+  try {
+    double a = lo;
+    double da = distance_at(lo);
+    if (da <= 0.0) {
+      result = {true, lo, da, true};
+    } else if (da <= request.tolerance) {
+      result = {true, lo, da, false};
+    } else {
+      result = {false, hi, 0.0, false};
+      for (int i = 1; i <= request.samples; ++i) {
+        const double b = i == request.samples ? hi : lo + (hi - lo) * i / request.samples;
+        const double db = distance_at(b);
+        if (db > request.tolerance) {
+          a = b, da = db;
+          result.distance = db;
+          continue;
+        }
+        if (db > 0.0) {
+          result = {true, b, db, false};
+          break;
+        }
+        // a is apart (beyond tolerance), b touches: bisect while keeping a apart, until a is
+        // within tolerance. The distance is continuous along a continuous path, so this ends.
+        double bb = b;
+        const double min_width = request.param_tolerance * std::max(hi - lo, 1e-300);
+        while (bb - a > min_width) {
+          const double mid = 0.5 * (a + bb);
+          const double dm = distance_at(mid);
+          if (dm > 0.0) {
+            a = mid, da = dm;
+            if (da <= request.tolerance) break;
+          } else {
+            bb = mid;
+          }
+        }
+        result = {true, a, da, false};
+        break;
+      }
+    }
+  } catch (...) {
+    impl_->links[static_cast<size_t>(link)].pose = saved;
+    impl_->links[static_cast<size_t>(link)].transform = to_bt(saved);
+    throw;
+  }
+  set_link_pose(link, saved);
+  return result;
+}
+
+}  // namespace taskwrench

@@ -1,0 +1,629 @@
+// Bullet contact layer against analytic answers: tessellated spheres, boxes and cylinders as the
+// object, small primitive and hull links pressed onto them.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <string>
+#include <taskwrench/collision_scene.hpp>
+#include <taskwrench/errors.hpp>
+#include <thread>
+
+namespace taskwrench {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Tolerances, in one place.
+constexpr double kExact = 1e-9;    // flat faces, no tessellation error, GJK path
+constexpr double kEpa = 1e-6;      // flat faces measured through EPA or the release bisection
+constexpr double kSphereR = 0.05;  // object sphere radius, metres
+constexpr int kRings = 32, kSegments = 64;
+// The facets of the UV sphere lie inside the true sphere by at most this (a quad's centre).
+const double kSag = kSphereR * (1.0 - std::cos(kPi / kRings) * std::cos(kPi / kSegments));
+// A facet normal is within this of the radial direction anywhere on the UV sphere.
+constexpr double kFacetAngle = 2.0 * kPi / kSegments;
+
+struct Mesh {
+  Points v;
+  TriangleIndices f;
+};
+
+// Vertices welded by exact coordinates, so that faces built separately share their edges.
+struct Welder {
+  std::map<std::array<double, 3>, int> index;
+  std::vector<Vec3> vertices;
+  std::vector<std::array<int, 3>> faces;
+  int add(const Vec3& p) {
+    auto [it, fresh] = index.emplace(std::array<double, 3>{p.x(), p.y(), p.z()},
+                                     static_cast<int>(vertices.size()));
+    if (fresh) vertices.push_back(p);
+    return it->second;
+  }
+  void triangle(const Vec3& a, const Vec3& b, const Vec3& c) { faces.push_back({add(a), add(b), add(c)}); }
+  Mesh mesh() const {
+    Mesh m{Points(static_cast<Eigen::Index>(vertices.size()), 3),
+           TriangleIndices(static_cast<Eigen::Index>(faces.size()), 3)};
+    for (size_t i = 0; i < vertices.size(); ++i) m.v.row(static_cast<Eigen::Index>(i)) = vertices[i].transpose();
+    for (size_t i = 0; i < faces.size(); ++i)
+      m.f.row(static_cast<Eigen::Index>(i)) << faces[i][0], faces[i][1], faces[i][2];
+    return m;
+  }
+};
+
+// UV sphere centred at the origin, vertices on the sphere, poles on z, wound outward.
+Mesh uv_sphere(double r = kSphereR, int rings = kRings, int segments = kSegments) {
+  Welder w;
+  auto at = [&](int i, int j) {
+    if (i == 0) return Vec3(0, 0, r);
+    if (i == rings) return Vec3(0, 0, -r);
+    const double theta = kPi * i / rings, phi = 2.0 * kPi * (j % segments) / segments;
+    return Vec3(r * std::sin(theta) * std::cos(phi), r * std::sin(theta) * std::sin(phi), r * std::cos(theta));
+  };
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      if (i > 0) w.triangle(at(i, j), at(i + 1, j), at(i, j + 1));
+      if (i + 1 < rings) w.triangle(at(i, j + 1), at(i + 1, j), at(i + 1, j + 1));
+    }
+  return w.mesh();
+}
+
+// Axis-aligned box centred at the origin, each face split into n x n squares, wound outward.
+Mesh box_mesh(const Vec3& half, int n = 1) {
+  Welder w;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign : {-1, 1}) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      auto at = [&](int i, int j) {
+        Vec3 p;
+        p[axis] = sign * half[axis];
+        p[u] = -half[u] + 2.0 * half[u] * i / n;
+        p[v] = -half[v] + 2.0 * half[v] * j / n;
+        return p;
+      };
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          // (u, v, axis) is right-handed, so (i, j) counter-clockwise faces +axis.
+          if (sign > 0) {
+            w.triangle(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+            w.triangle(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+          } else {
+            w.triangle(at(i, j), at(i + 1, j + 1), at(i + 1, j));
+            w.triangle(at(i, j), at(i, j + 1), at(i + 1, j + 1));
+          }
+        }
+    }
+  return w.mesh();
+}
+
+// Cylinder along z centred at the origin, caps as fans around a centre vertex, wound outward.
+Mesh cylinder_mesh(double r, double half_height, int segments = 64) {
+  Welder w;
+  auto rim = [&](int j, double z) {
+    const double phi = 2.0 * kPi * (j % segments) / segments;
+    return Vec3(r * std::cos(phi), r * std::sin(phi), z);
+  };
+  const Vec3 top(0, 0, half_height), bottom(0, 0, -half_height);
+  for (int j = 0; j < segments; ++j) {
+    w.triangle(rim(j, -half_height), rim(j + 1, -half_height), rim(j + 1, half_height));
+    w.triangle(rim(j, -half_height), rim(j + 1, half_height), rim(j, half_height));
+    w.triangle(top, rim(j, half_height), rim(j + 1, half_height));
+    w.triangle(bottom, rim(j + 1, -half_height), rim(j, -half_height));
+  }
+  return w.mesh();
+}
+
+Mesh reversed(Mesh m) {
+  for (Eigen::Index t = 0; t < m.f.rows(); ++t) std::swap(m.f(t, 1), m.f(t, 2));
+  return m;
+}
+
+Eigen::Isometry3d at(const Vec3& p, const Eigen::Matrix3d& r = Eigen::Matrix3d::Identity()) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = r;
+  pose.translation() = p;
+  return pose;
+}
+
+// Rotation taking the link's +z to direction d (so the link's -z face looks along -d).
+Eigen::Matrix3d facing(const Vec3& d) {
+  return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d).toRotationMatrix();
+}
+
+double angle(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  } catch (...) {
+    return "<another exception>";
+  }
+  return "<no exception>";
+}
+
+#define EXPECT_INVALID(statement, name) \
+  EXPECT_NE(message_of([&] { statement; }).find(name), std::string::npos) << message_of([&] { statement; })
+
+const std::vector<Vec3> kDirections = {Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3(0.3, -0.5, 0.8).normalized(),
+                                       Vec3(-0.7, 0.2, -0.4).normalized(), Vec3(0.1, 0.9, 0.05).normalized()};
+
+// ---------------------------------------------------------------------------------------------
+TEST(CollisionMesh, AnalyticShapesAreClosedWithOutwardNormals) {
+  for (const Mesh& m : {uv_sphere(), box_mesh(Vec3(0.03, 0.02, 0.01), 3), cylinder_mesh(0.02, 0.04)}) {
+    const CollisionMesh mesh(m.v, m.f);
+    EXPECT_TRUE(mesh.closed());
+    for (Eigen::Index t = 0; t < m.f.rows(); ++t) {
+      const Vec3 centroid = (m.v.row(m.f(t, 0)) + m.v.row(m.f(t, 1)) + m.v.row(m.f(t, 2))).transpose() / 3.0;
+      EXPECT_GT(Vec3(mesh.face_normals().row(t)).dot(centroid), 0.0) << "triangle " << t;
+    }
+  }
+  EXPECT_NEAR(CollisionMesh(box_mesh(Vec3(0.03, 0.02, 0.01), 3).v, box_mesh(Vec3(0.03, 0.02, 0.01), 3).f).volume(),
+              0.06 * 0.04 * 0.02, 1e-15);
+  const Mesh s = uv_sphere();
+  const double ball = 4.0 / 3.0 * kPi * std::pow(kSphereR, 3);
+  const double v = CollisionMesh(s.v, s.f).volume();
+  EXPECT_LT(v, ball);
+  EXPECT_GT(v, ball * 0.99);
+}
+
+TEST(CollisionMesh, InwardWindingIsFlippedOutward) {
+  const Mesh m = reversed(box_mesh(Vec3(0.02, 0.02, 0.02)));
+  const CollisionMesh mesh(m.v, m.f);
+  ASSERT_TRUE(mesh.closed());
+  for (Eigen::Index t = 0; t < m.f.rows(); ++t)
+    EXPECT_GT(Vec3(mesh.face_normals().row(t)).dot(Vec3(m.v.row(m.f(t, 0)))), 0.0);
+}
+
+TEST(CollisionMesh, OpenMeshIsNotClosedAndHasNoInside) {
+  Mesh m = box_mesh(Vec3(0.02, 0.02, 0.02));
+  const TriangleIndices open = m.f.topRows(m.f.rows() - 1);
+  const CollisionMesh mesh(m.v, open);
+  EXPECT_FALSE(mesh.closed());
+  EXPECT_EQ(mesh.volume(), 0.0);
+  EXPECT_INVALID(mesh.contains(Vec3::Zero()), "closed");
+}
+
+TEST(CollisionMesh, ContainsByRayParity) {
+  const Mesh s = uv_sphere();
+  const CollisionMesh sphere(s.v, s.f);
+  // Points on symmetry axes and planes, where rays along axes would graze vertices and edges.
+  EXPECT_TRUE(sphere.contains(Vec3::Zero()));
+  EXPECT_TRUE(sphere.contains(Vec3(0, 0, 0.049)));
+  EXPECT_TRUE(sphere.contains(Vec3(0.03, 0.0, 0.0)));
+  EXPECT_FALSE(sphere.contains(Vec3(0, 0, 0.051)));
+  EXPECT_FALSE(sphere.contains(Vec3(0.04, 0.04, 0.0)));
+  EXPECT_FALSE(sphere.contains(Vec3(1.0, 0.0, 0.0)));
+  const Mesh b = box_mesh(Vec3(0.02, 0.02, 0.02), 4);
+  const CollisionMesh box(b.v, b.f);
+  EXPECT_TRUE(box.contains(Vec3(0.0, 0.0, 0.0)));
+  EXPECT_TRUE(box.contains(Vec3(0.01, 0.01, 0.0199)));
+  EXPECT_FALSE(box.contains(Vec3(0.01, 0.01, 0.0201)));
+}
+
+TEST(CollisionBadInput, MeshArgumentsAreNamed) {
+  const Mesh b = box_mesh(Vec3(0.02, 0.02, 0.02));
+  EXPECT_INVALID(CollisionMesh(Points(0, 3), b.f), "vertices");
+  EXPECT_INVALID(CollisionMesh(b.v, TriangleIndices(0, 3)), "triangles");
+  TriangleIndices bad = b.f;
+  bad(3, 1) = static_cast<int>(b.v.rows());
+  EXPECT_INVALID(CollisionMesh(b.v, bad), "triangles: expected indices in [0, 8), got 8");
+  bad(3, 1) = -1;
+  EXPECT_INVALID(CollisionMesh(b.v, bad), "triangles");
+  Points nan = b.v;
+  nan(2, 1) = std::nan("");
+  EXPECT_INVALID(CollisionMesh(nan, b.f), "vertices: expected finite values");
+  EXPECT_INVALID(CollisionScene(std::shared_ptr<const CollisionMesh>()), "mesh");
+}
+
+TEST(CollisionBadInput, ShapesPosesAndRequestsAreNamed) {
+  EXPECT_INVALID(LinkShape::sphere(-1.0), "radius");
+  EXPECT_INVALID(LinkShape::sphere(0.0), "radius");
+  EXPECT_INVALID(LinkShape::box(Vec3(0.01, -0.01, 0.01)), "half_extents");
+  EXPECT_INVALID(LinkShape::box(Vec3(0.01, std::nan(""), 0.01)), "half_extents");
+  EXPECT_INVALID(LinkShape::cylinder(0.01, -0.02), "length");
+  EXPECT_INVALID(LinkShape::capsule(-0.01, 0.02), "radius");
+  EXPECT_INVALID(LinkShape::capsule(0.01, -0.02), "length");
+  EXPECT_INVALID(LinkShape::convex_hull(Points(0, 3)), "points");
+  Points hull = Points::Zero(4, 3);
+  hull(1, 0) = INFINITY;
+  EXPECT_INVALID(LinkShape::convex_hull(hull), "points");
+
+  const Mesh b = box_mesh(Vec3(0.02, 0.02, 0.02));
+  CollisionScene scene(b.v, b.f);
+  const int link = scene.add_link(LinkShape::sphere(0.01), at(Vec3(0, 0, 0.1)));
+  Eigen::Isometry3d scaled = at(Vec3::Zero());
+  scaled.linear() *= 2.0;
+  EXPECT_INVALID(scene.add_link(LinkShape::sphere(0.01), scaled), "pose");
+  EXPECT_INVALID(scene.set_link_pose(link, scaled), "pose");
+  Eigen::Isometry3d nan_pose = at(Vec3(std::nan(""), 0, 0));
+  EXPECT_INVALID(scene.set_link_pose(link, nan_pose), "pose");
+  EXPECT_INVALID(scene.set_link_pose(7, at(Vec3::Zero())), "link: expected an id in [0, 1), got 7");
+  EXPECT_INVALID(scene.contacts(-1), "link");
+  EXPECT_INVALID(scene.distance(1), "link");
+  ContactRequest request;
+  request.max_distance = -1e-3;
+  EXPECT_INVALID(scene.contacts(link, request), "request.max_distance");
+  request = {};
+  request.merge_radius = 0.0;
+  EXPECT_INVALID(scene.contacts(link, request), "request.merge_radius");
+  request = {};
+  request.merge_angle = 4.0;
+  EXPECT_INVALID(scene.contacts(link, request), "request.merge_angle");
+  EXPECT_INVALID(scene.any_penetration(-1.0), "tolerance");
+
+  const auto path = [](double t) { return at(Vec3(0, 0, t)); };
+  EXPECT_INVALID(scene.first_contact(link, path, 1.0, 0.0), "lo, hi");
+  EXPECT_INVALID(scene.first_contact(link, {}, 0.0, 1.0), "path");
+  FirstContactRequest fc;
+  fc.tolerance = 0.0;
+  EXPECT_INVALID(scene.first_contact(link, path, 0.0, 1.0, fc), "request.tolerance");
+  fc = {};
+  fc.samples = 0;
+  EXPECT_INVALID(scene.first_contact(link, path, 0.0, 1.0, fc), "request.samples");
+  const auto broken = [](double t) { return at(Vec3(0, 0, t > 0.5 ? std::nan("") : 1.0)); };
+  EXPECT_INVALID(scene.first_contact(link, broken, 0.0, 1.0), "path(t)");
+  // A failed search leaves the link where it was.
+  EXPECT_TRUE(scene.link_pose(link).isApprox(at(Vec3(0, 0, 0.1))));
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST(CollisionSphere, SphereLinkReportsRadialInwardNormalsAndDepth) {
+  const Mesh s = uv_sphere();
+  CollisionScene scene(s.v, s.f);
+  const double r = 0.01, depth = 0.5e-3;
+  const int link = scene.add_link(LinkShape::sphere(r));
+  for (const Vec3& d : kDirections) {
+    scene.set_link_pose(link, at((kSphereR + r - depth) * d));
+    const LinkContacts c = scene.contacts(link);
+    ASSERT_FALSE(c.empty()) << d.transpose();
+    // The deepest contact faces the link: point at R d, normal -d, depth as the analytic overlap
+    // (facets sit up to kSag inside the sphere, so they overlap less).
+    const Vec3 p = c.points.row(0).transpose();
+    EXPECT_LT(angle(p, d), kFacetAngle);
+    EXPECT_LT(angle(c.normals.row(0).transpose(), -d), kFacetAngle);
+    EXPECT_NEAR(c.depths(0), depth - 0.5 * kSag, 0.5 * kSag + kEpa);
+    for (Eigen::Index i = 0; i < c.size(); ++i) {
+      const Vec3 q = c.points.row(i).transpose();
+      EXPECT_NEAR(q.norm(), kSphereR - 0.5 * kSag, 0.5 * kSag + kEpa);  // on the surface
+      EXPECT_NEAR(c.normals.row(i).norm(), 1.0, 1e-12);
+      EXPECT_LT(angle(c.normals.row(i).transpose(), -q), kFacetAngle);  // inward, -p/|p|
+      EXPECT_GT(c.depths(i), 0.0);
+      EXPECT_LE(c.depths(i), c.depths(0));
+    }
+    EXPECT_NEAR(scene.distance(link), -depth, kSag + kEpa);
+    EXPECT_NEAR(scene.penetration(link), depth, kSag + kEpa);
+  }
+}
+
+TEST(CollisionSphere, BoxLinkFaceOnSphereReportsInwardNormals) {
+  const Mesh s = uv_sphere();
+  CollisionScene scene(s.v, s.f);
+  const Vec3 half(0.005, 0.004, 0.002);
+  const double depth = 0.2e-3;
+  const int link = scene.add_link(LinkShape::box(half));
+  // A flat face on a sphere touches where the sphere is deepest inside it: within the cap of
+  // angular radius acos(1 - depth / R) around d.
+  const double cap = std::acos(1.0 - depth / kSphereR);
+  for (const Vec3& d : kDirections) {
+    scene.set_link_pose(link, at((kSphereR + half.z() - depth) * d, facing(d)));
+    const LinkContacts c = scene.contacts(link);
+    ASSERT_FALSE(c.empty());
+    EXPECT_NEAR(c.depths(0), depth - 0.5 * kSag, 0.5 * kSag + kEpa);
+    for (Eigen::Index i = 0; i < c.size(); ++i) {
+      const Vec3 q = c.points.row(i).transpose();
+      const Vec3 n = c.normals.row(i).transpose();
+      EXPECT_NEAR(q.norm(), kSphereR - 0.5 * kSag, 0.5 * kSag + kEpa);
+      EXPECT_LT(angle(q, d), cap + kFacetAngle);
+      EXPECT_LT(angle(n, -q), cap + kFacetAngle);  // inward
+      EXPECT_LT(angle(n, -d), kFacetAngle);        // along the pressing face
+    }
+  }
+}
+
+TEST(CollisionSphere, FarLinksHaveNoContactsAndTheirDistance) {
+  const Mesh s = uv_sphere();
+  CollisionScene scene(s.v, s.f);
+  const double r = 0.01;
+  const int link = scene.add_link(LinkShape::sphere(r));
+  for (const double gap : {1e-3, 0.02, 0.5, 3.0}) {
+    const Vec3 d = Vec3(0.3, -0.5, 0.8).normalized();
+    scene.set_link_pose(link, at((kSphereR + r + gap) * d));
+    EXPECT_TRUE(scene.contacts(link).empty());
+    const ClosestPoints cp = scene.closest(link);
+    EXPECT_NEAR(cp.distance, gap + 0.5 * kSag, 0.5 * kSag + kEpa) << gap;
+    EXPECT_LT(angle(cp.normal, -d), kFacetAngle);
+    EXPECT_NEAR(cp.object_point.norm(), kSphereR - 0.5 * kSag, 0.5 * kSag + kEpa);
+    EXPECT_EQ(scene.penetration(link), 0.0);
+    EXPECT_FALSE(scene.any_penetration(0.0));
+  }
+  // A near contact shows up once the request's max_distance reaches the gap.
+  scene.set_link_pose(link, at(Vec3(kSphereR + r + 0.3e-3, 0, 0)));  // (R, 0, 0) is a vertex
+  ContactRequest near;
+  near.max_distance = 0.5e-3;
+  const LinkContacts c = scene.contacts(link, near);
+  ASSERT_EQ(c.size(), 1);
+  EXPECT_NEAR(c.depths(0), -0.3e-3, kEpa);
+  EXPECT_TRUE(c.points.row(0).isApprox(Points::Constant(1, 3, 0.0) + Eigen::RowVector3d(kSphereR, 0, 0).replicate(1, 1), 1e-9));
+  EXPECT_TRUE(c.normals.row(0).isApprox(Eigen::RowVector3d(-1, 0, 0), 1e-6));
+}
+
+TEST(CollisionSphere, LinkInsideIsPenetrating) {
+  const Mesh s = uv_sphere();
+  for (const Mesh& m : {s, reversed(s)}) {
+    CollisionScene scene(m.v, m.f);
+    const double r = 0.01;
+    scene.add_link(LinkShape::sphere(r), at(Vec3(0.005, 0, 0)));
+    EXPECT_TRUE(scene.contacts(0).empty());  // it touches no triangle
+    // To get out it must travel to the surface and then its own diameter: R - 5 mm + r.
+    EXPECT_NEAR(scene.penetration(0), kSphereR - 0.005 + r, kSag + kEpa);
+    EXPECT_NEAR(scene.distance(0), -(kSphereR - 0.005 + r), kSag + kEpa);
+    EXPECT_TRUE(scene.any_penetration(0.01));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST(CollisionBox, FlatFaceOnSubdividedFaceHasExactNormalsAndDepth) {
+  const Vec3 half_object(0.05, 0.05, 0.03);
+  const Mesh b = box_mesh(half_object, 5);  // 2 cm squares: internal edges run under the link
+  CollisionScene scene(b.v, b.f);
+  const Vec3 half(0.007, 0.006, 0.005);
+  const int link = scene.add_link(LinkShape::box(half));
+  // Shallow (the GJK path, within the margins) and deep (EPA) presses, rotated about z so that
+  // the link's edges cross the grid's at an angle; centred over a grid vertex and off it.
+  for (const double depth : {0.2e-3, 2e-3})
+    for (const double yaw : {0.0, 0.5})
+      for (const Vec3& xy : {Vec3(0.01, 0.01, 0), Vec3(0.003, -0.0071, 0)}) {
+        const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+        scene.set_link_pose(link, at(xy + Vec3(0, 0, half_object.z() + half.z() - depth), r));
+        const LinkContacts c = scene.contacts(link);
+        ASSERT_FALSE(c.empty());
+        EXPECT_LE(c.size(), 8);  // merged into a few
+        EXPECT_NEAR(c.depths(0), depth, kEpa);
+        int merged = 0;
+        for (Eigen::Index i = 0; i < c.size(); ++i) {
+          EXPECT_TRUE(c.normals.row(i).isApprox(Eigen::RowVector3d(0, 0, -1), kEpa))
+              << "depth " << depth << " yaw " << yaw << ": " << c.normals.row(i);
+          EXPECT_NEAR(c.points(i, 2), half_object.z(), kEpa);
+          // A contact seeded under the link's edge sees the edge rounded by the link margin.
+          EXPECT_LE(c.depths(i), depth + kEpa);
+          EXPECT_GE(c.depths(i), depth - collision::kLinkMargin);
+          merged += c.merged(i);
+        }
+        EXPECT_GE(merged, c.size());
+        EXPECT_NEAR(scene.penetration(link), depth, kEpa);
+        EXPECT_NEAR(scene.distance(link), -depth, kEpa);
+      }
+}
+
+TEST(CollisionBox, HullLinkMatchesBoxLinkDespiteItsOuterMargin) {
+  const Vec3 half_object(0.03, 0.03, 0.03);
+  const Mesh b = box_mesh(half_object, 2);
+  CollisionScene scene(b.v, b.f);
+  const Vec3 half(0.004, 0.005, 0.006);
+  Points corners(8, 3);
+  for (int i = 0; i < 8; ++i)
+    corners.row(i) << ((i & 1) ? 1 : -1) * half.x(), ((i & 2) ? 1 : -1) * half.y(), ((i & 4) ? 1 : -1) * half.z();
+  const int box = scene.add_link(LinkShape::box(half));
+  const int hull = scene.add_link(LinkShape::convex_hull(corners));
+  for (const double gap : {-1.5e-3, -0.3e-3, 0.0, 0.4e-3, 0.02}) {
+    const Eigen::Isometry3d pose = at(Vec3(0.005, 0.002, half_object.z() + half.z() + gap));
+    scene.set_link_pose(box, pose);
+    scene.set_link_pose(hull, pose);
+    EXPECT_NEAR(scene.distance(box), gap, kEpa) << gap;
+    EXPECT_NEAR(scene.distance(hull), gap, kEpa) << gap;
+    EXPECT_NEAR(scene.penetration(hull), std::max(0.0, -gap), kEpa);
+  }
+}
+
+TEST(CollisionBox, SphereOnConvexEdgeKeepsTheEdgeNormal) {
+  const double h = 0.02, r = 0.005, depth = 0.4e-3;
+  const Mesh b = box_mesh(Vec3(h, h, h), 2);
+  CollisionScene scene(b.v, b.f);
+  // Centre off the edge x = z = h along the bisector: the contact normal is the bisector, which
+  // no single face has but the edge's cone does.
+  const Vec3 bisector = Vec3(1, 0, 1).normalized();
+  const Vec3 edge_point(h, 0.003, h);
+  scene.add_link(LinkShape::sphere(r), at(edge_point + (r - depth) * bisector));
+  const LinkContacts c = scene.contacts(0);
+  ASSERT_FALSE(c.empty());
+  EXPECT_TRUE(c.normals.row(0).transpose().isApprox(-bisector, 1e-6)) << c.normals.row(0);
+  EXPECT_TRUE(c.points.row(0).transpose().isApprox(edge_point, 1e-6)) << c.points.row(0);
+  EXPECT_NEAR(c.depths(0), depth, kEpa);
+}
+
+TEST(CollisionBox, LinkPushedPastItsMiddleStillPushesOut) {
+  const double h = 0.03;
+  const Mesh b = box_mesh(Vec3(h, h, h), 3);
+  CollisionScene scene(b.v, b.f);
+  const Vec3 half(0.006, 0.006, 0.002);
+  // Centre 1 mm below the top face: through the face is the shorter way out of each triangle,
+  // but out of the object the link must rise its whole bottom (3 mm) above the face.
+  scene.add_link(LinkShape::box(half), at(Vec3(0.001, 0.002, h - 0.001)));
+  EXPECT_NEAR(scene.penetration(0), 0.003, kEpa);
+  const LinkContacts c = scene.contacts(0);
+  ASSERT_FALSE(c.empty());
+  for (Eigen::Index i = 0; i < c.size(); ++i)
+    EXPECT_TRUE(c.normals.row(i).isApprox(Eigen::RowVector3d(0, 0, -1), kEpa)) << c.normals.row(i);
+  EXPECT_TRUE(scene.any_penetration(0.0025));
+  EXPECT_FALSE(scene.any_penetration(0.0035));
+}
+
+TEST(CollisionBox, LinkWhollyInsideAndPenetrationThresholds) {
+  const double h = 0.03, r = 0.004;
+  for (const Mesh& m : {box_mesh(Vec3(h, h, h), 2), reversed(box_mesh(Vec3(h, h, h), 2))}) {
+    CollisionScene scene(m.v, m.f);
+    scene.add_link(LinkShape::sphere(r), at(Vec3(0.0, 0.0, 0.02)));  // nearest face: top, 1 cm
+    EXPECT_NEAR(scene.distance(0), -(h - 0.02 + r), kEpa);
+    EXPECT_TRUE(scene.closest(0).normal.isApprox(Vec3(0, 0, -1), 1e-9));
+    EXPECT_TRUE(scene.any_penetration(0.0));
+  }
+  CollisionScene scene(box_mesh(Vec3(h, h, h), 2).v, box_mesh(Vec3(h, h, h), 2).f);
+  const int link = scene.add_link(LinkShape::sphere(r), at(Vec3(0, 0, h + r - 0.2e-3)));
+  EXPECT_FALSE(scene.any_penetration(0.5e-3));
+  EXPECT_TRUE(scene.any_penetration(0.1e-3));
+  scene.set_link_pose(link, at(Vec3(0, 0, h + r + 0.2e-3)));
+  EXPECT_FALSE(scene.any_penetration(0.0));
+  // An open mesh has no inside: a link wholly within it is not seen (documented limitation).
+  const Mesh b = box_mesh(Vec3(h, h, h), 2);
+  CollisionScene open(b.v, TriangleIndices(b.f.topRows(b.f.rows() - 1)));
+  open.add_link(LinkShape::sphere(r));
+  EXPECT_EQ(open.penetration(0), 0.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST(CollisionCylinder, SideAndCapNormalsPointInward) {
+  const double radius = 0.02, half_height = 0.04, depth = 0.3e-3;
+  const Mesh m = cylinder_mesh(radius, half_height, 64);
+  CollisionScene scene(m.v, m.f);
+  const Vec3 half(0.003, 0.004, 0.002);
+  const int link = scene.add_link(LinkShape::box(half));
+  // Side: the box face tangent at angle phi (phi = 0 is a rim vertex line: exact depth).
+  for (const double phi : {0.0, 0.7, 2.0}) {
+    const Vec3 radial(std::cos(phi), std::sin(phi), 0.0);
+    scene.set_link_pose(link, at((radius + half.z() - depth) * radial + Vec3(0, 0, 0.01), facing(radial)));
+    const LinkContacts c = scene.contacts(link);
+    ASSERT_FALSE(c.empty());
+    // The box face meets the facets within the strip where the cylinder is deeper than zero:
+    // half-width acos(1 - depth / radius) in angle. Each normal is the box face's (-radial) or,
+    // where a box edge cuts a facet, that facet's: inward at the contact point either way.
+    const double strip = std::acos(1.0 - depth / radius);
+    for (Eigen::Index i = 0; i < c.size(); ++i) {
+      const Vec3 q(c.points(i, 0), c.points(i, 1), 0.0);
+      EXPECT_NEAR(q.norm(), radius, radius * (1.0 - std::cos(kPi / 64)) + kEpa);
+      EXPECT_LT(angle(q, radial), strip + 2.0 * kPi / 64) << phi;
+      EXPECT_LT(angle(c.normals.row(i).transpose(), -q), strip + 2.0 * kPi / 64) << phi;
+      EXPECT_LT(angle(c.normals.row(i).transpose(), -radial), strip + 2.0 * kPi / 64) << phi;
+      EXPECT_NEAR(c.normals(i, 2), 0.0, 1e-3);
+    }
+    if (phi == 0.0) EXPECT_NEAR(c.depths(0), depth, kEpa);
+  }
+  // Cap: a fan of triangles meeting at the centre, straddled by the link.
+  scene.set_link_pose(link, at(Vec3(0.001, -0.002, half_height + half.z() - depth)));
+  const LinkContacts c = scene.contacts(link);
+  ASSERT_FALSE(c.empty());
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    EXPECT_TRUE(c.normals.row(i).isApprox(Eigen::RowVector3d(0, 0, -1), kEpa)) << c.normals.row(i);
+    EXPECT_NEAR(c.points(i, 2), half_height, kEpa);
+    EXPECT_NEAR(c.depths(i), depth, kEpa);
+  }
+}
+
+TEST(CollisionCylinder, CapsuleAndCylinderLinksMeasureTheirTrueSurface) {
+  const double h = 0.03;
+  const Mesh b = box_mesh(Vec3(h, h, h), 2);
+  CollisionScene scene(b.v, b.f);
+  // A capsule lying along x (rotated about y) and an upright cylinder, each 0.25 mm into the top.
+  const int capsule = scene.add_link(LinkShape::capsule(0.004, 0.02),
+                                     at(Vec3(0, 0, h + 0.004 - 0.25e-3), facing(Vec3::UnitX())));
+  const int cylinder = scene.add_link(LinkShape::cylinder(0.005, 0.03), at(Vec3(0.01, 0.0, h + 0.015 - 0.25e-3)));
+  EXPECT_NEAR(scene.penetration(capsule), 0.25e-3, kEpa);
+  EXPECT_NEAR(scene.penetration(cylinder), 0.25e-3, kEpa);
+  const std::vector<LinkContacts> all = scene.contacts();
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].link, capsule);
+  EXPECT_EQ(all[1].link, cylinder);
+  for (const LinkContacts& c : all) {
+    ASSERT_FALSE(c.empty());
+    EXPECT_NEAR(c.max_depth(), 0.25e-3, kEpa);
+    for (Eigen::Index i = 0; i < c.size(); ++i)
+      EXPECT_TRUE(c.normals.row(i).isApprox(Eigen::RowVector3d(0, 0, -1), kEpa));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST(CollisionFirstContact, TranslationFindsTheTouchingParameter) {
+  const Mesh s = uv_sphere();
+  CollisionScene scene(s.v, s.f);
+  const double r = 0.01;
+  const int link = scene.add_link(LinkShape::sphere(r), at(Vec3(0, 0, 1)));
+  // Along -x towards the vertex (R, 0, 0): touching at x = R + r, i.e. t* = 0.2 - R - r.
+  const auto path = [](double t) { return at(Vec3(0.2 - t, 0, 0)); };
+  FirstContactRequest request;
+  request.tolerance = 1e-5;
+  const FirstContact fc = scene.first_contact(link, path, 0.0, 0.2, request);
+  const double t_star = 0.2 - kSphereR - r;
+  ASSERT_TRUE(fc.found);
+  EXPECT_FALSE(fc.at_start);
+  EXPECT_LE(fc.param, t_star + kEpa);
+  EXPECT_GE(fc.param, t_star - request.tolerance - kEpa);
+  EXPECT_GE(fc.distance, 0.0);
+  EXPECT_LE(fc.distance, request.tolerance);
+  EXPECT_TRUE(scene.link_pose(link).isApprox(at(Vec3(0, 0, 1))));  // restored
+  // The contacts there, asked with the same tolerance, are the touch point.
+  scene.set_link_pose(link, path(fc.param));
+  ContactRequest near;
+  near.max_distance = request.tolerance;
+  const LinkContacts c = scene.contacts(link, near);
+  ASSERT_EQ(c.size(), 1);
+  EXPECT_TRUE(c.points.row(0).isApprox(Eigen::RowVector3d(kSphereR, 0, 0), 1e-6));
+}
+
+TEST(CollisionFirstContact, ClosingLeverFindsTheAnalyticAngle) {
+  const double h = 0.02, r = 0.005, arm = 0.05, lift = 0.03;
+  const Mesh b = box_mesh(Vec3(h, h, h), 2);
+  CollisionScene scene(b.v, b.f);
+  const int link = scene.add_link(LinkShape::sphere(r));
+  // A fingertip on a lever pivoting about y above the top face: centre height h + lift - arm
+  // sin(theta) meets h + r at sin(theta*) = (lift - r) / arm = 1/2.
+  const Vec3 pivot(-0.04, 0.0, h + lift);  // the tip stays over the top face
+  const auto path = [&](double theta) {
+    return at(pivot + arm * Vec3(std::cos(theta), 0.0, -std::sin(theta)),
+              Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix());
+  };
+  FirstContactRequest request;
+  request.tolerance = 1e-5;
+  const FirstContact fc = scene.first_contact(link, path, 0.0, kPi / 2, request);
+  const double theta_star = kPi / 6;
+  const double slack = request.tolerance / (arm * std::cos(theta_star));  // distance -> angle
+  ASSERT_TRUE(fc.found);
+  EXPECT_LE(fc.param, theta_star + 1e-9);
+  EXPECT_GE(fc.param, theta_star - slack - 1e-9);
+  EXPECT_GE(fc.distance, 0.0);
+  EXPECT_LE(fc.distance, request.tolerance);
+
+  const FirstContact none = scene.first_contact(link, path, 0.0, 0.4, request);
+  EXPECT_FALSE(none.found);
+  EXPECT_EQ(none.param, 0.4);
+  EXPECT_NEAR(none.distance, lift - r - arm * std::sin(0.4), kEpa);
+
+  const FirstContact start = scene.first_contact(link, path, kPi / 3, kPi / 2, request);
+  EXPECT_TRUE(start.found);
+  EXPECT_TRUE(start.at_start);
+  EXPECT_EQ(start.param, kPi / 3);
+  EXPECT_LT(start.distance, 0.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST(CollisionThreads, ScenesSharingOneMeshAgreeWithASerialRun) {
+  const Mesh s = uv_sphere();
+  const std::shared_ptr<const CollisionMesh> mesh = CollisionMesh::make(s.v, s.f);
+  auto run = [&](int offset, std::vector<double>& out) {
+    CollisionScene scene(mesh);
+    const int box = scene.add_link(LinkShape::box(Vec3(0.004, 0.003, 0.002)));
+    for (int i = 0; i < 200; ++i) {
+      const double a = 0.05 * (i + offset);
+      const Vec3 d(std::cos(a) * std::sin(0.3 * a + 0.2), std::sin(a) * std::sin(0.3 * a + 0.2), std::cos(0.3 * a + 0.2));
+      scene.set_link_pose(box, at((kSphereR + 0.002 - 0.3e-3 + 1e-3 * std::sin(7.0 * a)) * d, facing(d)));
+      const LinkContacts c = scene.contacts(box);
+      out.push_back(scene.distance(box) + (c.empty() ? 0.0 : c.points.sum() + c.normals.sum()));
+    }
+  };
+  std::vector<double> serial0, serial1, threaded0, threaded1;
+  run(0, serial0);
+  run(1000, serial1);
+  std::thread t0(run, 0, std::ref(threaded0));
+  std::thread t1(run, 1000, std::ref(threaded1));
+  t0.join();
+  t1.join();
+  EXPECT_EQ(serial0, threaded0);
+  EXPECT_EQ(serial1, threaded1);
+  EXPECT_EQ(mesh.use_count(), 1);
+}
+
+}  // namespace
+}  // namespace taskwrench
