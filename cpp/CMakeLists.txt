@@ -33,3 +33,36 @@ target_compile_options(taskwrench_core PRIVATE
 # The hot kernel: vectorise the block loop and fuse multiply-adds (portable ISA, clones per CPU).
 set_source_files_properties(src/gauge_kernel.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-ffp-contract=fast>")
+
+# --- model: object meshes, mass properties, thumb regions, hand URDF and kinematics (issue 4) --
+# assimp, urdfdom and Qhull stay PRIVATE: no third-party type appears in these public headers.
+add_library(taskwrench_model
+  src/json.cpp
+  src/hull3d.cpp
+  src/mesh.cpp
+  src/mass_properties.cpp
+  src/thumb_regions.cpp
+  src/hand_model.cpp
+)
+add_library(taskwrench::model ALIAS taskwrench_model)
+target_include_directories(taskwrench_model PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+target_include_directories(taskwrench_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(taskwrench_model
+  PUBLIC  taskwrench::core
+  PRIVATE assimp::assimp urdfdom::urdfdom_model Qhull::qhull_r)
+target_compile_options(taskwrench_model PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+
+# --- collision: the object as a Bullet BVH mesh, hand links as convex shapes, contact queries --
+# Bullet stays PRIVATE: the public header (collision_scene.hpp) speaks Eigen only.
+add_library(taskwrench_collision
+  src/collision_mesh.cpp
+  src/collision_scene.cpp
+)
+add_library(taskwrench::collision ALIAS taskwrench_collision)
+target_include_directories(taskwrench_collision
+  PUBLIC  "${CMAKE_CURRENT_SOURCE_DIR}/include"
+  PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+target_link_libraries(taskwrench_collision PUBLIC taskwrench::core PRIVATE taskwrench::bullet)
+target_compile_options(taskwrench_collision PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)

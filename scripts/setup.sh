@@ -7,6 +7,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# One set-up at a time (several shells or engineers may share this checkout).
+mkdir -p build
+exec 9>build/.setup.lock
+flock 9
+
 PYTHON=${PYTHON:-python3}
 VENV=${VENV:-.venv}
 STAMP="$VENV/.taskwrench-installed"
@@ -42,9 +47,11 @@ if [ "$needs_install" -eq 0 ]; then
 fi
 if [ "$needs_install" -eq 1 ]; then
   echo "setup: installing taskwrench (editable, with test extras)"
-  $PIP install -q --upgrade pip
   # Build tools live in the venv so that rebuilds are incremental (no build isolation).
-  $PIP install -q "scikit-build-core>=0.10" "pybind11>=2.12" "cmake>=3.24" "ninja"
+  if ! "$VENV/bin/python" -c "import scikit_build_core, pybind11, ninja, cmake" 2>/dev/null; then
+    $PIP install -q --upgrade pip
+    $PIP install -q "scikit-build-core>=0.10" "pybind11>=2.12" "cmake>=3.24" "ninja"
+  fi
   $PIP install -q --no-build-isolation -e ".[test]"
   touch "$STAMP"
 fi

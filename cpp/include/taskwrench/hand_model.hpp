@@ -1,0 +1,191 @@
+// A robot hand read from a URDF (urdfdom) plus a JSON sidecar with what the planner needs and URDF
+// cannot say (thumb chain, fingertips, palm, closing directions, grasp types, synergies, clutch),
+// and its forward kinematics. No urdfdom type appears here.
+//
+// Sidecar format ("hand.json"; every joint and link must exist in the URDF):
+//   {
+//     "format": "taskwrench.hand/1",                                     (optional)
+//     "palm_link": "palm",
+//     "thumb": { "tip_link": "f3_tip",          the chain runs from palm_link to tip_link
+//                "contact_point": [x, y, z],    pad point in the tip link frame, m (default 0)
+//                "contact_normal": [x, y, z],   pad's outward normal, tip link frame
+//                "pointing": [x, y, z] },       where the thumb points, tip link frame
+//     "fingers": [ { "name": "f1", "tip_link": "f1_tip",
+//                    "closing": { "f1_prox_joint": 1.0 } } ],   actuated joint -> closing rate
+//     "grasp_types": { "power": { "palm_contact": true },
+//                      "precision": { "fingertips_only": true, "preshape": { "j": 0.2 } } },
+//     "synergies": { "joints": [names], "mean": [..], "basis": [[..], [..]], "note": "..." },
+//     "clutch": { "pairs": [ { "proximal": "a", "distal": "b" } ], "ratio": 0.333,
+//                 "distal_limit": 0.84, "note": "..." }
+//   }
+#pragma once
+
+#include <Eigen/Geometry>
+#include <limits>
+#include <map>
+#include <string>
+#include <taskwrench/types.hpp>
+#include <vector>
+
+namespace taskwrench {
+
+enum class JointType { Revolute, Continuous, Prismatic, Fixed };
+
+struct Joint {
+  std::string name;
+  JointType type = JointType::Fixed;
+  int parent_link = -1;  ///< index into HandModel::links
+  int child_link = -1;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< child frame at q = 0, in parent
+  Vec3 axis = Vec3::UnitX();  ///< unit, in the joint (child) frame
+  double lower = -std::numeric_limits<double>::infinity();  ///< rad or m; +-inf if continuous
+  double upper = std::numeric_limits<double>::infinity();
+  double effort = 0.0;    ///< N m or N, from the URDF limit (0 if absent)
+  double velocity = 0.0;  ///< rad/s or m/s
+  /// Index into the actuated vector q, or -1 for fixed and mimic joints.
+  int dof = -1;
+  /// Mimic coupling: value = multiplier * value(mimic_joint) + offset. -1 when not a mimic.
+  int mimic_joint = -1;  ///< index into HandModel::joints (resolved to an actuated joint)
+  double multiplier = 1.0;
+  double offset = 0.0;
+};
+
+enum class ShapeType { Box, Cylinder, Sphere, ConvexMesh };
+
+/// A convex collision shape attached to a link.
+struct CollisionShape {
+  ShapeType type = ShapeType::Box;
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in the link frame
+  /// Box: full side lengths. Cylinder: (radius, length, 0), axis z. Sphere: (radius, 0, 0).
+  Vec3 size = Vec3::Zero();
+  /// ConvexMesh: the convex hull's vertices in the shape frame (mesh scale applied), metres.
+  Points points = Points(0, 3);
+  std::string mesh_file;  ///< ConvexMesh: the resolved file
+};
+
+struct Link {
+  std::string name;
+  int parent_joint = -1;  ///< index into HandModel::joints; -1 for the root
+  std::vector<CollisionShape> collisions;
+};
+
+/// The thumb as the planner uses it (paper section 2.6): the tip is placed on an object vertex.
+struct ThumbChain {
+  int tip_link = -1;
+  std::vector<int> joints;  ///< joints from the palm link to the tip link, palm first
+  Vec3 contact_point = Vec3::Zero();       ///< tip link frame, m
+  Vec3 contact_normal = Vec3::UnitX();     ///< unit, tip link frame: out of the pad
+  Vec3 pointing = Vec3::UnitZ();           ///< unit, tip link frame, orthogonal to contact_normal
+};
+
+struct Finger {
+  std::string name;
+  int tip_link = -1;
+  std::vector<int> links;    ///< links from the palm (exclusive) to the tip (inclusive)
+  VectorX closing;           ///< (n_dofs,) closing rate per actuated DOF (0 for others)
+};
+
+struct GraspType {
+  std::string name;
+  bool palm_contact = false;     ///< power grasp: the palm must touch
+  bool fingertips_only = false;  ///< precision grasp: only fingertip links may touch
+  VectorX preshape;              ///< (n_dofs,) starting posture; zeros unless given
+};
+
+/// A linear posture subspace: q = clamp(mean + basis^T c). Rows of `basis` are synergies.
+struct Synergies {
+  VectorX mean;    ///< (n_dofs,)
+  MatrixXr basis;  ///< (k, n_dofs); 0 rows if the hand has none
+  std::string note;
+};
+
+/// The Barrett clutch (TorqueSwitch): the coupled distal joint keeps closing after the proximal
+/// link stops on contact. Recorded here for the auto-grasp; FK itself follows the mimic coupling.
+struct ClutchPair {
+  int proximal_joint = -1;  ///< index into joints (actuated)
+  int distal_joint = -1;    ///< index into joints (a mimic of proximal_joint)
+};
+struct Clutch {
+  std::vector<ClutchPair> pairs;
+  double ratio = 0.0;         ///< distal / proximal while coupled
+  double distal_limit = 0.0;  ///< rad
+  std::string note;
+};
+
+struct HandModel {
+  std::string name;         ///< the URDF robot name
+  std::string urdf_path;
+  std::string sidecar_path;
+  std::vector<Link> links;    ///< root first, then parents before children
+  std::vector<Joint> joints;  ///< depth-first: a joint comes after its parent link's joint
+  std::vector<int> dof_joints;  ///< dof_joints[d] = index of the joint that actuated DOF d drives
+  int root_link = 0;
+  int palm_link = -1;
+  ThumbChain thumb;
+  std::vector<Finger> fingers;
+  std::vector<GraspType> grasp_types;
+  Synergies synergies;
+  Clutch clutch;
+
+  int n_dofs() const { return static_cast<int>(dof_joints.size()); }
+  /// Index of a link / joint by name, or -1.
+  int link_index(const std::string& name) const;
+  int joint_index(const std::string& name) const;
+  /// Index of the actuated DOF driven by joint `name`; throws InvalidArgument if it is not one.
+  int dof_index(const std::string& name) const;
+  /// Lower and upper limits of the actuated DOFs, (n_dofs,).
+  VectorX lower_limits() const;
+  VectorX upper_limits() const;
+};
+
+/// Loads a hand. `sidecar_path` empty: `<urdf without .urdf>.hand.json` next to the URDF.
+/// Actuated DOFs are the non-fixed, non-mimic joints, numbered depth-first from the root, children
+/// in the order of their joint names (urdfdom does not keep file order).
+/// Mesh collision geometry is loaded with assimp (relative paths from the URDF's folder, file://,
+/// and package://<pkg>/<rest> searched under `package_dirs` and the URDF's ancestors) and reduced
+/// to its convex hull's vertices.
+/// Throws InvalidArgument naming the URDF or sidecar on: a file that does not parse (urdfdom's own
+/// message is included, e.g. a joint naming a missing link), a mimic of an unknown or fixed joint
+/// or a mimic cycle, a missing thumb chain (no "thumb", or its tip not below the palm link), any
+/// unknown link or joint name in the sidecar, a mesh that does not load.
+HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_path = "",
+                    const std::vector<std::string>& package_dirs = {});
+
+/// Values of every joint (joints.size()) for actuated values q (n_dofs): mimic joints follow
+/// their leader, fixed joints are 0. Throws InvalidArgument if q has the wrong size or is not
+/// finite. Limits are not enforced here (see clamp_to_limits).
+VectorX joint_positions(const HandModel& hand, const Eigen::Ref<const VectorX>& q);
+
+/// q clamped into the joint limits.
+VectorX clamp_to_limits(const HandModel& hand, const Eigen::Ref<const VectorX>& q);
+
+/// World pose of every link (links.size()) for actuated values q, the root link at `root_pose`.
+std::vector<Eigen::Isometry3d> link_poses(
+    const HandModel& hand, const Eigen::Ref<const VectorX>& q,
+    const Eigen::Isometry3d& root_pose = Eigen::Isometry3d::Identity());
+
+/// The same from values of EVERY joint (as joint_positions returns), so a caller may break a
+/// coupling, e.g. the Barrett clutch moving a distal joint on its own.
+std::vector<Eigen::Isometry3d> link_poses_from_joints(
+    const HandModel& hand, const Eigen::Ref<const VectorX>& joint_values,
+    const Eigen::Isometry3d& root_pose = Eigen::Isometry3d::Identity());
+
+/// Pose of the thumb contact frame in the tip link: origin at thumb.contact_point, x along
+/// thumb.contact_normal (out of the pad), z along thumb.pointing, y = z cross x.
+Eigen::Isometry3d thumb_contact_frame(const HandModel& hand);
+
+/// The root (wrist) pose that puts the thumb contact frame at `thumb_frame_world` for actuated
+/// values q: root = thumb_frame_world * (FK_root->thumb frame)^-1 (paper 2.6: the wrist follows
+/// the thumb). Use link_poses(hand, q, root) to place the rest of the hand.
+Eigen::Isometry3d root_pose_for_thumb(const HandModel& hand, const Eigen::Ref<const VectorX>& q,
+                                      const Eigen::Isometry3d& thumb_frame_world);
+
+/// The same for any link: the root pose that puts link `link` at `link_world`.
+Eigen::Isometry3d root_pose_for_link(const HandModel& hand, const Eigen::Ref<const VectorX>& q,
+                                     int link, const Eigen::Isometry3d& link_world);
+
+/// Posture from synergy coefficients (size = synergies.basis.rows()), clamped to the limits.
+/// Throws InvalidArgument if the hand has no synergies or the size is wrong.
+VectorX synergy_posture(const HandModel& hand, const Eigen::Ref<const VectorX>& coefficients);
+
+}  // namespace taskwrench

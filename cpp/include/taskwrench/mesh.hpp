@@ -1,0 +1,57 @@
+// Triangle meshes of objects and hand links, loaded from files through assimp (kept out of this
+// header: only Eigen types cross the boundary).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <taskwrench/types.hpp>
+
+namespace taskwrench {
+
+/// (T, 3) vertex indices of triangles, row-major like Points.
+using Triangles = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
+/// (V, 3) 8-bit RGB vertex colours; 0 rows when the file has none.
+using Colors = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+/// The length unit a mesh file is written in; loading converts to metres.
+enum class LengthUnit { Metre, Centimetre, Millimetre };
+
+/// Parses "m", "cm" or "mm". Throws InvalidArgument naming `name` otherwise.
+LengthUnit parse_length_unit(const std::string& text, const char* name = "unit");
+/// Metres per unit (1, 0.01, 0.001).
+double metres_per_unit(LengthUnit unit);
+
+/// One triangle mesh in metres. Vertex colours, when present, have one row per vertex.
+struct TriangleMesh {
+  Points vertices;      ///< (V, 3) metres
+  Triangles triangles;  ///< (T, 3) indices into vertices; counter-clockwise seen from outside
+  Colors colors;        ///< (V, 3) or (0, 3)
+  std::string source;   ///< the file it came from ("" if built in memory); used in messages
+
+  bool has_colors() const { return colors.rows() > 0; }
+
+  /// Validates and builds a mesh: finite vertices, indices in range, at least one triangle,
+  /// colours with 0 or V rows. Throws InvalidArgument naming the offending argument.
+  static TriangleMesh make(const Eigen::Ref<const Points>& vertices,
+                           const Eigen::Ref<const Triangles>& triangles,
+                           const Eigen::Ref<const Colors>& colors = Colors(0, 3),
+                           const std::string& source = "");
+};
+
+/// Loads every triangle of a PLY, OBJ, STL, DAE (Collada), glTF/GLB (or any format assimp reads)
+/// into one mesh, node transforms applied, scaled from `unit` to metres. Identical vertices are
+/// joined (STL repeats them per triangle); polygons are triangulated; points and lines are
+/// dropped; per-vertex colours are kept when the file has them (the first colour set).
+/// Collada's up-axis rotation is NOT applied: coordinates stay as written, the robotics custom
+/// (URDF meshes are authored z-up in their link frame).
+/// Throws InvalidArgument naming the file when it is missing, does not parse, or holds no
+/// triangle.
+TriangleMesh load_mesh(const std::string& path, LengthUnit unit = LengthUnit::Metre);
+
+/// Writes a mesh; the format follows the extension: .ply (binary, doubles, with colours; our own
+/// writer), and through assimp .obj, .stl, .dae, .gltf, .glb (geometry only). Coordinates are
+/// written in metres. Throws InvalidArgument
+/// naming the file on an unknown extension or a write failure.
+void save_mesh(const TriangleMesh& mesh, const std::string& path);
+
+}  // namespace taskwrench

@@ -1,0 +1,789 @@
+"""Regenerates the bundled hands and objects in assets/ from the numbers in FACTS.md.
+
+    .venv/bin/python scripts/make_assets.py
+
+Every file is authored here (numpy only); nothing is copied from another model. Outputs:
+
+- assets/hands/barrett_bh8_280.urdf + .hand.json   Barrett BH8-280, primitive collision shapes
+- assets/hands/shadow_hand.urdf + .hand.json       Shadow Dexterous Hand (E series), 24 joints
+- assets/objects/{pencil,knife,hammer}.ply + .regions.json   painted thumb regions (Fig. 8)
+
+Objects are closed, outward-wound triangle meshes in metres, built as lofts: a stack of
+star-shaped cross-sections sampled at the same angles, consecutive sections joined by quads and
+the two ends closed by fans. A step between two sections at the same station (a knife's bolster,
+a hammer's head) is then an annulus, so each object is one watertight surface.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+HANDS = ROOT / "assets" / "hands"
+OBJECTS = ROOT / "assets" / "objects"
+
+GREY = (200, 200, 200)  # unpainted: never a thumb site
+GREEN = (0, 255, 0)
+BLUE = (0, 0, 255)
+WOOD = (224, 176, 128)
+
+
+# --------------------------------------------------------------------------------------------
+# meshes
+# --------------------------------------------------------------------------------------------
+
+
+def polygon_radius(angles: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    """Distance from the centre to a convex polygon (corners (k, 2), counter-clockwise) along
+    each angle: the ray-edge intersection, so any convex section can be sampled at any angles."""
+    d = np.column_stack([np.cos(angles), np.sin(angles)])
+    best = np.full(len(angles), np.inf)
+    for a, b in zip(corners, np.roll(corners, -1, axis=0)):
+        e = b - a
+        # Solve t d = a + s e for t > 0, 0 <= s <= 1.
+        den = d[:, 0] * (-e[1]) - d[:, 1] * (-e[0])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (a[0] * (-e[1]) - a[1] * (-e[0])) / den
+            s = (d[:, 0] * a[1] - d[:, 1] * a[0]) / den
+        ok = (np.abs(den) > 1e-15) & (t > 0) & (s >= -1e-12) & (s <= 1 + 1e-12)
+        best = np.where(ok & (t < best), t, best)
+    assert np.all(np.isfinite(best))
+    return best
+
+
+def rectangle(half_u: float, half_v: float) -> np.ndarray:
+    return np.array([[half_u, half_v], [-half_u, half_v], [-half_u, -half_v], [half_u, -half_v]])
+
+
+def corner_angles(corners: np.ndarray) -> np.ndarray:
+    return np.mod(np.arctan2(corners[:, 1], corners[:, 0]), 2 * np.pi)
+
+
+def section_angles(shapes: list[np.ndarray], per_side: int) -> np.ndarray:
+    """Angles holding every corner of every section (so faces stay flat) plus `per_side`
+    subdivisions between consecutive corners (vertices inside faces are thumb sites)."""
+    corners = np.unique(np.round(np.concatenate([corner_angles(c) for c in shapes]), 12))
+    angles = []
+    for a, b in zip(corners, np.append(corners[1:], corners[0] + 2 * np.pi)):
+        angles.extend(a + (b - a) * np.arange(per_side) / per_side)
+    return np.mod(np.array(angles), 2 * np.pi)
+
+
+def loft(stations, angles: np.ndarray, axis: int, end_points=(None, None)):
+    """A closed surface through sections. stations: list of (position along `axis`, corners of a
+    convex section in the two other coordinates (cyclic order u, v), colour function or None).
+    end_points: an optional apex position for the first/last end (a pencil's tip) instead of a
+    flat cap. Returns vertices (V, 3), triangles (T, 3), the section index of each vertex."""
+    u_axis, v_axis = [a for a in range(3) if a != axis]
+    m = len(angles)
+    vertices, section_of = [], []
+    for k, (pos, corners) in enumerate(stations):
+        r = polygon_radius(angles, corners)
+        ring = np.zeros((m, 3))
+        ring[:, axis] = pos
+        ring[:, u_axis] = r * np.cos(angles)
+        ring[:, v_axis] = r * np.sin(angles)
+        vertices.append(ring)
+        section_of.extend([k] * m)
+    vertices = np.concatenate(vertices)
+    triangles = []
+    for k in range(len(stations) - 1):
+        a0, b0 = k * m, (k + 1) * m
+        for i in range(m):
+            j = (i + 1) % m
+            triangles.append([a0 + i, a0 + j, b0 + j])
+            triangles.append([a0 + i, b0 + j, b0 + i])
+    extra = []
+    for end, base in ((0, 0), (1, (len(stations) - 1) * m)):
+        pos = stations[0][0] if end == 0 else stations[-1][0]
+        centre = np.zeros(3)
+        centre[axis] = pos
+        if end_points[end] is not None:
+            centre = np.asarray(end_points[end], dtype=float)
+        c = len(vertices) + len(extra)
+        extra.append(centre)
+        section_of.append(0 if end == 0 else len(stations) - 1)
+        for i in range(m):
+            j = (i + 1) % m
+            triangles.append([c, base + j, base + i] if end == 0 else [c, base + i, base + j])
+    vertices = np.concatenate([vertices, np.array(extra)])
+    triangles = np.array(triangles, dtype=np.int64)
+    if signed_volume(vertices, triangles) < 0:
+        triangles = triangles[:, [0, 2, 1]]
+    check_closed(vertices, triangles)
+    return vertices, triangles, np.array(section_of)
+
+
+def signed_volume(v: np.ndarray, t: np.ndarray) -> float:
+    a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
+    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+
+def centre_of_mass(v: np.ndarray, t: np.ndarray) -> np.ndarray:
+    a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
+    det = np.einsum("ij,ij->i", a, np.cross(b, c))
+    return (det[:, None] * (a + b + c)).sum(0) / 4.0 / det.sum()
+
+
+def check_closed(v: np.ndarray, t: np.ndarray) -> None:
+    """Every directed edge once and its reverse once: closed and consistently wound."""
+    edges = {}
+    for tri in t:
+        for k in range(3):
+            e = (int(tri[k]), int(tri[(k + 1) % 3]))
+            edges[e] = edges.get(e, 0) + 1
+    assert all(n == 1 for n in edges.values()), "an edge is used twice in one direction"
+    assert all((b, a) in edges for a, b in edges), "an edge has no twin: the mesh is open"
+    assert signed_volume(v, t) > 0
+
+
+def write_ply(path: Path, v: np.ndarray, t: np.ndarray, colors: np.ndarray, comment: str) -> None:
+    lines = [
+        "ply",
+        "format ascii 1.0",
+        f"comment {comment}",
+        "comment units: metres; generated by scripts/make_assets.py",
+        f"element vertex {len(v)}",
+        "property float x",
+        "property float y",
+        "property float z",
+        "property uchar red",
+        "property uchar green",
+        "property uchar blue",
+        f"element face {len(t)}",
+        "property list uchar int vertex_indices",
+        "end_header",
+    ]
+    lines += [f"{p[0]:.7g} {p[1]:.7g} {p[2]:.7g} {c[0]} {c[1]} {c[2]}" for p, c in zip(v, colors)]
+    lines += [f"3 {a} {b} {c}" for a, b, c in t]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def hexcolor(c) -> str:
+    return "#{:02x}{:02x}{:02x}".format(*c)
+
+
+def write_regions(path: Path, mesh: str, regions: list[dict], note: str) -> None:
+    doc = {"format": "taskwrench.thumb_regions/1", "mesh": mesh, "note": note, "regions": regions}
+    path.write_text(json.dumps(doc, indent=2) + "\n")
+
+
+def make_pencil():
+    """Hexagonal pencil, 7 mm across flats, 175 mm long, axis z, sharpened (a hexagonal pyramid
+    stands in for the cone) with its point at z = -0.0875 m, as python/taskwrench/examples.py
+    assumes. Painted: the hexagonal body is green, the thumb pointing along -z or +z (along the
+    pencil, as in a writing grasp); the sharpened wood and the far end are not thumb sites."""
+    length, across_flats, cone = 0.175, 0.007, 0.020
+    apothem = across_flats / 2
+    circum = apothem / math.cos(math.pi / 6)
+    hexagon = np.array(
+        [[circum * math.cos(a), circum * math.sin(a)] for a in np.arange(6) * math.pi / 3]
+    )
+    angles = section_angles([hexagon], per_side=2)
+    z0, z1 = -length / 2 + cone, length / 2
+    zs = np.linspace(z0, z1, int(round((z1 - z0) / 0.005)) + 1)  # a section every 5 mm
+    v, t, _ = loft(
+        [(z, hexagon) for z in zs], angles, axis=2, end_points=((0.0, 0.0, -length / 2), None)
+    )
+    colors = np.tile(GREY, (len(v), 1))
+    body = (
+        (v[:, 2] >= z0 + 0.005 - 1e-9)
+        & (v[:, 2] <= z1 - 0.015 + 1e-9)
+        & (np.hypot(v[:, 0], v[:, 1]) > apothem - 1e-9)
+    )
+    colors[body] = GREEN
+    colors[v[:, 2] < z0 + 1e-9] = WOOD
+    write_ply(
+        OBJECTS / "pencil.ply",
+        v,
+        t,
+        colors,
+        "taskwrench pencil: hexagonal, 7 mm across flats, 175 mm, axis z, tip at z = -0.0875",
+    )
+    write_regions(
+        OBJECTS / "pencil.regions.json",
+        "pencil.ply",
+        [{"name": "body", "color": hexcolor(GREEN), "directions": ["-z", "+z"]}],
+        "Thumb on the hexagonal body, pointing along the pencil (paper Fig. 10).",
+    )
+    return v, t
+
+
+def make_knife():
+    """Table knife, 0.22 m along x: handle 0.10 m (15 mm thick in y, 20 mm tall in z), blade
+    0.12 m (20 mm wide in z, 1.8 mm thick in y), edge at -z, spine at +z, so that cutting means
+    pressing along -z and stroking along +x (paper Fig. 11) and butter spreading pushes on the
+    blade faces (+-y). Translated so the uniform-density COM is the origin.
+    Painted on the handle only (paper: 'the thumb placement is constrained to the handle'):
+    sides (+-y faces) green with the thumb along +-z (wrapping the handle); the top (+z face)
+    blue with the thumb along +-y or along the blade (+x)."""
+    handle_len, blade_len = 0.10, 0.12
+    handle = rectangle(0.0075, 0.010)  # (y, z) half sizes
+    blade = rectangle(0.0009, 0.010)
+    # The blade narrows over its last 20 mm to 0.4 of its section (a similar rectangle, so the
+    # corners keep their angles and the taper is a frustum with flat faces).
+    tip = 0.4 * blade
+    angles = section_angles([handle, blade], per_side=3)
+    xs_h = np.linspace(0.0, handle_len, 11)
+    xs_b = np.linspace(handle_len, handle_len + blade_len - 0.02, 11)
+    stations = (
+        [(x, handle) for x in xs_h] + [(x, blade) for x in xs_b] + [(handle_len + blade_len, tip)]
+    )
+    v, t, _ = loft(stations, angles, axis=0)
+    v -= centre_of_mass(v, t)
+    colors = np.tile(GREY, (len(v), 1))
+    x_end = v[:, 0].min() + handle_len
+    on_handle = (v[:, 0] > v[:, 0].min() + 0.005 - 1e-9) & (v[:, 0] < x_end - 0.005 + 1e-9)
+    side = on_handle & (np.abs(np.abs(v[:, 1]) - 0.0075) < 1e-7) & (np.abs(v[:, 2]) < 0.010 - 1e-7)
+    top = on_handle & (np.abs(v[:, 2] - 0.010) < 1e-7)
+    colors[side] = GREEN
+    colors[top] = BLUE
+    write_ply(
+        OBJECTS / "knife.ply",
+        v,
+        t,
+        colors,
+        "taskwrench table knife: 0.22 m along x, blade 20 x 1.8 mm, handle 15 mm thick, edge at -z",
+    )
+    write_regions(
+        OBJECTS / "knife.regions.json",
+        "knife.ply",
+        [
+            {"name": "handle side", "color": hexcolor(GREEN), "directions": ["+z", "-z"]},
+            {"name": "handle top", "color": hexcolor(BLUE), "directions": ["+y", "-y", "+x"]},
+        ],
+        "Thumb on the handle only (paper sec. 3.1, knife tasks).",
+    )
+    return v, t
+
+
+def make_hammer():
+    """Hammer: handle 0.28 m along x (30 mm tall in z, 22 mm thick in y), head at +x, 0.11 m
+    along z, 25 mm thick in y, 30 mm along x; the striking face is the head's -z end, so the
+    task's pressure is along +z (paper Fig. 12). Translated so the uniform-density COM is the
+    origin. Painted like the paper's Fig. 8: handle sides (+-y) green, thumb along +-z; handle
+    top and bottom (+-z) blue, thumb along +-y."""
+    handle_len, head_x, head_z, head_y = 0.28, 0.030, 0.11, 0.025
+    handle = rectangle(0.011, 0.015)  # (y, z)
+    head = rectangle(head_y / 2, head_z / 2)
+    angles = section_angles([handle, head], per_side=3)
+    xs = np.linspace(0.0, handle_len, 29)  # a section every 10 mm
+    stations = [(x, handle) for x in xs] + [(handle_len, head), (handle_len + head_x, head)]
+    v, t, _ = loft(stations, angles, axis=0)
+    v -= centre_of_mass(v, t)
+    colors = np.tile(GREY, (len(v), 1))
+    x0 = v[:, 0].min()
+    on_handle = (v[:, 0] > x0 + 0.005) & (v[:, 0] < x0 + handle_len - 0.02)
+    side = on_handle & (np.abs(np.abs(v[:, 1]) - 0.011) < 1e-7) & (np.abs(v[:, 2]) < 0.015 - 1e-7)
+    top = on_handle & (np.abs(np.abs(v[:, 2]) - 0.015) < 1e-7)
+    colors[side] = GREEN
+    colors[top] = BLUE
+    write_ply(
+        OBJECTS / "hammer.ply",
+        v,
+        t,
+        colors,
+        "taskwrench hammer: handle 0.28 m along x, head 0.11 m along z at +x, striking face at -z",
+    )
+    write_regions(
+        OBJECTS / "hammer.regions.json",
+        "hammer.ply",
+        [
+            {"name": "handle side", "color": hexcolor(GREEN), "directions": ["+z", "-z"]},
+            {"name": "handle top and bottom", "color": hexcolor(BLUE), "directions": ["+y", "-y"]},
+        ],
+        "Like the paper's Fig. 8: green sides, thumb up/down; blue top, thumb front/back.",
+    )
+    return v, t
+
+
+# --------------------------------------------------------------------------------------------
+# URDF
+# --------------------------------------------------------------------------------------------
+
+
+def fmt(values) -> str:
+    return " ".join(f"{x:.10g}" for x in values)
+
+
+class Urdf:
+    def __init__(self, name: str, comment: str):
+        self.lines = ['<?xml version="1.0"?>', f"<!-- {comment} -->", f'<robot name="{name}">']
+
+    def link(self, name: str, boxes=(), cylinders=()):
+        """boxes: (size xyz, centre xyz); cylinders: (radius, length, centre, rpy)."""
+        self.lines.append(f'  <link name="{name}">')
+        for size, centre in boxes:
+            self.lines += [
+                "    <collision>",
+                f'      <origin xyz="{fmt(centre)}" rpy="0 0 0"/>',
+                f'      <geometry><box size="{fmt(size)}"/></geometry>',
+                "    </collision>",
+            ]
+        for radius, length, centre, rpy in cylinders:
+            self.lines += [
+                "    <collision>",
+                f'      <origin xyz="{fmt(centre)}" rpy="{fmt(rpy)}"/>',
+                f'      <geometry><cylinder radius="{radius:.10g}" length="{length:.10g}"/>'
+                "</geometry>",
+                "    </collision>",
+            ]
+        self.lines.append("  </link>")
+
+    def joint(
+        self,
+        name,
+        kind,
+        parent,
+        child,
+        xyz,
+        rpy=(0, 0, 0),
+        axis=None,
+        limits=None,
+        mimic=None,
+        effort=2.0,
+        velocity=2.0,
+    ):
+        self.lines.append(f'  <joint name="{name}" type="{kind}">')
+        self.lines.append(f'    <parent link="{parent}"/>')
+        self.lines.append(f'    <child link="{child}"/>')
+        self.lines.append(f'    <origin xyz="{fmt(xyz)}" rpy="{fmt(rpy)}"/>')
+        if axis is not None:
+            self.lines.append(f'    <axis xyz="{fmt(axis)}"/>')
+        if limits is not None:
+            self.lines.append(
+                f'    <limit lower="{limits[0]:.10g}" upper="{limits[1]:.10g}" '
+                f'effort="{effort:.10g}" velocity="{velocity:.10g}"/>'
+            )
+        if mimic is not None:
+            self.lines.append(
+                f'    <mimic joint="{mimic[0]}" multiplier="{mimic[1]:.12g}" '
+                f'offset="{mimic[2]:.10g}"/>'
+            )
+        self.lines.append("  </joint>")
+
+    def write(self, path: Path):
+        path.write_text("\n".join(self.lines + ["</robot>"]) + "\n")
+
+
+def deg(x: float) -> float:
+    return math.radians(x)
+
+
+# Barrett BH8-280 (FACTS.md). Palm frame: origin at the wrist mount, z out of the palm, F3 (the
+# thumb) on the -y side, F1 (+x) and F2 (-x) on the +y side. Fingers straight along +z at zero
+# (published models add joint offsets of a few degrees; we keep zero so that FK is hand-checkable).
+BARRETT = {
+    "pivot": (0.025, 0.0, 0.0415),  # spread pivots of F1/F2 (+-x)
+    "knuckle": (0.0, 0.05, 0.0339),  # proximal joint from the pivot: 0.05 out, 0.0339 up
+    "f3_knuckle": (0.0, -0.05, 0.0754),
+    "proximal": 0.070,  # A2
+    "distal": 0.050,  # A3
+    "spread": (0.0, math.pi),
+    "prox_limit": (0.0, deg(140)),
+    "dist_limit": (0.0, deg(48)),
+    "ratio": 1.0 / 3.0,
+    "palm": (0.089, 0.1095, 0.066),
+    "finger_width": 0.020,
+}
+
+
+def make_barrett():
+    b = BARRETT
+    u = Urdf(
+        "barrett_bh8_280",
+        "Barrett BH8-280, authored by scripts/make_assets.py from "
+        "FACTS.md (no file copied). Units m, rad.",
+    )
+    px, py, pz = b["palm"]
+    u.link("palm", boxes=[((px, py, pz), (0, 0, pz / 2))])
+    w = b["finger_width"]
+    fingers = [("f1", +1), ("f2", -1)]
+    for name, side in fingers:
+        pivot = (side * b["pivot"][0], b["pivot"][1], b["pivot"][2])
+        kx, ky, kz = b["knuckle"]
+        u.link(f"{name}_knuckle", boxes=[((w, 0.03, 0.014), (0, ky, kz - 0.007))])
+        # F1 spreads about -z (tip towards +x), F2 about +z (towards -x): one value, mirrored.
+        u.joint(
+            f"{name}_spread_joint",
+            "revolute",
+            "palm",
+            f"{name}_knuckle",
+            pivot,
+            axis=(0, 0, -side),
+            limits=b["spread"],
+            effort=1.0,
+            mimic=None if name == "f1" else ("f1_spread_joint", 1.0, 0.0),
+        )
+    chains = [
+        ("f1", "f1_knuckle", b["knuckle"], (1, 0, 0)),
+        ("f2", "f2_knuckle", b["knuckle"], (1, 0, 0)),
+        ("f3", "palm", b["f3_knuckle"], (-1, 0, 0)),
+    ]
+    for name, parent, origin, axis in chains:
+        # Positive proximal angle closes the finger towards the palm centre.
+        u.link(f"{name}_prox_link", boxes=[((w, 0.018, b["proximal"]), (0, 0, b["proximal"] / 2))])
+        u.link(
+            f"{name}_dist_link", boxes=[((w * 0.9, 0.016, b["distal"]), (0, 0, b["distal"] / 2))]
+        )
+        u.link(f"{name}_tip")
+        u.joint(
+            f"{name}_prox_joint",
+            "revolute",
+            parent,
+            f"{name}_prox_link",
+            origin,
+            axis=axis,
+            limits=b["prox_limit"],
+            effort=2.4,
+        )
+        u.joint(
+            f"{name}_dist_joint",
+            "revolute",
+            f"{name}_prox_link",
+            f"{name}_dist_link",
+            (0, 0, b["proximal"]),
+            axis=axis,
+            limits=b["dist_limit"],
+            effort=1.0,
+            mimic=(f"{name}_prox_joint", b["ratio"], 0.0),
+        )
+        u.joint(
+            f"{name}_tip_joint", "fixed", f"{name}_dist_link", f"{name}_tip", (0, 0, b["distal"])
+        )
+    u.write(HANDS / "barrett_bh8_280.urdf")
+    sidecar = {
+        "format": "taskwrench.hand/1",
+        "name": "Barrett BH8-280",
+        "urdf": "barrett_bh8_280.urdf",
+        "palm_link": "palm",
+        "thumb": {
+            "tip_link": "f3_tip",
+            "note": "F3 has no spread joint; its pad faces +y of its links (the palm centre).",
+            "contact_point": [0.0, 0.008, -0.012],
+            "contact_normal": [0.0, 1.0, 0.0],
+            "pointing": [0.0, 0.0, 1.0],
+        },
+        "fingers": [
+            {"name": n, "tip_link": f"{n}_tip", "closing": {f"{n}_prox_joint": 1.0}}
+            for n in ("f1", "f2", "f3")
+        ],
+        "grasp_types": {
+            "power": {"palm_contact": True},
+            "precision": {"fingertips_only": True},
+        },
+        "clutch": {
+            "note": "TorqueSwitch breakaway: while free, distal = ratio * proximal (the URDF "
+            "mimic); once the proximal link is stopped by contact, the distal joint "
+            "keeps closing on its own up to distal_limit.",
+            "pairs": [
+                {"proximal": f"{n}_prox_joint", "distal": f"{n}_dist_joint"}
+                for n in ("f1", "f2", "f3")
+            ],
+            "ratio": b["ratio"],
+            "distal_limit": b["dist_limit"][1],
+        },
+    }
+    (HANDS / "barrett_bh8_280.hand.json").write_text(json.dumps(sidecar, indent=2) + "\n")
+
+
+# Shadow Dexterous Hand, E series (FACTS.md). Palm frame: z along the fingers, the palm's front
+# (where the fingers close) at -y, first finger at +x. Fingers flex about +x (towards -y).
+SHADOW = {
+    "knuckles": {"ff": (0.033, 0.0, 0.095), "mf": (0.011, 0.0, 0.099), "rf": (-0.011, 0.0, 0.095)},
+    "lf_metacarpal": (-0.033, 0.0, 0.0207),
+    "lf_knuckle": (0.0, 0.0, 0.0658),
+    "lf_axis": (0.574, 0.0, 0.819),
+    "thumb_base": (0.034, -0.0086, 0.029),
+    "proximal": 0.045,
+    "middle": 0.025,
+    "distal": 0.026,
+    "th_proximal": 0.038,
+    "th_middle": 0.032,
+    "th_distal": 0.0275,  # not in FACTS.md: an authored estimate, about a finger's distal
+    "forearm_to_wrist": (0.0, -0.010, 0.213),
+    "wrist_to_palm": (0.0, 0.0, 0.034),
+}
+
+
+def finger_chain(u: Urdf, f: str, parent: str, origin, j4_axis, s=SHADOW):
+    F = f.upper()
+    u.link(f"{f}knuckle", boxes=[((0.014, 0.014, 0.010), (0, 0, 0))])
+    u.link(f"{f}proximal", boxes=[((0.018, 0.018, s["proximal"]), (0, 0, s["proximal"] / 2))])
+    u.link(f"{f}middle", boxes=[((0.016, 0.016, s["middle"]), (0, 0, s["middle"] / 2))])
+    u.link(f"{f}distal", boxes=[((0.015, 0.014, s["distal"]), (0, 0, s["distal"] / 2))])
+    u.link(f"{f}tip")
+    u.joint(
+        f"{F}J4",
+        "revolute",
+        parent,
+        f"{f}knuckle",
+        origin,
+        axis=j4_axis,
+        limits=(deg(-20), deg(20)),
+    )
+    u.joint(
+        f"{F}J3",
+        "revolute",
+        f"{f}knuckle",
+        f"{f}proximal",
+        (0, 0, 0),
+        axis=(1, 0, 0),
+        limits=(deg(-15), deg(90)),
+    )
+    u.joint(
+        f"{F}J2",
+        "revolute",
+        f"{f}proximal",
+        f"{f}middle",
+        (0, 0, s["proximal"]),
+        axis=(1, 0, 0),
+        limits=(0.0, deg(90)),
+    )
+    # The real hand couples J1 and J2 through one tendon (J0 = J1 + J2); the mimic J1 = J2 is
+    # the usual rigid stand-in.
+    u.joint(
+        f"{F}J1",
+        "revolute",
+        f"{f}middle",
+        f"{f}distal",
+        (0, 0, s["middle"]),
+        axis=(1, 0, 0),
+        limits=(0.0, deg(90)),
+        mimic=(f"{F}J2", 1.0, 0.0),
+    )
+    u.joint(f"{F}tip", "fixed", f"{f}distal", f"{f}tip", (0, 0, s["distal"]))
+
+
+SHADOW_SYNERGY_JOINTS = [
+    "FFJ4",
+    "FFJ3",
+    "FFJ2",
+    "MFJ4",
+    "MFJ3",
+    "MFJ2",
+    "RFJ4",
+    "RFJ3",
+    "RFJ2",
+    "LFJ5",
+    "LFJ4",
+    "LFJ3",
+    "LFJ2",
+    "THJ5",
+    "THJ4",
+    "THJ3",
+    "THJ2",
+    "THJ1",
+]
+
+
+def shadow_synergies():
+    """Two postural synergies in the spirit of Santello et al. 1998 (authored, not fitted):
+    1) flexion/extension: all fingers flex together, ulnar fingers a little more, the thumb
+       rotates in and flexes; 2) abduction/adduction: the fingers spread apart while the thumb
+       opens away from the palm and the proximal joints extend slightly. Orthonormal rows."""
+    s1 = {
+        "FFJ3": 0.8,
+        "FFJ2": 0.8,
+        "MFJ3": 0.9,
+        "MFJ2": 0.9,
+        "RFJ3": 1.0,
+        "RFJ2": 1.0,
+        "LFJ5": 0.4,
+        "LFJ3": 1.1,
+        "LFJ2": 1.1,
+        "THJ5": 0.3,
+        "THJ4": 0.6,
+        "THJ2": 0.2,
+        "THJ1": 0.6,
+    }
+    s2 = {
+        "FFJ4": 1.0,
+        "MFJ4": 0.3,
+        "RFJ4": 0.8,
+        "LFJ4": 1.0,
+        "LFJ5": 0.3,
+        "THJ5": -0.5,
+        "THJ4": -0.8,
+        "FFJ3": -0.2,
+        "MFJ3": -0.2,
+        "RFJ3": -0.2,
+        "LFJ3": -0.2,
+    }
+    b = np.array([[d.get(j, 0.0) for j in SHADOW_SYNERGY_JOINTS] for d in (s1, s2)])
+    b[0] /= np.linalg.norm(b[0])
+    b[1] -= b[1].dot(b[0]) * b[0]
+    b[1] /= np.linalg.norm(b[1])
+    mean = {
+        "FFJ3": 0.3,
+        "FFJ2": 0.3,
+        "MFJ3": 0.3,
+        "MFJ2": 0.3,
+        "RFJ3": 0.3,
+        "RFJ2": 0.3,
+        "LFJ5": 0.1,
+        "LFJ3": 0.3,
+        "LFJ2": 0.3,
+        "THJ5": 0.4,
+        "THJ4": 0.6,
+        "THJ1": 0.3,
+    }
+    return [mean.get(j, 0.0) for j in SHADOW_SYNERGY_JOINTS], b.round(6).tolist()
+
+
+def make_shadow():
+    s = SHADOW
+    u = Urdf(
+        "shadow_hand",
+        "Shadow Dexterous Hand (E series), authored by "
+        "scripts/make_assets.py from FACTS.md (no file copied). Units m, rad.",
+    )
+    u.link("forearm", cylinders=[(0.04, 0.18, (0, 0, 0.09), (0, 0, 0))])
+    u.link("wrist", boxes=[((0.05, 0.03, 0.03), (0, 0, 0.015))])
+    u.link("palm", boxes=[((0.084, 0.024, 0.088), (0, 0, 0.044))])
+    u.joint(
+        "WRJ2",
+        "revolute",
+        "forearm",
+        "wrist",
+        s["forearm_to_wrist"],
+        axis=(0, 1, 0),
+        limits=(deg(-30), deg(10)),
+        effort=10.0,
+    )
+    u.joint(
+        "WRJ1",
+        "revolute",
+        "wrist",
+        "palm",
+        s["wrist_to_palm"],
+        axis=(1, 0, 0),
+        limits=(deg(-40), deg(28)),
+        effort=30.0,
+    )
+    # Positive J4 spreads a finger away from the middle finger (MF's towards FF).
+    for f, axis in (("ff", (0, 1, 0)), ("mf", (0, 1, 0)), ("rf", (0, -1, 0))):
+        finger_chain(u, f, "palm", s["knuckles"][f], axis)
+    u.link("lfmetacarpal", boxes=[((0.018, 0.018, 0.06), (0, 0, 0.03))])
+    u.joint(
+        "LFJ5",
+        "revolute",
+        "palm",
+        "lfmetacarpal",
+        s["lf_metacarpal"],
+        axis=s["lf_axis"],
+        limits=(0.0, deg(45)),
+    )
+    finger_chain(u, "lf", "lfmetacarpal", s["lf_knuckle"], (0, -1, 0))
+    # Thumb: base rotated 45 degrees about y; THJ5 turns the thumb about its base axis, THJ4
+    # and THJ3 swing it across the palm, THJ2 and THJ1 flex it (pad towards local -x).
+    u.link("thbase", boxes=[((0.012, 0.012, 0.012), (0, 0, 0))])
+    u.link("thproximal", boxes=[((0.018, 0.018, s["th_proximal"]), (0, 0, s["th_proximal"] / 2))])
+    u.link("thhub")
+    u.link("thmiddle", boxes=[((0.017, 0.017, s["th_middle"]), (0, 0, s["th_middle"] / 2))])
+    u.link("thdistal", boxes=[((0.016, 0.016, s["th_distal"]), (0, 0, s["th_distal"] / 2))])
+    u.link("thtip")
+    u.joint(
+        "THJ5",
+        "revolute",
+        "palm",
+        "thbase",
+        s["thumb_base"],
+        rpy=(0, math.pi / 4, 0),
+        axis=(0, 0, -1),
+        limits=(deg(-60), deg(60)),
+    )
+    u.joint(
+        "THJ4", "revolute", "thbase", "thproximal", (0, 0, 0), axis=(1, 0, 0), limits=(0.0, deg(70))
+    )
+    u.joint(
+        "THJ3",
+        "revolute",
+        "thproximal",
+        "thhub",
+        (0, 0, s["th_proximal"]),
+        axis=(1, 0, 0),
+        limits=(deg(-12), deg(12)),
+    )
+    u.joint(
+        "THJ2",
+        "revolute",
+        "thhub",
+        "thmiddle",
+        (0, 0, 0),
+        axis=(0, -1, 0),
+        limits=(deg(-40), deg(40)),
+    )
+    u.joint(
+        "THJ1",
+        "revolute",
+        "thmiddle",
+        "thdistal",
+        (0, 0, s["th_middle"]),
+        axis=(0, -1, 0),
+        limits=(deg(-15), deg(90)),
+    )
+    u.joint("THtip", "fixed", "thdistal", "thtip", (0, 0, s["th_distal"]))
+    u.write(HANDS / "shadow_hand.urdf")
+
+    mean, basis = shadow_synergies()
+    sidecar = {
+        "format": "taskwrench.hand/1",
+        "name": "Shadow Dexterous Hand (E series)",
+        "urdf": "shadow_hand.urdf",
+        "palm_link": "palm",
+        "thumb": {
+            "tip_link": "thtip",
+            "note": "The thumb pad faces local -x of its distal link (THJ1 flexes towards it).",
+            "contact_point": [-0.008, 0.0, -0.010],
+            "contact_normal": [-1.0, 0.0, 0.0],
+            "pointing": [0.0, 0.0, 1.0],
+        },
+        "fingers": [
+            {
+                "name": f,
+                "tip_link": f"{f}tip",
+                "closing": {f"{f.upper()}J3": 1.0, f"{f.upper()}J2": 1.0},
+            }
+            for f in ("ff", "mf", "rf", "lf")
+        ]
+        + [{"name": "th", "tip_link": "thtip", "closing": {"THJ4": 0.5, "THJ2": 0.3, "THJ1": 1.0}}],
+        "grasp_types": {
+            "power": {"palm_contact": True, "preshape": {"THJ4": 1.0, "THJ5": 0.5}},
+            "precision": {
+                "fingertips_only": True,
+                "preshape": {"THJ4": 1.1, "THJ5": 0.7, "FFJ3": 0.4, "MFJ3": 0.4},
+            },
+        },
+        "synergies": {
+            "note": "Authored approximations of the first two postural synergies of Santello, "
+            "Flanders and Soechting 1998 (flexion/extension, abduction/adduction); "
+            "q = clamp(mean + basis^T c), rad. Not fitted to data.",
+            "joints": SHADOW_SYNERGY_JOINTS,
+            "mean": mean,
+            "basis": basis,
+        },
+    }
+    (HANDS / "shadow_hand.hand.json").write_text(json.dumps(sidecar, indent=2) + "\n")
+
+
+def main() -> None:
+    HANDS.mkdir(parents=True, exist_ok=True)
+    OBJECTS.mkdir(parents=True, exist_ok=True)
+    make_barrett()
+    make_shadow()
+    for make in (make_pencil, make_knife, make_hammer):
+        v, t = make()
+        print(
+            f"{make.__name__[5:]:>7}: {len(v)} vertices, {len(t)} triangles, "
+            f"volume {signed_volume(v, t) * 1e6:.2f} cm^3, "
+            f"COM {np.array2string(centre_of_mass(v, t), precision=4)}"
+        )
+
+
+if __name__ == "__main__":
+    main()
