@@ -9,7 +9,11 @@ pybind11_add_module(_core MODULE
   bind_coverage.cpp
   bind_gws.cpp
   bind_batch.cpp
+  bind_model.cpp
+  bind_planner.cpp
+  bind_sim.cpp
 )
-target_link_libraries(_core PRIVATE taskwrench::core)
+target_link_libraries(_core PRIVATE taskwrench::core taskwrench::planner)
+target_link_libraries(_core PRIVATE taskwrench::sim)  # bind_sim.cpp: demonstrations
 target_compile_definitions(_core PRIVATE TASKWRENCH_VERSION="${PROJECT_VERSION}")
 install(TARGETS _core LIBRARY DESTINATION taskwrench)

@@ -60,6 +60,9 @@ void bind_contact(py::module_& m);
 void bind_coverage(py::module_& m);
 void bind_gws(py::module_& m);
 void bind_batch(py::module_& m);
+void bind_model(py::module_& m);
+void bind_planner(py::module_& m);
+void bind_sim(py::module_& m);
 
 }  // namespace taskwrench::bindings
 

@@ -38,4 +38,7 @@ PYBIND11_MODULE(_core, m) {
   bind_coverage(m);
   bind_gws(m);
   bind_batch(m);
+  bind_model(m);
+  bind_planner(m);
+  bind_sim(m);
 }

@@ -15,9 +15,12 @@ namespace taskwrench::bindings {
 
 /// Runs work() on a native thread. Every `period`, with the GIL held, calls
 /// on_progress(progress.done) if it is not None and checks for signals; on KeyboardInterrupt it
-/// sets progress.cancel, waits for the workers and re-raises the interrupt.
+/// sets progress.cancel and waits for the workers. Then it re-raises the interrupt, unless
+/// `keep_partial` is set and the work returned a result anyway (a search that stops early with
+/// the best so far): that result is returned and the interrupt is dropped.
 template <typename Work>
 auto run_watched(Work&& work, Progress& progress, const py::object& on_progress,
+                 bool keep_partial = false,
                  std::chrono::milliseconds period = std::chrono::milliseconds(100)) {
   using Result = decltype(work());
   std::optional<Result> result;
@@ -52,9 +55,9 @@ auto run_watched(Work&& work, Progress& progress, const py::object& on_progress,
     }
     worker.join();
   }
-  if (interrupt) throw std::move(*interrupt);
+  if (interrupt && !(keep_partial && result)) throw std::move(*interrupt);
   if (error) std::rethrow_exception(error);
-  if (!on_progress.is_none()) on_progress(progress.done.load());
+  if (!interrupt && !on_progress.is_none()) on_progress(progress.done.load());
   return std::move(*result);
 }
 

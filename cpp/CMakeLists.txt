@@ -66,3 +66,26 @@ target_include_directories(taskwrench_collision
 target_link_libraries(taskwrench_collision PUBLIC taskwrench::core PRIVATE taskwrench::bullet)
 target_compile_options(taskwrench_collision PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+
+# --- the planner (issue 4 sections 3-4): auto-grasp and the thumb-constrained search ----------
+add_library(taskwrench_planner
+  src/hand_scene.cpp
+  src/grasp_planner.cpp
+)
+add_library(taskwrench::planner ALIAS taskwrench_planner)
+target_include_directories(taskwrench_planner PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+target_link_libraries(taskwrench_planner
+  PUBLIC taskwrench::core taskwrench::model taskwrench::collision)
+target_compile_options(taskwrench_planner PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+
+# --- sim: demonstrations in Bullet dynamics (issue 5 section 1) -------------------------------
+# Bullet stays PRIVATE: demonstration.hpp speaks Eigen only.
+add_library(taskwrench_sim src/demonstration.cpp)
+add_library(taskwrench::sim ALIAS taskwrench_sim)
+target_include_directories(taskwrench_sim
+  PUBLIC  "${CMAKE_CURRENT_SOURCE_DIR}/include"
+  PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+target_link_libraries(taskwrench_sim PUBLIC taskwrench::core PRIVATE taskwrench::bullet)
+target_compile_options(taskwrench_sim PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)

@@ -175,8 +175,9 @@ def write_regions(path: Path, mesh: str, regions: list[dict], note: str) -> None
 def make_pencil():
     """Hexagonal pencil, 7 mm across flats, 175 mm long, axis z, sharpened (a hexagonal pyramid
     stands in for the cone) with its point at z = -0.0875 m, as python/taskwrench/examples.py
-    assumes. Painted: the hexagonal body is green, the thumb pointing along -z or +z (along the
-    pencil, as in a writing grasp); the sharpened wood and the far end are not thumb sites."""
+    assumes. Painted: the hexagonal body is green, the thumb pointing across the pencil (+-x,
+    +-y, projected onto the surface: around the shaft), so the hand wraps the pencil as in the
+    paper's Fig. 10(d-e); the sharpened wood and the far end are not thumb sites."""
     length, across_flats, cone = 0.175, 0.007, 0.020
     apothem = across_flats / 2
     circum = apothem / math.cos(math.pi / 6)
@@ -207,8 +208,9 @@ def make_pencil():
     write_regions(
         OBJECTS / "pencil.regions.json",
         "pencil.ply",
-        [{"name": "body", "color": hexcolor(GREEN), "directions": ["-z", "+z"]}],
-        "Thumb on the hexagonal body, pointing along the pencil (paper Fig. 10).",
+        [{"name": "body", "color": hexcolor(GREEN), "directions": ["+x", "-x", "+y", "-y"]}],
+        "Thumb on the hexagonal body, pointing around the shaft so the hand wraps the pencil "
+        "(paper Fig. 10(d-e)).",
     )
     return v, t
 

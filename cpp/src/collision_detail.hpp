@@ -29,6 +29,8 @@ struct CollisionMesh::Impl {
   Vec3 aabb_max = Vec3::Zero();
   std::unique_ptr<btTriangleIndexVertexArray> arrays;
   std::unique_ptr<btBvhTriangleMeshShape> shape;
+  // The convex hull of the vertices: one GJK against it bounds the distance to the mesh from below.
+  std::unique_ptr<btConvexHullShape> hull;
 
   Vec3 vertex(int triangle, int corner) const {
     return vertices.row(triangles(triangle, corner)).transpose();

@@ -82,6 +82,11 @@ CollisionMesh::CollisionMesh(const Eigen::Ref<const Points>& vertices,
   m.triangles = triangles;
   m.aabb_min = m.vertices.colwise().minCoeff().transpose();
   m.aabb_max = m.vertices.colwise().maxCoeff().transpose();
+  m.hull = std::make_unique<btConvexHullShape>();
+  for (Eigen::Index v = 0; v < nv; ++v)
+    m.hull->addPoint(to_bt(Vec3(m.vertices.row(v).transpose())), false);
+  m.hull->recalcLocalAabb();
+  m.hull->setMargin(collision::kObjectMargin);  // outside the hull: removed from every distance
 
   // Topology: each undirected edge with the triangles (and directions) that use it.
   std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> edges;  // -> (triangle, corner)

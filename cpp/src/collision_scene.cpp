@@ -25,6 +25,8 @@ using detail::fail;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
+// Subtracted from GJK's hull distance so the lower bound holds despite GJK's stopping tolerance.
+constexpr double kHullBoundSlack = 1e-6;
 
 struct LinkData {
   std::unique_ptr<btConvexShape> shape;
@@ -507,11 +509,34 @@ double CollisionScene::penetration(int link) const {
   return std::max(depth, impl_->nearest(point).signed_distance);
 }
 
+double CollisionScene::hull_distance(int link) const {
+  const LinkData& l = impl_->link(link);
+  btGjkPairDetector gjk(l.shape.get(), impl_->m().hull.get(), &impl_->simplex, &impl_->epa);
+  btGjkPairDetector::ClosestPointInput input;
+  input.m_transformA = l.transform;
+  input.m_transformB = btTransform::getIdentity();
+  btPointCollector result;
+  gjk.getClosestPoints(input, result, nullptr);
+  if (!result.m_hasResult) return 0.0;
+  // GJK stops within a small tolerance of the true distance: keep the bound on the safe side.
+  return result.m_distance + collision::kObjectMargin + l.outer - kHullBoundSlack;
+}
+
 bool CollisionScene::any_penetration(double tolerance) const {
   if (!(std::isfinite(tolerance) && tolerance >= 0.0))
     fail("tolerance: expected a finite value >= 0, got ", tolerance);
-  for (int i = 0; i < num_links(); ++i)
+  for (int i = 0; i < num_links(); ++i) {
+    // Apart from the object's hull: apart from the object.
+    if (hull_distance(i) > 0.0) continue;
+    // The solid's penetration is at least the deepest raw triangle depth (separating from the
+    // solid separates from each of its triangles), so a deep raw reading settles it cheaply.
+    const LinkData& l = impl_->link(i);
+    impl_->gather(l, 1e-9);
+    Raw raw;
+    for (const int t : impl_->candidates)
+      if (impl_->measure(l, t, raw) && -raw.signed_distance > tolerance) return true;
     if (penetration(i) > tolerance) return true;
+  }
   return false;
 }
 

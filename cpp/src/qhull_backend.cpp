@@ -97,20 +97,24 @@ Hull convex_hull(const MatrixXr& points, bool want_volume) {
   Hull hull;
   Attempt first = run_qhull(points, want_volume, "", &hull);
   if (first.exitcode == 0) return hull;
-  if (first.exitcode == qh_ERRprec || first.exitcode == qh_ERRsingular ||
-      first.exitcode == qh_ERRtopology) {
-    Attempt second = run_qhull(points, want_volume, "QJ", &hull);
-    if (second.exitcode == 0) {
-      hull.joggled = true;
-      return hull;
-    }
+  const bool precision = first.exitcode == qh_ERRprec || first.exitcode == qh_ERRsingular ||
+                         first.exitcode == qh_ERRtopology || first.exitcode == qh_ERRwide;
+  if (!precision)
     throw QhullError("Qhull failed on " + std::to_string(points.rows()) + " points in " +
-                     std::to_string(points.cols()) + "-D (also with QJ): " + first.message +
-                     second.message);
+                     std::to_string(points.cols()) + "-D (exit code " +
+                     std::to_string(first.exitcode) + "): " + first.message);
+  // Nearly coincident points (several contacts on one patch) can make Qhull's merging give up:
+  // first allow its wide merges ('Q12', still exact input), then joggle the input ('QJ').
+  Attempt second = run_qhull(points, want_volume, "Q12", &hull);
+  if (second.exitcode == 0) return hull;
+  Attempt third = run_qhull(points, want_volume, "QJ", &hull);
+  if (third.exitcode == 0) {
+    hull.joggled = true;
+    return hull;
   }
   throw QhullError("Qhull failed on " + std::to_string(points.rows()) + " points in " +
-                   std::to_string(points.cols()) + "-D (exit code " +
-                   std::to_string(first.exitcode) + "): " + first.message);
+                   std::to_string(points.cols()) + "-D (also with Q12 and QJ): " +
+                   first.message + second.message + third.message);
 }
 
 }  // namespace taskwrench::detail

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'Contacts', 'Disturbances', 'GraspWrenchSpace', 'QhullError', 'TaskwrenchError', 'default_torque_scale', 'gauge_kernel_variant', 'primitive_wrenches', 'resolve_threads', 'select_k']
+__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'PlanningObject', 'QhullError', 'ShapeKind', 'ShapePart', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TriangleMesh', 'default_torque_scale', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'primitive_wrenches', 'record_demonstration', 'resolve_threads', 'save_mesh', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -257,13 +257,575 @@ class GraspWrenchSpace:
         """
         Hull volume in the scaled space (0 when rank < 6).
         """
+class TriangleMesh:
+    """
+    A triangle mesh in metres (object frame), with optional per-vertex RGB colours.
+    
+    Attributes
+    ----------
+    vertices : (V, 3) float, metres
+    triangles : (T, 3) int, counter-clockwise seen from outside
+    colors : (V, 3) uint8 or (0, 3)
+    source : str, the file it came from
+    """
+    def __init__(self, vertices: typing.Any, triangles: typing.Any, colors: typing.Any = None) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def colors(self) -> typing.Annotated[numpy.typing.NDArray[numpy.uint8], "[m, 3]"]:
+        ...
+    @property
+    def source(self) -> str:
+        ...
+    @property
+    def triangles(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 3]"]:
+        ...
+    @property
+    def vertices(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class MassProperties:
+    """
+    Mass properties of the solid a mesh bounds.
+    """
+    @property
+    def center_of_mass(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) m, mesh frame
+        """
+    @property
+    def density(self) -> float:
+        """
+        kg/m^3
+        """
+    @property
+    def inertia(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        (3, 3) kg m^2 about the COM
+        """
+    @property
+    def mass(self) -> float:
+        """
+        kg
+        """
+    @property
+    def max_radius(self) -> float:
+        """
+        largest COM-to-surface distance, m (the default torque scale)
+        """
+    @property
+    def volume(self) -> float:
+        """
+        m^3
+        """
+    @property
+    def warning(self) -> str:
+        """
+        empty for a closed solid; otherwise why and which fallback was used
+        """
+    @property
+    def watertight(self) -> bool:
+        ...
+class ThumbRegion:
+    """
+    Painted vertices where the thumb may go, and its directions.
+    """
+    @property
+    def color(self) -> tuple[int, int, int]:
+        ...
+    @property
+    def directions(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        (k, 3) unit thumb directions, object frame
+        """
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def vertices(self) -> list[int]:
+        """
+        indices of the region's vertices
+        """
+class ThumbRegions:
+    """
+    Thumb regions of an object (paper Fig. 8).
+    """
+    @property
+    def painted(self) -> bool:
+        ...
+    @property
+    def regions(self) -> list[ThumbRegion]:
+        ...
+    @property
+    def warning(self) -> str:
+        ...
+class HandModel:
+    """
+    A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, synergies, clutch).
+    """
+    def __repr__(self) -> str:
+        ...
+    def clamp(self, q: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        q clamped into the joint limits.
+        """
+    def dof_index(self, joint: str) -> int:
+        ...
+    def joint_positions(self, q: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Every joint's value for actuated values q (mimic joints follow).
+        """
+    def link_poses(self, q: typing.Any, root: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        World poses of every link, (n_links, 4, 4), for actuated values q and the root pose.
+        """
+    def link_poses_from_joints(self, joints: typing.Any, root: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The same from the values of every joint (as planned grasps report them).
+        """
+    def synergy_posture(self, coefficients: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Posture from synergy coefficients, clamped to the limits.
+        """
+    @property
+    def collision_shapes(self) -> list:
+        """
+        every collision shape: link, type, size (box full sides; cylinder (r, length)), origin 4x4, points
+        """
+    @property
+    def dof_names(self) -> list[str]:
+        """
+        names of the actuated joints, in the order of q
+        """
+    @property
+    def fingers(self) -> list:
+        """
+        list of dicts: name, tip_link, closing rate per DOF
+        """
+    @property
+    def grasp_types(self) -> list[str]:
+        ...
+    @property
+    def joint_names(self) -> list[str]:
+        ...
+    @property
+    def link_names(self) -> list[str]:
+        ...
+    @property
+    def lower_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_dofs,) rad or m
+        """
+    @property
+    def n_dofs(self) -> int:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def palm_link(self) -> str:
+        ...
+    @property
+    def sidecar_path(self) -> str:
+        ...
+    @property
+    def synergy_basis(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (k, n_dofs) synergy rows (0 rows without synergies)
+        """
+    @property
+    def synergy_mean(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def thumb_dofs(self) -> list[int]:
+        """
+        indices of the actuated DOFs on the thumb chain
+        """
+    @property
+    def upper_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_dofs,) rad or m
+        """
+    @property
+    def urdf_path(self) -> str:
+        ...
+class PlanningObject:
+    """
+    An object ready for planning: mesh, mass properties (COM, torque scale), thumb regions,
+    vertex normals and the Bullet collision mesh.
+    
+    Parameters
+    ----------
+    mesh : TriangleMesh
+    regions : ThumbRegions
+    density : float, kg/m^3, default 1000
+    """
+    def __init__(self, mesh: TriangleMesh, regions: ThumbRegions, density: typing.SupportsFloat | typing.SupportsIndex = 1000.0) -> None:
+        ...
+    @property
+    def center(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) m: the COM, the torque reference point
+        """
+    @property
+    def mass(self) -> MassProperties:
+        ...
+    @property
+    def mesh(self) -> TriangleMesh:
+        ...
+    @property
+    def regions(self) -> ThumbRegions:
+        ...
+    @property
+    def torque_scale(self) -> float:
+        """
+        rho, m
+        """
+    @property
+    def vertex_normals(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        ...
+class _GraspResult:
+    @property
+    def candidate(self) -> tuple:
+        ...
+    @property
+    def candidate_index(self) -> int:
+        ...
+    @property
+    def contact_depths(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def contact_links(self) -> list[int]:
+        ...
+    @property
+    def contacts(self) -> Contacts:
+        ...
+    @property
+    def coverage(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def dofs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def epsilon(self) -> float:
+        ...
+    @property
+    def force_closure(self) -> bool:
+        ...
+    @property
+    def joints(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def k_m(self) -> float:
+        ...
+    @property
+    def rank(self) -> int:
+        ...
+    @property
+    def score(self) -> float:
+        ...
+    @property
+    def volume(self) -> float:
+        ...
+    @property
+    def wrist(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        ...
+class _PlanResult:
+    @property
+    def cancelled(self) -> bool:
+        ...
+    @property
+    def candidates(self) -> int:
+        ...
+    @property
+    def contact_seconds(self) -> float:
+        ...
+    @property
+    def coverage_seconds(self) -> float:
+        ...
+    @property
+    def evaluated(self) -> int:
+        ...
+    @property
+    def grasps(self) -> list[_GraspResult]:
+        ...
+    @property
+    def hull_seconds(self) -> float:
+        ...
+    @property
+    def rejected(self) -> dict:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+    @property
+    def threads(self) -> int:
+        ...
+    @property
+    def torque_scale(self) -> float:
+        ...
+    @property
+    def valid(self) -> int:
+        ...
+class ShapeKind:
+    """
+    Geometry of a ShapePart.
+    
+    Members:
+    
+      Box
+    
+      Sphere
+    
+      Cylinder
+    
+      ConvexHull
+    
+      Plane
+    
+      TriangleMesh
+    """
+    Box: typing.ClassVar[ShapeKind]
+    ConvexHull: typing.ClassVar[ShapeKind]
+    Cylinder: typing.ClassVar[ShapeKind]
+    Plane: typing.ClassVar[ShapeKind]
+    Sphere: typing.ClassVar[ShapeKind]
+    TriangleMesh: typing.ClassVar[ShapeKind]
+    __members__: typing.ClassVar[dict[str, ShapeKind]]
+    @typing.overload
+    def __eq__(self, other: ShapeKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: ShapeKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class ShapePart:
+    """
+    One convex part of a tool (object frame) or one static part of the environment (world frame).
+    Build with the static factories; pose by ``position`` (m) and ``orientation`` (w, x, y, z).
+    Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid) and
+    ``contact_damping`` (N s/m). ``margin`` (m) is Bullet's collision margin (hulls grow by it).
+    """
+    @staticmethod
+    def box(half_extents: typing.Any, position: typing.Any = (0.0, 0.0, 0.0), orientation: typing.Any = (1.0, 0.0, 0.0, 0.0)) -> ShapePart:
+        """
+        A box of half extents (3,) m.
+        """
+    @staticmethod
+    def convex_hull(points: typing.Any) -> ShapePart:
+        """
+        The convex hull of (n >= 4, 3) points, m.
+        """
+    @staticmethod
+    def cylinder(radius: typing.SupportsFloat | typing.SupportsIndex, half_height: typing.SupportsFloat | typing.SupportsIndex, position: typing.Any = (0.0, 0.0, 0.0), orientation: typing.Any = (1.0, 0.0, 0.0, 0.0)) -> ShapePart:
+        """
+        A cylinder along the part's z axis.
+        """
+    @staticmethod
+    def plane(normal: typing.Any, point: typing.Any = (0.0, 0.0, 0.0)) -> ShapePart:
+        """
+        The plane through point with outward normal (solid behind it). Environment only.
+        """
+    @staticmethod
+    def sphere(radius: typing.SupportsFloat | typing.SupportsIndex, position: typing.Any = (0.0, 0.0, 0.0)) -> ShapePart:
+        ...
+    @staticmethod
+    def triangle_mesh(vertices: typing.Any, triangles: typing.Any) -> ShapePart:
+        """
+        A static triangle mesh (BVH). Environment only.
+        """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def contact_damping(self) -> float:
+        ...
+    @contact_damping.setter
+    def contact_damping(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def contact_stiffness(self) -> float:
+        ...
+    @contact_stiffness.setter
+    def contact_stiffness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def friction(self) -> float:
+        ...
+    @friction.setter
+    def friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def kind(self) -> ShapeKind:
+        ...
+    @property
+    def margin(self) -> float:
+        ...
+    @margin.setter
+    def margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def orientation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @orientation.setter
+    def orientation(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"]) -> None:
+        ...
+    @property
+    def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        ...
+    @property
+    def position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @position.setter
+    def position(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def size(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class ToolModel:
+    """
+    The tool: convex parts and mass properties in the OBJECT frame (the TWC's frame).
+    
+    Parameters
+    ----------
+    parts : list of ShapePart (box, sphere, cylinder, convex_hull)
+    mass : float, kg
+    center_of_mass : (3,) float, m
+    inertia : (3, 3) float, kg m^2 about the COM, object axes (symmetric positive definite)
+    friction : float, Coulomb coefficient (Bullet multiplies it with the surface's)
+    """
+    def __init__(self, parts: collections.abc.Sequence[ShapePart], mass: typing.SupportsFloat | typing.SupportsIndex, center_of_mass: typing.Any, inertia: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"], friction: typing.SupportsFloat | typing.SupportsIndex = 0.5) -> None:
+        ...
+    @property
+    def center_of_mass(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @center_of_mass.setter
+    def center_of_mass(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def friction(self) -> float:
+        ...
+    @friction.setter
+    def friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inertia(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @inertia.setter
+    def inertia(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
+        ...
+    @property
+    def mass(self) -> float:
+        ...
+    @mass.setter
+    def mass(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def parts(self) -> list[ShapePart]:
+        ...
+    @parts.setter
+    def parts(self, arg0: collections.abc.Sequence[ShapePart]) -> None:
+        ...
+class Environment:
+    """
+    The static world: parts (world frame) and gravity.
+    """
+    def __init__(self, parts: collections.abc.Sequence[ShapePart] = [], gravity: typing.Any = (0.0, 0.0, -9.80665)) -> None:
+        ...
+    @property
+    def gravity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @gravity.setter
+    def gravity(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def parts(self) -> list[ShapePart]:
+        ...
+    @parts.setter
+    def parts(self, arg0: collections.abc.Sequence[ShapePart]) -> None:
+        ...
+class Coupling:
+    """
+    The 6-DOF virtual spring-damper between the operator's pose and the tool:
+    f = Kp (p_op - p) + Kd (v_op - v) at the COM (world), tau = R [Kr e + Dr (w_op - w)] with
+    object-frame 3x3 gains and e the rotation vector of R_op R^T (in object axes).
+    """
+    @staticmethod
+    def for_tool(tool: ToolModel, linear_stiffness: typing.SupportsFloat | typing.SupportsIndex, angular_frequency: typing.SupportsFloat | typing.SupportsIndex = 60.0, damping_ratio: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> Coupling:
+        """
+        Kd = 2 zeta sqrt(Kp m), Kr = omega^2 I, Dr = 2 zeta omega I (inertia-scaled, so every axis has the same natural frequency).
+        """
+    def __init__(self, linear_stiffness: typing.SupportsFloat | typing.SupportsIndex = 0.0, linear_damping: typing.SupportsFloat | typing.SupportsIndex = 0.0, angular_stiffness: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"] = ..., angular_damping: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"] = ...) -> None:
+        ...
+    @property
+    def angular_damping(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @angular_damping.setter
+    def angular_damping(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
+        ...
+    @property
+    def angular_stiffness(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @angular_stiffness.setter
+    def angular_stiffness(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
+        ...
+    @property
+    def linear_damping(self) -> float:
+        ...
+    @linear_damping.setter
+    def linear_damping(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def linear_stiffness(self) -> float:
+        ...
+    @linear_stiffness.setter
+    def linear_stiffness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+def _auto_grasp(hand: HandModel, object: PlanningObject, request: dict, candidate: typing.Any) -> dict:
+    """
+    Auto-grasp one candidate: wrist, joints, per-link contacts (link, points, normals, depths).
+    """
 def _convex_hull(points: typing.Any) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], float]:
     """
     Testing hook: the raw Qhull backend, (normals, offsets, volume) of conv(points).
     """
+def _enumerate_candidates(hand: HandModel, object: PlanningObject, request: dict) -> list:
+    """
+    Candidates (vertex, direction, pitch, preshape) of a request, in search order.
+    """
 def _evaluate_grasps(contact_sets: collections.abc.Sequence[Contacts], disturbances: typing.Any, ks: typing.Any, threads: typing.SupportsInt | typing.SupportsIndex = 0, center: typing.Any = (0.0, 0.0, 0.0), torque_scale: typing.Any = None, cone_edges: typing.SupportsInt | typing.SupportsIndex = 8, norm: str = 'L1', max_minkowski_points: typing.SupportsInt | typing.SupportsIndex = 200000, on_progress: typing.Any = None) -> dict:
     """
     Native batch evaluation behind taskwrench.evaluate_grasps (see its docstring).
+    """
+def _plan(hand: HandModel, object: PlanningObject, disturbances: typing.Any, request: dict, candidates: typing.Any = None, on_progress: typing.Any = None) -> _PlanResult:
+    """
+    Native search behind taskwrench.planning.plan (see there).
     """
 def default_torque_scale(contacts: Contacts, center: typing.Any = (0.0, 0.0, 0.0)) -> float:
     """
@@ -273,6 +835,40 @@ def gauge_kernel_variant() -> str:
     """
     Which compiled variant of the coverage kernel this CPU runs.
     """
+def load_hand(urdf: str, sidecar: typing.Any = None, package_dirs: collections.abc.Sequence[str] = []) -> HandModel:
+    """
+    Load a hand from a URDF and its sidecar (default ``<urdf stem>.hand.json`` beside it).
+    
+    Raises
+    ------
+    ValueError
+        A URDF or sidecar that does not parse, a missing link, a broken mimic, no thumb chain
+        (the message names the file).
+    """
+def load_mesh(path: str, unit: str = 'm') -> TriangleMesh:
+    """
+    Load a PLY, OBJ, STL, DAE or glTF mesh (assimp) into one triangle mesh in metres.
+    
+    Parameters
+    ----------
+    path : str
+    unit : {"m", "cm", "mm"}, default "m"
+        The file's length unit; vertices are scaled to metres.
+    
+    Raises
+    ------
+    ValueError
+        The file is missing, does not parse, or holds no triangle (the message names it).
+    """
+def load_thumb_regions(mesh: TriangleMesh, sidecar: typing.Any = None) -> ThumbRegions:
+    """
+    Match a thumb-region sidecar (JSON: colour -> thumb directions) against the mesh's vertex colours.
+    No sidecar: every vertex allowed along the six axes, with a warning in ``.warning``.
+    """
+def mass_properties(mesh: TriangleMesh, density: typing.SupportsFloat | typing.SupportsIndex = 1000.0) -> MassProperties:
+    """
+    Volume, mass, COM, inertia and largest radius of a mesh's solid at `density` kg/m^3.
+    """
 def primitive_wrenches(contacts: Contacts, center: typing.Any, torque_scale: typing.SupportsFloat | typing.SupportsIndex, cone_edges: typing.SupportsInt | typing.SupportsIndex = 8) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]"]:
     """
     Primitive wrenches [f_ij, ((p_i - c) x f_ij) / rho] in the scaled space.
@@ -281,9 +877,40 @@ def primitive_wrenches(contacts: Contacts, center: typing.Any, torque_scale: typ
     -------
     (n * m, 6) float
     """
+def record_demonstration(tool: ToolModel, environment: Environment, times: typing.Any, positions: typing.Any, orientations: typing.Any, coupling: Coupling, sample_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, internal_step: typing.SupportsFloat | typing.SupportsIndex = 0.001, solver_iterations: typing.SupportsInt | typing.SupportsIndex = 50, on_progress: typing.Any = None) -> dict:
+    """
+    Runs one demonstration in Bullet and records it (paper sec. 2.2, eq. 7).
+    
+    Parameters
+    ----------
+    tool : ToolModel
+    environment : Environment
+    times : (N,) float, s, strictly increasing, N >= 2
+    positions : (N, 3) float, m: the operator's object-frame origin in the world
+    orientations : (N, 4) float: the operator's object-to-world quaternions (w, x, y, z), unit
+    coupling : Coupling
+    sample_rate : float, Hz (100: the paper's rate)
+    internal_step : float, s (1 ms); 1 / sample_rate must be a whole number of steps
+    solver_iterations : int
+    on_progress : callable(int) or None
+        Called about every 0.1 s with the number of internal steps done.
+    
+    Returns
+    -------
+    dict
+        ``times`` (K,) s; ``contact`` (K, 6) w_c, the environment on the tool; ``noncontact`` (K, 6)
+        w_n = [R^T m (g - a), -(I alpha + omega x I omega)] as a disturbance; ``coupling`` (K, 6) the
+        hand's wrench (= -(contact + noncontact) by Newton-Euler); all N and N m in the object frame
+        about the COM, averaged over each sample window. ``positions`` (K, 3) m and ``orientations``
+        (K, 4) (w, x, y, z) of the object frame at the window ends; ``contact_points`` (K,).
+    """
 def resolve_threads(threads: typing.SupportsInt | typing.SupportsIndex = 0) -> int:
     """
     Workers a request for `threads` gets (0 = one per hardware thread).
+    """
+def save_mesh(mesh: TriangleMesh, path: str) -> None:
+    """
+    Write a mesh (PLY keeps vertex colours; OBJ/STL/DAE/glTF through assimp).
     """
 def select_k(disturbances: typing.Any, f_max: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """

@@ -25,3 +25,8 @@ gtest_discover_tests(taskwrench_model_tests DISCOVERY_TIMEOUT 60)
 add_executable(taskwrench_collision_tests test_collision.cpp)
 target_link_libraries(taskwrench_collision_tests PRIVATE taskwrench::collision GTest::gtest_main)
 gtest_discover_tests(taskwrench_collision_tests DISCOVERY_TIMEOUT 60)
+
+# --- demonstration recorder tests (Bullet dynamics): suites named Sim* ------------------------
+add_executable(taskwrench_sim_tests test_demonstration.cpp)
+target_link_libraries(taskwrench_sim_tests PRIVATE taskwrench::sim GTest::gtest_main)
+gtest_discover_tests(taskwrench_sim_tests DISCOVERY_TIMEOUT 60)

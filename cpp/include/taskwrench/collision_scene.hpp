@@ -207,6 +207,10 @@ class CollisionScene {
   /// distance from that centre to the surface (the depth closest() reports if it touches no
   /// triangle at all). Cheaper than closest() for a link that is apart.
   double penetration(int link) const;
+  /// A lower bound on distance(link), metres, from one GJK query against the convex hull of the
+  /// object's vertices (which contains the object): exact for a convex object, cheap for any.
+  /// Values <= 0 say only that the link meets the hull.
+  double hull_distance(int link) const;
   /// True if any link penetrates the object deeper than tolerance (metres, >= 0), including a
   /// link wholly inside a closed mesh. For rejecting candidates in collision.
   bool any_penetration(double tolerance) const;

@@ -1,0 +1,240 @@
+// Demonstrations in Bullet (demonstration.hpp): shapes, tool, environment, coupling, recorder.
+// Inputs are checked by the core (InvalidArgument -> ValueError naming the argument); the run
+// itself goes off the GIL through run_watched (progress callback, Ctrl-C).
+#include <taskwrench/demonstration.hpp>
+
+#include "common.hpp"
+#include "watch.hpp"
+
+namespace taskwrench::bindings {
+
+namespace {
+using TriangleIndices = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+Eigen::Vector4d quat_arg(const py::handle& obj, const char* name) {
+  return vector_of(obj, name, 4, false);
+}
+Vec3 vec3_arg(const py::handle& obj, const char* name) { return vector_of(obj, name, 3, false); }
+
+const char* kind_name(ShapeKind k) {
+  switch (k) {
+    case ShapeKind::Box: return "box";
+    case ShapeKind::Sphere: return "sphere";
+    case ShapeKind::Cylinder: return "cylinder";
+    case ShapeKind::ConvexHull: return "convex_hull";
+    case ShapeKind::Plane: return "plane";
+    case ShapeKind::TriangleMesh: return "triangle_mesh";
+  }
+  return "?";
+}
+}  // namespace
+
+void bind_sim(py::module_& m) {
+  py::enum_<ShapeKind>(m, "ShapeKind", "Geometry of a ShapePart.")
+      .value("Box", ShapeKind::Box)
+      .value("Sphere", ShapeKind::Sphere)
+      .value("Cylinder", ShapeKind::Cylinder)
+      .value("ConvexHull", ShapeKind::ConvexHull)
+      .value("Plane", ShapeKind::Plane)
+      .value("TriangleMesh", ShapeKind::TriangleMesh);
+
+  py::class_<ShapePart>(m, "ShapePart", R"doc(
+One convex part of a tool (object frame) or one static part of the environment (world frame).
+Build with the static factories; pose by ``position`` (m) and ``orientation`` (w, x, y, z).
+Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid) and
+``contact_damping`` (N s/m). ``margin`` (m) is Bullet's collision margin (hulls grow by it).)doc")
+      .def_static(
+          "box",
+          [](const py::object& half, const py::object& position, const py::object& orientation) {
+            return ShapePart::box(vec3_arg(half, "half_extents"), vec3_arg(position, "position"),
+                                  quat_arg(orientation, "orientation"));
+          },
+          py::arg("half_extents"), py::arg("position") = py::make_tuple(0.0, 0.0, 0.0),
+          py::arg("orientation") = py::make_tuple(1.0, 0.0, 0.0, 0.0),
+          "A box of half extents (3,) m.")
+      .def_static(
+          "sphere",
+          [](double radius, const py::object& position) {
+            return ShapePart::sphere(radius, vec3_arg(position, "position"));
+          },
+          py::arg("radius"), py::arg("position") = py::make_tuple(0.0, 0.0, 0.0))
+      .def_static(
+          "cylinder",
+          [](double radius, double half_height, const py::object& position,
+             const py::object& orientation) {
+            return ShapePart::cylinder(radius, half_height, vec3_arg(position, "position"),
+                                       quat_arg(orientation, "orientation"));
+          },
+          py::arg("radius"), py::arg("half_height"),
+          py::arg("position") = py::make_tuple(0.0, 0.0, 0.0),
+          py::arg("orientation") = py::make_tuple(1.0, 0.0, 0.0, 0.0),
+          "A cylinder along the part's z axis.")
+      .def_static(
+          "convex_hull",
+          [](const py::object& points) {
+            DoubleArray a = as_array(points, "points");
+            return ShapePart::convex_hull(rows_of<3>(a, "points", "n"));
+          },
+          py::arg("points"), "The convex hull of (n >= 4, 3) points, m.")
+      .def_static(
+          "plane",
+          [](const py::object& normal, const py::object& point) {
+            return ShapePart::plane(vec3_arg(normal, "normal"), vec3_arg(point, "point"));
+          },
+          py::arg("normal"), py::arg("point") = py::make_tuple(0.0, 0.0, 0.0),
+          "The plane through point with outward normal (solid behind it). Environment only.")
+      .def_static(
+          "triangle_mesh",
+          [](const py::object& vertices, const py::object& triangles) {
+            DoubleArray v = as_array(vertices, "vertices");
+            auto tri = py::array_t<int, py::array::c_style | py::array::forcecast>::ensure(
+                triangles);
+            if (!tri || tri.ndim() != 2 || tri.shape(1) != 3)
+              throw py::value_error("triangles: expected an (n, 3) integer array");
+            Eigen::Map<const TriangleIndices> t(tri.data(), tri.shape(0), 3);
+            return ShapePart::triangle_mesh(rows_of<3>(v, "vertices", "n"), t);
+          },
+          py::arg("vertices"), py::arg("triangles"),
+          "A static triangle mesh (BVH). Environment only.")
+      .def_readonly("kind", &ShapePart::kind)
+      .def_readonly("size", &ShapePart::size)
+      .def_readonly("points", &ShapePart::points)
+      .def_readwrite("position", &ShapePart::position)
+      .def_readwrite("orientation", &ShapePart::orientation)
+      .def_readwrite("margin", &ShapePart::margin)
+      .def_readwrite("friction", &ShapePart::friction)
+      .def_readwrite("contact_stiffness", &ShapePart::contact_stiffness)
+      .def_readwrite("contact_damping", &ShapePart::contact_damping)
+      .def("__repr__", [](const ShapePart& p) {
+        return std::string("<ShapePart ") + kind_name(p.kind) + ">";
+      });
+
+  py::class_<ToolModel>(m, "ToolModel", R"doc(
+The tool: convex parts and mass properties in the OBJECT frame (the TWC's frame).
+
+Parameters
+----------
+parts : list of ShapePart (box, sphere, cylinder, convex_hull)
+mass : float, kg
+center_of_mass : (3,) float, m
+inertia : (3, 3) float, kg m^2 about the COM, object axes (symmetric positive definite)
+friction : float, Coulomb coefficient (Bullet multiplies it with the surface's))doc")
+      .def(py::init([](std::vector<ShapePart> parts, double mass, const py::object& com,
+                       const Eigen::Matrix3d& inertia, double friction) {
+             ToolModel t;
+             t.parts = std::move(parts);
+             t.mass = mass;
+             t.center_of_mass = vec3_arg(com, "center_of_mass");
+             t.inertia = inertia;
+             t.friction = friction;
+             return t;
+           }),
+           py::arg("parts"), py::arg("mass"), py::arg("center_of_mass"), py::arg("inertia"),
+           py::arg("friction") = 0.5)
+      .def_readwrite("parts", &ToolModel::parts)
+      .def_readwrite("mass", &ToolModel::mass)
+      .def_readwrite("center_of_mass", &ToolModel::center_of_mass)
+      .def_readwrite("inertia", &ToolModel::inertia)
+      .def_readwrite("friction", &ToolModel::friction);
+
+  py::class_<Environment>(m, "Environment", "The static world: parts (world frame) and gravity.")
+      .def(py::init([](std::vector<ShapePart> parts, const py::object& gravity) {
+             Environment e;
+             e.parts = std::move(parts);
+             e.gravity = vec3_arg(gravity, "gravity");
+             return e;
+           }),
+           py::arg("parts") = std::vector<ShapePart>{},
+           py::arg("gravity") = py::make_tuple(0.0, 0.0, -9.80665))
+      .def_readwrite("parts", &Environment::parts)
+      .def_readwrite("gravity", &Environment::gravity);
+
+  py::class_<Coupling>(m, "Coupling", R"doc(
+The 6-DOF virtual spring-damper between the operator's pose and the tool:
+f = Kp (p_op - p) + Kd (v_op - v) at the COM (world), tau = R [Kr e + Dr (w_op - w)] with
+object-frame 3x3 gains and e the rotation vector of R_op R^T (in object axes).)doc")
+      .def(py::init([](double kp, double kd, const Eigen::Matrix3d& kr, const Eigen::Matrix3d& dr) {
+             Coupling c;
+             c.linear_stiffness = kp;
+             c.linear_damping = kd;
+             c.angular_stiffness = kr;
+             c.angular_damping = dr;
+             return c;
+           }),
+           py::arg("linear_stiffness") = 0.0, py::arg("linear_damping") = 0.0,
+           py::arg("angular_stiffness") = Eigen::Matrix3d::Zero().eval(),
+           py::arg("angular_damping") = Eigen::Matrix3d::Zero().eval())
+      .def_static("for_tool", &Coupling::for_tool, py::arg("tool"), py::arg("linear_stiffness"),
+                  py::arg("angular_frequency") = 60.0, py::arg("damping_ratio") = 1.0,
+                  "Kd = 2 zeta sqrt(Kp m), Kr = omega^2 I, Dr = 2 zeta omega I (inertia-scaled, "
+                  "so every axis has the same natural frequency).")
+      .def_readwrite("linear_stiffness", &Coupling::linear_stiffness)
+      .def_readwrite("linear_damping", &Coupling::linear_damping)
+      .def_readwrite("angular_stiffness", &Coupling::angular_stiffness)
+      .def_readwrite("angular_damping", &Coupling::angular_damping);
+
+  m.def(
+      "record_demonstration",
+      [](const ToolModel& tool, const Environment& env, const py::object& times,
+         const py::object& positions, const py::object& orientations, const Coupling& coupling,
+         double sample_rate, double internal_step, int solver_iterations,
+         const py::object& on_progress) {
+        OperatorTrajectory tr;
+        tr.times = vector_of(times, "times", -1, false);
+        DoubleArray p = as_array(positions, "positions");
+        tr.positions = rows_of<3>(p, "positions", "N");
+        DoubleArray q = as_array(orientations, "orientations");
+        tr.orientations = rows_of<4>(q, "orientations", "N");
+        RecorderOptions o;
+        o.sample_rate = sample_rate;
+        o.internal_step = internal_step;
+        o.solver_iterations = solver_iterations;
+        Progress progress;
+        DemonstrationRecord r = run_watched(
+            [&] { return record_demonstration(tool, env, tr, coupling, o, &progress); }, progress,
+            on_progress);
+        py::dict out;
+        out["times"] = r.times;
+        out["contact"] = r.contact;
+        out["noncontact"] = r.noncontact;
+        out["coupling"] = r.coupling;
+        out["positions"] = r.positions;
+        out["orientations"] = r.orientations;
+        out["contact_points"] = r.contact_points;
+        out["internal_step"] = r.internal_step;
+        out["sample_rate"] = r.sample_rate;
+        return out;
+      },
+      py::arg("tool"), py::arg("environment"), py::arg("times"), py::arg("positions"),
+      py::arg("orientations"), py::arg("coupling"), py::arg("sample_rate") = 100.0,
+      py::arg("internal_step") = 1e-3, py::arg("solver_iterations") = 50,
+      py::arg("on_progress") = py::none(),
+      R"doc(
+Runs one demonstration in Bullet and records it (paper sec. 2.2, eq. 7).
+
+Parameters
+----------
+tool : ToolModel
+environment : Environment
+times : (N,) float, s, strictly increasing, N >= 2
+positions : (N, 3) float, m: the operator's object-frame origin in the world
+orientations : (N, 4) float: the operator's object-to-world quaternions (w, x, y, z), unit
+coupling : Coupling
+sample_rate : float, Hz (100: the paper's rate)
+internal_step : float, s (1 ms); 1 / sample_rate must be a whole number of steps
+solver_iterations : int
+on_progress : callable(int) or None
+    Called about every 0.1 s with the number of internal steps done.
+
+Returns
+-------
+dict
+    ``times`` (K,) s; ``contact`` (K, 6) w_c, the environment on the tool; ``noncontact`` (K, 6)
+    w_n = [R^T m (g - a), -(I alpha + omega x I omega)] as a disturbance; ``coupling`` (K, 6) the
+    hand's wrench (= -(contact + noncontact) by Newton-Euler); all N and N m in the object frame
+    about the COM, averaged over each sample window. ``positions`` (K, 3) m and ``orientations``
+    (K, 4) (w, x, y, z) of the object frame at the window ends; ``contact_points`` (K,).
+)doc");
+}
+
+}  // namespace taskwrench::bindings

@@ -1,0 +1,164 @@
+// The thumb-constrained task-coverage grasp planner (paper section 2.6): candidates from thumb
+// placements, auto-grasp with Bullet contacts, and every metric of each grasp, over threads.
+//
+// A candidate puts the thumb's contact frame on a painted object vertex: its x axis (out of the
+// pad) points into the object along the inward vertex normal, its z axis (where the thumb points)
+// along one of the region's allowed directions projected onto the tangent plane, then the frame
+// is pitched by `pitch` about its y axis (z cross x) through the contact point. The wrist follows
+// from the thumb's forward kinematics for the candidate's preshape; the other fingers then close.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <taskwrench/batch.hpp>
+#include <taskwrench/collision_scene.hpp>
+#include <taskwrench/contact.hpp>
+#include <taskwrench/coverage.hpp>
+#include <taskwrench/hand_model.hpp>
+#include <taskwrench/mass_properties.hpp>
+#include <taskwrench/mesh.hpp>
+#include <taskwrench/thumb_regions.hpp>
+#include <vector>
+
+namespace taskwrench {
+
+/// An object ready for planning: mesh, mass properties, thumb regions, vertex normals and the
+/// collision mesh (shared by every worker's scene). Immutable.
+struct PlanningObject {
+  TriangleMesh mesh;
+  MassProperties mass;
+  ThumbRegions regions;
+  Points vertex_normals;  ///< (V, 3) unit outward normals (area-weighted face normals)
+  std::shared_ptr<const CollisionMesh> collision;
+
+  /// Torques are taken about the COM; the torque scale is the largest COM-to-surface distance.
+  Vec3 center() const { return mass.center_of_mass; }
+  double torque_scale() const { return mass.max_radius > 0 ? mass.max_radius : 1.0; }
+};
+
+/// Builds a PlanningObject (computes normals, mass properties at `density` kg/m^3, the BVH).
+PlanningObject make_planning_object(const TriangleMesh& mesh, const ThumbRegions& regions,
+                                    double density = 1000.0);
+
+/// What to rank grasps by. Every result carries every metric regardless.
+enum class Objective { Coverage, Epsilon, Volume, Km };
+
+/// A grasp type the result must satisfy (from the hand's sidecar), or Any.
+struct PlanRequest {
+  Objective objective = Objective::Coverage;
+  /// Scales k (N) at which Q is reported; ks[0] is the k of the objective. Each > 0.
+  std::vector<double> ks;
+  /// Name of a grasp type in the hand's sidecar ("power", "precision"), or "" for any.
+  std::string grasp_type;
+  /// Thumb sites: painted vertices thinned on a grid of this spacing (m, > 0): one vertex per
+  /// occupied cell, the one nearest the cell's centre.
+  double site_spacing = 0.005;
+  /// Pitches (rad) tried at every site and direction.
+  std::vector<double> pitches = {0.0};
+  /// Preshapes (each n_dofs actuated values) tried at every site, direction and pitch: they carry
+  /// the remaining hand DOFs (Barrett spread, Shadow synergy coefficients).
+  std::vector<VectorX> preshapes;
+  /// If > 0 and the grid holds more candidates, a seeded random subset of this many is taken.
+  std::size_t max_candidates = 0;
+  std::uint64_t seed = 0;
+  /// Contact model of the resulting grasps.
+  double friction = 1.0;
+  int cone_edges = 8;
+  /// A link deeper than this (m) in the object before closing rejects the candidate.
+  double max_penetration = 1e-3;
+  /// Links within this distance (m) of the object after closing count as touching.
+  double contact_distance = 1e-3;
+  /// How close (m) a closing finger comes before it stops.
+  double closing_tolerance = 2e-4;
+  /// Results kept in full (best first); 0 keeps every valid grasp.
+  std::size_t top = 10;
+  int threads = 0;
+};
+
+/// One candidate: a thumb site, a direction, a pitch and a preshape (indices into the request).
+struct GraspCandidate {
+  int vertex = -1;      ///< object vertex the thumb contact sits on
+  Vec3 direction = Vec3::UnitZ();  ///< thumb direction before pitching (unit, object frame)
+  double pitch = 0.0;   ///< rad
+  int preshape = 0;     ///< index into PlanRequest::preshapes
+};
+
+/// Why a candidate gave no grasp.
+enum class Rejection : int {
+  None = 0,
+  HandCollides,    ///< a link penetrates the object before closing
+  ThumbNoContact,  ///< the thumb does not touch after closing
+  FewContacts,     ///< fewer than 2 contacts
+  GraspType,       ///< the requested grasp type is not met
+  BadPlacement,    ///< the direction is parallel to the vertex normal
+  HullFailed,      ///< Qhull failed on the contacts (its message is not kept per candidate)
+  Count
+};
+const char* rejection_name(Rejection r);
+
+/// A planned grasp with every metric.
+struct GraspResult {
+  std::size_t candidate_index = 0;
+  GraspCandidate candidate;
+  Eigen::Isometry3d wrist = Eigen::Isometry3d::Identity();  ///< root link pose, object frame
+  VectorX dofs;            ///< (n_dofs,) actuated values after closing
+  VectorX joints;          ///< (n_joints,) every joint after closing (the clutch may break mimics)
+  ContactSet contacts;     ///< contacts on the object, inward normals
+  std::vector<int> contact_links;  ///< hand link of each contact
+  VectorX contact_depths;  ///< (n,) m, > 0 penetrating
+  VectorX coverage;        ///< Q at each PlanRequest::ks (eq. 9)
+  double epsilon = 0.0;
+  double volume = 0.0;
+  double k_m = 0.0;        ///< +inf when some disturbance is never covered
+  bool force_closure = false;
+  int rank = 0;
+  double score = 0.0;      ///< the objective's value (higher is better; -k_m for Km)
+};
+
+/// The outcome of a search.
+struct PlanResult {
+  std::vector<GraspResult> grasps;  ///< best first, at most request.top (all if 0)
+  std::size_t candidates = 0;       ///< candidates in the search space
+  std::size_t evaluated = 0;        ///< candidates processed (less than candidates if cancelled)
+  std::size_t valid = 0;            ///< candidates that gave a grasp
+  std::vector<std::size_t> rejected;  ///< count per Rejection
+  /// Seconds summed over workers: placing and closing the hand and reading contacts; building
+  /// the hulls; the gauge and Q.
+  double contact_seconds = 0.0, hull_seconds = 0.0, coverage_seconds = 0.0;
+  double torque_scale = 0.0;
+  int threads = 1;
+  bool cancelled = false;
+  std::uint64_t seed = 0;
+};
+
+/// The candidates of a request on an object (in a fixed order: region, site, direction, pitch,
+/// preshape), after the optional seeded subset.
+std::vector<GraspCandidate> enumerate_candidates(const PlanningObject& object,
+                                                 const PlanRequest& request);
+
+/// Evaluates `candidates` and ranks the grasps. Results do not depend on the thread count; a
+/// set progress->cancel stops early and returns the best so far (cancelled = true).
+PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& object,
+                               const Disturbances& task, const PlanRequest& request,
+                               const std::vector<GraspCandidate>& candidates,
+                               Progress* progress = nullptr);
+
+/// enumerate_candidates then evaluate_candidates: the exhaustive search of the paper.
+PlanResult plan_grasps(const HandModel& hand, const PlanningObject& object,
+                       const Disturbances& task, const PlanRequest& request,
+                       Progress* progress = nullptr);
+
+/// Auto-grasp on its own, for one candidate (used by the planner; exposed for tests and views).
+/// Returns false (and sets *why) when the candidate is rejected before metrics.
+struct AutoGrasp {
+  Eigen::Isometry3d wrist = Eigen::Isometry3d::Identity();
+  VectorX dofs, joints;
+  std::vector<LinkContacts> contacts;  ///< per hand link (empty entries for links not touching)
+  Rejection rejection = Rejection::None;
+};
+AutoGrasp auto_grasp(const HandModel& hand, const PlanningObject& object,
+                     const PlanRequest& request, const GraspCandidate& candidate);
+
+}  // namespace taskwrench

@@ -1,0 +1,526 @@
+// The demonstration recorder: one fresh Bullet world per call (deterministic), a compound convex
+// tool coupled to the operator trajectory by an explicit 6-DOF spring-damper, and per-step
+// bookkeeping of the contact impulses and the tool's momentum change (eq. 7).
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <taskwrench/demonstration.hpp>
+#include <vector>
+
+#include "check.hpp"
+
+namespace taskwrench {
+namespace {
+
+using detail::fail;
+using Quat = Eigen::Quaterniond;
+using Mat3 = Eigen::Matrix3d;
+
+// A knot quaternion must be unit to this tolerance: tighter than a tracker's round-off on
+// purpose, since callers (the Python loader) normalise measured data before it gets here.
+constexpr double kUnitTolerance = 1e-6;
+
+btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+Vec3 eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+btQuaternion bt(const Quat& q) { return {q.x(), q.y(), q.z(), q.w()}; }
+Mat3 eig(const btMatrix3x3& m) {
+  Mat3 out;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out(r, c) = m[r][c];
+  return out;
+}
+Quat quat_of(const Eigen::Vector4d& wxyz) { return {wxyz(0), wxyz(1), wxyz(2), wxyz(3)}; }
+
+/// Rotation vector (axis * angle, |angle| <= pi) of q.
+Vec3 log_map(Quat q) {
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  const double s = q.vec().norm();
+  if (s < 1e-12) return 2.0 * q.vec();  // small-angle limit of 2 atan2(s, w) / s
+  return (2.0 * std::atan2(s, q.w()) / s) * q.vec();
+}
+
+void check_unit(const Eigen::Vector4d& q, const std::string& name) {
+  if (!q.allFinite()) fail(name, ": expected a finite quaternion (w, x, y, z), got NaN or inf");
+  const double n = q.norm();
+  if (std::abs(n - 1.0) > kUnitTolerance)
+    fail(name, ": expected a unit quaternion (w, x, y, z), |q| - 1 within ", kUnitTolerance,
+         ", got |q| = ", n);
+}
+
+void check_nonnegative(double value, const char* name) {
+  if (!(std::isfinite(value) && value >= 0.0)) fail(name, ": expected a finite value >= 0, got ",
+                                                    value);
+}
+
+void check_spd(const Mat3& m, const char* name, bool allow_zero) {
+  if (!m.allFinite()) fail(name, ": expected finite values, got NaN or inf");
+  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1e-30, m.cwiseAbs().maxCoeff()))
+    fail(name, ": expected a symmetric 3x3 matrix, got an asymmetric one");
+  const double lo = Eigen::SelfAdjointEigenSolver<Mat3>(m, Eigen::EigenvaluesOnly).eigenvalues()(0);
+  if (allow_zero ? lo < 0.0 : lo <= 0.0)
+    fail(name, ": expected a symmetric positive ", allow_zero ? "semi-" : "",
+         "definite matrix, got smallest eigenvalue ", lo);
+}
+
+void check_part(const ShapePart& p, const std::string& name, bool tool) {
+  if (!p.position.allFinite()) fail(name, ".position: expected finite values, got NaN or inf");
+  check_unit(p.orientation, name + ".orientation");
+  check_nonnegative(p.margin, (name + ".margin").c_str());
+  switch (p.kind) {
+    case ShapeKind::Box:
+      if (!(p.size.allFinite() && p.size.minCoeff() > 0))
+        fail(name, ".size: expected half extents > 0 (m), got ", p.size.transpose());
+      break;
+    case ShapeKind::Sphere:
+      detail::require_positive(p.size(0), (name + ".size[0] (radius)").c_str());
+      break;
+    case ShapeKind::Cylinder:
+      detail::require_positive(p.size(0), (name + ".size[0] (radius)").c_str());
+      detail::require_positive(p.size(1), (name + ".size[1] (half height)").c_str());
+      break;
+    case ShapeKind::ConvexHull:
+      if (p.points.rows() < 4)
+        fail(name, ".points: expected at least 4 hull vertices, got ", p.points.rows());
+      detail::require_finite(p.points, (name + ".points").c_str());
+      break;
+    case ShapeKind::Plane:
+    case ShapeKind::TriangleMesh:
+      if (tool)
+        fail(name, ".kind: expected Box, Sphere, Cylinder or ConvexHull for a tool part (a "
+                   "dynamic body must be convex), got ",
+             p.kind == ShapeKind::Plane ? "Plane" : "TriangleMesh");
+      if (p.kind == ShapeKind::TriangleMesh) {
+        if (p.triangles.rows() < 1) fail(name, ".triangles: expected at least 1 triangle, got 0");
+        detail::require_finite(p.points, (name + ".points").c_str());
+        if (p.triangles.minCoeff() < 0 || p.triangles.maxCoeff() >= p.points.rows())
+          fail(name, ".triangles: expected indices in [0, ", p.points.rows(), "), got ",
+               p.triangles.minCoeff(), "..", p.triangles.maxCoeff());
+      }
+      break;
+  }
+  if (!tool) {
+    check_nonnegative(p.friction, (name + ".friction").c_str());
+    check_nonnegative(p.contact_stiffness, (name + ".contact_stiffness").c_str());
+    check_nonnegative(p.contact_damping, (name + ".contact_damping").c_str());
+  }
+}
+
+void check_inputs(const ToolModel& tool, const Environment& env, const OperatorTrajectory& traj,
+                  const Coupling& c, const RecorderOptions& o) {
+  if (tool.parts.empty()) fail("tool.parts: expected at least one convex part, got none");
+  for (std::size_t i = 0; i < tool.parts.size(); ++i)
+    check_part(tool.parts[i], "tool.parts[" + std::to_string(i) + "]", true);
+  detail::require_positive(tool.mass, "tool.mass");
+  if (!tool.center_of_mass.allFinite())
+    fail("tool.center_of_mass: expected finite values, got NaN or inf");
+  check_spd(tool.inertia, "tool.inertia", false);
+  check_nonnegative(tool.friction, "tool.friction");
+  for (std::size_t i = 0; i < env.parts.size(); ++i)
+    check_part(env.parts[i], "environment.parts[" + std::to_string(i) + "]", false);
+  if (!env.gravity.allFinite()) fail("environment.gravity: expected finite values, got NaN or inf");
+
+  const Eigen::Index n = traj.times.size();
+  if (n < 2) fail("trajectory.times: expected at least 2 knots, got ", n);
+  if (traj.positions.rows() != n)
+    fail("trajectory.positions: expected ", n, " rows (one per time), got ",
+         traj.positions.rows());
+  if (traj.orientations.rows() != n)
+    fail("trajectory.orientations: expected ", n, " rows (one per time), got ",
+         traj.orientations.rows());
+  detail::require_finite(traj.times, "trajectory.times");
+  detail::require_finite(traj.positions, "trajectory.positions");
+  for (Eigen::Index i = 1; i < n; ++i)
+    if (!(traj.times(i) > traj.times(i - 1)))
+      fail("trajectory.times: expected strictly increasing times, got t[", i, "] = ",
+           traj.times(i), " after t[", i - 1, "] = ", traj.times(i - 1));
+  for (Eigen::Index i = 0; i < n; ++i)
+    check_unit(traj.orientations.row(i).transpose(),
+               "trajectory.orientations[" + std::to_string(i) + "]");
+
+  check_nonnegative(c.linear_stiffness, "coupling.linear_stiffness");
+  check_nonnegative(c.linear_damping, "coupling.linear_damping");
+  check_spd(c.angular_stiffness, "coupling.angular_stiffness", true);
+  check_spd(c.angular_damping, "coupling.angular_damping", true);
+
+  detail::require_positive(o.sample_rate, "options.sample_rate");
+  detail::require_positive(o.internal_step, "options.internal_step");
+  const double ratio = 1.0 / (o.sample_rate * o.internal_step);
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1)
+    fail("options.internal_step: expected the sample period 1/sample_rate to be a whole number "
+         "of internal steps, got ", ratio, " steps per sample");
+  if (o.solver_iterations < 1)
+    fail("options.solver_iterations: expected >= 1, got ", o.solver_iterations);
+  if ((traj.times(n - 1) - traj.times(0)) * o.sample_rate < 1.0 - 1e-9)
+    fail("trajectory.times: expected a span of at least one sample period (",
+         1.0 / o.sample_rate, " s), got ", traj.times(n - 1) - traj.times(0), " s");
+}
+
+/// Bullet shape of a part (its placement in the owner's frame is returned separately). Keeps
+/// every allocation in `owned` so the world can reference them until the call returns.
+struct Owned {
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btTriangleMesh>> meshes;
+};
+
+btCollisionShape* make_shape(const ShapePart& p, Owned& owned) {
+  std::unique_ptr<btCollisionShape> shape;
+  switch (p.kind) {
+    case ShapeKind::Box:
+      // btBoxShape keeps its margin INSIDE the half extents: the box is exactly its size.
+      shape = std::make_unique<btBoxShape>(bt(p.size));
+      break;
+    case ShapeKind::Sphere:
+      shape = std::make_unique<btSphereShape>(p.size(0));  // the margin is the radius itself
+      break;
+    case ShapeKind::Cylinder:
+      shape = std::make_unique<btCylinderShapeZ>(btVector3(p.size(0), p.size(0), p.size(1)));
+      break;
+    case ShapeKind::ConvexHull: {
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (Eigen::Index i = 0; i < p.points.rows(); ++i)
+        hull->addPoint(bt(Vec3(p.points.row(i).transpose())), false);
+      hull->recalcLocalAabb();
+      shape = std::move(hull);
+      break;
+    }
+    case ShapeKind::Plane:
+      shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0);
+      break;
+    case ShapeKind::TriangleMesh: {
+      auto mesh = std::make_unique<btTriangleMesh>(true, false);
+      for (Eigen::Index t = 0; t < p.triangles.rows(); ++t) {
+        Vec3 a = p.points.row(p.triangles(t, 0)).transpose();
+        Vec3 b = p.points.row(p.triangles(t, 1)).transpose();
+        Vec3 c = p.points.row(p.triangles(t, 2)).transpose();
+        mesh->addTriangle(bt(a), bt(b), bt(c), false);
+      }
+      shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), true, true);
+      owned.meshes.push_back(std::move(mesh));
+      break;
+    }
+  }
+  // Hulls, spheres and planes: the margin pads the shape. A hull's margin grows it outward, so it
+  // must stay small against the tool's features; spheres ignore it (radius = margin).
+  if (p.kind == ShapeKind::ConvexHull || p.kind == ShapeKind::Box ||
+      p.kind == ShapeKind::Cylinder || p.kind == ShapeKind::TriangleMesh)
+    shape->setMargin(p.margin);
+  owned.shapes.push_back(std::move(shape));
+  return owned.shapes.back().get();
+}
+
+btTransform part_transform(const ShapePart& p) {
+  return btTransform(bt(quat_of(p.orientation).normalized()), bt(p.position));
+}
+
+/// The operator's pose and (piecewise constant) velocity at time t, from the knots.
+struct OperatorState {
+  Vec3 position;   // object-frame origin, world
+  Quat rotation;   // object-to-world
+  Vec3 velocity;   // of the object-frame origin, world
+  Vec3 omega;      // world
+};
+
+class Interpolator {
+ public:
+  explicit Interpolator(const OperatorTrajectory& t) : traj_(t) {}
+  OperatorState at(double t) {
+    const Eigen::Index last = traj_.times.size() - 1;
+    while (segment_ + 1 < last && t >= traj_.times(segment_ + 1)) ++segment_;
+    const Eigen::Index i = segment_;
+    const double t0 = traj_.times(i), t1 = traj_.times(i + 1), dt = t1 - t0;
+    const double s = std::clamp((t - t0) / dt, 0.0, 1.0);
+    const Vec3 p0 = traj_.positions.row(i).transpose(), p1 = traj_.positions.row(i + 1).transpose();
+    const Quat q0 = quat_of(traj_.orientations.row(i).transpose()).normalized();
+    const Quat q1 = quat_of(traj_.orientations.row(i + 1).transpose()).normalized();
+    OperatorState out;
+    out.position = p0 + s * (p1 - p0);
+    out.rotation = q0.slerp(s, q1).normalized();
+    out.velocity = (p1 - p0) / dt;
+    out.omega = log_map(q1 * q0.conjugate()) / dt;
+    return out;
+  }
+
+ private:
+  const OperatorTrajectory& traj_;
+  Eigen::Index segment_ = 0;
+};
+
+}  // namespace
+
+// ------------------------------------------------------------------------------ factories
+ShapePart ShapePart::box(const Vec3& half_extents, const Vec3& position,
+                         const Eigen::Vector4d& orientation) {
+  ShapePart p;
+  p.kind = ShapeKind::Box;
+  p.size = half_extents;
+  p.position = position;
+  p.orientation = orientation;
+  return p;
+}
+
+ShapePart ShapePart::sphere(double radius, const Vec3& position) {
+  ShapePart p;
+  p.kind = ShapeKind::Sphere;
+  p.size = Vec3(radius, 0, 0);
+  p.position = position;
+  return p;
+}
+
+ShapePart ShapePart::cylinder(double radius, double half_height, const Vec3& position,
+                              const Eigen::Vector4d& orientation) {
+  ShapePart p;
+  p.kind = ShapeKind::Cylinder;
+  p.size = Vec3(radius, half_height, 0);
+  p.position = position;
+  p.orientation = orientation;
+  return p;
+}
+
+ShapePart ShapePart::convex_hull(const Eigen::Ref<const Points>& points) {
+  ShapePart p;
+  p.kind = ShapeKind::ConvexHull;
+  p.points = points;
+  return p;
+}
+
+ShapePart ShapePart::plane(const Vec3& normal, const Vec3& point) {
+  const double n = normal.norm();
+  if (!(std::isfinite(n) && n > 0)) fail("normal: expected a finite non-zero vector, got ",
+                                         normal.transpose());
+  ShapePart p;
+  p.kind = ShapeKind::Plane;
+  p.position = point;
+  const Quat q = Quat::FromTwoVectors(Vec3::UnitZ(), normal / n);
+  p.orientation = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+  return p;
+}
+
+ShapePart ShapePart::triangle_mesh(
+    const Eigen::Ref<const Points>& vertices,
+    const Eigen::Ref<const Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>>& triangles) {
+  ShapePart p;
+  p.kind = ShapeKind::TriangleMesh;
+  p.points = vertices;
+  p.triangles = triangles;
+  return p;
+}
+
+Coupling Coupling::for_tool(const ToolModel& tool, double linear_stiffness,
+                            double angular_frequency, double damping_ratio) {
+  detail::require_positive(tool.mass, "tool.mass");
+  check_spd(tool.inertia, "tool.inertia", false);
+  check_nonnegative(linear_stiffness, "linear_stiffness");
+  detail::require_positive(angular_frequency, "angular_frequency");
+  check_nonnegative(damping_ratio, "damping_ratio");
+  Coupling c;
+  c.linear_stiffness = linear_stiffness;
+  c.linear_damping = 2.0 * damping_ratio * std::sqrt(linear_stiffness * tool.mass);
+  c.angular_stiffness = angular_frequency * angular_frequency * tool.inertia;
+  c.angular_damping = 2.0 * damping_ratio * angular_frequency * tool.inertia;
+  return c;
+}
+
+// ------------------------------------------------------------------------------ recorder
+DemonstrationRecord record_demonstration(const ToolModel& tool, const Environment& environment,
+                                         const OperatorTrajectory& trajectory,
+                                         const Coupling& coupling, const RecorderOptions& options,
+                                         Progress* progress) {
+  check_inputs(tool, environment, trajectory, coupling, options);
+  const double h = options.internal_step;
+  const int substeps = static_cast<int>(std::lround(1.0 / (options.sample_rate * h)));
+  const double t0 = trajectory.times(0), t_end = trajectory.times(trajectory.times.size() - 1);
+  const Eigen::Index samples =
+      static_cast<Eigen::Index>(std::floor((t_end - t0) * options.sample_rate + 1e-9));
+  const std::size_t total_steps = static_cast<std::size_t>(samples) * substeps;
+  if (progress) progress->done = 0;
+
+  // Body frame B: the COM with the principal axes (what btRigidBody needs). V maps principal to
+  // object axes, made right-handed so it is a rotation.
+  Eigen::SelfAdjointEigenSolver<Mat3> eig_solver(tool.inertia);
+  Mat3 V = eig_solver.eigenvectors();
+  if (V.determinant() < 0) V.col(2) = -V.col(2);
+  const Vec3 principal = eig_solver.eigenvalues();
+  const Quat q_ob(V);  // B's axes in the object frame
+  const Vec3 com = tool.center_of_mass;
+  const btTransform object_in_body = btTransform(bt(q_ob), bt(com)).inverse();
+
+  // A fresh world per call: nothing carries over between demonstrations (determinism).
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(bt(environment.gravity));
+  btContactSolverInfo& info = world.getSolverInfo();
+  info.m_numIterations = options.solver_iterations;
+  // Two friction directions: otherwise Bullet solves friction along the sliding direction only
+  // and the second lateral impulse (which we record) would stay zero.
+  info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+  // Penetration recovery by split impulse at every depth, so the recorded (velocity) impulses
+  // carry no Baumgarte correction: resting contact then reads the weight, not the weight plus a
+  // position-error push.
+  info.m_splitImpulse = 1;
+  info.m_splitImpulsePenetrationThreshold = 1e30;
+
+  Owned owned;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  for (const ShapePart& part : environment.parts) {
+    btCollisionShape* shape = make_shape(part, owned);
+    btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, shape);
+    ci.m_startWorldTransform = part_transform(part);
+    ci.m_friction = part.friction;
+    ci.m_restitution = 0.0;
+    auto body = std::make_unique<btRigidBody>(ci);
+    if (part.contact_stiffness > 0.0)
+      body->setContactStiffnessAndDamping(part.contact_stiffness, part.contact_damping);
+    world.addRigidBody(body.get());
+    bodies.push_back(std::move(body));
+  }
+
+  auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(tool.parts.size()));
+  for (const ShapePart& part : tool.parts)
+    compound->addChildShape(object_in_body * part_transform(part), make_shape(part, owned));
+  btCompoundShape* compound_ptr = compound.get();
+  owned.shapes.push_back(std::move(compound));
+
+  Interpolator op(trajectory);
+  const OperatorState start = op.at(t0);
+  const btTransform body_from_object = object_in_body.inverse();  // B in the object frame
+  auto body_pose_of = [&](const Vec3& p, const Quat& q) {
+    return btTransform(bt(q), bt(p)) * body_from_object;
+  };
+  btRigidBody::btRigidBodyConstructionInfo ci(tool.mass, nullptr, compound_ptr, bt(principal));
+  ci.m_startWorldTransform = body_pose_of(start.position, start.rotation);
+  ci.m_friction = tool.friction;
+  ci.m_restitution = 0.0;
+  ci.m_linearDamping = 0.0;  // no hidden forces: the momentum balance of eq. 7 must close
+  ci.m_angularDamping = 0.0;
+  btRigidBody body(ci);
+  body.setActivationState(DISABLE_DEACTIVATION);
+  body.setSleepingThresholds(0.0, 0.0);
+  const Mat3 R0 = start.rotation.toRotationMatrix();
+  body.setLinearVelocity(bt(Vec3(start.velocity + start.omega.cross(R0 * com))));
+  body.setAngularVelocity(bt(start.omega));
+  world.addRigidBody(&body);
+
+  const Mat3 I = tool.inertia;
+  const Vec3 g = environment.gravity;
+  const double m = tool.mass;
+
+  DemonstrationRecord rec;
+  rec.internal_step = h;
+  rec.sample_rate = options.sample_rate;
+  rec.times.resize(samples);
+  rec.contact.setZero(samples, 6);
+  rec.noncontact.setZero(samples, 6);
+  rec.coupling.setZero(samples, 6);
+  rec.positions.resize(samples, 3);
+  rec.orientations.resize(samples, 4);
+  rec.contact_points.setZero(samples);
+
+  // Object-frame pose of the tool (origin and rotation) from Bullet's body transform.
+  auto object_pose = [&](Vec3& p_com, Mat3& R) {
+    const btTransform& T = body.getCenterOfMassTransform();
+    R = eig(T.getBasis()) * V.transpose();
+    p_com = eig(T.getOrigin());
+  };
+
+  std::size_t step = 0;
+  for (Eigen::Index k = 0; k < samples; ++k) {
+    Wrench w_contact = Wrench::Zero(), w_non = Wrench::Zero(), w_coupling = Wrench::Zero();
+    double points = 0.0;
+    for (int s = 0; s < substeps; ++s, ++step) {
+      if (progress) {
+        if (progress->cancel) throw Cancelled("record_demonstration: cancelled");
+        progress->done = step;
+      }
+      const double t = t0 + static_cast<double>(step) * h;
+      Vec3 p;
+      Mat3 R;
+      object_pose(p, R);
+      const Vec3 v = eig(body.getLinearVelocity());
+      const Vec3 omega = eig(body.getAngularVelocity());
+
+      // The coupling, evaluated at the start of the step (explicit, like a haptic servo loop).
+      const OperatorState o = op.at(t);
+      const Mat3 R_op = o.rotation.toRotationMatrix();
+      const Vec3 p_op = o.position + R_op * com;
+      const Vec3 v_op = o.velocity + o.omega.cross(R_op * com);
+      const Vec3 f_cp = coupling.linear_stiffness * (p_op - p) + coupling.linear_damping * (v_op - v);
+      const Vec3 e = R.transpose() * log_map(Quat(R_op * R.transpose()));
+      const Vec3 tau_cp_obj = coupling.angular_stiffness * e +
+                              coupling.angular_damping * (R.transpose() * (o.omega - omega));
+      body.applyCentralForce(bt(f_cp));
+      body.applyTorque(bt(Vec3(R * tau_cp_obj)));
+
+      world.stepSimulation(h, 0);  // maxSubSteps = 0: exactly one step of length h
+
+      // Contact impulses of this step on the tool (positions and normals are the ones the solver
+      // used: collision detection runs before the solve, at the start-of-step pose).
+      Vec3 f_c = Vec3::Zero(), tau_c = Vec3::Zero();
+      const int manifolds = dispatcher.getNumManifolds();
+      for (int i = 0; i < manifolds; ++i) {
+        const btPersistentManifold* mf = dispatcher.getManifoldByIndexInternal(i);
+        const bool tool_is_a = mf->getBody0() == &body;
+        if (!tool_is_a && mf->getBody1() != &body) continue;
+        const double sign = tool_is_a ? 1.0 : -1.0;  // impulses act on A along +normalWorldOnB
+        for (int j = 0; j < mf->getNumContacts(); ++j) {
+          const btManifoldPoint& pt = mf->getContactPoint(j);
+          if (pt.getDistance() > mf->getContactProcessingThreshold()) continue;
+          const Vec3 impulse = sign * (eig(pt.m_normalWorldOnB) * pt.m_appliedImpulse +
+                                       eig(pt.m_lateralFrictionDir1) * pt.m_appliedImpulseLateral1 +
+                                       eig(pt.m_lateralFrictionDir2) * pt.m_appliedImpulseLateral2);
+          const Vec3 where = eig(tool_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+          const Vec3 f = impulse / h;
+          f_c += f;
+          tau_c += (where - p).cross(f);
+          if (pt.m_appliedImpulse != 0.0) points += 1.0;
+        }
+      }
+
+      // Momentum change over the step -> the d'Alembert (inertial) part of w_n.
+      Vec3 p1;
+      Mat3 R1;
+      object_pose(p1, R1);
+      const Vec3 v1 = eig(body.getLinearVelocity());
+      const Vec3 omega1 = eig(body.getAngularVelocity());
+      const Vec3 a = (v1 - v) / h;
+      const Vec3 w_b0 = R.transpose() * omega, w_b1 = R1.transpose() * omega1;
+      const Vec3 alpha = (w_b1 - w_b0) / h;
+
+      const Mat3 Rt = R.transpose();
+      w_contact.head<3>() += Rt * f_c;
+      w_contact.tail<3>() += Rt * tau_c;
+      w_non.head<3>() += m * (Rt * (g - a));
+      w_non.tail<3>() -= I * alpha + w_b0.cross(I * w_b0);
+      w_coupling.head<3>() += Rt * f_cp;
+      w_coupling.tail<3>() += tau_cp_obj;
+    }
+    const double inv = 1.0 / substeps;
+    rec.contact.row(k) = (w_contact * inv).transpose();
+    rec.noncontact.row(k) = (w_non * inv).transpose();
+    rec.coupling.row(k) = (w_coupling * inv).transpose();
+    rec.contact_points(k) = points * inv;
+    rec.times(k) = t0 + static_cast<double>(k + 1) / options.sample_rate;
+    Vec3 p;
+    Mat3 R;
+    object_pose(p, R);
+    rec.positions.row(k) = (p - R * com).transpose();
+    Quat q(R);
+    q.normalize();
+    if (q.w() < 0) q.coeffs() = -q.coeffs();
+    rec.orientations.row(k) << q.w(), q.x(), q.y(), q.z();
+  }
+  if (progress) progress->done = total_steps;
+
+  world.removeRigidBody(&body);
+  for (auto& b : bodies) world.removeRigidBody(b.get());
+  return rec;
+}
+
+}  // namespace taskwrench
