@@ -1,8 +1,6 @@
 #include <taskwrench/grasp_planner.hpp>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -123,6 +121,7 @@ std::vector<VectorX> effective_preshapes(const HandModel& hand, const PlanReques
 // point), so only the corners matter: per normal cluster we keep the two ends of a segment, or
 // the vertices of the points' hull in the contact plane (at most kMaxCorners).
 constexpr int kMaxCorners = 6;
+constexpr double kPatchMergeRadius = 1e-3;
 constexpr double kPatchAngle = 10.0 * M_PI / 180.0;
 
 LinkContacts patch_corners(const LinkContacts& in) {
@@ -237,6 +236,9 @@ class Grasper {
 
     ContactRequest cr;
     cr.max_distance = request_.contact_distance;
+    // A small merge radius keeps the ends of each contact patch; patch_corners then reduces the
+    // patch to its corners, which is exact for the UGWS (see there).
+    cr.merge_radius = kPatchMergeRadius;
     const std::vector<LinkContacts> per_shape = scene_.scene().contacts(cr);
     out.contacts.assign(hand_.links.size(), LinkContacts());
     for (std::size_t s = 0; s < per_shape.size(); ++s) {
@@ -592,8 +594,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
     std::optional<GraspWrenchSpace> gws;
     try {
       gws.emplace(r.contacts, gws_options);
-    } catch (const QhullError& e) {
-      if (std::getenv("TW_DEBUG_HULL")) std::fprintf(stderr, "%s\n", e.what());
+    } catch (const QhullError&) {
       ++me.rejected[static_cast<std::size_t>(Rejection::HullFailed)];
       me.hull += seconds_since(start);
       return;

@@ -30,3 +30,10 @@ gtest_discover_tests(taskwrench_collision_tests DISCOVERY_TIMEOUT 60)
 add_executable(taskwrench_sim_tests test_demonstration.cpp)
 target_link_libraries(taskwrench_sim_tests PRIVATE taskwrench::sim GTest::gtest_main)
 gtest_discover_tests(taskwrench_sim_tests DISCOVERY_TIMEOUT 60)
+
+# --- planner tests (auto-grasp, search): suites named Planner* ----------------------------------
+add_executable(taskwrench_planner_tests test_planner.cpp)
+target_link_libraries(taskwrench_planner_tests PRIVATE taskwrench::planner GTest::gtest_main)
+target_compile_definitions(taskwrench_planner_tests PRIVATE
+  TASKWRENCH_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(taskwrench_planner_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,188 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <taskwrench/errors.hpp>
+#include <taskwrench/grasp_planner.hpp>
+
+namespace taskwrench {
+namespace {
+
+const std::string kAssets = TASKWRENCH_ASSETS_DIR;
+
+// A closed cylinder of radius r and height h along z, centred, with a vertex at (r, 0, 0) and a
+// triangulation that is itself mirror-symmetric about z = 0 (the quads of the lower half are
+// split along one diagonal, those of the upper half along the mirrored one).
+TriangleMesh cylinder(double r, double h, int sides = 64, int rings = 21) {
+  Points v(sides * rings + 2, 3);
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < sides; ++j) {
+      const double a = 2 * M_PI * j / sides, z = -h / 2 + h * i / (rings - 1);
+      v.row(i * sides + j) << r * std::cos(a), r * std::sin(a), z;
+    }
+  const int bottom = sides * rings, top = bottom + 1;
+  v.row(bottom) << 0, 0, -h / 2;
+  v.row(top) << 0, 0, h / 2;
+  std::vector<Eigen::Vector3i> t;
+  for (int i = 0; i + 1 < rings; ++i)
+    for (int j = 0; j < sides; ++j) {
+      const int p = i * sides + j, q = i * sides + (j + 1) % sides;
+      if (2 * i + 1 < rings - 1) {
+        t.emplace_back(p, q, q + sides);
+        t.emplace_back(p, q + sides, p + sides);
+      } else {
+        t.emplace_back(p, q, p + sides);
+        t.emplace_back(q, q + sides, p + sides);
+      }
+    }
+  for (int j = 0; j < sides; ++j) {
+    t.emplace_back(bottom, (j + 1) % sides, j);
+    t.emplace_back(top, (rings - 1) * sides + j, (rings - 1) * sides + (j + 1) % sides);
+  }
+  Triangles tri(static_cast<Eigen::Index>(t.size()), 3);
+  for (std::size_t k = 0; k < t.size(); ++k) tri.row(static_cast<Eigen::Index>(k)) = t[k].transpose();
+  return TriangleMesh::make(v, tri);
+}
+
+struct Barrett {
+  HandModel hand = load_hand(kAssets + "/hands/barrett_bh8_280.urdf");
+  VectorX preshape(double spread, double thumb) const {
+    VectorX q = VectorX::Zero(hand.n_dofs());
+    q[hand.dof_index("f1_spread_joint")] = spread;
+    q[hand.dof_index("f3_prox_joint")] = thumb;
+    return q;
+  }
+};
+
+TEST(Planner, AutoGraspOnACentredCylinderIsSymmetric) {
+  const Barrett b;
+  const TriangleMesh mesh = cylinder(0.02, 0.2);
+  const PlanningObject object = make_planning_object(mesh, unconstrained_thumb_regions(mesh));
+  PlanRequest request;
+  request.ks = {1.0};
+  request.preshapes = {b.preshape(0.0, 0.3)};
+  GraspCandidate c;
+  c.vertex = 10 * 64;  // ring 10 is z = 0; column 0 is angle 0: the vertex (r, 0, 0)
+  ASSERT_TRUE(mesh.vertices.row(c.vertex).isApprox(Eigen::RowVector3d(0.02, 0, 0)));
+  c.direction = Vec3::UnitY();
+  const AutoGrasp g = auto_grasp(b.hand, object, request, c);
+  ASSERT_EQ(g.rejection, Rejection::None);
+  // F1 and F2 close identically: the grasp is mirror-symmetric about the plane z = 0, which holds
+  // the thumb contact and is the thumb's bending plane.
+  EXPECT_NEAR(g.dofs[b.hand.dof_index("f1_prox_joint")], g.dofs[b.hand.dof_index("f2_prox_joint")],
+              1e-6);
+  auto points_of = [&](const std::string& link) {
+    const LinkContacts& lc = g.contacts[static_cast<std::size_t>(b.hand.link_index(link))];
+    EXPECT_FALSE(lc.empty()) << link;
+    for (Eigen::Index i = 0; i < lc.size(); ++i) {
+      // On the surface, normals pointing in (radially, on the side of the cylinder).
+      const Vec3 p = lc.points.row(i).transpose(), n = lc.normals.row(i).transpose();
+      EXPECT_NEAR(std::hypot(p.x(), p.y()), 0.02, 5e-4);
+      EXPECT_LT(n.dot(Vec3(p.x(), p.y(), 0).normalized()), -0.99);
+    }
+    return Points(lc.points);
+  };
+  const Points f1 = points_of("f1_dist_link");
+  Points f2 = points_of("f2_dist_link");
+  points_of("f3_dist_link");
+  // The distal boxes are 18 mm wide and centred on their fingers at palm x = +-25 mm, which the
+  // thumb frame maps onto the cylinder's axis: each finger's contacts lie on its own mirrored
+  // footprint. (Within a flat face-on-facet patch Bullet's per-triangle points are arbitrary, so
+  // points are compared with the footprints, not with each other.)
+  const double slack = 1e-3;
+  for (Eigen::Index i = 0; i < f1.rows(); ++i) {
+    EXPECT_GE(-f1(i, 2), 0.016 - slack);
+    EXPECT_LE(-f1(i, 2), 0.034 + slack);
+  }
+  for (Eigen::Index i = 0; i < f2.rows(); ++i) {
+    EXPECT_GE(f2(i, 2), 0.016 - slack);
+    EXPECT_LE(f2(i, 2), 0.034 + slack);
+  }
+  // Both fingers touch the same line of the cylinder (mirrored across z = 0).
+  const Eigen::RowVector2d xy1 = f1.leftCols<2>().colwise().mean(), xy2 = f2.leftCols<2>().colwise().mean();
+  EXPECT_LT((xy1 - xy2).norm(), 1e-3);
+}
+
+TEST(Planner, ResultsDoNotDependOnTheThreadCount) {
+  const Barrett b;
+  const TriangleMesh mesh = load_mesh(kAssets + "/objects/pencil.ply");
+  const PlanningObject object =
+      make_planning_object(mesh, load_thumb_regions(mesh, kAssets + "/objects/pencil.regions.json"));
+  Wrenches w(300, 6);
+  for (int i = 0; i < 300; ++i) {
+    const Vec3 f(0.1 * std::sin(i), 0.4 + 0.2 * std::cos(3 * i), 1.0 + 0.5 * std::sin(7 * i));
+    const Vec3 r = Vec3(0, 0, -0.0875) - object.center();
+    w.row(i) << f.transpose(), r.cross(f).transpose();
+  }
+  const Disturbances task(w);
+  PlanRequest request;
+  request.ks = {2.0, 4.0};
+  request.site_spacing = 0.03;
+  request.pitches = {-0.2, 0.0, 0.2};
+  request.preshapes = {b.preshape(0.0, 0.3), b.preshape(0.8, 0.5)};
+  request.top = 0;
+  request.max_candidates = 250;
+  request.seed = 3;
+  request.threads = 1;
+  const PlanResult one = plan_grasps(b.hand, object, task, request);
+  request.threads = 2;
+  const PlanResult two = plan_grasps(b.hand, object, task, request);
+  ASSERT_GT(one.valid, 0u);
+  ASSERT_EQ(one.grasps.size(), two.grasps.size());
+  EXPECT_EQ(one.rejected, two.rejected);
+  for (std::size_t i = 0; i < one.grasps.size(); ++i) {
+    EXPECT_EQ(one.grasps[i].candidate_index, two.grasps[i].candidate_index);
+    EXPECT_EQ(one.grasps[i].score, two.grasps[i].score);
+    EXPECT_TRUE(one.grasps[i].joints == two.grasps[i].joints);
+  }
+  // Ranked best first by the objective (Q at ks[0]), ties by candidate order.
+  for (std::size_t i = 1; i < one.grasps.size(); ++i)
+    EXPECT_GE(one.grasps[i - 1].score, one.grasps[i].score);
+  std::size_t accounted = one.valid;
+  for (std::size_t n : one.rejected) accounted += n;
+  EXPECT_EQ(accounted, one.candidates);
+}
+
+TEST(Planner, CandidatesThinSitesAndSubsetsRepeat) {
+  const TriangleMesh mesh = cylinder(0.02, 0.2);
+  const PlanningObject object = make_planning_object(mesh, unconstrained_thumb_regions(mesh));
+  PlanRequest request;
+  request.ks = {1.0};
+  request.site_spacing = 0.05;
+  request.pitches = {0.0, 0.3};
+  const auto all = enumerate_candidates(object, request);
+  // Sites: one per occupied 5 cm cell; each with 6 directions x 2 pitches x 1 preshape.
+  EXPECT_EQ(all.size() % 12, 0u);
+  EXPECT_LT(all.size() / 12, mesh.vertices.rows() / 10);
+  request.max_candidates = 20;
+  request.seed = 7;
+  const auto a = enumerate_candidates(object, request), b = enumerate_candidates(object, request);
+  ASSERT_EQ(a.size(), 20u);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].vertex, b[i].vertex);
+  request.seed = 8;
+  const auto c = enumerate_candidates(object, request);
+  bool differs = false;
+  for (std::size_t i = 0; i < a.size(); ++i) differs = differs || a[i].vertex != c[i].vertex || a[i].pitch != c[i].pitch;
+  EXPECT_TRUE(differs);
+}
+
+TEST(Planner, BadRequestsAreRefused) {
+  const Barrett b;
+  const TriangleMesh mesh = cylinder(0.02, 0.2, 16, 5);
+  const PlanningObject object = make_planning_object(mesh, unconstrained_thumb_regions(mesh));
+  const Disturbances task(Wrenches::Ones(3, 6));
+  PlanRequest r;
+  r.ks = {0.0};
+  EXPECT_THROW(plan_grasps(b.hand, object, task, r), InvalidArgument);
+  r.ks = {1.0};
+  r.grasp_type = "pinch";
+  EXPECT_THROW(plan_grasps(b.hand, object, task, r), InvalidArgument);
+  r.grasp_type = "";
+  r.preshapes = {VectorX::Zero(2)};
+  EXPECT_THROW(plan_grasps(b.hand, object, task, r), InvalidArgument);
+  r.preshapes = {};
+  r.site_spacing = -1.0;
+  EXPECT_THROW(plan_grasps(b.hand, object, task, r), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace taskwrench
