@@ -13,10 +13,10 @@ from collections.abc import Sequence
 
 from taskwrench import __version__
 from taskwrench._core import TaskwrenchError
-from taskwrench.cli import demo, quality, twc
+from taskwrench.cli import demo, quality, record, twc
 
 # Subcommand modules, in the order `taskwrench --help` lists them.
-SUBCOMMANDS = [quality, demo, twc]
+SUBCOMMANDS = [quality, demo, twc, record]
 
 
 def build_parser() -> argparse.ArgumentParser:
