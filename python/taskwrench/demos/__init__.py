@@ -33,7 +33,7 @@ import numpy as np
 from taskwrench import __version__
 from taskwrench.demos.recorder import SOURCE, Recording, record_trajectory
 from taskwrench.demos.tasks import TASKS, Task, resolve_task
-from taskwrench.demos.tools import TOOLS, MassProperties, Tool, load_tool, mass_properties, read_ply
+from taskwrench.demos.tools import TOOLS, Tool, load_tool
 from taskwrench.demos.trajectory import POSE_COLUMNS, Trajectory, load_pose_csv
 from taskwrench.twc import TaskWrenchCluster, concatenate
 
@@ -42,7 +42,6 @@ __all__ = [
     "SOURCE",
     "TASKS",
     "TOOLS",
-    "MassProperties",
     "Recording",
     "Task",
     "Tool",
@@ -50,8 +49,6 @@ __all__ = [
     "generate",
     "load_pose_csv",
     "load_tool",
-    "mass_properties",
-    "read_ply",
     "record",
     "record_trajectory",
     "resolve_task",

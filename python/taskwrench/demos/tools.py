@@ -10,96 +10,13 @@ section of the tool), or primitives of the same size where the mesh is a box.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
 from taskwrench import _core
 from taskwrench.assets import asset_path
 
-__all__ = ["TOOLS", "MassProperties", "Tool", "load_tool", "mass_properties", "read_ply"]
-
-
-def read_ply(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
-    """Vertices (V, 3) float and triangles (T, 3) int of an ASCII PLY (the assets' format).
-
-    Raises
-    ------
-    ValueError
-        Missing file, binary PLY, or faces that are not triangles.
-    """
-    p = Path(path)
-    if not p.is_file():
-        raise ValueError(f"path: expected a PLY file, got no such file {p}")
-    lines = p.read_text().splitlines()
-    if not lines or lines[0].strip() != "ply":
-        raise ValueError(f"path: expected a PLY file, got {p} without the 'ply' magic line")
-    n_vertex = n_face = 0
-    end = None
-    for i, line in enumerate(lines):
-        words = line.split()
-        if words[:2] == ["format", "binary_little_endian"] or words[:2] == ["format",
-                                                                             "binary_big_endian"]:
-            raise ValueError(f"path: expected an ASCII PLY, got binary {p}")
-        if words[:2] == ["element", "vertex"]:
-            n_vertex = int(words[2])
-        elif words[:2] == ["element", "face"]:
-            n_face = int(words[2])
-        elif words == ["end_header"]:
-            end = i + 1
-            break
-    if end is None:
-        raise ValueError(f"path: {p} has no end_header")
-    v = np.array([[float(x) for x in lines[end + i].split()[:3]] for i in range(n_vertex)])
-    faces = [lines[end + n_vertex + i].split() for i in range(n_face)]
-    if any(f[0] != "3" for f in faces):
-        raise ValueError(f"path: expected triangles only in {p}")
-    t = np.array([[int(x) for x in f[1:4]] for f in faces], dtype=np.int64)
-    return v, t
-
-
-@dataclass(frozen=True)
-class MassProperties:
-    """Mass properties of a uniform solid.
-
-    Attributes
-    ----------
-    mass : float, kg
-    center_of_mass : (3,) float, m
-    inertia : (3, 3) float, kg m^2 about the COM, mesh axes
-    volume : float, m^3
-    """
-
-    mass: float
-    center_of_mass: np.ndarray
-    inertia: np.ndarray
-    volume: float
-
-
-def mass_properties(vertices: np.ndarray, triangles: np.ndarray, density: float) -> MassProperties:
-    """Mass, COM and inertia of the solid a closed, outward-wound triangle mesh bounds.
-
-    Exact integrals over the signed tetrahedra (origin, a, b, c); the same quantities as the C++
-    ``mass_properties`` (mass_properties.hpp), which the Python package does not bind yet.
-    """
-    if not (np.isfinite(density) and density > 0):
-        raise ValueError(f"density: expected a number > 0 (kg/m^3), got {density!r}")
-    a, b, c = (vertices[triangles[:, k]] for k in range(3))
-    det = np.einsum("ij,ij->i", a, np.cross(b, c))  # 6 x signed tetrahedron volume
-    volume = det.sum() / 6.0
-    if not volume > 0:
-        raise ValueError(f"triangles: expected a closed outward-wound mesh, got volume {volume}")
-    com = (det[:, None] * (a + b + c)).sum(0) / 24.0 / volume
-    # Second moments of each tetrahedron about the origin: int x_i x_j dV =
-    # det / 120 * (sum_k v_k,i v_k,j + (sum_k v_k,i)(sum_k v_k,j)).
-    s = a + b + c
-    second = (np.einsum("n,ni,nj->ij", det, a, a) + np.einsum("n,ni,nj->ij", det, b, b)
-              + np.einsum("n,ni,nj->ij", det, c, c) + np.einsum("n,ni,nj->ij", det, s, s)) / 120.0
-    second *= density
-    mass = density * volume
-    second_com = second - mass * np.outer(com, com)
-    inertia = np.trace(second_com) * np.eye(3) - second_com
-    return MassProperties(float(mass), com, 0.5 * (inertia + inertia.T), float(volume))
+__all__ = ["TOOLS", "Tool", "load_tool"]
 
 
 @dataclass
@@ -111,7 +28,8 @@ class Tool:
     name : str
     model : taskwrench._core.ToolModel
         Collision parts and mass properties in the object frame.
-    mass_properties : MassProperties
+    mass_properties : taskwrench._core.MassProperties
+        From the C++ core (exact polyhedral integrals of the mesh at ``density``).
     density : float, kg/m^3
     mesh : str
         The bundled mesh it was made from.
@@ -119,7 +37,7 @@ class Tool:
 
     name: str
     model: _core.ToolModel
-    mass_properties: MassProperties
+    mass_properties: _core.MassProperties
     density: float
     mesh: str
     notes: dict = field(default_factory=dict)
@@ -212,7 +130,8 @@ def load_tool(name: str) -> Tool:
     if name not in TOOLS:
         raise ValueError(f"tool: expected one of {', '.join(sorted(TOOLS))}, got {name!r}")
     mesh, density, friction, parts = TOOLS[name]
-    v, t = read_ply(asset_path("objects", mesh))
-    mp = mass_properties(v, t, density)
+    loaded = _core.load_mesh(str(asset_path("objects", mesh)))
+    v = np.asarray(loaded.vertices)
+    mp = _core.mass_properties(loaded, density)
     model = _core.ToolModel(parts(v), mp.mass, mp.center_of_mass, mp.inertia, friction)
     return Tool(name, model, mp, density, mesh)
