@@ -12,8 +12,10 @@ pybind11_add_module(_core MODULE
   bind_model.cpp
   bind_planner.cpp
   bind_sim.cpp
+  bind_execution.cpp
 )
 target_link_libraries(_core PRIVATE taskwrench::core taskwrench::planner)
 target_link_libraries(_core PRIVATE taskwrench::sim)  # bind_sim.cpp: demonstrations
+target_link_libraries(_core PRIVATE taskwrench::execution)  # bind_execution.cpp: Table 1 in simulation
 target_compile_definitions(_core PRIVATE TASKWRENCH_VERSION="${PROJECT_VERSION}")
 install(TARGETS _core LIBRARY DESTINATION taskwrench)

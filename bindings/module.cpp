@@ -41,4 +41,5 @@ PYBIND11_MODULE(_core, m) {
   bind_model(m);
   bind_planner(m);
   bind_sim(m);
+  bind_execution(m);
 }

@@ -89,3 +89,14 @@ target_include_directories(taskwrench_sim
 target_link_libraries(taskwrench_sim PUBLIC taskwrench::core PRIVATE taskwrench::bullet)
 target_compile_options(taskwrench_sim PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+
+# --- execution: the planned grasp executed in Bullet dynamics under a disturbance sequence -----
+# (issue 5 section 2, the Table 1 analogue). Bullet stays PRIVATE: execution.hpp speaks Eigen only.
+add_library(taskwrench_execution src/execution.cpp)
+add_library(taskwrench::execution ALIAS taskwrench_execution)
+target_include_directories(taskwrench_execution
+  PUBLIC  "${CMAKE_CURRENT_SOURCE_DIR}/include"
+  PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+target_link_libraries(taskwrench_execution PUBLIC taskwrench::planner PRIVATE taskwrench::bullet)
+target_compile_options(taskwrench_execution PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)

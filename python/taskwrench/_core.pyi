@@ -823,9 +823,21 @@ def _evaluate_grasps(contact_sets: collections.abc.Sequence[Contacts], disturban
     """
     Native batch evaluation behind taskwrench.evaluate_grasps (see its docstring).
     """
+def _execute_grasp(hand: HandModel, object: PlanningObject, wrist: typing.Any, joints: typing.Any, disturbances: typing.Any, request: dict, perturbation: typing.Any = None) -> dict:
+    """
+    Native single execution behind taskwrench.validation.execute_grasp (see there).
+    """
+def _joint_torque_limits(hand: HandModel, fingertip_force: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    Torque limit (N m) of every joint: fingertip_force x the joint's lever to its fingertip.
+    """
 def _plan(hand: HandModel, object: PlanningObject, disturbances: typing.Any, request: dict, candidates: typing.Any = None, on_progress: typing.Any = None) -> _PlanResult:
     """
     Native search behind taskwrench.planning.plan (see there).
+    """
+def _run_trials(hand: HandModel, object: PlanningObject, wrists: typing.Any, joints: typing.Any, disturbances: typing.Any, request: dict, trials: dict, on_progress: typing.Any = None) -> list:
+    """
+    Native seeded trials behind taskwrench.validation.validate (see there).
     """
 def default_torque_scale(contacts: Contacts, center: typing.Any = (0.0, 0.0, 0.0)) -> float:
     """

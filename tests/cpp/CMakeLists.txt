@@ -37,3 +37,10 @@ target_link_libraries(taskwrench_planner_tests PRIVATE taskwrench::planner GTest
 target_compile_definitions(taskwrench_planner_tests PRIVATE
   TASKWRENCH_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(taskwrench_planner_tests DISCOVERY_TIMEOUT 60)
+
+# --- execution tests (grasps executed in Bullet dynamics): suites named Exec* -----------------
+add_executable(taskwrench_execution_tests test_execution.cpp)
+target_link_libraries(taskwrench_execution_tests PRIVATE taskwrench::execution GTest::gtest_main)
+target_compile_definitions(taskwrench_execution_tests PRIVATE
+  TASKWRENCH_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+gtest_discover_tests(taskwrench_execution_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,190 @@
+// Simulated task execution (the Table 1 analogue of paper sec. 3.2, issue 5 section 2): the hand
+// executes a planned grasp in Bullet dynamics and a disturbance sequence is applied to the object.
+//
+// The scene, per run (one fresh Bullet world per call, so runs are deterministic and independent):
+// - World frame = the object's NOMINAL frame (the frame its mesh, the grasp and the disturbances
+//   are written in). Gravity is given in that frame (ExecutionRequest::gravity), so a caller
+//   chooses how the task holds the tool.
+// - The hand is one btMultiBody with a FIXED base: the root link (the wrist) sits at grasp.wrist
+//   and never moves (the arm holds it). Reduced coordinates, not btHingeConstraints between
+//   rigid bodies: finger links weigh tens of grams and squeeze an object of up to a kilogram, and
+//   maximal-coordinate hinges let such chains drift apart under load (mass ratios), while a
+//   Featherstone chain cannot separate at its joints. It is also how pyBullet runs URDF robots.
+//   Links joined by fixed joints are merged into one body. Collision shapes are the URDF
+//   primitives. Link masses: ExecutionRequest::link_density times the shapes' volume (COM and
+//   inertia from the shapes' bounding box), self-collision off.
+// - Every moving joint has a velocity motor (btMultiBodyJointMotor) whose impulse is clamped to
+//   torque_limit * h, so a joint that closes a finger (closing rate != 0, and its mimics, at
+//   multiplier x the leader's speed) moves "closed further" at closing_speed until contact stalls
+//   it and then squeezes with exactly its torque limit. Mimic couplings are not enforced as
+//   constraints: once the proximal link stalls the distal joint closes on alone, which is the
+//   Barrett clutch (TorqueSwitch) breaking away. The Barrett's joints are worm-driven and do not
+//   backdrive, so by default (backdrivable = false) a closing joint cannot reopen past the most
+//   closed value it has reached (a ratchet on its limit constraint) and the spread is locked at
+//   the grasp value: the squeeze is capped by the torque limit, the holding is not (the contact
+//   forces needed to resist a disturbance can then exceed the preload, as on the real hand, and
+//   slip comes from friction running out). With backdrivable = true the motors also resist
+//   opening with at most their torque limit (a finger yields beyond 20 N) and the spread is a
+//   torque-limited position servo; with two fingers opposing one equal thumb, such a hand pushes
+//   a precision-held object towards the thumb.
+//   Torque limit of a joint = fingertip_force * lever, lever = distance from the joint axis to
+//   the origin of its finger's tip link with every joint at 0 (the straight finger, the longest
+//   lever). For the Barrett BH8-280 and 20 N (FACTS.md: ~2 kg per finger): proximal 20 N x
+//   (0.070 + 0.050) m = 2.4 N m, distal 20 N x 0.050 m = 1.0 N m, spread 20 N x 0.050 m = 1.0 N m
+//   -- the URDF's own effort limits. The limits used are recorded in the result.
+// - The object is one rigid body: the convex hull of its mesh vertices (btConvexHullShape, reduced
+//   to the hull's vertices), with the PlanningObject's mass, COM and inertia (body frame = COM and
+//   principal axes). A convex hull is exact for convex tools (pencil, cylinders, handles) and
+//   fills concavities otherwise (a hammer's head-handle corner, a mouse's underside): good enough
+//   for grasps on convex regions, which is where the thumb regions put them; documented limit.
+//
+// The protocol, at a fixed internal step h (default 0.5 ms):
+// 1. Closing (close_time): the object sits at the grasp pose composed with the trial's
+//    perturbation and is held still (static, as on a table: no gravity); the fingers start
+//    `preopen` rad more open than the grasp and close onto it until they stall.
+// 2. Holding (settle_time): the object becomes dynamic, under gravity ("lifted"): the grasp
+//    alone holds it. The pose at the end is the reference; the drift during this phase must stay
+//    within the slip thresholds (else failure "settle": the object fell or slid out).
+// 3. Disturbance: sample k of the sequence (object frame, about the COM) is applied during
+//    [k/rate, (k+1)/rate) (zero-order hold) as an external force at the COM and torque, rotated
+//    into the world with the object's current orientation every step. Success = the object's
+//    pose relative to the (fixed) palm stays within slip_distance of the reference position (of
+//    the COM) and slip_angle of the reference orientation for the whole sequence.
+//    Gravity: when disturbances_include_gravity is false (default) the samples must NOT contain
+//    the object's weight; the world keeps applying gravity. When true (e.g. a recorded TWC, eq. 7
+//    w = w_c + w_n, whose gravity is in the object frame as demonstrated), the world's gravity on
+//    the object is switched off for phase 3, so the weight is applied once, as recorded.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <taskwrench/batch.hpp>
+#include <taskwrench/grasp_planner.hpp>
+#include <taskwrench/hand_model.hpp>
+#include <taskwrench/types.hpp>
+#include <vector>
+
+namespace taskwrench {
+
+/// A grasp to execute: the root link pose in the object frame and the value of EVERY joint
+/// (HandModel::joints order, as GraspResult::joints and AutoGrasp::joints hold them).
+struct ExecutionGrasp {
+  Eigen::Isometry3d wrist = Eigen::Isometry3d::Identity();
+  VectorX joints;
+};
+
+/// Every knob of one execution. Defaults follow the paper (mu = 1, 100 Hz) and FACTS.md (20 N).
+struct ExecutionRequest {
+  /// m/s^2, in the object's nominal frame (= the world). Finite.
+  Vec3 gravity{0.0, 0.0, -9.80665};
+  /// True: the samples contain the object's weight (and inertia), so world gravity on the object
+  /// is switched off during the disturbance phase. False: samples without gravity.
+  bool disturbances_include_gravity = false;
+  double sample_rate = 100.0;    ///< Hz of the disturbance sequence, > 0
+  double internal_step = 5e-4;   ///< s, Bullet's fixed step (2 kHz), > 0
+  int solver_iterations = 60;    ///< sequential-impulse iterations, >= 1
+  double friction = 1.0;         ///< Coulomb mu between hand and object (paper: 1), > 0
+  double fingertip_force = 20.0; ///< N: sets every joint's torque limit (see the header), > 0
+  double closing_speed = 1.0;    ///< rad/s (m/s for prismatic) of the closing motors, > 0
+  double preopen = 0.05;         ///< rad the closing joints start more open than the grasp, >= 0
+  double close_time = 0.25;      ///< s of phase 1, >= 0
+  double settle_time = 0.5;      ///< s of phase 2, > 0
+  double slip_distance = 0.01;   ///< m: the position threshold (default 10 mm), > 0
+  double slip_angle = 0.17453292519943295;  ///< rad: the orientation threshold (10 deg), > 0
+  /// kg/m^3 of the object; 0 keeps the PlanningObject's own mass (its density at construction).
+  double object_density = 0.0;
+  double link_density = 2700.0;  ///< kg/m^3 of the hand links (aluminium), > 0
+  double object_margin = 3e-4;   ///< m: Bullet margin of the object hull (grows it by this), >= 0
+  /// False (default): the joints are not backdrivable, like the Barrett's worm gears: a finger
+  /// squeezes with its torque limit but does not reopen, and the spread is locked. True: every
+  /// joint is a symmetric torque-limited servo (it yields once the load exceeds its limit).
+  bool backdrivable = false;
+  /// Stop at the first threshold crossing (max slip then reads the value at failure).
+  bool stop_at_failure = true;
+};
+
+/// A perturbation of one trial: where the object actually sits relative to the planned pose, and
+/// how far friction differs.
+struct Perturbation {
+  Vec3 translation = Vec3::Zero();  ///< m, COM offset, object nominal frame
+  Vec3 rotation = Vec3::Zero();     ///< rotation vector (rad) about the COM, nominal frame
+  double friction_scale = 1.0;      ///< mu used = request.friction * friction_scale, > 0
+};
+
+/// The outcome of one execution.
+struct ExecutionResult {
+  bool success = false;
+  /// "" on success; "settle" (lost while held against gravity) or "disturbance".
+  std::string failure;
+  /// s since the start of the failing phase at the first threshold crossing; NaN on success.
+  double failure_time = 0.0;
+  /// Largest slip during the disturbance phase: COM distance (m) and rotation angle (rad)
+  /// relative to the reference (the end of the holding phase), palm frame.
+  double max_slip_distance = 0.0, max_slip_angle = 0.0;
+  /// Drift during the holding phase (m, rad), from the pose the fingers closed on.
+  double settle_slip_distance = 0.0, settle_slip_angle = 0.0;
+  double slip_distance_threshold = 0.0, slip_angle_threshold = 0.0;  ///< m, rad, as used
+  /// (K, 2) slip distance (m) and angle (rad) at the end of each disturbance sample (rows up to
+  /// the failure when stop_at_failure).
+  MatrixXr slip_trace;
+  Perturbation perturbation;  ///< as applied
+  double friction = 0.0;      ///< mu as used
+  std::uint64_t seed = 0;     ///< the trial's seed (0 for a direct execute_grasp call)
+  VectorX torque_limits;      ///< (n_joints,) N m (N for prismatic) per joint; 0 if fixed
+  double fingertip_force = 0.0;
+  double object_mass = 0.0;   ///< kg, as simulated
+  double internal_step = 0.0; ///< s
+  double sequence_duration = 0.0;  ///< s of disturbances (K / sample_rate)
+};
+
+/// Torque limit of every joint (n_joints,): fingertip_force times the lever of the joint (the
+/// header comment gives the rule). Joints outside every finger get 0 lever, hence a limit of
+/// fingertip_force * 0.05 m as a floor, so no moving joint is left without a servo.
+VectorX joint_torque_limits(const HandModel& hand, double fingertip_force);
+
+/// One run of the protocol (see the header comment). `disturbances`: (K >= 1, 6), N and N m,
+/// object frame, about the COM. Deterministic: the same inputs give the same result bit for bit.
+/// Throws InvalidArgument naming the argument for: grasp.joints of the wrong size or not finite,
+/// a non-finite or non-rigid wrist, an empty or non-finite disturbance sequence, non-positive
+/// rates, thresholds, steps or friction, a bad perturbation. `progress` (optional) may cancel
+/// (taskwrench::Cancelled).
+ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& object,
+                              const ExecutionGrasp& grasp,
+                              const Eigen::Ref<const Wrenches>& disturbances,
+                              const ExecutionRequest& request = {},
+                              const Perturbation& perturbation = {},
+                              Progress* progress = nullptr);
+
+/// Seeded trials.
+struct TrialRequest {
+  int trials = 10;                  ///< per grasp, >= 1
+  std::uint64_t seed = 0;
+  double pose_jitter = 0.003;       ///< m: translation uniform in a ball of this radius, >= 0
+  double angle_jitter = 0.05235987755982988;  ///< rad (3 deg): rotation angle uniform in
+                                              ///< [0, this] about a uniform axis, >= 0
+  double friction_jitter = 0.2;     ///< friction scale uniform in [1 - j, 1 + j], 0 <= j < 1
+  int threads = 0;                  ///< 0: one per hardware thread
+};
+
+/// The perturbation of trial `trial` for `seed` (a splitmix64 stream of its own per trial, so
+/// the same trial gets the same perturbation for every grasp: common random numbers make grasps
+/// comparable) and that trial's seed.
+Perturbation trial_perturbation(const TrialRequest& request, int trial, std::uint64_t* trial_seed);
+
+/// The trials of one grasp.
+struct TrialsResult {
+  std::vector<ExecutionResult> trials;
+  double success_rate = 0.0;  ///< successes / trials
+  std::uint64_t seed = 0;
+};
+
+/// Every grasp x every trial (work over threads, one Bullet world per run; results do not depend
+/// on the thread count). `progress->done` counts finished runs (of grasps * trials).
+std::vector<TrialsResult> run_trials(const HandModel& hand, const PlanningObject& object,
+                                     const std::vector<ExecutionGrasp>& grasps,
+                                     const Eigen::Ref<const Wrenches>& disturbances,
+                                     const ExecutionRequest& request,
+                                     const TrialRequest& trials, Progress* progress = nullptr);
+
+}  // namespace taskwrench

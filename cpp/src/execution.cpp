@@ -1,0 +1,741 @@
+// Simulated grasp execution: one fresh btMultiBodyDynamicsWorld per run holding the hand (a
+// fixed-base btMultiBody with torque-limited joint motors) and the object (a convex-hull rigid
+// body), stepped at a fixed rate through closing, holding and the disturbance sequence.
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <taskwrench/errors.hpp>
+#include <taskwrench/execution.hpp>
+
+#include "check.hpp"
+#include "parallel.hpp"
+
+namespace taskwrench {
+namespace {
+
+using detail::fail;
+using Mat3 = Eigen::Matrix3d;
+using Quat = Eigen::Quaterniond;
+using Iso = Eigen::Isometry3d;
+
+btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+Vec3 eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+btQuaternion bt(const Quat& q) { return {q.x(), q.y(), q.z(), q.w()}; }
+btTransform bt(const Iso& T) {
+  Quat q(T.rotation());
+  return btTransform(bt(q.normalized()), bt(Vec3(T.translation())));
+}
+Mat3 eig(const btMatrix3x3& m) {
+  Mat3 out;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out(r, c) = m[r][c];
+  return out;
+}
+
+Mat3 exp_map(const Vec3& w) {
+  const double a = w.norm();
+  if (a < 1e-15) return Mat3::Identity();
+  return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
+}
+
+// --------------------------------------------------------------------------- checks
+void check_request(const ExecutionRequest& r) {
+  if (!r.gravity.allFinite()) fail("request.gravity: expected finite values, got NaN or inf");
+  detail::require_positive(r.sample_rate, "request.sample_rate");
+  detail::require_positive(r.internal_step, "request.internal_step");
+  if (r.internal_step * r.sample_rate > 1.0 + 1e-12)
+    fail("request.internal_step: expected at most one sample period (", 1.0 / r.sample_rate,
+         " s), got ", r.internal_step);
+  if (r.solver_iterations < 1)
+    fail("request.solver_iterations: expected >= 1, got ", r.solver_iterations);
+  detail::require_positive(r.friction, "request.friction");
+  detail::require_positive(r.fingertip_force, "request.fingertip_force");
+  detail::require_positive(r.closing_speed, "request.closing_speed");
+  auto nonneg = [](double v, const char* name) {
+    if (!(std::isfinite(v) && v >= 0.0)) fail(name, ": expected a finite value >= 0, got ", v);
+  };
+  nonneg(r.preopen, "request.preopen");
+  nonneg(r.close_time, "request.close_time");
+  detail::require_positive(r.settle_time, "request.settle_time");
+  detail::require_positive(r.slip_distance, "request.slip_distance");
+  detail::require_positive(r.slip_angle, "request.slip_angle");
+  nonneg(r.object_density, "request.object_density");
+  detail::require_positive(r.link_density, "request.link_density");
+  nonneg(r.object_margin, "request.object_margin");
+}
+
+void check_grasp(const HandModel& hand, const ExecutionGrasp& g, const std::string& name) {
+  const auto n = static_cast<Eigen::Index>(hand.joints.size());
+  if (g.joints.size() != n)
+    fail(name, ".joints: expected ", n, " values (every joint of hand '", hand.name,
+         "', in HandModel::joints order), got ", g.joints.size());
+  detail::require_finite(g.joints, (name + ".joints").c_str());
+  const Eigen::Matrix4d m = g.wrist.matrix();
+  if (!m.allFinite()) fail(name, ".wrist: expected a finite 4x4 pose, got NaN or inf");
+  const Mat3 R = g.wrist.rotation();
+  const double err = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
+  if (err > 1e-6 || R.determinant() < 0)
+    fail(name, ".wrist: expected a rigid transform (orthonormal rotation, det +1), got "
+               "|R^T R - I| = ", err, ", det = ", R.determinant());
+  if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9)
+    fail(name, ".wrist: expected a last row of (0, 0, 0, 1), got ", m.row(3));
+}
+
+void check_disturbances(const Eigen::Ref<const Wrenches>& w) {
+  if (w.rows() < 1) fail("disturbances: expected at least one (6,) wrench sample, got 0 rows");
+  detail::require_finite(w, "disturbances");
+}
+
+void check_perturbation(const Perturbation& p) {
+  if (!p.translation.allFinite())
+    fail("perturbation.translation: expected finite values, got NaN or inf");
+  if (!p.rotation.allFinite())
+    fail("perturbation.rotation: expected finite values, got NaN or inf");
+  detail::require_positive(p.friction_scale, "perturbation.friction_scale");
+}
+
+// --------------------------------------------------------------------------- the hand
+// How fast each joint closes relative to the others: the fingers' closing rates for actuated
+// joints, multiplier x the leader's rate for mimic joints (the Barrett distal closes at 1/3 of the
+// proximal, as the coupling says, until the proximal stalls and it goes on alone: the clutch).
+// 0 for joints that only hold (the spread) and fixed joints.
+std::vector<double> closing_rates(const HandModel& hand) {
+  VectorX rate = VectorX::Zero(hand.n_dofs());
+  for (const Finger& f : hand.fingers)
+    if (f.closing.size() == rate.size()) rate += f.closing;
+  std::vector<double> out(hand.joints.size(), 0.0);
+  for (std::size_t j = 0; j < hand.joints.size(); ++j) {
+    const Joint& jt = hand.joints[j];
+    if (jt.type == JointType::Fixed) continue;
+    if (jt.dof >= 0) {
+      out[j] = rate[jt.dof];
+    } else if (jt.mimic_joint >= 0) {
+      const Joint& leader = hand.joints[static_cast<std::size_t>(jt.mimic_joint)];
+      if (leader.dof >= 0) out[j] = jt.multiplier * rate[leader.dof];
+    }
+  }
+  return out;
+}
+
+// A moving body of the multibody: one non-fixed joint's child link plus every link hanging off it
+// by fixed joints. Index -1 is the base (the root link and its fixed children).
+struct BodyShape {
+  ShapeType type;
+  Iso pose;  // in the body's LINK frame
+  Vec3 size;
+  const Points* points;
+};
+struct BodyPlan {
+  int joint = -1;        // the hand joint this body moves on (-1 for the base)
+  int parent = -1;       // parent body (-1 = base)
+  Iso joint_in_parent = Iso::Identity();  // joint frame (child link frame at q = 0) in parent link
+  std::vector<BodyShape> shapes;
+  Vec3 com = Vec3::Zero();      // in the body's link frame
+  double mass = 0.0;
+  Vec3 inertia = Vec3::Zero();  // diagonal, about com, link axes
+};
+
+struct HandPlan {
+  BodyPlan base;
+  std::vector<BodyPlan> bodies;
+  std::vector<int> body_of_link;  // -1 = base
+  std::vector<Iso> link_in_body;
+};
+
+HandPlan plan_hand(const HandModel& hand, double density) {
+  HandPlan plan;
+  const std::size_t n = hand.links.size();
+  plan.body_of_link.assign(n, -1);
+  plan.link_in_body.assign(n, Iso::Identity());
+  std::vector<bool> done(n, false);
+  done[static_cast<std::size_t>(hand.root_link)] = true;
+  // Links are stored parents first, so one pass in order sees every parent before its child.
+  for (std::size_t l = 0; l < n; ++l) {
+    if (static_cast<int>(l) == hand.root_link) continue;
+    const int j = hand.links[l].parent_joint;
+    if (j < 0) fail("hand: link '", hand.links[l].name, "' has no parent joint and is not the root");
+    const Joint& jt = hand.joints[static_cast<std::size_t>(j)];
+    const auto p = static_cast<std::size_t>(jt.parent_link);
+    if (!done[p]) fail("hand: link '", hand.links[l].name, "' comes before its parent");
+    if (jt.type == JointType::Fixed) {
+      plan.body_of_link[l] = plan.body_of_link[p];
+      plan.link_in_body[l] = plan.link_in_body[p] * jt.origin;
+    } else {
+      BodyPlan b;
+      b.joint = j;
+      b.parent = plan.body_of_link[p];
+      b.joint_in_parent = plan.link_in_body[p] * jt.origin;
+      plan.body_of_link[l] = static_cast<int>(plan.bodies.size());
+      plan.bodies.push_back(b);
+    }
+    done[l] = true;
+  }
+  auto body = [&](int k) -> BodyPlan& { return k < 0 ? plan.base : plan.bodies[static_cast<std::size_t>(k)]; };
+  for (std::size_t l = 0; l < n; ++l)
+    for (const CollisionShape& s : hand.links[l].collisions)
+      body(plan.body_of_link[l]).shapes.push_back(
+          {s.type, plan.link_in_body[l] * s.origin, s.size, &s.points});
+
+  // Mass properties from the shapes: each a solid of its own volume, spread over its bounding box
+  // in the link frame (a diagonal inertia is what Bullet's Featherstone links take).
+  auto mass_props = [&](BodyPlan& b) {
+    struct Piece { double m; Vec3 centre, extent; };
+    std::vector<Piece> pieces;
+    for (const BodyShape& s : b.shapes) {
+      Points local;
+      double volume = 0.0;
+      switch (s.type) {
+        case ShapeType::Box:
+          volume = s.size.prod();
+          local = Points(2, 3);
+          local.row(0) = -0.5 * s.size.transpose();
+          local.row(1) = 0.5 * s.size.transpose();
+          break;
+        case ShapeType::Cylinder:
+          volume = M_PI * s.size.x() * s.size.x() * s.size.y();
+          local = Points(2, 3);
+          local.row(0) << -s.size.x(), -s.size.x(), -0.5 * s.size.y();
+          local.row(1) << s.size.x(), s.size.x(), 0.5 * s.size.y();
+          break;
+        case ShapeType::Sphere:
+          volume = 4.0 / 3.0 * M_PI * std::pow(s.size.x(), 3);
+          local = Points(2, 3);
+          local.row(0) = -s.size.x() * Eigen::RowVector3d::Ones();
+          local.row(1) = s.size.x() * Eigen::RowVector3d::Ones();
+          break;
+        case ShapeType::ConvexMesh:
+          local = *s.points;
+          break;
+      }
+      if (local.rows() == 0) continue;
+      Vec3 lo = local.colwise().minCoeff().transpose(), hi = local.colwise().maxCoeff().transpose();
+      if (s.type == ShapeType::ConvexMesh) volume = 0.5 * (hi - lo).prod();  // hull ~ half its box
+      // The box's corners in the body's link frame.
+      Vec3 blo = Vec3::Constant(1e30), bhi = Vec3::Constant(-1e30);
+      for (int c = 0; c < 8; ++c) {
+        const Vec3 corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+        const Vec3 w = s.pose * corner;
+        blo = blo.cwiseMin(w);
+        bhi = bhi.cwiseMax(w);
+      }
+      pieces.push_back({density * volume, 0.5 * (blo + bhi), bhi - blo});
+    }
+    double m = 0.0;
+    Vec3 c = Vec3::Zero();
+    for (const Piece& p : pieces) {
+      m += p.m;
+      c += p.m * p.centre;
+    }
+    // A link without geometry still needs a finite mass for the Featherstone solve.
+    constexpr double kMinMass = 0.005, kMinInertia = 1e-7;
+    if (m <= 0.0) {
+      b.mass = kMinMass;
+      b.com = Vec3::Zero();
+      b.inertia = Vec3::Constant(kMinInertia);
+      return;
+    }
+    c /= m;
+    Vec3 I = Vec3::Zero();
+    for (const Piece& p : pieces) {
+      const Vec3 e = p.extent, d = p.centre - c;
+      I.x() += p.m * (e.y() * e.y() + e.z() * e.z()) / 12.0 + p.m * (d.y() * d.y() + d.z() * d.z());
+      I.y() += p.m * (e.x() * e.x() + e.z() * e.z()) / 12.0 + p.m * (d.x() * d.x() + d.z() * d.z());
+      I.z() += p.m * (e.x() * e.x() + e.y() * e.y()) / 12.0 + p.m * (d.x() * d.x() + d.y() * d.y());
+    }
+    b.mass = std::max(m, kMinMass);
+    b.com = c;
+    b.inertia = I.cwiseMax(Vec3::Constant(kMinInertia));
+  };
+  mass_props(plan.base);
+  for (BodyPlan& b : plan.bodies) mass_props(b);
+  plan.base.com = Vec3::Zero();  // the base is fixed: its frame stays the root link frame
+  return plan;
+}
+
+// --------------------------------------------------------------------------- one world
+// Everything Bullet for one run; the destructor takes it apart in the order Bullet needs.
+struct World {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::unique_ptr<btMultiBody> hand;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;
+  std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
+  std::unique_ptr<btRigidBody> object;
+  bool object_in_world = false;
+
+  ~World() {
+    for (auto& c : motors) world.removeMultiBodyConstraint(c.get());
+    for (auto& c : limits) world.removeMultiBodyConstraint(c.get());
+    for (auto& c : colliders) world.removeCollisionObject(c.get());
+    if (hand) world.removeMultiBody(hand.get());
+    if (object && object_in_world) world.removeRigidBody(object.get());
+  }
+};
+
+btCollisionShape* hand_shape(World& w, const BodyPlan& b) {
+  auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(b.shapes.size()));
+  // The collider's frame is the body's COM frame: the link frame shifted by com.
+  const Iso com_from_link = Iso(Eigen::Translation3d(-b.com));
+  for (const BodyShape& s : b.shapes) {
+    std::unique_ptr<btCollisionShape> child;
+    switch (s.type) {
+      case ShapeType::Box: {
+        auto box = std::make_unique<btBoxShape>(bt(Vec3(0.5 * s.size)));
+        // btBoxShape keeps its margin inside the extents: the box is exactly its size.
+        box->setMargin(std::min(1e-3, 0.25 * s.size.minCoeff()));
+        child = std::move(box);
+        break;
+      }
+      case ShapeType::Cylinder: {
+        auto cyl = std::make_unique<btCylinderShapeZ>(
+            btVector3(s.size.x(), s.size.x(), 0.5 * s.size.y()));
+        cyl->setMargin(std::min({1e-3, 0.25 * s.size.x(), 0.125 * s.size.y()}));
+        child = std::move(cyl);
+        break;
+      }
+      case ShapeType::Sphere:
+        child = std::make_unique<btSphereShape>(s.size.x());
+        break;
+      case ShapeType::ConvexMesh: {
+        auto hull = std::make_unique<btConvexHullShape>();
+        for (Eigen::Index i = 0; i < s.points->rows(); ++i)
+          hull->addPoint(bt(Vec3(s.points->row(i).transpose())), false);
+        hull->recalcLocalAabb();
+        hull->setMargin(2e-4);  // hulls grow by their margin: keep it small
+        child = std::move(hull);
+        break;
+      }
+    }
+    compound->addChildShape(bt(Iso(com_from_link * s.pose)), child.get());
+    w.shapes.push_back(std::move(child));
+  }
+  btCollisionShape* out = compound.get();
+  w.shapes.push_back(std::move(compound));
+  return out;
+}
+
+double lever_of(const HandModel& hand, int joint, const std::vector<Iso>& poses0) {
+  const Joint& jt = hand.joints[static_cast<std::size_t>(joint)];
+  const Iso& child = poses0[static_cast<std::size_t>(jt.child_link)];
+  const Vec3 p = child.translation(), a = (child.linear() * jt.axis).normalized();
+  double lever = 0.0;
+  for (const Finger& f : hand.fingers) {
+    if (std::find(f.links.begin(), f.links.end(), jt.child_link) == f.links.end()) continue;
+    const Vec3 d = poses0[static_cast<std::size_t>(f.tip_link)].translation() - p;
+    lever = std::max(lever, (d - d.dot(a) * a).norm());
+  }
+  return lever;
+}
+
+// splitmix64: a tiny, fully specified generator, so perturbations are the same on every
+// platform and standard library (std::*_distribution are implementation-defined).
+struct SplitMix {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  Vec3 in_unit_ball() {
+    for (;;) {
+      const Vec3 v(2 * uniform() - 1, 2 * uniform() - 1, 2 * uniform() - 1);
+      if (v.squaredNorm() <= 1.0) return v;
+    }
+  }
+  Vec3 on_unit_sphere() {
+    for (;;) {
+      const Vec3 v = in_unit_ball();
+      const double n = v.norm();
+      if (n > 1e-3) return v / n;
+    }
+  }
+};
+
+}  // namespace
+
+// --------------------------------------------------------------------------- public
+VectorX joint_torque_limits(const HandModel& hand, double fingertip_force) {
+  detail::require_positive(fingertip_force, "fingertip_force");
+  const std::vector<Iso> poses0 = link_poses(hand, VectorX::Zero(hand.n_dofs()));
+  // The floor: the Barrett's distal lever, so a joint outside every finger still holds.
+  constexpr double kMinLever = 0.05;
+  VectorX out = VectorX::Zero(static_cast<Eigen::Index>(hand.joints.size()));
+  for (std::size_t j = 0; j < hand.joints.size(); ++j) {
+    const Joint& jt = hand.joints[j];
+    if (jt.type == JointType::Fixed) continue;
+    if (jt.type == JointType::Prismatic) {
+      out[static_cast<Eigen::Index>(j)] = fingertip_force;  // a slide pushes the tip directly
+      continue;
+    }
+    out[static_cast<Eigen::Index>(j)] =
+        fingertip_force * std::max(kMinLever, lever_of(hand, static_cast<int>(j), poses0));
+  }
+  return out;
+}
+
+ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& object,
+                              const ExecutionGrasp& grasp,
+                              const Eigen::Ref<const Wrenches>& disturbances,
+                              const ExecutionRequest& request, const Perturbation& perturbation,
+                              Progress* progress) {
+  check_request(request);
+  check_grasp(hand, grasp, "grasp");
+  check_disturbances(disturbances);
+  check_perturbation(perturbation);
+  if (!(object.mass.volume > 0.0 && object.mass.mass > 0.0))
+    fail("object: expected a solid with positive volume and mass, got volume ",
+         object.mass.volume, " m^3, mass ", object.mass.mass, " kg");
+
+  const double h = request.internal_step;
+  ExecutionResult res;
+  res.slip_distance_threshold = request.slip_distance;
+  res.slip_angle_threshold = request.slip_angle;
+  res.perturbation = perturbation;
+  res.friction = request.friction * perturbation.friction_scale;
+  res.fingertip_force = request.fingertip_force;
+  res.internal_step = h;
+  res.torque_limits = joint_torque_limits(hand, request.fingertip_force);
+  res.sequence_duration = static_cast<double>(disturbances.rows()) / request.sample_rate;
+  res.failure_time = std::numeric_limits<double>::quiet_NaN();
+
+  World w;
+  w.world.setGravity(bt(request.gravity));
+  btContactSolverInfo& info = w.world.getSolverInfo();
+  info.m_numIterations = request.solver_iterations;
+  info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // determinism
+
+  // ---- the hand
+  const HandPlan plan = plan_hand(hand, request.link_density);
+  const std::vector<double> rate = closing_rates(hand);
+  const int n_bodies = static_cast<int>(plan.bodies.size());
+  w.hand = std::make_unique<btMultiBody>(n_bodies, std::max(plan.base.mass, 0.1),
+                                         bt(plan.base.inertia.cwiseMax(Vec3::Constant(1e-4))),
+                                         /*fixedBase=*/true, /*canSleep=*/false);
+  btMultiBody& mb = *w.hand;
+  mb.setBaseWorldTransform(bt(grasp.wrist));  // world = the object's nominal frame
+  std::vector<double> q0(static_cast<std::size_t>(n_bodies)), q_start(q0.size());
+  for (int k = 0; k < n_bodies; ++k) {
+    const BodyPlan& b = plan.bodies[static_cast<std::size_t>(k)];
+    const Joint& jt = hand.joints[static_cast<std::size_t>(b.joint)];
+    const Vec3 parent_com = b.parent < 0 ? Vec3::Zero() : plan.bodies[static_cast<std::size_t>(b.parent)].com;
+    const Quat rot_parent_to_this(Mat3(b.joint_in_parent.linear().transpose()));
+    const Vec3 pivot = Vec3(b.joint_in_parent.translation()) - parent_com;
+    if (jt.type == JointType::Prismatic)
+      mb.setupPrismatic(k, b.mass, bt(b.inertia), b.parent, bt(rot_parent_to_this), bt(jt.axis),
+                        bt(pivot), bt(b.com), true);
+    else
+      mb.setupRevolute(k, b.mass, bt(b.inertia), b.parent, bt(rot_parent_to_this), bt(jt.axis),
+                       bt(pivot), bt(b.com), true);
+    const double q = grasp.joints[b.joint];
+    q0[static_cast<std::size_t>(k)] = q;
+    double start = q - request.preopen * rate[static_cast<std::size_t>(b.joint)];
+    if (std::isfinite(jt.lower) && std::isfinite(jt.upper))
+      start = std::clamp(start, std::min(jt.lower, q), std::max(jt.upper, q));
+    q_start[static_cast<std::size_t>(k)] = start;
+  }
+  mb.finalizeMultiDof();
+  for (int k = 0; k < n_bodies; ++k) mb.setJointPos(k, q_start[static_cast<std::size_t>(k)]);
+  mb.setHasSelfCollision(false);
+  mb.setCanSleep(false);
+  w.world.addMultiBody(&mb);
+
+  auto add_collider = [&](int k, const BodyPlan& b) {
+    if (b.shapes.empty()) return;
+    auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, k);
+    col->setCollisionShape(hand_shape(w, b));
+    col->setFriction(1.0);  // Bullet multiplies the two bodies' coefficients: the object's is mu
+    col->setRestitution(0.0);
+    if (k < 0) {
+      // The fixed palm only needs to meet moving bodies.
+      w.world.addCollisionObject(col.get(), btBroadphaseProxy::StaticFilter,
+                                 btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+      mb.setBaseCollider(col.get());
+    } else {
+      w.world.addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
+                                 btBroadphaseProxy::AllFilter);
+      mb.getLink(k).m_collider = col.get();
+    }
+    w.colliders.push_back(std::move(col));
+  };
+  add_collider(-1, plan.base);
+  for (int k = 0; k < n_bodies; ++k) add_collider(k, plan.bodies[static_cast<std::size_t>(k)]);
+  {
+    btAlignedObjectArray<btQuaternion> scratch_q;
+    btAlignedObjectArray<btVector3> scratch_m;
+    mb.forwardKinematics(scratch_q, scratch_m);
+    mb.updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  }
+  std::vector<double> range_lo(q0.size()), range_hi(q0.size());
+  for (int k = 0; k < n_bodies; ++k) {
+    const BodyPlan& b = plan.bodies[static_cast<std::size_t>(k)];
+    const Joint& jt = hand.joints[static_cast<std::size_t>(b.joint)];
+    const double limit = res.torque_limits[b.joint];
+    auto motor = std::make_unique<btMultiBodyJointMotor>(&mb, k, 0.0, limit * h);
+    w.world.addMultiBodyConstraint(motor.get());
+    w.motors.push_back(std::move(motor));
+    // Every joint gets a limit constraint: its URDF range, which the worm-gear ratchet below
+    // narrows as the finger closes (an unbounded joint gets a range no step can cross).
+    const bool bounded = jt.type != JointType::Continuous && std::isfinite(jt.lower) &&
+                         std::isfinite(jt.upper);
+    const double lo = bounded ? std::min(jt.lower, q_start[static_cast<std::size_t>(k)]) : -1e6;
+    const double hi = bounded ? std::max(jt.upper, q_start[static_cast<std::size_t>(k)]) : 1e6;
+    range_lo[static_cast<std::size_t>(k)] = lo;
+    range_hi[static_cast<std::size_t>(k)] = hi;
+    auto lim = std::make_unique<btMultiBodyJointLimitConstraint>(&mb, k, lo, hi);
+    w.world.addMultiBodyConstraint(lim.get());
+    w.limits.push_back(std::move(lim));
+  }
+
+  // ---- the object: body frame B = COM with principal axes (V: principal -> object axes)
+  const double mass = request.object_density > 0
+                          ? request.object_density * object.mass.volume
+                          : object.mass.mass;
+  const Mat3 inertia = object.mass.inertia * (mass / object.mass.mass);
+  res.object_mass = mass;
+  Eigen::SelfAdjointEigenSolver<Mat3> es(inertia);
+  Mat3 V = es.eigenvectors();
+  if (V.determinant() < 0) V.col(2) = -V.col(2);
+  const Vec3 principal = es.eigenvalues().cwiseMax(Vec3::Constant(1e-12));
+  const Vec3 com = object.mass.center_of_mass;
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (Eigen::Index i = 0; i < object.mesh.vertices.rows(); ++i)
+    hull->addPoint(bt(Vec3(V.transpose() * (object.mesh.vertices.row(i).transpose() - com))), false);
+  hull->optimizeConvexHull();  // keep only the hull's vertices: GJK support cost per vertex
+  hull->recalcLocalAabb();
+  hull->setMargin(request.object_margin);
+  btCollisionShape* object_shape = hull.get();
+  w.shapes.push_back(std::move(hull));
+
+  const Mat3 R_pert = exp_map(perturbation.rotation);
+  btTransform body_start(bt(Quat(Mat3(R_pert * V)).normalized()), bt(Vec3(com + perturbation.translation)));
+  // Phase 1: static (mass 0), the way a table holds the object while the hand closes.
+  btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, object_shape, btVector3(0, 0, 0));
+  ci.m_startWorldTransform = body_start;
+  ci.m_friction = res.friction;
+  ci.m_restitution = 0.0;
+  ci.m_linearDamping = 0.0;
+  ci.m_angularDamping = 0.0;
+  w.object = std::make_unique<btRigidBody>(ci);
+  btRigidBody& body = *w.object;
+  w.world.addRigidBody(&body);
+  w.object_in_world = true;
+
+  auto pose = [&](Vec3& p, Mat3& R) {
+    const btTransform& T = body.getCenterOfMassTransform();
+    p = eig(T.getOrigin());
+    R = eig(T.getBasis()) * V.transpose();  // object axes in the world
+  };
+  auto slip = [](const Vec3& p, const Mat3& R, const Vec3& p_ref, const Mat3& R_ref) {
+    return std::pair<double, double>((p - p_ref).norm(),
+                                     Eigen::AngleAxisd(R * R_ref.transpose()).angle());
+  };
+
+  // The drive. Closing joints: a velocity motor toward "closed further" whose impulse is capped
+  // at torque_limit * h, so a stalled finger squeezes with exactly its torque limit.
+  // Non-backdrivable (default, the Barrett's worm gears): a ratchet keeps every closing joint
+  // from reopening past the most closed value it reached (the limit constraint's open-side bound
+  // follows it), and holding joints (the spread) are locked at the grasp value. Backdrivable: the
+  // same motors also resist opening with at most the torque limit, and holding joints are held
+  // by a proportional velocity servo under the same cap.
+  std::vector<double> most_closed(q_start);
+  auto drive = [&]() {
+    for (int k = 0; k < n_bodies; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      const int j = plan.bodies[kk].joint;
+      const double r = rate[static_cast<std::size_t>(j)];
+      const double q = mb.getJointPos(k);
+      double v;
+      if (r != 0.0) {
+        v = r * request.closing_speed;
+        if (!request.backdrivable) {
+          most_closed[kk] = r > 0 ? std::max(most_closed[kk], q) : std::min(most_closed[kk], q);
+          if (r > 0)
+            w.limits[kk]->setLowerBound(std::min(most_closed[kk], range_hi[kk]));
+          else
+            w.limits[kk]->setUpperBound(std::max(most_closed[kk], range_lo[kk]));
+        }
+      } else if (!request.backdrivable) {
+        v = 0.0;
+        w.limits[kk]->setLowerBound(q0[kk]);
+        w.limits[kk]->setUpperBound(q0[kk]);
+      } else {
+        // Hold the grasp value: a proportional velocity servo (bandwidth 50 rad/s).
+        v = std::clamp(50.0 * (q0[kk] - q), -request.closing_speed, request.closing_speed);
+      }
+      w.motors[kk]->setVelocityTarget(v, 1.0);
+    }
+  };
+  auto step = [&]() {
+    if (progress && progress->cancel.load(std::memory_order_relaxed))
+      throw Cancelled("execute_grasp: cancelled");
+    drive();
+    w.world.stepSimulation(h, 0);  // maxSubSteps = 0: exactly one step of length h
+  };
+
+  // ---- phase 1: closing on the held object
+  const long close_steps = std::lround(request.close_time / h);
+  for (long i = 0; i < close_steps; ++i) step();
+
+  // ---- phase 2: lifted, holding against gravity
+  w.world.removeRigidBody(&body);
+  body.setCollisionFlags(body.getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT);
+  body.setMassProps(mass, bt(principal));
+  body.updateInertiaTensor();
+  body.setLinearVelocity(btVector3(0, 0, 0));
+  body.setAngularVelocity(btVector3(0, 0, 0));
+  body.setActivationState(DISABLE_DEACTIVATION);
+  body.setSleepingThresholds(0.0, 0.0);
+  w.world.addRigidBody(&body);  // a dynamic body gets the world's gravity here
+
+  Vec3 p_ref;
+  Mat3 R_ref;
+  pose(p_ref, R_ref);
+  const long settle_steps = std::max(1L, std::lround(request.settle_time / h));
+  for (long i = 0; i < settle_steps; ++i) {
+    step();
+    Vec3 p;
+    Mat3 R;
+    pose(p, R);
+    const auto [d, a] = slip(p, R, p_ref, R_ref);
+    res.settle_slip_distance = std::max(res.settle_slip_distance, d);
+    res.settle_slip_angle = std::max(res.settle_slip_angle, a);
+    if (res.failure.empty() && (d > request.slip_distance || a > request.slip_angle)) {
+      res.failure = "settle";
+      res.failure_time = static_cast<double>(i + 1) * h;
+      if (request.stop_at_failure) break;
+    }
+  }
+
+  // ---- phase 3: the disturbance sequence
+  const Eigen::Index K = disturbances.rows();
+  res.slip_trace.setZero(0, 2);
+  if (res.failure.empty() || !request.stop_at_failure) {
+    pose(p_ref, R_ref);
+    if (request.disturbances_include_gravity) body.setGravity(btVector3(0, 0, 0));
+    const long total = std::lround(static_cast<double>(K) / (request.sample_rate * h));
+    std::vector<Eigen::RowVector2d> trace;
+    trace.reserve(static_cast<std::size_t>(K));
+    Eigen::Index last_sample = 0;
+    double sample_d = 0.0, sample_a = 0.0;
+    for (long i = 0; i < total; ++i) {
+      const double t = static_cast<double>(i) * h;
+      const Eigen::Index k =
+          std::min<Eigen::Index>(K - 1, static_cast<Eigen::Index>(std::floor(t * request.sample_rate + 1e-9)));
+      if (k != last_sample) {
+        trace.emplace_back(sample_d, sample_a);
+        last_sample = k;
+      }
+      Vec3 p;
+      Mat3 R;
+      pose(p, R);
+      const Wrench wr = disturbances.row(k).transpose();
+      body.applyCentralForce(bt(Vec3(R * wr.head<3>())));
+      body.applyTorque(bt(Vec3(R * wr.tail<3>())));
+      step();
+      pose(p, R);
+      const auto [d, a] = slip(p, R, p_ref, R_ref);
+      sample_d = d;
+      sample_a = a;
+      res.max_slip_distance = std::max(res.max_slip_distance, d);
+      res.max_slip_angle = std::max(res.max_slip_angle, a);
+      if (res.failure.empty() && (d > request.slip_distance || a > request.slip_angle)) {
+        res.failure = "disturbance";
+        res.failure_time = static_cast<double>(i + 1) * h;
+        if (request.stop_at_failure) break;
+      }
+    }
+    trace.emplace_back(sample_d, sample_a);
+    res.slip_trace.resize(static_cast<Eigen::Index>(trace.size()), 2);
+    for (std::size_t r = 0; r < trace.size(); ++r) res.slip_trace.row(static_cast<Eigen::Index>(r)) = trace[r];
+  }
+  res.success = res.failure.empty();
+  return res;
+}
+
+Perturbation trial_perturbation(const TrialRequest& request, int trial,
+                                std::uint64_t* trial_seed) {
+  // Each trial's stream starts from its own mixed seed, so trial t does not depend on how many
+  // trials run or in which order.
+  SplitMix mix{request.seed ^ (0xD1B54A32D192ED03ull * (static_cast<std::uint64_t>(trial) + 1))};
+  const std::uint64_t s = mix.next();
+  if (trial_seed) *trial_seed = s;
+  SplitMix rng{s};
+  Perturbation p;
+  p.translation = request.pose_jitter * rng.in_unit_ball();
+  const Vec3 axis = rng.on_unit_sphere();
+  p.rotation = request.angle_jitter * rng.uniform() * axis;
+  p.friction_scale = 1.0 + request.friction_jitter * (2.0 * rng.uniform() - 1.0);
+  return p;
+}
+
+std::vector<TrialsResult> run_trials(const HandModel& hand, const PlanningObject& object,
+                                     const std::vector<ExecutionGrasp>& grasps,
+                                     const Eigen::Ref<const Wrenches>& disturbances,
+                                     const ExecutionRequest& request, const TrialRequest& trials,
+                                     Progress* progress) {
+  check_request(request);
+  check_disturbances(disturbances);
+  if (grasps.empty()) fail("grasps: expected at least one grasp, got none");
+  for (std::size_t g = 0; g < grasps.size(); ++g)
+    check_grasp(hand, grasps[g], "grasps[" + std::to_string(g) + "]");
+  if (trials.trials < 1) fail("trials.trials: expected >= 1, got ", trials.trials);
+  auto nonneg = [](double v, const char* name) {
+    if (!(std::isfinite(v) && v >= 0.0)) fail(name, ": expected a finite value >= 0, got ", v);
+  };
+  nonneg(trials.pose_jitter, "trials.pose_jitter");
+  nonneg(trials.angle_jitter, "trials.angle_jitter");
+  if (!(std::isfinite(trials.friction_jitter) && trials.friction_jitter >= 0.0 &&
+        trials.friction_jitter < 1.0))
+    fail("trials.friction_jitter: expected a value in [0, 1), got ", trials.friction_jitter);
+
+  const auto n_trials = static_cast<std::size_t>(trials.trials);
+  std::vector<Perturbation> perturbations(n_trials);
+  std::vector<std::uint64_t> seeds(n_trials);
+  for (std::size_t t = 0; t < n_trials; ++t)
+    perturbations[t] = trial_perturbation(trials, static_cast<int>(t), &seeds[t]);
+
+  std::vector<TrialsResult> out(grasps.size());
+  for (TrialsResult& r : out) {
+    r.trials.resize(n_trials);
+    r.seed = trials.seed;
+  }
+  // parallel_for counts finished items in progress->done; cancellation is checked per step by
+  // execute_grasp (through the same Progress) and between items by parallel_for.
+  Progress* inner = progress;
+  detail::parallel_for(grasps.size() * n_trials, resolve_threads(trials.threads), progress,
+                       [&](int, std::size_t item) {
+                         const std::size_t g = item / n_trials, t = item % n_trials;
+                         ExecutionResult r = execute_grasp(hand, object, grasps[g], disturbances,
+                                                           request, perturbations[t], inner);
+                         r.seed = seeds[t];
+                         out[g].trials[t] = std::move(r);
+                       });
+  if (progress && progress->cancel) throw Cancelled("run_trials: cancelled");
+  for (TrialsResult& r : out) {
+    std::size_t ok = 0;
+    for (const ExecutionResult& e : r.trials) ok += e.success ? 1 : 0;
+    r.success_rate = static_cast<double>(ok) / static_cast<double>(n_trials);
+  }
+  return out;
+}
+
+}  // namespace taskwrench

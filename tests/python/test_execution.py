@@ -1,0 +1,192 @@
+"""Simulated task execution (Table 1 in simulation): discrimination, seeding, bad input, CLI."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from taskwrench import TaskWrenchCluster, _core
+from taskwrench.assets import asset_path
+from taskwrench.cli import main
+from taskwrench.validation import execute_grasp, validate
+
+R, LENGTH, SEG, RINGS = 0.02, 0.2, 48, 21  # a 40 x 200 mm rod, 0.25 kg at 1000 kg/m^3
+QUICK = {"settle_time": 0.3}  # s: shorter hold, the sequences below are short too
+
+
+def _cylinder() -> _core.TriangleMesh:
+    a = 2 * np.pi * np.arange(SEG) / SEG
+    zs = np.linspace(-LENGTH / 2, LENGTH / 2, RINGS)
+    verts = [[R * np.cos(t), R * np.sin(t), z] for z in zs for t in a]
+    verts += [[0, 0, -LENGTH / 2], [0, 0, LENGTH / 2]]
+    tris = []
+    for i in range(RINGS - 1):
+        for j in range(SEG):
+            p, q = i * SEG + j, i * SEG + (j + 1) % SEG
+            tris += [[p, q, q + SEG], [p, q + SEG, p + SEG]]
+    bottom, top = len(verts) - 2, len(verts) - 1
+    for j in range(SEG):
+        tris += [[bottom, (j + 1) % SEG, j], [top, (RINGS - 1) * SEG + j, (RINGS - 1) * SEG + (j + 1) % SEG]]
+    return _core.TriangleMesh(np.array(verts), np.array(tris))
+
+
+@pytest.fixture(scope="module")
+def barrett():
+    return _core.load_hand(str(asset_path("hands", "barrett_bh8_280.urdf")), None, [])
+
+
+@pytest.fixture(scope="module")
+def rod():
+    mesh = _cylinder()
+    return _core.PlanningObject(mesh, _core.load_thumb_regions(mesh), 1000.0)
+
+
+def _grasp_at_ring(hand, obj, ring: int) -> dict:
+    """Thumb on (r, 0, z_ring) pointing round the shaft; the fingers close opposite. Ring 10 is
+    mid-height (three fingers wrap the rod round its COM); ring 1 is 10 mm from the bottom face,
+    where F1 or F2 (25 mm off the thumb's plane) passes beyond the face."""
+    preshape = np.zeros(hand.n_dofs)
+    preshape[hand.dof_index("f3_prox_joint")] = 0.3
+    g = _core._auto_grasp(hand, obj, {"ks": [1.0], "preshapes": preshape[None, :]},
+                          (ring * SEG, np.array([0.0, 1.0, 0.0]), 0.0, 0))
+    assert g["rejection"] == "none"
+    g["touching"] = len(g["contacts"])
+    return g
+
+
+def _push(force, samples: int = 40, lever=None) -> np.ndarray:
+    """A force (N) at the COM ramped in over 0.1 s at 100 Hz, or applied at `lever` (m from the
+    COM, object frame) as force plus torque."""
+    ramp = np.minimum(1.0, np.arange(1, samples + 1) / 10.0)[:, None]
+    w = np.zeros((samples, 6))
+    w[:, :3] = ramp * np.asarray(force, float)
+    if lever is not None:
+        w[:, 3:] = np.cross(np.asarray(lever, float), w[:, :3])
+    return w
+
+
+def test_enclosing_grasp_holds_a_small_disturbance_and_fails_far_above_20_newtons(barrett, rod):
+    good = _grasp_at_ring(barrett, rod, 10)
+    assert good["touching"] == 3
+    small = execute_grasp(barrett, rod, good, _push([2.0, 0.0, 2.0]), **QUICK)
+    assert small.success, (small.failure, small.max_slip_distance, small.max_slip_angle)
+    assert small.max_slip_distance < 0.5 * small.slip_distance_threshold
+    assert small.slip_trace.shape == (40, 2)
+    np.testing.assert_allclose(small.torque_limits[barrett.joint_names.index("f1_prox_joint")], 2.4)
+    # Friction can give at most mu x the squeeze (3 fingers x ~20 N): 200 N along the axis wins.
+    big = execute_grasp(barrett, rod, good, _push([0.0, 0.0, 200.0]), **QUICK)
+    assert not big.success and big.failure == "disturbance"
+    assert 0 < big.failure_time <= 0.4
+
+
+def test_seeded_trials_discriminate_a_centred_from_an_end_grasp(barrett, rod):
+    centred, end = _grasp_at_ring(barrett, rod, 10), _grasp_at_ring(barrett, rod, 1)
+    assert end["touching"] == 2  # thumb and one finger only
+    # 10 N sideways at the top end of the rod: a torque of 1 N m about the COM.
+    task = _push([10.0, 0.0, 0.0], samples=30, lever=[0.0, 0.0, 0.1])
+    res = validate(barrett, rod, [centred, end], task, trials=4, seed=3, progress=False,
+                   threads=2, **QUICK)
+    assert res.success_rates.shape == (2,)
+    assert res.grasps[0].success_rate == 1.0
+    assert res.grasps[1].success_rate == 0.0
+    assert res.slip_mm == 10.0 and res.slip_deg == 10.0 and res.seed == 3
+    for t in res.grasps[0].trials:
+        assert np.linalg.norm(t.perturbation["translation"]) <= 0.003
+        assert abs(t.perturbation["friction_scale"] - 1.0) <= 0.2
+
+
+def test_seeded_validation_repeats_and_ignores_thread_count(barrett, rod):
+    g = _grasp_at_ring(barrett, rod, 10)
+    task = _push([3.0, -2.0, 1.0], samples=15)
+    a = validate(barrett, rod, [g], task, trials=2, seed=7, threads=1, progress=False, **QUICK)
+    b = validate(barrett, rod, [g], task, trials=2, seed=7, threads=2, progress=False, **QUICK)
+    c = validate(barrett, rod, [g], task, trials=2, seed=8, threads=1, progress=False, **QUICK)
+    for ta, tb in zip(a.grasps[0].trials, b.grasps[0].trials):
+        assert ta.seed == tb.seed
+        assert ta.max_slip_distance == tb.max_slip_distance
+        np.testing.assert_array_equal(ta.slip_trace, tb.slip_trace)
+    assert a.grasps[0].trials[0].seed != c.grasps[0].trials[0].seed
+    assert not np.array_equal(a.grasps[0].trials[0].perturbation["translation"],
+                              c.grasps[0].trials[0].perturbation["translation"])
+
+
+def test_a_cluster_with_gravity_included_is_applied_as_recorded(barrett, rod):
+    """The weight in the samples replaces the world's: a cluster holding exactly the rod's weight
+    (-z, object frame) behaves like no disturbance with world gravity."""
+    g = _grasp_at_ring(barrett, rod, 10)
+    weight = rod.mass.mass * 9.80665
+    w = np.zeros((20, 6))
+    w[:, 2] = -weight
+    twc = TaskWrenchCluster(w, gravity="included", sample_rate=100.0,
+                            reference_point=tuple(rod.center))
+    with_weight = execute_grasp(barrett, rod, g, twc, **QUICK)
+    without = execute_grasp(barrett, rod, g, np.zeros((20, 6)), **QUICK)
+    assert with_weight.success and without.success
+    assert abs(with_weight.max_slip_distance - without.max_slip_distance) < 2e-4
+    unknown = TaskWrenchCluster(w, sample_rate=100.0)
+    with pytest.raises(ValueError, match="task_gravity"):
+        execute_grasp(barrett, rod, g, unknown, **QUICK)
+
+
+def test_bad_input_is_refused_with_a_clear_message(barrett, rod):
+    g = _grasp_at_ring(barrett, rod, 10)
+    task = _push([1.0, 0.0, 0.0], samples=5)
+    with pytest.raises(ValueError, match="task"):
+        validate(barrett, rod, [g], np.zeros((0, 6)), trials=1, progress=False)
+    with pytest.raises(ValueError, match="slip_mm"):
+        validate(barrett, rod, [g], task, trials=1, slip_mm=0.0, progress=False)
+    with pytest.raises(ValueError, match="slip_deg"):
+        validate(barrett, rod, [g], task, trials=1, slip_deg=-5.0, progress=False)
+    with pytest.raises(ValueError, match="trials"):
+        validate(barrett, rod, [g], task, trials=0, progress=False)
+    with pytest.raises(ValueError, match="joints"):
+        execute_grasp(barrett, rod, {"wrist": g["wrist"], "joints": np.zeros(7)}, task)
+    bad = dict(g, wrist=np.full((4, 4), np.nan))
+    with pytest.raises(ValueError, match="wrist"):
+        execute_grasp(barrett, rod, bad, task)
+    with pytest.raises(ValueError, match="unknown field"):
+        execute_grasp(barrett, rod, g, task, settle_tme=0.1)
+
+
+def _plan_file(tmp_path, grasps, hand="barrett_bh8_280", obj_path=""):
+    doc = {"format": "taskwrench.plan/1", "hand": hand, "object": obj_path,
+           "grasps": [{"wrist": np.asarray(g["wrist"]).tolist(),
+                       "joints": np.asarray(g["joints"]).tolist(), "hand": hand} for g in grasps]}
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def test_cli_validates_a_plan_file_and_refuses_another_hands(tmp_path, barrett, rod, capsys):
+    mesh_path = tmp_path / "rod.ply"
+    _core.save_mesh(rod.mesh, str(mesh_path))
+    g = _grasp_at_ring(barrett, rod, 10)
+    plan = _plan_file(tmp_path, [g], obj_path=str(mesh_path))
+    task = tmp_path / "push.csv"
+    TaskWrenchCluster(_push([2.0, 0.0, 0.0], samples=10), gravity="removed", sample_rate=100.0,
+                      reference_point=tuple(rod.center)).save(task)
+    out = tmp_path / "validation.json"
+    code = main(["validate", "--grasps", str(plan), "--task", str(task), "--trials", "1",
+                 "--seed", "2", "--out", str(out), "--no-progress"])
+    assert code == 0
+    doc = json.loads(out.read_text())
+    assert doc["format"] == "taskwrench.validation/1"
+    assert doc["seed"] == 2 and doc["trials"] == 1 and doc["slip_mm"] == 10.0
+    assert doc["grasps"][0]["success_rate"] == 1.0
+
+    capsys.readouterr()
+    # A plan recorded for the Shadow hand, validated with the Barrett: refused by name...
+    shadow = _plan_file(tmp_path, [g], hand="shadow_hand", obj_path=str(mesh_path))
+    assert main(["validate", "--grasps", str(shadow), "--task", str(task), "--trials", "1",
+                 "--hand", "barrett", "--no-progress"]) == 2
+    assert "planned for hand 'shadow_hand'" in capsys.readouterr().err
+    # ...and with the hand it names, by its joint count.
+    assert main(["validate", "--grasps", str(shadow), "--task", str(task), "--trials", "1",
+                 "--no-progress"]) == 2
+    assert "joint values" in capsys.readouterr().err
+    short = _plan_file(tmp_path, [dict(g, joints=np.zeros(4))], obj_path=str(mesh_path))
+    assert main(["validate", "--grasps", str(short), "--task", str(task), "--trials", "1",
+                 "--no-progress"]) == 2
+    assert "joint values" in capsys.readouterr().err
