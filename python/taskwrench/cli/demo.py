@@ -1,71 +1,99 @@
-"""``taskwrench demo``: the bundled example end to end (what ``make demo`` runs)."""
+"""``taskwrench demo``: the bundled example end to end (what ``make demo`` runs).
+
+The Barrett BH8-280 on the bundled pencil with the bundled writing task (a model built from the
+paper's description until recorded demonstrations land: tip forces biased to +Fy and +Fz, at most
+2.6 N). One exhaustive search ranks every grasp by task coverage at k0 (eq. 10, f_max = 20 N) and,
+for comparison, by epsilon; the paper found the coverage-optimal grasp nearer the tip (sec. 3.1).
+"""
 
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
 
-from taskwrench._core import Disturbances, GraspWrenchSpace, select_k
 from taskwrench.assets import asset_path
-from taskwrench.coverage import format_report, grasp_report
-from taskwrench.examples import pencil_pinch
-from taskwrench.io import read_wrench_csv
+from taskwrench.cli.plan import write_outputs
+from taskwrench.planning.models import load_hand, load_object
+from taskwrench.planning.plotting import plot_q_k
+from taskwrench.planning.request import PlanRequest
+from taskwrench.planning.search import plan, rerank
+from taskwrench.twc import load_twc
 
 F_MAX_BARRETT = 20.0  # N, FACTS.md
+PENCIL_TIP_Z = -0.0875  # m, in the pencil mesh's frame
+# The full default grid is 10,800 candidates; a seeded subset keeps the demo near 30 s on 2 cores.
+MAX_CANDIDATES = 3000
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "demo",
         help="run the bundled example",
-        description="Two grasps on a pencil against a writing task: epsilon, "
-        "k_m and the Q-k curve of each, and a plot.",
+        description="Plan Barrett grasps on the bundled pencil for the bundled writing task: "
+        "coverage-optimal versus epsilon-optimal grasps, with JSON and pictures.",
     )
-    p.add_argument("--out", default="build/demo", help="folder for the figure and JSON")
+    p.add_argument("--out", default="build/demo", help="folder for the figures and JSON")
+    p.add_argument("--threads", type=int, help="worker threads (default: all cores)")
+    p.add_argument("--top", type=int, default=3, help="grasps drawn per objective (default 3)")
+    p.add_argument(
+        "--max-candidates",
+        type=int,
+        default=MAX_CANDIDATES,
+        help=f"seeded subset of the default grid (default {MAX_CANDIDATES}; 0: all)",
+    )
+    p.add_argument("--seed", type=int, default=0)
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    hand = load_hand("barrett")
+    obj = load_object(asset_path("objects", "pencil.ply"))
     task_file = asset_path("tasks", "pencil_writing_model.csv")
-    cols = read_wrench_csv(task_file, what="task file")
-    task = Disturbances(np.column_stack([cols[c] for c in ("fx", "fy", "fz", "tx", "ty", "tz")]))
-    k0 = select_k(task, F_MAX_BARRETT)
-    print(f"task: {task_file.name}, {len(task)} disturbances, k0 = min(max|f|, 20 N) = {k0:.3g} N")
-
-    grasps = {
-        "near the tip (z = -60 mm)": pencil_pinch(-0.060),
-        "mid-shaft (z = +20 mm)": pencil_pinch(0.020),
-    }
-    reports = {}
-    for name, contacts in grasps.items():
-        gws = GraspWrenchSpace(contacts)
-        reports[name] = grasp_report(gws, task, k0)
-        print()
-        print(format_report(reports[name], title=f"grasp {name}"))
-    (out / "demo.json").write_text(json.dumps(reports, indent=2) + "\n")
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(5, 3.5), dpi=120)
-    for name, contacts in grasps.items():
-        gws = GraspWrenchSpace(contacts)
-        ks = np.linspace(0.05, 3 * k0, 200)
-        ax.plot(ks, gws.coverage_curve(task, ks), label=name)
-    ax.axvline(k0, color="grey", linestyle="--", label=f"k0 = {k0:.2f} N")
-    ax.set_xlabel("k (N)")
-    ax.set_ylabel("Q(k)")
-    ax.set_title("Task coverage of two pencil grasps")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "q_k.png")
-    plt.close(fig)
-    print(f"\nwrote {out / 'demo.json'} and {out / 'q_k.png'}")
+    # The model's torques are about the mesh origin (z = 0); the planner takes them about the COM.
+    task = load_twc(task_file).shifted(obj.center)
+    request = PlanRequest(
+        objective="coverage",
+        f_max=F_MAX_BARRETT,
+        top=0,
+        threads=args.threads,
+        max_candidates=args.max_candidates,
+        seed=args.seed,
+    )
+    print(
+        f"{hand.name} on {Path(obj.mesh.source).name}; task {task_file.name}: {len(task)} "
+        f"disturbances, max |f| = {np.linalg.norm(task.forces, axis=1).max():.2f} N"
+    )
+    result = plan(hand, obj, task, request)
+    print(
+        f"k0 = min(max|f|, {F_MAX_BARRETT:g} N) = {result.k:.3g} N (eq. 10); rho = "
+        f"{1000 * result.rho:.1f} mm; {result.candidates} candidates, {result.valid} valid, "
+        f"{result.wall_seconds:.1f} s on {result.threads} threads (seed {result.seed})"
+    )
+    top = max(1, args.top)
+    by_q = rerank(result, "coverage", top=top)
+    by_eps = rerank(result, "epsilon", top=top)
+    for name, r in (("coverage Q(k0)", by_q), ("epsilon", by_eps)):
+        print(f"\nbest by {name}:")
+        print(r.table())
+    gq, ge = by_q.best, by_eps.best
+    for name, g in (("coverage-optimal", gq), ("epsilon-optimal", ge)):
+        z = g.contact_points[:, 2].mean()
+        print(
+            f"{name}: mean contact {1000 * (z - PENCIL_TIP_Z):.0f} mm from the tip, "
+            f"Q(k0) = {g.q:.3f}, epsilon = {g.epsilon:.4f}"
+        )
+    written = write_outputs(by_q, hand, obj, out, stem="coverage_")
+    written += write_outputs(by_eps, hand, obj, out, stem="epsilon_", html=False)
+    written.append(
+        plot_q_k(
+            [gq, ge],
+            out / "q_k_compare.png",
+            labels=[f"coverage-optimal: Q = {gq.q:.3f}", f"epsilon-optimal: Q = {ge.q:.3f}"],
+            title="Pencil writing: coverage- vs epsilon-optimal grasp",
+        )
+    )
+    print(f"\nwrote {len(written)} files to {out}")
     return 0

@@ -1,0 +1,126 @@
+"""``taskwrench plan``: the best grasps of a hand on an object for a task (paper section 2.6)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+# Imported from the modules, not the package, so the CLI also works from an editable install
+# whose file map predates taskwrench/planning/__init__.py.
+from taskwrench.planning.models import load_hand, load_object
+from taskwrench.planning.plotting import grasp_html, plot_grasp, plot_q_k
+from taskwrench.planning.request import OBJECTIVES, PlanRequest
+from taskwrench.planning.result import PlanResult
+from taskwrench.planning.search import plan
+from taskwrench.twc import load_twc
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "plan",
+        help="plan the grasps that best cover a task",
+        description="Exhaustive thumb-constrained grasp search (Lin & Sun 2015, sec. 2.6). "
+        "Writes plan.json, a PNG per top grasp, q_k.png and grasp_1.html to --out, and prints "
+        "the top grasps.",
+    )
+    p.add_argument("--object", required=True, help="object mesh (PLY, OBJ, STL, DAE, glTF)")
+    p.add_argument("--regions", help="thumb-region sidecar (default: <mesh stem>.regions.json)")
+    p.add_argument("--units", default="m", choices=["m", "cm", "mm"], help="mesh length unit")
+    p.add_argument("--density", type=float, default=1000.0, help="kg/m^3 (default 1000)")
+    p.add_argument("--hand", required=True, help="barrett, shadow, or a URDF file")
+    p.add_argument("--task", required=True, help="task wrench cluster (.csv or .npz)")
+    p.add_argument(
+        "--shift-to-com",
+        action="store_true",
+        help="move the TWC's torques from its reference point to the object's COM",
+    )
+    p.add_argument("--objective", default="coverage", choices=list(OBJECTIVES))
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--k", type=float, help="contact-force scale k, N (default: k0, eq. 10)")
+    group.add_argument(
+        "--f-max",
+        type=float,
+        default=20.0,
+        help="hand force limit for k0 = min(max|f|, f_max) (default 20 N)",
+    )
+    p.add_argument("--grasp-type", choices=["power", "precision"])
+    p.add_argument("--spacing", type=float, default=0.01, help="thumb-site spacing, m (0.01)")
+    p.add_argument(
+        "--pitches",
+        type=float,
+        nargs="+",
+        metavar="DEG",
+        help="hand pitches about the thumb contact, degrees (default -30 -15 0 15 30)",
+    )
+    p.add_argument(
+        "--max-candidates",
+        type=int,
+        default=0,
+        help="seeded random subset of this many candidates (0: all)",
+    )
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--threads", type=int, help="worker threads (default: all cores)")
+    p.add_argument("--top", type=int, default=5, help="grasps kept and drawn (default 5)")
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--no-html", action="store_true", help="skip the interactive HTML view")
+    p.set_defaults(run=run)
+
+
+def write_outputs(
+    result: PlanResult, hand, obj, out: Path, html: bool = True, stem: str = ""
+) -> list[Path]:
+    """The JSON, a PNG per grasp, the Q-k PNG and (if plotly is there) the best grasp's HTML."""
+    out.mkdir(parents=True, exist_ok=True)
+    written = [result.save_json(out / f"{stem}plan.json")]
+    for g in result.grasps:
+        written.append(plot_grasp(g, hand, obj, out / f"{stem}grasp_{g.rank}.png"))
+    if result.grasps:
+        written.append(plot_q_k(result, out / f"{stem}q_k.png"))
+        if html:
+            try:
+                written.append(grasp_html(result.best, hand, obj, out / f"{stem}grasp_1.html"))
+            except ImportError as error:
+                print(f"(no HTML view: {error})")
+    return written
+
+
+def run(args: argparse.Namespace) -> int:
+    obj = load_object(args.object, regions=args.regions, unit=args.units, density=args.density)
+    hand = load_hand(args.hand)
+    task = load_twc(args.task)
+    if args.shift_to_com:
+        task = task.shifted(obj.center)
+    pitches = None
+    if args.pitches:
+        import numpy as np
+
+        pitches = tuple(np.deg2rad(args.pitches))
+    request = PlanRequest(
+        objective=args.objective,
+        k=args.k,
+        f_max=args.f_max,
+        grasp_type=args.grasp_type,
+        site_spacing=args.spacing,
+        max_candidates=args.max_candidates,
+        seed=args.seed,
+        threads=args.threads,
+        top=args.top,
+        **({"pitches": pitches} if pitches is not None else {}),
+    )
+    result = plan(hand, obj, task, request)
+    print(
+        f"{hand.name} on {Path(obj.mesh.source).name}, task {Path(args.task).name} "
+        f"({result.n_disturbances} disturbances), objective {result.objective}, "
+        f"k = {result.k:.3g} N, rho = {1000 * result.rho:.1f} mm, seed {result.seed}"
+    )
+    print(
+        f"{result.candidates} candidates, {result.valid} valid, rejected {result.rejected}, "
+        f"{result.wall_seconds:.1f} s on {result.threads} threads"
+    )
+    if not result.grasps:
+        print("no valid grasp: try a finer --spacing, more pitches or another --grasp-type")
+        return 1
+    print(result.table())
+    written = write_outputs(result, hand, obj, Path(args.out), html=not args.no_html)
+    print(f"wrote {len(written)} files to {args.out}")
+    return 0

@@ -1,0 +1,40 @@
+"""Grasp planning for a task (paper section 2.6): load an object and a hand, describe the search
+with a :class:`PlanRequest`, and get ranked :class:`GraspResult` objects back.
+
+Quick tour::
+
+    from taskwrench import planning
+    hand = planning.load_hand("barrett")
+    obj = planning.load_object("pencil.ply")            # pencil.regions.json beside it
+    task = taskwrench.load_twc("writing.csv").shifted(obj.center)
+    result = planning.plan(hand, obj, task, planning.PlanRequest(objective="coverage"))
+    print(result.table())
+    result.save_json("plan.json")
+    planning.plot_grasp(result.best, hand, obj, "best.png")
+"""
+
+from taskwrench.planning.models import BUNDLED_HANDS, default_preshapes, load_hand, load_object
+from taskwrench.planning.plotting import grasp_html, plot_grasp, plot_q_k
+from taskwrench.planning.request import GRASP_TYPES, OBJECTIVES, PlanRequest
+from taskwrench.planning.result import GraspResult, PlanResult, load_plan_json
+from taskwrench.planning.search import optimize, plan, rerank, resolve_task
+
+__all__ = [
+    "BUNDLED_HANDS",
+    "GRASP_TYPES",
+    "OBJECTIVES",
+    "GraspResult",
+    "PlanRequest",
+    "PlanResult",
+    "default_preshapes",
+    "grasp_html",
+    "load_hand",
+    "load_object",
+    "load_plan_json",
+    "optimize",
+    "plan",
+    "plot_grasp",
+    "plot_q_k",
+    "rerank",
+    "resolve_task",
+]

@@ -1,0 +1,335 @@
+"""Planned grasps and searches, and their JSON form."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from taskwrench import _core
+
+__all__ = ["FORMAT", "GraspResult", "PlanResult", "load_plan_json"]
+
+FORMAT = "taskwrench.plan/1"
+
+
+def _array(value: Any, shape_tail: tuple[int, ...] = ()) -> np.ndarray:
+    a = np.array(value, dtype=float)
+    if a.size == 0 and shape_tail:
+        a = a.reshape((0, *shape_tail))
+    a.setflags(write=False)
+    return a
+
+
+def _finite_or_none(value: float) -> float | None:
+    """JSON has no infinity: an infinite k_m (a disturbance never covered) is written as null."""
+    return float(value) if math.isfinite(value) else None
+
+
+@dataclass(frozen=True, eq=False)
+class GraspResult:
+    """One planned grasp with every metric.
+
+    Attributes
+    ----------
+    rank : int
+        Position in its search's ranking, 1 = best.
+    candidate_index : int
+        Index of the candidate in the search's candidate list.
+    thumb_vertex : int
+        Object vertex the thumb contact was placed on.
+    thumb_site : (3,) float, m
+        That vertex's position (object frame).
+    thumb_direction : (3,) float
+        The thumb direction of the candidate (object frame, before pitching).
+    pitch : float, rad
+    preshape : (n_dofs,) float
+        The preshape the hand started from (rad or m).
+    wrist : (4, 4) float
+        Pose of the hand's root link in the object frame (m).
+    dofs : (n_dofs,) float
+        Actuated DOF values after closing, rad or m.
+    joints : (n_joints,) float
+        Every joint after closing (the Barrett clutch may break the distal mimic; pass these to
+        ``HandModel.link_poses_from_joints``).
+    contact_points, contact_normals : (n, 3) float
+        Contacts on the object (m) and their unit normals pointing INTO the object.
+    contact_links : (n,) int
+        Hand link index of each contact; ``contact_link_names`` gives the names.
+    contact_link_names : tuple of str
+    contact_depths : (n,) float, m
+        Penetration of each contact (> 0 penetrating).
+    friction : float
+        Coulomb coefficient the metrics used.
+    q : float in [0, 1]
+        Task coverage Q at ``k`` (eq. 9).
+    epsilon : float
+        Ferrari-Canny epsilon (L1 UGWS, scaled space); 0 without force closure.
+    volume : float
+        UGWS volume in the scaled space [f, tau / rho].
+    k_m : float, N
+        Smallest k covering the whole task (eq. 6); ``inf`` if some disturbance is never covered.
+    force_closure : bool
+    gws_rank : int
+        Rank of the UGWS (6 unless degenerate).
+    score : float
+        The objective's value (higher is better; -k_m for "km").
+    curve_ks, curve_q : (m,) float
+        The Q-k curve: Q at each k (N).
+    rho : float, m
+        Torque scale of the hull.
+    k : float, N
+        The k of ``q``.
+    center : (3,) float, m
+        Torque reference point (the object's COM).
+    seed : int
+        Seed of the search.
+    hand : str
+        Hand name.
+    object : str
+        Object mesh source (file).
+    """
+
+    rank: int
+    candidate_index: int
+    thumb_vertex: int
+    thumb_site: np.ndarray
+    thumb_direction: np.ndarray
+    pitch: float
+    preshape: np.ndarray
+    wrist: np.ndarray
+    dofs: np.ndarray
+    joints: np.ndarray
+    contact_points: np.ndarray
+    contact_normals: np.ndarray
+    contact_links: np.ndarray
+    contact_link_names: tuple[str, ...]
+    contact_depths: np.ndarray
+    friction: float
+    q: float
+    epsilon: float
+    volume: float
+    k_m: float
+    force_closure: bool
+    gws_rank: int
+    score: float
+    curve_ks: np.ndarray
+    curve_q: np.ndarray
+    rho: float
+    k: float
+    center: np.ndarray
+    seed: int
+    hand: str
+    object: str
+
+    @property
+    def n_contacts(self) -> int:
+        return int(self.contact_points.shape[0])
+
+    def contacts(self) -> _core.Contacts:
+        """The contacts as a ``taskwrench.Contacts`` (for ``GraspWrenchSpace``)."""
+        return _core.Contacts(self.contact_points, self.contact_normals, self.friction)
+
+    def wrench_space(self, cone_edges: int = 8) -> _core.GraspWrenchSpace:
+        """The grasp's UGWS with the same centre and rho as the planner used."""
+        return _core.GraspWrenchSpace(
+            self.contacts(), center=self.center, torque_scale=self.rho, cone_edges=cone_edges
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (arrays as lists, an infinite k_m as None)."""
+        doc: dict[str, Any] = {}
+        for name in self.__dataclass_fields__:
+            value = getattr(self, name)
+            if isinstance(value, np.ndarray):
+                value = value.tolist()
+            elif isinstance(value, tuple):
+                value = list(value)
+            doc[name] = value
+        doc["k_m"] = _finite_or_none(self.k_m)
+        doc["score"] = _finite_or_none(self.score)
+        return doc
+
+    @classmethod
+    def from_dict(cls, doc: dict[str, Any]) -> GraspResult:
+        """Inverse of :meth:`to_dict`."""
+        d = dict(doc)
+        try:
+            for name in (
+                "thumb_site",
+                "thumb_direction",
+                "preshape",
+                "dofs",
+                "joints",
+                "contact_depths",
+                "curve_ks",
+                "curve_q",
+                "center",
+            ):
+                d[name] = _array(d[name])
+            d["wrist"] = _array(d["wrist"]).reshape(4, 4)
+            d["contact_points"] = _array(d["contact_points"], (3,))
+            d["contact_normals"] = _array(d["contact_normals"], (3,))
+            links = np.array(d["contact_links"], dtype=int)
+            links.setflags(write=False)
+            d["contact_links"] = links
+            d["contact_link_names"] = tuple(d["contact_link_names"])
+            d["k_m"] = math.inf if d["k_m"] is None else float(d["k_m"])
+            d["score"] = -math.inf if d["score"] is None else float(d["score"])
+            return cls(**d)
+        except (KeyError, TypeError) as error:
+            raise ValueError(f"grasp: expected the fields of a GraspResult: {error}") from None
+
+
+@dataclass(frozen=True, eq=False)
+class PlanResult:
+    """The outcome of a search.
+
+    Attributes
+    ----------
+    grasps : list of GraspResult
+        Best first (at most ``request.top``).
+    candidates : int
+        Candidates in the search space (for ``optimize``: candidates evaluated in total).
+    evaluated : int
+        Candidates processed (fewer than ``candidates`` when cancelled).
+    valid : int
+        Candidates that gave a grasp.
+    rejected : dict of str -> int
+        Why the others did not (hand_collides, thumb_no_contact, few_contacts, grasp_type,
+        bad_placement, hull_failed).
+    contact_seconds, hull_seconds, coverage_seconds : float, s
+        Time spent placing and closing the hand and reading contacts, building hulls, and
+        computing coverage, summed over worker threads.
+    wall_seconds : float, s
+        Elapsed time of the whole call.
+    threads : int
+        Worker threads used.
+    cancelled : bool
+        True when the search was interrupted (Ctrl-C) and holds the best grasps so far.
+    rho : float, m
+        Torque scale.
+    k : float, N
+        The k of Q (k0 by eq. 10 unless the request set it).
+    ks : (m,) float, N
+        The Q-k curve's scales.
+    seed : int
+    objective : str
+    method : {"exhaustive", "differential_evolution"}
+    hand : str
+    object : str
+    center : (3,) float, m
+        Torque reference point (the object's COM).
+    n_disturbances : int
+        Samples in the task.
+    request : dict
+        The request (``PlanRequest.to_dict``), preshapes resolved.
+    """
+
+    grasps: list[GraspResult]
+    candidates: int
+    evaluated: int
+    valid: int
+    rejected: dict[str, int]
+    contact_seconds: float
+    hull_seconds: float
+    coverage_seconds: float
+    wall_seconds: float
+    threads: int
+    cancelled: bool
+    rho: float
+    k: float
+    ks: np.ndarray
+    seed: int
+    objective: str
+    method: str
+    hand: str
+    object: str
+    center: np.ndarray
+    n_disturbances: int
+    request: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def best(self) -> GraspResult:
+        """The best grasp. Raises ValueError if the search found none."""
+        if not self.grasps:
+            raise ValueError(
+                f"no valid grasp among {self.evaluated} candidates (rejected: {self.rejected})"
+            )
+        return self.grasps[0]
+
+    @property
+    def grasps_per_second(self) -> float:
+        """Candidates evaluated per wall-clock second."""
+        return self.evaluated / self.wall_seconds if self.wall_seconds > 0 else math.nan
+
+    def to_dict(self) -> dict[str, Any]:
+        doc: dict[str, Any] = {"format": FORMAT}
+        for name in self.__dataclass_fields__:
+            value = getattr(self, name)
+            if name == "grasps":
+                value = [g.to_dict() for g in value]
+            elif isinstance(value, np.ndarray):
+                value = value.tolist()
+            doc[name] = value
+        return doc
+
+    @classmethod
+    def from_dict(cls, doc: dict[str, Any], what: str = "plan") -> PlanResult:
+        if not isinstance(doc, dict) or doc.get("format") != FORMAT:
+            got = doc.get("format") if isinstance(doc, dict) else type(doc).__name__
+            raise ValueError(f"{what}: expected a {FORMAT!r} document, got {got!r}")
+        d = {k: v for k, v in doc.items() if k != "format"}
+        try:
+            d["grasps"] = [GraspResult.from_dict(g) for g in d["grasps"]]
+            d["ks"] = _array(d["ks"])
+            d["center"] = _array(d["center"])
+            d["rejected"] = {str(k): int(v) for k, v in d["rejected"].items()}
+            return cls(**d)
+        except (KeyError, TypeError, ValueError) as error:
+            raise ValueError(f"{what}: {error}") from None
+
+    def save_json(self, path: str | Path) -> Path:
+        """Write the result as JSON (every metric, contact, pose and seed); returns the path."""
+        p = Path(path)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        # allow_nan=False: an inf or nan that slipped through would make invalid JSON.
+        p.write_text(json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n")
+        return p
+
+    def table(self, n: int | None = None) -> str:
+        """A short text table of the top grasps: rank, Q, epsilon, k_m, contacts, thumb site."""
+        rows = [
+            f"{'rank':>4} {'Q(k)':>7} {'epsilon':>8} {'k_m (N)':>8} {'FC':>3} "
+            f"{'contacts':>8}  thumb site (mm)"
+        ]
+        for g in self.grasps[: n or len(self.grasps)]:
+            km = f"{g.k_m:8.3f}" if math.isfinite(g.k_m) else f"{'inf':>8}"
+            site = " ".join(f"{1000 * v:+6.1f}" for v in g.thumb_site)
+            rows.append(
+                f"{g.rank:>4} {g.q:7.4f} {g.epsilon:8.4f} {km} "
+                f"{'yes' if g.force_closure else 'no':>3} {g.n_contacts:>8}  {site}"
+            )
+        return "\n".join(rows)
+
+
+def load_plan_json(path: str | Path) -> PlanResult:
+    """Read a plan written by :meth:`PlanResult.save_json`.
+
+    Raises
+    ------
+    ValueError
+        A missing file, invalid JSON or a document of another format (naming the file).
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise ValueError(f"plan file: no such file: {p}")
+    try:
+        doc = json.loads(p.read_text())
+    except json.JSONDecodeError as error:
+        raise ValueError(f"plan file: {p} is not valid JSON: {error}") from None
+    return PlanResult.from_dict(doc, what=f"plan file {p}")

@@ -1,0 +1,594 @@
+"""The search (paper section 2.6): exhaustive over the thumb-constrained candidate grid, or a
+seeded differential-evolution optimiser over the same parameters. Both run the native planner
+over threads with the GIL released and return a :class:`PlanResult`."""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from taskwrench import _core
+from taskwrench.planning.models import THUMB_FRACTIONS, default_preshapes, free_dofs
+from taskwrench.planning.request import PlanRequest
+from taskwrench.planning.result import GraspResult, PlanResult
+from taskwrench.twc import TaskWrenchCluster, load_twc
+
+__all__ = ["REFERENCE_TOLERANCE", "optimize", "plan", "rerank", "resolve_task"]
+
+# How far (m) a TWC's torque reference point may sit from the object's COM. Farther, its torques
+# mean something else than the planner's, and Q would be silently wrong.
+REFERENCE_TOLERANCE = 1e-3
+OBJECT_FRAMES = ("object",)
+
+
+def resolve_task(task: Any, obj: _core.PlanningObject) -> tuple[_core.Disturbances, str]:
+    """The task's disturbances about the object's COM, checked.
+
+    Parameters
+    ----------
+    task : TaskWrenchCluster, path to a TWC file, Disturbances or (L, 6) array
+        Disturbances (N, N*m) in the object frame. A TWC must be in the object frame, in SI
+        units, with its torque reference point within 1 mm of ``obj.center``; arrays and
+        Disturbances are taken to be about ``obj.center`` already.
+    obj : PlanningObject
+
+    Returns
+    -------
+    (Disturbances, str)
+        The native disturbances and a description of where they came from.
+
+    Raises
+    ------
+    ValueError
+        A TWC in another frame, in other units or about another point (naming the file), or an
+        array of the wrong shape or with non-finite values.
+    """
+    if isinstance(task, (str, Path)):
+        task = load_twc(task)
+    if isinstance(task, TaskWrenchCluster):
+        meta = task.metadata
+        name = meta.source or meta.task or "task wrench cluster"
+        if meta.frame not in OBJECT_FRAMES:
+            raise ValueError(
+                f"task {name}: expected disturbances in the object frame ('object'), got frame "
+                f"{meta.frame!r}; transform the cluster with TaskWrenchCluster.transformed first"
+            )
+        units = (meta.extra.get("force_unit", "N"), meta.extra.get("torque_unit", "N*m"))
+        if units != ("N", "N*m"):
+            raise ValueError(
+                f"task {name}: expected units N and N*m, got {units[0]} and {units[1]}"
+            )
+        ref = task.reference_point
+        offset = float(np.linalg.norm(ref - np.asarray(obj.center)))
+        if offset > REFERENCE_TOLERANCE:
+            raise ValueError(
+                f"task {name}: expected torques about the object's centre of mass "
+                f"{np.round(obj.center, 5).tolist()} m, got reference point "
+                f"{np.round(ref, 5).tolist()} m ({1000 * offset:.1f} mm away); use "
+                f"task.shifted(obj.center) (CLI: --shift-to-com)"
+            )
+        return task.disturbances, name
+    if isinstance(task, _core.Disturbances):
+        return task, f"{len(task)} disturbances"
+    w = np.asarray(task, dtype=float)
+    if w.ndim != 2 or w.shape[1] != 6 or w.shape[0] == 0:
+        raise ValueError(
+            f"task: expected a TaskWrenchCluster or an (L >= 1, 6) array of "
+            f"disturbances, got shape {w.shape}"
+        )
+    if not np.all(np.isfinite(w)):
+        raise ValueError("task: expected finite disturbances, got NaN or inf")
+    return _core.Disturbances(w), f"{w.shape[0]} disturbances"
+
+
+def _resolve_k(request: PlanRequest, dist: _core.Disturbances) -> tuple[float, np.ndarray]:
+    k = request.k if request.k is not None else float(_core.select_k(dist, request.f_max))
+    if not k > 0:
+        raise ValueError(
+            f"k: the task's largest force is 0, so k0 = 0 (eq. 10); give k > 0 "
+            f"explicitly, got k = {k}"
+        )
+    if request.extra_ks is not None:
+        ks = np.array(sorted(request.extra_ks))
+    else:
+        ks = np.linspace(k / 20, 3 * k, 40)
+    return k, ks
+
+
+def _native_request(
+    hand: _core.HandModel, request: PlanRequest, k: float, ks: np.ndarray, preshapes: np.ndarray
+) -> dict[str, Any]:
+    if request.grasp_type is not None and request.grasp_type not in hand.grasp_types:
+        raise ValueError(
+            f"grasp_type: hand {hand.name!r} defines {list(hand.grasp_types)}, got "
+            f"{request.grasp_type!r}"
+        )
+    return {
+        "objective": request.objective,
+        "ks": [k, *ks.tolist()],
+        "grasp_type": request.grasp_type or "",
+        "site_spacing": request.site_spacing,
+        "pitches": list(request.pitches),
+        "preshapes": preshapes,
+        "max_candidates": request.max_candidates,
+        "seed": request.seed,
+        "friction": request.friction,
+        "cone_edges": request.cone_edges,
+        "max_penetration": request.max_penetration,
+        "contact_distance": request.contact_distance,
+        "closing_tolerance": request.closing_tolerance,
+        # Every valid grasp comes back so that ties (many grasps cover ~all of a small task) are
+        # broken here on the other metrics rather than by candidate order.
+        "top": 0,
+        "threads": request.threads or 0,
+    }
+
+
+def _preshapes(hand: _core.HandModel, request: PlanRequest) -> np.ndarray:
+    pre = default_preshapes(hand) if request.preshapes is None else np.asarray(request.preshapes)
+    if pre.shape[1] != hand.n_dofs:
+        raise ValueError(
+            f"preshapes: expected shape (P, {hand.n_dofs}) for hand {hand.name!r} "
+            f"({', '.join(hand.dof_names)}), got {pre.shape}"
+        )
+    return np.ascontiguousarray(pre, dtype=float)
+
+
+def _sort_key(objective: str) -> Callable[[Any], tuple]:
+    """Best first; ties on the objective are broken by the other metrics, then candidate order
+    (so the ranking never depends on the thread count)."""
+
+    def km(g: Any) -> float:
+        return g.k_m if math.isfinite(g.k_m) else math.inf
+
+    if objective == "coverage":
+        return lambda g: (-g.coverage[0], km(g), -g.epsilon, g.candidate_index)
+    if objective == "epsilon":
+        return lambda g: (-g.epsilon, -g.coverage[0], km(g), g.candidate_index)
+    if objective == "volume":
+        return lambda g: (-g.volume, -g.coverage[0], -g.epsilon, g.candidate_index)
+    return lambda g: (km(g), -g.coverage[0], -g.epsilon, g.candidate_index)
+
+
+def rerank(result: PlanResult, objective: str, top: int | None = None) -> PlanResult:
+    """The same grasps ranked by another objective (every grasp carries every metric).
+
+    Only the grasps the result kept are ranked, so plan with ``top=0`` to rank the whole search
+    both ways from one run (as the demo compares coverage- and epsilon-optimal grasps).
+
+    Parameters
+    ----------
+    result : PlanResult
+    objective : {"coverage", "epsilon", "volume", "km"}
+    top : int, optional
+        Grasps kept (default: all).
+    """
+    request = PlanRequest.from_dict({**result.request, "objective": objective, "top": top or 0})
+    key = _sort_key(objective)
+
+    class _View:  # the sort keys read the native field names
+        def __init__(self, g: GraspResult) -> None:
+            self.g, self.coverage, self.k_m = g, (g.q,), g.k_m
+            self.epsilon, self.volume, self.candidate_index = g.epsilon, g.volume, g.candidate_index
+
+    ranked = sorted((_View(g) for g in result.grasps), key=key)
+    if top:
+        ranked = ranked[:top]
+    score = {
+        "coverage": lambda g: g.q,
+        "epsilon": lambda g: g.epsilon,
+        "volume": lambda g: g.volume,
+        "km": lambda g: -g.k_m,
+    }[objective]
+    grasps = [replace(v.g, rank=i + 1, score=float(score(v.g))) for i, v in enumerate(ranked)]
+    doc = request.to_dict()
+    doc["preshapes"] = result.request.get("preshapes")
+    return replace(result, grasps=grasps, objective=objective, request=doc)
+
+
+def _grasp(
+    native: Any,
+    rank: int,
+    hand: _core.HandModel,
+    obj: _core.PlanningObject,
+    preshapes: np.ndarray,
+    k: float,
+    ks: np.ndarray,
+    rho: float,
+    seed: int,
+    friction: float,
+    candidate: tuple | None = None,
+) -> GraspResult:
+    # For the optimiser, `candidate` carries the preshape's index over all generations, which
+    # also serves as the candidate's index over the whole run.
+    vertex, direction, pitch, pre = candidate if candidate is not None else native.candidate
+    index = int(native.candidate_index) if candidate is None else int(pre)
+    c = native.contacts
+    links = np.array(native.contact_links, dtype=int)
+    cov = np.asarray(native.coverage, dtype=float)
+
+    def ro(a: Any) -> np.ndarray:
+        arr = np.array(a, dtype=float)
+        arr.setflags(write=False)
+        return arr
+
+    links.setflags(write=False)
+    return GraspResult(
+        rank=rank,
+        candidate_index=index,
+        thumb_vertex=int(vertex),
+        thumb_site=ro(obj.mesh.vertices[int(vertex)]),
+        thumb_direction=ro(direction),
+        pitch=float(pitch),
+        preshape=ro(preshapes[int(pre)]),
+        wrist=ro(native.wrist),
+        dofs=ro(native.dofs),
+        joints=ro(native.joints),
+        contact_points=ro(c.points).reshape(-1, 3),
+        contact_normals=ro(c.normals).reshape(-1, 3),
+        contact_links=links,
+        contact_link_names=tuple(hand.link_names[i] for i in links),
+        contact_depths=ro(native.contact_depths),
+        friction=float(friction),
+        q=float(cov[0]),
+        epsilon=float(native.epsilon),
+        volume=float(native.volume),
+        k_m=float(native.k_m),
+        force_closure=bool(native.force_closure),
+        gws_rank=int(native.rank),
+        score=float(native.score),
+        curve_ks=ro(ks),
+        curve_q=ro(cov[1:]),
+        rho=float(rho),
+        k=float(k),
+        center=ro(obj.center),
+        seed=int(seed),
+        hand=hand.name,
+        object=obj.mesh.source,
+    )
+
+
+class _Bar:
+    """A tqdm bar driven by the native on_progress callback (shown after 1 s only)."""
+
+    def __init__(self, total: int, enabled: bool, desc: str) -> None:
+        self.bar = None
+        if enabled and total > 0:
+            from tqdm.auto import tqdm
+
+            self.bar = tqdm(total=total, desc=desc, unit="grasp", delay=1.0, leave=False)
+
+    def __call__(self, done: int) -> None:
+        if self.bar is not None:
+            self.bar.update(max(0, int(done) - self.bar.n))
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def plan(
+    hand: _core.HandModel,
+    obj: _core.PlanningObject,
+    task: Any,
+    request: PlanRequest | None = None,
+) -> PlanResult:
+    """Exhaustive thumb-constrained search for the best grasps of a task (paper 2.6).
+
+    Candidates put the thumb on every painted site (thinned to ``request.site_spacing``), along
+    every direction its region allows, at every pitch and preshape; the wrist follows from the
+    thumb's forward kinematics, the other fingers close until contact (auto-grasp), and each
+    grasp is scored by task coverage Q at k (eq. 9), epsilon, volume and k_m (eq. 6).
+
+    Parameters
+    ----------
+    hand : HandModel
+        From :func:`load_hand`.
+    obj : PlanningObject
+        From :func:`load_object`.
+    task : TaskWrenchCluster, TWC path, Disturbances or (L, 6) float
+        Disturbances (N, N*m) in the object frame about ``obj.center`` (see :func:`resolve_task`).
+    request : PlanRequest, optional
+        Default ``PlanRequest()``.
+
+    Returns
+    -------
+    PlanResult
+        The ranked grasps (best first) and the search's counts and timing.
+
+    Warns
+    -----
+    UserWarning
+        When interrupted (Ctrl-C): the result then holds the best grasps of the candidates
+        evaluated so far and ``cancelled`` is True.
+
+    Raises
+    ------
+    ValueError
+        Bad task (frame, units, reference point, shape), k <= 0, a grasp type the hand does not
+        define, preshapes of the wrong width.
+    """
+    request = PlanRequest() if request is None else request
+    if not isinstance(request, PlanRequest):
+        raise ValueError(f"request: expected a PlanRequest, got {type(request).__name__}")
+    dist, _ = resolve_task(task, obj)
+    k, ks = _resolve_k(request, dist)
+    preshapes = _preshapes(hand, request)
+    native_req = _native_request(hand, request, k, ks, preshapes)
+    start = time.perf_counter()
+    total = len(_core._enumerate_candidates(hand, obj, native_req)) if request.progress else 0
+    bar = _Bar(total, request.progress, "planning")
+    try:
+        raw = _core._plan(hand, obj, dist, native_req, on_progress=bar)
+    finally:
+        bar.close()
+    wall = time.perf_counter() - start
+    return _finish(
+        [raw],
+        hand,
+        obj,
+        request,
+        preshapes,
+        k,
+        ks,
+        wall,
+        len(dist),
+        "exhaustive",
+        candidates=raw.candidates,
+    )
+
+
+def _finish(
+    raws: Sequence[Any],
+    hand: _core.HandModel,
+    obj: _core.PlanningObject,
+    request: PlanRequest,
+    preshapes: np.ndarray,
+    k: float,
+    ks: np.ndarray,
+    wall: float,
+    n_dist: int,
+    method: str,
+    candidates: int,
+    candidate_lists: Sequence[Sequence[tuple]] | None = None,
+) -> PlanResult:
+    pool: list[tuple[Any, tuple | None, int]] = []
+    for j, raw in enumerate(raws):
+        for g in raw.grasps:
+            cand = None if candidate_lists is None else candidate_lists[j][g.candidate_index]
+            pool.append((g, cand, j))
+    key = _sort_key(request.objective)
+    pool.sort(key=lambda item: (key(item[0]), item[2]))
+    if method != "exhaustive":
+        # The optimiser revisits points: keep the first of identical grasps.
+        seen, unique = set(), []
+        for item in pool:
+            g = item[0]
+            sig = (np.round(np.asarray(g.wrist), 9).tobytes(), np.round(g.dofs, 9).tobytes())
+            if sig not in seen:
+                seen.add(sig)
+                unique.append(item)
+        pool = unique
+    if request.top > 0:
+        pool = pool[: request.top]
+    rho = float(raws[0].torque_scale) if raws else float(obj.torque_scale)
+    grasps = [
+        _grasp(g, i + 1, hand, obj, preshapes, k, ks, rho, request.seed, request.friction, cand)
+        for i, (g, cand, _) in enumerate(pool)
+    ]
+    rejected: dict[str, int] = {}
+    for raw in raws:
+        for reason, count in raw.rejected.items():
+            rejected[reason] = rejected.get(reason, 0) + int(count)
+    cancelled = any(raw.cancelled for raw in raws)
+    evaluated = sum(int(r.evaluated) for r in raws)
+    if cancelled:
+        warnings.warn(
+            f"planning interrupted: returning the best of {evaluated} of {candidates} candidates",
+            stacklevel=3,
+        )
+    req = request.to_dict()
+    req["preshapes"] = preshapes.tolist()
+    return PlanResult(
+        grasps=grasps,
+        candidates=int(candidates),
+        evaluated=evaluated,
+        valid=sum(int(r.valid) for r in raws),
+        rejected=rejected,
+        contact_seconds=sum(float(r.contact_seconds) for r in raws),
+        hull_seconds=sum(float(r.hull_seconds) for r in raws),
+        coverage_seconds=sum(float(r.coverage_seconds) for r in raws),
+        wall_seconds=float(wall),
+        threads=int(raws[0].threads) if raws else 1,
+        cancelled=cancelled,
+        rho=rho,
+        k=float(k),
+        ks=np.array(ks, dtype=float),
+        seed=int(request.seed),
+        objective=request.objective,
+        method=method,
+        hand=hand.name,
+        object=obj.mesh.source,
+        center=np.array(obj.center, dtype=float),
+        n_disturbances=int(n_dist),
+        request=req,
+    )
+
+
+def _site_directions(
+    hand: _core.HandModel, obj: _core.PlanningObject, request: PlanRequest, preshape: np.ndarray
+) -> list[tuple[int, list]]:
+    """Thumb sites (thinned as the exhaustive grid thins them), each with its allowed directions,
+    ordered along the object's principal axis so that neighbouring indices are neighbours."""
+    base = _native_request(hand, request, 1.0, np.array([1.0]), preshape[None, :])
+    base.update(pitches=[0.0], max_candidates=0)
+    by_site: dict[int, list] = {}
+    for vertex, direction, _, _ in _core._enumerate_candidates(hand, obj, base):
+        by_site.setdefault(int(vertex), []).append(np.asarray(direction, dtype=float))
+    if not by_site:
+        raise ValueError("object: no thumb site to search (no painted vertex)")
+    verts = np.asarray(obj.mesh.vertices)
+    centred = verts - verts.mean(axis=0)
+    axis = np.linalg.svd(centred, full_matrices=False)[2][0]
+    order = sorted(by_site, key=lambda v: (float(verts[v] @ axis), v))
+    return [(v, by_site[v]) for v in order]
+
+
+def optimize(
+    hand: _core.HandModel,
+    obj: _core.PlanningObject,
+    task: Any,
+    request: PlanRequest | None = None,
+    iterations: int = 20,
+    population: int = 32,
+    seed: int | None = None,
+) -> PlanResult:
+    """Seeded differential evolution over the same space as :func:`plan`, continuous where it can.
+
+    Parameters: the thumb site (integer index into the thinned sites, ordered along the object's
+    principal axis), the direction slot (integer; taken modulo the site's allowed directions),
+    the pitch (continuous over ``[min, max]`` of ``request.pitches``) and the preshape: the first
+    two synergy coefficients for a hand with synergies, else the free DOFs over their ranges and
+    the thumb DOFs over 0.2 to 0.55 of their ranges (as :func:`default_preshapes`). Every
+    generation is one threaded native call (``vectorized=True``). The cost is -score (k_m for
+    "km"), an invalid candidate costs more than any valid one, and for "coverage" ties are broken
+    by a small k_m term, as :func:`plan` breaks them.
+
+    Parameters
+    ----------
+    hand, obj, task, request
+        As for :func:`plan` (``request.preshapes``, ``max_candidates`` are not used).
+    iterations : int >= 1, default 20
+        Generations (scipy's ``maxiter``).
+    population : int >= 5, default 32
+        Individuals per generation (the population is this many, not scipy's multiplier).
+    seed : int, optional
+        Seed of the optimiser; default ``request.seed`` (recorded in the result).
+
+    Returns
+    -------
+    PlanResult
+        ``method = "differential_evolution"``; ``candidates`` and ``evaluated`` count every
+        candidate evaluated over all generations.
+    """
+    from scipy.optimize import differential_evolution
+
+    request = PlanRequest() if request is None else request
+    if seed is not None:
+        request = request.replace(seed=seed)
+    for name, value, low in (("iterations", iterations, 1), ("population", population, 5)):
+        if int(value) != value or value < low:
+            raise ValueError(f"{name}: expected an integer >= {low}, got {value!r}")
+    dist, _ = resolve_task(task, obj)
+    k, ks = _resolve_k(request, dist)
+    lo, hi = np.asarray(hand.lower_limits), np.asarray(hand.upper_limits)
+    basis = np.asarray(hand.synergy_basis)
+    if basis.shape[0] > 0:
+        dims = min(2, basis.shape[0])
+        pre_bounds = [(-1.0, 1.0)] * dims
+
+        def posture(p: np.ndarray) -> np.ndarray:
+            return np.asarray(hand.synergy_posture(p))
+    else:
+        idx = free_dofs(hand) + list(hand.thumb_dofs)
+        pre_bounds = [(lo[i], hi[i]) for i in free_dofs(hand)]
+        a, b = THUMB_FRACTIONS
+        pre_bounds += [
+            (lo[i] + a * (hi[i] - lo[i]), lo[i] + b * (hi[i] - lo[i])) for i in hand.thumb_dofs
+        ]
+
+        def posture(p: np.ndarray) -> np.ndarray:
+            q = lo.copy()
+            q[idx] = p
+            return q
+
+    mid = posture(np.array([(x + y) / 2 for x, y in pre_bounds]))
+    sites = _site_directions(hand, obj, request, mid)
+    max_dirs = max(len(d) for _, d in sites)
+    bounds = [
+        (0, len(sites) - 1),
+        (0, max_dirs - 1),
+        (min(request.pitches), max(request.pitches)),
+        *pre_bounds,
+    ]
+    # A bound of zero width is legal for scipy only when it is not integral; widen pitch a hair.
+    if bounds[2][0] == bounds[2][1]:
+        bounds[2] = (bounds[2][0] - 1e-9, bounds[2][1] + 1e-9)
+    integrality = np.array([True, True] + [False] * (len(bounds) - 2))
+    if len(sites) == 1:
+        bounds[0], integrality[0] = (-0.5, 0.5), False
+    if max_dirs == 1:
+        bounds[1], integrality[1] = (-0.5, 0.5), False
+    raws: list[Any] = []
+    lists: list[list[tuple]] = []
+    pres: list[np.ndarray] = []
+    offset = [0]
+    start = time.perf_counter()
+    penalty = 1e3
+
+    def cost(x: np.ndarray) -> np.ndarray:
+        x = np.asarray(x, dtype=float).reshape(len(bounds), -1)
+        n = x.shape[1]
+        shapes = np.array([posture(x[3:, j]) for j in range(n)]).reshape(n, hand.n_dofs)
+        cands = []
+        for j in range(n):
+            vertex, dirs = sites[int(np.clip(np.rint(x[0, j]), 0, len(sites) - 1))]
+            slot = int(np.rint(x[1, j])) % len(dirs)
+            cands.append((vertex, dirs[slot], float(x[2, j]), offset[0] + j))
+        pres.append(shapes)
+        req = _native_request(hand, request, k, ks, shapes)
+        # Candidates index this call's preshapes; record the global index for the result.
+        local = [(v, d, p, j - offset[0]) for v, d, p, j in cands]
+        raw = _core._plan(hand, obj, dist, req, candidates=local)
+        raws.append(raw)
+        lists.append(cands)
+        offset[0] += n
+        out = np.full(n, penalty)
+        for g in raw.grasps:
+            if request.objective == "km":
+                c = min(g.k_m, penalty / 2) if math.isfinite(g.k_m) else penalty / 2
+            else:
+                c = -g.score
+                if request.objective == "coverage":
+                    km = g.k_m if math.isfinite(g.k_m) else 100 * k
+                    c += 1e-6 * min(km / k, 100.0)
+            out[g.candidate_index] = c
+        return out
+
+    differential_evolution(
+        cost,
+        bounds,
+        maxiter=int(iterations),
+        popsize=max(1, int(population) // len(bounds)),
+        init="latinhypercube",
+        seed=int(request.seed),
+        tol=0.0,
+        polish=False,
+        vectorized=True,
+        updating="deferred",
+        integrality=integrality,
+    )
+    wall = time.perf_counter() - start
+    all_pre = np.concatenate(pres) if pres else np.zeros((0, hand.n_dofs))
+    evaluated = sum(int(r.evaluated) for r in raws)
+    return _finish(
+        raws,
+        hand,
+        obj,
+        request,
+        all_pre,
+        k,
+        ks,
+        wall,
+        len(dist),
+        "differential_evolution",
+        candidates=evaluated,
+        candidate_lists=lists,
+    )
