@@ -42,8 +42,14 @@ PIP="$VENV/bin/python -m pip"
 needs_install=0
 [ -f "$STAMP" ] || needs_install=1
 if [ "$needs_install" -eq 0 ]; then
-  newer=$(find pyproject.toml CMakeLists.txt cpp bindings -newer "$STAMP" -type f 2>/dev/null | head -n 1)
+  newer=$(find pyproject.toml CMakeLists.txt cpp bindings assets -newer "$STAMP" -type f 2>/dev/null | head -n 1)
   [ -z "$newer" ] || needs_install=1
+fi
+# The editable install maps the package's files as they were when it was made: a new module
+# needs a reinstall too (edits to existing ones do not).
+python_files=$(find python -name '*.py' | sort)
+if [ "$needs_install" -eq 0 ] && [ "$python_files" != "$(cat "$STAMP" 2>/dev/null)" ]; then
+  needs_install=1
 fi
 if [ "$needs_install" -eq 1 ]; then
   echo "setup: installing taskwrench (editable, with test extras)"
@@ -53,5 +59,5 @@ if [ "$needs_install" -eq 1 ]; then
     $PIP install -q "scikit-build-core>=0.10" "pybind11>=2.12" "cmake>=3.24" "ninja"
   fi
   $PIP install -q --no-build-isolation -e ".[test]"
-  touch "$STAMP"
+  printf '%s' "$python_files" > "$STAMP"
 fi
