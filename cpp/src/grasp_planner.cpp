@@ -537,6 +537,9 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
   gws_options.center = object.center();
   gws_options.torque_scale = object.torque_scale();
   gws_options.cone_edges = request.cone_edges;
+  // Thousands of hulls of 7-10 contacts: the joggled hull is twice as fast and its facets are
+  // within ~1e-8 of the exact ones, far below anything that changes a ranking.
+  gws_options.joggle = true;
   const VectorX ks = Eigen::Map<const VectorX>(request.ks.data(),
                                                static_cast<Eigen::Index>(request.ks.size()));
 

@@ -92,7 +92,7 @@ GraspWrenchSpace::GraspWrenchSpace(const ContactSet& contacts, const GwsOptions&
   } else {
     const bool full = rank_ == 6;
     const MatrixXr projected = full ? points : MatrixXr(points * span_basis_);
-    detail::Hull hull = detail::convex_hull(projected, full);
+    detail::Hull hull = detail::convex_hull(projected, full, options.joggle);
     normals = full ? hull.normals : MatrixXr(hull.normals * span_basis_.transpose());
     offsets = hull.offsets;
     volume = hull.volume;

@@ -93,9 +93,10 @@ Attempt run_qhull(const MatrixXr& points, bool want_volume, const char* options,
 
 }  // namespace
 
-Hull convex_hull(const MatrixXr& points, bool want_volume) {
+Hull convex_hull(const MatrixXr& points, bool want_volume, bool joggle) {
   Hull hull;
-  Attempt first = run_qhull(points, want_volume, "", &hull);
+  Attempt first = run_qhull(points, want_volume, joggle ? "QJ" : "", &hull);
+  hull.joggled = joggle;
   if (first.exitcode == 0) return hull;
   const bool precision = first.exitcode == qh_ERRprec || first.exitcode == qh_ERRsingular ||
                          first.exitcode == qh_ERRtopology || first.exitcode == qh_ERRwide;

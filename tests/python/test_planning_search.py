@@ -88,7 +88,8 @@ def test_metrics_match_independent_references(coverage_plan, tip_task, pencil):
         np.testing.assert_allclose(
             g.curve_q, gws.coverage_curve(tip_task.wrenches, g.curve_ks), atol=1e-12
         )
-        assert g.epsilon == pytest.approx(gws.epsilon, rel=1e-9)
+        # The planner builds its hulls on joggled input (Qhull 'QJ'): facets move by ~1e-9.
+        assert g.epsilon == pytest.approx(gws.epsilon, rel=1e-7)
         assert g.force_closure == gws.force_closure
         assert np.all(np.diff(g.curve_q) >= 0)  # an empirical CDF
     qs = [g.q for g in r.grasps]

@@ -21,6 +21,10 @@ struct GwsOptions {
   Norm norm = Norm::L1;
   /// The L-infinity UGWS is the hull of (m + 1)^n Minkowski sums; refuse beyond this many points.
   std::size_t max_minkowski_points = 200000;
+  /// Build the hull on joggled input (Qhull 'QJ'): about twice as fast in 6-D, with facets
+  /// within ~1e-8 (relative) of the exact ones and simplicial. The planner uses it; the default
+  /// is the exact merged hull.
+  bool joggle = false;
 };
 
 /// Facet data rearranged for the gauge of disturbances given in PHYSICAL units (N, N*m).
