@@ -26,6 +26,7 @@ test-python:
 
 bench: setup
 	$(PY) benchmarks/bench_core.py
+	$(PY) benchmarks/bench_plan.py
 
 # Regenerate the typing stub of the native module (checked by tests/python/test_stubs.py).
 stubs: setup
