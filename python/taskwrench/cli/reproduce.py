@@ -1,0 +1,48 @@
+"""``taskwrench reproduce``: the paper's experiments (Figs. 10-12, Fig. 14, Table 1 in simulation)
+and one self-contained HTML report with every figure, table, command, seed and version."""
+
+from __future__ import annotations
+
+import argparse
+
+from taskwrench.experiments import EXPERIMENTS
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "reproduce",
+        help="run the paper's experiments and write one HTML report",
+        description="Plan and execute grasps on the bundled recorded tasks as the paper's "
+        "sec. 3 does (Figs. 10-12, Fig. 14, Table 1 in simulation) and write report.html and "
+        "results.json. Seeded: the same seed repeats the numbers.",
+    )
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="small grids, 3 trials, short held-out sequences (a few minutes)",
+    )
+    p.add_argument("--out", default="build/reproduce", help="output folder (build/reproduce)")
+    p.add_argument("--seed", type=int, default=0, help="seed of every experiment (default 0)")
+    p.add_argument(
+        "--only",
+        action="append",
+        choices=list(EXPERIMENTS),
+        metavar="NAME",
+        help=f"run only this experiment ({', '.join(EXPERIMENTS)}); repeatable",
+    )
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from taskwrench.experiments.report import reproduce
+
+    report = reproduce(
+        args.out,
+        quick=args.quick,
+        seed=args.seed,
+        experiments=args.only,
+        progress=not args.no_progress,
+    )
+    print(f"wrote {report} and {report.with_name('results.json')}")
+    return 0
