@@ -355,8 +355,8 @@ def plot_q_k(
         ax.axvline(k0, color="grey", linestyle="--", linewidth=1)
         ax.annotate(
             f"k0 = {k0:.2f} N",
-            (k0, 0.02),
-            xytext=(3, 0),
+            (k0, 1.0),  # at the top: the legend takes the lower right, where curves are low
+            xytext=(3, -10),
             textcoords="offset points",
             fontsize=8,
             color="grey",
