@@ -33,8 +33,8 @@ stubs: setup
 	$(PY) -m taskwrench._stubs python/taskwrench
 
 lint: setup
-	$(VENV)/bin/ruff check python tests benchmarks
-	$(VENV)/bin/ruff format --check python tests benchmarks
+	$(VENV)/bin/ruff check python tests benchmarks scripts
+	$(VENV)/bin/ruff format --check python tests benchmarks scripts
 
 clean:
 	rm -rf build $(VENV) python/taskwrench/*.so

@@ -77,19 +77,34 @@ def make_screwdriver():
     shaft = regular(16, 0.003)
     blade = ma.rectangle(0.003, 0.0005)
     angles = ma.section_angles([handle, shaft, blade], per_side=1)
-    stations = [(0.0, blade), (0.015, shaft), (0.14, shaft), (0.14, handle * 0.8),
-                (0.15, handle), (0.23, handle), (0.24, handle * 0.8)]
+    stations = [
+        (0.0, blade),
+        (0.015, shaft),
+        (0.14, shaft),
+        (0.14, handle * 0.8),
+        (0.15, handle),
+        (0.23, handle),
+        (0.24, handle * 0.8),
+    ]
     v, t, _ = ma.loft(stations, angles, axis=2)
     v = centred(v, t)
     colors = np.tile(GREY, (len(v), 1))
     z0 = v[:, 2].min()
     on_handle = (v[:, 2] > z0 + 0.15 - 1e-9) & (v[:, 2] < z0 + 0.23 + 1e-9)
     colors[on_handle & (np.hypot(v[:, 0], v[:, 1]) > 0.0149 * math.cos(math.pi / 16))] = GREEN
-    ma.write_ply(OBJECTS / "screwdriver.ply", v, t, colors,
-                 "taskwrench screwdriver: 0.24 m along z, 6 x 1 mm blade tip at -z, 30 mm handle")
-    ma.write_regions(OBJECTS / "screwdriver.regions.json", "screwdriver.ply",
-                     [{"name": "handle", "color": ma.hexcolor(GREEN), "directions": ["+z", "-z"]}],
-                     "Thumb on the handle, along the axis (power grasp around the handle).")
+    ma.write_ply(
+        OBJECTS / "screwdriver.ply",
+        v,
+        t,
+        colors,
+        "taskwrench screwdriver: 0.24 m along z, 6 x 1 mm blade tip at -z, 30 mm handle",
+    )
+    ma.write_regions(
+        OBJECTS / "screwdriver.regions.json",
+        "screwdriver.ply",
+        [{"name": "handle", "color": ma.hexcolor(GREEN), "directions": ["+z", "-z"]}],
+        "Thumb on the handle, along the axis (power grasp around the handle).",
+    )
     return v, t
 
 
@@ -114,8 +129,15 @@ def make_mouse():
         corners = np.vstack([dome, [[-half_w, base], [half_w, base]]])
         stations.append((x, corners))
     angles = ma.section_angles([s[1] for s in stations[:1]], per_side=2)
-    v, t, _ = ma.loft(stations, np.sort(np.mod(np.concatenate(
-        [angles, np.linspace(0, 2 * np.pi, 24, endpoint=False)]), 2 * np.pi)), axis=0)
+    v, t, _ = ma.loft(
+        stations,
+        np.sort(
+            np.mod(
+                np.concatenate([angles, np.linspace(0, 2 * np.pi, 24, endpoint=False)]), 2 * np.pi
+            )
+        ),
+        axis=0,
+    )
     v = centred(v, t)
     colors = np.tile(GREY, (len(v), 1))
     zmin, zmax = v[:, 2].min(), v[:, 2].max()
@@ -125,12 +147,22 @@ def make_mouse():
     topm = interior & (v[:, 2] > zmin + 0.75 * (zmax - zmin))
     colors[side] = GREEN
     colors[topm] = BLUE
-    ma.write_ply(OBJECTS / "mouse.ply", v, t, colors,
-                 "taskwrench computer mouse: 0.117 x 0.063 x 0.039 m, x forward, base at -z")
-    ma.write_regions(OBJECTS / "mouse.regions.json", "mouse.ply", [
-        {"name": "sides", "color": ma.hexcolor(GREEN), "directions": ["+x", "-x"]},
-        {"name": "top", "color": ma.hexcolor(BLUE), "directions": ["+y", "-y"]},
-    ], "Thumb on a side face (paper Fig. 15) or on the top.")
+    ma.write_ply(
+        OBJECTS / "mouse.ply",
+        v,
+        t,
+        colors,
+        "taskwrench computer mouse: 0.117 x 0.063 x 0.039 m, x forward, base at -z",
+    )
+    ma.write_regions(
+        OBJECTS / "mouse.regions.json",
+        "mouse.ply",
+        [
+            {"name": "sides", "color": ma.hexcolor(GREEN), "directions": ["+x", "-x"]},
+            {"name": "top", "color": ma.hexcolor(BLUE), "directions": ["+y", "-y"]},
+        ],
+        "Thumb on a side face (paper Fig. 15) or on the top.",
+    )
     return v, t
 
 
@@ -141,8 +173,10 @@ def make_plug():
     Painted: the body's large faces (+-y) green, thumb along +-x; its narrow faces (+-x) blue,
     thumb along +-y."""
     body = box_piece((-0.020, -0.015, 0.0), (0.020, 0.015, 0.050))
-    blades = [box_piece((cx - 0.00315, -0.00075, -0.0159), (cx + 0.00315, 0.00075, 0.0))
-              for cx in (-0.00635, 0.00635)]
+    blades = [
+        box_piece((cx - 0.00315, -0.00075, -0.0159), (cx + 0.00315, 0.00075, 0.0))
+        for cx in (-0.00635, 0.00635)
+    ]
     pieces = [body] + blades
     check_pieces(pieces)
     v, t = merge(pieces)
@@ -153,12 +187,22 @@ def make_plug():
     colors[on_body & (np.abs(np.abs(v[:, 1]) - 0.015) < 1e-7)] = GREEN
     colors[on_body & (np.abs(np.abs(v[:, 0]) - 0.020) < 1e-7)] = BLUE
     colors[v[:, 2] < zb + 1e-9] = STEEL
-    ma.write_ply(OBJECTS / "plug.ply", v, t, colors,
-                 "taskwrench power adapter (NEMA 1-15): body 40 x 30 x 50 mm, blades along -z")
-    ma.write_regions(OBJECTS / "plug.regions.json", "plug.ply", [
-        {"name": "large faces", "color": ma.hexcolor(GREEN), "directions": ["+x", "-x"]},
-        {"name": "narrow faces", "color": ma.hexcolor(BLUE), "directions": ["+y", "-y"]},
-    ], "Thumb on the body, never on the blades.")
+    ma.write_ply(
+        OBJECTS / "plug.ply",
+        v,
+        t,
+        colors,
+        "taskwrench power adapter (NEMA 1-15): body 40 x 30 x 50 mm, blades along -z",
+    )
+    ma.write_regions(
+        OBJECTS / "plug.regions.json",
+        "plug.ply",
+        [
+            {"name": "large faces", "color": ma.hexcolor(GREEN), "directions": ["+x", "-x"]},
+            {"name": "narrow faces", "color": ma.hexcolor(BLUE), "directions": ["+y", "-y"]},
+        ],
+        "Thumb on the body, never on the blades.",
+    )
     return v, t
 
 
@@ -170,7 +214,7 @@ def bulb_profile(z: np.ndarray) -> np.ndarray:
     r[base] = 0.013
     neck = (z > 0.025) & (z <= 0.060)
     s = (z[neck] - 0.025) / 0.035
-    r[neck] = 0.013 + (0.030 * math.sqrt(1 - (20 / 30) ** 2) - 0.013) * s ** 1.5
+    r[neck] = 0.013 + (0.030 * math.sqrt(1 - (20 / 30) ** 2) - 0.013) * s**1.5
     glass = z > 0.060
     r[glass] = np.sqrt(np.clip(0.030**2 - (z[glass] - 0.080) ** 2, 0, None))
     return r
@@ -191,11 +235,21 @@ def make_bulb():
     z_base = v[:, 2].min()
     band = np.abs(v[:, 2] - (z_base + 0.080)) < 0.0151
     colors[band] = GREEN
-    ma.write_ply(OBJECTS / "bulb.ply", v, t, colors,
-                 "taskwrench A19 light bulb: 110 mm along z, E26 base (26 mm) at -z, 60 mm glass")
-    ma.write_regions(OBJECTS / "bulb.regions.json", "bulb.ply", [
-        {"name": "glass equator", "color": ma.hexcolor(GREEN), "directions": ["+z", "-z"]},
-    ], "Thumb on the glass near its equator; never on the screw base.")
+    ma.write_ply(
+        OBJECTS / "bulb.ply",
+        v,
+        t,
+        colors,
+        "taskwrench A19 light bulb: 110 mm along z, E26 base (26 mm) at -z, 60 mm glass",
+    )
+    ma.write_regions(
+        OBJECTS / "bulb.regions.json",
+        "bulb.ply",
+        [
+            {"name": "glass equator", "color": ma.hexcolor(GREEN), "directions": ["+z", "-z"]},
+        ],
+        "Thumb on the glass near its equator; never on the screw base.",
+    )
     return v, t
 
 
@@ -203,9 +257,11 @@ def main() -> None:
     OBJECTS.mkdir(parents=True, exist_ok=True)
     for make in (make_screwdriver, make_mouse, make_plug, make_bulb):
         v, t = make()
-        print(f"{make.__name__[5:]:>11}: {len(v)} vertices, {len(t)} triangles, "
-              f"volume {ma.signed_volume(v, t) * 1e6:.2f} cm^3, "
-              f"extent {np.array2string(v.max(0) - v.min(0), precision=4)} m")
+        print(
+            f"{make.__name__[5:]:>11}: {len(v)} vertices, {len(t)} triangles, "
+            f"volume {ma.signed_volume(v, t) * 1e6:.2f} cm^3, "
+            f"extent {np.array2string(v.max(0) - v.min(0), precision=4)} m"
+        )
 
 
 if __name__ == "__main__":

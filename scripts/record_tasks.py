@@ -33,10 +33,12 @@ def main(argv: list[str]) -> int:
         path = twc.save(OUT / f"{task.name}.csv")
         f = np.linalg.norm(twc.forces, axis=1)
         paper = f"{task.paper_force:g} N" if task.paper_force else "-"
-        print(f"{task.name:>20}: {len(twc):5d} samples, max |f| {f.max():6.2f} N "
-              f"(95th pct {np.percentile(f, 95):5.2f}), max |tau| "
-              f"{np.linalg.norm(twc.torques, axis=1).max():.3f} N m, paper {paper}, "
-              f"{path.stat().st_size / 1e6:.2f} MB")
+        print(
+            f"{task.name:>20}: {len(twc):5d} samples, max |f| {f.max():6.2f} N "
+            f"(95th pct {np.percentile(f, 95):5.2f}), max |tau| "
+            f"{np.linalg.norm(twc.torques, axis=1).max():.3f} N m, paper {paper}, "
+            f"{path.stat().st_size / 1e6:.2f} MB"
+        )
     return 0
 
 

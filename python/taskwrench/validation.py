@@ -122,9 +122,11 @@ class ExecutionOutcome:
         d["slip_trace"] = np.asarray(d["slip_trace"], dtype=float).reshape(-1, 2)
         d["torque_limits"] = np.asarray(d["torque_limits"], dtype=float)
         p = d["perturbation"]
-        d["perturbation"] = {"translation": np.asarray(p["translation"], dtype=float),
-                             "rotation": np.asarray(p["rotation"], dtype=float),
-                             "friction_scale": float(p["friction_scale"])}
+        d["perturbation"] = {
+            "translation": np.asarray(p["translation"], dtype=float),
+            "rotation": np.asarray(p["rotation"], dtype=float),
+            "friction_scale": float(p["friction_scale"]),
+        }
         return cls(**d)
 
     def to_dict(self, trace: bool = False) -> dict[str, Any]:
@@ -137,8 +139,9 @@ class ExecutionOutcome:
             if isinstance(value, np.ndarray):
                 value = value.tolist()
             elif name == "perturbation":
-                value = {k: (v.tolist() if isinstance(v, np.ndarray) else v)
-                         for k, v in value.items()}
+                value = {
+                    k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in value.items()
+                }
             doc[name] = value
         if not math.isfinite(self.failure_time):
             doc["failure_time"] = None
@@ -219,9 +222,15 @@ class ValidationResult:
         for name in self.__dataclass_fields__:
             value = getattr(self, name)
             if name == "grasps":
-                value = [{"index": g.index, "success_rate": g.success_rate,
-                          "successes": g.successes,
-                          "trials": [t.to_dict(trace) for t in g.trials]} for g in value]
+                value = [
+                    {
+                        "index": g.index,
+                        "success_rate": g.success_rate,
+                        "successes": g.successes,
+                        "trials": [t.to_dict(trace) for t in g.trials],
+                    }
+                    for g in value
+                ]
             elif isinstance(value, np.ndarray):
                 value = value.tolist()
             doc[name] = value
@@ -236,15 +245,21 @@ class ValidationResult:
 
     def table(self) -> str:
         """Success rate per grasp, Table 1 style."""
-        rows = [f"{'grasp':>5} {'success':>8} {'rate':>6}  (slip {self.slip_mm:g} mm / "
-                f"{self.slip_deg:g} deg, {self.trials} trials, seed {self.seed})"]
+        rows = [
+            f"{'grasp':>5} {'success':>8} {'rate':>6}  (slip {self.slip_mm:g} mm / "
+            f"{self.slip_deg:g} deg, {self.trials} trials, seed {self.seed})"
+        ]
         for g in self.grasps:
-            rows.append(f"{g.index:>5} {g.successes:>4}/{self.trials:<3} {100 * g.success_rate:5.1f}%")
+            rows.append(
+                f"{g.index:>5} {g.successes:>4}/{self.trials:<3} {100 * g.success_rate:5.1f}%"
+            )
         return "\n".join(rows)
 
 
 # --------------------------------------------------------------------------- inputs
-def as_grasp(hand: _core.HandModel, grasp: Any, name: str = "grasp") -> tuple[np.ndarray, np.ndarray]:
+def as_grasp(
+    hand: _core.HandModel, grasp: Any, name: str = "grasp"
+) -> tuple[np.ndarray, np.ndarray]:
     """(wrist (4, 4), joints (n_joints,)) from a grasp in any of the accepted forms.
 
     Parameters
@@ -261,14 +276,18 @@ def as_grasp(hand: _core.HandModel, grasp: Any, name: str = "grasp") -> tuple[np
         try:
             wrist, joints = grasp["wrist"], grasp["joints"]
         except KeyError as error:
-            raise ValueError(f"{name}: expected the keys 'wrist' and 'joints', missing {error}") from None
+            raise ValueError(
+                f"{name}: expected the keys 'wrist' and 'joints', missing {error}"
+            ) from None
     elif hasattr(grasp, "wrist") and hasattr(grasp, "joints"):
         wrist, joints = grasp.wrist, grasp.joints
     elif isinstance(grasp, (tuple, list)) and len(grasp) == 2:
         wrist, joints = grasp
     else:
-        raise ValueError(f"{name}: expected (wrist, joints), a dict or an object with 'wrist' and "
-                         f"'joints', got {type(grasp).__name__}")
+        raise ValueError(
+            f"{name}: expected (wrist, joints), a dict or an object with 'wrist' and "
+            f"'joints', got {type(grasp).__name__}"
+        )
     w = np.asarray(wrist, dtype=float)
     if w.shape != (4, 4):
         raise ValueError(f"{name}.wrist: expected a (4, 4) pose, got shape {w.shape}")
@@ -278,8 +297,10 @@ def as_grasp(hand: _core.HandModel, grasp: Any, name: str = "grasp") -> tuple[np
         if q.size == hand.n_dofs:
             q = np.asarray(hand.joint_positions(q), dtype=float)
         else:
-            raise ValueError(f"{name}.joints: expected {n_joints} joint values (every joint of "
-                             f"hand {hand.name!r}) or {hand.n_dofs} DOF values, got {q.size}")
+            raise ValueError(
+                f"{name}.joints: expected {n_joints} joint values (every joint of "
+                f"hand {hand.name!r}) or {hand.n_dofs} DOF values, got {q.size}"
+            )
     return np.ascontiguousarray(w), np.ascontiguousarray(q)
 
 
@@ -317,8 +338,10 @@ def task_sequence(
                 raise ValueError("demonstration: the task has no demonstration labels")
             keep = np.asarray(task.labels) == int(demonstration)
             if not keep.any():
-                raise ValueError(f"demonstration: no sample has label {demonstration} "
-                                 f"(labels present: {sorted(set(np.asarray(task.labels).tolist()))})")
+                raise ValueError(
+                    f"demonstration: no sample has label {demonstration} "
+                    f"(labels present: {sorted(set(np.asarray(task.labels).tolist()))})"
+                )
             w = w[keep]
         if m.frame != "object":
             raise ValueError(f"task: expected wrenches in the object frame, got frame {m.frame!r}")
@@ -328,7 +351,8 @@ def task_sequence(
         if gravity not in _GRAVITY:
             raise ValueError(
                 f"task: its metadata says gravity {m.gravity!r}; pass task_gravity='included' "
-                "(the samples hold the object's weight) or 'removed' (they do not)")
+                "(the samples hold the object's weight) or 'removed' (they do not)"
+            )
         rate = sample_rate or m.sample_rate
         if rate is None and task.timestamps is not None and len(task.timestamps) > 1:
             rate = 1.0 / float(np.median(np.diff(task.timestamps)))
@@ -346,17 +370,27 @@ def task_sequence(
     return np.ascontiguousarray(w), rate, gravity
 
 
-def _request(slip_mm: float, slip_deg: float, friction: float, rate: float, gravity: str,
-             options: dict[str, Any]) -> dict[str, Any]:
+def _request(
+    slip_mm: float,
+    slip_deg: float,
+    friction: float,
+    rate: float,
+    gravity: str,
+    options: dict[str, Any],
+) -> dict[str, Any]:
     for name, value in (("slip_mm", slip_mm), ("slip_deg", slip_deg), ("friction", friction)):
         if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
             raise ValueError(f"{name}: expected a number > 0, got {value!r}")
     req = dict(options)
     if "gravity" in req and req["gravity"] is not None:
         req["gravity"] = np.asarray(req["gravity"], dtype=float)
-    req.update(slip_distance=slip_mm / 1000.0, slip_angle=math.radians(slip_deg),
-               friction=float(friction), sample_rate=rate,
-               disturbances_include_gravity=gravity == "included")
+    req.update(
+        slip_distance=slip_mm / 1000.0,
+        slip_angle=math.radians(slip_deg),
+        friction=float(friction),
+        sample_rate=rate,
+        disturbances_include_gravity=gravity == "included",
+    )
     return req
 
 
@@ -407,7 +441,8 @@ def execute_grasp(
     w, rate, gravity = task_sequence(disturbances, obj, sample_rate, task_gravity)
     req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
     return ExecutionOutcome._from_native(
-        _core._execute_grasp(hand, obj, wrist, joints, w, req, perturbation))
+        _core._execute_grasp(hand, obj, wrist, joints, w, req, perturbation)
+    )
 
 
 def validate(
@@ -482,9 +517,14 @@ def validate(
     pairs = [as_grasp(hand, g, f"grasps[{i}]") for i, g in enumerate(grasps)]
     w, rate, gravity = task_sequence(task, obj, sample_rate, task_gravity, demonstration)
     req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
-    trial_req = {"trials": int(trials), "seed": int(seed), "pose_jitter": pose_jitter_mm / 1000.0,
-                 "angle_jitter": math.radians(pose_jitter_deg), "friction_jitter": friction_jitter,
-                 "threads": 0 if threads is None else int(threads)}
+    trial_req = {
+        "trials": int(trials),
+        "seed": int(seed),
+        "pose_jitter": pose_jitter_mm / 1000.0,
+        "angle_jitter": math.radians(pose_jitter_deg),
+        "friction_jitter": friction_jitter,
+        "threads": 0 if threads is None else int(threads),
+    }
 
     bar = None
     on_progress = None
@@ -497,8 +537,9 @@ def validate(
             bar.update(done - bar.n)
 
     try:
-        native = _core._run_trials(hand, obj, [p[0] for p in pairs], [p[1] for p in pairs], w,
-                                   req, trial_req, on_progress)
+        native = _core._run_trials(
+            hand, obj, [p[0] for p in pairs], [p[1] for p in pairs], w, req, trial_req, on_progress
+        )
     finally:
         if bar is not None:
             bar.close()
@@ -507,14 +548,33 @@ def validate(
     for i, g in enumerate(native):
         runs = [ExecutionOutcome._from_native(t) for t in g["trials"]]
         out.append(GraspValidation(i, float(g["success_rate"]), sum(r.success for r in runs), runs))
-    kept = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in req.items()
-            if k not in ("slip_distance", "slip_angle", "friction", "sample_rate",
-                         "disturbances_include_gravity")}
+    kept = {
+        k: (v.tolist() if isinstance(v, np.ndarray) else v)
+        for k, v in req.items()
+        if k
+        not in (
+            "slip_distance",
+            "slip_angle",
+            "friction",
+            "sample_rate",
+            "disturbances_include_gravity",
+        )
+    }
     return ValidationResult(
-        grasps=out, success_rates=np.array([g.success_rate for g in out]), trials=int(trials),
-        seed=int(seed), slip_mm=float(slip_mm), slip_deg=float(slip_deg), friction=float(friction),
-        friction_jitter=float(friction_jitter), pose_jitter_mm=float(pose_jitter_mm),
-        pose_jitter_deg=float(pose_jitter_deg), task_gravity=gravity, sample_rate=rate,
-        n_disturbances=int(w.shape[0]), options=kept,
-        hand=str(getattr(hand, "name", "")), object=str(getattr(obj.mesh, "source", "")))
-
+        grasps=out,
+        success_rates=np.array([g.success_rate for g in out]),
+        trials=int(trials),
+        seed=int(seed),
+        slip_mm=float(slip_mm),
+        slip_deg=float(slip_deg),
+        friction=float(friction),
+        friction_jitter=float(friction_jitter),
+        pose_jitter_mm=float(pose_jitter_mm),
+        pose_jitter_deg=float(pose_jitter_deg),
+        task_gravity=gravity,
+        sample_rate=rate,
+        n_disturbances=int(w.shape[0]),
+        options=kept,
+        hand=str(getattr(hand, "name", "")),
+        object=str(getattr(obj.mesh, "source", "")),
+    )

@@ -17,7 +17,9 @@ RTOL_STATIC = 5e-3
 
 def box_tool(half, mass):
     s = 2 * np.asarray(half, float)
-    inertia = mass / 12 * np.diag([s[1]**2 + s[2]**2, s[0]**2 + s[2]**2, s[0]**2 + s[1]**2])
+    inertia = (
+        mass / 12 * np.diag([s[1] ** 2 + s[2] ** 2, s[0] ** 2 + s[2] ** 2, s[0] ** 2 + s[1] ** 2])
+    )
     return _core.ToolModel([_core.ShapePart.box(half)], mass, [0, 0, 0], inertia, 1.0)
 
 
@@ -47,8 +49,9 @@ def test_pencil_mesh_resting_on_its_side_reads_its_weight():
     pencil = demos.load_tool("pencil")
     q = np.array([np.cos(np.pi / 4), np.sin(np.pi / 4), 0, 0])  # axis horizontal
     across = 0.0035 / np.cos(np.pi / 6) + 2e-4  # hexagon corner + hull margin, below the axis
-    rec = demos.record_trajectory(pencil, table(), hold([0, 0, across], tuple(q), 0.8),
-                                  _core.Coupling())
+    rec = demos.record_trajectory(
+        pencil, table(), hold([0, 0, across], tuple(q), 0.8), _core.Coupling()
+    )
     weight = pencil.mass_properties.mass * STANDARD_GRAVITY
     world_f = np.array([_rotate(o, f) for o, f in zip(rec.orientations, rec.contact[:, :3])])
     np.testing.assert_allclose(world_f[-20:, 2], weight, rtol=2e-2)
@@ -56,20 +59,26 @@ def test_pencil_mesh_resting_on_its_side_reads_its_weight():
 
 def _rotate(q_wxyz, v):
     w, x, y, z = q_wxyz
-    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                  [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                  [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    R = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
     return R @ v
 
 
 def test_held_push_reads_hookes_law():
     # No gravity: a sphere held d into the wall x = 0 is pushed back with Kp d.
     r, d, kp, mass = 0.02, 0.004, 600.0, 0.1
-    tool = _core.ToolModel([_core.ShapePart.sphere(r)], mass, [0, 0, 0],
-                           np.eye(3) * 0.4 * mass * r * r)
+    tool = _core.ToolModel(
+        [_core.ShapePart.sphere(r)], mass, [0, 0, 0], np.eye(3) * 0.4 * mass * r * r
+    )
     wall = _core.Environment([_core.ShapePart.plane([-1, 0, 0])], gravity=[0, 0, 0])
-    rec = demos.record_trajectory(tool, wall, hold([-r + d, 0, 0]),
-                                  _core.Coupling.for_tool(tool, kp))
+    rec = demos.record_trajectory(
+        tool, wall, hold([-r + d, 0, 0]), _core.Coupling.for_tool(tool, kp)
+    )
     np.testing.assert_allclose(rec.contact[50:, 0], -kp * d, rtol=1e-2)
     assert np.abs(rec.contact[50:, 1:]).max() < 1e-2 * kp * d
 
@@ -99,7 +108,12 @@ def test_recording_metadata():
     twc = demos.record("pencil", demos=2, seed=7, progress=False)
     m = twc.metadata
     assert (m.task, m.object, m.frame, m.source, m.seed) == (
-        "pencil_writing", "pencil", "object", demos.SOURCE, 7)
+        "pencil_writing",
+        "pencil",
+        "object",
+        demos.SOURCE,
+        7,
+    )
     assert m.sample_rate == 100.0
     assert m.gravity == "included"
     assert m.demonstrations == ["pencil_writing-0", "pencil_writing-1"]
@@ -121,8 +135,11 @@ def test_recording_metadata():
 )
 def test_bad_trajectory_is_refused_by_name(change, name):
     n = len(change.get("times", [0.0, 1.0]))
-    args = dict(times=np.linspace(0, 1, n), positions=np.zeros((n, 3)),
-                orientations=np.tile([1.0, 0, 0, 0], (n, 1)))
+    args = dict(
+        times=np.linspace(0, 1, n),
+        positions=np.zeros((n, 3)),
+        orientations=np.tile([1.0, 0, 0, 0], (n, 1)),
+    )
     args.update(change)
     if "times" in change:
         args["positions"], args["orientations"] = np.zeros((n, 3)), np.tile([1.0, 0, 0, 0], (n, 1))

@@ -37,8 +37,10 @@ def test_pose_csv_non_unit_quaternion(tmp_path):
 
 
 def test_pose_csv_time_backwards(tmp_path):
-    p = write(tmp_path / "p.csv", "t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n0.2,0,0,0,1,0,0,0\n"
-              "0.1,0,0,0,1,0,0,0\n")
+    p = write(
+        tmp_path / "p.csv",
+        "t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n0.2,0,0,0,1,0,0,0\n0.1,0,0,0,1,0,0,0\n",
+    )
     with pytest.raises(ValueError, match=r"times: expected strictly increasing.*t\[2\]"):
         demos.load_pose_csv(p)
 
@@ -48,8 +50,9 @@ def test_recorded_pose_file_drives_the_recorder(tmp_path):
     task = demos.TASKS["pencil_writing"]
     tool = demos.load_tool("pencil")
     tip = -0.0875
-    lines = ["t,x,y,z,qw,qx,qy,qz"] + [f"{t:.2f},0,0,{-tip - 0.002},1,0,0,0"
-                                       for t in np.linspace(0, 0.5, 6)]
+    lines = ["t,x,y,z,qw,qx,qy,qz"] + [
+        f"{t:.2f},0,0,{-tip - 0.002},1,0,0,0" for t in np.linspace(0, 0.5, 6)
+    ]
     traj = demos.load_pose_csv(write(tmp_path / "log.csv", "\n".join(lines) + "\n"))
     rec = demos.record_trajectory(tool, task.environment(tool), traj, task.coupling(tool))
     # Hooke: the tip stops on the paper 0.2 mm early (the hull's collision margin), so the spring
@@ -79,9 +82,16 @@ def test_every_task_generates_valid_trajectories():
 
 # ------------------------------------------------------------------ bundled clusters
 # max |f| the paper reports (FACTS.md); ours must be of that order (within a factor 2).
-PAPER = {"pencil_writing": 2.6, "knife_cutting": 8.04, "butter_spreading": 3.25,
-         "hammer_striking": 20.0, "mouse_sliding": 3.4, "plug_insertion": 6.2,
-         "bulb_screwing": 4.6, "screwdriver_driving": None}
+PAPER = {
+    "pencil_writing": 2.6,
+    "knife_cutting": 8.04,
+    "butter_spreading": 3.25,
+    "hammer_striking": 20.0,
+    "mouse_sliding": 3.4,
+    "plug_insertion": 6.2,
+    "bulb_screwing": 4.6,
+    "screwdriver_driving": None,
+}
 
 
 @pytest.mark.parametrize("name", list(PAPER))
@@ -96,8 +106,9 @@ def test_bundled_twc_loads_with_expected_scale(name):
     assert asset_path("tasks", f"{name}.csv").stat().st_size < 1_000_000
 
 
-@pytest.mark.parametrize("name", ["pencil_writing", "knife_cutting", "hammer_striking",
-                                  "mouse_sliding"])
+@pytest.mark.parametrize(
+    "name", ["pencil_writing", "knife_cutting", "hammer_striking", "mouse_sliding"]
+)
 def test_bundled_twc_is_neither_uniform_nor_normal(name):
     twc = load_twc(asset_path("tasks", f"{name}.csv"))
     for model in ("uniform", "normal"):
@@ -117,8 +128,22 @@ def test_cutting_presses_along_z_and_drags_along_x():
 # ------------------------------------------------------------------ CLI
 def test_cli_record_writes_a_cluster(tmp_path, capsys):
     out = tmp_path / "mouse.csv"
-    assert main(["record", "mouse_sliding", "--demos", "1", "--seed", "2", "--out", str(out),
-                 "--no-progress"]) == 0
+    assert (
+        main(
+            [
+                "record",
+                "mouse_sliding",
+                "--demos",
+                "1",
+                "--seed",
+                "2",
+                "--out",
+                str(out),
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
     twc = load_twc(out)
     assert twc.metadata.seed == 2 and twc.metadata.task == "mouse_sliding"
     assert "max |f|" in capsys.readouterr().out

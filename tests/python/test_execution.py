@@ -28,7 +28,10 @@ def _cylinder() -> _core.TriangleMesh:
             tris += [[p, q, q + SEG], [p, q + SEG, p + SEG]]
     bottom, top = len(verts) - 2, len(verts) - 1
     for j in range(SEG):
-        tris += [[bottom, (j + 1) % SEG, j], [top, (RINGS - 1) * SEG + j, (RINGS - 1) * SEG + (j + 1) % SEG]]
+        tris += [
+            [bottom, (j + 1) % SEG, j],
+            [top, (RINGS - 1) * SEG + j, (RINGS - 1) * SEG + (j + 1) % SEG],
+        ]
     return _core.TriangleMesh(np.array(verts), np.array(tris))
 
 
@@ -49,8 +52,12 @@ def _grasp_at_ring(hand, obj, ring: int) -> dict:
     where F1 or F2 (25 mm off the thumb's plane) passes beyond the face."""
     preshape = np.zeros(hand.n_dofs)
     preshape[hand.dof_index("f3_prox_joint")] = 0.3
-    g = _core._auto_grasp(hand, obj, {"ks": [1.0], "preshapes": preshape[None, :]},
-                          (ring * SEG, np.array([0.0, 1.0, 0.0]), 0.0, 0))
+    g = _core._auto_grasp(
+        hand,
+        obj,
+        {"ks": [1.0], "preshapes": preshape[None, :]},
+        (ring * SEG, np.array([0.0, 1.0, 0.0]), 0.0, 0),
+    )
     assert g["rejection"] == "none"
     g["touching"] = len(g["contacts"])
     return g
@@ -86,8 +93,9 @@ def test_seeded_trials_discriminate_a_centred_from_an_end_grasp(barrett, rod):
     assert end["touching"] == 2  # thumb and one finger only
     # 10 N sideways at the top end of the rod: a torque of 1 N m about the COM.
     task = _push([10.0, 0.0, 0.0], samples=30, lever=[0.0, 0.0, 0.1])
-    res = validate(barrett, rod, [centred, end], task, trials=4, seed=3, progress=False,
-                   threads=2, **QUICK)
+    res = validate(
+        barrett, rod, [centred, end], task, trials=4, seed=3, progress=False, threads=2, **QUICK
+    )
     assert res.success_rates.shape == (2,)
     assert res.grasps[0].success_rate == 1.0
     assert res.grasps[1].success_rate == 0.0
@@ -108,8 +116,10 @@ def test_seeded_validation_repeats_and_ignores_thread_count(barrett, rod):
         assert ta.max_slip_distance == tb.max_slip_distance
         np.testing.assert_array_equal(ta.slip_trace, tb.slip_trace)
     assert a.grasps[0].trials[0].seed != c.grasps[0].trials[0].seed
-    assert not np.array_equal(a.grasps[0].trials[0].perturbation["translation"],
-                              c.grasps[0].trials[0].perturbation["translation"])
+    assert not np.array_equal(
+        a.grasps[0].trials[0].perturbation["translation"],
+        c.grasps[0].trials[0].perturbation["translation"],
+    )
 
 
 def test_a_cluster_with_gravity_included_is_applied_as_recorded(barrett, rod):
@@ -119,8 +129,9 @@ def test_a_cluster_with_gravity_included_is_applied_as_recorded(barrett, rod):
     weight = rod.mass.mass * 9.80665
     w = np.zeros((20, 6))
     w[:, 2] = -weight
-    twc = TaskWrenchCluster(w, gravity="included", sample_rate=100.0,
-                            reference_point=tuple(rod.center))
+    twc = TaskWrenchCluster(
+        w, gravity="included", sample_rate=100.0, reference_point=tuple(rod.center)
+    )
     with_weight = execute_grasp(barrett, rod, g, twc, **QUICK)
     without = execute_grasp(barrett, rod, g, np.zeros((20, 6)), **QUICK)
     assert with_weight.success and without.success
@@ -151,9 +162,19 @@ def test_bad_input_is_refused_with_a_clear_message(barrett, rod):
 
 
 def _plan_file(tmp_path, grasps, hand="barrett_bh8_280", obj_path=""):
-    doc = {"format": "taskwrench.plan/1", "hand": hand, "object": obj_path,
-           "grasps": [{"wrist": np.asarray(g["wrist"]).tolist(),
-                       "joints": np.asarray(g["joints"]).tolist(), "hand": hand} for g in grasps]}
+    doc = {
+        "format": "taskwrench.plan/1",
+        "hand": hand,
+        "object": obj_path,
+        "grasps": [
+            {
+                "wrist": np.asarray(g["wrist"]).tolist(),
+                "joints": np.asarray(g["joints"]).tolist(),
+                "hand": hand,
+            }
+            for g in grasps
+        ],
+    }
     path = tmp_path / "plan.json"
     path.write_text(json.dumps(doc))
     return path
@@ -165,11 +186,29 @@ def test_cli_validates_a_plan_file_and_refuses_another_hands(tmp_path, barrett, 
     g = _grasp_at_ring(barrett, rod, 10)
     plan = _plan_file(tmp_path, [g], obj_path=str(mesh_path))
     task = tmp_path / "push.csv"
-    TaskWrenchCluster(_push([2.0, 0.0, 0.0], samples=10), gravity="removed", sample_rate=100.0,
-                      reference_point=tuple(rod.center)).save(task)
+    TaskWrenchCluster(
+        _push([2.0, 0.0, 0.0], samples=10),
+        gravity="removed",
+        sample_rate=100.0,
+        reference_point=tuple(rod.center),
+    ).save(task)
     out = tmp_path / "validation.json"
-    code = main(["validate", "--grasps", str(plan), "--task", str(task), "--trials", "1",
-                 "--seed", "2", "--out", str(out), "--no-progress"])
+    code = main(
+        [
+            "validate",
+            "--grasps",
+            str(plan),
+            "--task",
+            str(task),
+            "--trials",
+            "1",
+            "--seed",
+            "2",
+            "--out",
+            str(out),
+            "--no-progress",
+        ]
+    )
     assert code == 0
     doc = json.loads(out.read_text())
     assert doc["format"] == "taskwrench.validation/1"
@@ -179,14 +218,55 @@ def test_cli_validates_a_plan_file_and_refuses_another_hands(tmp_path, barrett, 
     capsys.readouterr()
     # A plan recorded for the Shadow hand, validated with the Barrett: refused by name...
     shadow = _plan_file(tmp_path, [g], hand="shadow_hand", obj_path=str(mesh_path))
-    assert main(["validate", "--grasps", str(shadow), "--task", str(task), "--trials", "1",
-                 "--hand", "barrett", "--no-progress"]) == 2
+    assert (
+        main(
+            [
+                "validate",
+                "--grasps",
+                str(shadow),
+                "--task",
+                str(task),
+                "--trials",
+                "1",
+                "--hand",
+                "barrett",
+                "--no-progress",
+            ]
+        )
+        == 2
+    )
     assert "planned for hand 'shadow_hand'" in capsys.readouterr().err
     # ...and with the hand it names, by its joint count.
-    assert main(["validate", "--grasps", str(shadow), "--task", str(task), "--trials", "1",
-                 "--no-progress"]) == 2
+    assert (
+        main(
+            [
+                "validate",
+                "--grasps",
+                str(shadow),
+                "--task",
+                str(task),
+                "--trials",
+                "1",
+                "--no-progress",
+            ]
+        )
+        == 2
+    )
     assert "joint values" in capsys.readouterr().err
     short = _plan_file(tmp_path, [dict(g, joints=np.zeros(4))], obj_path=str(mesh_path))
-    assert main(["validate", "--grasps", str(short), "--task", str(task), "--trials", "1",
-                 "--no-progress"]) == 2
+    assert (
+        main(
+            [
+                "validate",
+                "--grasps",
+                str(short),
+                "--task",
+                str(task),
+                "--trials",
+                "1",
+                "--no-progress",
+            ]
+        )
+        == 2
+    )
     assert "joint values" in capsys.readouterr().err

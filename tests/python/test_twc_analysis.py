@@ -76,8 +76,9 @@ def test_pencil_task_is_neither_uniform_nor_normal():
 
 def test_ks_and_ad_against_scipy():
     x = _rng(5).normal(1.0, 3.0, 500)
-    rows = compare_to_model(np.tile(x[:, None], (1, 6)), "normal", components=("fx",),
-                            as_frame=False)
+    rows = compare_to_model(
+        np.tile(x[:, None], (1, 6)), "normal", components=("fx",), as_frame=False
+    )
     fitted = stats.norm(x.mean(), x.std(ddof=1))
     assert rows[0]["ks"] == pytest.approx(stats.kstest(x, fitted.cdf).statistic, rel=1e-12)
     reference = stats.anderson(x, "norm", method="interpolate").statistic

@@ -40,8 +40,12 @@ def test_qq_writes_figures_and_tables(cluster_file, tmp_path, capsys):
     before = _digest(cluster_file)
     assert main(["twc", "qq", str(cluster_file), "--against", "uniform", "--out", str(out)]) == 0
     files = sorted(p.name for p in out.iterdir())
-    assert files == ["writing_projections.png", "writing_qq_uniform.png",
-                     "writing_stats_uniform.csv", "writing_stats_uniform.json"]
+    assert files == [
+        "writing_projections.png",
+        "writing_qq_uniform.png",
+        "writing_stats_uniform.csv",
+        "writing_stats_uniform.json",
+    ]
     assert (out / "writing_qq_uniform.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     rows = json.loads((out / "writing_stats_uniform.json").read_text())
     assert [r["component"] for r in rows] == ["fx", "fy", "fz", "tx", "ty", "tz"]
@@ -57,8 +61,22 @@ def test_qq_writes_figures_and_tables(cluster_file, tmp_path, capsys):
 def test_resample_is_seeded_and_recorded(cluster_file, tmp_path, capsys):
     a, b = tmp_path / "a.csv", tmp_path / "b.csv"
     for path in (a, b):
-        assert main(["twc", "resample", str(cluster_file), "-n", "120", "--seed", "5",
-                     "--out", str(path)]) == 0
+        assert (
+            main(
+                [
+                    "twc",
+                    "resample",
+                    str(cluster_file),
+                    "-n",
+                    "120",
+                    "--seed",
+                    "5",
+                    "--out",
+                    str(path),
+                ]
+            )
+            == 0
+        )
     assert a.read_bytes() == b.read_bytes()
     twc = load_twc(a)
     assert len(twc) == 120 and twc.metadata.seed == 5 and twc.metadata.task == "writing"
@@ -67,8 +85,24 @@ def test_resample_is_seeded_and_recorded(cluster_file, tmp_path, capsys):
     from taskwrench.io import save_contacts
 
     save_contacts(pencil_pinch(-0.06), contacts)
-    assert main(["twc", "resample", str(cluster_file), "-n", "100", "--method", "subsample",
-                 "--out", str(tmp_path / "s.npz"), "--check-contacts", str(contacts)]) == 0
+    assert (
+        main(
+            [
+                "twc",
+                "resample",
+                str(cluster_file),
+                "-n",
+                "100",
+                "--method",
+                "subsample",
+                "--out",
+                str(tmp_path / "s.npz"),
+                "--check-contacts",
+                str(contacts),
+            ]
+        )
+        == 0
+    )
     assert "Q-k gap on" in capsys.readouterr().out
 
 
@@ -84,9 +118,32 @@ def test_convert_removes_gravity_of_a_rotating_tool(tmp_path, capsys):
         lines.append(",".join(repr(float(v)) for v in vals))
     log.write_text("\n".join(lines) + "\n")
     out = tmp_path / "twc.csv"
-    assert main(["twc", "convert", str(log), "--out", str(out), "--force-unit", "mN",
-                 "--torque-unit", "N*mm", "--mass", "0.2", "--com", "0", "0", "0",
-                 "--gravity", "removed", "--task", "spin"]) == 0
+    assert (
+        main(
+            [
+                "twc",
+                "convert",
+                str(log),
+                "--out",
+                str(out),
+                "--force-unit",
+                "mN",
+                "--torque-unit",
+                "N*mm",
+                "--mass",
+                "0.2",
+                "--com",
+                "0",
+                "0",
+                "0",
+                "--gravity",
+                "removed",
+                "--task",
+                "spin",
+            ]
+        )
+        == 0
+    )
     twc = load_twc(out)
     np.testing.assert_allclose(twc.wrenches, 0.0, atol=1e-12)
     assert twc.metadata.gravity == "removed" and twc.metadata.task == "spin"
@@ -101,17 +158,52 @@ def test_cli_errors_are_one_line_and_leave_inputs_alone(tmp_path, cluster_file, 
     err = capsys.readouterr().err
     assert err.startswith("taskwrench: error:") and "line 3: column ty" in err
     assert _digest(bad) == before
-    assert main(["twc", "resample", str(cluster_file), "-n", "10", "--out",
-                 str(cluster_file)]) == 2
+    assert main(["twc", "resample", str(cluster_file), "-n", "10", "--out", str(cluster_file)]) == 2
     assert "is the input file" in capsys.readouterr().err
-    assert main(["twc", "resample", str(cluster_file), "-n", "10", "--bandwidth", "wide",
-                 "--out", str(tmp_path / "x.csv")]) == 2
+    assert (
+        main(
+            [
+                "twc",
+                "resample",
+                str(cluster_file),
+                "-n",
+                "10",
+                "--bandwidth",
+                "wide",
+                "--out",
+                str(tmp_path / "x.csv"),
+            ]
+        )
+        == 2
+    )
     assert "--bandwidth" in capsys.readouterr().err
     log = tmp_path / "log.csv"
     log.write_text("t,fx,fy,fz,tx,ty,tz\n0,1,2,3,4,5,6\n")
-    assert main(["twc", "convert", str(log), "--out", str(tmp_path / "o.csv"),
-                 "--sensor-rotation", "1", "0", "0", "0", "1", "0", "0", "0", "-1"]) == 2
+    assert (
+        main(
+            [
+                "twc",
+                "convert",
+                str(log),
+                "--out",
+                str(tmp_path / "o.csv"),
+                "--sensor-rotation",
+                "1",
+                "0",
+                "0",
+                "0",
+                "1",
+                "0",
+                "0",
+                "0",
+                "-1",
+            ]
+        )
+        == 2
+    )
     assert "sensor_rotation: expected a rotation" in capsys.readouterr().err
-    assert main(["twc", "convert", str(log), "--out", str(tmp_path / "o.csv"),
-                 "--force-unit", "kN"]) == 2
+    assert (
+        main(["twc", "convert", str(log), "--out", str(tmp_path / "o.csv"), "--force-unit", "kN"])
+        == 2
+    )
     assert "force_unit" in capsys.readouterr().err

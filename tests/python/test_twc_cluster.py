@@ -30,9 +30,15 @@ def test_round_trip_is_exact(tmp_path, suffix):
         timestamps=np.cumsum(rng.uniform(0.001, 0.02, n)),
         weights=rng.uniform(0.1, 3.0, n),
         labels=rng.integers(0, 3, n),
-        task="writing", object="pencil", reference_point=(0.01, -0.002, 0.3),
-        sample_rate=100.0, source="test", seed=7, gravity="included",
-        demonstrations=["a", "b", "c"], extra={"subject": 3},
+        task="writing",
+        object="pencil",
+        reference_point=(0.01, -0.002, 0.3),
+        sample_rate=100.0,
+        source="test",
+        seed=7,
+        gravity="included",
+        demonstrations=["a", "b", "c"],
+        extra={"subject": 3},
     )
     path = c.save(tmp_path / f"twc{suffix}")
     back = load_twc(path)
@@ -62,8 +68,11 @@ def test_from_contact_forces_is_eq7_contact_wrench():
     twc = TaskWrenchCluster.from_contact_forces(p, f, c0)
     for i in range(20):
         d = p[i] - c0
-        tau = [d[1] * f[i, 2] - d[2] * f[i, 1], d[2] * f[i, 0] - d[0] * f[i, 2],
-               d[0] * f[i, 1] - d[1] * f[i, 0]]
+        tau = [
+            d[1] * f[i, 2] - d[2] * f[i, 1],
+            d[2] * f[i, 0] - d[0] * f[i, 2],
+            d[0] * f[i, 1] - d[1] * f[i, 0],
+        ]
         np.testing.assert_allclose(twc.wrenches[i], np.r_[f[i], tau], rtol=0, atol=1e-14)
     assert twc.metadata.reference_point == tuple(c0)
 
@@ -97,8 +106,9 @@ def test_summary_matches_numpy_and_select_k_is_eq10():
     # weighted moments
     weights = np.linspace(0.1, 1, 200)
     cw = TaskWrenchCluster(w, weights=weights)
-    assert cw.summary()["components"][0]["mean"] == pytest.approx(np.average(w[:, 0],
-                                                                            weights=weights))
+    assert cw.summary()["components"][0]["mean"] == pytest.approx(
+        np.average(w[:, 0], weights=weights)
+    )
 
 
 def test_concatenate_labels_demonstrations():
@@ -124,8 +134,7 @@ def test_shift_and_transform_keep_the_physical_wrench():
     back = c.shifted((0.0, 0.2, -0.1)).shifted((0.1, 0.0, 0.0))
     np.testing.assert_allclose(back.wrenches, c.wrenches, rtol=0, atol=1e-12)
     angle = 0.7
-    R = np.array([[np.cos(angle), -np.sin(angle), 0], [np.sin(angle), np.cos(angle), 0],
-                  [0, 0, 1]])
+    R = np.array([[np.cos(angle), -np.sin(angle), 0], [np.sin(angle), np.cos(angle), 0], [0, 0, 1]])
     moved = c.transformed(R, (0.3, -0.1, 0.2), frame="world")
     # Forces and torques about the same physical point just rotate.
     np.testing.assert_allclose(moved.forces, c.forces @ R.T, atol=1e-12)
@@ -143,8 +152,14 @@ def test_disturbances_feed_the_core():
     "text, message",
     [
         ("fx,fy,fz,tx,ty\n1,2,3,4,5\n", r"line 1: missing column\(s\) tz"),
-        ("fx,fy,fz,tx,ty,tz\n1,2,3,4,5,6\n1,2,abc,4,5,6\n", r"line 3: column fz: expected a number"),
-        ("fx,fy,fz,tx,ty,tz\n1,2,3,4,5,6\n\n1,2,3,nan,5,6\n", r"line 4: column tx: expected a finite"),
+        (
+            "fx,fy,fz,tx,ty,tz\n1,2,3,4,5,6\n1,2,abc,4,5,6\n",
+            r"line 3: column fz: expected a number",
+        ),
+        (
+            "fx,fy,fz,tx,ty,tz\n1,2,3,4,5,6\n\n1,2,3,nan,5,6\n",
+            r"line 4: column tx: expected a finite",
+        ),
         ("", r"is empty"),
         ("fx,fy,fz,tx,ty,tz\n", r"header but no data rows"),
         ("t,fx,fy,fz,tx,ty,tz\n0.2,1,2,3,4,5,6\n0.1,1,2,3,4,5,6\n", r"timestamps"),

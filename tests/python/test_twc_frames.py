@@ -52,8 +52,9 @@ def test_transform_per_sample_rotations_matches_loop():
     Rs = Rotation.random(6, random_state=4).as_matrix()
     stacked = transform_wrenches(w, Rs, (0.1, 0.2, 0.3))
     for i in range(6):
-        np.testing.assert_allclose(stacked[i], transform_wrenches(w[i:i + 1], Rs[i],
-                                                                  (0.1, 0.2, 0.3))[0], atol=ATOL)
+        np.testing.assert_allclose(
+            stacked[i], transform_wrenches(w[i : i + 1], Rs[i], (0.1, 0.2, 0.3))[0], atol=ATOL
+        )
 
 
 def test_shift_reference_there_and_back_and_known_value():
@@ -83,9 +84,11 @@ def test_not_a_rotation_is_refused(matrix, match):
 
 def test_units_convert_to_si():
     w = np.ones((1, 6))
-    np.testing.assert_allclose(convert_units(w, "lbf", "lbf*in"),
-                               [[4.4482216152605] * 3 + [4.4482216152605 * 0.0254] * 3],
-                               rtol=1e-15)
+    np.testing.assert_allclose(
+        convert_units(w, "lbf", "lbf*in"),
+        [[4.4482216152605] * 3 + [4.4482216152605 * 0.0254] * 3],
+        rtol=1e-15,
+    )
     np.testing.assert_allclose(convert_units(w, "mN", "N*mm"), [[1e-3] * 6], rtol=1e-15)
     np.testing.assert_allclose(convert_units(w, "N", "Nm"), w)
     with pytest.raises(ValueError, match="force_unit: expected one of N, mN, lbf, got 'MN'"):
@@ -134,8 +137,9 @@ def test_rotational_term_of_a_steady_spin():
     omega = np.array([1.0, 0.0, 2.0])
     t = np.linspace(0, 1, 101)
     R = Rotation.from_rotvec(t[:, None] * omega).as_matrix()  # R(t) = exp(t [omega]), body rate
-    np.testing.assert_allclose(angular_velocity_from_orientations(R, t),
-                               np.tile(omega, (101, 1)), atol=1e-9)
+    np.testing.assert_allclose(
+        angular_velocity_from_orientations(R, t), np.tile(omega, (101, 1)), atol=1e-9
+    )
     w = noncontact_wrench(R, 0.2, timestamps=t, inertia=inertia, g=STANDARD_GRAVITY)
     expected = -np.cross(omega, inertia @ omega)
     np.testing.assert_allclose(w[:, 3:], np.tile(expected, (101, 1)), atol=1e-9)

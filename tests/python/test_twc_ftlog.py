@@ -46,9 +46,20 @@ def _rotating_mass_log():
 
 def _convert(gravity):
     t, raw, quat, _ = _rotating_mass_log()
-    return ft_to_twc(raw, timestamps=t, force_unit="mN", torque_unit="N*mm",
-                     sensor_rotation=R_OS, sensor_translation=P_OS, bias_window=(0.0, 0.49),
-                     mass=MASS, com=COM, orientations=quat, gravity=gravity, task="spin")
+    return ft_to_twc(
+        raw,
+        timestamps=t,
+        force_unit="mN",
+        torque_unit="N*mm",
+        sensor_rotation=R_OS,
+        sensor_translation=P_OS,
+        bias_window=(0.0, 0.49),
+        mass=MASS,
+        com=COM,
+        orientations=quat,
+        gravity=gravity,
+        task="spin",
+    )
 
 
 def test_gravity_removed_leaves_zero_for_a_rotating_mass_without_contact():
@@ -57,9 +68,11 @@ def test_gravity_removed_leaves_zero_for_a_rotating_mass_without_contact():
     assert twc.metadata.gravity == "removed"
     assert twc.metadata.reference_point == tuple(COM)
     assert twc.metadata.sample_rate == pytest.approx(100.0)
-    np.testing.assert_allclose(twc.metadata.history[-1]["bias"],
-                               np.r_[R_OS @ OFFSET[:3], R_OS @ OFFSET[3:]
-                                     + np.cross(P_OS - COM, R_OS @ OFFSET[:3])], atol=1e-12)
+    np.testing.assert_allclose(
+        twc.metadata.history[-1]["bias"],
+        np.r_[R_OS @ OFFSET[:3], R_OS @ OFFSET[3:] + np.cross(P_OS - COM, R_OS @ OFFSET[:3])],
+        atol=1e-12,
+    )
 
 
 def test_gravity_kept_is_the_weight_about_the_com():
@@ -73,8 +86,15 @@ def test_gravity_kept_is_the_weight_about_the_com():
 
 def test_naive_tare_without_a_mass_model_is_recorded():
     t, raw, _, weight_o = _rotating_mass_log()
-    twc = ft_to_twc(raw, timestamps=t, force_unit="mN", torque_unit="N*mm",
-                    sensor_rotation=R_OS, sensor_translation=P_OS, bias_window=slice(0, 50))
+    twc = ft_to_twc(
+        raw,
+        timestamps=t,
+        force_unit="mN",
+        torque_unit="N*mm",
+        sensor_rotation=R_OS,
+        sensor_translation=P_OS,
+        bias_window=slice(0, 50),
+    )
     assert twc.metadata.gravity == "tared"
     # The tare took away the weight at the still pose along with the offset.
     np.testing.assert_allclose(twc.wrenches, weight_o - weight_o[:50].mean(axis=0), atol=1e-12)
@@ -84,16 +104,18 @@ def test_contact_wrench_passes_through_sign_and_units():
     # A contact force of 1 lbf along the sensor's x at its origin, sensor = object frame.
     raw = np.array([[1.0, 0, 0, 0, 0, 0]])
     twc = ft_to_twc(raw, force_unit="lbf", torque_unit="lbf*in", reference_point=(0, 0, 0.1))
-    np.testing.assert_allclose(twc.wrenches, [[4.4482216152605, 0, 0, 0,
-                                               -0.1 * 4.4482216152605, 0]], atol=1e-12)
+    np.testing.assert_allclose(
+        twc.wrenches, [[4.4482216152605, 0, 0, 0, -0.1 * 4.4482216152605, 0]], atol=1e-12
+    )
     flipped = ft_to_twc(raw, sensor_sign=-1)
     np.testing.assert_allclose(flipped.wrenches, -raw)
 
 
 def test_read_ft_log_and_bad_logs(tmp_path):
     path = tmp_path / "log.csv"
-    path.write_text("t,fx,fy,fz,tx,ty,tz,qx,qy,qz,qw\n0,1,2,3,4,5,6,0,0,0,1\n"
-                    "0.01,1,2,3,4,5,6,0,0,0,1\n")
+    path.write_text(
+        "t,fx,fy,fz,tx,ty,tz,qx,qy,qz,qw\n0,1,2,3,4,5,6,0,0,0,1\n0.01,1,2,3,4,5,6,0,0,0,1\n"
+    )
     log = read_ft_log(path)
     assert log["wrenches"].shape == (2, 6) and log["orientations"].shape == (2, 4)
     bad = tmp_path / "bad.csv"

@@ -30,8 +30,12 @@ def test_figures_are_written_as_png(pencil, tmp_path):
         ("qq_u.png", lambda p: plot_qq(pencil, "uniform", path=p)),
         ("qq_s.png", lambda p: plot_qq(pencil, subsample(pencil, 100), path=p)),
         ("proj.png", lambda p: plot_projections(pencil, path=p)),
-        ("qk.png", lambda p: plot_q_k(faithfulness(pencil, subsample(pencil, 100),
-                                                   [pencil_pinch(-0.05)], k=2.0), p)),
+        (
+            "qk.png",
+            lambda p: plot_q_k(
+                faithfulness(pencil, subsample(pencil, 100), [pencil_pinch(-0.05)], k=2.0), p
+            ),
+        ),
     ]:
         fig(tmp_path / name)
         assert (tmp_path / name).read_bytes()[:8] == PNG

@@ -121,7 +121,8 @@ def test_qk_gap_is_exact_sup_and_small_for_a_light_kde(pencil):
     # within the one-sample KS bound for L draws.
     assert report["max_gap"] < stats.kstwo.ppf(0.999, L)
     assert report["reference_gap_95"] == pytest.approx(
-        stats.kstwobign.ppf(0.95) * np.sqrt((len(pencil) + L) / (len(pencil) * L)))
+        stats.kstwobign.ppf(0.95) * np.sqrt((len(pencil) + L) / (len(pencil) * L))
+    )
 
 
 def test_subsample_is_a_subset(pencil):

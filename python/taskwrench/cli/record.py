@@ -32,6 +32,8 @@ def run(args: argparse.Namespace) -> int:
     twc = demos.record(task, demos=args.demos, seed=args.seed, progress=not args.no_progress)
     path = twc.save(args.out)
     f = np.linalg.norm(twc.forces, axis=1)
-    print(f"{task.name}: {len(twc)} samples from {args.demos} demonstrations (seed {args.seed}), "
-          f"max |f| = {f.max():.3g} N -> {path}")
+    print(
+        f"{task.name}: {len(twc)} samples from {args.demos} demonstrations (seed {args.seed}), "
+        f"max |f| = {f.max():.3g} N -> {path}"
+    )
     return 0

@@ -19,8 +19,12 @@ from taskwrench.assets import asset_path
 from taskwrench.twc import load_twc
 
 # Hand names the CLI resolves to bundled URDFs (the names the planner's JSON records, too).
-HANDS = {"barrett": "barrett_bh8_280.urdf", "barrett_bh8_280": "barrett_bh8_280.urdf",
-         "shadow": "shadow_hand.urdf", "shadow_hand": "shadow_hand.urdf"}
+HANDS = {
+    "barrett": "barrett_bh8_280.urdf",
+    "barrett_bh8_280": "barrett_bh8_280.urdf",
+    "shadow": "shadow_hand.urdf",
+    "shadow_hand": "shadow_hand.urdf",
+}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -32,21 +36,33 @@ def register(sub: argparse._SubParsersAction) -> None:
         "succeeds when the object slips less than the thresholds relative to the hand.",
     )
     p.add_argument("--grasps", required=True, help="plan JSON (PlanResult.save_json)")
-    p.add_argument("--task", required=True,
-                   help="disturbance sequence: a TWC file (CSV + sidecar, NPZ) or a bundled task "
-                   "name (assets/tasks/NAME.csv)")
+    p.add_argument(
+        "--task",
+        required=True,
+        help="disturbance sequence: a TWC file (CSV + sidecar, NPZ) or a bundled task "
+        "name (assets/tasks/NAME.csv)",
+    )
     p.add_argument("--trials", type=int, default=10, help="trials per grasp (default 10)")
-    p.add_argument("--hand", default=None,
-                   help="barrett, shadow or a URDF path (default: the plan's hand)")
+    p.add_argument(
+        "--hand", default=None, help="barrett, shadow or a URDF path (default: the plan's hand)"
+    )
     p.add_argument("--object", default=None, help="object mesh (default: the plan's object)")
     p.add_argument("--density", type=float, default=1000.0, help="object density, kg/m^3")
     p.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
     p.add_argument("--slip-mm", type=float, default=10.0, help="position threshold (10 mm)")
     p.add_argument("--slip-deg", type=float, default=10.0, help="orientation threshold (10 deg)")
-    p.add_argument("--demonstration", type=int, default=None,
-                   help="use only this demonstration of the task (a held-out one)")
-    p.add_argument("--task-gravity", choices=["included", "removed"], default=None,
-                   help="override the task's metadata: does it hold the object's weight?")
+    p.add_argument(
+        "--demonstration",
+        type=int,
+        default=None,
+        help="use only this demonstration of the task (a held-out one)",
+    )
+    p.add_argument(
+        "--task-gravity",
+        choices=["included", "removed"],
+        default=None,
+        help="override the task's metadata: does it hold the object's weight?",
+    )
     p.add_argument("--top", type=int, default=None, help="validate only the first N grasps")
     p.add_argument("--threads", type=int, default=None, help="worker threads (default: all)")
     p.add_argument("--out", default=None, help="write the result JSON here")
@@ -88,8 +104,9 @@ def resolve_task(task: str):
     try:
         return load_twc(asset_path("tasks", f"{task}.csv"))
     except FileNotFoundError:
-        raise ValueError(f"task: {task!r} is neither a file nor a bundled task "
-                         "(assets/tasks/NAME.csv)") from None
+        raise ValueError(
+            f"task: {task!r} is neither a file nor a bundled task (assets/tasks/NAME.csv)"
+        ) from None
 
 
 def check_hand(hand: _core.HandModel, doc: dict[str, Any], path: str) -> None:
@@ -102,8 +119,10 @@ def check_hand(hand: _core.HandModel, doc: dict[str, Any], path: str) -> None:
     for i, g in enumerate(doc["grasps"]):
         got = len(g["joints"])
         if got != n:
-            raise ValueError(f"grasps: {path}: grasp {i} has {got} joint values, hand "
-                             f"{hand.name!r} has {n} joints (a plan for another hand?)")
+            raise ValueError(
+                f"grasps: {path}: grasp {i} has {got} joint values, hand "
+                f"{hand.name!r} has {n} joints (a plan for another hand?)"
+            )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -127,10 +146,20 @@ def run(args: argparse.Namespace) -> int:
     obj = _core.PlanningObject(mesh, _core.load_thumb_regions(mesh), args.density)
     grasps = doc["grasps"][: args.top] if args.top else doc["grasps"]
     task = resolve_task(args.task)
-    result = validate(hand, obj, grasps, task, trials=args.trials, seed=args.seed,
-                      slip_mm=args.slip_mm, slip_deg=args.slip_deg, threads=args.threads,
-                      progress=not args.no_progress, task_gravity=args.task_gravity,
-                      demonstration=args.demonstration)
+    result = validate(
+        hand,
+        obj,
+        grasps,
+        task,
+        trials=args.trials,
+        seed=args.seed,
+        slip_mm=args.slip_mm,
+        slip_deg=args.slip_deg,
+        threads=args.threads,
+        progress=not args.no_progress,
+        task_gravity=args.task_gravity,
+        demonstration=args.demonstration,
+    )
     print(result.table())
     if args.out:
         print(f"wrote {result.save_json(args.out)}")

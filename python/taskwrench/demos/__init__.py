@@ -66,8 +66,14 @@ def generate(task: str | Task, demos: int = 5, seed: int = 0) -> list[Trajectory
     return [t.generate(tool, np.random.default_rng([s, i])) for i in range(n)]
 
 
-def record(task: str | Task, demos: int = 5, seed: int = 0, *, progress: bool = True,
-           sample_rate: float = 100.0) -> TaskWrenchCluster:
+def record(
+    task: str | Task,
+    demos: int = 5,
+    seed: int = 0,
+    *,
+    progress: bool = True,
+    sample_rate: float = 100.0,
+) -> TaskWrenchCluster:
     """Record ``demos`` seeded demonstrations of a task as one task wrench cluster.
 
     Parameters
@@ -101,8 +107,10 @@ def record(task: str | Task, demos: int = 5, seed: int = 0, *, progress: bool = 
     env = t.environment(tool)
     coupling = t.coupling(tool)
     trajectories = [t.generate(tool, np.random.default_rng([s, i])) for i in range(n)]
-    total = sum(int(np.floor(tr.duration * sample_rate + 1e-9)) * int(round(1000 / sample_rate))
-                for tr in trajectories)
+    total = sum(
+        int(np.floor(tr.duration * sample_rate + 1e-9)) * int(round(1000 / sample_rate))
+        for tr in trajectories
+    )
     bar = None
     if progress:
         from tqdm.auto import tqdm
@@ -111,15 +119,23 @@ def record(task: str | Task, demos: int = 5, seed: int = 0, *, progress: bool = 
     clusters, offset = [], 0
     try:
         for tr in trajectories:
+
             def report(done: int, base: int = offset) -> None:
                 if bar is not None:
                     bar.n = base + int(done)
                     bar.refresh()
 
-            rec = record_trajectory(tool, env, tr, coupling, sample_rate=sample_rate,
-                                    on_progress=report if bar is not None else None)
-            offset += int(np.floor(tr.duration * sample_rate + 1e-9)) * int(round(1000 /
-                                                                                  sample_rate))
+            rec = record_trajectory(
+                tool,
+                env,
+                tr,
+                coupling,
+                sample_rate=sample_rate,
+                on_progress=report if bar is not None else None,
+            )
+            offset += int(np.floor(tr.duration * sample_rate + 1e-9)) * int(
+                round(1000 / sample_rate)
+            )
             clusters.append(rec.to_twc(task=t.name, object=t.tool))
     finally:
         if bar is not None:
@@ -128,18 +144,36 @@ def record(task: str | Task, demos: int = 5, seed: int = 0, *, progress: bool = 
     labels = [f"{t.name}-{i}" for i in range(n)]
     mp = tool.mass_properties
     twc = concatenate(
-        clusters, labels, task=t.name, object=t.tool, source=SOURCE, seed=s,
+        clusters,
+        labels,
+        task=t.name,
+        object=t.tool,
+        source=SOURCE,
+        seed=s,
         extra={
             "generator": f"taskwrench.demos.tasks:{t.name}",
             "description": t.description,
             "demos": n,
-            "tool": {"mesh": tool.mesh, "density": tool.density, "mass": mp.mass,
-                     "inertia": mp.inertia.tolist(), "friction": tool.model.friction},
-            "coupling": {"linear_stiffness": coupling.linear_stiffness,
-                         "linear_damping": coupling.linear_damping,
-                         "angular_frequency": t.angular_frequency, "damping_ratio": 1.0},
-            "recorder": {"engine": "bullet", "internal_step": 1e-3, "sample_rate": sample_rate,
-                         "samples": "in contact only", "wrench": "w_c + w_n (eq. 7)"},
+            "tool": {
+                "mesh": tool.mesh,
+                "density": tool.density,
+                "mass": mp.mass,
+                "inertia": mp.inertia.tolist(),
+                "friction": tool.model.friction,
+            },
+            "coupling": {
+                "linear_stiffness": coupling.linear_stiffness,
+                "linear_damping": coupling.linear_damping,
+                "angular_frequency": t.angular_frequency,
+                "damping_ratio": 1.0,
+            },
+            "recorder": {
+                "engine": "bullet",
+                "internal_step": 1e-3,
+                "sample_rate": sample_rate,
+                "samples": "in contact only",
+                "wrench": "w_c + w_n (eq. 7)",
+            },
             "paper_force": t.paper_force,
             "taskwrench_version": __version__,
         },

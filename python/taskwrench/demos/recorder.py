@@ -72,8 +72,12 @@ class Recording:
         meta.setdefault("source", SOURCE)
         meta.setdefault("gravity", "included")
         meta.setdefault("sample_rate", self.sample_rate)
-        return TaskWrenchCluster(self.disturbances[keep], timestamps=self.times[keep],
-                                 reference_point=tuple(self.center_of_mass), **meta)
+        return TaskWrenchCluster(
+            self.disturbances[keep],
+            timestamps=self.times[keep],
+            reference_point=tuple(self.center_of_mass),
+            **meta,
+        )
 
 
 def record_trajectory(
@@ -112,8 +116,24 @@ def record_trajectory(
         raise ValueError(f"trajectory: expected a Trajectory, got {type(trajectory).__name__}")
     model = tool.model if isinstance(tool, Tool) else tool
     out = _core.record_demonstration(
-        model, environment, trajectory.times, trajectory.positions, trajectory.orientations,
-        coupling, sample_rate=sample_rate, internal_step=internal_step, on_progress=on_progress)
-    return Recording(out["times"], out["contact"], out["noncontact"], out["coupling"],
-                     out["positions"], out["orientations"], out["contact_points"],
-                     np.array(model.center_of_mass), float(out["sample_rate"]))
+        model,
+        environment,
+        trajectory.times,
+        trajectory.positions,
+        trajectory.orientations,
+        coupling,
+        sample_rate=sample_rate,
+        internal_step=internal_step,
+        on_progress=on_progress,
+    )
+    return Recording(
+        out["times"],
+        out["contact"],
+        out["noncontact"],
+        out["coupling"],
+        out["positions"],
+        out["orientations"],
+        out["contact_points"],
+        np.array(model.center_of_mass),
+        float(out["sample_rate"]),
+    )

@@ -78,8 +78,9 @@ def _place(R: Rotation, local: np.ndarray, world: np.ndarray) -> np.ndarray:
     return world - R.apply(local)
 
 
-def _contact_stiffness(task: Task, tool: Tool, local, R: Rotation,
-                       direction=(0.0, 0.0, 1.0)) -> float:
+def _contact_stiffness(
+    task: Task, tool: Tool, local, R: Rotation, direction=(0.0, 0.0, 1.0)
+) -> float:
     """Stiffness (N/m) the coupling offers at an object point pushed along a world direction.
 
     The linear spring Kp and the rotational spring Kr (a push at lever r turns the tool by
@@ -120,8 +121,9 @@ class _Path:
         self.d = [depth]
         self.r = [rotation]
 
-    def move(self, duration, point=None, depth=None, rotation: Rotation | None = None,
-             profile=None):
+    def move(
+        self, duration, point=None, depth=None, rotation: Rotation | None = None, profile=None
+    ):
         """Go to a new point/depth/rotation over ``duration`` s (minimum-jerk by default)."""
         n = max(int(round(duration * KNOT_RATE)), 2)
         s = np.linspace(0, 1, n)[1:]
@@ -153,12 +155,19 @@ class _Path:
         return self
 
     def arrays(self):
-        return (np.array(self.t), np.array(self.p), np.array(self.d),
-                Rotation.concatenate(self.r))
+        return (np.array(self.t), np.array(self.p), np.array(self.d), Rotation.concatenate(self.r))
 
 
-def _trajectory(path: _Path, local_contact, rng, *, noise_m=0.0003, noise_rad=0.01,
-                pressure_noise=0.12, down=(0.0, 0.0, 1.0)) -> Trajectory:
+def _trajectory(
+    path: _Path,
+    local_contact,
+    rng,
+    *,
+    noise_m=0.0003,
+    noise_rad=0.01,
+    pressure_noise=0.12,
+    down=(0.0, 0.0, 1.0),
+) -> Trajectory:
     """Operator trajectory that puts the tool's ``local_contact`` point at the path point pushed
     ``depth`` behind the surface (along -down), with slow tremor added."""
     t, p, d, R = path.arrays()
@@ -182,24 +191,57 @@ def _arc(cx, cy, rx, ry, a0, a1, n=10):
 
 _GLYPHS = {
     "o": (_arc(0.25, 0.275, 0.25, 0.275, 90, 450, 16), 0.5),
-    "a": (np.vstack([_arc(0.25, 0.275, 0.25, 0.275, 30, 390, 14), [[0.5, 0.55], [0.5, 0.0]]]),
-          0.55),
+    "a": (
+        np.vstack([_arc(0.25, 0.275, 0.25, 0.275, 30, 390, 14), [[0.5, 0.55], [0.5, 0.0]]]),
+        0.55,
+    ),
     "c": (_arc(0.25, 0.275, 0.25, 0.275, 60, 300, 12), 0.45),
-    "e": (np.vstack([[[0.02, 0.28], [0.5, 0.28]], _arc(0.26, 0.275, 0.24, 0.275, 0, 320, 14)]),
-          0.5),
+    "e": (
+        np.vstack([[[0.02, 0.28], [0.5, 0.28]], _arc(0.26, 0.275, 0.24, 0.275, 0, 320, 14)]),
+        0.5,
+    ),
     "i": (np.array([[0.05, 0.55], [0.05, 0.0]]), 0.15),
     "l": (np.array([[0.05, 0.0], [0.1, 1.0], [0.05, 0.0]]), 0.2),
     "t": (np.array([[0.15, 0.9], [0.15, 0.0], [0.15, 0.55], [0.0, 0.55], [0.35, 0.55]]), 0.4),
-    "n": (np.vstack([[[0.0, 0.0], [0.0, 0.55]], _arc(0.22, 0.35, 0.22, 0.2, 180, 0, 8),
-                     [[0.44, 0.0]]]), 0.5),
-    "u": (np.vstack([[[0.0, 0.55], [0.0, 0.2]], _arc(0.22, 0.2, 0.22, 0.2, 180, 360, 8),
-                     [[0.44, 0.55], [0.44, 0.0]]]), 0.5),
-    "s": (np.array([[0.45, 0.5], [0.1, 0.52], [0.03, 0.38], [0.42, 0.2], [0.38, 0.03],
-                    [0.0, 0.05]]), 0.5),
+    "n": (
+        np.vstack(
+            [[[0.0, 0.0], [0.0, 0.55]], _arc(0.22, 0.35, 0.22, 0.2, 180, 0, 8), [[0.44, 0.0]]]
+        ),
+        0.5,
+    ),
+    "u": (
+        np.vstack(
+            [
+                [[0.0, 0.55], [0.0, 0.2]],
+                _arc(0.22, 0.2, 0.22, 0.2, 180, 360, 8),
+                [[0.44, 0.55], [0.44, 0.0]],
+            ]
+        ),
+        0.5,
+    ),
+    "s": (
+        np.array([[0.45, 0.5], [0.1, 0.52], [0.03, 0.38], [0.42, 0.2], [0.38, 0.03], [0.0, 0.05]]),
+        0.5,
+    ),
     "w": (np.array([[0.0, 0.55], [0.15, 0.0], [0.3, 0.4], [0.45, 0.0], [0.6, 0.55]]), 0.65),
 }
-_WORDS = ("neat", "lion", "case", "wait", "sun", "coin", "tile", "snow", "cute", "stew", "one",
-          "it", "sail", "ounce", "toast")
+_WORDS = (
+    "neat",
+    "lion",
+    "case",
+    "wait",
+    "sun",
+    "coin",
+    "tile",
+    "snow",
+    "cute",
+    "stew",
+    "one",
+    "it",
+    "sail",
+    "ounce",
+    "toast",
+)
 
 
 def _word_polyline(word: str, height: float, slant: float) -> np.ndarray:
@@ -289,8 +331,9 @@ def _knife_cut(tool: Tool, rng: np.random.Generator) -> Trajectory:
     x_h, x_tip = _knife_geometry(tool)
     edge = np.array([x_h + 0.10, 0.0, -0.010])  # end of the full-height edge (_knife_cut_env)
     # Pitched tip down by 2-5 degrees (the handle clears the board), rolled a little.
-    R0 = Rotation.from_euler("yx", [math.radians(rng.uniform(2, 5)),
-                                    math.radians(rng.uniform(-1.5, 1.5))])
+    R0 = Rotation.from_euler(
+        "yx", [math.radians(rng.uniform(2, 5)), math.radians(rng.uniform(-1.5, 1.5))]
+    )
     kp = _contact_stiffness(TASKS["knife_cutting"], tool, edge, R0)
     force = rng.uniform(4.5, 5.5)  # N of edge pressure on the forward (cutting) stroke
     stroke = rng.uniform(0.03, 0.04)  # from x = -0.02: within the kerf's +-20 mm reach
@@ -299,8 +342,9 @@ def _knife_cut(tool: Tool, rng: np.random.Generator) -> Trajectory:
     for _ in range(rng.integers(5, 9)):
         speed = rng.uniform(0.08, 0.15)
         # Cutting stroke forward (+x) pressing hard, then back lightly.
-        path.move(stroke / speed, point=[-0.02 + stroke, 0, 0],
-                  depth=force * rng.uniform(0.85, 1.1) / kp)
+        path.move(
+            stroke / speed, point=[-0.02 + stroke, 0, 0], depth=force * rng.uniform(0.85, 1.1) / kp
+        )
         path.move(0.5 * stroke / speed, point=[-0.02, 0, 0], depth=0.25 * force / kp)
         if rng.random() < 0.4:
             path.pause(rng.uniform(0.1, 0.4))
@@ -338,8 +382,11 @@ def _butter(tool: Tool, rng: np.random.Generator) -> Trajectory:
         path.move(0.25, point=[0, y0, 0.0], depth=force / kp)
         speed = rng.uniform(0.06, 0.12)
         length = rng.uniform(0.05, 0.08)
-        path.move(length / speed, point=[0, y0 + face * length, 0.0],
-                  depth=force * rng.uniform(0.9, 1.15) / kp)
+        path.move(
+            length / speed,
+            point=[0, y0 + face * length, 0.0],
+            depth=force * rng.uniform(0.9, 1.15) / kp,
+        )
         path.move(0.2, depth=-0.004)
         path.pause(rng.uniform(0.05, 0.3))
         face = -face
@@ -352,8 +399,9 @@ def _butter_trajectory(path: _Path, x_h, x_tip, rng) -> Trajectory:
     d = np.where(d > 0, d * np.clip(wobble, 0.3, None), d)
     # The face that is down is the one whose outward normal (object +-y) points to world -z.
     down_y = np.sign(-R.apply([0.0, 1.0, 0.0])[:, 2])
-    local = np.column_stack([np.full(len(t), 0.5 * (x_h + x_tip) + 0.01), down_y * 0.0009,
-                             np.zeros(len(t))])
+    local = np.column_stack(
+        [np.full(len(t), 0.5 * (x_h + x_tip) + 0.01), down_y * 0.0009, np.zeros(len(t))]
+    )
     target = p - np.outer(d, [0, 0, 1]) + smooth_noise(rng, t, 0.0002, 3.0, 3)
     R = Rotation.from_rotvec(smooth_noise(rng, t, 0.004, 2.0, 3)) * R
     return Trajectory.from_rotations(t, _place(R, local, target), R)
@@ -421,8 +469,9 @@ def _screw_env(tool: Tool) -> _core.Environment:
     bottom.friction = 0.5
     parts = [bottom]
     for side in (-1, 1):
-        wall = _core.ShapePart.box([0.006, 0.005, _SLOT_DEPTH / 2],
-                                   [0, side * (_SLOT_HALF + 0.005), -_SLOT_DEPTH / 2])
+        wall = _core.ShapePart.box(
+            [0.006, 0.005, _SLOT_DEPTH / 2], [0, side * (_SLOT_HALF + 0.005), -_SLOT_DEPTH / 2]
+        )
         wall.friction = 0.3
         parts.append(wall)
     return _core.Environment(parts)
@@ -452,8 +501,9 @@ def _screwdriver(tool: Tool, rng: np.random.Generator) -> Trajectory:
         seg(rng.uniform(0.15, 0.3), 0.0, 0.4 * f / kp)  # regrip: ease off and turn back
     seg(0.3, 0.0, -0.002)
     t, angle, depth = np.array(t), np.array(angle), np.array(depth)
-    R = Rotation.from_rotvec(smooth_noise(rng, t, 0.015, 2.0, 3)) * \
-        Rotation.from_euler("z", angle[:, None])
+    R = Rotation.from_rotvec(smooth_noise(rng, t, 0.015, 2.0, 3)) * Rotation.from_euler(
+        "z", angle[:, None]
+    )
     wobble = 1.0 + 0.1 * smooth_noise(rng, t, 1.0, 2.0)[:, 0]
     depth = np.where(depth > 0, depth * wobble, depth)
     target = np.column_stack([np.zeros((len(t), 2)), -_SLOT_DEPTH - depth])
@@ -481,8 +531,9 @@ def _mouse(tool: Tool, rng: np.random.Generator) -> Trajectory:
         for k in range(1, 5):
             c = corners[k % 4]
             speed = rng.uniform(0.08, 0.2)
-            path.move(side / speed, point=[c[0], c[1], 0.0],
-                      depth=force * rng.uniform(0.85, 1.2) / kp)
+            path.move(
+                side / speed, point=[c[0], c[1], 0.0], depth=force * rng.uniform(0.85, 1.2) / kp
+            )
             path.pause(rng.uniform(0.05, 0.4))
     path.move(0.3, depth=-0.002)
     return _trajectory(path, base, rng, noise_m=0.0003, noise_rad=0.01)
@@ -501,8 +552,11 @@ def _plug_env(tool: Tool) -> _core.Environment:
     for k, (a, b) in enumerate(zip(xs[:-1], xs[1:])):
         if k in (1, 3):  # the columns the slots are in: material on both sides of the slot
             for side in (-1, 1):
-                parts.append(_core.ShapePart.box([(b - a) / 2, (0.03 - sy) / 2, h],
-                                                 [(a + b) / 2, side * (sy + 0.03) / 2, -h]))
+                parts.append(
+                    _core.ShapePart.box(
+                        [(b - a) / 2, (0.03 - sy) / 2, h], [(a + b) / 2, side * (sy + 0.03) / 2, -h]
+                    )
+                )
         else:
             parts.append(_core.ShapePart.box([(b - a) / 2, 0.03, h], [(a + b) / 2, 0, -h]))
     floor = _core.ShapePart.plane([0, 0, 1], [0, 0, -2 * h])
@@ -578,8 +632,9 @@ def _bulb(tool: Tool, rng: np.random.Generator) -> Trajectory:
         seg(rng.uniform(0.1, 0.3), angle[-1], f)  # regrip
     seg(0.3, angle[-1], 0.0)
     t, angle, press = np.array(t), np.array(angle), np.array(press)
-    R = Rotation.from_rotvec(smooth_noise(rng, t, 0.005, 2.0, 3)) * \
-        Rotation.from_euler("z", angle[:, None])
+    R = Rotation.from_rotvec(smooth_noise(rng, t, 0.005, 2.0, 3)) * Rotation.from_euler(
+        "z", angle[:, None]
+    )
     depth = press / k_eff * (1.0 + 0.08 * smooth_noise(rng, t, 1.0, 2.0)[:, 0])
     target = np.column_stack([smooth_noise(rng, t, 0.0001, 2.0, 2), -0.025 - depth])
     return Trajectory.from_rotations(t, _place(R, np.tile(end, (len(t), 1)), target), R)
@@ -589,22 +644,86 @@ def _bulb(tool: Tool, rng: np.random.Generator) -> Trajectory:
 TASKS: dict[str, Task] = {
     task.name: task
     for task in (
-        Task("pencil_writing", "pencil", "writing words on paper: strokes of letters, pressing",
-             1000.0, 300.0, _pencil_env, _pencil, 2.6),
-        Task("knife_cutting", "knife", "sawing through food in a kerf: pressure along -z, "
-             "cutting strokes along +x", 2000.0, 700.0, _knife_cut_env, _knife_cut, 8.04),
-        Task("butter_spreading", "knife", "spreading with both blade faces (+-y) on bread, "
-             "sliding along +z", 1000.0, 300.0, _butter_env, _butter, 3.25),
-        Task("hammer_striking", "hammer", "striking a wooden board with the head's face",
-             3000.0, 150.0, _hammer_env, _hammer, 20.0),
-        Task("screwdriver_driving", "screwdriver", "driving a tight slotted screw: axial push, "
-             "twists resisted about the axis", 2000.0, 300.0, _screw_env, _screwdriver, None),
-        Task("mouse_sliding", "mouse", "sliding a mouse along a square path on a pad",
-             1000.0, 200.0, _mouse_env, _mouse, 3.4),
-        Task("plug_insertion", "plug", "inserting an adapter's blades into a power strip",
-             1500.0, 200.0, _plug_env, _plug, 6.2),
-        Task("bulb_screwing", "bulb", "screwing a bulb into a socket onto its sprung contact",
-             1500.0, 200.0, _bulb_env, _bulb, 4.6),
+        Task(
+            "pencil_writing",
+            "pencil",
+            "writing words on paper: strokes of letters, pressing",
+            1000.0,
+            300.0,
+            _pencil_env,
+            _pencil,
+            2.6,
+        ),
+        Task(
+            "knife_cutting",
+            "knife",
+            "sawing through food in a kerf: pressure along -z, cutting strokes along +x",
+            2000.0,
+            700.0,
+            _knife_cut_env,
+            _knife_cut,
+            8.04,
+        ),
+        Task(
+            "butter_spreading",
+            "knife",
+            "spreading with both blade faces (+-y) on bread, sliding along +z",
+            1000.0,
+            300.0,
+            _butter_env,
+            _butter,
+            3.25,
+        ),
+        Task(
+            "hammer_striking",
+            "hammer",
+            "striking a wooden board with the head's face",
+            3000.0,
+            150.0,
+            _hammer_env,
+            _hammer,
+            20.0,
+        ),
+        Task(
+            "screwdriver_driving",
+            "screwdriver",
+            "driving a tight slotted screw: axial push, twists resisted about the axis",
+            2000.0,
+            300.0,
+            _screw_env,
+            _screwdriver,
+            None,
+        ),
+        Task(
+            "mouse_sliding",
+            "mouse",
+            "sliding a mouse along a square path on a pad",
+            1000.0,
+            200.0,
+            _mouse_env,
+            _mouse,
+            3.4,
+        ),
+        Task(
+            "plug_insertion",
+            "plug",
+            "inserting an adapter's blades into a power strip",
+            1500.0,
+            200.0,
+            _plug_env,
+            _plug,
+            6.2,
+        ),
+        Task(
+            "bulb_screwing",
+            "bulb",
+            "screwing a bulb into a socket onto its sprung contact",
+            1500.0,
+            200.0,
+            _bulb_env,
+            _bulb,
+            4.6,
+        ),
     )
 }
 

@@ -92,8 +92,12 @@ def _plug_parts(v):
     perimeter = (np.abs(v[:, 0]) > 0.0196) | (np.abs(v[:, 1]) > 0.0146)
     parts = [_hull(v, (v[:, 2] >= z_face - _EPS) & perimeter)]
     for sign in (-1, 1):
-        blade = (v[:, 2] <= z_face + _EPS) & (sign * v[:, 0] > 0.003) & \
-                (np.abs(v[:, 1]) < 0.001) & (np.abs(v[:, 0]) < 0.0096)
+        blade = (
+            (v[:, 2] <= z_face + _EPS)
+            & (sign * v[:, 0] > 0.003)
+            & (np.abs(v[:, 1]) < 0.001)
+            & (np.abs(v[:, 0]) < 0.0096)
+        )
         parts.append(_hull(v, blade, margin=1e-4))
     return parts
 

@@ -57,14 +57,18 @@ class Trajectory:
         back = np.flatnonzero(np.diff(t) <= 0)
         if back.size:
             i = int(back[0]) + 1
-            raise ValueError(f"times: expected strictly increasing times, got t[{i}] = {t[i]!r} "
-                             f"after t[{i - 1}] = {t[i - 1]!r}")
+            raise ValueError(
+                f"times: expected strictly increasing times, got t[{i}] = {t[i]!r} "
+                f"after t[{i - 1}] = {t[i - 1]!r}"
+            )
         norm = np.linalg.norm(q, axis=1)
         bad = np.flatnonzero(np.abs(norm - 1.0) > QUATERNION_TOLERANCE)
         if bad.size:
             i = int(bad[0])
-            raise ValueError(f"orientations: expected unit quaternions (w, x, y, z), |q| within "
-                             f"{QUATERNION_TOLERANCE} of 1, got |q| = {norm[i]:.6g} at row {i}")
+            raise ValueError(
+                f"orientations: expected unit quaternions (w, x, y, z), |q| within "
+                f"{QUATERNION_TOLERANCE} of 1, got |q| = {norm[i]:.6g} at row {i}"
+            )
         q = q / norm[:, None]
         for name, a in (("times", t), ("positions", p), ("orientations", q)):
             a.setflags(write=False)
@@ -117,14 +121,18 @@ def load_pose_csv(path: str | Path) -> Trajectory:
     """
     cols = read_wrench_csv(path, required=POSE_COLUMNS, optional=(), what="pose file")
     try:
-        return Trajectory(cols["t"], np.column_stack([cols[c] for c in ("x", "y", "z")]),
-                          np.column_stack([cols[c] for c in ("qw", "qx", "qy", "qz")]))
+        return Trajectory(
+            cols["t"],
+            np.column_stack([cols[c] for c in ("x", "y", "z")]),
+            np.column_stack([cols[c] for c in ("qw", "qx", "qy", "qz")]),
+        )
     except ValueError as error:
         raise ValueError(f"pose file: {path}: {error} (data row numbers count from 0)") from None
 
 
-def smooth_noise(rng: np.random.Generator, times: np.ndarray, scale: float,
-                 bandwidth: float, dims: int = 1) -> np.ndarray:
+def smooth_noise(
+    rng: np.random.Generator, times: np.ndarray, scale: float, bandwidth: float, dims: int = 1
+) -> np.ndarray:
     """Band-limited random wobble: a sum of 6 random sinusoids below ``bandwidth`` Hz.
 
     Returns (N, dims) with standard deviation about ``scale``: the slow tremor and drift of a
@@ -136,5 +144,6 @@ def smooth_noise(rng: np.random.Generator, times: np.ndarray, scale: float,
     phase = rng.uniform(0, 2 * np.pi, size=(k, dims))
     amp = rng.normal(size=(k, dims))
     amp *= scale * np.sqrt(2.0 / (amp**2).sum(0, keepdims=True))
-    return np.einsum("kd,nkd->nd", amp, np.sin(2 * np.pi * freq[None] * t[:, None, None]
-                                                + phase[None]))
+    return np.einsum(
+        "kd,nkd->nd", amp, np.sin(2 * np.pi * freq[None] * t[:, None, None] + phase[None])
+    )

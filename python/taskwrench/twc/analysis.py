@@ -73,8 +73,7 @@ def _sample(x: Any, name: str) -> np.ndarray:
     except (TypeError, ValueError):
         raise ValueError(f"{name}: expected a 1-D array of numbers") from None
     if a.ndim != 1 or a.size < 2:
-        raise ValueError(f"{name}: expected a 1-D sample of at least 2 values, got shape "
-                         f"{a.shape}")
+        raise ValueError(f"{name}: expected a 1-D sample of at least 2 values, got shape {a.shape}")
     if not np.all(np.isfinite(a)):
         raise ValueError(f"{name}: expected finite values, got NaN or inf")
     return a
@@ -207,8 +206,10 @@ def energy_distance(
     if b.ndim == 1:
         b = b[:, None]
     if a.ndim != 2 or b.ndim != 2 or a.shape[1] != b.shape[1] or len(a) < 1 or len(b) < 1:
-        raise ValueError(f"y: expected samples with the same number of columns as x, got "
-                         f"shapes {a.shape} and {b.shape}")
+        raise ValueError(
+            f"y: expected samples with the same number of columns as x, got "
+            f"shapes {a.shape} and {b.shape}"
+        )
     if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
         raise ValueError("x, y: expected finite values, got NaN or inf")
     rng = np.random.default_rng(seed)
@@ -264,19 +265,32 @@ def compare_to_model(
         col = w[:, j]
         row: dict[str, Any] = {"component": name, "against": model, "n": int(col.size)}
         if np.ptp(col) == 0:
-            row.update(qq_r=math.nan, qq_slope=math.nan, qq_intercept=math.nan,
-                       loc=float(col[0]), scale=0.0, ks=math.nan, ks_pvalue=math.nan,
-                       ad=math.nan, note="constant")
+            row.update(
+                qq_r=math.nan,
+                qq_slope=math.nan,
+                qq_intercept=math.nan,
+                loc=float(col[0]),
+                scale=0.0,
+                ks=math.nan,
+                ks_pvalue=math.nan,
+                ad=math.nan,
+                note="constant",
+            )
             rows.append(row)
             continue
         q = qq(col, model)
         fitted = fit_model(col, model)
         ks = stats.kstest(col, fitted.cdf)
         row.update(
-            qq_r=q.r, qq_slope=q.slope, qq_intercept=q.intercept,
-            loc=float(fitted.kwds["loc"]), scale=float(fitted.kwds["scale"]),
-            ks=float(ks.statistic), ks_pvalue=float(ks.pvalue),
-            ad=anderson_darling(col, fitted.cdf), note="",
+            qq_r=q.r,
+            qq_slope=q.slope,
+            qq_intercept=q.intercept,
+            loc=float(fitted.kwds["loc"]),
+            scale=float(fitted.kwds["scale"]),
+            ks=float(ks.statistic),
+            ks_pvalue=float(ks.pvalue),
+            ad=anderson_darling(col, fitted.cdf),
+            note="",
         )
         rows.append(row)
     return _table(rows, as_frame)
@@ -317,28 +331,45 @@ def compare_clusters(
     for name in components:
         j = _index(name)
         x, y = wa[:, j], wb[:, j]
-        row: dict[str, Any] = {"component": name, "against": "sample", "n": int(x.size),
-                               "m": int(y.size)}
+        row: dict[str, Any] = {
+            "component": name,
+            "against": "sample",
+            "n": int(x.size),
+            "m": int(y.size),
+        }
         q = qq_two_sample(x, y)
         ks = stats.ks_2samp(x, y)
         ad, ad_p, note = _anderson_ksamp(x, y)
         row.update(
-            qq_r=q.r, qq_slope=q.slope, qq_intercept=q.intercept,
-            ks=float(ks.statistic), ks_pvalue=float(ks.pvalue),
-            ad=ad, ad_pvalue=ad_p,
+            qq_r=q.r,
+            qq_slope=q.slope,
+            qq_intercept=q.intercept,
+            ks=float(ks.statistic),
+            ks_pvalue=float(ks.pvalue),
+            ad=ad,
+            ad_pvalue=ad_p,
             wasserstein=float(stats.wasserstein_distance(x, y, ua, ub)),
             note=note,
         )
         rows.append(row)
     e = energy_distance(wa, wb, max_points=energy_points, permutations=permutations, seed=seed)
-    rows.append({"component": "6-D", "against": "sample", "n": e["n"], "m": e["m"],
-                 "energy": e["energy"], "energy_pvalue": e["pvalue"],
-                 "note": f"standardised, seed {seed}"})
+    rows.append(
+        {
+            "component": "6-D",
+            "against": "sample",
+            "n": e["n"],
+            "m": e["m"],
+            "energy": e["energy"],
+            "energy_pvalue": e["pvalue"],
+            "note": f"standardised, seed {seed}",
+        }
+    )
     return _table(rows, as_frame)
 
 
-def distribution_table(data: Any, against: Any = "normal", as_frame: bool | None = None,
-                       **kwargs: Any) -> Any:
+def distribution_table(
+    data: Any, against: Any = "normal", as_frame: bool | None = None, **kwargs: Any
+) -> Any:
     """:func:`compare_to_model` for ``against`` in ("uniform", "normal"), else
     :func:`compare_clusters` against that cluster."""
     if isinstance(against, str):
@@ -367,8 +398,7 @@ def _anderson_ksamp(x: np.ndarray, y: np.ndarray) -> tuple[float, float, str]:
 def _index(name: str) -> int:
     key = str(name).lower()
     if key not in COMPONENTS:
-        raise ValueError(f"components: expected names among {', '.join(COMPONENTS)}, got "
-                         f"{name!r}")
+        raise ValueError(f"components: expected names among {', '.join(COMPONENTS)}, got {name!r}")
     return COMPONENTS.index(key)
 
 

@@ -341,8 +341,7 @@ class TaskWrenchCluster:
         ordered = bool(np.all(np.diff(sel) >= 0))
         return self._replace(
             wrenches=self._wrenches[sel],
-            timestamps=self._timestamps[sel] if self._timestamps is not None and ordered
-            else None,
+            timestamps=self._timestamps[sel] if self._timestamps is not None and ordered else None,
             weights=None if self._weights is None else self._weights[sel],
             labels=None if self._labels is None else self._labels[sel],
         )
@@ -399,8 +398,7 @@ class TaskWrenchCluster:
         w_b = shift_reference(w_b, np.zeros(3), c_b)
         meta = self._metadata.copy(frame=frame, reference_point=tuple(c_b))
         meta.history.append(
-            {"step": "transform", "rotation": R.tolist(), "translation": p.tolist(),
-             "frame": frame}
+            {"step": "transform", "rotation": R.tolist(), "translation": p.tolist(), "frame": frame}
         )
         return self._replace(wrenches=w_b, metadata=meta)
 
@@ -437,14 +435,16 @@ class TaskWrenchCluster:
         std = np.sqrt(p @ (self._wrenches - mean) ** 2)
         rows = []
         for j, name in enumerate(COMPONENTS):
-            rows.append({
-                "component": name,
-                "unit": COMPONENT_UNITS[name],
-                "mean": float(mean[j]),
-                "std": float(std[j]),
-                "min": float(self._wrenches[:, j].min()),
-                "max": float(self._wrenches[:, j].max()),
-            })
+            rows.append(
+                {
+                    "component": name,
+                    "unit": COMPONENT_UNITS[name],
+                    "mean": float(mean[j]),
+                    "std": float(std[j]),
+                    "min": float(self._wrenches[:, j].min()),
+                    "max": float(self._wrenches[:, j].max()),
+                }
+            )
         m = self._metadata
         out: dict[str, Any] = {
             "n": len(self),
@@ -456,7 +456,8 @@ class TaskWrenchCluster:
             "gravity": m.gravity,
             "sample_rate": m.sample_rate,
             "seed": m.seed,
-            "duration": None if self._timestamps is None
+            "duration": None
+            if self._timestamps is None
             else float(self._timestamps[-1] - self._timestamps[0]),
             "components": rows,
             "max_force": float(np.linalg.norm(self.forces, axis=1).max()),
@@ -522,8 +523,12 @@ class TaskWrenchCluster:
             columns.append("label")
             data.append(self._labels)
         # repr of a Python float is the shortest string that reads back to the same double.
-        cells = [[str(v) for v in d.tolist()] if d.dtype.kind == "i"
-                 else [repr(float(v)) for v in d.tolist()] for d in data]
+        cells = [
+            [str(v) for v in d.tolist()]
+            if d.dtype.kind == "i"
+            else [repr(float(v)) for v in d.tolist()]
+            for d in data
+        ]
         lines = [",".join(columns)]
         lines.extend(",".join(row) for row in zip(*cells))
         p.write_text("\n".join(lines) + "\n")
@@ -533,8 +538,10 @@ class TaskWrenchCluster:
     def to_npz(self, path: str | Path) -> Path:
         """Write ``path`` (NPZ; metadata inside as JSON); returns ``path``."""
         p = Path(path)
-        arrays = {"wrenches": self._wrenches,
-                  "metadata": np.array(json.dumps(self._metadata.to_dict()))}
+        arrays = {
+            "wrenches": self._wrenches,
+            "metadata": np.array(json.dumps(self._metadata.to_dict())),
+        }
         for name in ("timestamps", "weights", "labels"):
             value = getattr(self, name)
             if value is not None:
@@ -580,8 +587,12 @@ class TaskWrenchCluster:
             unknown units, a malformed sidecar.
         """
         p = Path(path)
-        cols = read_wrench_csv(p, required=COMPONENTS, optional=("t", "weight", "label"),
-                               what="task wrench cluster file")
+        cols = read_wrench_csv(
+            p,
+            required=COMPONENTS,
+            optional=("t", "weight", "label"),
+            what="task wrench cluster file",
+        )
         doc: dict[str, Any] = {}
         side = sidecar_path(p)
         if side.is_file():
@@ -596,11 +607,20 @@ class TaskWrenchCluster:
         w = np.column_stack([cols[c] for c in COMPONENTS])
         if (f_unit, t_unit) != ("N", "N*m"):
             w = convert_units(w, f_unit, t_unit)
-        metadata = TWCMetadata.from_dict(doc, what=f"metadata sidecar {side}") if doc else \
-            TWCMetadata(source=str(p))
+        metadata = (
+            TWCMetadata.from_dict(doc, what=f"metadata sidecar {side}")
+            if doc
+            else TWCMetadata(source=str(p))
+        )
         try:
-            return cls(w, timestamps=cols.get("t"), weights=cols.get("weight"),
-                       labels=cols.get("label"), metadata=metadata, **meta)
+            return cls(
+                w,
+                timestamps=cols.get("t"),
+                weights=cols.get("weight"),
+                labels=cols.get("label"),
+                metadata=metadata,
+                **meta,
+            )
         except ValueError as error:
             raise ValueError(f"task wrench cluster file: {p}: {error}") from None
 
@@ -616,23 +636,33 @@ class TaskWrenchCluster:
             with np.load(p, allow_pickle=False) as npz:
                 arrays = {k: npz[k] for k in npz.files}
         except (OSError, ValueError) as error:
-            raise ValueError(f"task wrench cluster file: {p} is not a readable NPZ: {error}") \
-                from None
+            raise ValueError(
+                f"task wrench cluster file: {p} is not a readable NPZ: {error}"
+            ) from None
         if "wrenches" not in arrays:
-            raise ValueError(f"task wrench cluster file: {p}: expected an array 'wrenches', "
-                             f"got {', '.join(sorted(arrays)) or 'none'}")
+            raise ValueError(
+                f"task wrench cluster file: {p}: expected an array 'wrenches', "
+                f"got {', '.join(sorted(arrays)) or 'none'}"
+            )
         metadata = TWCMetadata(source=str(p))
         if "metadata" in arrays:
             try:
-                metadata = TWCMetadata.from_dict(json.loads(str(arrays["metadata"])),
-                                                 what=f"metadata in {p}")
+                metadata = TWCMetadata.from_dict(
+                    json.loads(str(arrays["metadata"])), what=f"metadata in {p}"
+                )
             except json.JSONDecodeError as error:
-                raise ValueError(f"task wrench cluster file: {p}: metadata is not valid JSON: "
-                                 f"{error}") from None
+                raise ValueError(
+                    f"task wrench cluster file: {p}: metadata is not valid JSON: {error}"
+                ) from None
         try:
-            return cls(arrays["wrenches"], timestamps=arrays.get("timestamps"),
-                       weights=arrays.get("weights"), labels=arrays.get("labels"),
-                       metadata=metadata, **meta)
+            return cls(
+                arrays["wrenches"],
+                timestamps=arrays.get("timestamps"),
+                weights=arrays.get("weights"),
+                labels=arrays.get("labels"),
+                metadata=metadata,
+                **meta,
+            )
         except ValueError as error:
             raise ValueError(f"task wrench cluster file: {p}: {error}") from None
 
@@ -669,19 +699,20 @@ def concatenate(
         raise ValueError("clusters: expected at least one TaskWrenchCluster, got none")
     for i, c in enumerate(items):
         if not isinstance(c, TaskWrenchCluster):
-            raise ValueError(f"clusters[{i}]: expected a TaskWrenchCluster, got "
-                             f"{type(c).__name__}")
+            raise ValueError(f"clusters[{i}]: expected a TaskWrenchCluster, got {type(c).__name__}")
     if labels is None:
         labels = [c._metadata.task or f"demo{i}" for i, c in enumerate(items)]
     labels = [str(x) for x in labels]
     if len(labels) != len(items):
-        raise ValueError(f"labels: expected {len(items)} names (one per cluster), "
-                         f"got {len(labels)}")
+        raise ValueError(
+            f"labels: expected {len(items)} names (one per cluster), got {len(labels)}"
+        )
     first = items[0]._metadata
     for i, c in enumerate(items[1:], start=1):
         m = c._metadata
-        if m.frame != first.frame or not np.allclose(m.reference_point, first.reference_point,
-                                                     rtol=0, atol=1e-12):
+        if m.frame != first.frame or not np.allclose(
+            m.reference_point, first.reference_point, rtol=0, atol=1e-12
+        ):
             raise ValueError(
                 f"clusters[{i}]: expected frame {first.frame!r} and reference point "
                 f"{list(first.reference_point)} like clusters[0], got {m.frame!r} and "
@@ -691,8 +722,9 @@ def concatenate(
     sample_labels = np.concatenate([np.full(len(c), i) for i, c in enumerate(items)])
     weights = None
     if any(c.weights is not None for c in items):
-        weights = np.concatenate([c.weights if c.weights is not None else np.ones(len(c))
-                                  for c in items])
+        weights = np.concatenate(
+            [c.weights if c.weights is not None else np.ones(len(c)) for c in items]
+        )
     timestamps = None
     if all(c.timestamps is not None for c in items):
         # Each demonstration's clock restarts; lay them end to end so time stays monotonic.
@@ -710,19 +742,31 @@ def concatenate(
         sample_rate=rates.pop() if len(rates) == 1 else None,
         source="concatenation of " + ", ".join(labels),
         seed=None,
-        history=[{"step": "concatenate", "parts": [
-            {"label": lab, "n": len(c), "source": c._metadata.source}
-            for lab, c in zip(labels, items)]}],
+        history=[
+            {
+                "step": "concatenate",
+                "parts": [
+                    {"label": lab, "n": len(c), "source": c._metadata.source}
+                    for lab, c in zip(labels, items)
+                ],
+            }
+        ],
     )
-    return TaskWrenchCluster(wrenches, timestamps=timestamps, weights=weights,
-                             labels=sample_labels, metadata=metadata.copy(**meta))
+    return TaskWrenchCluster(
+        wrenches,
+        timestamps=timestamps,
+        weights=weights,
+        labels=sample_labels,
+        metadata=metadata.copy(**meta),
+    )
 
 
 def _component_index(name: str, arg: str) -> int:
     key = str(name).lower()
     if key not in COMPONENTS:
-        raise ValueError(f"{arg}: expected a component name among {', '.join(COMPONENTS)}, "
-                         f"got {name!r}")
+        raise ValueError(
+            f"{arg}: expected a component name among {', '.join(COMPONENTS)}, got {name!r}"
+        )
     return COMPONENTS.index(key)
 
 
@@ -732,13 +776,14 @@ def _optional_column(values: Any, n: int, name: str) -> np.ndarray | None:
     try:
         arr = np.asarray(values, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected ({n},) numbers, got {type(values).__name__}") \
-            from None
+        raise ValueError(f"{name}: expected ({n},) numbers, got {type(values).__name__}") from None
     if arr.shape != (n,):
         raise ValueError(f"{name}: expected shape ({n},), got {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: expected finite values, got NaN or inf at index "
-                         f"{int(np.flatnonzero(~np.isfinite(arr))[0])}")
+        raise ValueError(
+            f"{name}: expected finite values, got NaN or inf at index "
+            f"{int(np.flatnonzero(~np.isfinite(arr))[0])}"
+        )
     return _readonly(arr.copy())
 
 

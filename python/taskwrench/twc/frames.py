@@ -48,10 +48,21 @@ _INCH = 0.0254  # m
 FORCE_UNITS = {"N": 1.0, "mN": 1e-3, "lbf": _LBF}
 TORQUE_UNITS = {"N*m": 1.0, "N*mm": 1e-3, "lbf*in": _LBF * _INCH}
 _ALIASES = {
-    "Nm": "N*m", "N.m": "N*m", "N-m": "N*m", "N m": "N*m",
-    "Nmm": "N*mm", "N.mm": "N*mm", "N-mm": "N*mm", "N mm": "N*mm", "mN*m": "N*mm",
-    "lbf-in": "lbf*in", "lbf.in": "lbf*in", "in*lbf": "lbf*in", "in-lbf": "lbf*in",
-    "lbfin": "lbf*in", "lbf in": "lbf*in",
+    "Nm": "N*m",
+    "N.m": "N*m",
+    "N-m": "N*m",
+    "N m": "N*m",
+    "Nmm": "N*mm",
+    "N.mm": "N*mm",
+    "N-mm": "N*mm",
+    "N mm": "N*mm",
+    "mN*m": "N*mm",
+    "lbf-in": "lbf*in",
+    "lbf.in": "lbf*in",
+    "in*lbf": "lbf*in",
+    "in-lbf": "lbf*in",
+    "lbfin": "lbf*in",
+    "lbf in": "lbf*in",
 }
 
 
@@ -69,9 +80,7 @@ def unit_factor(unit: str, kind: str) -> float:
         raise ValueError(f"kind: expected 'force' or 'torque', got {kind!r}")
     key = _ALIASES.get(str(unit).strip(), str(unit).strip())
     if key not in table:
-        raise ValueError(
-            f"{kind}_unit: expected one of {', '.join(table)}, got {unit!r}"
-        )
+        raise ValueError(f"{kind}_unit: expected one of {', '.join(table)}, got {unit!r}")
     return table[key]
 
 
@@ -124,8 +133,9 @@ def check_rotation(rotation: Any, name: str = "rotation", atol: float = 1e-6) ->
     return R
 
 
-def as_rotation_matrices(orientations: Any, name: str = "orientations",
-                         n: int | None = None) -> np.ndarray:
+def as_rotation_matrices(
+    orientations: Any, name: str = "orientations", n: int | None = None
+) -> np.ndarray:
     """(N, 3, 3) rotation matrices from matrices, (x, y, z, w) quaternions or a scipy Rotation.
 
     Quaternions are normalised when their norm is within 1e-3 of 1 (tracker round-off); further
@@ -137,22 +147,28 @@ def as_rotation_matrices(orientations: Any, name: str = "orientations",
         try:
             arr = np.asarray(orientations, dtype=float)
         except (TypeError, ValueError):
-            raise ValueError(f"{name}: expected (N, 3, 3) matrices or (N, 4) quaternions, got "
-                             f"{type(orientations).__name__}") from None
+            raise ValueError(
+                f"{name}: expected (N, 3, 3) matrices or (N, 4) quaternions, got "
+                f"{type(orientations).__name__}"
+            ) from None
         if arr.ndim == 2 and arr.shape[1] == 4:
             if not np.all(np.isfinite(arr)):
                 raise ValueError(f"{name}: expected finite quaternions, got NaN or inf")
             norm = np.linalg.norm(arr, axis=1)
             bad = np.flatnonzero(np.abs(norm - 1.0) > 1e-3)
             if bad.size:
-                raise ValueError(f"{name}: expected unit quaternions (x, y, z, w), got norm "
-                                 f"{norm[bad[0]]:.6g} at row {int(bad[0])}")
+                raise ValueError(
+                    f"{name}: expected unit quaternions (x, y, z, w), got norm "
+                    f"{norm[bad[0]]:.6g} at row {int(bad[0])}"
+                )
             R = Rotation.from_quat(arr / norm[:, None]).as_matrix()
         elif arr.ndim in (2, 3) and arr.shape[-2:] == (3, 3):
             R = check_rotation(arr, name).reshape(-1, 3, 3)
         else:
-            raise ValueError(f"{name}: expected (N, 3, 3) matrices or (N, 4) quaternions "
-                             f"(x, y, z, w), got shape {arr.shape}")
+            raise ValueError(
+                f"{name}: expected (N, 3, 3) matrices or (N, 4) quaternions "
+                f"(x, y, z, w), got shape {arr.shape}"
+            )
     if n is not None and R.shape[0] not in (1, n):
         raise ValueError(f"{name}: expected {n} orientations (one per sample), got {R.shape[0]}")
     return R
@@ -165,8 +181,9 @@ def invert_pose(rotation: Any, translation: Sequence[float]) -> tuple[np.ndarray
     return R.T.copy(), -R.T @ p
 
 
-def transform_wrenches(wrenches: Any, rotation: Any,
-                       translation: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
+def transform_wrenches(
+    wrenches: Any, rotation: Any, translation: Sequence[float] = (0.0, 0.0, 0.0)
+) -> np.ndarray:
     """Carry wrenches from frame A to frame B by the wrench adjoint.
 
     Parameters
@@ -187,8 +204,9 @@ def transform_wrenches(wrenches: Any, rotation: Any,
     R = check_rotation(rotation)
     p = np.asarray(translation, dtype=float)
     if p.shape not in ((3,), (w.shape[0], 3)) or not np.all(np.isfinite(p)):
-        raise ValueError(f"translation: expected 3 finite numbers or ({w.shape[0]}, 3), got "
-                         f"shape {p.shape}")
+        raise ValueError(
+            f"translation: expected 3 finite numbers or ({w.shape[0]}, 3), got shape {p.shape}"
+        )
     if R.ndim == 3:
         if R.shape[0] != w.shape[0]:
             raise ValueError(f"rotation: expected {w.shape[0]} matrices, got {R.shape[0]}")
@@ -209,8 +227,9 @@ def shift_reference(wrenches: Any, old: Sequence[float], new: Sequence[float]) -
     return out
 
 
-def wrench_from_contact_forces(points: Any, forces: Any,
-                               reference_point: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
+def wrench_from_contact_forces(
+    points: Any, forces: Any, reference_point: Sequence[float] = (0.0, 0.0, 0.0)
+) -> np.ndarray:
     """The contact wrench w_c of eq. 7: [f, (p - c) x f].
 
     Parameters
@@ -356,16 +375,23 @@ def noncontact_wrench(
     tau = np.cross(com_v - c, f)
     if inertia is not None:
         inertia_m = np.asarray(inertia, dtype=float)
-        if inertia_m.shape != (3, 3) or not np.all(np.isfinite(inertia_m)) or \
-                not np.allclose(inertia_m, inertia_m.T):
-            raise ValueError(f"inertia: expected a symmetric 3x3 matrix (kg*m^2), got "
-                             f"{inertia_m.tolist() if inertia_m.size == 9 else inertia_m.shape}")
+        if (
+            inertia_m.shape != (3, 3)
+            or not np.all(np.isfinite(inertia_m))
+            or not np.allclose(inertia_m, inertia_m.T)
+        ):
+            raise ValueError(
+                f"inertia: expected a symmetric 3x3 matrix (kg*m^2), got "
+                f"{inertia_m.tolist() if inertia_m.size == 9 else inertia_m.shape}"
+            )
         if angular_velocity is not None:
             omega = _rows3(angular_velocity, "angular_velocity", n)
         else:
             if t is None:
-                raise ValueError("timestamps: expected (N,) times to get the angular velocity "
-                                 "from the orientations, got None")
+                raise ValueError(
+                    "timestamps: expected (N,) times to get the angular velocity "
+                    "from the orientations, got None"
+                )
             omega = angular_velocity_from_orientations(R, t)
         if angular_acceleration is not None:
             alpha = _rows3(angular_acceleration, "angular_acceleration", n)
@@ -374,8 +400,10 @@ def noncontact_wrench(
         elif n == 1:
             alpha = np.zeros((1, 3))
         else:
-            raise ValueError("timestamps: expected (N,) times to differentiate the angular "
-                             "velocity, got None (or pass angular_acceleration)")
+            raise ValueError(
+                "timestamps: expected (N,) times to differentiate the angular "
+                "velocity, got None (or pass angular_acceleration)"
+            )
         i_omega = omega @ inertia_m.T
         tau = tau - (alpha @ inertia_m.T + np.cross(omega, i_omega))
     return np.column_stack([f, tau])

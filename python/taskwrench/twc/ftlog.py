@@ -63,18 +63,20 @@ def read_ft_log(path: str | Path) -> dict[str, Any]:
         Missing file or column, empty file, a non-numeric cell or NaN (with the line number),
         an incomplete quaternion.
     """
-    cols = read_wrench_csv(path, required=WRENCH_COLUMNS,
-                           optional=("t",) + QUATERNION_COLUMNS, what="F/T log")
+    cols = read_wrench_csv(
+        path, required=WRENCH_COLUMNS, optional=("t",) + QUATERNION_COLUMNS, what="F/T log"
+    )
     present = [c for c in QUATERNION_COLUMNS if c in cols]
     if present and len(present) != 4:
         missing = [c for c in QUATERNION_COLUMNS if c not in cols]
-        raise ValueError(f"F/T log: {path}: orientation columns incomplete: missing "
-                         f"{', '.join(missing)} (expected all of qx,qy,qz,qw or none)")
+        raise ValueError(
+            f"F/T log: {path}: orientation columns incomplete: missing "
+            f"{', '.join(missing)} (expected all of qx,qy,qz,qw or none)"
+        )
     return {
         "wrenches": np.column_stack([cols[c] for c in WRENCH_COLUMNS]),
         "timestamps": cols.get("t"),
-        "orientations": np.column_stack([cols[c] for c in QUATERNION_COLUMNS])
-        if present else None,
+        "orientations": np.column_stack([cols[c] for c in QUATERNION_COLUMNS]) if present else None,
     }
 
 
@@ -148,14 +150,16 @@ def ft_to_twc(
         raise ValueError(f"sensor_sign: expected +1 or -1, got {sensor_sign!r}")
     unit_factor(force_unit, "force")
     unit_factor(torque_unit, "torque")
-    R_os = np.eye(3) if sensor_rotation is None else check_rotation(sensor_rotation,
-                                                                     "sensor_rotation")
+    R_os = (
+        np.eye(3) if sensor_rotation is None else check_rotation(sensor_rotation, "sensor_rotation")
+    )
     if R_os.ndim != 2:
         raise ValueError(f"sensor_rotation: expected one (3, 3) matrix, got shape {R_os.shape}")
     p_os = np.asarray(sensor_translation, dtype=float)
     if p_os.shape != (3,) or not np.all(np.isfinite(p_os)):
-        raise ValueError(f"sensor_translation: expected 3 finite numbers (m), got "
-                         f"{sensor_translation!r}")
+        raise ValueError(
+            f"sensor_translation: expected 3 finite numbers (m), got {sensor_translation!r}"
+        )
     t = None
     if timestamps is not None:
         t = np.asarray(timestamps, dtype=float)
@@ -163,9 +167,11 @@ def ft_to_twc(
             raise ValueError(f"timestamps: expected ({n},) finite times (s), got shape {t.shape}")
     have_model = mass is not None
     if have_model and (com is None or orientations is None):
-        raise ValueError("mass: a gravity model needs com and orientations too, got "
-                         f"com={'given' if com is not None else None}, "
-                         f"orientations={'given' if orientations is not None else None}")
+        raise ValueError(
+            "mass: a gravity model needs com and orientations too, got "
+            f"com={'given' if com is not None else None}, "
+            f"orientations={'given' if orientations is not None else None}"
+        )
     if gravity == "removed" and not have_model:
         raise ValueError("gravity: 'removed' needs mass, com and orientations, got no mass")
     c = np.zeros(3)
@@ -205,20 +211,22 @@ def ft_to_twc(
     if isinstance(metadata, dict):
         metadata = TWCMetadata.from_dict(metadata)
     metadata = (metadata or TWCMetadata()).copy()
-    metadata.history.append({
-        "step": "ft_to_twc",
-        "force_unit": force_unit,
-        "torque_unit": torque_unit,
-        "sensor_rotation": R_os.tolist(),
-        "sensor_translation": p_os.tolist(),
-        "sensor_sign": sensor_sign,
-        "bias": bias.tolist(),
-        "bias_window": _describe_window(bias_window),
-        "mass": mass,
-        "com": None if com is None else list(map(float, com)),
-        "gravity": gravity,
-        "g": g,
-    })
+    metadata.history.append(
+        {
+            "step": "ft_to_twc",
+            "force_unit": force_unit,
+            "torque_unit": torque_unit,
+            "sensor_rotation": R_os.tolist(),
+            "sensor_translation": p_os.tolist(),
+            "sensor_sign": sensor_sign,
+            "bias": bias.tolist(),
+            "bias_window": _describe_window(bias_window),
+            "mass": mass,
+            "com": None if com is None else list(map(float, com)),
+            "gravity": gravity,
+            "g": g,
+        }
+    )
     fields = {"reference_point": tuple(c), "gravity": state}
     if t is not None and n > 1 and "sample_rate" not in meta and metadata.sample_rate is None:
         dt = np.median(np.diff(t))
@@ -246,11 +254,15 @@ def _window_mask(window: Any, n: int, t: np.ndarray | None) -> np.ndarray:
                 raise ValueError(f"bias_window: expected t0 <= t1, got ({t0}, {t1})")
             mask = (t >= t0) & (t <= t1)
         else:
-            raise ValueError("bias_window: expected a slice, a (t0, t1) interval in seconds or a "
-                             f"boolean mask, got {window!r}")
+            raise ValueError(
+                "bias_window: expected a slice, a (t0, t1) interval in seconds or a "
+                f"boolean mask, got {window!r}"
+            )
     if not mask.any():
-        raise ValueError(f"bias_window: expected at least one sample in the window, got none "
-                         f"({_describe_window(window)})")
+        raise ValueError(
+            f"bias_window: expected at least one sample in the window, got none "
+            f"({_describe_window(window)})"
+        )
     return mask
 
 

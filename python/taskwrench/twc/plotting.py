@@ -28,10 +28,15 @@ from taskwrench.twc.cluster import COMPONENT_UNITS, COMPONENTS, TaskWrenchCluste
 
 __all__ = ["DEFAULT_PLANES", "plot_coverage", "plot_projections", "plot_q_k", "plot_qq"]
 
-DEFAULT_PLANES = (("fx", "fy"), ("fx", "fz"), ("fy", "fz"), ("tx", "ty"), ("tx", "tz"),
-                  ("ty", "tz"))
-_LABELS = {"fx": "$F_x$", "fy": "$F_y$", "fz": "$F_z$", "tx": "$T_x$", "ty": "$T_y$",
-           "tz": "$T_z$"}
+DEFAULT_PLANES = (
+    ("fx", "fy"),
+    ("fx", "fz"),
+    ("fy", "fz"),
+    ("tx", "ty"),
+    ("tx", "tz"),
+    ("ty", "tz"),
+)
+_LABELS = {"fx": "$F_x$", "fy": "$F_y$", "fz": "$F_z$", "tx": "$T_x$", "ty": "$T_y$", "tz": "$T_z$"}
 COVERED, UNCOVERED = "tab:blue", "tab:red"
 
 
@@ -136,9 +141,12 @@ def plot_projections(
     covered = None
     if gws is not None:
         if isinstance(data, TaskWrenchCluster) and not np.allclose(
-                np.asarray(gws.center), data.reference_point, rtol=0, atol=1e-12):
-            raise ValueError(f"gws: expected center {data.reference_point.tolist()} (the "
-                             f"cluster's reference point), got {np.asarray(gws.center).tolist()}")
+            np.asarray(gws.center), data.reference_point, rtol=0, atol=1e-12
+        ):
+            raise ValueError(
+                f"gws: expected center {data.reference_point.tolist()} (the "
+                f"cluster's reference point), got {np.asarray(gws.center).tolist()}"
+            )
         dist = data.disturbances if isinstance(data, TaskWrenchCluster) else w
         covered = gws.gauge(dist) <= float(k)
     show = np.arange(w.shape[0])
@@ -151,32 +159,47 @@ def plot_projections(
             ax.plot(w[show, i], w[show, j], ".", ms=2, color="tab:blue", alpha=0.6)
         else:
             c = covered[show]
-            ax.plot(w[show[~c], i], w[show[~c], j], ".", ms=2, color=UNCOVERED, alpha=0.6,
-                    label="not covered")
-            ax.plot(w[show[c], i], w[show[c], j], ".", ms=2, color=COVERED, alpha=0.6,
-                    label="covered")
+            ax.plot(
+                w[show[~c], i],
+                w[show[~c], j],
+                ".",
+                ms=2,
+                color=UNCOVERED,
+                alpha=0.6,
+                label="not covered",
+            )
+            ax.plot(
+                w[show[c], i], w[show[c], j], ".", ms=2, color=COVERED, alpha=0.6, label="covered"
+            )
         ax.set_xlabel(_axis_label(a))
         ax.set_ylabel(_axis_label(b))
         ax.ticklabel_format(style="sci", scilimits=(-3, 4))
         ax.grid(alpha=0.3)
     if covered is not None:
         axes[0].legend(loc="best", fontsize="small", markerscale=4)
-        q = float(gws.coverage(data.disturbances if isinstance(data, TaskWrenchCluster) else w,
-                               float(k)))
+        q = float(
+            gws.coverage(data.disturbances if isinstance(data, TaskWrenchCluster) else w, float(k))
+        )
         title = (title + ": " if title else "") + f"Q({float(k):.3g}) = {q:.4f}"
     if title:
         fig.suptitle(title)
     return _save(fig, path, dpi)
 
 
-def plot_coverage(data: Any, gws: _core.GraspWrenchSpace, k: float,
-                  path: str | Path | None = None, **kwargs: Any) -> Figure:
+def plot_coverage(
+    data: Any, gws: _core.GraspWrenchSpace, k: float, path: str | Path | None = None, **kwargs: Any
+) -> Figure:
     """:func:`plot_projections` coloured by coverage at scale k (Fig. 14, columns 3-4)."""
     return plot_projections(data, path=path, gws=gws, k=k, **kwargs)
 
 
-def plot_q_k(report: dict[str, Any], path: str | Path | None = None, *,
-             labels: Sequence[str] | None = None, dpi: int = 120) -> Figure:
+def plot_q_k(
+    report: dict[str, Any],
+    path: str | Path | None = None,
+    *,
+    labels: Sequence[str] | None = None,
+    dpi: int = 120,
+) -> Figure:
     """Q-k curves of the full cluster (solid) and the resample (dashed) per grasp.
 
     Parameters
@@ -189,9 +212,14 @@ def plot_q_k(report: dict[str, Any], path: str | Path | None = None, *,
     ax = axes[0]
     for i, (curve, row) in enumerate(zip(curves, report["grasps"])):
         name = labels[i] if labels else f"grasp {i}"
-        line, = ax.plot(curve["k"], curve["Q_full"], "-", label=f"{name} full")
-        ax.plot(curve["k"], curve["Q_sample"], "--", color=line.get_color(),
-                label=f"{name} resample (gap {row['max_gap']:.3f})")
+        (line,) = ax.plot(curve["k"], curve["Q_full"], "-", label=f"{name} full")
+        ax.plot(
+            curve["k"],
+            curve["Q_sample"],
+            "--",
+            color=line.get_color(),
+            label=f"{name} resample (gap {row['max_gap']:.3f})",
+        )
     if report.get("k") is not None:
         ax.axvline(report["k"], color="grey", lw=0.8)
     ax.set_xlabel("k (N)")

@@ -86,8 +86,10 @@ class WrenchKDE:
         else:
             p = np.asarray(weights, dtype=float)
             if p.shape != (n,) or not np.all(np.isfinite(p)) or np.any(p < 0) or p.sum() <= 0:
-                raise ValueError(f"weights: expected ({n},) finite values >= 0 with a positive "
-                                 f"sum, got shape {p.shape}")
+                raise ValueError(
+                    f"weights: expected ({n},) finite values >= 0 with a positive "
+                    f"sum, got shape {p.shape}"
+                )
             p = p / p.sum()
         self.n = n
         self.n_effective = float(1.0 / np.sum(p**2))
@@ -125,20 +127,22 @@ class WrenchKDE:
         if not isinstance(bandwidth, str):
             h = float(bandwidth)
             if not math.isfinite(h) or h <= 0:
-                raise ValueError(f"bandwidth: expected 'scott', 'silverman', 'cv' or a number "
-                                 f"> 0, got {bandwidth!r}")
+                raise ValueError(
+                    f"bandwidth: expected 'scott', 'silverman', 'cv' or a number "
+                    f"> 0, got {bandwidth!r}"
+                )
             return h
         if bandwidth in ("scott", "silverman"):
             return self._rule(bandwidth, self.n_effective)
         if bandwidth != "cv":
-            raise ValueError(f"bandwidth: expected 'scott', 'silverman', 'cv' or a number > 0, "
-                             f"got {bandwidth!r}")
+            raise ValueError(
+                f"bandwidth: expected 'scott', 'silverman', 'cv' or a number > 0, got {bandwidth!r}"
+            )
         if int(cv_points) < 10:
             raise ValueError(f"cv_points: expected an integer >= 10, got {cv_points}")
         idx = np.arange(self.n)
         if self.n > cv_points:
-            idx = np.sort(np.random.default_rng(seed).choice(self.n, int(cv_points),
-                                                             replace=False))
+            idx = np.sort(np.random.default_rng(seed).choice(self.n, int(cv_points), replace=False))
         y = self._y[idx]
         p = self._p[idx] / self._p[idx].sum()
         sq = np.sum(y**2, axis=1)
@@ -159,8 +163,9 @@ class WrenchKDE:
         values = np.array([neg_loo(g) for g in grid])
         best = int(np.argmin(values))
         lo, hi = grid[max(best - 1, 0)], grid[min(best + 1, grid.size - 1)]
-        res = optimize.minimize_scalar(neg_loo, bounds=(lo, hi), method="bounded",
-                                       options={"xatol": 1e-4})
+        res = optimize.minimize_scalar(
+            neg_loo, bounds=(lo, hi), method="bounded", options={"xatol": 1e-4}
+        )
         h_cv = math.exp(res.x if res.fun <= values[best] else grid[best])
         # The optimal factor shrinks like n^(-1/(d+4)); carry the subsample's choice to all of N.
         self.cv_factor_subsample = h_cv
@@ -175,8 +180,9 @@ class WrenchKDE:
             raise ValueError(f"points: expected finite (M, 6) wrenches, got shape {q.shape}")
         return (((q - self.mean) / self.scale) @ self.basis) / self.spread
 
-    def _log_density_whitened(self, y: np.ndarray, leave_out: np.ndarray | None = None,
-                              progress: bool = False) -> np.ndarray:
+    def _log_density_whitened(
+        self, y: np.ndarray, leave_out: np.ndarray | None = None, progress: bool = False
+    ) -> np.ndarray:
         h = self.factor
         const = -self.dim * (math.log(h) + 0.5 * math.log(2 * math.pi))
         log_p = np.log(self._p)
@@ -187,21 +193,26 @@ class WrenchKDE:
 
             starts = tqdm(starts, desc="kde density", unit="block")
         for s in starts:
-            block = y[s:s + _CHUNK]
-            d2 = (np.sum(block**2, axis=1)[:, None] + np.sum(self._y**2, axis=1)[None, :]
-                  - 2 * block @ self._y.T)
+            block = y[s : s + _CHUNK]
+            d2 = (
+                np.sum(block**2, axis=1)[:, None]
+                + np.sum(self._y**2, axis=1)[None, :]
+                - 2 * block @ self._y.T
+            )
             log_k = -np.maximum(d2, 0.0) / (2 * h * h) + const + log_p[None, :]
             if leave_out is not None:
                 rows = np.arange(block.shape[0])
-                log_k[rows, leave_out[s:s + _CHUNK]] = -np.inf
-            out[s:s + _CHUNK] = logsumexp(log_k, axis=1)
+                log_k[rows, leave_out[s : s + _CHUNK]] = -np.inf
+            out[s : s + _CHUNK] = logsumexp(log_k, axis=1)
         return out
 
     def logpdf(self, points: Any) -> np.ndarray:
         """Log density at (M, 6) wrenches, in 1 / (N^3 (N*m)^3). Needs a full-rank cluster."""
         if self.dim < 6:
-            raise ValueError(f"points: the cluster spans only {self.dim} of 6 dimensions, so it "
-                             "has no density in 6-D; use density_weights() for relative values")
+            raise ValueError(
+                f"points: the cluster spans only {self.dim} of 6 dimensions, so it "
+                "has no density in 6-D; use density_weights() for relative values"
+            )
         log_jac = np.sum(np.log(self.scale)) + np.sum(np.log(self.spread))
         return self._log_density_whitened(self._whiten(points)) - log_jac
 
@@ -287,12 +298,23 @@ def resample(
     kde = WrenchKDE(twc, bandwidth=bandwidth, **kde_options)
     w, centres = kde.sample(size, seed)
     meta = twc.metadata
-    meta.history.append({"step": "kde_resample", "size": int(size), "seed": int(seed),
-                         "bandwidth": kde.bandwidth, "factor": kde.factor, "dim": kde.dim,
-                         "from_n": len(twc)})
-    meta = meta.copy(seed=int(seed), sample_rate=None,
-                     source=f"kde resample ({kde.bandwidth}, h={kde.factor:.4g}) of "
-                            f"{meta.source or 'a cluster'}")
+    meta.history.append(
+        {
+            "step": "kde_resample",
+            "size": int(size),
+            "seed": int(seed),
+            "bandwidth": kde.bandwidth,
+            "factor": kde.factor,
+            "dim": kde.dim,
+            "from_n": len(twc),
+        }
+    )
+    meta = meta.copy(
+        seed=int(seed),
+        sample_rate=None,
+        source=f"kde resample ({kde.bandwidth}, h={kde.factor:.4g}) of "
+        f"{meta.source or 'a cluster'}",
+    )
     labels = None if twc.labels is None else twc.labels[centres]
     return TaskWrenchCluster(w, labels=labels, metadata=meta)
 
@@ -305,19 +327,24 @@ def subsample(cluster: Any, size: int, seed: int = 0) -> TaskWrenchCluster:
     twc = cluster if isinstance(cluster, TaskWrenchCluster) else TaskWrenchCluster(cluster)
     size = _count(size, "size")
     if size > len(twc):
-        raise ValueError(f"size: expected at most {len(twc)} (the cluster's size) for a "
-                         f"subsample without replacement, got {size}")
+        raise ValueError(
+            f"size: expected at most {len(twc)} (the cluster's size) for a "
+            f"subsample without replacement, got {size}"
+        )
     idx = np.sort(np.random.default_rng(seed).choice(len(twc), size, replace=False))
     out = twc.subset(idx)
     meta = out.metadata
-    meta.history.append({"step": "subsample", "size": size, "seed": int(seed),
-                         "from_n": len(twc)})
-    return out.with_metadata(seed=int(seed), history=meta.history,
-                             source=f"random subsample of {meta.source or 'a cluster'}")
+    meta.history.append({"step": "subsample", "size": size, "seed": int(seed), "from_n": len(twc)})
+    return out.with_metadata(
+        seed=int(seed),
+        history=meta.history,
+        source=f"random subsample of {meta.source or 'a cluster'}",
+    )
 
 
-def density_weights(cluster: Any, bandwidth: str | float = "scott",
-                    **kde_options: Any) -> np.ndarray:
+def density_weights(
+    cluster: Any, bandwidth: str | float = "scott", **kde_options: Any
+) -> np.ndarray:
     """Per-sample KDE density weights (mean 1), see :meth:`WrenchKDE.density_weights`."""
     return WrenchKDE(cluster, bandwidth=bandwidth, **kde_options).density_weights()
 
@@ -354,8 +381,10 @@ def faithfulness(
     a = full if isinstance(full, TaskWrenchCluster) else TaskWrenchCluster(full)
     b = sample if isinstance(sample, TaskWrenchCluster) else TaskWrenchCluster(sample)
     if not np.allclose(a.reference_point, b.reference_point, rtol=0, atol=1e-12):
-        raise ValueError(f"sample: expected the reference point {a.reference_point.tolist()} of "
-                         f"full, got {b.reference_point.tolist()}")
+        raise ValueError(
+            f"sample: expected the reference point {a.reference_point.tolist()} of "
+            f"full, got {b.reference_point.tolist()}"
+        )
     grasps = list(grasps)
     if not grasps:
         raise ValueError("grasps: expected at least one grasp, got none")
@@ -378,17 +407,28 @@ def faithfulness(
             row["Q_full"] = float(gws.coverage(a.disturbances, k))
             row["Q_sample"] = float(gws.coverage(b.disturbances, k))
         rows.append(row)
-        curves.append({"k": ks, "Q_full": gws.coverage_curve(a.disturbances, ks),
-                       "Q_sample": gws.coverage_curve(b.disturbances, ks)})
+        curves.append(
+            {
+                "k": ks,
+                "Q_full": gws.coverage_curve(a.disturbances, ks),
+                "Q_sample": gws.coverage_curve(b.disturbances, ks),
+            }
+        )
     na = wa.sum() ** 2 / (wa**2).sum()
     nb = wb.sum() ** 2 / (wb**2).sum()
     reference = float(stats.kstwobign.ppf(0.95) * math.sqrt((na + nb) / (na * nb)))
-    return {"grasps": rows, "max_gap": max(r["max_gap"] for r in rows),
-            "reference_gap_95": reference, "k": k, "curves": curves}
+    return {
+        "grasps": rows,
+        "max_gap": max(r["max_gap"] for r in rows),
+        "reference_gap_95": reference,
+        "k": k,
+        "curves": curves,
+    }
 
 
-def _ecdf_gap(ga: np.ndarray, wa: np.ndarray, gb: np.ndarray,
-              wb: np.ndarray) -> tuple[float, float | None]:
+def _ecdf_gap(
+    ga: np.ndarray, wa: np.ndarray, gb: np.ndarray, wb: np.ndarray
+) -> tuple[float, float | None]:
     # Both Q-k curves are right-continuous steps (weighted ECDFs of the gauge), so the sup of
     # their difference is reached at one of the jump points; uncovered (infinite) gauges count
     # in the totals but never below any k.
@@ -409,14 +449,17 @@ def _ecdf_gap(ga: np.ndarray, wa: np.ndarray, gb: np.ndarray,
 def _as_gws(grasp: Any, center: np.ndarray, index: int) -> _core.GraspWrenchSpace:
     if isinstance(grasp, _core.GraspWrenchSpace):
         if not np.allclose(np.asarray(grasp.center), center, rtol=0, atol=1e-12):
-            raise ValueError(f"grasps[{index}]: expected a GraspWrenchSpace about the cluster's "
-                             f"reference point {center.tolist()}, got center "
-                             f"{np.asarray(grasp.center).tolist()}")
+            raise ValueError(
+                f"grasps[{index}]: expected a GraspWrenchSpace about the cluster's "
+                f"reference point {center.tolist()}, got center "
+                f"{np.asarray(grasp.center).tolist()}"
+            )
         return grasp
     if isinstance(grasp, _core.Contacts):
         return _core.GraspWrenchSpace(grasp, center=center)
-    raise ValueError(f"grasps[{index}]: expected a GraspWrenchSpace or Contacts, got "
-                     f"{type(grasp).__name__}")
+    raise ValueError(
+        f"grasps[{index}]: expected a GraspWrenchSpace or Contacts, got {type(grasp).__name__}"
+    )
 
 
 def _count(value: Any, name: str) -> int:
