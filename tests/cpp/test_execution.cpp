@@ -4,37 +4,15 @@
 #include <taskwrench/errors.hpp>
 #include <taskwrench/execution.hpp>
 
+#include "planning_support.hpp"
+
 namespace taskwrench {
 namespace {
 
 const std::string kAssets = TASKWRENCH_ASSETS_DIR;
 
-// A closed cylinder of radius r and height h along z, centred (the planner tests' cylinder).
-TriangleMesh cylinder(double r, double h, int sides = 48, int rings = 21) {
-  Points v(sides * rings + 2, 3);
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < sides; ++j) {
-      const double a = 2 * M_PI * j / sides, z = -h / 2 + h * i / (rings - 1);
-      v.row(i * sides + j) << r * std::cos(a), r * std::sin(a), z;
-    }
-  const int bottom = sides * rings, top = bottom + 1;
-  v.row(bottom) << 0, 0, -h / 2;
-  v.row(top) << 0, 0, h / 2;
-  std::vector<Eigen::Vector3i> t;
-  for (int i = 0; i + 1 < rings; ++i)
-    for (int j = 0; j < sides; ++j) {
-      const int p = i * sides + j, q = i * sides + (j + 1) % sides;
-      t.emplace_back(p, q, q + sides);
-      t.emplace_back(p, q + sides, p + sides);
-    }
-  for (int j = 0; j < sides; ++j) {
-    t.emplace_back(bottom, (j + 1) % sides, j);
-    t.emplace_back(top, (rings - 1) * sides + j, (rings - 1) * sides + (j + 1) % sides);
-  }
-  Triangles tri(static_cast<Eigen::Index>(t.size()), 3);
-  for (std::size_t k = 0; k < t.size(); ++k) tri.row(static_cast<Eigen::Index>(k)) = t[k].transpose();
-  return TriangleMesh::make(v, tri);
-}
+// The planner tests' cylinder, with 48 sides here.
+TriangleMesh cylinder(double r, double h) { return testing::cylinder(r, h, 48, 21); }
 
 // The Barrett hand and a 40 mm x 200 mm cylinder (0.25 kg at 1000 kg/m^3).
 struct Fixture {
