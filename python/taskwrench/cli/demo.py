@@ -81,10 +81,15 @@ def run(args: argparse.Namespace) -> int:
     gq, ge = by_q.best, by_eps.best
     for name, g in (("coverage-optimal", gq), ("epsilon-optimal", ge)):
         z = g.contact_points[:, 2].mean()
+        k_m = "inf" if g.k_m is None or not np.isfinite(g.k_m) else f"{g.k_m:.3g} N"
         print(
             f"{name}: mean contact {1000 * (z - PENCIL_TIP_Z):.0f} mm from the tip, "
-            f"Q(k0) = {g.q:.3f}, epsilon = {g.epsilon:.4f}"
+            f"Q(k0) = {g.q:.3f}, epsilon = {g.epsilon:.4f}, k_m = {k_m}"
         )
+        # The Q-k curve (eq. 9 at every k from one gauge pass), at a few scales.
+        picks = np.linspace(0, len(g.curve_ks) - 1, 8).round().astype(int)
+        print("  k (N): " + " ".join(f"{g.curve_ks[i]:6.2f}" for i in picks))
+        print("  Q(k):  " + " ".join(f"{g.curve_q[i]:6.3f}" for i in picks))
     written = write_outputs(by_q, hand, obj, out, stem="coverage_")
     written += write_outputs(by_eps, hand, obj, out, stem="epsilon_", html=False)
     written.append(
