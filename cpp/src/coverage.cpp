@@ -86,18 +86,31 @@ VectorX gauge(const GraspWrenchSpace& gws, const Disturbances& d) {
 
 CoverageCurve::CoverageCurve(const VectorX& gauges, const VectorX& weights) {
   const Eigen::Index count = gauges.size();
+  sorted_.resize(count);
+  cumulative_.resize(count);
+  if (weights.size() == 0) {
+    // Unweighted, the k-th smallest gauge covers (k + 1) / L whichever of equal gauges comes
+    // first, so the values alone are sorted: no index permutation, no indirect compares.
+    std::copy(gauges.data(), gauges.data() + count, sorted_.data());
+    std::sort(sorted_.data(), sorted_.data() + count);
+    const double total = static_cast<double>(count);
+    double running = 0.0;
+    for (Eigen::Index k = 0; k < count; ++k) {
+      running += 1.0;
+      cumulative_[k] = running / total;
+    }
+    return;
+  }
   std::vector<Eigen::Index> order(static_cast<std::size_t>(count));
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](Eigen::Index a, Eigen::Index b) { return gauges[a] < gauges[b]; });
-  sorted_.resize(count);
-  cumulative_.resize(count);
-  const double total = weights.size() ? weights.sum() : static_cast<double>(count);
+  const double total = weights.sum();
   double running = 0.0;
   for (Eigen::Index k = 0; k < count; ++k) {
     const Eigen::Index i = order[static_cast<std::size_t>(k)];
     sorted_[k] = gauges[i];
-    running += weights.size() ? weights[i] : 1.0;
+    running += weights[i];
     cumulative_[k] = running / total;
   }
 }
