@@ -539,6 +539,41 @@ ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& objec
   w.world.addRigidBody(&body);
   w.object_in_world = true;
 
+  // The planner accepts contacts a little inside the surfaces (depths up to ~0.6 mm) and Bullet's
+  // margins add the object's and the palm's on top. The fingers close on the object and push
+  // themselves clear of it, but the palm is fixed and the object is static while closing (a
+  // static pair gets no contact), so a palm overlap survived into phase 2, where the solver
+  // removed it in one step at ERP velocity (~1 m/s): the object was kicked into the ratcheted
+  // fingers, wedged and spun out of the 10 degree threshold before any disturbance. The object is
+  // rigid and cannot sit inside the palm: start it where it touches the palm instead.
+  if (btCollisionObject* palm = mb.getBaseCollider()) {
+    struct Deepest : btCollisionWorld::ContactResultCallback {
+      const btCollisionObject* object = nullptr;
+      double depth = 0.0;
+      btVector3 normal{0, 0, 0};  // the way the object must move to get out
+      btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
+                               const btCollisionObjectWrapper*, int, int) override {
+        const double d = -cp.getDistance();
+        if (d > depth) {
+          depth = d;
+          normal = a->getCollisionObject() == object ? cp.m_normalWorldOnB : -cp.m_normalWorldOnB;
+        }
+        return 0;
+      }
+    };
+    // A few passes: one shift along the deepest contact's normal can leave a shallower one.
+    for (int pass = 0; pass < 8; ++pass) {
+      Deepest deepest;
+      deepest.object = &body;
+      w.world.contactPairTest(&body, palm, deepest);
+      if (deepest.depth < 1e-6) break;
+      btTransform T = body.getWorldTransform();
+      T.setOrigin(T.getOrigin() + deepest.depth * deepest.normal);
+      body.setWorldTransform(T);
+      body.setCenterOfMassTransform(T);
+    }
+  }
+
   auto pose = [&](Vec3& p, Mat3& R) {
     const btTransform& T = body.getCenterOfMassTransform();
     p = eig(T.getOrigin());

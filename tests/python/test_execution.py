@@ -122,6 +122,26 @@ def test_seeded_validation_repeats_and_ignores_thread_count(barrett, rod):
     )
 
 
+def test_a_planned_force_closure_grasp_on_the_mouse_holds_under_gravity_alone():
+    """Regression: the mouse's best planned grasp (force closure, palm and three fingertips) used
+    to drop at 'settle' with no disturbance at all: the planner leaves the palm up to ~0.6 mm
+    inside the object (plus Bullet margins), nothing removed that overlap while the object was
+    static, and phase 2 removed it in one step, kicking the object into the ratcheted fingers
+    (slip 10 mm / 10 deg within 0.19 s). The object now starts touching the palm: it holds,
+    drifting a few degrees at most while gravity loads the fingers."""
+    from taskwrench import load_twc, planning
+
+    obj = planning.load_object(str(asset_path("objects", "mouse.ply")))
+    twc = load_twc(str(asset_path("tasks", "mouse_sliding.csv")))
+    req = planning.PlanRequest(max_candidates=600, top=5, progress=False)
+    hand = planning.load_hand("barrett")
+    g = planning.plan(hand, obj, twc, req).best
+    assert g.epsilon > 0 and "palm" in set(g.contact_link_names)
+    res = execute_grasp(hand, obj, g, np.zeros((10, 6)), sample_rate=100.0)
+    assert res.success, (res.failure, res.failure_time, res.settle_slip_distance)
+    assert res.settle_slip_distance < 0.003 and res.settle_slip_angle < np.radians(6.0)
+
+
 def test_a_cluster_with_gravity_included_is_applied_as_recorded(barrett, rod):
     """The weight in the samples replaces the world's: a cluster holding exactly the rod's weight
     (-z, object frame) behaves like no disturbance with world gravity."""

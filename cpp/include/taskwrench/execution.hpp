@@ -83,7 +83,10 @@ struct ExecutionRequest {
   bool disturbances_include_gravity = false;
   double sample_rate = 100.0;    ///< Hz of the disturbance sequence, > 0
   double internal_step = 5e-4;   ///< s, Bullet's fixed step (2 kHz), > 0
-  int solver_iterations = 60;    ///< sequential-impulse iterations, >= 1
+  /// Sequential-impulse iterations, >= 1. 100, not fewer: the chain motor -> ratchet limit ->
+  /// contact is stiff, and at 60 the unconverged solve let a held mouse creep ~0.1 rad/s
+  /// with no load (10 degrees within 1.5 s); 100, 150 and 200 all leave the same ~5 degrees.
+  int solver_iterations = 100;
   double friction = 1.0;         ///< Coulomb mu between hand and object (paper: 1), > 0
   double fingertip_force = 20.0; ///< N: sets every joint's torque limit (see the header), > 0
   double closing_speed = 1.0;    ///< rad/s (m/s for prismatic) of the closing motors, > 0
