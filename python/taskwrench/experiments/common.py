@@ -206,6 +206,40 @@ def plan_task(hand: Any, obj: Any, task: TaskWrenchCluster, settings: Settings, 
     return result
 
 
+@dataclass(frozen=True)
+class HeldOutPlan:
+    """One task planned on its planning demonstrations, with the held-out one kept aside."""
+
+    obj: Any
+    spec: Any
+    planning_twc: TaskWrenchCluster
+    held: TaskWrenchCluster
+    plan_labels: list[int]
+    held_label: int
+    result: Any
+
+
+def plan_held_out(
+    hand: Any, task: str, settings: Settings, seed: int, plans: dict[Any, HeldOutPlan] | None = None
+) -> HeldOutPlan:
+    """Load a task, hold out its last demonstration and plan on the others (``plan_task``).
+
+    ``plans`` shares searches between experiments run together: Fig. 14 and Table 1 search the
+    same tasks with the same settings and seed, so ``reproduce`` passes one dict to both and
+    each task is searched once. Without it (a single experiment, the tests) every call plans.
+    """
+    key = (hand.name, task, settings, seed)
+    if plans is not None and key in plans:
+        return plans[key]
+    obj, twc, spec = load_task(task)
+    planning_twc, held, plan_labels, held_label = split_demonstrations(twc)
+    result = plan_task(hand, obj, planning_twc, settings, seed)
+    planned = HeldOutPlan(obj, spec, planning_twc, held, plan_labels, held_label, result)
+    if plans is not None:
+        plans[key] = planned
+    return planned
+
+
 def hands() -> dict[str, Any]:
     return {"barrett": load_hand("barrett"), "shadow": load_hand("shadow")}
 

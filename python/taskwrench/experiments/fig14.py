@@ -14,17 +14,16 @@ from typing import Any
 
 from taskwrench.experiments.common import (
     Advance,
+    HeldOutPlan,
     check_args,
     document,
     figure,
     fmt,
     grasp_numbers,
-    load_task,
     noop,
-    plan_task,
+    plan_held_out,
     search_numbers,
     settings_for,
-    split_demonstrations,
     table,
     timed,
     write_json,
@@ -43,7 +42,12 @@ def steps(quick: bool) -> int:
 
 
 def run(
-    out_dir: str | Path, quick: bool = False, seed: int = 0, *, advance: Advance | None = None
+    out_dir: str | Path,
+    quick: bool = False,
+    seed: int = 0,
+    *,
+    advance: Advance | None = None,
+    plans: dict[Any, HeldOutPlan] | None = None,
 ) -> dict[str, Any]:
     """Fig. 14; writes ``fig14.json`` and per task ``fig14_<task>_{coverage_q,coverage_eps,q_k,
     grasp_q,grasp_eps}.png`` into ``out_dir``.
@@ -57,6 +61,8 @@ def run(
         Seed of the candidate subset.
     advance : callable(str), optional
         Called after each of the :func:`steps` steps.
+    plans : dict, optional
+        Searches shared with other experiments (see :func:`common.plan_held_out`).
 
     Returns
     -------
@@ -72,10 +78,10 @@ def run(
     hand = load_hand("barrett")
     results: dict[str, Any] = {}
     for task in TASKS:
-        obj, twc, spec = load_task(task)
-        planning_twc, held, plan_labels, held_label = split_demonstrations(twc)
         with timed(timing, f"{task}: plan"):
-            result = plan_task(hand, obj, planning_twc, settings, seed)
+            p = plan_held_out(hand, task, settings, seed, plans)
+        obj, spec, planning_twc, held = p.obj, p.spec, p.planning_twc, p.held
+        plan_labels, held_label, result = p.plan_labels, p.held_label, p.result
         advance(f"fig14 {task}: planned")
         gq = rerank(result, "coverage").best
         ge = rerank(result, "epsilon").best

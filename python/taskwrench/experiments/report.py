@@ -198,9 +198,11 @@ def reproduce(
         bar.update(1)
 
     docs: dict[str, Any] = {}
+    plans: dict[Any, Any] = {}  # fig14 and table1 search the same tasks: once each, shared
     try:
         for n in names:
-            docs[n] = EXPERIMENTS[n].run(out, quick=quick, seed=seed, advance=advance)
+            shared = {"plans": plans} if n in ("fig14", "table1") else {}
+            docs[n] = EXPERIMENTS[n].run(out, quick=quick, seed=seed, advance=advance, **shared)
     finally:
         bar.close()
     doc = {

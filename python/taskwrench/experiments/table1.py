@@ -26,18 +26,17 @@ from scipy import stats
 
 from taskwrench.experiments.common import (
     Advance,
+    HeldOutPlan,
     check_args,
     document,
     figure,
     fmt,
     grasp_numbers,
-    load_task,
     noop,
-    plan_task,
+    plan_held_out,
     search_numbers,
     search_timing,
     settings_for,
-    split_demonstrations,
     table,
     timed,
     write_json,
@@ -233,7 +232,12 @@ def _plot_correlation(res: dict[str, Any], path: Path) -> Path:
 
 
 def run(
-    out_dir: str | Path, quick: bool = False, seed: int = 0, *, advance: Advance | None = None
+    out_dir: str | Path,
+    quick: bool = False,
+    seed: int = 0,
+    *,
+    advance: Advance | None = None,
+    plans: dict[Any, HeldOutPlan] | None = None,
 ) -> dict[str, Any]:
     """Table 1 in simulation; writes ``table1.json``, ``table1_rates.png`` and
     ``table1_correlation.png`` into ``out_dir``.
@@ -248,6 +252,8 @@ def run(
         Seed of the candidate subset and of the execution perturbations.
     advance : callable(str), optional
         Called after each of the :func:`steps` steps.
+    plans : dict, optional
+        Searches shared with other experiments (see :func:`common.plan_held_out`).
 
     Returns
     -------
@@ -264,10 +270,10 @@ def run(
     hand = load_hand("barrett")
     tasks: dict[str, Any] = {}
     for task in TASKS:
-        obj, twc, spec = load_task(task)
-        planning_twc, held, plan_labels, held_label = split_demonstrations(twc)
         with timed(timing, f"{task}: plan"):
-            result = plan_task(hand, obj, planning_twc, settings, seed)
+            p = plan_held_out(hand, task, settings, seed, plans)
+        obj, spec, held = p.obj, p.spec, p.held
+        plan_labels, held_label, result = p.plan_labels, p.held_label, p.result
         advance(f"table1 {task}: planned")
         ranked = {o: rerank(result, o) for o in ("coverage", "epsilon", "volume")}
         pool = _pool(ranked, settings.pool_per_objective)
