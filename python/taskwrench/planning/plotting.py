@@ -226,34 +226,23 @@ def grasp_html(
     g = _as_grasp(grasp)
     v = np.asarray(obj.mesh.vertices) * MM
     t = np.asarray(obj.mesh.triangles)
-    data = [
-        go.Mesh3d(
-            x=v[:, 0],
-            y=v[:, 1],
-            z=v[:, 2],
-            i=t[:, 0],
-            j=t[:, 1],
-            k=t[:, 2],
-            color="#d8b365",
-            opacity=0.6,
-            name="object",
-        )
-    ]
+
+    def mesh3d(vertices: np.ndarray, triangles: np.ndarray, **style: Any) -> Any:
+        x, y, z = vertices.T
+        i, j, k = triangles.T
+        return go.Mesh3d(x=x, y=y, z=z, i=i, j=j, k=k, **style)
+
+    data = [mesh3d(v, t, color="#d8b365", opacity=0.6, name="object")]
     # Each hand face becomes a fan of triangles; all of them go into one mesh trace.
-    verts, faces = [], []
+    verts, faces, base = [], [], 0
     for _, poly in hand_polygons(hand, g):
-        base = sum(len(p) for p in verts)
         verts.append(poly * MM)
         faces += [(base, base + i, base + i + 1) for i in range(1, len(poly) - 1)]
-    hv, hf = np.vstack(verts), np.array(faces)
+        base += len(poly)
     data.append(
-        go.Mesh3d(
-            x=hv[:, 0],
-            y=hv[:, 1],
-            z=hv[:, 2],
-            i=hf[:, 0],
-            j=hf[:, 1],
-            k=hf[:, 2],
+        mesh3d(
+            np.vstack(verts),
+            np.array(faces),
             color="#7fa7d1",
             opacity=0.4,
             name="hand",
