@@ -6,8 +6,11 @@ The Barrett BH8-280 on the bundled pencil against a 5,000-wrench TWC (the bundle
 2,000 samples, tiled and jittered to 5,000, torques moved to the COM), on a seeded subset of the
 default candidate grid, with 1 thread and with every thread: grasps evaluated per second, the
 split of worker time between contact sampling (placing and closing the hand, reading contacts),
-hull (Qhull) and coverage (gauge and Q), and the speed-up. Targets are printed beside the figures
-(>= 200 grasps/s per core, >= 1.8x on 2 cores); the script never fails on them.
+screening bounds, hull (Qhull) and coverage (gauge and Q), and the speed-up; once with the
+default branch and bound (grasps whose certified bounds cannot reach the top 10 are not hulled)
+and once with every valid grasp hulled (screen=False), the reference. Targets are printed
+beside the figures (>= 200 grasps/s per core, >= 1.8x on 2 cores); the script never fails on
+them.
 """
 
 from __future__ import annotations
@@ -55,49 +58,61 @@ def main() -> None:
     req = PlanRequest(max_candidates=n, seed=0, progress=False, top=10)
     plan(hand, obj, task, req.replace(max_candidates=50, threads=1))  # warm-up
     runs = {}
-    for threads in sorted({1, cores}):
-        runs[threads] = plan(hand, obj, task, req.replace(threads=threads))
+    for screen in (True, False):
+        for threads in sorted({1, cores}):
+            runs[screen, threads] = plan(
+                hand, obj, task, req.replace(threads=threads, screen=screen)
+            )
     print(
         f"bench_plan: {hand.name} on pencil.ply, {len(task)} disturbances, {n} candidates "
-        f"(seed 0), {platform.processor() or platform.machine()}, {cores} cores, gauge "
-        f"kernel {gauge_kernel_variant()}"
+        f"(seed 0), top {req.top} by coverage, {platform.processor() or platform.machine()}, "
+        f"{cores} cores, gauge kernel {gauge_kernel_variant()}"
     )
     print(
-        f"{'threads':>7} {'wall s':>7} {'grasps/s':>9} {'/s/core':>8} {'valid':>6} "
-        f"{'contact':>8} {'hull':>6} {'coverage':>8}   ms per grasp (contact/hull/cov)"
+        f"{'search':>9} {'threads':>7} {'wall s':>7} {'grasps/s':>9} {'/s/core':>8} "
+        f"{'valid':>6} {'hulled':>6} {'contact':>8} {'screen':>7} {'hull':>6} {'coverage':>8}"
+        f"   ms: contact/candidate, screen/valid, hull+coverage/hulled"
     )
-    for threads, r in runs.items():
-        busy = r.contact_seconds + r.hull_seconds + r.coverage_seconds
+    for (screen, threads), r in runs.items():
+        busy = r.contact_seconds + r.screen_seconds + r.hull_seconds + r.coverage_seconds
         rate = r.evaluated / r.wall_seconds
-        split = [100 * s / busy for s in (r.contact_seconds, r.hull_seconds, r.coverage_seconds)]
+        hulled = r.valid - r.screened
+        parts = (r.contact_seconds, r.screen_seconds, r.hull_seconds, r.coverage_seconds)
+        split = [100 * s / busy for s in parts]
         per = [
             1000 * r.contact_seconds / r.evaluated,
-            1000 * r.hull_seconds / max(r.valid, 1),
-            1000 * r.coverage_seconds / max(r.valid, 1),
+            1000 * r.screen_seconds / max(r.valid, 1),
+            1000 * (r.hull_seconds + r.coverage_seconds) / max(hulled, 1),
         ]
         print(
-            f"{threads:>7} {r.wall_seconds:7.2f} {rate:9.1f} {rate / threads:8.1f} "
-            f"{r.valid:>6} {split[0]:7.1f}% {split[1]:5.1f}% {split[2]:7.1f}%   "
+            f"{'screened' if screen else 'full':>9} {threads:>7} {r.wall_seconds:7.2f} "
+            f"{rate:9.1f} {rate / threads:8.1f} {r.valid:>6} {hulled:>6} {split[0]:7.1f}% "
+            f"{split[1]:6.1f}% {split[2]:5.1f}% {split[3]:7.1f}%   "
             f"{per[0]:.2f} / {per[1]:.2f} / {per[2]:.2f}"
         )
-    one = runs[1]
+    one = runs[True, 1]
     rate1 = one.evaluated / one.wall_seconds
+    full1 = runs[False, 1]
     print(
         f"target: >= {TARGET_PER_CORE:.0f} grasps/s per core -> {rate1:.1f} on 1 thread "
-        f"({'met' if rate1 >= TARGET_PER_CORE else 'NOT met'})"
+        f"({'met' if rate1 >= TARGET_PER_CORE else 'NOT met'}); every grasp hulled: "
+        f"{full1.evaluated / full1.wall_seconds:.1f} ({full1.wall_seconds / one.wall_seconds:.2f}x "
+        f"slower)"
     )
+    tops = {key: [g.candidate_index for g in r.grasps] for key, r in runs.items()}
+    same = all(t == tops[True, 1] for t in tops.values())
     if cores > 1:
-        many = runs[cores]
-        speedup = one.wall_seconds / many.wall_seconds
-        same = [g.candidate_index for g in one.grasps] == [g.candidate_index for g in many.grasps]
-        print(
-            f"target: >= {TARGET_SPEEDUP_2:.1f}x on 2 cores -> {speedup:.2f}x on {cores} "
-            f"threads ({'met' if speedup >= TARGET_SPEEDUP_2 else 'NOT met'}); same ranking "
-            f"with 1 and {cores} threads: {same}"
-        )
+        for screen in (True, False):
+            speedup = runs[screen, 1].wall_seconds / runs[screen, cores].wall_seconds
+            print(
+                f"target: >= {TARGET_SPEEDUP_2:.1f}x on 2 cores -> {speedup:.2f}x on {cores} "
+                f"threads, {'screened' if screen else 'full'} "
+                f"({'met' if speedup >= TARGET_SPEEDUP_2 else 'NOT met'})"
+            )
+    print(f"same top {req.top} in every run (screened or not, any thread count): {same}")
     print(
-        "hull and coverage ms are per valid grasp (only valid grasps reach them); contact ms "
-        "per candidate. Worker seconds are summed over threads."
+        "grasps/s counts candidates (each placed, closed and either scored in full or proven "
+        "out of the top by its bounds); worker seconds are summed over threads."
     )
 
 

@@ -26,7 +26,7 @@ PlanRequest make_request(const HandModel& hand, const py::dict& kw) {
   static const char* known[] = {"objective", "ks", "grasp_type", "site_spacing", "pitches",
                                 "preshapes", "max_candidates", "seed", "friction", "cone_edges",
                                 "max_penetration", "contact_distance", "closing_tolerance", "top",
-                                "threads"};
+                                "threads", "screen"};
   for (auto item : kw) {
     const std::string key = py::str(item.first);
     if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key == k; }) ==
@@ -67,6 +67,7 @@ PlanRequest make_request(const HandModel& hand, const py::dict& kw) {
   if (!get("contact_distance").is_none()) r.contact_distance = get("contact_distance").cast<double>();
   if (!get("closing_tolerance").is_none()) r.closing_tolerance = get("closing_tolerance").cast<double>();
   if (!get("threads").is_none()) r.threads = get("threads").cast<int>();
+  if (!get("screen").is_none()) r.screen = get("screen").cast<bool>();
   return r;
 }
 
@@ -138,6 +139,7 @@ density : float, kg/m^3, default 1000
       .def_readonly("candidates", &PlanResult::candidates)
       .def_readonly("evaluated", &PlanResult::evaluated)
       .def_readonly("valid", &PlanResult::valid)
+      .def_readonly("screened", &PlanResult::screened)
       .def_property_readonly("rejected", [](const PlanResult& r) {
         py::dict d;
         for (std::size_t i = 1; i < r.rejected.size(); ++i)
@@ -145,6 +147,7 @@ density : float, kg/m^3, default 1000
         return d;
       })
       .def_readonly("contact_seconds", &PlanResult::contact_seconds)
+      .def_readonly("screen_seconds", &PlanResult::screen_seconds)
       .def_readonly("hull_seconds", &PlanResult::hull_seconds)
       .def_readonly("coverage_seconds", &PlanResult::coverage_seconds)
       .def_readonly("torque_scale", &PlanResult::torque_scale)

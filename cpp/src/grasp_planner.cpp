@@ -1,6 +1,9 @@
 #include <taskwrench/grasp_planner.hpp>
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <mutex>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -14,6 +17,7 @@
 #include <taskwrench/grasp_wrench_space.hpp>
 
 #include "check.hpp"
+#include "gauge_kernel.hpp"
 #include "hand_scene.hpp"
 #include "parallel.hpp"
 
@@ -394,6 +398,140 @@ class Grasper {
   detail::HandScene scene_;
 };
 
+// ----------------------------------------------------------------------------- ranking
+// The goodness of a grasp for an objective, compared lexicographically (larger is better), then
+// by the lower candidate index. Ties on the objective (many grasps cover all of a small task)
+// are broken by the other metrics; python/taskwrench/planning/search.py::_sort_key is the same.
+using RankKey = std::array<double, 3>;
+
+RankKey rank_key(Objective o, double q, double k_m, double epsilon, double volume) {
+  const double small_km = -k_m;  // an infinite k_m ranks last
+  switch (o) {
+    case Objective::Coverage: return {q, small_km, epsilon};
+    case Objective::Epsilon: return {epsilon, q, small_km};
+    case Objective::Volume: return {volume, q, epsilon};
+    case Objective::Km: return {small_km, q, epsilon};
+  }
+  return {q, small_km, epsilon};
+}
+
+RankKey rank_key(Objective o, const GraspResult& r) {
+  return rank_key(o, r.coverage[0], r.k_m, r.epsilon, r.volume);
+}
+
+// Whether (a, ia) ranks strictly before (b, ib).
+bool ranks_before(const RankKey& a, std::size_t ia, const RankKey& b, std::size_t ib) {
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i]) return a[i] > b[i];
+  return ia < ib;
+}
+
+// ----------------------------------------------------------------------------- screening
+// Certified bounds on a grasp's metrics without its hull. The UGWS (the hull of the origin and
+// the primitive wrenches p_j, scaled space) lies in every half-space {y : d . y <= h(d)} with
+// h(d) = max(0, max_j d . p_j), so for unit directions d:
+//   gauge(x) >= max_d (d . S x) / h(d)     (x = -w physical, S = diag(1, 1, 1, 1/rho, ...)),
+//   Q(k) <= share of those lower bounds <= k,  k_m >= their maximum,  epsilon <= min_d h(d).
+// Safety margins: the planner's hulls are joggled (QJ moves points by ~1e-11 relative, more on
+// retries), so h gets + 1e-6 * max|p_j|; k, k_m and epsilon get a relative 1e-6 (far above
+// rounding). A grasp whose best possible rank key still ranks after the current N-th grasp
+// cannot be in the top N and is not hulled (RankKey order: each true component <= its bound
+// implies the true key ranks no earlier than the bound key).
+struct Bounds {
+  RankKey key;  // rank_key of (Q upper, k_m lower, epsilon upper, volume +inf)
+  double q_up = 1.0, km_lb = 0.0, eps_ub = kInf;
+};
+
+// splitmix64 -> uniform in (0, 1): fully specified, so every platform draws the same directions.
+double uniform01(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return (static_cast<double>(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+}
+
+// The 12 signed axes and then `random` directions uniform on the 5-sphere (Gaussian, Box-Muller).
+Wrenches screen_directions(int random, std::uint64_t seed) {
+  Wrenches d = Wrenches::Zero(12 + random, 6);
+  for (int i = 0; i < 6; ++i) {
+    d(2 * i, i) = 1.0;
+    d(2 * i + 1, i) = -1.0;
+  }
+  std::uint64_t state = seed;
+  for (int r = 12; r < d.rows(); ++r) {
+    for (int c = 0; c < 6; c += 2) {
+      const double radius = std::sqrt(-2.0 * std::log(uniform01(state)));
+      const double angle = 2.0 * M_PI * uniform01(state);
+      d(r, c) = radius * std::cos(angle);
+      d(r, c + 1) = radius * std::sin(angle);
+    }
+    d.row(r).normalize();
+  }
+  return d;
+}
+
+class Screen {
+ public:
+  // Directions: a coarse set for every valid grasp (it orders the grasps, best bound first) and
+  // a fine one for the grasps the coarse bound could not rule out. Sizes from measurement on
+  // the bundled pencil (bench_plan): 256 coarse directions leave ~12 % of the grasps to the fine
+  // bound, 2,048 fine ones ~7 % to Qhull; each bound costs ~0.8 us per direction at L = 5,000.
+  static constexpr int kCoarse = 256 - 12, kFine = 2048 - 12;
+
+  Screen(const Disturbances& task, Objective objective, double k0, double torque_scale)
+      : task_(task), objective_(objective), k0_(k0), rho_(torque_scale),
+        coarse_(screen_directions(kCoarse, 1)), fine_(screen_directions(kFine, 2)) {}
+
+  Bounds coarse(const Wrenches& primitives) const { return bound(coarse_, primitives); }
+  Bounds fine(const Wrenches& primitives) const { return bound(fine_, primitives); }
+
+ private:
+  Bounds bound(const Wrenches& dirs, const Wrenches& p) const {
+    const Eigen::Index m = dirs.rows();
+    const VectorX support = (dirs * p.transpose()).rowwise().maxCoeff().cwiseMax(0.0);
+    const double pad = 1e-6 * p.cwiseAbs().maxCoeff();
+    // Rows S d / h(d): the gauge-kernel layout of an outer polytope in physical units.
+    Wrenches rows(m, 6);
+    double eps_ub = kInf;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const double h = support[i] + pad;
+      eps_ub = std::min(eps_ub, h);
+      for (int c = 0; c < 6; ++c) rows(i, c) = dirs(i, c) * (c < 3 ? 1.0 : 1.0 / rho_) / h;
+    }
+    const Eigen::Index padded = task_.padded_size();
+    thread_local std::vector<double> lower;
+    lower.assign(static_cast<std::size_t>(padded), 0.0);
+    const double* x[6];
+    for (int c = 0; c < 6; ++c) x[c] = task_.negated(c);
+    detail::max_dot(x, padded, rows.data(), m, lower.data());
+
+    const Eigen::Index count = task_.size();
+    const double k_cut = k0_ * (1.0 + 1e-6);
+    const VectorX& w = task_.weights();
+    double km = 0.0, covered = 0.0;
+    for (Eigen::Index i = 0; i < count; ++i) {
+      const double g = lower[static_cast<std::size_t>(i)];
+      km = std::max(km, g);
+      if (g <= k_cut) covered += w.size() ? w[i] : 1.0;
+    }
+    Bounds b;
+    // Unweighted, Q is (count covered) / L exactly as CoverageCurve computes it, so the bound
+    // compares exactly; weighted sums are summed in another order, hence the margin.
+    b.q_up = w.size() ? std::min(1.0, covered / w.sum() + 1e-12)
+                      : covered / static_cast<double>(count);
+    b.km_lb = km * (1.0 - 1e-6);
+    b.eps_ub = eps_ub * (1.0 + 1e-6);
+    b.key = rank_key(objective_, b.q_up, b.km_lb, b.eps_ub, kInf);
+    return b;
+  }
+
+  const Disturbances& task_;
+  Objective objective_;
+  double k0_, rho_;
+  Wrenches coarse_, fine_;
+};
+
 double objective_score(Objective o, const GraspResult& r) {
   switch (o) {
     case Objective::Coverage:
@@ -543,22 +681,27 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
   const VectorX ks = Eigen::Map<const VectorX>(request.ks.data(),
                                                static_cast<Eigen::Index>(request.ks.size()));
 
+  // A valid grasp before its hull: everything but the metrics.
+  struct Pending {
+    GraspResult grasp;
+    Wrenches primitives;
+    Bounds bounds;
+    bool valid = false;
+  };
   struct Worker {
     std::optional<Grasper> grasper;
     std::vector<GraspResult> valid;
     std::vector<std::size_t> rejected = std::vector<std::size_t>(static_cast<std::size_t>(Rejection::Count), 0);
-    std::size_t evaluated = 0;
-    double contact = 0, hull = 0, coverage = 0;
+    std::size_t evaluated = 0, screened = 0;
+    double contact = 0, screen = 0, hull = 0, coverage = 0;
   };
   std::vector<Worker> workers(static_cast<std::size_t>(result.threads));
 
-  detail::parallel_for(candidates.size(), result.threads, progress, [&](int w, std::size_t item) {
-    Worker& me = workers[static_cast<std::size_t>(w)];
-    if (!me.grasper) me.grasper.emplace(hand, object, request, facts, preshapes);
+  // Places the hand, closes it and checks the contacts; false if the candidate is rejected.
+  auto sample = [&](Worker& me, std::size_t item, GraspResult& r) {
     ++me.evaluated;
-    auto start = Clock::now();
+    const auto start = Clock::now();
     AutoGrasp g = me.grasper->run(candidates[item]);
-    GraspResult r;
     if (g.rejection == Rejection::None) {
       Eigen::Index n = 0;
       bool thumb = false, palm = false, tips_only = true;
@@ -591,16 +734,26 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
     me.contact += seconds_since(start);
     if (g.rejection != Rejection::None) {
       ++me.rejected[static_cast<std::size_t>(g.rejection)];
-      return;
+      return false;
     }
-    start = Clock::now();
+    r.candidate_index = item;
+    r.candidate = candidates[item];
+    r.wrist = g.wrist;
+    r.dofs = g.dofs;
+    r.joints = g.joints;
+    return true;
+  };
+
+  // Hull and coverage: every metric. False if Qhull fails (the candidate is then rejected).
+  auto score = [&](Worker& me, GraspResult& r) {
+    auto start = Clock::now();
     std::optional<GraspWrenchSpace> gws;
     try {
       gws.emplace(r.contacts, gws_options);
     } catch (const QhullError&) {
       ++me.rejected[static_cast<std::size_t>(Rejection::HullFailed)];
       me.hull += seconds_since(start);
-      return;
+      return false;
     }
     me.hull += seconds_since(start);
     start = Clock::now();
@@ -612,29 +765,111 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
     r.volume = gws->volume();
     r.force_closure = gws->force_closure();
     r.rank = gws->rank();
-    r.candidate_index = item;
-    r.candidate = candidates[item];
-    r.wrist = g.wrist;
-    r.dofs = g.dofs;
-    r.joints = g.joints;
     r.score = objective_score(request.objective, r);
-    me.valid.push_back(std::move(r));
-  });
+    return true;
+  };
+
+  auto worker_for = [&](int w) -> Worker& {
+    Worker& me = workers[static_cast<std::size_t>(w)];
+    if (!me.grasper) me.grasper.emplace(hand, object, request, facts, preshapes);
+    return me;
+  };
+
+  const bool screening = request.screen && request.top > 0 && request.objective != Objective::Volume;
+  if (!screening) {
+    detail::parallel_for(candidates.size(), result.threads, progress, [&](int w, std::size_t item) {
+      Worker& me = worker_for(w);
+      GraspResult r;
+      if (sample(me, item, r) && score(me, r)) me.valid.push_back(std::move(r));
+    });
+  } else {
+    // Branch and bound, chunk by chunk (so that Ctrl-C loses at most one chunk): sample every
+    // candidate of the chunk and bound it coarsely; then score the valid ones best bound first,
+    // skipping those whose bound ranks after the current N-th grasp. progress->done counts
+    // candidates whose outcome is final (rejected, screened or scored).
+    const Screen screen(task, request.objective, request.ks[0], object.torque_scale());
+    std::vector<GraspResult> top;  // best first, at most request.top
+    std::mutex top_mutex;
+    auto cannot_rank = [&](const Bounds& b, std::size_t index) {
+      std::lock_guard<std::mutex> lock(top_mutex);
+      if (top.size() < request.top) return false;
+      const GraspResult& last = top.back();
+      return ranks_before(rank_key(request.objective, last), last.candidate_index, b.key, index);
+    };
+    const std::size_t chunk = std::max<std::size_t>(256, 64 * static_cast<std::size_t>(result.threads));
+    std::vector<Pending> pending;
+    for (std::size_t first = 0; first < candidates.size(); first += chunk) {
+      if (progress && progress->cancel.load()) break;
+      const std::size_t count = std::min(chunk, candidates.size() - first);
+      pending.assign(count, Pending());
+      detail::parallel_for(count, result.threads, progress, [&](int w, std::size_t i) {
+        Worker& me = worker_for(w);
+        Pending& p = pending[i];
+        p.valid = sample(me, first + i, p.grasp);
+        if (!p.valid) {
+          if (progress) progress->done.fetch_add(1, std::memory_order_relaxed);
+          return;
+        }
+        const auto start = Clock::now();
+        p.primitives = primitive_wrenches(p.grasp.contacts, gws_options.center,
+                                          *gws_options.torque_scale, request.cone_edges);
+        p.bounds = screen.coarse(p.primitives);
+        me.screen += seconds_since(start);
+      }, false);
+      std::vector<std::size_t> order;
+      for (std::size_t i = 0; i < count; ++i)
+        if (pending[i].valid) order.push_back(i);
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return ranks_before(pending[a].bounds.key, first + a, pending[b].bounds.key, first + b);
+      });
+      detail::parallel_for(order.size(), result.threads, progress, [&](int w, std::size_t j) {
+        Worker& me = worker_for(w);
+        Pending& p = pending[order[j]];
+        const std::size_t index = p.grasp.candidate_index;
+        bool skip = cannot_rank(p.bounds, index);
+        if (!skip) {
+          const auto start = Clock::now();
+          const Bounds fine = screen.fine(p.primitives);
+          me.screen += seconds_since(start);
+          skip = cannot_rank(fine, index);
+        }
+        if (skip) {
+          ++me.screened;
+        } else if (score(me, p.grasp)) {
+          std::lock_guard<std::mutex> lock(top_mutex);
+          const RankKey key = rank_key(request.objective, p.grasp);
+          auto at = std::find_if(top.begin(), top.end(), [&](const GraspResult& g) {
+            return ranks_before(key, index, rank_key(request.objective, g), g.candidate_index);
+          });
+          if (static_cast<std::size_t>(at - top.begin()) < request.top) {
+            top.insert(at, std::move(p.grasp));
+            if (top.size() > request.top) top.pop_back();
+          }
+        }
+        if (progress) progress->done.fetch_add(1, std::memory_order_relaxed);
+      }, false);
+    }
+    workers[0].valid = std::move(top);
+  }
 
   for (Worker& w : workers) {
     result.evaluated += w.evaluated;
+    result.screened += w.screened;
     for (std::size_t i = 0; i < w.rejected.size(); ++i) result.rejected[i] += w.rejected[i];
     result.contact_seconds += w.contact;
+    result.screen_seconds += w.screen;
     result.hull_seconds += w.hull;
     result.coverage_seconds += w.coverage;
     for (GraspResult& r : w.valid) result.grasps.push_back(std::move(r));
   }
-  result.valid = result.grasps.size();
+  std::size_t rejected = 0;
+  for (std::size_t i = 1; i < result.rejected.size(); ++i) rejected += result.rejected[i];
+  result.valid = result.evaluated - rejected;  // scored and screened
   result.cancelled = progress && progress->cancel.load() && result.evaluated < candidates.size();
   std::sort(result.grasps.begin(), result.grasps.end(),
-            [](const GraspResult& a, const GraspResult& b) {
-              if (a.score != b.score) return a.score > b.score;
-              return a.candidate_index < b.candidate_index;
+            [&](const GraspResult& a, const GraspResult& b) {
+              return ranks_before(rank_key(request.objective, a), a.candidate_index,
+                                  rank_key(request.objective, b), b.candidate_index);
             });
   if (request.top > 0 && result.grasps.size() > request.top) result.grasps.resize(request.top);
   return result;

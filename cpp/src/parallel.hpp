@@ -15,9 +15,11 @@ namespace taskwrench::detail {
 
 /// Runs body(worker, item) for every item in [0, count) over `threads` workers (the caller's
 /// thread is one of them). Stops early when progress->cancel is set. The first exception (lowest
-/// item index) is rethrown once all workers have stopped.
+/// item index) is rethrown once all workers have stopped. Each finished item adds 1 to
+/// progress->done unless count_done is false (the body then reports progress itself).
 template <typename Body>
-void parallel_for(std::size_t count, int threads, Progress* progress, Body&& body) {
+void parallel_for(std::size_t count, int threads, Progress* progress, Body&& body,
+                  bool count_done = true) {
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::mutex error_mutex;
@@ -40,7 +42,7 @@ void parallel_for(std::size_t count, int threads, Progress* progress, Body&& bod
         }
         failed = true;
       }
-      if (progress) progress->done.fetch_add(1, std::memory_order_relaxed);
+      if (progress && count_done) progress->done.fetch_add(1, std::memory_order_relaxed);
     }
   };
 

@@ -111,6 +111,63 @@ TEST(Planner, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(accounted, one.candidates);
 }
 
+// Branch and bound must not change the top N: compare with the full search (every grasp
+// hulled), for each objective it screens, unweighted and weighted, with 1 and 2 threads.
+TEST(Planner, ScreeningKeepsTheExactTopGrasps) {
+  const Barrett b;
+  const TriangleMesh mesh = load_mesh(kAssets + "/objects/pencil.ply");
+  const PlanningObject object =
+      make_planning_object(mesh, load_thumb_regions(mesh, kAssets + "/objects/pencil.regions.json"));
+  Wrenches w(400, 6);
+  VectorX weights(400);
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 f(0.3 * std::sin(i), 0.5 + 0.4 * std::cos(3 * i), 1.2 + 0.8 * std::sin(7 * i));
+    const Vec3 r = Vec3(0, 0, -0.0875 + 0.01 * std::cos(5 * i)) - object.center();
+    w.row(i) << f.transpose(), r.cross(f).transpose();
+    weights[i] = 0.5 + 0.5 * std::abs(std::sin(11 * i));
+  }
+  PlanRequest request;
+  request.ks = {1.5, 3.0};
+  request.site_spacing = 0.01;
+  request.pitches = {-0.2, 0.0, 0.2};
+  request.preshapes = {b.preshape(0.0, 0.3), b.preshape(0.8, 0.5)};
+  request.max_candidates = 300;
+  request.seed = 5;
+  const std::size_t n_top = 8;
+  std::size_t screened_coverage = 0;
+  for (const bool weighted : {false, true}) {
+    const Disturbances task = weighted ? Disturbances(w, weights) : Disturbances(w);
+    for (const Objective objective : {Objective::Coverage, Objective::Epsilon, Objective::Km}) {
+      SCOPED_TRACE(std::string(weighted ? "weighted " : "") + "objective " +
+                   std::to_string(static_cast<int>(objective)));
+      request.objective = objective;
+      request.screen = false;
+      request.top = 0;
+      request.threads = 2;
+      const PlanResult full = plan_grasps(b.hand, object, task, request);
+      ASSERT_GT(full.grasps.size(), 3 * n_top);
+      EXPECT_EQ(full.screened, 0u);
+      request.screen = true;
+      request.top = n_top;
+      for (const int threads : {1, 2}) {
+        request.threads = threads;
+        const PlanResult fast = plan_grasps(b.hand, object, task, request);
+        EXPECT_EQ(fast.valid, full.valid);
+        ASSERT_EQ(fast.grasps.size(), n_top);
+        for (std::size_t i = 0; i < n_top; ++i) {
+          EXPECT_EQ(fast.grasps[i].candidate_index, full.grasps[i].candidate_index) << "rank " << i;
+          EXPECT_EQ(fast.grasps[i].coverage, full.grasps[i].coverage);
+          EXPECT_EQ(fast.grasps[i].epsilon, full.grasps[i].epsilon);
+          EXPECT_EQ(fast.grasps[i].k_m, full.grasps[i].k_m);
+        }
+        if (objective == Objective::Coverage) screened_coverage += fast.screened;
+      }
+    }
+  }
+  // The bound did prune (otherwise the comparison above proves nothing about it).
+  EXPECT_GT(screened_coverage, 0u);
+}
+
 TEST(Planner, CandidatesThinSitesAndSubsetsRepeat) {
   const TriangleMesh mesh = cylinder(0.02, 0.2);
   const PlanningObject object = make_planning_object(mesh, unconstrained_thumb_regions(mesh));

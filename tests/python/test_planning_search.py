@@ -129,6 +129,29 @@ def test_same_seed_same_result_with_1_and_2_threads(hand, pencil, tip_task):
     assert [g.candidate_index for g in other.grasps] != [g.candidate_index for g in two.grasps]
 
 
+@pytest.mark.parametrize("objective", ["coverage", "epsilon", "km"])
+def test_screening_keeps_the_top_of_the_full_search(hand, pencil, tip_task, objective):
+    """Branch and bound (the default with top > 0) against every grasp hulled (screen off)."""
+    req = PlanRequest(
+        site_spacing=0.01,
+        max_candidates=200,
+        seed=11,
+        progress=False,
+        top=6,
+        objective=objective,
+        preshapes=default_preshapes(hand, n_free=2, n_thumb=2),
+    )
+    full = plan(hand, pencil, tip_task, req.replace(screen=False))
+    fast = plan(hand, pencil, tip_task, req)
+    assert full.screened == 0 and fast.valid == full.valid > 20
+    assert [g.candidate_index for g in fast.grasps] == [g.candidate_index for g in full.grasps]
+    assert [(g.q, g.epsilon, g.k_m) for g in fast.grasps] == [
+        (g.q, g.epsilon, g.k_m) for g in full.grasps
+    ]
+    if objective == "coverage":
+        assert fast.screened > 0 and fast.hull_seconds < full.hull_seconds
+
+
 def test_json_round_trip(coverage_plan, tmp_path):
     r = replace(coverage_plan, grasps=coverage_plan.grasps[:3])
     # An uncovered task gives k_m = inf, which JSON stores as null.

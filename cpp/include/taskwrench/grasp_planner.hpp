@@ -74,6 +74,12 @@ struct PlanRequest {
   double closing_tolerance = 2e-4;
   /// Results kept in full (best first); 0 keeps every valid grasp.
   std::size_t top = 10;
+  /// Branch and bound (only when top > 0 and the objective is not Volume): before its hull is
+  /// built, each valid grasp gets certified bounds on Q(k0), k_m and epsilon from the support of
+  /// its primitive wrenches in a fixed set of directions (no Qhull), and grasps whose bounds
+  /// cannot reach the current top are not scored. The top grasps are exactly those of the full
+  /// search, whatever the thread count; only the screened count may vary with threads.
+  bool screen = true;
   int threads = 0;
 };
 
@@ -122,11 +128,12 @@ struct PlanResult {
   std::vector<GraspResult> grasps;  ///< best first, at most request.top (all if 0)
   std::size_t candidates = 0;       ///< candidates in the search space
   std::size_t evaluated = 0;        ///< candidates processed (less than candidates if cancelled)
-  std::size_t valid = 0;            ///< candidates that gave a grasp
+  std::size_t valid = 0;            ///< candidates that gave a grasp (scored or screened)
+  std::size_t screened = 0;         ///< valid grasps ranked out by their bounds, never hulled
   std::vector<std::size_t> rejected;  ///< count per Rejection
-  /// Seconds summed over workers: placing and closing the hand and reading contacts; building
-  /// the hulls; the gauge and Q.
-  double contact_seconds = 0.0, hull_seconds = 0.0, coverage_seconds = 0.0;
+  /// Seconds summed over workers: placing and closing the hand and reading contacts; the
+  /// screening bounds; building the hulls; the gauge and Q.
+  double contact_seconds = 0.0, screen_seconds = 0.0, hull_seconds = 0.0, coverage_seconds = 0.0;
   double torque_scale = 0.0;
   int threads = 1;
   bool cancelled = false;

@@ -67,6 +67,11 @@ class PlanRequest:
         Edges of each linearised friction cone.
     top : int >= 0, default 10
         Grasps kept, best first (0 keeps every valid grasp).
+    screen : bool, default True
+        With ``top > 0`` (objectives other than "volume"), bound each grasp's Q(k), k_m and
+        epsilon from its primitive wrenches first and skip the hull of grasps that provably
+        cannot reach the top: the same top grasps, several times faster. Off, or ``top=0``,
+        every valid grasp is scored in full.
     threads : int >= 1, optional
         Worker threads; None uses every core. Results do not depend on it.
     progress : bool, default True
@@ -98,6 +103,7 @@ class PlanRequest:
     friction: float = 1.0
     cone_edges: int = 8
     top: int = 10
+    screen: bool = True
     threads: int | None = None
     progress: bool = True
     max_penetration: float = 1e-3
@@ -150,6 +156,10 @@ class PlanRequest:
         if self.cone_edges < 3:
             raise ValueError(f"cone_edges: expected an integer >= 3, got {self.cone_edges}")
         _positive("top", self.top, integer=True, allow_zero=True)
+        for name in ("screen", "progress"):
+            if not isinstance(getattr(self, name), (bool, np.bool_)):
+                raise ValueError(f"{name}: expected True or False, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, bool(getattr(self, name)))
         if self.threads is not None:
             _positive("threads", self.threads, integer=True)
         for name in ("max_penetration", "contact_distance", "closing_tolerance"):

@@ -198,13 +198,19 @@ class PlanResult:
     evaluated : int
         Candidates processed (fewer than ``candidates`` when cancelled).
     valid : int
-        Candidates that gave a grasp.
+        Candidates that gave a grasp (scored in full, or screened).
+    screened : int
+        Valid grasps ranked out of the top by certified bounds without building their hulls
+        (``PlanRequest.screen``); they carry no metrics and are not in ``grasps``. May vary
+        slightly with the thread count; the ranking does not.
     rejected : dict of str -> int
         Why the others did not (hand_collides, thumb_no_contact, few_contacts, grasp_type,
         bad_placement, hull_failed).
     contact_seconds, hull_seconds, coverage_seconds : float, s
         Time spent placing and closing the hand and reading contacts, building hulls, and
         computing coverage, summed over worker threads.
+    screen_seconds : float, s
+        Time spent on the screening bounds, summed over worker threads.
     wall_seconds : float, s
         Elapsed time of the whole call.
     threads : int
@@ -252,6 +258,8 @@ class PlanResult:
     center: np.ndarray
     n_disturbances: int
     request: dict[str, Any] = field(default_factory=dict)
+    screened: int = 0
+    screen_seconds: float = 0.0
 
     @property
     def best(self) -> GraspResult:

@@ -124,9 +124,11 @@ def _native_request(
         "max_penetration": request.max_penetration,
         "contact_distance": request.contact_distance,
         "closing_tolerance": request.closing_tolerance,
-        # Every valid grasp comes back so that ties (many grasps cover ~all of a small task) are
-        # broken here on the other metrics rather than by candidate order.
-        "top": 0,
+        # The native search ranks with the same key as _sort_key (ties broken by the other
+        # metrics, then candidate order) and, with top > 0, screens out grasps whose certified
+        # bounds cannot reach the top N without building their hulls.
+        "top": request.top,
+        "screen": request.screen,
         "threads": request.threads or 0,
     }
 
@@ -405,6 +407,8 @@ def _finish(
         contact_seconds=sum(float(r.contact_seconds) for r in raws),
         hull_seconds=sum(float(r.hull_seconds) for r in raws),
         coverage_seconds=sum(float(r.coverage_seconds) for r in raws),
+        screened=sum(int(r.screened) for r in raws),
+        screen_seconds=sum(float(r.screen_seconds) for r in raws),
         wall_seconds=float(wall),
         threads=int(raws[0].threads) if raws else 1,
         cancelled=cancelled,
@@ -543,7 +547,8 @@ def optimize(
             slot = int(np.rint(x[1, j])) % len(dirs)
             cands.append((vertex, dirs[slot], float(x[2, j]), offset[0] + j))
         pres.append(shapes)
-        req = _native_request(hand, request, k, ks, shapes)
+        # Every grasp's score feeds the optimiser: no top cut, no screening.
+        req = {**_native_request(hand, request, k, ks, shapes), "top": 0}
         # Candidates index this call's preshapes; record the global index for the result.
         local = [(v, d, p, j - offset[0]) for v, d, p, j in cands]
         raw = _core._plan(hand, obj, dist, req, candidates=local)
