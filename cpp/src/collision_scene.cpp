@@ -570,7 +570,18 @@ ClosestPoints CollisionScene::closest(int link) const {
   return out;
 }
 
-double CollisionScene::distance(int link) const { return closest(link).distance; }
+double CollisionScene::distance(int link) const {
+  // The closing fingers ask this at every advancement step, mostly apart from the object. When
+  // the nearest raw triangle reading is positive, no triangle penetrates, so closest() would find
+  // no raws and return that same reading: skip its penetration pass (unless the link may be
+  // wholly inside, where closest() measures the way out).
+  const LinkData& l = impl_->link(link);
+  const Raw best = impl_->nearest(l);
+  const CollisionMesh::Impl& mesh_impl = impl_->m();
+  if (best.signed_distance > 0.0 && !(mesh_impl.closed && mesh_impl.contains(impl_->world_centre(l))))
+    return best.signed_distance;
+  return closest(link).distance;
+}
 
 FirstContact CollisionScene::first_contact(int link,
                                            const std::function<Eigen::Isometry3d(double)>& path,
