@@ -18,7 +18,7 @@ from taskwrench.cli.plan import write_outputs
 from taskwrench.planning.models import load_hand, load_object
 from taskwrench.planning.plotting import plot_q_k
 from taskwrench.planning.request import PlanRequest
-from taskwrench.planning.search import plan, rerank
+from taskwrench.planning.search import plan
 from taskwrench.twc import load_twc
 
 F_MAX_BARRETT = 20.0  # N, FACTS.md
@@ -54,10 +54,11 @@ def run(args: argparse.Namespace) -> int:
     task_file = asset_path("tasks", "pencil_writing_model.csv")
     # The model's torques are about the mesh origin (z = 0); the planner takes them about the COM.
     task = load_twc(task_file).shifted(obj.center)
+    top = max(1, args.top)
     request = PlanRequest(
         objective="coverage",
         f_max=F_MAX_BARRETT,
-        top=0,
+        top=top,
         threads=args.threads,
         max_candidates=args.max_candidates,
         seed=args.seed,
@@ -66,17 +67,17 @@ def run(args: argparse.Namespace) -> int:
         f"{hand.name} on {Path(obj.mesh.source).name}; task {task_file.name}: {len(task)} "
         f"disturbances, max |f| = {np.linalg.norm(task.forces, axis=1).max():.2f} N"
     )
-    result = plan(hand, obj, task, request)
-    print(
-        f"k0 = min(max|f|, {F_MAX_BARRETT:g} N) = {result.k:.3g} N (eq. 10); rho = "
-        f"{1000 * result.rho:.1f} mm; {result.candidates} candidates, {result.valid} valid, "
-        f"{result.wall_seconds:.1f} s on {result.threads} threads (seed {result.seed})"
-    )
-    top = max(1, args.top)
-    by_q = rerank(result, "coverage", top=top)
-    by_eps = rerank(result, "epsilon", top=top)
+    # One search per objective: with top > 0 each hulls only the grasps whose certified bounds
+    # can reach its top, which is faster than hulling every grasp once and re-ranking.
+    by_q = plan(hand, obj, task, request)
+    by_eps = plan(hand, obj, task, request.replace(objective="epsilon"))
     for name, r in (("coverage Q(k0)", by_q), ("epsilon", by_eps)):
-        print(f"\nbest by {name}:")
+        print(
+            f"\nbest by {name}: k0 = min(max|f|, {F_MAX_BARRETT:g} N) = {r.k:.3g} N (eq. 10); "
+            f"rho = {1000 * r.rho:.1f} mm; {r.candidates} candidates, {r.valid} valid, "
+            f"{r.valid - r.screened} hulled, {r.wall_seconds:.1f} s on {r.threads} threads "
+            f"(seed {r.seed})"
+        )
         print(r.table())
     gq, ge = by_q.best, by_eps.best
     for name, g in (("coverage-optimal", gq), ("epsilon-optimal", ge)):
