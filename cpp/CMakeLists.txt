@@ -63,7 +63,7 @@ add_library(taskwrench::collision ALIAS taskwrench_collision)
 target_include_directories(taskwrench_collision
   PUBLIC  "${CMAKE_CURRENT_SOURCE_DIR}/include"
   PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")
-target_link_libraries(taskwrench_collision PUBLIC taskwrench::core PRIVATE taskwrench::bullet)
+target_link_libraries(taskwrench_collision PUBLIC taskwrench::core PRIVATE taskwrench::model taskwrench::bullet)
 target_compile_options(taskwrench_collision PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 

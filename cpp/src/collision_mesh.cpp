@@ -5,6 +5,7 @@
 
 #include "collision_detail.hpp"  // first: check.hpp expects Eigen already included
 #include "check.hpp"
+#include "hull3d.hpp"
 
 namespace taskwrench {
 
@@ -82,9 +83,18 @@ CollisionMesh::CollisionMesh(const Eigen::Ref<const Points>& vertices,
   m.triangles = triangles;
   m.aabb_min = m.vertices.colwise().minCoeff().transpose();
   m.aabb_max = m.vertices.colwise().maxCoeff().transpose();
+  // GJK's support mapping scans every point of the shape, and the closing fingers ask for the
+  // hull distance at every advancement step: keep only the hull's own vertices (13 of the
+  // pencil's 386), the same convex set. Flat or tiny inputs keep every vertex.
+  const detail::Hull3d hull = detail::convex_hull_3d(m.vertices);
   m.hull = std::make_unique<btConvexHullShape>();
-  for (Eigen::Index v = 0; v < nv; ++v)
-    m.hull->addPoint(to_bt(Vec3(m.vertices.row(v).transpose())), false);
+  if (hull.ok) {
+    for (const int v : hull.vertex_ids)
+      m.hull->addPoint(to_bt(Vec3(m.vertices.row(v).transpose())), false);
+  } else {
+    for (Eigen::Index v = 0; v < nv; ++v)
+      m.hull->addPoint(to_bt(Vec3(m.vertices.row(v).transpose())), false);
+  }
   m.hull->recalcLocalAabb();
   m.hull->setMargin(collision::kObjectMargin);  // outside the hull: removed from every distance
 
