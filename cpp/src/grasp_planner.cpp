@@ -703,17 +703,21 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
     const auto start = Clock::now();
     AutoGrasp g = me.grasper->run(candidates[item]);
     if (g.rejection == Rejection::None) {
+      // Links touching, not points: one link's patch gives several corner points, and a thumb
+      // touching alone is no grasp however many corners its patch has.
       Eigen::Index n = 0;
+      int links_touching = 0;
       bool thumb = false, palm = false, tips_only = true;
       for (const LinkContacts& lc : g.contacts) {
         if (lc.empty()) continue;
         n += lc.size();
+        ++links_touching;
         thumb = thumb || facts.thumb_links.count(lc.link) > 0;
         palm = palm || lc.link == hand.palm_link;
         tips_only = tips_only && facts.fingertip_links.count(lc.link) > 0;
       }
       if (!thumb) g.rejection = Rejection::ThumbNoContact;
-      else if (n < 2) g.rejection = Rejection::FewContacts;
+      else if (links_touching < 2) g.rejection = Rejection::FewContacts;
       else if (facts.grasp_type && ((facts.grasp_type->palm_contact && !palm) ||
                                     (facts.grasp_type->fingertips_only && !tips_only)))
         g.rejection = Rejection::GraspType;

@@ -96,7 +96,7 @@ enum class Rejection : int {
   None = 0,
   HandCollides,    ///< a link penetrates the object before closing
   ThumbNoContact,  ///< the thumb does not touch after closing
-  FewContacts,     ///< fewer than 2 contacts
+  FewContacts,     ///< fewer than 2 hand links touch the object (the thumb alone is no grasp)
   GraspType,       ///< the requested grasp type is not met
   BadPlacement,    ///< the direction is parallel to the vertex normal
   HullFailed,      ///< Qhull failed on the contacts (its message is not kept per candidate)

@@ -204,8 +204,8 @@ class PlanResult:
         (``PlanRequest.screen``); they carry no metrics and are not in ``grasps``. May vary
         slightly with the thread count; the ranking does not.
     rejected : dict of str -> int
-        Why the others did not (hand_collides, thumb_no_contact, few_contacts, grasp_type,
-        bad_placement, hull_failed).
+        Why the others did not (hand_collides, thumb_no_contact, few_contacts: fewer than two
+        hand links touching, grasp_type, bad_placement, hull_failed).
     contact_seconds, hull_seconds, coverage_seconds : float, s
         Time spent placing and closing the hand and reading contacts, building hulls, and
         computing coverage, summed over worker threads.
