@@ -13,6 +13,7 @@
 #include <set>
 #include <tuple>
 
+#include <Eigen/Eigenvalues>
 #include <taskwrench/errors.hpp>
 #include <taskwrench/grasp_wrench_space.hpp>
 
@@ -487,6 +488,40 @@ class Screen {
   Bounds fine(const Wrenches& primitives) const { return bound(fine_, primitives); }
 
  private:
+  // min over unit d of h(d) is epsilon itself (the inscribed radius about the origin), so any d
+  // bounds it from above and a local descent from the best sampled direction (and the principal
+  // axes of the primitives, where a flat UGWS is thin) tightens the bound. Projected subgradient
+  // steps on the active support point, halving the step when h does not decrease.
+  static double thinnest_support(const Wrenches& dirs, const VectorX& support, const Wrenches& p) {
+    auto h = [&](const Wrench& d) { return std::max(0.0, (p * d).maxCoeff()); };
+    Eigen::Index best_row;
+    double best = support.minCoeff(&best_row);
+    Wrench d = dirs.row(best_row).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> axes(p.transpose() * p);
+    for (int k = 0; k < 6; ++k)
+      for (const double sign : {1.0, -1.0}) {
+        const Wrench a = sign * axes.eigenvectors().col(k);
+        const double ha = h(a);
+        if (ha < best) best = ha, d = a;
+      }
+    double step = 0.5;
+    for (int it = 0; it < 40 && best > 0.0 && step > 1e-4; ++it) {
+      Eigen::Index j;
+      (p * d).maxCoeff(&j);
+      const Wrench pj = p.row(j).transpose();
+      Wrench next = d - step * (pj - d.dot(pj) * d) / std::max(pj.norm(), 1e-300);
+      next.normalize();
+      const double hn = h(next);
+      if (hn < best) {
+        best = hn;
+        d = next;
+      } else {
+        step *= 0.5;
+      }
+    }
+    return best;
+  }
+
   Bounds bound(const Wrenches& dirs, const Wrenches& p) const {
     const Eigen::Index m = dirs.rows();
     const VectorX support = (dirs * p.transpose()).rowwise().maxCoeff().cwiseMax(0.0);
@@ -499,6 +534,7 @@ class Screen {
       eps_ub = std::min(eps_ub, h);
       for (int c = 0; c < 6; ++c) rows(i, c) = dirs(i, c) * (c < 3 ? 1.0 : 1.0 / rho_) / h;
     }
+    if (objective_ == Objective::Epsilon) eps_ub = std::min(eps_ub, thinnest_support(dirs, support, p) + pad);
     const Eigen::Index padded = task_.padded_size();
     thread_local std::vector<double> lower;
     lower.assign(static_cast<std::size_t>(padded), 0.0);
