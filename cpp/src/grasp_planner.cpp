@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <mutex>
 #include <chrono>
@@ -815,6 +816,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
     return me;
   };
 
+  std::size_t undecided = 0;  // valid grasps neither scored nor screened (cancelled)
   const bool screening = request.screen && request.top > 0 && request.objective != Objective::Volume;
   if (!screening) {
     detail::parallel_for(candidates.size(), result.threads, progress, [&](int w, std::size_t item) {
@@ -838,6 +840,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
     };
     const std::size_t chunk = std::max<std::size_t>(256, 64 * static_cast<std::size_t>(result.threads));
     std::vector<Pending> pending;
+    std::atomic<std::size_t> decided{0};  // valid grasps of this chunk scored or screened
     for (std::size_t first = 0; first < candidates.size(); first += chunk) {
       if (progress && progress->cancel.load()) break;
       const std::size_t count = std::min(chunk, candidates.size() - first);
@@ -886,8 +889,10 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
             if (top.size() > request.top) top.pop_back();
           }
         }
+        decided.fetch_add(1, std::memory_order_relaxed);
         if (progress) progress->done.fetch_add(1, std::memory_order_relaxed);
       }, false);
+      undecided += order.size() - decided.exchange(0);
     }
     workers[0].valid = std::move(top);
   }
@@ -905,7 +910,8 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
   std::size_t rejected = 0;
   for (std::size_t i = 1; i < result.rejected.size(); ++i) rejected += result.rejected[i];
   result.valid = result.evaluated - rejected;  // scored and screened
-  result.cancelled = progress && progress->cancel.load() && result.evaluated < candidates.size();
+  result.cancelled = progress && progress->cancel.load() &&
+                     (result.evaluated < candidates.size() || undecided > 0);
   std::sort(result.grasps.begin(), result.grasps.end(),
             [&](const GraspResult& a, const GraspResult& b) {
               return ranks_before(rank_key(request.objective, a), a.candidate_index,
