@@ -434,9 +434,11 @@ bool ranks_before(const RankKey& a, std::size_t ia, const RankKey& b, std::size_
 // h(d) = max(0, max_j d . p_j), so for unit directions d:
 //   gauge(x) >= max_d (d . S x) / h(d)     (x = -w physical, S = diag(1, 1, 1, 1/rho, ...)),
 //   Q(k) <= share of those lower bounds <= k,  k_m >= their maximum,  epsilon <= min_d h(d).
-// Safety margins: the planner's hulls are joggled (QJ moves points by ~1e-11 relative, more on
-// retries), so h gets + 1e-6 * max|p_j|; k, k_m and epsilon get a relative 1e-6 (far above
-// rounding). A grasp whose best possible rank key still ranks after the current N-th grasp
+// Safety margins: the planner's hulls are joggled (Qhull's QJ moves each coordinate by up to
+// ~4e-11 relative by default, x10 per repeated precision error), so h gets + 1e-6 * max|p_j|,
+// which covers the joggle up to four such escalations; k, k_m and epsilon get a relative 1e-6
+// (far above rounding). A point set that needs more joggle than that has metrics that are
+// artefacts of the joggle at the 1e-6 level anyway. A grasp whose best possible rank key still ranks after the current N-th grasp
 // cannot be in the top N and is not hulled (RankKey order: each true component <= its bound
 // implies the true key ranks no earlier than the bound key).
 struct Bounds {
