@@ -29,7 +29,8 @@ ExecutionRequest make_request(const py::dict& kw) {
                  {"gravity", "disturbances_include_gravity", "sample_rate", "internal_step",
                   "solver_iterations", "friction", "fingertip_force", "closing_speed", "preopen",
                   "close_time", "settle_time", "slip_distance", "slip_angle", "object_density",
-                  "link_density", "object_margin", "backdrivable", "stop_at_failure"});
+                  "link_density", "object_margin", "backdrivable", "stop_at_failure",
+                  "hold_object_while_closing", "closing_damping"});
   ExecutionRequest r;
   if (!field(kw, "gravity").is_none()) r.gravity = vector_of(field(kw, "gravity"), "gravity", 3, false);
   auto num = [&](const char* key, double& into) {
@@ -55,6 +56,8 @@ ExecutionRequest make_request(const py::dict& kw) {
   num("object_margin", r.object_margin);
   flag("backdrivable", r.backdrivable);
   flag("stop_at_failure", r.stop_at_failure);
+  flag("hold_object_while_closing", r.hold_object_while_closing);
+  num("closing_damping", r.closing_damping);
   return r;
 }
 
@@ -95,6 +98,8 @@ py::dict to_dict(const ExecutionResult& r) {
   d["max_slip_angle"] = r.max_slip_angle;
   d["settle_slip_distance"] = r.settle_slip_distance;
   d["settle_slip_angle"] = r.settle_slip_angle;
+  d["close_slip_distance"] = r.close_slip_distance;
+  d["close_slip_angle"] = r.close_slip_angle;
   d["slip_distance_threshold"] = r.slip_distance_threshold;
   d["slip_angle_threshold"] = r.slip_angle_threshold;
   d["slip_trace"] = MatrixXr(r.slip_trace);

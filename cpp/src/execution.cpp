@@ -16,6 +16,7 @@
 #include <memory>
 #include <taskwrench/errors.hpp>
 #include <taskwrench/execution.hpp>
+#include <tuple>
 
 #include "check.hpp"
 #include "parallel.hpp"
@@ -72,6 +73,8 @@ void check_request(const ExecutionRequest& r) {
   nonneg(r.object_density, "request.object_density");
   detail::require_positive(r.link_density, "request.link_density");
   nonneg(r.object_margin, "request.object_margin");
+  if (!(std::isfinite(r.closing_damping) && r.closing_damping >= 0.0 && r.closing_damping <= 1.0))
+    fail("request.closing_damping: expected a value in [0, 1], got ", r.closing_damping);
 }
 
 void check_grasp(const HandModel& hand, const ExecutionGrasp& g, const std::string& name) {
@@ -527,7 +530,8 @@ ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& objec
 
   const Mat3 R_pert = exp_map(perturbation.rotation);
   btTransform body_start(bt(Quat(Mat3(R_pert * V)).normalized()), bt(Vec3(com + perturbation.translation)));
-  // Phase 1: static (mass 0), the way a table holds the object while the hand closes.
+  // Created static (mass 0) so that it can be placed out of the palm below; phase 1 makes it
+  // dynamic unless request.hold_object_while_closing.
   btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, object_shape, btVector3(0, 0, 0));
   ci.m_startWorldTransform = body_start;
   ci.m_friction = res.friction;
@@ -572,6 +576,26 @@ ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& objec
       body.setWorldTransform(T);
       body.setCenterOfMassTransform(T);
     }
+  }
+
+  auto make_dynamic = [&]() {
+    w.world.removeRigidBody(&body);
+    body.setCollisionFlags(body.getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT);
+    body.setMassProps(mass, bt(principal));
+    body.updateInertiaTensor();
+    body.setLinearVelocity(btVector3(0, 0, 0));
+    body.setAngularVelocity(btVector3(0, 0, 0));
+    body.setActivationState(DISABLE_DEACTIVATION);
+    body.setSleepingThresholds(0.0, 0.0);
+    w.world.addRigidBody(&body);  // a dynamic body gets the world's gravity here
+  };
+  // Phase 1 on a free object (the default; the header says why a held one was wrong): its own
+  // mass and inertia, no gravity, damped while the fingers close, so that it is pushed to where
+  // their squeeze balances instead of being released out of balance.
+  if (!request.hold_object_while_closing) {
+    make_dynamic();
+    body.setGravity(btVector3(0, 0, 0));
+    body.setDamping(request.closing_damping, request.closing_damping);
   }
 
   auto pose = [&](Vec3& p, Mat3& R) {
@@ -626,23 +650,26 @@ ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& objec
     w.world.stepSimulation(h, 0);  // maxSubSteps = 0: exactly one step of length h
   };
 
-  // ---- phase 1: closing on the held object
-  const long close_steps = std::lround(request.close_time / h);
-  for (long i = 0; i < close_steps; ++i) step();
-
-  // ---- phase 2: lifted, holding against gravity
-  w.world.removeRigidBody(&body);
-  body.setCollisionFlags(body.getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT);
-  body.setMassProps(mass, bt(principal));
-  body.updateInertiaTensor();
-  body.setLinearVelocity(btVector3(0, 0, 0));
-  body.setAngularVelocity(btVector3(0, 0, 0));
-  body.setActivationState(DISABLE_DEACTIVATION);
-  body.setSleepingThresholds(0.0, 0.0);
-  w.world.addRigidBody(&body);  // a dynamic body gets the world's gravity here
-
+  // ---- phase 1: closing
   Vec3 p_ref;
   Mat3 R_ref;
+  pose(p_ref, R_ref);  // where the object sits when the fingers start closing
+  const long close_steps = std::lround(request.close_time / h);
+  for (long i = 0; i < close_steps; ++i) step();
+  {
+    Vec3 p;
+    Mat3 R;
+    pose(p, R);
+    std::tie(res.close_slip_distance, res.close_slip_angle) = slip(p, R, p_ref, R_ref);
+  }
+
+  // ---- phase 2: lifted, holding against gravity (undamped from here on)
+  if (request.hold_object_while_closing) {
+    make_dynamic();
+  } else {
+    body.setDamping(0.0, 0.0);
+    body.setGravity(bt(request.gravity));
+  }
   pose(p_ref, R_ref);
   const long settle_steps = std::max(1L, std::lround(request.settle_time / h));
   for (long i = 0; i < settle_steps; ++i) {

@@ -10,10 +10,13 @@ relative to the hand for the whole sequence. The physics is in C++
   (Barrett, 20 N: proximal 2.4 N m, distal 1.0 N m, spread 1.0 N m), so a stalled finger squeezes
   with 20 N at its tip; by default the joints do not backdrive (the Barrett's worm gears);
 * the object is the convex hull of its mesh, with the mesh's mass, COM and inertia;
-* protocol: the fingers close on the object held in place (0.25 s), the object is released under
-  gravity (0.5 s, the end pose is the reference), then sample k of the sequence is applied during
-  [k/rate, (k+1)/rate) as a force at the COM and a torque (object frame, rotated into the world
-  each step); 2 kHz fixed step, deterministic.
+* protocol: the fingers close on the object (0.25 s) while it is free but without gravity and
+  damped, so their squeezes push it to where they balance (a static object could not move, and
+  the unbalanced squeeze kicked it out of the hand at release; ``hold_object_while_closing=True``
+  restores that protocol for comparison); then gravity acts, undamped (0.5 s, the end pose is the
+  reference), then sample k of the sequence is applied during [k/rate, (k+1)/rate) as a force at
+  the COM and a torque (object frame, rotated into the world each step); 2 kHz fixed step,
+  deterministic.
 * success: the COM stays within ``slip_mm`` and the orientation within ``slip_deg`` of the
   reference (palm frame) for the whole sequence, and also during the release.
 
@@ -79,6 +82,8 @@ class ExecutionOutcome:
         Largest rotation relative to the palm during the sequence.
     settle_slip_distance, settle_slip_angle : float, m and rad
         Drift while held against gravity before the sequence.
+    close_slip_distance, close_slip_angle : float, m and rad
+        How far the free object moved while the fingers closed on it (recorded, not judged).
     slip_distance_threshold, slip_angle_threshold : float, m and rad
     slip_trace : (K, 2) float
         Slip distance (m) and angle (rad) at the end of each disturbance sample.
@@ -104,6 +109,8 @@ class ExecutionOutcome:
     max_slip_angle: float
     settle_slip_distance: float
     settle_slip_angle: float
+    close_slip_distance: float
+    close_slip_angle: float
     slip_distance_threshold: float
     slip_angle_threshold: float
     slip_trace: np.ndarray
@@ -430,6 +437,8 @@ def execute_grasp(
         Further execution options of the C++ ``ExecutionRequest``: ``gravity`` (3,) m/s^2 in the
         object frame, ``fingertip_force`` (N, default 20), ``backdrivable`` (default False),
         ``close_time``, ``settle_time``, ``internal_step`` (s), ``preopen`` (rad),
+        ``hold_object_while_closing`` (default False: the object is free, without gravity,
+        while the fingers close), ``closing_damping`` (default 0.99, phase 1 only),
         ``closing_speed`` (rad/s), ``object_density``, ``link_density`` (kg/m^3),
         ``solver_iterations``, ``object_margin`` (m), ``stop_at_failure``.
 

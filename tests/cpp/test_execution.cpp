@@ -118,6 +118,32 @@ TEST(ExecDiscrimination, AGraspAtTheVeryEndFailsWhereTheCentredOneHolds) {
               end.failure_time);
 }
 
+TEST(ExecClosing, TheFreeObjectComesToRestBetweenTheFingersAndTheDriftIsRecorded) {
+  const Fixture f;
+  const ExecutionGrasp g = f.grasp_at_ring(10);
+  Perturbation p;  // placed 2 mm and 2 degrees off the planned pose
+  p.translation = Vec3(0.002, 0.0, 0.0);
+  p.rotation = Vec3(0.0, 0.0, 0.035);
+  const Wrenches w = constant_force(Vec3(2.0, 0.0, 0.0), 20);
+  const ExecutionResult free = execute_grasp(f.hand, f.object, g, w, quick(), p);
+  // The fingers move the free object while they close (they do not meet it all at once), a
+  // little: they centre the offset rod (1.9 mm here), they do not throw it.
+  EXPECT_GT(free.close_slip_distance + free.close_slip_angle, 0.0);
+  EXPECT_LT(free.close_slip_distance, 0.005);
+  EXPECT_TRUE(free.success) << free.failure << " at " << free.failure_time << " s";
+  EXPECT_LT(free.settle_slip_distance, 0.5 * free.slip_distance_threshold);
+  // The earlier protocol (a static object while closing) is kept to compare against; nothing
+  // moves the object then.
+  ExecutionRequest held = quick();
+  held.hold_object_while_closing = true;
+  const ExecutionResult fixed = execute_grasp(f.hand, f.object, g, w, held, p);
+  EXPECT_LT(fixed.close_slip_distance, 1e-12);
+  EXPECT_LT(fixed.close_slip_angle, 1e-12);
+  std::printf("closing on a free rod: drift %.4f m %.4f rad, settle %.4f m %.4f rad\n",
+              free.close_slip_distance, free.close_slip_angle, free.settle_slip_distance,
+              free.settle_slip_angle);
+}
+
 TEST(ExecDeterminism, SameInputsGiveTheSameResultBitForBit) {
   const Fixture f;
   const ExecutionGrasp g = f.grasp_at_ring(10);
@@ -131,6 +157,8 @@ TEST(ExecDeterminism, SameInputsGiveTheSameResultBitForBit) {
   EXPECT_EQ(a.success, b.success);
   EXPECT_EQ(a.max_slip_distance, b.max_slip_distance);
   EXPECT_EQ(a.max_slip_angle, b.max_slip_angle);
+  EXPECT_EQ(a.close_slip_distance, b.close_slip_distance);
+  EXPECT_EQ(a.settle_slip_angle, b.settle_slip_angle);
   EXPECT_TRUE(a.slip_trace == b.slip_trace);
   EXPECT_EQ(a.friction, 0.85);
 }
@@ -211,6 +239,11 @@ TEST(ExecBadInput, IsRefusedNamingTheArgument) {
   r = quick();
   r.friction = 0.0;
   EXPECT_NE(message(good, w, r).find("request.friction"), std::string::npos);
+  r = quick();
+  r.closing_damping = 1.5;
+  EXPECT_NE(message(good, w, r).find("request.closing_damping"), std::string::npos);
+  r.closing_damping = -0.1;
+  EXPECT_NE(message(good, w, r).find("request.closing_damping"), std::string::npos);
   Perturbation p;
   p.friction_scale = -1.0;
   EXPECT_THROW(execute_grasp(f.hand, f.object, good, w, quick(), p), InvalidArgument);

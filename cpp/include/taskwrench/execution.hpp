@@ -39,12 +39,37 @@
 //   for grasps on convex regions, which is where the thumb regions put them; documented limit.
 //
 // The protocol, at a fixed internal step h (default 0.5 ms):
-// 1. Closing (close_time): the object sits at the grasp pose composed with the trial's
-//    perturbation and is held still (static, as on a table: no gravity); the fingers start
-//    `preopen` rad more open than the grasp and close onto it until they stall.
-// 2. Holding (settle_time): the object becomes dynamic, under gravity ("lifted"): the grasp
-//    alone holds it. The pose at the end is the reference; the drift during this phase must stay
-//    within the slip thresholds (else failure "settle": the object fell or slid out).
+// 1. Closing (close_time): the object starts at the grasp pose composed with the trial's
+//    perturbation (moved out of the palm if the planner left it overlapping); the fingers start
+//    `preopen` rad more open than the grasp and close onto it until they stall. The object is
+//    FREE while they close: dynamic, with its own mass and inertia, but without gravity (the
+//    support it stands on is not modelled) and with its velocity damped (closing_damping, this
+//    phase only), so the fingers push it to where their squeezes balance and it comes to rest
+//    there. Its drift during closing is recorded (close_slip_*), not judged.
+//    Why not a static object (hold_object_while_closing = true, the protocol before): a static
+//    body cannot move, so the fingers' squeezes need not balance on it, and a link whose contact
+//    normal passes near its own joint axis (e.g. a proximal link lying along a face) is not
+//    limited by its torque: against a body that cannot give way the solver piled up forces of
+//    1.7-2.3 kN there. At release those unbalanced forces kicked the object within one step (the
+//    plug: 1.7 rad/s in the first 0.5 ms), contacts opened, the ratchet locked the fingers where
+//    they were, and the object dropped within ~35 ms, before any disturbance (230 of 305 failed
+//    Table 1 trials, every plug trial). On a free object the same squeeze either balances (the
+//    object rests, the grasp is then judged under gravity) or does not (the object is squeezed
+//    out while closing, which is the grasp's own failure, and is released moving). A power grasp
+//    may pull the object by several mm while closing (the plug against the palm: up to 10 mm).
+// 2. Holding (settle_time): gravity acts on the object ("lifted"), undamped from here on, and
+//    with the velocity it had at the end of closing (nothing is reset): the grasp alone holds
+//    it. The pose at the end is the reference; the drift during this phase must stay within the
+//    slip thresholds (else failure "settle": the object fell or slid out).
+//    What still drops here on the bundled tasks, as far as measured: grasps that end as a pinch
+//    between two fingertips (point contacts cannot resist the weight's torque about the line
+//    through them), grasps squeezed out while closing, and -- a limit of the contact model, not
+//    of the grasp -- face-on-face contacts: Bullet's default GJK/EPA gives one contact point per
+//    step between the convex hull and a link box, so a palm pressed flat on a face acts as a
+//    point. SAT with polyhedral clipping gives the contact polygon: it kept the mouse's palm and
+//    thumb grasp through settling (0.2 mm, 0.3 deg, against a drop at 60 ms), but one mouse run
+//    took 6.7 s instead of 1.2 s and its Table 1 pool did not finish in 9 min (2.7 min
+//    without): not enabled, not measured further.
 // 3. Disturbance: sample k of the sequence (object frame, about the COM) is applied during
 //    [k/rate, (k+1)/rate) (zero-order hold) as an external force at the COM and torque, rotated
 //    into the world with the object's current orientation every step. Success = the object's
@@ -92,6 +117,16 @@ struct ExecutionRequest {
   double closing_speed = 1.0;    ///< rad/s (m/s for prismatic) of the closing motors, > 0
   double preopen = 0.05;         ///< rad the closing joints start more open than the grasp, >= 0
   double close_time = 0.25;      ///< s of phase 1, >= 0
+  /// False (default): the object is free (dynamic, no gravity, damped) while the fingers close.
+  /// True: it is held static during phase 1 and released at phase 2 (the earlier protocol, kept
+  /// to measure against; see the header comment for why it dropped grasps that hold).
+  bool hold_object_while_closing = false;
+  /// Bullet's linear and angular damping of the free object during phase 1 only, in [0, 1]
+  /// (the fraction of velocity lost per second: 0.99 leaves 1 % after 1 s, an e-folding time of
+  /// 0.22 s): it lets an object that a finger nudged come to rest before it is judged. Measured
+  /// on the plug's Table 1 pool (12 grasps x 10 trials): 0, 0.9, 0.99, 0.999 and 1 give 69 to 77
+  /// settle drops, against 105 with the object held: the free object matters, not the damping.
+  double closing_damping = 0.99;
   double settle_time = 0.5;      ///< s of phase 2, > 0
   double slip_distance = 0.01;   ///< m: the position threshold (default 10 mm), > 0
   double slip_angle = 0.17453292519943295;  ///< rad: the orientation threshold (10 deg), > 0
@@ -125,8 +160,11 @@ struct ExecutionResult {
   /// Largest slip during the disturbance phase: COM distance (m) and rotation angle (rad)
   /// relative to the reference (the end of the holding phase), palm frame.
   double max_slip_distance = 0.0, max_slip_angle = 0.0;
-  /// Drift during the holding phase (m, rad), from the pose the fingers closed on.
+  /// Drift during the holding phase (m, rad), from the pose at the end of closing.
   double settle_slip_distance = 0.0, settle_slip_angle = 0.0;
+  /// Drift of the free object while the fingers closed (m, rad): from where it started (after
+  /// any move out of the palm) to where the squeeze left it; 0 with hold_object_while_closing.
+  double close_slip_distance = 0.0, close_slip_angle = 0.0;
   double slip_distance_threshold = 0.0, slip_angle_threshold = 0.0;  ///< m, rad, as used
   /// (K, 2) slip distance (m) and angle (rad) at the end of each disturbance sample (rows up to
   /// the failure when stop_at_failure).
