@@ -142,6 +142,38 @@ def test_a_planned_force_closure_grasp_on_the_mouse_holds_under_gravity_alone():
     assert res.settle_slip_distance < 0.003 and res.settle_slip_angle < np.radians(6.0)
 
 
+def test_a_planned_plug_grasp_against_the_palm_holds_its_weight_in_every_trial():
+    """Regression: every Table 1 plug trial dropped at 'settle', before any disturbance. The
+    fingers closed on a STATIC plug, where their squeezes need not balance and a proximal link
+    touching near its own joint axis piled up ~2 kN; at release the unbalanced squeeze kicked the
+    60 g plug (1.7 rad/s in the first step) and it fell. Even this grasp, the best-covering one
+    that presses the plug against the palm with three fingers (force closure), lost 7 of 10
+    trials that way (hold_object_while_closing=True still does). The fingers now close on the
+    free plug (no gravity until they have closed), which they move by up to ~10 mm to where their
+    squeezes balance; from there it holds its weight in all 10 seeded trials (settling by at most
+    ~7 degrees, by about 1 degree in most). The plan is Table 1's own (full settings, seed 0,
+    last demonstration held out)."""
+    from taskwrench.experiments.common import FULL, plan_held_out
+    from taskwrench.planning import load_hand, rerank
+
+    hand = load_hand("barrett")
+    p = plan_held_out(hand, "plug_insertion", FULL, 0)
+    palm = [
+        g
+        for g in rerank(p.result, "coverage").grasps
+        if g.force_closure and "palm" in set(g.contact_link_names)
+    ]
+    assert palm, "no force-closure plug grasp against the palm"
+    v = validate(hand, p.obj, [palm[0]], np.zeros((10, 6)), trials=10, seed=0, progress=False)
+    drops = [
+        (t.seed, t.settle_slip_distance, t.settle_slip_angle)
+        for t in v.grasps[0].trials
+        if not t.success
+    ]
+    assert not drops, drops
+    assert np.median([t.settle_slip_angle for t in v.grasps[0].trials]) < np.radians(2.0)
+
+
 def test_a_cluster_with_gravity_included_is_applied_as_recorded(barrett, rod):
     """The weight in the samples replaces the world's: a cluster holding exactly the rod's weight
     (-z, object frame) behaves like no disturbance with world gravity."""
