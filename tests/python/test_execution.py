@@ -135,8 +135,17 @@ def test_a_planned_force_closure_grasp_on_the_mouse_holds_under_gravity_alone():
     twc = load_twc(str(asset_path("tasks", "mouse_sliding.csv")))
     req = planning.PlanRequest(max_candidates=600, top=5, progress=False)
     hand = planning.load_hand("barrett")
-    g = planning.plan(hand, obj, twc, req).best
-    assert g.epsilon > 0 and "palm" in set(g.contact_link_names)
+    # The best of the top 5 with the palm and all three fingers (the top one, palm and a single
+    # finger, is force closure only through the palm patch's torsional friction, which Bullet's
+    # one-point face contacts cannot give: see execution.hpp).
+    enclosing = [
+        g
+        for g in planning.plan(hand, obj, twc, req).grasps
+        if {"palm", "f1_dist_link", "f2_dist_link", "f3_dist_link"} <= set(g.contact_link_names)
+    ]
+    assert enclosing
+    g = enclosing[0]
+    assert g.epsilon > 0 and g.force_closure
     res = execute_grasp(hand, obj, g, np.zeros((10, 6)), sample_rate=100.0)
     assert res.success, (res.failure, res.failure_time, res.settle_slip_distance)
     assert res.settle_slip_distance < 0.003 and res.settle_slip_angle < np.radians(6.0)

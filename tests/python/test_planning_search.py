@@ -62,12 +62,20 @@ def coverage_plan(hand, pencil, tip_task, coarse):
     return plan(hand, pencil, tip_task, coarse.replace(top=0))
 
 
-def test_known_answer_coverage_grasp_is_nearer_the_tip(
-    hand, pencil, tip_task, coarse, coverage_plan
-):
+@pytest.fixture(scope="module")
+def default_grid_plan(hand, pencil, tip_task):
+    """Every valid grasp of 1,500 seeded candidates of the default grid (5 mm sites, five
+    pitches, nine preshapes). The 2 cm grid is too coarse for this case: there the
+    epsilon-optimal grasp is one of the few near the tip as well."""
+    return plan(hand, pencil, tip_task, PlanRequest(max_candidates=1500, progress=False, top=0))
+
+
+def test_known_answer_coverage_grasp_is_nearer_the_tip(hand, pencil, tip_task, default_grid_plan):
     """Paper sec. 3.1: for writing, the coverage-optimal grasp sits near the tip; the
     epsilon-optimal one does not care where the task pushes."""
-    by_eps = plan(hand, pencil, tip_task, coarse.replace(objective="epsilon", top=1)).best
+    request = PlanRequest(max_candidates=1500, progress=False, objective="epsilon", top=1)
+    by_eps = plan(hand, pencil, tip_task, request).best
+    coverage_plan = default_grid_plan
     by_q = coverage_plan.best
     assert by_q.thumb_site[2] - TIP_Z < by_eps.thumb_site[2] - TIP_Z - 0.02
     assert by_q.contact_points[:, 2].mean() < by_eps.contact_points[:, 2].mean() - 0.02

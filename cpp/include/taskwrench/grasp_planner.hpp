@@ -68,8 +68,9 @@ struct PlanRequest {
   int cone_edges = 8;
   /// A link deeper than this (m) in the object before closing rejects the candidate.
   double max_penetration = 1e-3;
-  /// Links within this distance (m) of the object after closing count as touching.
-  double contact_distance = 1e-3;
+  /// Links within this distance (m) of the object after closing count as touching: twice the
+  /// closing tolerance (a link further away is not pressed on the object when the hand closes).
+  double contact_distance = 4e-4;
   /// How close (m) a closing finger comes before it stops.
   double closing_tolerance = 2e-4;
   /// Results kept in full (best first); 0 keeps every valid grasp.

@@ -78,8 +78,10 @@ class PlanRequest:
         Show a tqdm progress bar.
     max_penetration : float, m, default 1e-3
         A link deeper than this in the object before closing rejects the candidate.
-    contact_distance : float, m, default 1e-3
-        Links within this distance of the object after closing count as touching.
+    contact_distance : float, m, default 4e-4
+        Links within this distance of the object after closing count as touching (twice the
+        closing tolerance: a link further away is not pressed on the object when the hand
+        closes, and simulated execution showed such planned contacts never form).
     closing_tolerance : float, m, default 2e-4
         How close a closing finger comes before it stops.
 
@@ -107,7 +109,7 @@ class PlanRequest:
     threads: int | None = None
     progress: bool = True
     max_penetration: float = 1e-3
-    contact_distance: float = 1e-3
+    contact_distance: float = 4e-4
     closing_tolerance: float = 2e-4
 
     def __post_init__(self) -> None:
