@@ -1,6 +1,6 @@
 """Benchmark of the grasp planner (issue 4, section 6). Prints one table.
 
-    .venv/bin/python benchmarks/bench_plan.py [--candidates N] [--quick]
+    .venv/bin/python benchmarks/bench_plan.py [--candidates N] [--quick] [--repeat R]
 
 The Barrett BH8-280 on the bundled pencil against a 5,000-wrench TWC (the bundled writing model,
 2,000 samples, tiled and jittered to 5,000, torques moved to the COM), on a seeded subset of the
@@ -49,6 +49,12 @@ def main() -> None:
         help="seeded subset of the default grid (default 1500)",
     )
     ap.add_argument("--quick", action="store_true", help="300 candidates")
+    ap.add_argument(
+        "--repeat",
+        type=int,
+        default=3,
+        help="runs per configuration; the fastest is reported (noise only adds time; default 3)",
+    )
     args = ap.parse_args()
     n = 300 if args.quick else args.candidates
     hand = load_hand("barrett")
@@ -58,15 +64,19 @@ def main() -> None:
     req = PlanRequest(max_candidates=n, seed=0, progress=False, top=10)
     plan(hand, obj, task, req.replace(max_candidates=50, threads=1))  # warm-up
     runs = {}
-    for screen in (True, False):
-        for threads in sorted({1, cores}):
-            runs[screen, threads] = plan(
-                hand, obj, task, req.replace(threads=threads, screen=screen)
-            )
+    # Interleaved repeats (so a slow spell of the machine hits every configuration alike), the
+    # fastest wall time of each configuration kept.
+    for _ in range(max(1, args.repeat)):
+        for screen in (True, False):
+            for threads in sorted({1, cores}):
+                r = plan(hand, obj, task, req.replace(threads=threads, screen=screen))
+                best = runs.get((screen, threads))
+                if best is None or r.wall_seconds < best.wall_seconds:
+                    runs[screen, threads] = r
     print(
         f"bench_plan: {hand.name} on pencil.ply, {len(task)} disturbances, {n} candidates "
         f"(seed 0), top {req.top} by coverage, {platform.processor() or platform.machine()}, "
-        f"{cores} cores, gauge kernel {gauge_kernel_variant()}"
+        f"{cores} cores, gauge kernel {gauge_kernel_variant()}, fastest of {max(1, args.repeat)}"
     )
     print(
         f"{'search':>9} {'threads':>7} {'wall s':>7} {'grasps/s':>9} {'/s/core':>8} "
