@@ -543,17 +543,22 @@ bool CollisionScene::any_penetration(double tolerance) const {
 ClosestPoints CollisionScene::closest(int link) const {
   const LinkData& l = impl_->link(link);
   ClosestPoints out;
-  impl_->measure_all(l, 0.0);
-  if (!impl_->raws.empty()) {
-    Raw deepest = impl_->raws.front();
-    for (const Raw& r : impl_->raws)
-      if (r.signed_distance < deepest.signed_distance) deepest = r;
-    out.object_point = deepest.point;
-    out.normal = -deepest.outward;
-    out.distance = -penetration(link);  // reuses raws: read them first
-    return out;
-  }
+  // The nearest raw triangle reading first: when it is positive no triangle penetrates, and the
+  // penetration pass (which the closing fingers would pay at every advancement step) has nothing
+  // to find.
   const Raw best = impl_->nearest(l);
+  if (!(best.signed_distance > 0.0)) {
+    impl_->measure_all(l, 0.0);
+    if (!impl_->raws.empty()) {
+      Raw deepest = impl_->raws.front();
+      for (const Raw& r : impl_->raws)
+        if (r.signed_distance < deepest.signed_distance) deepest = r;
+      out.object_point = deepest.point;
+      out.normal = -deepest.outward;
+      out.distance = -penetration(link);  // reuses raws: read them first
+      return out;
+    }
+  }
   out.distance = best.signed_distance;
   out.object_point = best.point;
   out.normal = -best.outward;
@@ -570,18 +575,7 @@ ClosestPoints CollisionScene::closest(int link) const {
   return out;
 }
 
-double CollisionScene::distance(int link) const {
-  // The closing fingers ask this at every advancement step, mostly apart from the object. When
-  // the nearest raw triangle reading is positive, no triangle penetrates, so closest() would find
-  // no raws and return that same reading: skip its penetration pass (unless the link may be
-  // wholly inside, where closest() measures the way out).
-  const LinkData& l = impl_->link(link);
-  const Raw best = impl_->nearest(l);
-  const CollisionMesh::Impl& mesh_impl = impl_->m();
-  if (best.signed_distance > 0.0 && !(mesh_impl.closed && mesh_impl.contains(impl_->world_centre(l))))
-    return best.signed_distance;
-  return closest(link).distance;
-}
+double CollisionScene::distance(int link) const { return closest(link).distance; }
 
 FirstContact CollisionScene::first_contact(int link,
                                            const std::function<Eigen::Isometry3d(double)>& path,

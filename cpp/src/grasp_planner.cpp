@@ -441,10 +441,8 @@ bool ranks_before(const RankKey& a, std::size_t ia, const RankKey& b, std::size_
 // artefacts of the joggle at the 1e-6 level anyway. A grasp whose best possible rank key still ranks after the current N-th grasp
 // cannot be in the top N and is not hulled (RankKey order: each true component <= its bound
 // implies the true key ranks no earlier than the bound key).
-struct Bounds {
-  RankKey key;  // rank_key of (Q upper, k_m lower, epsilon upper, volume +inf)
-  double q_up = 1.0, km_lb = 0.0, eps_ub = kInf;
-};
+// A grasp's best possible rank key: rank_key of (Q upper, k_m lower, epsilon upper, volume +inf).
+using Bounds = RankKey;
 
 // splitmix64 -> uniform in (0, 1): fully specified, so every platform draws the same directions.
 double uniform01(std::uint64_t& state) {
@@ -554,15 +552,11 @@ class Screen {
       km = std::max(km, g);
       if (g <= k_cut) covered += w.size() ? w[i] : 1.0;
     }
-    Bounds b;
     // Unweighted, Q is (count covered) / L exactly as CoverageCurve computes it, so the bound
     // compares exactly; weighted sums are summed in another order, hence the margin.
-    b.q_up = w.size() ? std::min(1.0, covered / w.sum() + 1e-12)
-                      : covered / static_cast<double>(count);
-    b.km_lb = km * (1.0 - 1e-6);
-    b.eps_ub = eps_ub * (1.0 + 1e-6);
-    b.key = rank_key(objective_, b.q_up, b.km_lb, b.eps_ub, kInf);
-    return b;
+    const double q_up = w.size() ? std::min(1.0, covered / w.sum() + 1e-12)
+                                 : covered / static_cast<double>(count);
+    return rank_key(objective_, q_up, km * (1.0 - 1e-6), eps_ub * (1.0 + 1e-6), kInf);
   }
 
   const Disturbances& task_;
@@ -571,19 +565,8 @@ class Screen {
   Wrenches coarse_, fine_;
 };
 
-double objective_score(Objective o, const GraspResult& r) {
-  switch (o) {
-    case Objective::Coverage:
-      return r.coverage[0];
-    case Objective::Epsilon:
-      return r.epsilon;
-    case Objective::Volume:
-      return r.volume;
-    case Objective::Km:
-      return -r.k_m;
-  }
-  return 0.0;
-}
+// The objective's value (higher is better; -k_m for Km): the first component of the rank key.
+double objective_score(Objective o, const GraspResult& r) { return rank_key(o, r)[0]; }
 
 }  // namespace
 
@@ -838,7 +821,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
       std::lock_guard<std::mutex> lock(top_mutex);
       if (top.size() < request.top) return false;
       const GraspResult& last = top.back();
-      return ranks_before(rank_key(request.objective, last), last.candidate_index, b.key, index);
+      return ranks_before(rank_key(request.objective, last), last.candidate_index, b, index);
     };
     const std::size_t chunk = std::max<std::size_t>(256, 64 * static_cast<std::size_t>(result.threads));
     std::vector<Pending> pending;
@@ -865,7 +848,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
       for (std::size_t i = 0; i < count; ++i)
         if (pending[i].valid) order.push_back(i);
       std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return ranks_before(pending[a].bounds.key, first + a, pending[b].bounds.key, first + b);
+        return ranks_before(pending[a].bounds, first + a, pending[b].bounds, first + b);
       });
       detail::parallel_for(order.size(), result.threads, progress, [&](int w, std::size_t j) {
         Worker& me = worker_for(w);
@@ -896,7 +879,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
       }, false);
       undecided += order.size() - decided.exchange(0);
     }
-    workers[0].valid = std::move(top);
+    result.grasps = std::move(top);
   }
 
   for (Worker& w : workers) {
