@@ -171,6 +171,8 @@ def test_bad_disturbance_arrays(hand, pencil, bad):
         ("threads", 0),
         ("f_max", float("nan")),
         ("extra_ks", (1.0, -2.0)),
+        ("screen", "yes"),
+        ("progress", 1),
     ],
 )
 def test_bad_request_fields(field, value):
