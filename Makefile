@@ -4,7 +4,7 @@ PY        := $(VENV)/bin/python
 CPP_BUILD ?= build/cpp
 JOBS      ?= $(shell nproc)
 
-.PHONY: setup demo test test-cpp test-python bench stubs lint clean
+.PHONY: setup demo test test-cpp test-python docs bench stubs lint clean
 
 setup:
 	@bash scripts/setup.sh
@@ -23,6 +23,12 @@ test-cpp:
 
 test-python:
 	$(PY) -m pytest tests/python
+
+# The documentation site, build/docs/html/index.html: notebooks and executable pages run, a
+# `taskwrench reproduce --quick` run for the figures (kept in build/docs/reproduce), warnings are
+# errors. make test runs a fast build of it without execution (tests/python/test_docs.py).
+docs: setup
+	$(PY) -m sphinx -W --keep-going -b html -d build/docs/doctrees docs build/docs/html
 
 bench: setup
 	$(PY) benchmarks/bench_core.py

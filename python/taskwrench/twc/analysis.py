@@ -177,7 +177,7 @@ def energy_distance(
 ) -> dict[str, Any]:
     """The energy distance between two multivariate samples (Szekely & Rizzo).
 
-    D = sqrt(2 E|X - Y| - E|X - X'| - E|Y - Y'|), the empirical (V-statistic) form, the same
+    ``D = sqrt(2 E|X - Y| - E|X - X'| - E|Y - Y'|)``, the empirical (V-statistic) form, the same
     definition as ``scipy.stats.energy_distance`` in 1-D. Zero for identical distributions.
 
     Parameters

@@ -373,7 +373,7 @@ def faithfulness(
     -------
     dict
         ``grasps``: a record per grasp with ``max_gap`` (the exact sup over k of
-        |Q_full(k) - Q_sample(k)|), ``k_at_gap`` and, with ``k``, ``Q_full``, ``Q_sample``;
+        ``|Q_full(k) - Q_sample(k)|``), ``k_at_gap`` and, with ``k``, ``Q_full``, ``Q_sample``;
         ``max_gap`` over grasps; ``reference_gap_95``: the 95% two-sample KS critical value for
         these sizes, the gap two independent draws from one distribution would stay under;
         ``curves``: per grasp ``k``, ``Q_full``, ``Q_sample`` arrays for plotting.

@@ -1,0 +1,205 @@
+"""Generated sources of the reference pages: API (from ``__all__``), C++ headers, notebooks.
+
+Each writer rewrites a file only when its text changes, so an incremental build re-reads only
+what moved.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import inspect
+import shutil
+import subprocess
+from collections.abc import Sequence
+from pathlib import Path
+
+from sphinx.util import logging
+
+log = logging.getLogger(__name__)
+
+
+def _write(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.exists() or path.read_text() != text:
+        path.write_text(text)
+
+
+def _home(obj: object, here: str, documented: Sequence[str]) -> str:
+    """The documented module whose page carries ``obj``: the longest documented prefix of the
+    module that defines it (``taskwrench._core`` -> ``taskwrench``), else the importing module.
+    Constants (no ``__module__``) live where they are exported."""
+    defined = getattr(obj, "__module__", None)
+    if not isinstance(defined, str) or not (inspect.isclass(obj) or callable(obj)):
+        return here
+    homes = [m for m in documented if defined == m or defined.startswith(m + ".")]
+    return max(homes, key=len) if homes else here
+
+
+def public_names(module_name: str) -> list[str]:
+    """``module.__all__``; a module without one is an error (the reference lists exactly it)."""
+    module = importlib.import_module(module_name)
+    names = getattr(module, "__all__", None)
+    if names is None:
+        raise RuntimeError(f"{module_name} has no __all__: the API reference lists exactly it")
+    return list(names)
+
+
+def write_api_pages(api_dir: Path, modules: Sequence[str]) -> list[str]:
+    """One page per importable module of ``modules``: its docstring, then an autosummary table of
+    the names it defines (each with a generated page) and one of the names it re-exports from
+    another documented module (linking to their pages there). Returns the modules written."""
+    present = []
+    for name in modules:
+        try:
+            importlib.import_module(name)
+        except ImportError as error:
+            log.info(f"[taskwrench] API reference: {name} not importable ({error}); left out")
+            stale = api_dir / f"{name}.rst"
+            if stale.exists():
+                stale.unlink()
+            continue
+        present.append(name)
+    for name in present:
+        module = importlib.import_module(name)
+        own, reexported = [], []
+        for attr in public_names(name):
+            home = _home(getattr(module, attr), name, present)
+            if home == name:
+                own.append(attr)
+            else:
+                reexported.append(f"{home}.{attr}")
+        lines = [
+            name,
+            "=" * len(name),
+            "",
+            f".. automodule:: {name}",
+            "   :no-members:",
+            "",
+            f".. currentmodule:: {name}",
+            "",
+        ]
+        if own:
+            lines += [".. autosummary::", "   :toctree: generated", ""]
+            lines += [f"   {a}" for a in own]
+            lines.append("")
+        if reexported:
+            lines += [
+                ".. rubric:: Also exported here",
+                "",
+                ".. autosummary::",
+                "",
+            ]
+            # relative to the current module where possible (autosummary refuses its own prefix)
+            lines += [f"   ~{a.removeprefix(name + '.')}" for a in reexported]
+            lines.append("")
+        _write(api_dir / f"{name}.rst", "\n".join(lines))
+    return present
+
+
+def _cpp_params(member) -> str:
+    types = ("".join(p.find("type").itertext()).strip() for p in member.findall("param"))
+    return ", ".join(" ".join(t.split()) for t in types)
+
+
+def write_cpp_page(out: Path, include_dir: Path, xml_dir: Path) -> None:
+    """A MyST fragment with one section per public header, in name order: the classes it
+    declares (``innerclass``) and the namespace members whose declaration is in it, each rendered
+    once by breathe (a ``doxygenfile`` per header would repeat the whole namespace)."""
+    import xml.etree.ElementTree as ET
+
+    namespace_members: dict[str, list] = {}
+    overloads: dict[str, int] = {}
+    for ns_xml in sorted(xml_dir.glob("namespacetaskwrench*.xml")):
+        ns = ET.parse(ns_xml).getroot().find("compounddef")
+        ns_name = ns.findtext("compoundname")
+        for member in ns.iter("memberdef"):
+            where = Path(member.find("location").get("file", "")).name
+            namespace_members.setdefault(where, []).append((ns_name, member))
+            key = f"{ns_name}::{member.findtext('name')}"
+            overloads[key] = overloads.get(key, 0) + 1
+    directive = {
+        "function": "doxygenfunction",
+        "enum": "doxygenenum",
+        "typedef": "doxygentypedef",
+        "variable": "doxygenvariable",
+        "define": "doxygendefine",
+    }
+    parts = []
+    for header in sorted(include_dir.glob("*.hpp")):
+        parts += [f"## `taskwrench/{header.name}`", ""]
+        file_xml = xml_dir / (header.name.replace("_", "__").replace(".hpp", "_8hpp.xml"))
+        entries = []
+        if file_xml.is_file():
+            compound = ET.parse(file_xml).getroot().find("compounddef")
+            for inner in compound.findall("innerclass"):
+                kind = "doxygenstruct" if inner.get("refid", "").startswith("struct") else (
+                    "doxygenclass"
+                )
+                entries.append((kind, inner.text, [":members:", ":undoc-members:"]))
+            for define in compound.iter("memberdef"):
+                if define.get("kind") == "define":
+                    entries.append(("doxygendefine", define.findtext("name"), []))
+        for ns_name, member in namespace_members.get(header.name, []):
+            kind = member.get("kind")
+            if kind not in directive or kind == "define":
+                continue
+            name = f"{ns_name}::{member.findtext('name')}"
+            if kind == "function" and overloads[name] > 1:
+                name += f"({_cpp_params(member)})"
+            entries.append((directive[kind], name, []))
+        if not entries:
+            parts += ["Declarations only used by the other headers.", ""]
+        for kind, name, options in entries:
+            parts += ["```{" + kind + "} " + name, ":project: taskwrench", *options, "```", ""]
+    _write(out, "\n".join(parts))
+
+
+def run_doxygen(root: Path, xml_dir: Path) -> None:
+    """Doxygen XML of ``cpp/include/taskwrench`` into ``xml_dir`` (read by breathe). Doxygen
+    comes from the Debian list (``make setup``)."""
+    doxygen = shutil.which("doxygen")
+    if doxygen is None:
+        raise RuntimeError("doxygen is not installed: run `make setup` (debian-packages.txt)")
+    xml_dir.parent.mkdir(parents=True, exist_ok=True)
+    config = "\n".join(
+        [
+            "PROJECT_NAME = taskwrench",
+            f"INPUT = {root / 'cpp' / 'include' / 'taskwrench'}",
+            "FILE_PATTERNS = *.hpp",
+            f"STRIP_FROM_PATH = {root / 'cpp' / 'include'}",
+            f"STRIP_FROM_INC_PATH = {root / 'cpp' / 'include'}",
+            f"OUTPUT_DIRECTORY = {xml_dir.parent}",
+            "XML_OUTPUT = xml",
+            "GENERATE_XML = YES",
+            "GENERATE_HTML = NO",
+            "GENERATE_LATEX = NO",
+            "EXTRACT_ALL = YES",
+            "EXTRACT_PRIVATE = NO",
+            "JAVADOC_AUTOBRIEF = YES",
+            "QUIET = YES",
+            "WARNINGS = NO",
+            "WARN_IF_UNDOCUMENTED = NO",
+            "ENABLE_PREPROCESSING = YES",
+            "MACRO_EXPANSION = YES",
+            "",
+        ]
+    )
+    subprocess.run([doxygen, "-"], input=config, text=True, check=True, cwd=root)
+
+
+def copy_notebooks(src: Path, dst: Path) -> None:
+    """The notebooks of ``notebooks/`` (stored without outputs) as pages; myst-nb runs them."""
+    dst.mkdir(parents=True, exist_ok=True)
+    wanted = {p.name for p in src.glob("*.ipynb")}
+    for old in dst.glob("*.ipynb"):
+        if old.name not in wanted:
+            old.unlink()
+    for nb in sorted(src.glob("*.ipynb")):
+        # Saved without outputs, a notebook has no language_info until a kernel runs it; the
+        # copy gets Python's so that a build without execution still highlights its code.
+        doc = json.loads(nb.read_text())
+        doc.setdefault("metadata", {}).setdefault(
+            "language_info", {"name": "python", "pygments_lexer": "ipython3"}
+        )
+        _write(dst / nb.name, json.dumps(doc, indent=1) + "\n")

@@ -1,0 +1,129 @@
+"""Sphinx configuration of the taskwrench documentation (``make docs``).
+
+Everything that can drift from the code is generated at build time, from the code:
+
+* the API reference lists each documented module's ``__all__`` (:mod:`_apigen`), so a new public
+  name gets its page without anyone editing the docs;
+* the CLI reference comes from :func:`taskwrench.cli.build_parser` (sphinx-argparse);
+* the C++ reference comes from the public headers (Doxygen XML read by breathe);
+* the notebooks in ``notebooks/`` and the executable pages are run by myst-nb;
+* the example files of the formats pages are written by the current code (:mod:`_examples`);
+* the reproduction page embeds the figures of a ``taskwrench reproduce --quick`` run.
+
+``TASKWRENCH_DOCS_EXECUTE=0`` builds without running any notebook, page or the reproduction run
+(the fast check that ``make test`` does); ``make docs`` builds everything.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+DOCS = Path(__file__).resolve().parent
+ROOT = DOCS.parent
+sys.path.insert(0, str(DOCS / "_ext"))
+
+import _apigen  # noqa: E402
+import _examples  # noqa: E402
+
+import taskwrench  # noqa: E402
+
+EXECUTE = os.environ.get("TASKWRENCH_DOCS_EXECUTE", "1") != "0"
+GENERATED = DOCS / "_generated"  # written by the build, never committed
+
+project = "taskwrench"
+author = "taskwrench developers"
+copyright = "taskwrench developers"
+release = taskwrench.__version__
+version = release
+
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.mathjax",
+    "numpydoc",
+    "myst_nb",
+    "sphinxarg.ext",
+    "breathe",
+    "matplotlib.sphinxext.plot_directive",
+]
+
+# _generated holds fragments that pages include, not pages.
+exclude_patterns = ["_build", "_ext", "_generated", "Thumbs.db", ".DS_Store", "**.ipynb_checkpoints"]
+templates_path = ["_templates"]
+source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
+nitpicky = False
+# Included fragments (C++ headers, reproduction figures) start at H2 under their page's H1.
+suppress_warnings = ["myst.header"]
+default_role = "py:obj"
+
+# --- theme ------------------------------------------------------------------------------------
+html_theme = "furo"
+html_title = f"taskwrench {release}"
+html_static_path: list[str] = []
+html_last_updated_fmt = None
+html_show_sourcelink = False
+
+# --- API reference ----------------------------------------------------------------------------
+# Modules whose ``__all__`` the reference lists; a module that does not import (a feature not on
+# this branch yet) is left out with a note in the build log, not an error.
+API_MODULES = [
+    "taskwrench",
+    "taskwrench.twc",
+    "taskwrench.planning",
+    "taskwrench.demos",
+    "taskwrench.validation",
+    "taskwrench.sweep",
+]
+autosummary_generate = True
+autosummary_imported_members = True
+autodoc_default_options = {"members": True, "show-inheritance": True}
+autodoc_typehints = "none"  # numpydoc sections carry types with shapes and units
+autodoc_member_order = "bysource"
+numpydoc_show_class_members = False
+numpydoc_class_members_toctree = False
+numpydoc_xref_param_type = False
+# A public name without a docstring fails the build (GL08). The check covers every object the
+# reference documents: modules, classes, functions, methods and properties.
+numpydoc_validation_checks = {"GL08"}
+numpydoc_validation_exclude = {
+    # pybind11 generates these for every bound class: documented by Python itself.
+    r"\.__init__$",
+    r"\._pybind11_conduit_v1_$",
+}
+
+# --- notebooks and executable pages (myst-nb) -------------------------------------------------
+nb_execution_mode = "cache" if EXECUTE else "off"
+nb_execution_cache_path = str(ROOT / "build" / "docs" / "jupyter_cache")
+nb_execution_timeout = 900
+nb_execution_raise_on_error = True
+nb_execution_show_tb = True
+nb_merge_streams = True
+myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
+myst_heading_anchors = 3
+
+# --- plots made at build time (conventions page) ----------------------------------------------
+plot_include_source = False
+plot_html_show_source_link = False
+plot_html_show_formats = False
+plot_formats = [("png", 110)]
+
+# --- C++ reference (Doxygen XML, breathe) -----------------------------------------------------
+DOXYGEN_XML = ROOT / "build" / "docs" / "doxygen" / "xml"
+breathe_projects = {"taskwrench": str(DOXYGEN_XML)}
+breathe_default_project = "taskwrench"
+breathe_default_members = ("members",)
+breathe_domain_by_extension = {"hpp": "cpp"}
+
+
+def setup(app):
+    app.add_config_value("taskwrench_execute", EXECUTE, "env")
+    GENERATED.mkdir(exist_ok=True)
+    _apigen.write_api_pages(DOCS / "api", API_MODULES)
+    _apigen.run_doxygen(ROOT, DOXYGEN_XML)
+    _apigen.write_cpp_page(
+        GENERATED / "cpp_headers.md", ROOT / "cpp" / "include" / "taskwrench", DOXYGEN_XML
+    )
+    _apigen.copy_notebooks(ROOT / "notebooks", DOCS / "notebooks")
+    _examples.write_all(ROOT, GENERATED / "examples", reproduce=EXECUTE)
