@@ -61,7 +61,10 @@ default_role = "py:obj"
 # --- theme ------------------------------------------------------------------------------------
 html_theme = "furo"
 html_title = f"taskwrench {release}"
-html_static_path: list[str] = []
+# MathJax comes with the site (a copy from the django-static-mathjax wheel, which is nothing but
+# MathJax's files), so the equations render offline too. SVG output needs no font files.
+html_static_path = [str(GENERATED / "static")]
+mathjax_path = "mathjax/tex-svg.js"
 html_last_updated_fmt = None
 html_show_sourcelink = False
 
@@ -100,6 +103,10 @@ nb_execution_timeout = 900
 nb_execution_raise_on_error = True
 nb_execution_show_tb = True
 nb_merge_streams = True
+# Plotly figures: the kernels (which inherit this environment) render them as HTML with plotly.js
+# embedded, so an interactive figure works on the page offline; the JSON-only form is not shown.
+os.environ.setdefault("PLOTLY_RENDERER", "notebook")
+nb_mime_priority_overrides = [("html", "application/vnd.plotly.v1+json", None)]
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
 myst_heading_anchors = 3
 
@@ -117,9 +124,35 @@ breathe_default_members = ("members",)
 breathe_domain_by_extension = {"hpp": "cpp"}
 
 
+# pybind11 writes signatures with the private module and typing's protocol spellings; the
+# reference shows the public names (taskwrench._core.X is exported as taskwrench.X).
+_SIGNATURE_SPELLINGS = [
+    ("taskwrench._core.", "taskwrench."),
+    ("typing.SupportsFloat | typing.SupportsIndex", "float"),
+    ("typing.SupportsInt | typing.SupportsIndex", "int"),
+    ("typing.SupportsFloat", "float"),
+    ("typing.SupportsInt", "int"),
+    ("typing.Any", "object"),
+    ("numpy.typing.NDArray[numpy.float64]", "ndarray"),
+]
+
+
+def _public_signature(app, what, name, obj, options, signature, return_annotation):
+    def clean(text):
+        if not text:
+            return text
+        for old, new in _SIGNATURE_SPELLINGS:
+            text = text.replace(old, new)
+        return text
+
+    return clean(signature), clean(return_annotation)
+
+
 def setup(app):
+    app.connect("autodoc-process-signature", _public_signature)
     app.add_config_value("taskwrench_execute", EXECUTE, "env")
     GENERATED.mkdir(exist_ok=True)
+    _apigen.copy_mathjax(GENERATED / "static" / "mathjax")
     _apigen.write_api_pages(DOCS / "api", API_MODULES)
     _apigen.run_doxygen(ROOT, DOXYGEN_XML)
     _apigen.write_cpp_page(

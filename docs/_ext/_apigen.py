@@ -188,6 +188,20 @@ def run_doxygen(root: Path, xml_dir: Path) -> None:
     subprocess.run([doxygen, "-"], input=config, text=True, check=True, cwd=root)
 
 
+def copy_mathjax(dst: Path) -> None:
+    """MathJax 3's single-file TeX-to-SVG build into the site's static files."""
+    import importlib.util
+
+    spec = importlib.util.find_spec("mathjax")
+    if spec is None or not spec.submodule_search_locations:
+        raise RuntimeError("MathJax is not installed: run `make setup` (the docs extra)")
+    src = Path(next(iter(spec.submodule_search_locations))) / "static" / "mathjax" / "es5"
+    dst.mkdir(parents=True, exist_ok=True)
+    target = dst / "tex-svg.js"
+    if not target.exists() or target.read_bytes() != (src / "tex-svg.js").read_bytes():
+        shutil.copyfile(src / "tex-svg.js", target)
+
+
 def copy_notebooks(src: Path, dst: Path) -> None:
     """The notebooks of ``notebooks/`` (stored without outputs) as pages; myst-nb runs them."""
     dst.mkdir(parents=True, exist_ok=True)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import importlib
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -49,14 +50,26 @@ def _taskwrench(args: list[str], cwd: Path) -> str:
 
 
 def _shorten_lists(doc, keep: int = 3):
-    """A JSON document with long numeric lists cut to ``keep`` items plus a marker, for reading."""
+    """A JSON document for reading: numeric lists longer than ``2 keep`` cut to ``keep`` items
+    plus a marker, floats to 6 significant digits."""
     if isinstance(doc, dict):
         return {k: _shorten_lists(v, keep) for k, v in doc.items()}
     if isinstance(doc, list):
         if len(doc) > 2 * keep and all(isinstance(v, (int, float)) for v in doc):
-            return [*doc[:keep], f"... {len(doc) - keep} more numbers"]
+            return [*_shorten_lists(doc[:keep]), f"... {len(doc) - keep} more numbers"]
         return [_shorten_lists(v, keep) for v in doc]
+    if isinstance(doc, float):
+        return float(f"{doc:.6g}")
     return doc
+
+
+_FLAT_LIST = re.compile(r"\[\s*((?:[-+0-9.eE]+|\"\.\.\. \d+ more numbers\"|,|\s)*?)\s*\]")
+
+
+def _readable_json(doc) -> str:
+    """Indented JSON with every list of numbers on one line."""
+    text = json.dumps(_shorten_lists(doc), indent=1)
+    return _FLAT_LIST.sub(lambda m: "[" + " ".join(m.group(1).split()) + "]", text) + "\n"
 
 
 def twc_examples(root: Path, out: Path) -> None:
@@ -95,7 +108,7 @@ def twc_examples(root: Path, out: Path) -> None:
 def hand_examples(root: Path, out: Path) -> None:
     """The Shadow hand's sidecar with its long synergy rows shortened for reading."""
     doc = json.loads((root / "assets" / "hands" / "shadow_hand.hand.json").read_text())
-    _write_if_changed(out / "shadow_hand.hand.json", json.dumps(_shorten_lists(doc), indent=2) + "\n")
+    _write_if_changed(out / "shadow_hand.hand.json", _readable_json(doc))
 
 
 def plan_and_validate(root: Path, out: Path) -> None:
@@ -120,7 +133,7 @@ def plan_and_validate(root: Path, out: Path) -> None:
         _taskwrench(plan_cmd, tmp)
         plan_json = next((tmp / "plan").glob("*.json"))
         doc = json.loads(plan_json.read_text())
-        _write_if_changed(out / "plan.json", json.dumps(_shorten_lists(doc), indent=1) + "\n")
+        _write_if_changed(out / "plan.json", _readable_json(doc))
         validate_cmd = [
             "validate",
             "--grasps", str(plan_json),
@@ -133,7 +146,7 @@ def plan_and_validate(root: Path, out: Path) -> None:
         ]  # fmt: skip
         _taskwrench(validate_cmd, tmp)
         doc = json.loads((tmp / "validation.json").read_text())
-        _write_if_changed(out / "validation.json", json.dumps(_shorten_lists(doc), indent=1) + "\n")
+        _write_if_changed(out / "validation.json", _readable_json(doc))
         shown = [c if not c.startswith("/") else Path(c).name for c in plan_cmd]
         _write_if_changed(out / "plan_command.txt", "taskwrench " + " ".join(shown) + "\n")
 
