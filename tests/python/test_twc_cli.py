@@ -103,7 +103,31 @@ def test_resample_is_seeded_and_recorded(cluster_file, tmp_path, capsys):
         )
         == 0
     )
-    assert "Q-k gap on" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert f"  {contacts}: " in out and "plain random subsamples of 100" in out
+
+
+def test_resample_prints_the_faithfulness_report_and_warns(cluster_file, tmp_path, capsys):
+    out = tmp_path / "r.csv"
+    argv = ["twc", "resample", str(cluster_file), "-n", "150", "--out", str(out)]
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert "by stratified from 300" in captured.out
+    assert captured.out.count("reference grasp ") == 6
+    assert "(the noise level)" in captured.out and "warning" not in captured.err
+    assert load_twc(out).metadata.history[-1]["step"] == "stratified_subsample"
+    # Scott's kernel smears the cone: the report says so and what to do.
+    argv = [*argv, "--force", "--bandwidth", "scott"]
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert "by kde from 300" in captured.out
+    assert captured.err.startswith("taskwrench: warning: the resample's Q-k gap")
+    assert "--method stratified" in captured.err
+    assert main([*argv[:-2], "--method", "subsample", "--bandwidth", "scott"]) == 2
+    assert "--bandwidth: applies to --method kde" in capsys.readouterr().err
+    # Above N there is no plain subsample to compare with: the two-sample KS level is used.
+    assert main([*argv[:-2], "-n", "400"]) == 0
+    assert "95% of the time" in capsys.readouterr().out
 
 
 def test_convert_removes_gravity_of_a_rotating_tool(tmp_path, capsys):
@@ -159,7 +183,7 @@ def test_cli_errors_are_one_line_and_leave_inputs_alone(tmp_path, cluster_file, 
     assert err.startswith("taskwrench: error:") and "line 3: column ty" in err
     assert _digest(bad) == before
     assert main(["twc", "resample", str(cluster_file), "-n", "10", "--out", str(cluster_file)]) == 2
-    assert "is the input file" in capsys.readouterr().err
+    assert "is the input" in capsys.readouterr().err
     assert (
         main(
             [

@@ -120,9 +120,9 @@ def test_read_ft_log_and_bad_logs(tmp_path):
     assert log["wrenches"].shape == (2, 6) and log["orientations"].shape == (2, 4)
     bad = tmp_path / "bad.csv"
     for text, match in [
-        ("t,fx,fy,fz,tx,ty,tz,qx,qy,qz\n0,1,2,3,4,5,6,0,0,0\n", "missing qw"),
-        ("t,fx,fy,fz,tx,ty,tz\n0,1,2,3,4,5,6\n0.01,1,2,x,4,5,6\n", "line 3: column fz"),
-        ("t,fx,fy,tx,ty,tz\n0,1,2,4,5,6\n", r"line 1: missing column\(s\) fz"),
+        ("t,fx,fy,fz,tx,ty,tz,qx,qy,qz\n0,1,2,3,4,5,6,0,0,0\n", "but no qw"),
+        ("t,fx,fy,fz,tx,ty,tz\n0,1,2,3,4,5,6\n0.01,1,2,x,4,5,6\n", "line 3: column 'fz'"),
+        ("t,fx,fy,tx,ty,tz\n0,1,2,4,5,6\n", r"line 1: no column for fz"),
     ]:
         bad.write_text(text)
         before = hashlib.sha256(bad.read_bytes()).hexdigest()

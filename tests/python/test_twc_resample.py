@@ -1,4 +1,5 @@
-"""KDE resampling: seeded repeats, moments, the density against scipy, CV, faithfulness."""
+"""Resampling: the stratified default, KDE (seeded repeats, moments, the density against scipy,
+CV) and faithfulness, with the coverage target on every bundled task."""
 
 from __future__ import annotations
 
@@ -8,14 +9,19 @@ from scipy import stats
 from scipy.special import logsumexp
 
 import taskwrench as tw
+from taskwrench.assets import asset_path
 from taskwrench.examples import pencil_pinch, pencil_writing_disturbances
 from taskwrench.twc import (
     TaskWrenchCluster,
     WrenchKDE,
     density_weights,
     faithfulness,
+    load_twc,
+    reference_grasps,
     resample,
+    stratified_subsample,
     subsample,
+    subsample_noise,
 )
 
 
@@ -30,10 +36,10 @@ def pencil():
     return TaskWrenchCluster(pencil_writing_disturbances(1500, seed=0), task="writing")
 
 
-def test_seeded_resample_repeats_exactly_and_records_the_seed(pencil):
-    a = resample(pencil, 300, seed=42)
-    b = resample(pencil, 300, seed=42)
-    c = resample(pencil, 300, seed=43)
+def test_seeded_kde_resample_repeats_exactly_and_records_the_seed(pencil):
+    a = resample(pencil, 300, seed=42, method="kde")
+    b = resample(pencil, 300, seed=42, bandwidth="scott")
+    c = resample(pencil, 300, seed=43, method="kde")
     assert np.array_equal(a.wrenches, b.wrenches)
     assert not np.allclose(a.wrenches, c.wrenches)
     assert a.metadata.seed == 42
@@ -100,7 +106,7 @@ def test_degenerate_cluster_stays_in_its_subspace():
     twc = TaskWrenchCluster.from_contact_forces(np.tile(r, (500, 1)), f)
     kde = WrenchKDE(twc)
     assert kde.dim == 3
-    new = resample(twc, 2000, seed=9)
+    new = resample(twc, 2000, seed=9, method="kde")
     np.testing.assert_allclose(new.torques, np.cross(r, new.forces), atol=1e-12)
     with pytest.raises(ValueError, match="spans only 3 of 6"):
         kde.pdf(twc.wrenches[:2])
@@ -153,6 +159,18 @@ def test_bad_resample_input(pencil):
         WrenchKDE(pencil, bandwidth=-0.1)
     with pytest.raises(ValueError, match="size: expected an integer >= 1"):
         resample(pencil, 0)
+    with pytest.raises(ValueError, match="size: expected an integer >= 1"):
+        resample(pencil, 0, method="kde")
+    with pytest.raises(ValueError, match="method: expected one of stratified, kde, subsample"):
+        resample(pencil, 10, method="bootstrap")
+    with pytest.raises(ValueError, match="applies to method 'kde'"):
+        resample(pencil, 10, method="stratified", bandwidth="scott")
+    with pytest.raises(ValueError, match="friction"):
+        reference_grasps(pencil, friction=0)
+    with pytest.raises(ValueError, match="radius"):
+        reference_grasps(pencil, radius=-1.0)
+    with pytest.raises(ValueError, match="would be the cluster itself"):
+        subsample_noise(pencil, len(pencil), reference_grasps(pencil))
     with pytest.raises(ValueError, match="weights"):
         WrenchKDE(pencil.wrenches, weights=np.ones(3))
     with pytest.raises(ValueError, match="identical"):
@@ -161,3 +179,90 @@ def test_bad_resample_input(pencil):
         faithfulness(pencil, pencil.shifted((0, 0, 0.1)), [pencil_pinch(0.0)])
     with pytest.raises(ValueError, match="center"):
         faithfulness(pencil, pencil, [tw.GraspWrenchSpace(pencil_pinch(0.0), center=(0, 0, 1))])
+
+
+def test_default_resample_is_a_seeded_stratified_subsample(pencil):
+    t = np.arange(len(pencil)) * 0.01
+    labelled = TaskWrenchCluster(pencil.wrenches, timestamps=t, labels=np.arange(len(pencil)) % 3)
+    a = resample(labelled, 400, seed=5)
+    assert np.array_equal(a.wrenches, resample(labelled, 400, seed=5).wrenches)
+    assert not np.array_equal(a.wrenches, resample(labelled, 400, seed=6).wrenches)
+    assert a.metadata.history[-1] == {
+        "step": "stratified_subsample",
+        "size": 400,
+        "seed": 5,
+        "from_n": len(pencil),
+    }
+    assert a.metadata.seed == 5 and a.weights is None
+    # Samples of the cluster itself, no repeats, with their times (in order) and labels.
+    index = {tuple(r): i for i, r in enumerate(pencil.wrenches)}
+    idx = np.array([index[tuple(r)] for r in a.wrenches])
+    assert np.unique(idx).size == 400 and np.all(np.diff(idx) > 0)
+    np.testing.assert_array_equal(a.timestamps, t[idx])
+    np.testing.assert_array_equal(a.labels, idx % 3)
+
+
+def test_strata_are_equal_cells_and_weights_stay_unbiased():
+    from taskwrench.twc.resample import _strata, _whitened
+
+    rng = np.random.default_rng(20)
+    w = rng.gamma(2.0, size=(1003, 6)) * [1, 2, 3, 0.01, 0.02, 0.03]
+    cells = _strata(_whitened(w, np.full(1003, 1 / 1003)), 97)
+    sizes = np.array([c.size for c in cells])
+    assert len(cells) == 97 and sizes.min() >= 1003 // 97 and sizes.max() <= 1003 // 97 + 1
+    assert np.array_equal(np.sort(np.concatenate(cells)), np.arange(1003))
+    weights = rng.uniform(0.1, 2.0, 1003)
+    sub = stratified_subsample(TaskWrenchCluster(w, weights=weights), 97, seed=1)
+    # Each draw carries its cell's total weight: the total is exact.
+    assert sub.weights.sum() == pytest.approx(weights.sum(), rel=1e-12)
+    big = stratified_subsample(TaskWrenchCluster(w), 2500, seed=2)
+    assert len(big) == 2500
+    counts = np.unique([tuple(r) for r in big.wrenches], axis=0, return_counts=True)[1]
+    assert counts.min() == 2 and counts.max() == 3  # everything twice, 494 samples a third time
+
+
+def test_stratification_beats_a_plain_subsample_on_the_pencil(pencil):
+    grasps = reference_grasps(pencil, seed=3)
+    strat = [
+        faithfulness(pencil, resample(pencil, 300, seed=s), grasps)["max_gap"] for s in range(8)
+    ]
+    plain = [
+        faithfulness(pencil, subsample(pencil, 300, seed=s), grasps)["max_gap"] for s in range(8)
+    ]
+    assert np.mean(strat) < 0.8 * np.mean(plain)
+    noise = subsample_noise(pencil, 300, grasps, repeats=8, seed=0)
+    assert noise.shape == (8,) and np.max(strat) <= noise.max()
+    # Scott's KDE smears the cone past what sampling noise explains.
+    kde = faithfulness(pencil, resample(pencil, 300, seed=0, bandwidth="scott"), grasps)
+    assert kde["max_gap"] > noise.max()
+
+
+def test_reference_grasps_are_seeded_spheres_about_the_reference_point(pencil):
+    a = reference_grasps(pencil, seed=4)
+    b = reference_grasps(pencil, seed=4)
+    assert len(a) == 6 and all(len(np.asarray(g.points)) == 4 for g in a)
+    for ga, gb in zip(a, b):
+        np.testing.assert_array_equal(np.asarray(ga.points), np.asarray(gb.points))
+    f2 = np.sum(pencil.forces**2)
+    r = np.sqrt(np.sum(pencil.torques**2) / f2)
+    for g in a:
+        d = np.asarray(g.points) - pencil.reference_point
+        np.testing.assert_allclose(np.linalg.norm(d, axis=1), r, rtol=1e-12)
+        np.testing.assert_allclose(np.asarray(g.normals), -d / r, atol=1e-12)
+
+
+BUNDLED = sorted(p.name for p in asset_path("tasks").glob("*.csv"))
+
+
+@pytest.mark.parametrize("name", BUNDLED)
+def test_default_resample_of_500_keeps_coverage_on_every_bundled_task(name):
+    cluster = load_twc(asset_path("tasks", name))
+    grasps = reference_grasps(cluster, seed=0)
+    seeds = range(3)
+    default = [
+        faithfulness(cluster, resample(cluster, 500, seed=s), grasps)["max_gap"] for s in seeds
+    ]
+    plain = [
+        faithfulness(cluster, subsample(cluster, 500, seed=s), grasps)["max_gap"] for s in seeds
+    ]
+    assert np.mean(default) <= 1.5 * np.mean(plain)

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 import csv
+import io
 import json
 import math
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -18,9 +20,14 @@ from taskwrench.twc import (
     ft_to_twc,
     load_twc,
     read_ft_log,
+    read_wrench_bag,
+    reference_grasps,
     resample,
-    subsample,
+    sidecar_path,
+    subsample_noise,
 )
+from taskwrench.twc._atomic import check_output, write_atomic
+from taskwrench.twc.rosbag import is_bag
 
 CLUSTER_HELP = "task wrench cluster: .csv (fx,fy,fz,tx,ty,tz[,t,weight,label]; N, N*m) or .npz"
 
@@ -67,46 +74,100 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     r = twc_sub.add_parser(
         "resample",
-        help="KDE resample (or plain subsample) to L samples",
-        description="Draw L disturbances from a Gaussian KDE of the cluster (paper 2.3.2), seeded.",
+        help="resample to L samples (stratified by default) and report faithfulness",
+        description="Draw L disturbances from the cluster (paper 2.3.2), seeded. The default, "
+        "a stratified subsample (one sample from each of L equal cells), keeps the Q-k curves "
+        "of any grasp; a Gaussian KDE is behind --method kde. Every run prints the Q-k gap "
+        "on reference grasps (or --check-contacts) beside the gaps of plain random "
+        "subsamples of the same size, and warns when the resample does worse.",
     )
     r.add_argument("file", help=CLUSTER_HELP)
     r.add_argument("-n", type=int, required=True, dest="size", help="L, samples wanted")
     r.add_argument("--seed", type=int, default=0, help="random seed (recorded; default 0)")
     r.add_argument("--out", required=True, help="output cluster (.csv with sidecar, or .npz)")
-    r.add_argument(
-        "--bandwidth",
-        default="scott",
-        help="scott, silverman, cv (likelihood cross-validation) or a factor > 0",
-    )
+    r.add_argument("--force", action="store_true", help="replace an existing output")
     r.add_argument(
         "--method",
-        choices=["kde", "subsample"],
-        default="kde",
-        help="kde (default) or a plain random subsample without replacement",
+        choices=["stratified", "kde", "subsample"],
+        default=None,
+        help="stratified (default), kde (Gaussian kernel density) or subsample (plain random, "
+        "without replacement)",
+    )
+    r.add_argument(
+        "--bandwidth",
+        default=None,
+        help="KDE only (implies --method kde): scott, silverman, cv (likelihood "
+        "cross-validation) or a factor > 0 (default scott)",
     )
     r.add_argument(
         "--check-contacts",
         nargs="+",
         metavar="CONTACTS",
-        help="contact sets to report the Q-k gap of the resample on",
+        help="contact sets to measure the Q-k gap on (default: seeded reference grasps)",
+    )
+    r.add_argument(
+        "--noise-repeats",
+        type=int,
+        default=8,
+        help="plain subsamples drawn to measure the noise level (default 8)",
     )
     r.set_defaults(run=run_resample)
 
     c = twc_sub.add_parser(
         "convert",
-        help="F/T sensor log to a cluster",
-        description="Convert a 6-axis F/T log (CSV: t,fx..tz[,qx,qy,qz,qw]) "
-        "to a task wrench cluster in the object frame.",
+        help="F/T log (CSV) or ROS bag to a cluster",
+        description="Convert a 6-axis F/T recording to a task wrench cluster in the object "
+        "frame: a CSV log (columns found by name, e.g. fx, Force X (N), wrench.force.x; "
+        "units from the header; pose rows joined by time) or a ROS 1/ROS 2 bag of "
+        "geometry_msgs/WrenchStamped or Wrench.",
     )
     c.add_argument(
         "log",
-        help="F/T log CSV, sensor frame and units; optional object "
-        "orientation qx,qy,qz,qw (object to world)",
+        help="F/T log CSV (sensor frame and units), a ROS 1 .bag, or a ROS 2 bag folder, "
+        ".db3 or .mcap",
     )
     c.add_argument("--out", required=True, help="output cluster (.csv or .npz)")
-    c.add_argument("--force-unit", default="N", help="N, mN or lbf (default N)")
-    c.add_argument("--torque-unit", default="N*m", help="N*m, N*mm or lbf*in (default N*m)")
+    c.add_argument("--force", action="store_true", help="replace an existing output")
+    c.add_argument(
+        "--columns",
+        metavar="ROLE=COL,...",
+        help="map columns: fx,fy,fz,tx,ty,tz, t, qx,qy,qz,qw or roll,pitch,yaw, each to a "
+        "header name or a 1-based column number",
+    )
+    c.add_argument(
+        "--rate", type=float, metavar="HZ", help="sample rate of a log without a time column"
+    )
+    c.add_argument(
+        "--pose",
+        choices=["auto", "quaternion", "rpy", "none"],
+        default="auto",
+        help="orientation columns: quaternion (x, y, z, w) or rpy (R = Rz(yaw) Ry(pitch) "
+        "Rx(roll)); auto takes the one set present",
+    )
+    c.add_argument(
+        "--pose-tolerance",
+        type=float,
+        metavar="S",
+        help="largest time between a wrench row and the pose row joined to it "
+        "(default: the pose rows' median interval)",
+    )
+    c.add_argument(
+        "--allow-unsorted", action="store_true", help="sort rows by time instead of refusing"
+    )
+    c.add_argument("--topic", help="bag topic to read (default: the bag's one wrench topic)")
+    c.add_argument(
+        "--frames",
+        metavar="OBJECT_FRAME",
+        help="bag only: take the sensor pose in this frame from /tf_static",
+    )
+    c.add_argument(
+        "--force-unit", default=None, help="N, mN or lbf (default: the header's, else N)"
+    )
+    c.add_argument(
+        "--torque-unit",
+        default=None,
+        help="N*m, N*mm or lbf*in (default: the header's, else N*m)",
+    )
     c.add_argument(
         "--sensor-rotation",
         type=float,
@@ -148,7 +209,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         type=float,
         nargs=2,
         metavar=("T0", "T1"),
-        help="unloaded interval for the tare, s",
+        help="unloaded interval for the tare, s, on the log's clock",
+    )
+    c.add_argument(
+        "--bias-first",
+        type=float,
+        metavar="S",
+        help="tare on the first S seconds (the log starts at rest)",
     )
     c.add_argument("--mass", type=float, help="mass the sensor carries, kg")
     c.add_argument(
@@ -169,16 +236,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     c.set_defaults(run=run_convert)
 
 
-def _check_output(out: str, *inputs: str) -> Path:
+def _check_output(out: str, *inputs: str, force: bool = False) -> Path:
     p = Path(out)
     if p.suffix.lower() not in (".csv", ".npz"):
         raise ValueError(f"--out: expected a .csv or .npz file name, got {out!r}")
-    for item in inputs:
-        if Path(item).resolve() == p.resolve():
-            raise ValueError(
-                f"--out: {out} is the input file; choose another name (inputs are never modified)"
-            )
-    return p
+    companions = [sidecar_path(p)] if p.suffix.lower() == ".csv" else []
+    sources = [Path(i) for i in inputs]
+    sources += [sidecar_path(i) for i in sources if i.suffix.lower() == ".csv"]
+    return check_output(p, sources, force=force, companions=companions)
 
 
 def run_summary(args: argparse.Namespace) -> int:
@@ -217,17 +282,17 @@ def _write_table(rows: list[dict[str, Any]], path: Path) -> None:
     keys: list[str] = []
     for row in rows:
         keys.extend(k for k in row if k not in keys)
-    with path.with_suffix(".csv").open("w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=keys)
-        writer.writeheader()
-        writer.writerows(rows)
+    buffer = io.StringIO(newline="")
+    writer = csv.DictWriter(buffer, fieldnames=keys)
+    writer.writeheader()
+    writer.writerows(rows)
+    write_atomic(path.with_suffix(".csv"), buffer.getvalue().encode())
 
     def clean(v: Any) -> Any:
         return None if isinstance(v, float) and not math.isfinite(v) else v
 
-    path.with_suffix(".json").write_text(
-        json.dumps([{k: clean(v) for k, v in r.items()} for r in rows], indent=1) + "\n"
-    )
+    text = json.dumps([{k: clean(v) for k, v in r.items()} for r in rows], indent=1) + "\n"
+    write_atomic(path.with_suffix(".json"), text.encode())
 
 
 def run_qq(args: argparse.Namespace) -> int:
@@ -280,37 +345,104 @@ def _bandwidth(text: str) -> Any:
 
 
 def run_resample(args: argparse.Namespace) -> int:
-    out = _check_output(args.out, args.file)
+    out = _check_output(args.out, args.file, force=args.force)
+    if args.noise_repeats < 1:
+        raise ValueError(f"--noise-repeats: expected an integer >= 1, got {args.noise_repeats}")
+    method = args.method or ("kde" if args.bandwidth is not None else "stratified")
+    if args.bandwidth is not None and method != "kde":
+        raise ValueError(f"--bandwidth: applies to --method kde, got --method {method}")
     twc = load_twc(args.file)
-    if args.method == "kde":
-        new = resample(twc, args.size, seed=args.seed, bandwidth=_bandwidth(args.bandwidth))
+    if method == "kde":
+        bandwidth = _bandwidth(args.bandwidth) if args.bandwidth is not None else "scott"
+        new = resample(twc, args.size, seed=args.seed, bandwidth=bandwidth, method="kde")
     else:
-        new = subsample(twc, args.size, seed=args.seed)
-    new.save(out)
-    step = new.metadata.history[-1]
-    detail = f", h = {step['factor']:.4g} ({step['bandwidth']})" if "factor" in step else ""
-    print(
-        f"wrote {out}: {len(new)} samples by {args.method} from {len(twc)}, "
-        f"seed {args.seed}{detail}"
-    )
+        new = resample(twc, args.size, seed=args.seed, method=method)
     if args.check_contacts:
         from taskwrench.io import load_contacts
 
         grasps = [load_contacts(path) for path in args.check_contacts]
-        report = faithfulness(twc, new, grasps)
-        for path, row in zip(args.check_contacts, report["grasps"]):
-            print(f"  Q-k gap on {path}: {row['max_gap']:.4f} at k = {row['k_at_gap']:.4g} N")
+        names = list(args.check_contacts)
+    else:
+        grasps = reference_grasps(twc, seed=args.seed)
+        names = [f"reference grasp {i}" for i in range(len(grasps))]
+    report = faithfulness(twc, new, grasps)
+    new.save(out)
+    step = new.metadata.history[-1]
+    detail = f", h = {step['factor']:.4g} ({step['bandwidth']})" if "factor" in step else ""
+    print(f"wrote {out}: {len(new)} samples by {method} from {len(twc)}, seed {args.seed}{detail}")
+    print("faithfulness (largest gap between the Q-k curves of the cluster and the resample):")
+    for name, row in zip(names, report["grasps"]):
+        where = "" if row["k_at_gap"] is None else f" at k = {row['k_at_gap']:.4g} N"
+        print(f"  {name}: {row['max_gap']:.4f}{where}")
+    gap = report["max_gap"]
+    if args.size < len(twc):
+        noise = subsample_noise(twc, args.size, grasps, repeats=args.noise_repeats, seed=args.seed)
+        level = float(noise.max())
         print(
-            f"  (two independent samples of these sizes stay under "
-            f"{report['reference_gap_95']:.4f} 95% of the time)"
+            f"  largest gap {gap:.4f}; {len(noise)} plain random subsamples of {args.size}: "
+            f"median {float(np.median(noise)):.4f}, largest {level:.4f} (the noise level)"
+        )
+        what = "the noise level of plain random subsamples"
+    else:
+        level = report["reference_gap_95"]
+        print(
+            f"  largest gap {gap:.4f}; two independent samples of these sizes stay under "
+            f"{level:.4f} 95% of the time"
+        )
+        what = "the 95% level of two independent samples"
+    if gap > level:
+        advice = (
+            "the kernel smears the cluster; use the default --method stratified, a smaller "
+            "--bandwidth, or a larger -n"
+            if method == "kde"
+            else "use a larger -n, or check the resample on your own grasps (--check-contacts)"
+        )
+        print(
+            f"taskwrench: warning: the resample's Q-k gap {gap:.4f} exceeds {what} "
+            f"({level:.4f}): it changes coverage more than sampling noise; {advice}",
+            file=sys.stderr,
         )
     return 0
 
 
+def _summary_lines(log: dict[str, Any]) -> list[str]:
+    lines = []
+    cmap = log.get("columns")
+    if cmap is not None:
+        lines.append("columns:")
+        lines.extend("  " + text for text in cmap.describe())
+        if cmap.ignored:
+            lines.append("  ignored: " + ", ".join(repr(c) for c in cmap.ignored))
+        if log["skipped"]:
+            lines.append(
+                f"skipped {log['skipped']} rows without wrench cells "
+                f"({log['pose_rows']} of them pose rows)"
+            )
+        if log["orientations"] is not None:
+            lines.append(
+                f"orientation: {log['orientation_convention']}, "
+                f"{len(log['wrenches']) - len(log['unmatched_lines'])} of "
+                f"{len(log['wrenches'])} wrench rows have one"
+            )
+    else:
+        lines.append(
+            f"topic {log['topic']} ({log['msgtype']}, {log['messages']} messages, frame_id "
+            f"{log['frame_id']!r}), time from {log['stamp_source']} stamps"
+        )
+        if "sensor_rotation" in log:
+            lines.append(
+                f"sensor pose from /tf_static: translation {log['sensor_translation'].tolist()} m"
+            )
+    lines.append(f"time: {log['time_source'] or 'none'}")
+    return lines
+
+
 def run_convert(args: argparse.Namespace) -> int:
-    out = _check_output(args.out, args.log)
+    out = _check_output(args.out, args.log, force=args.force)
     if args.sensor_rotation is not None and args.sensor_quat is not None:
         raise ValueError("--sensor-rotation, --sensor-quat: give one of them, not both")
+    if args.bias_window is not None and args.bias_first is not None:
+        raise ValueError("--bias-window, --bias-first: give one of them, not both")
     rotation = None
     if args.sensor_rotation is not None:
         rotation = np.asarray(args.sensor_rotation).reshape(3, 3)
@@ -318,33 +450,114 @@ def run_convert(args: argparse.Namespace) -> int:
         from taskwrench.twc.frames import as_rotation_matrices
 
         rotation = as_rotation_matrices([args.sensor_quat], "--sensor-quat")[0]
-    log = read_ft_log(args.log)
-    if args.bias_window is not None and log["timestamps"] is None:
-        raise ValueError(f"--bias-window: {args.log} has no 't' column to read times from")
-    if args.mass is not None and log["orientations"] is None:
-        raise ValueError(
-            f"--mass: a gravity model needs the object orientation per sample; "
-            f"{args.log} has no qx,qy,qz,qw columns"
+    translation = args.sensor_translation
+    meta: dict[str, Any] = {}
+    if is_bag(args.log):
+        for option, value in (
+            ("--columns", args.columns),
+            ("--rate", args.rate),
+            ("--pose-tolerance", args.pose_tolerance),
+        ):
+            if value is not None:
+                raise ValueError(f"{option}: applies to CSV logs, not to the bag {args.log}")
+        if args.mass is not None:
+            raise ValueError(
+                "--mass: a gravity model needs the object orientation per sample, which a "
+                "wrench topic does not carry; convert with --gravity kept"
+            )
+        log = read_wrench_bag(
+            args.log, args.topic, frames=args.frames, allow_unsorted=args.allow_unsorted
         )
+        log["time_source"] = f"{log['stamp_source']} stamps"
+        if args.frames is not None:
+            if rotation is not None or any(args.sensor_translation):
+                raise ValueError(
+                    "--frames: the sensor pose comes from /tf_static; drop --sensor-rotation, "
+                    "--sensor-quat and --sensor-translation"
+                )
+            rotation, translation = log["sensor_rotation"], log["sensor_translation"]
+            meta["frame"] = args.frames
+        force_unit = args.force_unit or "N"
+        torque_unit = args.torque_unit or "N*m"
+        meta["extra"] = {
+            "ros": {
+                "topic": log["topic"],
+                "msgtype": log["msgtype"],
+                "frame_id": log["frame_id"],
+                "messages": log["messages"],
+                "stamps": log["stamp_source"],
+                **({"object_frame": args.frames} if args.frames else {}),
+            }
+        }
+        orientations = None
+    else:
+        for option, value in (("--topic", args.topic), ("--frames", args.frames)):
+            if value is not None:
+                raise ValueError(f"{option}: applies to ROS bags, not to the CSV log {args.log}")
+        log = read_ft_log(
+            args.log,
+            args.columns,
+            rate=args.rate,
+            pose=args.pose,
+            pose_tolerance=args.pose_tolerance,
+            allow_unsorted=args.allow_unsorted,
+        )
+        force_unit = args.force_unit or log["force_unit"]
+        torque_unit = args.torque_unit or log["torque_unit"]
+        orientations = log["orientations"]
+        if args.mass is not None:
+            if orientations is None:
+                raise ValueError(
+                    f"--mass: a gravity model needs the object orientation per sample; "
+                    f"{args.log} has no quaternion or roll-pitch-yaw columns"
+                )
+            if log["unmatched_lines"]:
+                raise ValueError(
+                    f"--mass: {args.log} line {log['unmatched_lines'][0]}: no pose row within "
+                    f"the pose tolerance of this wrench row "
+                    f"({len(log['unmatched_lines'])} rows without an orientation); widen "
+                    "--pose-tolerance"
+                )
+    if log["timestamps"] is None:
+        for option, value in (
+            ("--bias-window", args.bias_window),
+            ("--bias-first", args.bias_first),
+        ):
+            if value is not None:
+                raise ValueError(
+                    f"{option}: {args.log} has no time column; give the sample rate with "
+                    "--rate HZ, or map a time column with --columns t=COLUMN"
+                )
     twc: TaskWrenchCluster = ft_to_twc(
         log["wrenches"],
         timestamps=log["timestamps"],
-        force_unit=args.force_unit,
-        torque_unit=args.torque_unit,
+        force_unit=force_unit,
+        torque_unit=torque_unit,
         sensor_rotation=rotation,
-        sensor_translation=args.sensor_translation,
+        sensor_translation=translation,
         sensor_sign=args.sensor_sign,
         reference_point=args.reference_point,
         bias_window=None if args.bias_window is None else tuple(args.bias_window),
+        bias_first=args.bias_first,
         mass=args.mass,
         com=args.com,
-        orientations=log["orientations"] if args.mass is not None else None,
+        orientations=orientations if args.mass is not None else None,
         gravity=args.gravity,
         task=args.task,
         object=args.object,
         source=str(args.log),
+        **meta,
     )
     twc.save(out)
+    for line in _summary_lines(log):
+        print(line)
+    units = f"{force_unit}, {torque_unit}"
+    if "unit_origin" in log:
+        origin = log["unit_origin"]
+        units += f" (force: {'option' if args.force_unit else origin['force']}, torque: " + (
+            f"{'option' if args.torque_unit else origin['torque']})"
+        )
+    print(f"units: {units}")
     print(
         f"wrote {out}: {len(twc)} disturbances, gravity {twc.metadata.gravity}, torques about "
         f"{list(twc.metadata.reference_point)} m"

@@ -6,7 +6,11 @@
 * :func:`ft_to_twc`: a 6-axis F/T sensor log to a TWC (frame, tare, units, gravity).
 * :mod:`~taskwrench.twc.analysis`: Q-Q against uniform / normal / another cluster and the
   statistics beside it (section 2.3).
-* :mod:`~taskwrench.twc.resample`: Gaussian KDE resampling and its faithfulness (2.3.2, 3.1).
+* :mod:`~taskwrench.twc.files`: CSV (+ JSON sidecar) and NPZ files, written atomically.
+* :func:`read_ft_log`: F/T logs as loggers write them (header spellings, units, interleaved
+  pose rows, a sample rate); :func:`read_wrench_bag`: ROS 1 and ROS 2 bags (``rosbags``).
+* :mod:`~taskwrench.twc.resample`: resampling that keeps coverage (stratified by default, or
+  a Gaussian KDE) and its faithfulness (2.3.2, 3.1).
 * :mod:`~taskwrench.twc.plotting`: PNG figures like the paper's Figs. 5, 6, 10-12 and 14.
 """
 
@@ -26,9 +30,8 @@ from taskwrench.twc.cluster import (
     TaskWrenchCluster,
     TWCMetadata,
     concatenate,
-    load_twc,
-    sidecar_path,
 )
+from taskwrench.twc.files import load_twc, save_twc, sidecar_path
 from taskwrench.twc.frames import (
     FORCE_UNITS,
     STANDARD_GRAVITY,
@@ -48,9 +51,13 @@ from taskwrench.twc.resample import (
     WrenchKDE,
     density_weights,
     faithfulness,
+    reference_grasps,
     resample,
+    stratified_subsample,
     subsample,
+    subsample_noise,
 )
+from taskwrench.twc.rosbag import read_wrench_bag
 
 __all__ = [
     "COMPONENTS",
@@ -81,10 +88,15 @@ __all__ = [
     "qq",
     "qq_two_sample",
     "read_ft_log",
+    "read_wrench_bag",
+    "reference_grasps",
     "resample",
+    "save_twc",
     "shift_reference",
     "sidecar_path",
+    "stratified_subsample",
     "subsample",
+    "subsample_noise",
     "transform_wrenches",
     "wrench_from_contact_forces",
 ]

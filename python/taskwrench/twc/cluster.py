@@ -5,19 +5,13 @@ included when the metadata says so (``gravity``). Wrenches are always held in SI
 in the object frame, with torques about ``metadata.reference_point`` (normally the centre of
 mass). Files in other units are converted when read.
 
-Files
------
-* CSV: header ``fx,fy,fz,tx,ty,tz`` and optional ``t`` (s), ``weight``, ``label`` (demonstration
-  index); metadata in a JSON sidecar ``<file>.json`` (e.g. ``writing.csv.json``).
-* NPZ: the same arrays plus the metadata as a JSON string; no sidecar.
-
-Values are written with ``repr`` (shortest exact form), so a save/load round trip is bit-exact.
+Files (CSV with a JSON sidecar, or NPZ) are read and written by :mod:`taskwrench.twc.files`;
+the methods here (``save``, ``load``, ``from_csv``...) are the same functions.
 """
 
 from __future__ import annotations
 
 import copy
-import json
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, field, fields
@@ -27,10 +21,11 @@ from typing import Any
 import numpy as np
 
 from taskwrench import _core
-from taskwrench.io import WRENCH_COLUMNS, read_wrench_csv
+from taskwrench.io import WRENCH_COLUMNS
+from taskwrench.twc import files
+from taskwrench.twc.files import load_twc, sidecar_path
 from taskwrench.twc.frames import (
     check_rotation,
-    convert_units,
     shift_reference,
     transform_wrenches,
     wrench_from_contact_forces,
@@ -73,12 +68,6 @@ def as_wrench_array(data: Any, name: str = "wrenches") -> np.ndarray:
         row = int(np.flatnonzero(~np.all(np.isfinite(arr), axis=1))[0])
         raise ValueError(f"{name}: expected finite values, got NaN or inf in row {row}")
     return arr
-
-
-def sidecar_path(path: str | Path) -> Path:
-    """The JSON metadata sidecar of a CSV cluster file: ``<path>.json``."""
-    p = Path(path)
-    return p.with_name(p.name + ".json")
 
 
 @dataclass
@@ -142,7 +131,21 @@ class TWCMetadata:
             raise ValueError(
                 f"gravity: expected one of {', '.join(GRAVITY_STATES)}, got {self.gravity!r}"
             )
+        for name in ("task", "object", "frame", "source"):
+            value = getattr(self, name)
+            if isinstance(value, (dict, list, tuple, set)):
+                raise ValueError(f"{name}: expected a string, got {type(value).__name__}")
+            setattr(self, name, "" if value is None else str(value))
+        if not isinstance(self.demonstrations, (list, tuple)):
+            raise ValueError(
+                f"demonstrations: expected a list of names, got "
+                f"{type(self.demonstrations).__name__}"
+            )
         self.demonstrations = [str(d) for d in self.demonstrations]
+        if not isinstance(self.history, list) or not all(isinstance(h, dict) for h in self.history):
+            raise ValueError("history: expected a list of objects (one per processing step)")
+        if not isinstance(self.extra, dict):
+            raise ValueError(f"extra: expected an object, got {type(self.extra).__name__}")
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict (with ``format`` and the SI units the wrenches are stored in)."""
@@ -161,11 +164,14 @@ class TWCMetadata:
             doc.pop(key, None)
         names = {f.name for f in fields(cls)}
         known = {k: v for k, v in doc.items() if k in names}
-        extra = dict(known.pop("extra", {}) or {})
+        extra = known.pop("extra", {}) or {}
+        if not isinstance(extra, dict):
+            raise ValueError(f"{what}: extra: expected an object, got {type(extra).__name__}")
+        extra = dict(extra)
         extra.update({k: v for k, v in doc.items() if k not in names})
         try:
             return cls(**known, extra=extra)
-        except (TypeError, ValueError) as error:
+        except (TypeError, ValueError, OverflowError) as error:
             raise ValueError(f"{what}: {error}") from None
 
     def copy(self, **changes: Any) -> TWCMetadata:
@@ -499,67 +505,29 @@ class TaskWrenchCluster:
 
     # ------------------------------------------------------------------ files
     def save(self, path: str | Path) -> Path:
-        """Write to ``.csv`` (plus the JSON sidecar) or ``.npz``, chosen by the suffix."""
-        p = Path(path)
-        suffix = p.suffix.lower()
-        if suffix == ".csv":
-            return self.to_csv(p)
-        if suffix == ".npz":
-            return self.to_npz(p)
-        raise ValueError(f"path: expected a .csv or .npz file name, got {p.name!r}")
+        """Write to ``.csv`` (plus the JSON sidecar) or ``.npz``, chosen by the suffix.
+
+        The write is atomic and the sidecar records the CSV's digest (see
+        :mod:`taskwrench.twc.files`). An existing file is replaced.
+        """
+        return files.save_twc(self, path)
 
     def to_csv(self, path: str | Path) -> Path:
         """Write ``path`` (CSV, SI units) and its sidecar ``path.json``; returns ``path``."""
-        p = Path(path)
-        columns = list(COMPONENTS)
-        data = [self._wrenches[:, j] for j in range(6)]
-        if self._timestamps is not None:
-            columns.insert(0, "t")
-            data.insert(0, self._timestamps)
-        if self._weights is not None:
-            columns.append("weight")
-            data.append(self._weights)
-        if self._labels is not None:
-            columns.append("label")
-            data.append(self._labels)
-        # repr of a Python float is the shortest string that reads back to the same double.
-        cells = [
-            [str(v) for v in d.tolist()]
-            if d.dtype.kind == "i"
-            else [repr(float(v)) for v in d.tolist()]
-            for d in data
-        ]
-        lines = [",".join(columns)]
-        lines.extend(",".join(row) for row in zip(*cells))
-        p.write_text("\n".join(lines) + "\n")
-        sidecar_path(p).write_text(json.dumps(self._metadata.to_dict(), indent=1) + "\n")
-        return p
+        if Path(path).suffix.lower() != ".csv":
+            raise ValueError(f"path: expected a .csv file name, got {Path(path).name!r}")
+        return files.save_twc(self, path)
 
     def to_npz(self, path: str | Path) -> Path:
         """Write ``path`` (NPZ; metadata inside as JSON); returns ``path``."""
-        p = Path(path)
-        arrays = {
-            "wrenches": self._wrenches,
-            "metadata": np.array(json.dumps(self._metadata.to_dict())),
-        }
-        for name in ("timestamps", "weights", "labels"):
-            value = getattr(self, name)
-            if value is not None:
-                arrays[name] = value
-        with p.open("wb") as handle:
-            np.savez(handle, **arrays)
-        return p
+        if Path(path).suffix.lower() != ".npz":
+            raise ValueError(f"path: expected a .npz file name, got {Path(path).name!r}")
+        return files.save_twc(self, path)
 
     @classmethod
     def load(cls, path: str | Path, **kwargs: Any) -> TaskWrenchCluster:
-        """Read a ``.csv`` or ``.npz`` cluster file (see :meth:`from_csv`, :meth:`from_npz`)."""
-        p = Path(path)
-        suffix = p.suffix.lower()
-        if suffix == ".npz":
-            return cls.from_npz(p, **kwargs)
-        if suffix in (".csv", ".txt"):
-            return cls.from_csv(p, **kwargs)
-        raise ValueError(f"path: expected a .csv or .npz task wrench cluster, got {p.name!r}")
+        """Read a ``.csv`` or ``.npz`` cluster file (see :func:`taskwrench.twc.files.load_twc`)."""
+        return files.load_twc(path, **kwargs)
 
     @classmethod
     def from_csv(
@@ -584,92 +552,14 @@ class TaskWrenchCluster:
         ------
         ValueError
             Missing file, empty file, missing column, non-numeric cell, NaN (with the line),
-            unknown units, a malformed sidecar.
+            unknown units, a malformed sidecar or one that does not match the data.
         """
-        p = Path(path)
-        cols = read_wrench_csv(
-            p,
-            required=COMPONENTS,
-            optional=("t", "weight", "label"),
-            what="task wrench cluster file",
-        )
-        doc: dict[str, Any] = {}
-        side = sidecar_path(p)
-        if side.is_file():
-            try:
-                doc = json.loads(side.read_text())
-            except json.JSONDecodeError as error:
-                raise ValueError(f"metadata sidecar: {side} is not valid JSON: {error}") from None
-            if not isinstance(doc, dict):
-                raise ValueError(f"metadata sidecar: {side}: expected a JSON object")
-        f_unit = force_unit or doc.get("force_unit", "N")
-        t_unit = torque_unit or doc.get("torque_unit", "N*m")
-        w = np.column_stack([cols[c] for c in COMPONENTS])
-        if (f_unit, t_unit) != ("N", "N*m"):
-            w = convert_units(w, f_unit, t_unit)
-        metadata = (
-            TWCMetadata.from_dict(doc, what=f"metadata sidecar {side}")
-            if doc
-            else TWCMetadata(source=str(p))
-        )
-        try:
-            return cls(
-                w,
-                timestamps=cols.get("t"),
-                weights=cols.get("weight"),
-                labels=cols.get("label"),
-                metadata=metadata,
-                **meta,
-            )
-        except ValueError as error:
-            raise ValueError(f"task wrench cluster file: {p}: {error}") from None
+        return files.load_csv(cls, path, force_unit, torque_unit, **meta)
 
     @classmethod
     def from_npz(cls, path: str | Path, **meta: Any) -> TaskWrenchCluster:
         """Read an NPZ cluster written by :meth:`to_npz`."""
-        p = Path(path)
-        if not p.is_file():
-            raise ValueError(f"task wrench cluster file: no such file: {p}")
-        if p.stat().st_size == 0:
-            raise ValueError(f"task wrench cluster file: {p} is empty")
-        try:
-            with np.load(p, allow_pickle=False) as npz:
-                arrays = {k: npz[k] for k in npz.files}
-        except (OSError, ValueError) as error:
-            raise ValueError(
-                f"task wrench cluster file: {p} is not a readable NPZ: {error}"
-            ) from None
-        if "wrenches" not in arrays:
-            raise ValueError(
-                f"task wrench cluster file: {p}: expected an array 'wrenches', "
-                f"got {', '.join(sorted(arrays)) or 'none'}"
-            )
-        metadata = TWCMetadata(source=str(p))
-        if "metadata" in arrays:
-            try:
-                metadata = TWCMetadata.from_dict(
-                    json.loads(str(arrays["metadata"])), what=f"metadata in {p}"
-                )
-            except json.JSONDecodeError as error:
-                raise ValueError(
-                    f"task wrench cluster file: {p}: metadata is not valid JSON: {error}"
-                ) from None
-        try:
-            return cls(
-                arrays["wrenches"],
-                timestamps=arrays.get("timestamps"),
-                weights=arrays.get("weights"),
-                labels=arrays.get("labels"),
-                metadata=metadata,
-                **meta,
-            )
-        except ValueError as error:
-            raise ValueError(f"task wrench cluster file: {p}: {error}") from None
-
-
-def load_twc(path: str | Path, **kwargs: Any) -> TaskWrenchCluster:
-    """Read a task wrench cluster from ``.csv`` or ``.npz`` (see :meth:`TaskWrenchCluster.load`)."""
-    return TaskWrenchCluster.load(path, **kwargs)
+        return files.load_npz(cls, path, **meta)
 
 
 def concatenate(

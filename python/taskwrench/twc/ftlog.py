@@ -18,14 +18,27 @@ Pipeline (:func:`ft_to_twc`)
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
-from taskwrench.io import WRENCH_COLUMNS, read_wrench_csv
+from taskwrench.twc._text import parse_float, read_csv_rows
 from taskwrench.twc.cluster import TaskWrenchCluster, TWCMetadata, as_wrench_array
+from taskwrench.twc.columns import (
+    ORIENTATION_SETS,
+    QUATERNION,
+    WRENCH,
+    ColumnMap,
+    angle_unit,
+    detect_columns,
+    parse_column_map,
+    time_unit,
+    wrench_units,
+)
 from taskwrench.twc.frames import (
     STANDARD_GRAVITY,
     as_rotation_matrices,
@@ -39,45 +52,248 @@ from taskwrench.twc.frames import (
 
 __all__ = ["QUATERNION_COLUMNS", "ft_to_twc", "read_ft_log"]
 
-QUATERNION_COLUMNS = ("qx", "qy", "qz", "qw")
+QUATERNION_COLUMNS = QUATERNION
+DEFAULT_POSE_TOLERANCE = 0.05  # s, when the pose stream has fewer than two rows to measure
 
 
-def read_ft_log(path: str | Path) -> dict[str, Any]:
-    """Read an F/T log CSV.
+def read_ft_log(
+    path: str | Path,
+    columns: str | Mapping[str, str] | None = None,
+    *,
+    rate: float | None = None,
+    pose: str = "auto",
+    pose_tolerance: float | None = None,
+    allow_unsorted: bool = False,
+) -> dict[str, Any]:
+    """Read an F/T log CSV as it comes from a logger.
 
     Parameters
     ----------
     path : path
-        Header with ``fx,fy,fz,tx,ty,tz`` (sensor units, sensor frame), optional ``t`` (s) and
-        optional object orientation ``qx,qy,qz,qw`` (object-to-world, scalar last).
+        CSV with a header. Columns are recognised by name in many spellings and may carry a
+        unit, ``Force X (N)``, ``torque_z [N*mm]`` (see :mod:`taskwrench.twc.columns`).
+        Rows may be wrench rows (all six wrench cells filled) or, interleaved with them, pose
+        rows (wrench cells empty, orientation cells filled).
+    columns : "fx=COL,...,t=COL" or dict, optional
+        Explicit roles for columns the names do not give (a header cell or a 1-based number).
+    rate : float, Hz, optional
+        Sample rate of a log without a time column: sample i is at i / rate seconds.
+    pose : "auto", "quaternion", "rpy" or "none"
+        Which orientation columns to use: quaternion (qx, qy, qz, qw, scalar last) or fixed-axis
+        roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll)). "auto" takes the one set present.
+    pose_tolerance : float, s, optional
+        A wrench row takes the orientation of the pose row nearest in time, if it is at most
+        this far (default: the median interval between pose rows).
+    allow_unsorted : bool
+        Sort rows by time instead of refusing a step back in time.
 
     Returns
     -------
     dict
-        ``wrenches`` (N, 6) as read (no unit conversion), ``timestamps`` (N,) or None,
-        ``orientations`` (N, 4) or None.
+        ``wrenches`` (N, 6) as read (no unit conversion), ``timestamps`` (N,) s or None,
+        ``orientations`` (N, 4) quaternions (x, y, z, w) or None, NaN rows where no pose row was
+        near enough; ``unmatched_lines`` (lines of those wrench rows); ``force_unit`` and
+        ``torque_unit`` (header or default, see ``unit_origin``); ``columns`` (a
+        :class:`~taskwrench.twc.columns.ColumnMap`); ``skipped`` (rows without wrench cells) and
+        ``pose_rows``; ``time_source``; ``lines`` (the file line of each wrench row).
 
     Raises
     ------
     ValueError
-        Missing file or column, empty file, a non-numeric cell or NaN (with the line number),
-        an incomplete quaternion.
+        Naming the file and the line or field: missing or undecodable file, no column for a
+        wrench component, a column mapped twice, an unknown unit, a row with some wrench cells
+        empty, a non-numeric cell, time that steps back, a time column and ``rate`` both, or
+        pose rows without a time column.
     """
-    cols = read_wrench_csv(
-        path, required=WRENCH_COLUMNS, optional=("t",) + QUATERNION_COLUMNS, what="F/T log"
-    )
-    present = [c for c in QUATERNION_COLUMNS if c in cols]
-    if present and len(present) != 4:
-        missing = [c for c in QUATERNION_COLUMNS if c not in cols]
-        raise ValueError(
-            f"F/T log: {path}: orientation columns incomplete: missing "
-            f"{', '.join(missing)} (expected all of qx,qy,qz,qw or none)"
-        )
-    return {
-        "wrenches": np.column_stack([cols[c] for c in WRENCH_COLUMNS]),
-        "timestamps": cols.get("t"),
-        "orientations": np.column_stack([cols[c] for c in QUATERNION_COLUMNS]) if present else None,
+    p = Path(path)
+    what = "F/T log"
+    rows = read_csv_rows(p, what)
+    if not rows:
+        raise ValueError(f"{what}: {p} has no header line")
+    header_line, header = rows[0]
+    where = f"{what}: {p} line {header_line}"
+    cmap = detect_columns(header, parse_column_map(columns), where)
+    if pose not in ("auto", "none", *ORIENTATION_SETS):
+        raise ValueError(f"pose: expected auto, quaternion, rpy or none, got {pose!r}")
+    present = {
+        name: [r for r in roles if r in cmap.index] for name, roles in ORIENTATION_SETS.items()
     }
+    for name, got in present.items():
+        if got and len(got) != len(ORIENTATION_SETS[name]) and pose in ("auto", name):
+            missing = [r for r in ORIENTATION_SETS[name] if r not in cmap.index]
+            raise ValueError(
+                f"{where}: orientation columns incomplete: {name} has {', '.join(got)} but no "
+                f"{', '.join(missing)}; map them with --columns or pass --pose none"
+            )
+    if pose == "auto":
+        full = [n for n, got in present.items() if len(got) == len(ORIENTATION_SETS[n])]
+        if len(full) > 1:
+            raise ValueError(
+                f"{where}: both quaternion and roll-pitch-yaw columns; choose one with --pose"
+            )
+        convention = full[0] if full else None
+    elif pose == "none":
+        convention = None
+    else:
+        convention = pose
+        if len(present[pose]) != len(ORIENTATION_SETS[pose]):
+            raise ValueError(
+                f"{where}: --pose {pose}: expected columns for "
+                f"{', '.join(ORIENTATION_SETS[pose])}, got none; map them with --columns"
+            )
+    orient_roles = ORIENTATION_SETS[convention] if convention else ()
+    has_time = "t" in cmap.index
+    if rate is not None:
+        rate = float(rate)
+        if not math.isfinite(rate) or rate <= 0:
+            raise ValueError(f"rate: expected a sample rate > 0 (Hz), got {rate}")
+        if has_time:
+            raise ValueError(
+                f"rate: {p} has a time column ({cmap.header[cmap.index['t']]!r}); drop --rate, "
+                "or map another column to t"
+            )
+    t_unit, t_factor = time_unit(cmap, where) if has_time else ("s", 1.0)
+    a_unit, a_factor = angle_unit(cmap, where)
+    force_unit, torque_unit, origin = wrench_units(cmap, None, None, where)
+
+    wrench_j = [cmap.index[c] for c in WRENCH]
+    orient_j = [cmap.index[c] for c in orient_roles]
+    t_j = cmap.index.get("t")
+    width = len(header)
+    w_rows, w_times, w_orient, w_lines = [], [], [], []
+    p_times, p_orient, p_lines = [], [], []
+    skipped = 0
+    for line, row in rows[1:]:
+        if len(row) > width:
+            raise ValueError(f"{what}: {p} line {line}: expected {width} cells, got {len(row)}")
+        row = row + [""] * (width - len(row))
+        at = f"{what}: {p} line {line}"
+        filled = [bool(row[j]) for j in wrench_j]
+        if not any(filled):
+            skipped += 1
+            if orient_j and any(row[j] for j in orient_j):
+                q = _orientation(row, orient_j, convention, a_factor, at, cmap)
+                if t_j is None:
+                    raise ValueError(
+                        f"{at}: a pose row, but the log has no time column to join it to the "
+                        "wrench rows by; map one with --columns t=COLUMN"
+                    )
+                p_times.append(_time(row[t_j], t_factor, at, cmap))
+                p_orient.append(q)
+                p_lines.append(line)
+            continue
+        if not all(filled):
+            empty = [WRENCH[k] for k, f in enumerate(filled) if not f]
+            raise ValueError(
+                f"{at}: wrench cells {', '.join(empty)} are empty while the others are filled; "
+                "expected all six or none"
+            )
+        w_rows.append([parse_float(row[j], f"{at}: column {cmap.header[j]!r}") for j in wrench_j])
+        if t_j is not None:
+            w_times.append(_time(row[t_j], t_factor, at, cmap))
+        w_orient.append(
+            _orientation(row, orient_j, convention, a_factor, at, cmap)
+            if orient_j and any(row[j] for j in orient_j)
+            else None
+        )
+        w_lines.append(line)
+    if not w_rows:
+        raise ValueError(
+            f"{what}: {p} has no wrench rows (all {len(rows) - 1} data rows have empty wrench cells)"
+        )
+    wrenches = np.asarray(w_rows, dtype=float)
+    lines = np.asarray(w_lines)
+    times = None
+    time_source = None
+    if t_j is not None:
+        times = np.asarray(w_times, dtype=float)
+        time_source = f"column {cmap.header[t_j]!r} ({t_unit})"
+        back = np.flatnonzero(np.diff(times) < 0)
+        if back.size:
+            if not allow_unsorted:
+                i = int(back[0]) + 1
+                raise ValueError(
+                    f"{what}: {p} line {lines[i]}: time {float(times[i])!r} s is before the "
+                    f"previous row's {float(times[i - 1])!r} s; expected non-decreasing time (pass "
+                    "--allow-unsorted to sort the rows)"
+                )
+            order = np.argsort(times, kind="stable")
+            times, wrenches, lines = times[order], wrenches[order], lines[order]
+            w_orient = [w_orient[i] for i in order]
+    elif rate is not None:
+        times = np.arange(len(wrenches), dtype=float) / rate
+        time_source = f"--rate {rate:g} Hz"
+    orientations = None
+    unmatched: list[int] = []
+    if orient_j:
+        orientations = np.full((len(wrenches), 4), np.nan)
+        own = [i for i, q in enumerate(w_orient) if q is not None]
+        for i in own:
+            orientations[i] = w_orient[i]
+        need = np.asarray([q is None for q in w_orient])
+        if need.any() and p_times:
+            pt = np.asarray(p_times)
+            po = np.asarray(p_orient)
+            order = np.argsort(pt, kind="stable")
+            pt, po = pt[order], po[order]
+            tol = pose_tolerance
+            if tol is None:
+                tol = float(np.median(np.diff(pt))) if pt.size > 1 else DEFAULT_POSE_TOLERANCE
+            elif not (math.isfinite(tol) and tol >= 0):
+                raise ValueError(f"pose_tolerance: expected a time >= 0 (s), got {tol}")
+            tq = times[need]
+            k = np.clip(np.searchsorted(pt, tq), 1, max(pt.size - 1, 1))
+            lo = np.clip(k - 1, 0, pt.size - 1)
+            hi = np.clip(k, 0, pt.size - 1)
+            pick = np.where(np.abs(pt[hi] - tq) < np.abs(tq - pt[lo]), hi, lo)
+            ok = np.abs(pt[pick] - tq) <= tol
+            rows_need = np.flatnonzero(need)
+            orientations[rows_need[ok]] = po[pick[ok]]
+        unmatched = [int(lines[i]) for i in np.flatnonzero(~np.isfinite(orientations[:, 0]))]
+    return {
+        "wrenches": wrenches,
+        "timestamps": times,
+        "orientations": orientations,
+        "unmatched_lines": unmatched,
+        "orientation_convention": convention,
+        "force_unit": force_unit,
+        "torque_unit": torque_unit,
+        "unit_origin": origin,
+        "columns": cmap,
+        "skipped": skipped,
+        "pose_rows": len(p_times),
+        "time_source": time_source,
+        "lines": lines,
+    }
+
+
+def _time(cell: str, factor: float, at: str, cmap: ColumnMap) -> float:
+    name = cmap.header[cmap.index["t"]]
+    if not cell:
+        raise ValueError(f"{at}: column {name!r}: expected a time, got an empty cell")
+    if factor != 1.0 and cell.lstrip("-").isdigit() and len(cell) < 30:
+        # Integer nanoseconds since the epoch do not fit a double exactly; divide as integers.
+        whole, rest = divmod(int(cell), round(1 / factor))
+        return whole + rest * factor
+    return parse_float(cell, f"{at}: column {name!r}") * factor
+
+
+def _orientation(
+    row: list[str], cols: list[int], convention: str | None, angle: float, at: str, cmap: ColumnMap
+) -> np.ndarray:
+    empty = [cmap.header[j] for j in cols if not row[j]]
+    if empty:
+        raise ValueError(
+            f"{at}: orientation cells {', '.join(repr(e) for e in empty)} are empty while "
+            "others are filled; expected all or none"
+        )
+    values = np.asarray([parse_float(row[j], f"{at}: column {cmap.header[j]!r}") for j in cols])
+    if convention == "rpy":
+        return Rotation.from_euler("xyz", values * angle).as_quat()
+    norm = float(np.linalg.norm(values))
+    if abs(norm - 1.0) > 1e-3:
+        raise ValueError(f"{at}: expected a unit quaternion (x, y, z, w), got norm {norm:.6g}")
+    return values / norm
 
 
 def ft_to_twc(
@@ -91,6 +307,7 @@ def ft_to_twc(
     sensor_sign: int = 1,
     reference_point: Sequence[float] | None = None,
     bias_window: Any = None,
+    bias_first: float | None = None,
     mass: float | None = None,
     com: Sequence[float] | None = None,
     orientations: Any = None,
@@ -121,6 +338,9 @@ def ft_to_twc(
     bias_window : slice, (t0, t1) or (N,) bool, optional
         Unloaded samples for the tare: a slice of sample indices, a time interval in seconds
         (needs ``timestamps``), or a mask.
+    bias_first : float, s, optional
+        Tare on the first ``bias_first`` seconds, [t0, t0 + S) from the first sample (needs
+        ``timestamps``): most logs start at rest. Exclusive with ``bias_window``.
     mass : float, kg, optional
         Mass carried by the sensor (the working part). With ``com`` and ``orientations`` it
         gives the weight model used by the tare and by ``gravity="removed"``.
@@ -165,6 +385,20 @@ def ft_to_twc(
         t = np.asarray(timestamps, dtype=float)
         if t.shape != (n,) or not np.all(np.isfinite(t)):
             raise ValueError(f"timestamps: expected ({n},) finite times (s), got shape {t.shape}")
+    if bias_first is not None:
+        if bias_window is not None:
+            raise ValueError("bias_first: give bias_window or bias_first, not both")
+        if t is None:
+            raise ValueError(
+                "bias_first: a tare over the first seconds needs timestamps (a time column, "
+                "or a sample rate)"
+            )
+        span = float(bias_first)
+        if not math.isfinite(span) or span <= 0:
+            raise ValueError(f"bias_first: expected a duration > 0 (s), got {bias_first!r}")
+        bias_window = (t - t[0]) < span
+        if not bias_window.any():
+            raise ValueError(f"bias_first: no sample in the first {span:g} s")
     have_model = mass is not None
     if have_model and (com is None or orientations is None):
         raise ValueError(
@@ -220,7 +454,9 @@ def ft_to_twc(
             "sensor_translation": p_os.tolist(),
             "sensor_sign": sensor_sign,
             "bias": bias.tolist(),
-            "bias_window": _describe_window(bias_window),
+            "bias_window": _describe_window(bias_window)
+            if bias_first is None
+            else {"first_seconds": float(bias_first), "samples": int(np.sum(bias_window))},
             "mass": mass,
             "com": None if com is None else list(map(float, com)),
             "gravity": gravity,

@@ -14,6 +14,7 @@ is given.
 
 from __future__ import annotations
 
+import io
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -23,6 +24,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from taskwrench import _core
+from taskwrench.twc._atomic import write_atomic
 from taskwrench.twc.analysis import qq, qq_two_sample
 from taskwrench.twc.cluster import COMPONENT_UNITS, COMPONENTS, TaskWrenchCluster, as_wrench_array
 
@@ -52,7 +54,10 @@ def _figure(panels: int, cols: int, size: float = 3.0) -> tuple[Figure, np.ndarr
 
 def _save(fig: Figure, path: str | Path | None, dpi: int) -> Figure:
     if path is not None:
-        fig.savefig(Path(path), dpi=dpi, format="png")
+        # Rendered in memory, then written atomically: a killed run leaves no half PNG.
+        buffer = io.BytesIO()
+        fig.savefig(buffer, dpi=dpi, format="png")
+        write_atomic(Path(path), buffer.getvalue())
     return fig
 
 

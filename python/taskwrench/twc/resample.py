@@ -1,8 +1,15 @@
-"""Kernel-density resampling of a task wrench cluster (paper sections 2.3.2 and 3.1).
+"""Resampling a task wrench cluster to L samples (paper sections 2.3.2 and 3.1).
 
 The paper builds "a non-parametric statistical distribution of the disturbance" from the TWC and
-draws a smaller set from it so that coverage is cheaper to evaluate. Here that is a Gaussian KDE
-on the 6-D wrenches:
+draws a smaller set from it so that coverage is cheaper to evaluate. What matters for planning
+is that the smaller set gives the same Q-k curves (eq. 9) as the full cluster. Two methods:
+
+* ``"stratified"`` (the default): the cluster is cut into L cells of (nearly) equal size by a
+  balanced k-d partition of its whitened 6-D wrenches, and one sample is drawn from each cell.
+  Every region of the cluster keeps its share, so the Q-k curves of any grasp follow the full
+  cluster's more closely than a plain random subsample's do, and no sample leaves the cluster
+  (a kernel can push samples past the friction cone, changing coverage);
+* ``"kde"``: a Gaussian KDE on the 6-D wrenches, for when new, smoothed samples are wanted:
 
 * each component is standardised (weighted mean and spread), so newtons and newton-metres weigh
   alike; then the standardised data are whitened by their covariance, keeping only the
@@ -10,10 +17,14 @@ on the 6-D wrenches:
   than 6 dimensions, and the kernel must not smear it off that subspace);
 * the kernel is N(0, h^2 I) in whitened coordinates, i.e. h^2 times the data covariance in
   physical units, which is what ``scipy.stats.gaussian_kde`` does for full-rank data;
-* h by Scott's rule, Silverman's rule, or leave-one-out likelihood cross-validation.
+* h by Scott's rule, Silverman's rule, or leave-one-out likelihood cross-validation, by name,
+  or a number.
 
 :func:`faithfulness` measures how well a resample stands in for the full cluster where it
-matters: the Q-k curves (eq. 9) of a few grasps, and the largest gap between them.
+matters: the Q-k curves (eq. 9) of a few grasps, and the largest gap between them;
+:func:`reference_grasps` gives a seeded set of grasps for it when no real ones are at hand, and
+:func:`subsample_noise` the gaps plain random subsamples of the same size show, the level a
+resample should not exceed.
 """
 
 from __future__ import annotations
@@ -29,9 +40,21 @@ from scipy.special import logsumexp
 from taskwrench import _core
 from taskwrench.twc.cluster import TaskWrenchCluster, as_wrench_array
 
-__all__ = ["BANDWIDTHS", "WrenchKDE", "density_weights", "faithfulness", "resample", "subsample"]
+__all__ = [
+    "BANDWIDTHS",
+    "METHODS",
+    "WrenchKDE",
+    "density_weights",
+    "faithfulness",
+    "reference_grasps",
+    "resample",
+    "stratified_subsample",
+    "subsample",
+    "subsample_noise",
+]
 
 BANDWIDTHS = ("scott", "silverman", "cv")
+METHODS = ("stratified", "kde", "subsample")
 _CHUNK = 512  # rows per block when evaluating kernel sums (bounds memory at ~_CHUNK * N)
 
 
@@ -265,10 +288,11 @@ def resample(
     cluster: Any,
     size: int,
     seed: int = 0,
-    bandwidth: str | float = "scott",
+    bandwidth: str | float | None = None,
+    method: str | None = None,
     **kde_options: Any,
 ) -> TaskWrenchCluster:
-    """A seeded KDE resample of ``size`` disturbances (paper 2.3.2).
+    """A seeded resample of ``size`` disturbances (paper 2.3.2) that keeps coverage.
 
     Parameters
     ----------
@@ -277,25 +301,41 @@ def resample(
         L, the number of samples wanted.
     seed : int
         Recorded in the result's ``metadata.seed``.
-    bandwidth, **kde_options
-        See :class:`WrenchKDE`.
+    bandwidth : "scott", "silverman", "cv" or float, optional
+        KDE kernel factor (see :class:`WrenchKDE`); giving one selects ``method="kde"``.
+    method : "stratified", "kde" or "subsample", optional
+        Default "stratified" (see :func:`stratified_subsample`), or "kde" when a bandwidth is
+        given. "subsample" is a plain random subsample.
+    **kde_options
+        See :class:`WrenchKDE` (KDE only).
 
     Returns
     -------
     TaskWrenchCluster
-        Unweighted (draws follow the weighted density), no timestamps; labels, when the source
-        has them, are those of the kernel each draw came from.
+        The method and its parameters are in ``metadata.history[-1]``.
 
     Notes
     -----
     Scott's and Silverman's rules (and the likelihood-optimal h, which lands close to them on
     the pencil model) over-smooth a skewed, cone-shaped cluster for *coverage*: on the bundled
     writing model, L = 500 draws with Scott's h move Q(k0) of a pinch by about 0.15, while
-    h = 0.1 or a plain :func:`subsample` stay within sampling noise. Check a resample with
-    :func:`faithfulness` before planning with it.
+    h = 0.1, a plain :func:`subsample` and the stratified default stay within sampling noise.
+    Check a resample with :func:`faithfulness` before planning with it.
     """
+    if method is None:
+        method = "kde" if bandwidth is not None else "stratified"
+    if method not in METHODS:
+        raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+    if method != "kde":
+        if bandwidth is not None or kde_options:
+            raise ValueError(
+                f"bandwidth: a kernel bandwidth applies to method 'kde', got method {method!r}"
+            )
+        if method == "subsample":
+            return subsample(cluster, size, seed=seed)
+        return stratified_subsample(cluster, size, seed=seed)
     twc = cluster if isinstance(cluster, TaskWrenchCluster) else TaskWrenchCluster(cluster)
-    kde = WrenchKDE(twc, bandwidth=bandwidth, **kde_options)
+    kde = WrenchKDE(twc, bandwidth="scott" if bandwidth is None else bandwidth, **kde_options)
     w, centres = kde.sample(size, seed)
     meta = twc.metadata
     meta.history.append(
@@ -317,6 +357,109 @@ def resample(
     )
     labels = None if twc.labels is None else twc.labels[centres]
     return TaskWrenchCluster(w, labels=labels, metadata=meta)
+
+
+def _whitened(w: np.ndarray, p: np.ndarray) -> np.ndarray:
+    # Standardise, then rotate onto the principal axes and scale each to unit spread, so that a
+    # cut along any axis splits by the data's own shape, whatever the units.
+    mean = p @ w
+    z = w - mean
+    scale = np.sqrt(p @ z**2)
+    scale[scale <= 1e-12 * np.maximum(np.abs(w).max(axis=0), 1e-300)] = np.inf
+    z = z / scale
+    evals, evecs = np.linalg.eigh(np.atleast_2d(np.cov(z.T, aweights=p, bias=True)))
+    keep = evals > 1e-10 * max(float(evals.max()), 0.0)
+    if not keep.any():
+        return np.zeros((w.shape[0], 1))
+    return (z @ evecs[:, keep]) / np.sqrt(evals[keep])
+
+
+def _strata(y: np.ndarray, cells: int) -> list[np.ndarray]:
+    # A balanced k-d partition: split the widest axis at the count quantile that gives each
+    # half its share of cells, until every cell is one stratum. Cells hold floor or ceil of
+    # N / L samples.
+    out: list[np.ndarray] = []
+    stack = [(np.arange(y.shape[0]), cells)]
+    while stack:
+        idx, m = stack.pop()
+        if m == 1:
+            out.append(idx)
+            continue
+        sub = y[idx]
+        axis = int(np.argmax(sub.max(axis=0) - sub.min(axis=0)))
+        order = idx[np.argsort(sub[:, axis], kind="stable")]
+        m1 = m // 2
+        cut = (len(idx) * m1) // m
+        stack.append((order[cut:], m - m1))
+        stack.append((order[:cut], m1))
+    return out
+
+
+def stratified_subsample(cluster: Any, size: int, seed: int = 0) -> TaskWrenchCluster:
+    """One sample from each of ``size`` equal cells of the cluster (the default resample).
+
+    Parameters
+    ----------
+    cluster : TaskWrenchCluster or (N, 6) float
+    size : int
+        L. Up to N, a subsample without repeats; beyond N, every sample L // N times plus a
+        stratified subsample of the rest.
+    seed : int
+        Chooses the sample within each cell; recorded in ``metadata.seed``.
+
+    Returns
+    -------
+    TaskWrenchCluster
+        Samples of the cluster itself (with their timestamps, in time order, and labels).
+        Weighted clusters: the sample of a cell is drawn in proportion to weight and carries
+        the cell's total weight, so weighted fractions (eq. 9) stay unbiased.
+
+    Notes
+    -----
+    The cells come from a balanced k-d partition of the whitened wrenches (splits along the
+    widest axis at count quantiles), so each holds floor or ceil of N / L samples of one
+    region. Drawing one per cell is stratified sampling: every region keeps its share, and the
+    Q-k curve of any grasp varies less between seeds than a plain random subsample's.
+    """
+    twc = cluster if isinstance(cluster, TaskWrenchCluster) else TaskWrenchCluster(cluster)
+    size = _count(size, "size")
+    n = len(twc)
+    rng = np.random.default_rng(seed)
+    weights = twc.weights
+    p = np.full(n, 1.0 / n) if weights is None else weights / weights.sum()
+    repeats, rest = divmod(size, n)
+    picks = [np.repeat(np.arange(n), repeats)] if repeats else []
+    new_weights = [np.repeat(weights, repeats)] if repeats and weights is not None else []
+    if rest:
+        y = _whitened(twc.wrenches, p)
+        chosen, cell_w = [], []
+        for cell in _strata(y, rest):
+            if weights is None:
+                chosen.append(cell[rng.integers(cell.size)])
+            else:
+                total = weights[cell].sum()
+                q = weights[cell] / total if total > 0 else np.full(cell.size, 1.0 / cell.size)
+                chosen.append(cell[rng.choice(cell.size, p=q)])
+                cell_w.append(total)
+        picks.append(np.asarray(chosen, dtype=np.int64))
+        if weights is not None:
+            new_weights.append(np.asarray(cell_w))
+    idx = np.concatenate(picks)
+    order = np.argsort(idx, kind="stable")
+    idx = idx[order]
+    out = twc.subset(idx)
+    meta = out.metadata
+    meta.history.append(
+        {"step": "stratified_subsample", "size": size, "seed": int(seed), "from_n": n}
+    )
+    result = out.with_metadata(
+        seed=int(seed),
+        history=meta.history,
+        source=f"stratified subsample of {meta.source or 'a cluster'}",
+    )
+    if weights is not None:
+        result = result._replace(weights=np.concatenate(new_weights)[order])
+    return result
 
 
 def subsample(cluster: Any, size: int, seed: int = 0) -> TaskWrenchCluster:
@@ -424,6 +567,92 @@ def faithfulness(
         "k": k,
         "curves": curves,
     }
+
+
+def reference_grasps(
+    cluster: Any,
+    count: int = 6,
+    contacts: int = 4,
+    friction: float = 0.5,
+    radius: float | None = None,
+    seed: int = 0,
+) -> list[_core.Contacts]:
+    """A seeded set of generic grasps to measure a resample's faithfulness on.
+
+    Each grasp has ``contacts`` contacts at random on a sphere about the cluster's reference
+    point, normals pointing to its centre. The gauge of a disturbance is a different nonlinear
+    functional for each grasp, so the largest Q-k gap over a few of them is a searching test of
+    whether a resample stands in for the cluster, without an object model at hand. Prefer the
+    real grasps (``faithfulness(full, sample, [your grasps])``) when there are some.
+
+    Parameters
+    ----------
+    cluster : TaskWrenchCluster or (N, 6) float
+    count, contacts : int
+        Grasps, and contacts per grasp (>= 2).
+    friction : float
+        Friction coefficient of every contact (> 0).
+    radius : float, m, optional
+        Sphere radius; default the cluster's lever arm sqrt(sum |tau|^2 / sum |f|^2),
+        clipped to [1 mm, 10 m] (0.05 m for a cluster without forces), so that the grasps'
+        torque capacity is commensurate with the task's.
+    seed : int
+
+    Returns
+    -------
+    list of Contacts
+    """
+    twc = cluster if isinstance(cluster, TaskWrenchCluster) else TaskWrenchCluster(cluster)
+    count = _count(count, "count")
+    contacts = _count(contacts, "contacts")
+    if contacts < 2:
+        raise ValueError(f"contacts: expected at least 2 contacts per grasp, got {contacts}")
+    mu = float(friction)
+    if not math.isfinite(mu) or mu <= 0:
+        raise ValueError(f"friction: expected a coefficient > 0, got {friction!r}")
+    if radius is None:
+        f2 = float(np.sum(twc.forces**2))
+        r = math.sqrt(float(np.sum(twc.torques**2)) / f2) if f2 > 0 else 0.05
+        r = min(max(r, 1e-3), 10.0)
+    else:
+        r = float(radius)
+        if not math.isfinite(r) or r <= 0:
+            raise ValueError(f"radius: expected a length > 0 (m), got {radius!r}")
+    rng = np.random.default_rng(seed)
+    c = twc.reference_point
+    out = []
+    for _ in range(count):
+        d = rng.normal(size=(contacts, 3))
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        out.append(_core.Contacts(c + r * d, -d, np.full(contacts, mu)))
+    return out
+
+
+def subsample_noise(
+    full: Any, size: int, grasps: Sequence[Any], repeats: int = 8, seed: int = 0
+) -> np.ndarray:
+    """Q-k gaps of ``repeats`` plain random subsamples of ``size``: the noise level to beat.
+
+    A resample whose gap (:func:`faithfulness`) exceeds the largest of these moves coverage
+    more than drawing the same number of samples at random would.
+
+    Returns
+    -------
+    (repeats,) float
+        Max gap over ``grasps`` of each subsample (seeds derived from ``seed``).
+    """
+    twc = full if isinstance(full, TaskWrenchCluster) else TaskWrenchCluster(full)
+    repeats = _count(repeats, "repeats")
+    size = _count(size, "size")
+    if size >= len(twc):
+        raise ValueError(
+            f"size: a subsample of {size} from {len(twc)} samples would be the cluster itself"
+        )
+    seeds = np.random.SeedSequence([int(seed), 0x5AB5]).generate_state(repeats)
+    gws = [_as_gws(g, twc.reference_point, i) for i, g in enumerate(grasps)]
+    return np.asarray(
+        [faithfulness(twc, subsample(twc, size, seed=int(s)), gws)["max_gap"] for s in seeds]
+    )
 
 
 def _ecdf_gap(

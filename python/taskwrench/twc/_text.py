@@ -1,0 +1,154 @@
+"""Defensive readers for the text files a task wrench cluster comes in: CSV tables and JSON.
+
+Untrusted files must end in a ValueError that names the file and the line, never in a
+``_csv.Error``, a ``UnicodeDecodeError`` without a position, a ``RecursionError`` or an
+``OverflowError``. Sizes are bounded so that no file exhausts memory.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+__all__ = ["MAX_FILE_BYTES", "MAX_JSON_DEPTH", "load_json", "read_csv_rows", "read_text"]
+
+MAX_FILE_BYTES = 2**30  # a TWC or F/T log larger than 1 GiB is refused rather than read
+MAX_SIDECAR_BYTES = 16 * 2**20
+MAX_JSON_DEPTH = 64  # sidecars are a few levels deep; this leaves room and bounds recursion
+MAX_CELL_CHARS = 1000  # a number never needs more; a longer cell is refused with its line
+_MAX_INT_DIGITS = 30
+_LONG_INT = re.compile(r"(?<![\w.\"])-?\d{" + str(_MAX_INT_DIGITS + 1) + r",}(?![\w.])")
+
+
+def _line_of(data: bytes | str, offset: int) -> int:
+    return data.count(b"\n" if isinstance(data, bytes) else "\n", 0, offset) + 1
+
+
+def read_text(path: str | Path, what: str, max_bytes: int = MAX_FILE_BYTES) -> str:
+    """The UTF-8 text of ``path`` (a BOM is dropped), or a ValueError naming file and line."""
+    p = Path(path)
+    if not p.is_file():
+        raise ValueError(f"{what}: no such file: {p}")
+    size = p.stat().st_size
+    if size == 0:
+        raise ValueError(f"{what}: {p} is empty")
+    if size > max_bytes:
+        raise ValueError(f"{what}: {p} is {size} bytes; expected at most {max_bytes}")
+    try:
+        data = p.read_bytes()
+    except OSError as error:
+        raise ValueError(f"{what}: cannot read {p}: {error.strerror or error}") from None
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        raise ValueError(
+            f"{what}: {p} line {_line_of(data, error.start)}: expected UTF-8 text, got the "
+            f"byte 0x{data[error.start]:02x} at offset {error.start}"
+        ) from None
+
+
+def read_csv_rows(path: str | Path, what: str) -> list[tuple[int, list[str]]]:
+    """Non-empty, non-comment (``#``) rows of a CSV file with their line numbers.
+
+    Cells are stripped. Raises ValueError naming the file and line for undecodable text, a
+    malformed quote, or a cell longer than ``MAX_CELL_CHARS``.
+    """
+    p = Path(path)
+    text = read_text(p, what)
+    rows: list[tuple[int, list[str]]] = []
+    reader = csv.reader(io.StringIO(text, newline=""), strict=True)
+    line = 0
+    try:
+        for row in reader:
+            line = reader.line_num
+            if not row or (len(row) == 1 and not row[0].strip()):
+                continue
+            if row[0].lstrip().startswith("#"):
+                continue
+            for j, cell in enumerate(row):
+                if len(cell) > MAX_CELL_CHARS:
+                    raise ValueError(
+                        f"{what}: {p} line {line}: cell {j + 1} has {len(cell)} characters; "
+                        f"expected at most {MAX_CELL_CHARS}"
+                    )
+            rows.append((line, [c.strip() for c in row]))
+    except csv.Error as error:
+        text = str(error)
+        if "field larger than field limit" in text:
+            text = f"a cell longer than {csv.field_size_limit()} characters"
+        raise ValueError(f"{what}: {p} line {reader.line_num or line + 1}: {text}") from None
+    return rows
+
+
+def parse_float(cell: str, where: str) -> float:
+    """A finite float from a CSV cell, or a ValueError naming ``where``."""
+    try:
+        value = float(cell)
+    except ValueError:
+        raise ValueError(f"{where}: expected a number, got {cell!r}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{where}: expected a finite number, got {cell!r}")
+    return value
+
+
+def _depth_check(text: str, p: Path, what: str) -> None:
+    # The C scanner recurses per nesting level; find a too-deep document before it does.
+    depth, in_string, escape = 0, False, False
+    for i, ch in enumerate(text):
+        if in_string:
+            if escape:
+                escape = False
+            elif ch == "\\":
+                escape = True
+            elif ch == '"':
+                in_string = False
+        elif ch == '"':
+            in_string = True
+        elif ch in "[{":
+            depth += 1
+            if depth > MAX_JSON_DEPTH:
+                raise ValueError(
+                    f"{what}: {p} line {_line_of(text, i)}: nested more than {MAX_JSON_DEPTH} "
+                    "levels deep"
+                )
+        elif ch in "]}":
+            depth -= 1
+
+
+def load_json(path: str | Path, what: str, text: str | None = None) -> Any:
+    """Parse a JSON file defensively (depth, integer size, NaN), naming file and line."""
+    p = Path(path)
+    if text is None:
+        text = read_text(p, what, max_bytes=MAX_SIDECAR_BYTES)
+    _depth_check(text, p, what)
+
+    def integer(digits: str) -> int:
+        count = len(digits.lstrip("-"))
+        if count > _MAX_INT_DIGITS:
+            match = _LONG_INT.search(text)
+            line = f"line {_line_of(text, match.start())}: " if match else ""
+            raise ValueError(
+                f"{line}an integer of {count} digits; expected at most {_MAX_INT_DIGITS}"
+            )
+        return int(digits)
+
+    def number(digits: str) -> float:
+        value = float(digits)
+        if not math.isfinite(value):
+            raise ValueError(f"expected a finite number, got {digits[:40]}")
+        return value
+
+    def constant(name: str) -> Any:
+        raise ValueError(f"expected a finite number, got {name}")
+
+    try:
+        return json.loads(text, parse_int=integer, parse_float=number, parse_constant=constant)
+    except json.JSONDecodeError as error:
+        raise ValueError(f"{what}: {p} line {error.lineno}: not valid JSON: {error.msg}") from None
+    except (ValueError, RecursionError) as error:
+        raise ValueError(f"{what}: {p}: {error}") from None

@@ -1,0 +1,290 @@
+"""Task wrench cluster files: CSV with a JSON sidecar, or NPZ.
+
+* CSV: header ``fx,fy,fz,tx,ty,tz`` and optional ``t`` (s), ``weight``, ``label``
+  (demonstration index); metadata in a JSON sidecar ``<file>.json`` (e.g. ``writing.csv.json``).
+* NPZ: the same arrays plus the metadata as a JSON string; no sidecar.
+
+Values are written with ``repr`` (shortest exact form), so a save/load round trip is bit-exact.
+Writes are atomic (a temporary file in the same folder, then a rename). The sidecar written with
+a CSV records the CSV's size and SHA-256 (``data``), and is renamed into place first; on load a
+sidecar whose ``data`` do not match the CSV is refused, so an interrupted write can never pass
+an old sidecar off as the new data's (or the reverse). Sidecars without ``data`` (hand-written
+ones) are read as they are.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import zipfile
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from taskwrench.twc._atomic import digest, write_atomic, write_pair_atomic
+from taskwrench.twc._text import load_json, parse_float, read_csv_rows, read_text
+from taskwrench.twc.frames import convert_units
+
+if TYPE_CHECKING:
+    from taskwrench.twc.cluster import TaskWrenchCluster
+
+__all__ = ["load_twc", "read_twc_csv", "read_twc_npz", "save_twc", "sidecar_path"]
+
+_COMPONENTS = ("fx", "fy", "fz", "tx", "ty", "tz")
+_OPTIONAL = ("t", "weight", "label")
+_WHAT = "task wrench cluster file"
+_MAX_NPZ_BYTES = 2**30
+
+
+def sidecar_path(path: str | Path) -> Path:
+    """The JSON metadata sidecar of a CSV cluster file: ``<path>.json``."""
+    p = Path(path)
+    return p.with_name(p.name + ".json")
+
+
+# ---------------------------------------------------------------------------------- writing
+def _csv_bytes(twc: TaskWrenchCluster) -> bytes:
+    columns = list(_COMPONENTS)
+    data = [twc.wrenches[:, j] for j in range(6)]
+    if twc.timestamps is not None:
+        columns.insert(0, "t")
+        data.insert(0, twc.timestamps)
+    if twc.weights is not None:
+        columns.append("weight")
+        data.append(twc.weights)
+    if twc.labels is not None:
+        columns.append("label")
+        data.append(twc.labels)
+    # repr of a Python float is the shortest string that reads back to the same double.
+    cells = [
+        [str(v) for v in d.tolist()]
+        if d.dtype.kind == "i"
+        else [repr(float(v)) for v in d.tolist()]
+        for d in data
+    ]
+    lines = [",".join(columns)]
+    lines.extend(",".join(row) for row in zip(*cells))
+    return ("\n".join(lines) + "\n").encode()
+
+
+def save_twc(twc: TaskWrenchCluster, path: str | Path) -> Path:
+    """Write ``twc`` to ``.csv`` (plus the sidecar) or ``.npz``, chosen by the suffix, atomically.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    p = Path(path)
+    suffix = p.suffix.lower()
+    doc = twc.metadata.to_dict()
+    if suffix == ".csv":
+        data = _csv_bytes(twc)
+        doc["data"] = {"file": p.name, **digest(data)}
+        side = (json.dumps(doc, indent=1) + "\n").encode()
+        write_pair_atomic(p, data, sidecar_path(p), side)
+        return p
+    if suffix == ".npz":
+        arrays = {"wrenches": twc.wrenches, "metadata": np.array(json.dumps(doc))}
+        for name in ("timestamps", "weights", "labels"):
+            value = getattr(twc, name)
+            if value is not None:
+                arrays[name] = value
+        buffer = io.BytesIO()
+        np.savez(buffer, **arrays)
+        return write_atomic(p, buffer.getvalue())
+    raise ValueError(f"path: expected a .csv or .npz file name, got {p.name!r}")
+
+
+# ---------------------------------------------------------------------------------- reading
+def read_twc_csv(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any], Path]:
+    """Columns and sidecar document of a CSV cluster file.
+
+    Returns
+    -------
+    columns : dict of str to (N,) float
+        The six components and whichever of ``t``, ``weight``, ``label`` are present.
+    sidecar : dict
+        The sidecar's JSON object (empty when there is none), without its ``data`` record.
+    side : Path
+        The sidecar's path.
+    """
+    p = Path(path)
+    read_text(p, _WHAT)  # existence, size and encoding, before the sidecar is trusted
+    side = sidecar_path(p)
+    doc: dict[str, Any] = {}
+    if side.is_file():
+        doc = load_json(side, "metadata sidecar")
+        if not isinstance(doc, dict):
+            raise ValueError(
+                f"metadata sidecar: {side}: expected a JSON object, got {type(doc).__name__}"
+            )
+        record = doc.pop("data", None)
+        if record is not None:
+            _check_digest(record, p, side)
+    rows = read_csv_rows(p, _WHAT)
+    if not rows:
+        raise ValueError(f"{_WHAT}: {p} has no header line")
+    header_line, header = rows[0]
+    names = [h.lower() for h in header]
+    missing = [c for c in _COMPONENTS if c not in names]
+    if missing:
+        raise ValueError(
+            f"{_WHAT}: {p} line {header_line}: missing column(s) {', '.join(missing)}; "
+            f"expected a header with {', '.join(_COMPONENTS)}, got {', '.join(names)}"
+        )
+    dup = sorted({n for n in names if n and names.count(n) > 1})
+    if dup:
+        raise ValueError(f"{_WHAT}: {p} line {header_line}: column(s) {', '.join(dup)} twice")
+    wanted = [c for c in (*_COMPONENTS, *_OPTIONAL) if c in names]
+    index = {c: names.index(c) for c in wanted}
+    data: dict[str, list[float]] = {c: [] for c in wanted}
+    for line, row in rows[1:]:
+        if len(row) != len(names):
+            raise ValueError(
+                f"{_WHAT}: {p} line {line}: expected {len(names)} cells, got {len(row)}"
+            )
+        for c in wanted:
+            data[c].append(parse_float(row[index[c]], f"{_WHAT}: {p} line {line}: column {c}"))
+    if len(rows) < 2:
+        raise ValueError(f"{_WHAT}: {p} has a header but no data rows")
+    return {c: np.asarray(v, dtype=float) for c, v in data.items()}, doc, side
+
+
+def _check_digest(record: Any, p: Path, side: Path) -> None:
+    if not isinstance(record, dict) or not isinstance(record.get("sha256"), str):
+        raise ValueError(
+            f"metadata sidecar: {side}: field data: expected {{'file', 'bytes', 'sha256'}}, "
+            f"got {record!r:.80}"
+        )
+    raw = p.read_bytes()
+    if record.get("bytes") != len(raw) or hashlib.sha256(raw).hexdigest() != record["sha256"]:
+        raise ValueError(
+            f"metadata sidecar: {side} describes {record.get('bytes')} bytes of data with "
+            f"another SHA-256 than {p} ({len(raw)} bytes): the pair was not written together "
+            "(an interrupted write, or one of them edited); rewrite both, or delete the "
+            "sidecar's 'data' field to accept the pair"
+        )
+
+
+def read_twc_npz(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any] | None]:
+    """Arrays of an NPZ cluster and its metadata document (None when it has none)."""
+    p = Path(path)
+    if not p.is_file():
+        raise ValueError(f"{_WHAT}: no such file: {p}")
+    size = p.stat().st_size
+    if size == 0:
+        raise ValueError(f"{_WHAT}: {p} is empty")
+    if size > _MAX_NPZ_BYTES:
+        raise ValueError(f"{_WHAT}: {p} is {size} bytes; expected at most {_MAX_NPZ_BYTES}")
+    try:
+        with p.open("rb") as handle, np.load(handle, allow_pickle=False) as npz:
+            for name in npz.files:
+                info = npz.zip.getinfo(name + ".npy")
+                if info.file_size > _MAX_NPZ_BYTES:
+                    raise ValueError(f"array {name} unpacks to {info.file_size} bytes")
+            arrays = {k: npz[k] for k in npz.files}
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as error:
+        raise ValueError(f"{_WHAT}: {p} is not a readable NPZ: {error}") from None
+    if "wrenches" not in arrays:
+        raise ValueError(
+            f"{_WHAT}: {p}: expected an array 'wrenches', got {', '.join(sorted(arrays)) or 'none'}"
+        )
+    doc = None
+    if "metadata" in arrays:
+        meta = arrays.pop("metadata")
+        if meta.dtype.kind != "U" or meta.ndim != 0:
+            raise ValueError(f"{_WHAT}: {p}: metadata: expected a JSON string, got {meta.dtype}")
+        doc = load_json(p, f"metadata in {_WHAT}", text=str(meta))
+        if not isinstance(doc, dict):
+            raise ValueError(f"{_WHAT}: {p}: metadata: expected a JSON object")
+        doc.pop("data", None)
+    for name, arr in arrays.items():
+        if arr.dtype.kind not in "iuf":
+            raise ValueError(f"{_WHAT}: {p}: array {name}: expected numbers, got dtype {arr.dtype}")
+    return arrays, doc
+
+
+def load_csv(
+    cls: type, path: str | Path, force_unit: str | None, torque_unit: str | None, **meta: Any
+):
+    """A cluster from a CSV file and its sidecar (see :meth:`TaskWrenchCluster.from_csv`)."""
+    from taskwrench.twc.cluster import TWCMetadata
+
+    p = Path(path)
+    cols, doc, side = read_twc_csv(p)
+    f_unit = force_unit or doc.get("force_unit", "N")
+    t_unit = torque_unit or doc.get("torque_unit", "N*m")
+    w = np.column_stack([cols[c] for c in _COMPONENTS])
+    if (f_unit, t_unit) != ("N", "N*m"):
+        w = convert_units(w, f_unit, t_unit)
+    metadata = (
+        TWCMetadata.from_dict(doc, what=f"metadata sidecar {side}")
+        if doc
+        else TWCMetadata(source=str(p))
+    )
+    try:
+        return cls(
+            w,
+            timestamps=cols.get("t"),
+            weights=cols.get("weight"),
+            labels=cols.get("label"),
+            metadata=metadata,
+            **meta,
+        )
+    except ValueError as error:
+        raise ValueError(f"{_WHAT}: {p}: {error}") from None
+
+
+def load_npz(cls: type, path: str | Path, **meta: Any):
+    """A cluster from an NPZ file (see :meth:`TaskWrenchCluster.from_npz`)."""
+    from taskwrench.twc.cluster import TWCMetadata
+
+    p = Path(path)
+    arrays, doc = read_twc_npz(p)
+    metadata = (
+        TWCMetadata.from_dict(doc, what=f"metadata in {p}")
+        if doc is not None
+        else TWCMetadata(source=str(p))
+    )
+    try:
+        return cls(
+            arrays["wrenches"],
+            timestamps=arrays.get("timestamps"),
+            weights=arrays.get("weights"),
+            labels=arrays.get("labels"),
+            metadata=metadata,
+            **meta,
+        )
+    except ValueError as error:
+        raise ValueError(f"{_WHAT}: {p}: {error}") from None
+
+
+def load_twc(path: str | Path, **kwargs: Any) -> TaskWrenchCluster:
+    """Read a task wrench cluster from ``.csv`` (or ``.txt``) with its sidecar, or ``.npz``.
+
+    Parameters
+    ----------
+    path : path
+    **kwargs
+        ``force_unit``, ``torque_unit`` (CSV only: units of the file's values, default the
+        sidecar's, else N and N*m) and metadata fields that override the file's.
+
+    Raises
+    ------
+    ValueError
+        Naming the file and the line or field: missing or empty file, missing column, a
+        non-numeric or non-finite cell, undecodable text, a sidecar that is not a JSON object
+        or does not match its data, unknown units.
+    """
+    from taskwrench.twc.cluster import TaskWrenchCluster
+
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if suffix == ".npz":
+        return TaskWrenchCluster.from_npz(p, **kwargs)
+    if suffix in (".csv", ".txt"):
+        return TaskWrenchCluster.from_csv(p, **kwargs)
+    raise ValueError(f"path: expected a .csv or .npz task wrench cluster, got {p.name!r}")
