@@ -12,6 +12,10 @@ the full cluster and of the resample, eq. 9, over the seeded reference grasps of
 
 each averaged over ``--seeds`` seeds, and the ratio default / plain. The target is a ratio of
 at most 1.5 on every task; the table prints it and the worst single-seed ratio too.
+
+Then, on the pencil model, the case that showed the problem: Q(k0) (eq. 9, k0 by eq. 10 with
+f_max = 20 N) of a three-finger pinch 7 cm below the COM (``examples.pencil_pinch``) on the full
+cluster and on resamples of L, with the Q-k gap.
 """
 
 from __future__ import annotations
@@ -65,6 +69,30 @@ def main() -> None:
         )
     print("-" * len(header))
     print(f"largest mean ratio {max(ratios):.2f} (target <= 1.5)")
+    pencil_case(args.n, args.seeds)
+
+
+def pencil_case(size: int, seeds: int) -> None:
+    from taskwrench import GraspWrenchSpace
+    from taskwrench.examples import pencil_pinch
+
+    cluster = twc.load_twc(TASKS / "pencil_writing_model.csv")
+    k0 = cluster.select_k(20.0)
+    pinch = GraspWrenchSpace(pencil_pinch(-0.07), center=cluster.reference_point)
+    full = pinch.coverage(cluster.disturbances, k0)
+    print(f"\npencil model, pinch at z = -0.07 m, k0 = {k0:.4g} N: Q(k0) full {full:.3f}")
+    print(f"{'method':<22}{'Q(k0) mean':>12}{'gap mean':>10}{'gap max':>9}")
+    for name, draw in (
+        ("default (stratified)", lambda s: twc.resample(cluster, size, seed=s)),
+        ("plain subsample", lambda s: twc.subsample(cluster, size, seed=s)),
+        ("KDE scott", lambda s: twc.resample(cluster, size, seed=s, bandwidth="scott")),
+    ):
+        q, g = [], []
+        for seed in range(seeds):
+            sample = draw(seed)
+            q.append(pinch.coverage(sample.disturbances, k0))
+            g.append(twc.faithfulness(cluster, sample, [pinch])["max_gap"])
+        print(f"{name:<22}{np.mean(q):>12.3f}{np.mean(g):>10.4f}{np.max(g):>9.4f}")
 
 
 if __name__ == "__main__":

@@ -51,10 +51,17 @@ def test_qq_writes_figures_and_tables(cluster_file, tmp_path, capsys):
     assert [r["component"] for r in rows] == ["fx", "fy", "fz", "tx", "ty", "tz"]
     other = tmp_path / "other.npz"
     TaskWrenchCluster(pencil_writing_disturbances(200, seed=2)).save(other)
-    assert main(["twc", "qq", str(cluster_file), "--against", str(other), "--out", str(out)]) == 0
+    argv = ["twc", "qq", str(cluster_file), "--against", str(other), "--out", str(out)]
+    assert main(argv) == 2  # the projections figure is there already
+    assert main([*argv, "--force"]) == 0
     rows = json.loads((out / "writing_stats_vs_other.json").read_text())
     assert rows[-1]["component"] == "6-D" and rows[-1]["energy"] > 0
     assert _digest(cluster_file) == before
+    capsys.readouterr()
+    again = ["twc", "qq", str(cluster_file), "--against", "uniform", "--out", str(out)]
+    assert main(again) == 2
+    assert "writing_qq_uniform.png exists; pass --force" in capsys.readouterr().err
+    assert main([*again, "--force"]) == 0
     capsys.readouterr()
 
 

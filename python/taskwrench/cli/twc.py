@@ -70,6 +70,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     q.add_argument("--out", required=True, help="output folder for PNGs and the tables")
     q.add_argument("--seed", type=int, default=0, help="seed of the energy-distance subsample")
+    q.add_argument("--force", action="store_true", help="replace existing figures and tables")
     q.set_defaults(run=run_qq)
 
     r = twc_sub.add_parser(
@@ -308,10 +309,20 @@ def run_qq(args: argparse.Namespace) -> int:
     else:
         against = load_twc(args.against)
         tag = "vs_" + Path(args.against).stem
+    stem = Path(args.file).stem
+    names = [f"{stem}_qq_{tag}.png", f"{stem}_projections.png"]
+    names += [f"{stem}_stats_{tag}.csv", f"{stem}_stats_{tag}.json"]
+    inputs = [Path(args.file), sidecar_path(args.file)]
+    if not isinstance(against, str):
+        inputs += [Path(args.against), sidecar_path(args.against)]
+    if out.is_dir():
+        # Checked before any work: every file this run writes, against the inputs and --force.
+        check_output(
+            out / names[0], inputs, force=args.force, companions=[out / n for n in names[1:]]
+        )
     out.mkdir(parents=True, exist_ok=True)
     kwargs = {"seed": args.seed} if not isinstance(against, str) else {}
     rows = distribution_table(twc, against, as_frame=False, **kwargs)
-    stem = Path(args.file).stem
     plot_qq(
         twc,
         against,

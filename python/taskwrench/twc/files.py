@@ -17,6 +17,7 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import math
 import zipfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -169,6 +170,28 @@ def _check_digest(record: Any, p: Path, side: Path) -> None:
         )
 
 
+def _check_member(archive: zipfile.ZipFile, name: str) -> None:
+    # numpy allocates the array its header declares before reading the data, so a damaged
+    # header could ask for terabytes: check it against the bytes the member really holds.
+    info = archive.getinfo(name + ".npy")
+    if info.file_size > _MAX_NPZ_BYTES:
+        raise ValueError(f"array {name} unpacks to {info.file_size} bytes")
+    with archive.open(info) as member:
+        version = np.lib.format.read_magic(member)
+        if version == (1, 0):
+            shape, _, dtype = np.lib.format.read_array_header_1_0(member)
+        elif version == (2, 0):
+            shape, _, dtype = np.lib.format.read_array_header_2_0(member)
+        else:
+            raise ValueError(f"array {name}: npy format {version} is not supported")
+    need = math.prod(shape) * dtype.itemsize
+    if need > info.file_size:
+        raise ValueError(
+            f"array {name} declares shape {shape} of {dtype} ({need} bytes) but holds "
+            f"{info.file_size} bytes"
+        )
+
+
 def read_twc_npz(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any] | None]:
     """Arrays of an NPZ cluster and its metadata document (None when it has none)."""
     p = Path(path)
@@ -182,9 +205,7 @@ def read_twc_npz(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any
     try:
         with p.open("rb") as handle, np.load(handle, allow_pickle=False) as npz:
             for name in npz.files:
-                info = npz.zip.getinfo(name + ".npy")
-                if info.file_size > _MAX_NPZ_BYTES:
-                    raise ValueError(f"array {name} unpacks to {info.file_size} bytes")
+                _check_member(npz.zip, name)
             arrays = {k: npz[k] for k in npz.files}
     except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as error:
         raise ValueError(f"{_WHAT}: {p} is not a readable NPZ: {error}") from None
