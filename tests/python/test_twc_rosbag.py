@@ -128,7 +128,7 @@ def test_convert_with_static_frames_in_one_command(tmp_path, capsys, ros, storag
     R = Rotation.from_quat(SENSOR_Q).as_matrix()
     np.testing.assert_allclose(twc.wrenches, transform_wrenches(w, R, SENSOR_P), atol=1e-12)
     meta = twc.metadata
-    assert meta.frame == "tool"
+    assert meta.frame == "object"  # the named TF frame is the cluster's object frame
     assert meta.extra["ros"] == {
         "topic": "/ft/wrench",
         "msgtype": STAMPED,

@@ -486,8 +486,8 @@ def run_convert(args: argparse.Namespace) -> int:
                     "--frames: the sensor pose comes from /tf_static; drop --sensor-rotation, "
                     "--sensor-quat and --sensor-translation"
                 )
+            # The named TF frame is the object frame of the cluster; planning expects "object".
             rotation, translation = log["sensor_rotation"], log["sensor_translation"]
-            meta["frame"] = args.frames
         force_unit = args.force_unit or "N"
         torque_unit = args.torque_unit or "N*m"
         meta["extra"] = {

@@ -147,4 +147,6 @@ def check_output(
                 )
     if not p.parent.is_dir():
         raise ValueError(f"{option}: the folder {p.parent} does not exist")
+    if not os.access(p.parent, os.W_OK | os.X_OK):
+        raise ValueError(f"{option}: cannot write in the folder {p.parent}")
     return p
