@@ -92,6 +92,46 @@ def test_an_interrupted_pair_write_is_refused_on_load(tmp_path, cluster, monkeyp
         load_twc(path)
 
 
+@pytest.mark.parametrize("fresh", [True, False], ids=["new file", "replacing"])
+@pytest.mark.parametrize("die_at", [1, 2], ids=["first rename", "second rename"])
+def test_a_write_killed_at_any_rename_never_leaves_data_without_its_sidecar(
+    tmp_path, cluster, monkeypatch, fresh, die_at
+):
+    path = tmp_path / "c.csv"
+    if not fresh:
+        cluster.save(path)
+    old = None if fresh else (path.read_bytes(), sidecar_path(path).read_bytes())
+    real_replace = os.replace
+    calls = []
+
+    def replace(src, dst):
+        calls.append(dst)
+        if len(calls) == die_at:
+            raise KeyboardInterrupt
+        real_replace(src, dst)
+
+    monkeypatch.setattr(os, "replace", replace)
+    with pytest.raises(KeyboardInterrupt):
+        cluster.subset(slice(0, 10)).save(path)
+    monkeypatch.setattr(os, "replace", real_replace)
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
+    if die_at == 1:
+        # Nothing was renamed: the folder is as it was.
+        if fresh:
+            assert list(tmp_path.iterdir()) == []
+        else:
+            assert (path.read_bytes(), sidecar_path(path).read_bytes()) == old
+            assert len(load_twc(path)) == 200
+    elif fresh:
+        # Only the new sidecar: there is no data file to be mistaken for a complete one.
+        assert not path.exists() and sidecar_path(path).exists()
+        with pytest.raises(ValueError, match="no such file"):
+            load_twc(path)
+    else:
+        with pytest.raises(ValueError, match="not written together"):
+            load_twc(path)
+
+
 def test_hand_edited_data_is_caught_and_hand_written_sidecars_still_load(tmp_path, cluster):
     path = tmp_path / "c.csv"
     cluster.save(path)

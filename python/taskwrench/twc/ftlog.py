@@ -5,6 +5,13 @@ the load the working part puts on it, which is exactly the disturbance of eq. 7 
 contact wrench plus weight plus inertia (``sensor_sign=+1``). A sensor that reports the
 opposite (the wrench it applies to the tool) takes ``sensor_sign=-1``.
 
+Reading (:func:`read_ft_log`)
+----------------------------
+Logs come as loggers write them: columns are found by name in many spellings, with units in
+the headers (:mod:`taskwrench.twc.columns`), or mapped explicitly; rows whose wrench cells are
+all empty are skipped (pose rows among them give the orientations, joined to the wrench rows by
+the nearest time); a log without a time column takes a sample rate.
+
 Pipeline (:func:`ft_to_twc`)
 ---------------------------
 1. units to SI;
