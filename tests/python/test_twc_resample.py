@@ -237,18 +237,27 @@ def test_stratification_beats_a_plain_subsample_on_the_pencil(pencil):
     assert kde["max_gap"] > noise.max()
 
 
-def test_reference_grasps_are_seeded_spheres_about_the_reference_point(pencil):
+def test_reference_grasps_are_seeded_closed_grasps_on_a_sphere(pencil):
     a = reference_grasps(pencil, seed=4)
     b = reference_grasps(pencil, seed=4)
-    assert len(a) == 6 and all(len(np.asarray(g.points)) == 4 for g in a)
+    assert len(a) == 6 and all(len(np.asarray(g.contacts.points)) == 4 for g in a)
+    assert all(g.force_closure for g in a)
     for ga, gb in zip(a, b):
-        np.testing.assert_array_equal(np.asarray(ga.points), np.asarray(gb.points))
+        np.testing.assert_array_equal(
+            np.asarray(ga.contacts.points), np.asarray(gb.contacts.points)
+        )
     f2 = np.sum(pencil.forces**2)
     r = np.sqrt(np.sum(pencil.torques**2) / f2)
     for g in a:
-        d = np.asarray(g.points) - pencil.reference_point
+        np.testing.assert_array_equal(np.asarray(g.center), pencil.reference_point)
+        d = np.asarray(g.contacts.points) - pencil.reference_point
         np.testing.assert_allclose(np.linalg.norm(d, axis=1), r, rtol=1e-12)
-        np.testing.assert_allclose(np.asarray(g.normals), -d / r, atol=1e-12)
+        np.testing.assert_allclose(np.asarray(g.contacts.normals), -d / r, atol=1e-12)
+        # Force closure: every disturbance is covered at some finite k.
+        assert np.all(np.isfinite(g.gauge(pencil.disturbances)))
+    # Two contacts never close (rank < 6): the grasps are returned all the same.
+    two = reference_grasps(pencil, count=2, contacts=2, seed=1)
+    assert len(two) == 2 and not any(g.force_closure for g in two)
 
 
 BUNDLED = sorted(p.name for p in asset_path("tasks").glob("*.csv"))

@@ -576,11 +576,12 @@ def reference_grasps(
     friction: float = 0.5,
     radius: float | None = None,
     seed: int = 0,
-) -> list[_core.Contacts]:
+) -> list[_core.GraspWrenchSpace]:
     """A seeded set of generic grasps to measure a resample's faithfulness on.
 
     Each grasp has ``contacts`` contacts at random on a sphere about the cluster's reference
-    point, normals pointing to its centre. The gauge of a disturbance is a different nonlinear
+    point, normals pointing to its centre; candidates without force closure are passed over
+    (up to 50 draws per grasp). The gauge of a disturbance is a different nonlinear
     functional for each grasp, so the largest Q-k gap over a few of them is a searching test of
     whether a resample stands in for the cluster, without an object model at hand. Prefer the
     real grasps (``faithfulness(full, sample, [your grasps])``) when there are some.
@@ -600,7 +601,8 @@ def reference_grasps(
 
     Returns
     -------
-    list of Contacts
+    list of GraspWrenchSpace
+        About the cluster's reference point.
     """
     twc = cluster if isinstance(cluster, TaskWrenchCluster) else TaskWrenchCluster(cluster)
     count = _count(count, "count")
@@ -620,12 +622,18 @@ def reference_grasps(
             raise ValueError(f"radius: expected a length > 0 (m), got {radius!r}")
     rng = np.random.default_rng(seed)
     c = twc.reference_point
-    out = []
-    for _ in range(count):
+    closed: list[_core.GraspWrenchSpace] = []
+    open_: list[_core.GraspWrenchSpace] = []
+    # A grasp without force closure leaves most disturbances uncovered at every k, and its Q-k
+    # curve says little; keep drawing until enough grasps close (bounded, then take the rest).
+    for _ in range(50 * count):
         d = rng.normal(size=(contacts, 3))
         d /= np.linalg.norm(d, axis=1, keepdims=True)
-        out.append(_core.Contacts(c + r * d, -d, np.full(contacts, mu)))
-    return out
+        gws = _core.GraspWrenchSpace(_core.Contacts(c + r * d, -d, np.full(contacts, mu)), center=c)
+        (closed if gws.force_closure else open_).append(gws)
+        if len(closed) == count:
+            break
+    return (closed + open_)[:count]
 
 
 def subsample_noise(
