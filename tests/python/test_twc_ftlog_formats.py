@@ -162,6 +162,9 @@ def test_fork_log_with_interleaved_pose_rows_converts_in_one_command(tmp_path, c
     assert ("quaternion" if quaternion else "rpy") + f", {n} of {n} wrench rows" in text
     twc = load_twc(out)
     assert len(twc) == n and twc.metadata.gravity == "removed"
+    record = twc.metadata.extra["log"]
+    assert record["columns"]["fx"] == "Force X (N)" and record["pose_rows"] == n // 2
+    assert record["time"] == "column 'Time (sec)' (s)"
     # The weight model at the joined poses removes the weight exactly; the tare removes the bias.
     np.testing.assert_allclose(twc.wrenches, 0.0, atol=1e-9)
     assert twc.timestamps[0] == 1_700_000_000.0

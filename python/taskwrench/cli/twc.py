@@ -516,6 +516,17 @@ def run_convert(args: argparse.Namespace) -> int:
         force_unit = args.force_unit or log["force_unit"]
         torque_unit = args.torque_unit or log["torque_unit"]
         orientations = log["orientations"]
+        cmap = log["columns"]
+        meta["extra"] = {
+            "log": {
+                "columns": {role: cmap.header[j] for role, j in cmap.index.items()},
+                "ignored": list(cmap.ignored),
+                "skipped_rows": log["skipped"],
+                "pose_rows": log["pose_rows"],
+                "time": log["time_source"],
+                "orientation": log["orientation_convention"],
+            }
+        }
         if args.mass is not None:
             if orientations is None:
                 raise ValueError(
