@@ -36,6 +36,7 @@ SPELLINGS = [
     [f"field.wrench.{k}.{a}" for k in ("force", "torque") for a in "xyz"],
     ["FX", "FY", "FZ", "MX", "MY", "MZ"],
     ["F_x", "F_y", "F_z", "M_x", "M_y", "M_z"],
+    ["Fx_N", "Fy_N", "Fz_N", "Tx_Nm", "Ty_Nm", "Tz_Nm"],
     ["Force X", "Force Y", "Force Z", "Moment X", "Moment Y", "Moment Z"],
 ]
 
@@ -236,6 +237,15 @@ def test_rostopic_csv_uses_header_stamps_in_nanoseconds(tmp_path):
     assert log["columns"].header[log["columns"].index["t"]] == "field.header.stamp"
     np.testing.assert_array_equal(log["wrenches"], w)
     expected = [s // 10**9 + (s % 10**9) * 1e-9 for s in stamps]
+    np.testing.assert_array_equal(log["timestamps"], expected)
+    # The same stamps under a plain name with the unit as its last word.
+    path.write_text(
+        header.replace("field.header.stamp", "time_ns").replace("%time", "rx")
+        + "\n"
+        + "\n".join(rows)
+        + "\n"
+    )
+    log = read_ft_log(path)
     np.testing.assert_array_equal(log["timestamps"], expected)
 
 

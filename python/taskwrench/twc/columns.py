@@ -1,10 +1,10 @@
 """Which column of an F/T log is which: header spellings, units in headers, explicit maps.
 
-A header cell is split into a name and an optional unit in parentheses or brackets
-(``Force X (N)``, ``torque_z [N*m]``). The name is lower-cased and split into words at every
-non-alphanumeric character, so ``fx``, ``Force X``, ``force_x``, ``force.x``,
-``wrench.force.x``, ``/ft/wrench/force/x`` and ``field.wrench.force.x`` (rostopic CSV) all end
-in the words ``force x`` or ``fx`` and become the role ``fx``.
+A header cell is split into a name and an optional unit in parentheses or brackets, or as a
+last word (``Force X (N)``, ``torque_z [N*m]``, ``Fx_N``). The name is lower-cased and split
+into words at every non-alphanumeric character, so ``fx``, ``Force X``, ``force_x``,
+``force.x``, ``wrench.force.x``, ``/ft/wrench/force/x`` and ``field.wrench.force.x`` (rostopic
+CSV) all end in the words ``force x`` or ``fx`` and become the role ``fx``.
 
 Roles
 -----
@@ -100,14 +100,41 @@ class ColumnMap:
         return lines
 
 
+# Units written as a last word (``Fx_N``, ``time_ns``), lower-cased, to their usual spelling.
+_SUFFIX_UNITS = {
+    "n": "N",
+    "mn": "mN",
+    "lbf": "lbf",
+    "nm": "N*m",
+    "nmm": "N*mm",
+    "s": "s",
+    "sec": "s",
+    "ms": "ms",
+    "us": "us",
+    "ns": "ns",
+    "rad": "rad",
+    "deg": "deg",
+    "m": "m",
+    "mm": "mm",
+}
+
+
 def split_header(cell: str) -> tuple[list[str], str | None]:
-    """Words of a header cell's name (lower case) and its unit (as written), if any."""
+    """Words of a header cell's name (lower case) and its unit, if any.
+
+    The unit is the text in a trailing pair of parentheses or brackets (as written), or a last
+    word that is a unit when the words before it name a role (``Fx_N``, ``time_ns``).
+    """
     text = cell.strip()
     unit = None
     m = _UNIT.match(text)
     if m:
         text, unit = m.group("name"), m.group("unit").strip()
     words = re.findall(r"[a-z]+|[0-9]+", text.lower())
+    if unit is None and len(words) > 1 and words[-1] in _SUFFIX_UNITS:
+        if _role_of(words[:-1]) is not None and _role_of(words) is None:
+            unit = _SUFFIX_UNITS[words[-1]]
+            words = words[:-1]
     return words, unit
 
 
