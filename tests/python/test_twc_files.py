@@ -166,6 +166,12 @@ def test_bundled_sidecars_without_digest_load(tmp_path):
             "line 2: a cell longer than 131072 characters",
         ),
         (
+            "oneline.csv",
+            "fx,fy,fz,tx,ty,tz\n" + "1," * 600_000 + "\n",
+            None,
+            "line 2: longer than 1048576 bytes",
+        ),
+        (
             "wide.csv",
             "fx,fy,fz,tx,ty,tz\n1,2,3,4,5,6\n1,2," + "3" * 5000 + ",4,5,6\n",
             None,

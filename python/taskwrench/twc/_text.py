@@ -7,17 +7,29 @@ Untrusted files must end in a ValueError that names the file and the line, never
 
 from __future__ import annotations
 
+import codecs
 import csv
-import io
 import json
 import math
 import re
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-__all__ = ["MAX_FILE_BYTES", "MAX_JSON_DEPTH", "load_json", "read_csv_rows", "read_text"]
+__all__ = [
+    "MAX_FILE_BYTES",
+    "MAX_JSON_DEPTH",
+    "check_file",
+    "iter_csv_rows",
+    "load_json",
+    "parse_float",
+    "read_text",
+]
 
-MAX_FILE_BYTES = 2**30  # a TWC or F/T log larger than 1 GiB is refused rather than read
+# A TWC or F/T log larger than this is refused rather than read: rows are parsed into packed
+# doubles as they stream, so memory stays a small multiple of the values, not of the text.
+MAX_FILE_BYTES = 2**30
+MAX_LINE_BYTES = 2**20  # a row of numbers is a few hundred bytes; this bounds one row's cells
 MAX_SIDECAR_BYTES = 16 * 2**20
 MAX_JSON_DEPTH = 64  # sidecars are a few levels deep; this leaves room and bounds recursion
 MAX_CELL_CHARS = 1000  # a number never needs more; a longer cell is refused with its line
@@ -31,14 +43,7 @@ def _line_of(data: bytes | str, offset: int) -> int:
 
 def read_text(path: str | Path, what: str, max_bytes: int = MAX_FILE_BYTES) -> str:
     """The UTF-8 text of ``path`` (a BOM is dropped), or a ValueError naming file and line."""
-    p = Path(path)
-    if not p.is_file():
-        raise ValueError(f"{what}: no such file: {p}")
-    size = p.stat().st_size
-    if size == 0:
-        raise ValueError(f"{what}: {p} is empty")
-    if size > max_bytes:
-        raise ValueError(f"{what}: {p} is {size} bytes; expected at most {max_bytes}")
+    p = check_file(path, what, max_bytes)
     try:
         data = p.read_bytes()
     except OSError as error:
@@ -52,16 +57,55 @@ def read_text(path: str | Path, what: str, max_bytes: int = MAX_FILE_BYTES) -> s
         ) from None
 
 
-def read_csv_rows(path: str | Path, what: str) -> list[tuple[int, list[str]]]:
-    """Non-empty, non-comment (``#``) rows of a CSV file with their line numbers.
-
-    Cells are stripped. Raises ValueError naming the file and line for undecodable text, a
-    malformed quote, or a cell longer than ``MAX_CELL_CHARS``.
-    """
+def check_file(path: str | Path, what: str, max_bytes: int = MAX_FILE_BYTES) -> Path:
+    """``path`` as a Path, after checking that it is a non-empty file of at most ``max_bytes``."""
     p = Path(path)
-    text = read_text(p, what)
-    rows: list[tuple[int, list[str]]] = []
-    reader = csv.reader(io.StringIO(text, newline=""), strict=True)
+    if not p.is_file():
+        raise ValueError(f"{what}: no such file: {p}")
+    size = p.stat().st_size
+    if size == 0:
+        raise ValueError(f"{what}: {p} is empty")
+    if size > max_bytes:
+        raise ValueError(f"{what}: {p} is {size} bytes; expected at most {max_bytes}")
+    return p
+
+
+def _lines(p: Path, what: str) -> Iterator[str]:
+    # Line by line, each bounded, so that no line (and no row the CSV reader builds from it)
+    # can take more than MAX_LINE_BYTES, and a decoding error knows its line.
+    try:
+        handle = p.open("rb")
+    except OSError as error:
+        raise ValueError(f"{what}: cannot read {p}: {error.strerror or error}") from None
+    with handle:
+        number = 0
+        while True:
+            raw = handle.readline(MAX_LINE_BYTES + 1)
+            if not raw:
+                return
+            number += 1
+            if len(raw) > MAX_LINE_BYTES:
+                raise ValueError(f"{what}: {p} line {number}: longer than {MAX_LINE_BYTES} bytes")
+            if number == 1 and raw.startswith(codecs.BOM_UTF8):
+                raw = raw[len(codecs.BOM_UTF8) :]
+            try:
+                yield raw.decode("utf-8")
+            except UnicodeDecodeError as error:
+                raise ValueError(
+                    f"{what}: {p} line {number}: expected UTF-8 text, got the byte "
+                    f"0x{raw[error.start]:02x} at column {error.start + 1}"
+                ) from None
+
+
+def iter_csv_rows(path: str | Path, what: str) -> Iterator[tuple[int, list[str]]]:
+    """Non-empty, non-comment (``#``) rows of a CSV file with their line numbers, streamed.
+
+    Cells are stripped. Raises ValueError naming the file and line for a missing, empty or
+    oversized file, undecodable text, a malformed quote, a line longer than ``MAX_LINE_BYTES``
+    or a cell longer than ``MAX_CELL_CHARS``.
+    """
+    p = check_file(path, what)
+    reader = csv.reader(_lines(p, what), strict=True)
     line = 0
     try:
         for row in reader:
@@ -76,13 +120,12 @@ def read_csv_rows(path: str | Path, what: str) -> list[tuple[int, list[str]]]:
                         f"{what}: {p} line {line}: cell {j + 1} has {len(cell)} characters; "
                         f"expected at most {MAX_CELL_CHARS}"
                     )
-            rows.append((line, [c.strip() for c in row]))
+            yield line, [c.strip() for c in row]
     except csv.Error as error:
         text = str(error)
         if "field larger than field limit" in text:
             text = f"a cell longer than {csv.field_size_limit()} characters"
         raise ValueError(f"{what}: {p} line {reader.line_num or line + 1}: {text}") from None
-    return rows
 
 
 def parse_float(cell: str, where: str) -> float:

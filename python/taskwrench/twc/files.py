@@ -19,13 +19,14 @@ import io
 import json
 import math
 import zipfile
+from array import array
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from taskwrench.twc._atomic import digest, write_atomic, write_pair_atomic
-from taskwrench.twc._text import load_json, parse_float, read_csv_rows, read_text
+from taskwrench.twc._text import check_file, iter_csv_rows, load_json, parse_float
 from taskwrench.twc.frames import convert_units
 
 if TYPE_CHECKING:
@@ -112,8 +113,7 @@ def read_twc_csv(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any
     side : Path
         The sidecar's path.
     """
-    p = Path(path)
-    read_text(p, _WHAT)  # existence, size and encoding, before the sidecar is trusted
+    p = check_file(path, _WHAT)
     side = sidecar_path(p)
     doc: dict[str, Any] = {}
     if side.is_file():
@@ -125,10 +125,11 @@ def read_twc_csv(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any
         record = doc.pop("data", None)
         if record is not None:
             _check_digest(record, p, side)
-    rows = read_csv_rows(p, _WHAT)
-    if not rows:
+    rows = iter_csv_rows(p, _WHAT)
+    first = next(rows, None)
+    if first is None:
         raise ValueError(f"{_WHAT}: {p} has no header line")
-    header_line, header = rows[0]
+    header_line, header = first
     names = [h.lower() for h in header]
     missing = [c for c in _COMPONENTS if c not in names]
     if missing:
@@ -140,18 +141,20 @@ def read_twc_csv(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any
     if dup:
         raise ValueError(f"{_WHAT}: {p} line {header_line}: column(s) {', '.join(dup)} twice")
     wanted = [c for c in (*_COMPONENTS, *_OPTIONAL) if c in names]
-    index = {c: names.index(c) for c in wanted}
-    data: dict[str, list[float]] = {c: [] for c in wanted}
-    for line, row in rows[1:]:
-        if len(row) != len(names):
-            raise ValueError(
-                f"{_WHAT}: {p} line {line}: expected {len(names)} cells, got {len(row)}"
-            )
-        for c in wanted:
-            data[c].append(parse_float(row[index[c]], f"{_WHAT}: {p} line {line}: column {c}"))
-    if len(rows) < 2:
+    index = [names.index(c) for c in wanted]
+    values = array("d")  # row-major, len(wanted) per row: packed, whatever the file's size
+    width = len(names)
+    for line, row in rows:
+        if len(row) != width:
+            raise ValueError(f"{_WHAT}: {p} line {line}: expected {width} cells, got {len(row)}")
+        values.extend(
+            parse_float(row[j], f"{_WHAT}: {p} line {line}: column {c}")
+            for c, j in zip(wanted, index)
+        )
+    if not values:
         raise ValueError(f"{_WHAT}: {p} has a header but no data rows")
-    return {c: np.asarray(v, dtype=float) for c, v in data.items()}, doc, side
+    table = np.frombuffer(values, dtype=float).reshape(-1, len(wanted))
+    return {c: table[:, k].copy() for k, c in enumerate(wanted)}, doc, side
 
 
 def _check_digest(record: Any, p: Path, side: Path) -> None:
@@ -160,11 +163,16 @@ def _check_digest(record: Any, p: Path, side: Path) -> None:
             f"metadata sidecar: {side}: field data: expected {{'file', 'bytes', 'sha256'}}, "
             f"got {record!r:.80}"
         )
-    raw = p.read_bytes()
-    if record.get("bytes") != len(raw) or hashlib.sha256(raw).hexdigest() != record["sha256"]:
+    sha = hashlib.sha256()
+    size = 0
+    with p.open("rb") as handle:
+        for chunk in iter(lambda: handle.read(1 << 20), b""):
+            sha.update(chunk)
+            size += len(chunk)
+    if record.get("bytes") != size or sha.hexdigest() != record["sha256"]:
         raise ValueError(
             f"metadata sidecar: {side} describes {record.get('bytes')} bytes of data with "
-            f"another SHA-256 than {p} ({len(raw)} bytes): the pair was not written together "
+            f"another SHA-256 than {p} ({size} bytes): the pair was not written together "
             "(an interrupted write, or one of them edited); rewrite both, or delete the "
             "sidecar's 'data' field to accept the pair"
         )

@@ -26,6 +26,7 @@ Pipeline (:func:`ft_to_twc`)
 from __future__ import annotations
 
 import math
+from array import array
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -33,7 +34,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from taskwrench.twc._text import parse_float, read_csv_rows
+from taskwrench.twc._text import iter_csv_rows, parse_float
 from taskwrench.twc.cluster import TaskWrenchCluster, TWCMetadata, as_wrench_array
 from taskwrench.twc.columns import (
     ORIENTATION_SETS,
@@ -114,10 +115,15 @@ def read_ft_log(
     """
     p = Path(path)
     what = "F/T log"
-    rows = read_csv_rows(p, what)
-    if not rows:
+    if pose_tolerance is not None:
+        pose_tolerance = float(pose_tolerance)
+        if not (math.isfinite(pose_tolerance) and pose_tolerance >= 0):
+            raise ValueError(f"pose_tolerance: expected a time >= 0 (s), got {pose_tolerance}")
+    rows = iter_csv_rows(p, what)
+    first = next(rows, None)
+    if first is None:
         raise ValueError(f"{what}: {p} has no header line")
-    header_line, header = rows[0]
+    header_line, header = first
     where = f"{what}: {p} line {header_line}"
     cmap = detect_columns(header, parse_column_map(columns), where)
     if pose not in ("auto", "none", *ORIENTATION_SETS):
@@ -167,10 +173,13 @@ def read_ft_log(
     orient_j = [cmap.index[c] for c in orient_roles]
     t_j = cmap.index.get("t")
     width = len(header)
-    w_rows, w_times, w_orient, w_lines = [], [], [], []
-    p_times, p_orient, p_lines = [], [], []
+    # Packed doubles as the rows stream by: memory follows the values, not the text.
+    w_vals, w_times, w_quat = array("d"), array("d"), array("d")
+    w_lines = array("q")
+    p_times, p_quat = array("d"), array("d")
+    no_quat = (math.nan,) * 4
     skipped = 0
-    for line, row in rows[1:]:
+    for line, row in rows:
         if len(row) > width:
             raise ValueError(f"{what}: {p} line {line}: expected {width} cells, got {len(row)}")
         row = row + [""] * (width - len(row))
@@ -186,8 +195,7 @@ def read_ft_log(
                         "wrench rows by; map one with --columns t=COLUMN"
                     )
                 p_times.append(_time(row[t_j], t_factor, at, cmap))
-                p_orient.append(q)
-                p_lines.append(line)
+                p_quat.extend(q)
             continue
         if not all(filled):
             empty = [WRENCH[k] for k, f in enumerate(filled) if not f]
@@ -195,25 +203,26 @@ def read_ft_log(
                 f"{at}: wrench cells {', '.join(empty)} are empty while the others are filled; "
                 "expected all six or none"
             )
-        w_rows.append([parse_float(row[j], f"{at}: column {cmap.header[j]!r}") for j in wrench_j])
+        w_vals.extend(parse_float(row[j], f"{at}: column {cmap.header[j]!r}") for j in wrench_j)
         if t_j is not None:
             w_times.append(_time(row[t_j], t_factor, at, cmap))
-        w_orient.append(
-            _orientation(row, orient_j, convention, a_factor, at, cmap)
-            if orient_j and any(row[j] for j in orient_j)
-            else None
-        )
+        if orient_j:
+            own = any(row[j] for j in orient_j)
+            w_quat.extend(
+                _orientation(row, orient_j, convention, a_factor, at, cmap) if own else no_quat
+            )
         w_lines.append(line)
-    if not w_rows:
+    if not w_lines:
         raise ValueError(
-            f"{what}: {p} has no wrench rows (all {len(rows) - 1} data rows have empty wrench cells)"
+            f"{what}: {p} has no wrench rows (all {skipped} data rows have empty wrench cells)"
         )
-    wrenches = np.asarray(w_rows, dtype=float)
-    lines = np.asarray(w_lines)
+    wrenches = np.frombuffer(w_vals, dtype=float).reshape(-1, 6).copy()
+    lines = np.frombuffer(w_lines, dtype=np.int64).copy()
+    quats = np.frombuffer(w_quat, dtype=float).reshape(-1, 4).copy() if orient_j else None
     times = None
     time_source = None
     if t_j is not None:
-        times = np.asarray(w_times, dtype=float)
+        times = np.frombuffer(w_times, dtype=float).copy()
         time_source = f"column {cmap.header[t_j]!r} ({t_unit})"
         back = np.flatnonzero(np.diff(times) < 0)
         if back.size:
@@ -226,28 +235,23 @@ def read_ft_log(
                 )
             order = np.argsort(times, kind="stable")
             times, wrenches, lines = times[order], wrenches[order], lines[order]
-            w_orient = [w_orient[i] for i in order]
+            if quats is not None:
+                quats = quats[order]
     elif rate is not None:
         times = np.arange(len(wrenches), dtype=float) / rate
         time_source = f"--rate {rate:g} Hz"
-    orientations = None
+    orientations = quats
     unmatched: list[int] = []
-    if orient_j:
-        orientations = np.full((len(wrenches), 4), np.nan)
-        own = [i for i, q in enumerate(w_orient) if q is not None]
-        for i in own:
-            orientations[i] = w_orient[i]
-        need = np.asarray([q is None for q in w_orient])
-        if need.any() and p_times:
-            pt = np.asarray(p_times)
-            po = np.asarray(p_orient)
+    if orientations is not None:
+        need = ~np.isfinite(orientations[:, 0])
+        if need.any() and len(p_times):
+            pt = np.frombuffer(p_times, dtype=float)
+            po = np.frombuffer(p_quat, dtype=float).reshape(-1, 4)
             order = np.argsort(pt, kind="stable")
             pt, po = pt[order], po[order]
             tol = pose_tolerance
             if tol is None:
                 tol = float(np.median(np.diff(pt))) if pt.size > 1 else DEFAULT_POSE_TOLERANCE
-            elif not (math.isfinite(tol) and tol >= 0):
-                raise ValueError(f"pose_tolerance: expected a time >= 0 (s), got {tol}")
             tq = times[need]
             k = np.clip(np.searchsorted(pt, tq), 1, max(pt.size - 1, 1))
             lo = np.clip(k - 1, 0, pt.size - 1)

@@ -12,6 +12,7 @@ becomes a ValueError naming the file.
 from __future__ import annotations
 
 import math
+from array import array
 from collections import deque
 from collections.abc import Iterator
 from pathlib import Path
@@ -25,7 +26,7 @@ __all__ = ["BAG_SUFFIXES", "WRENCH_TYPES", "is_bag", "read_wrench_bag", "wrench_
 WRENCH_TYPES = ("geometry_msgs/msg/WrenchStamped", "geometry_msgs/msg/Wrench")
 TF_TYPE = "tf2_msgs/msg/TFMessage"
 BAG_SUFFIXES = (".bag", ".db3", ".mcap")
-MAX_MESSAGES = 50_000_000  # bounds memory: 50 M wrenches are 2.8 GB of doubles
+MAX_MESSAGES = 10_000_000  # bounds memory: 10 M messages take 640 MB of doubles here
 _WHAT = "ROS bag"
 
 
@@ -177,13 +178,14 @@ def read_wrench_bag(
         name = _choose_topic(p, topics, topic)
         kind = topics[name][0]
         stamped = kind == WRENCH_TYPES[0]
-        rows: list[tuple[float, ...]] = []
-        header_t: list[float] = []
-        receive_t: list[float] = []
+        # Packed doubles, not lists of Python floats: eight bytes a value however long the bag.
+        rows = array("d")
+        header_t = array("d")
+        receive_t = array("d")
         frame_ids: set[str] = set()
         for stamp, msg in bag.messages(name):
             wrench = msg.wrench if stamped else msg
-            rows.append(
+            rows.extend(
                 (
                     wrench.force.x,
                     wrench.force.y,
@@ -202,14 +204,14 @@ def read_wrench_bag(
         transform = None
         if frames is not None:
             transform = _static_transform(bag, p, frame_ids, frames)
-    wrenches = np.asarray(rows, dtype=float)
+    wrenches = np.frombuffer(rows, dtype=float).reshape(-1, 6).copy()
     if not np.all(np.isfinite(wrenches)):
         i = int(np.flatnonzero(~np.all(np.isfinite(wrenches), axis=1))[0])
         raise ValueError(
             f"{_WHAT}: {p}: {name} message {i}: expected finite values, got NaN or inf"
         )
     source = "header" if stamped and any(header_t) else "receive"
-    times = np.asarray(header_t if source == "header" else receive_t, dtype=float)
+    times = np.frombuffer(header_t if source == "header" else receive_t, dtype=float).copy()
     back = np.flatnonzero(np.diff(times) < 0)
     if back.size:
         if not allow_unsorted:
@@ -232,7 +234,7 @@ def read_wrench_bag(
         "msgtype": kind,
         "frame_id": next(iter(frame_ids)) if frame_ids else None,
         "stamp_source": source,
-        "messages": len(rows),
+        "messages": len(wrenches),
     }
     if transform is not None:
         out["sensor_rotation"], out["sensor_translation"] = transform
