@@ -8,6 +8,7 @@ its results are copied into ``docs/_generated``.
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import json
 import os
 import re
@@ -206,9 +207,15 @@ def reproduce_page(results: Path) -> str:
     return "\n".join(lines)
 
 
+def _module_text(name: str) -> list[str]:
+    """A module's own docstring as a page fragment (no index entry: the API pages own those)."""
+    return ["```{eval-rst}", f".. automodule:: {name}", "   :no-members:", "   :no-index:", "```", ""]
+
+
 def sweep_page(root: Path, out: Path) -> None:
-    """The sweep formats page from what the code has: the bundled specs in ``assets/sweeps``
-    and the result columns of :mod:`taskwrench.sweep`, or a note while there is no sweep API."""
+    """The sweep formats page from what the code has: the spec module's description, the bundled
+    specs in ``assets/sweeps``, the results module's description and its column list; a note
+    while there is no sweep API."""
     try:
         sweep = importlib.import_module("taskwrench.sweep")
     except ImportError as error:
@@ -226,10 +233,12 @@ def sweep_page(root: Path, out: Path) -> None:
         "## Spec",
         "",
     ]
+    if importlib.util.find_spec("taskwrench.sweep.spec"):
+        lines += _module_text("taskwrench.sweep.spec")
     for spec in sorted((root / "assets" / "sweeps").glob("*.toml")):
         rel = spec.relative_to(root)
         lines += [
-            f"`{rel}`, complete:",
+            f"The bundled `{rel}`, complete:",
             "",
             f"```{{literalinclude}} ../../{rel}",
             ":language: toml",
@@ -237,12 +246,23 @@ def sweep_page(root: Path, out: Path) -> None:
             "",
         ]
     lines += ["## Results", ""]
+    if importlib.util.find_spec("taskwrench.sweep.results"):
+        lines += _module_text("taskwrench.sweep.results")
     columns = getattr(sweep, "COLUMNS", None)
     if isinstance(columns, dict):
-        lines += ["| column | meaning |", "| --- | --- |"]
-        lines += [f"| `{k}` | {_cell(v)} |" for k, v in columns.items()]
-    elif columns:
-        lines.append("Columns, in order: " + ", ".join(f"`{c}`" for c in columns) + ".")
+        columns = list(columns.items())
+    if columns:
+        pairs = [c if isinstance(c, (tuple, list)) else (c, "") for c in columns]
+        lines += ["Columns of the results table, in order:", ""]
+        lines += ["| column | type |", "| --- | --- |"]
+        lines += [f"| `{c[0]}` | {_cell(c[1])} |" for c in pairs]
+        lines.append("")
+    timing = getattr(sweep, "TIMING_COLUMNS", None)
+    if timing:
+        lines.append(
+            "Of these, " + ", ".join(f"`{c}`" for c in timing) + " are timings: they change from "
+            "run to run while every other column repeats."
+        )
     lines.append("")
     _write_if_changed(out / "sweep.md", "\n".join(lines))
 

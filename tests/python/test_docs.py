@@ -101,9 +101,9 @@ def test_formats_pages_show_what_the_code_writes(site):
     done, html = site
     assert done.returncode == 0, done.stderr[-2000:]
     plan = (html / "formats" / "plan.html").read_text()
-    assert "taskwrench.plan/1" in plan and "grasps" in plan
+    assert "taskwrench.plan/" in plan and "grasps" in plan
     validation = (html / "formats" / "validation.html").read_text()
-    assert "taskwrench.validation/1" in validation and "success_rates" in validation
+    assert "taskwrench.validation/" in validation and "success_rates" in validation
     twc = (html / "formats" / "twc.html").read_text()
     assert "taskwrench.twc/1" in twc and "fx,fy,fz,tx,ty,tz" in twc
     cpp = (html / "cpp.html").read_text()

@@ -594,7 +594,7 @@ def reference_grasps(
     friction : float
         Friction coefficient of every contact (> 0).
     radius : float, m, optional
-        Sphere radius; default the cluster's lever arm sqrt(sum |tau|^2 / sum |f|^2),
+        Sphere radius; default the cluster's lever arm ``sqrt(sum |tau|^2 / sum |f|^2)``,
         clipped to [1 mm, 10 m] (0.05 m for a cluster without forces), so that the grasps'
         torque capacity is commensurate with the task's.
     seed : int
