@@ -148,8 +148,16 @@ def _public_signature(app, what, name, obj, options, signature, return_annotatio
     return clean(signature), clean(return_annotation)
 
 
+# Public constants that no Python source assigns (the native module's), documented here.
+NATIVE_CONSTANT_DOCS = {
+    "taskwrench.__version__": "The package version, as the native module was built with it.",
+}
+
+
 def setup(app):
     app.connect("autodoc-process-signature", _public_signature)
+    app.connect("autodoc-process-docstring", _apigen.document_constant)
+    app.add_config_value("taskwrench_constant_docs", NATIVE_CONSTANT_DOCS, "env")
     app.add_config_value("taskwrench_execute", EXECUTE, "env")
     GENERATED.mkdir(exist_ok=True)
     _apigen.copy_mathjax(GENERATED / "static" / "mathjax")

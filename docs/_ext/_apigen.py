@@ -11,6 +11,7 @@ import json
 import inspect
 import shutil
 import subprocess
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -100,6 +101,60 @@ def write_api_pages(api_dir: Path, modules: Sequence[str]) -> list[str]:
 def _cpp_params(member) -> str:
     types = ("".join(p.find("type").itertext()).strip() for p in member.findall("param"))
     return ", ".join(" ".join(t.split()) for t in types)
+
+
+def _doc_comment(name: str, obj: object) -> list[str] | None:
+    """The ``#:`` comment (or string after the assignment) of a package constant, looked up in
+    every loaded taskwrench module that holds the same object under the same name: constants are
+    documented where they are assigned, not where they are re-exported."""
+    from sphinx.pycode import ModuleAnalyzer
+    from sphinx.errors import PycodeError
+
+    attr = name.rsplit(".", 1)[-1]
+    for modname, module in sorted(sys.modules.items()):
+        if not modname.startswith("taskwrench") or getattr(module, attr, None) is not obj:
+            continue
+        try:
+            docs = ModuleAnalyzer.for_module(modname).find_attr_docs()
+        except PycodeError:
+            continue
+        if ("", attr) in docs:
+            return [line for line in docs[("", attr)]]
+    return None
+
+
+def _value_line(obj: object) -> str:
+    """The value, or for a long mapping its keys, as one line of reST."""
+    text = repr(obj)
+    if len(text) <= 200:
+        return f"Value: ``{text}``"
+    if isinstance(obj, dict):
+        return "Keys: " + ", ".join(f"``{k!r}``" for k in obj)
+    return f"A ``{type(obj).__name__}`` of {len(obj)} items." if hasattr(obj, "__len__") else ""
+
+
+_REPORTED: set[str] = set()
+
+
+def document_constant(app, what, name, obj, options, lines):
+    """``autodoc-process-docstring`` for module constants: their own doc comment instead of their
+    type's docstring, then their value (or keys); a constant with neither is reported, since a
+    public name without documentation fails the build."""
+    if what != "data":
+        return
+    doc = app.config.taskwrench_constant_docs.get(name) or _doc_comment(name, obj)
+    if doc is None and name not in _REPORTED:
+        _REPORTED.add(name)
+        log.warning(
+            f"{name}: a public constant without documentation (a #: comment above its assignment)",
+            type="taskwrench",
+            subtype="undocumented",
+        )
+    doc = doc or []
+    lines[:] = [doc] if isinstance(doc, str) else list(doc)
+    value = _value_line(obj)
+    if value:
+        lines += ["", value]
 
 
 def write_cpp_page(out: Path, include_dir: Path, xml_dir: Path) -> None:

@@ -14,6 +14,7 @@ from taskwrench.twc import TaskWrenchCluster
 
 __all__ = ["SOURCE", "Recording", "record_trajectory"]
 
+#: The ``source`` a recorded cluster's metadata names.
 SOURCE = "bullet-demonstration"
 
 

@@ -109,9 +109,10 @@ def _bulb_parts(v):
     return [_hull(v, base), _hull(v, glass)]
 
 
-# name: (mesh, density kg/m^3, friction, parts builder). Densities give everyday masses with a
-# uniform solid (the assets are centred on the uniform-density COM): a 4 g pencil, a 70 g knife,
-# a 0.45 kg hammer, a 0.1 kg mouse, a 50 g adapter, a 30 g bulb (hollow glass: a low density).
+#: The bundled tools: name -> (mesh, density kg/m^3, friction, parts builder). Densities give
+#: everyday masses with a uniform solid (the assets are centred on the uniform-density COM): a
+#: 4 g pencil, a 70 g knife, a 0.45 kg hammer, a 0.1 kg mouse, a 50 g adapter, a 30 g bulb
+#: (hollow glass: a low density).
 TOOLS = {
     "pencil": ("pencil.ply", 650.0, 0.6, _pencil_parts),
     "knife": ("knife.ply", 2000.0, 0.6, _knife_parts),

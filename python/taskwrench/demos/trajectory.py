@@ -18,6 +18,8 @@ from taskwrench.io import read_wrench_csv
 
 __all__ = ["POSE_COLUMNS", "Trajectory", "load_pose_csv", "smooth_noise"]
 
+#: Columns of an operator pose CSV: time (s), position (m) and orientation quaternion
+#: (scalar first), the tool frame in the world.
 POSE_COLUMNS = ("t", "x", "y", "z", "qw", "qx", "qy", "qz")
 # Measured quaternions are normalised when within this of unit norm (tracker round-off, 4 to 6
 # printed digits); further off they are refused: they are not rotations.

@@ -42,6 +42,7 @@ __all__ = [
     "sidecar_path",
 ]
 
+#: The six wrench components in storage order: forces (N) then torques (N*m).
 COMPONENTS = WRENCH_COLUMNS
 FORMAT = "taskwrench.twc/1"
 # Physical unit of each component as stored (always SI).

@@ -40,12 +40,14 @@ __all__ = [
     "wrench_from_contact_forces",
 ]
 
-STANDARD_GRAVITY = 9.80665  # m/s^2 (CGPM 1901)
+#: Standard gravity g, m/s^2 (CGPM 1901).
+STANDARD_GRAVITY = 9.80665
 _LBF = 4.4482216152605  # N per pound-force (exact by definition of the international pound)
 _INCH = 0.0254  # m
 
-# Factor to SI (N, N*m). Keys are case-sensitive on purpose: mN is not MN.
+#: Force unit -> factor to N. Keys are case-sensitive on purpose: mN is not MN.
 FORCE_UNITS = {"N": 1.0, "mN": 1e-3, "lbf": _LBF}
+#: Torque unit -> factor to N*m.
 TORQUE_UNITS = {"N*m": 1.0, "N*mm": 1e-3, "lbf*in": _LBF * _INCH}
 _ALIASES = {
     "Nm": "N*m",
