@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import importlib
 import json
+import re
 import inspect
 import shutil
 import subprocess
@@ -157,6 +158,22 @@ def document_constant(app, what, name, obj, options, lines):
         lines += ["", value]
 
 
+def _leading_comment(header: Path) -> list[str]:
+    """The ``//`` comment block a header opens with (what the header is for; Doxygen skips it),
+    without the tracker references that mean nothing to a reader of the site."""
+    lines = []
+    for line in header.read_text().splitlines():
+        if line.startswith("#include") and not lines:
+            continue
+        if not line.startswith("//"):
+            break
+        lines.append(line[3:] if line.startswith("// ") else line[2:])
+    text = "\n".join(lines)
+    text = re.sub(r"\s*\(issue \d+[^)]*\)", "", text)
+    text = re.sub(r",\s*issue \d+(?:,?\s*section \d+)?", "", text)
+    return text.splitlines()
+
+
 def write_cpp_page(out: Path, include_dir: Path, xml_dir: Path) -> None:
     """A MyST fragment with one section per public header, in name order: the classes it
     declares (``innerclass``) and the namespace members whose declaration is in it, each rendered
@@ -183,6 +200,9 @@ def write_cpp_page(out: Path, include_dir: Path, xml_dir: Path) -> None:
     parts = []
     for header in sorted(include_dir.glob("*.hpp")):
         parts += [f"## `taskwrench/{header.name}`", ""]
+        intro = _leading_comment(header)
+        if intro:
+            parts += ["```text", *intro, "```", ""]
         file_xml = xml_dir / (header.name.replace("_", "__").replace(".hpp", "_8hpp.xml"))
         entries = []
         if file_xml.is_file():
