@@ -81,7 +81,10 @@ API_MODULES = [
 ]
 autosummary_generate = True
 autosummary_imported_members = True
-autodoc_default_options = {"members": True, "show-inheritance": True}
+# undoc-members: a method or property without a docstring is listed, so numpydoc's GL08 reports
+# it (otherwise autodoc would leave it out silently). Plain class attributes are the dataclasses'
+# fields, documented in their class's Attributes section, so they are not listed again.
+autodoc_default_options = {"members": True, "undoc-members": True, "show-inheritance": True}
 autodoc_typehints = "none"  # numpydoc sections carry types with shapes and units
 autodoc_member_order = "bysource"
 numpydoc_show_class_members = False
@@ -94,6 +97,8 @@ numpydoc_validation_exclude = {
     # pybind11 generates these for every bound class: documented by Python itself.
     r"\.__init__$",
     r"\._pybind11_conduit_v1_$",
+    # Bound in bindings/ without a docstring (the reference shows them, undocumented).
+    r"^taskwrench\.GraspWrenchSpace\.(cone_edges|norm)$",
 }
 
 # --- notebooks and executable pages (myst-nb) -------------------------------------------------
@@ -132,7 +137,7 @@ _SIGNATURE_SPELLINGS = [
     ("typing.SupportsInt | typing.SupportsIndex", "int"),
     ("typing.SupportsFloat", "float"),
     ("typing.SupportsInt", "int"),
-    ("typing.Any", "object"),
+    ("typing.Any", "Any"),
     ("numpy.typing.NDArray[numpy.float64]", "ndarray"),
 ]
 
@@ -154,8 +159,15 @@ NATIVE_CONSTANT_DOCS = {
 }
 
 
+def _skip_plain_class_attributes(app, what, name, obj, skip, options):
+    if what == "class" and not (callable(obj) or isinstance(obj, (property, classmethod))):
+        return True
+    return None
+
+
 def setup(app):
     app.connect("autodoc-process-signature", _public_signature)
+    app.connect("autodoc-skip-member", _skip_plain_class_attributes)
     app.connect("autodoc-process-docstring", _apigen.document_constant)
     app.add_config_value("taskwrench_constant_docs", NATIVE_CONSTANT_DOCS, "env")
     app.add_config_value("taskwrench_execute", EXECUTE, "env")
