@@ -254,6 +254,8 @@ def run_doxygen(root: Path, xml_dir: Path) -> None:
             "JAVADOC_AUTOBRIEF = YES",
             "QUIET = YES",
             "WARNINGS = NO",
+            # Doxygen's own remarks (HTML-like text in comments) go to a file, not the build log.
+            f"WARN_LOGFILE = {xml_dir.parent / 'doxygen-warnings.log'}",
             "WARN_IF_UNDOCUMENTED = NO",
             "ENABLE_PREPROCESSING = YES",
             "MACRO_EXPANSION = YES",
