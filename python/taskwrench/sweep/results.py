@@ -1,0 +1,103 @@
+"""The results table: one row per finished unit, rebuilt from the unit files.
+
+``results.parquet`` is written to a temporary file and renamed, from the ``unit.json`` records of
+the spec's units only: units of an earlier spec in the same folder never leak in, and an
+interrupted sweep leaves a table of the units that did finish.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from taskwrench.sweep.unit import read_record
+
+__all__ = ["COLUMNS", "collect_records", "results_table", "write_parquet"]
+
+# (name, Arrow type) of every column, in order: the unit's parameters, its status, the best
+# grasp's metrics, the search's counts and times, and the validation.
+COLUMNS: tuple[tuple[str, str], ...] = (
+    ("unit_id", "string"),
+    ("index", "int64"),
+    ("pair", "int64"),
+    ("pair_name", "string"),
+    ("object", "string"),
+    ("task", "string"),
+    ("hand", "string"),
+    ("objective", "string"),
+    ("seed", "int64"),
+    ("friction", "float64"),
+    ("f_max", "float64"),
+    ("status", "string"),
+    ("error", "string"),
+    ("k", "float64"),
+    ("q", "float64"),
+    ("epsilon", "float64"),
+    ("volume", "float64"),
+    ("k_m", "float64"),
+    ("force_closure", "bool"),
+    ("n_contacts", "int64"),
+    ("contact_links", "string"),
+    ("best_candidate", "int64"),
+    ("candidates", "int64"),
+    ("evaluated", "int64"),
+    ("valid", "int64"),
+    ("screened", "int64"),
+    ("grasps", "int64"),
+    ("n_disturbances", "int64"),
+    ("rho", "float64"),
+    ("plan_seconds", "float64"),
+    ("wall_seconds", "float64"),
+    ("success_rate", "float64"),
+    ("validated_grasps", "int64"),
+    ("trials", "int64"),
+)
+# Columns that measure time (or place), not results: two runs of one spec agree on all others.
+TIMING_COLUMNS = ("plan_seconds", "wall_seconds")
+
+
+def collect_records(units_dir: Path, units: list[Any]) -> dict[str, dict[str, Any]]:
+    """The readable records of ``units`` under ``units_dir``, by unit id."""
+    records = {}
+    for unit in units:
+        record = read_record(units_dir / unit.uid)
+        if record is not None and record.get("parameters", {}).get("unit_id") == unit.uid:
+            records[unit.uid] = record
+    return records
+
+
+def _row(record: dict[str, Any]) -> dict[str, Any]:
+    row = dict(record["parameters"])
+    row["status"] = record["status"]
+    row["error"] = record.get("error")
+    row.update(record.get("summary") or {})
+    row["wall_seconds"] = record.get("wall_seconds")
+    return row
+
+
+def results_table(records: list[dict[str, Any]]) -> Any:
+    """A ``pyarrow.Table`` of the records, in unit order, with the :data:`COLUMNS` schema."""
+    import pyarrow as pa
+
+    rows = sorted((_row(r) for r in records), key=lambda row: row["index"])
+    schema = pa.schema([(name, getattr(pa, kind)()) for name, kind in COLUMNS])
+    columns = {name: [row.get(name) for row in rows] for name, _ in COLUMNS}
+    return pa.Table.from_pydict(columns, schema=schema)
+
+
+def write_parquet(table: Any, path: Path) -> Path:
+    """Write ``table`` to ``path`` atomically (temporary file in the same folder, renamed)."""
+    import pyarrow.parquet as pq
+
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        pq.write_table(table, tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
