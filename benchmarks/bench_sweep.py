@@ -61,7 +61,7 @@ def main() -> None:
                 n_workers=n,
                 threads_per_worker=1,
                 processes=True,
-                dashboard_address=None,
+                dashboard_address=":0",  # any free port: a fixed one may be taken (and warns)
                 silence_logs=logging.ERROR,
             )
             client = Client(cluster, set_as_default=False)

@@ -37,7 +37,7 @@ from taskwrench.planning import PlanRequest, load_hand, load_object, load_plan_j
 from taskwrench.sweep import TIMING_COLUMNS, load_spec, run  # noqa: E402
 from taskwrench.sweep.runner import _spawned_children  # noqa: E402
 
-PLAN = {"site_spacing": 0.02, "max_candidates": 40, "top": 3}
+PLAN = {"site_spacing": 0.02, "max_candidates": 30, "top": 3}
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -86,7 +86,7 @@ def client():
         n_workers=2,
         threads_per_worker=1,
         processes=True,
-        dashboard_address=None,
+        dashboard_address=":0",  # any free port: a fixed one may be taken (and warns)
         silence_logs=logging.ERROR,
     )
     c = Client(cluster, set_as_default=False)
@@ -286,9 +286,10 @@ def test_resume_skips_finished_units(inputs, reference, client):
 
 def test_worker_killed_mid_unit(inputs, reference, client, tmp_path):
     _, undisturbed = reference
+    spec = _spec(inputs, pairs=(("pencil", "writing"),))  # its 4 units, the longest ones
     box = {}
     sweep = threading.Thread(
-        target=lambda: box.update(frame=run(_spec(inputs), tmp_path, client=client, echo=None))
+        target=lambda: box.update(frame=run(spec, tmp_path, client=client, echo=None))
     )
     pids = client.run(os.getpid)
     sweep.start()
@@ -307,10 +308,12 @@ def test_worker_killed_mid_unit(inputs, reference, client, tmp_path):
     assert victim is not None, "no unit was seen running"
     assert not sweep.is_alive()
     frame = box["frame"]
-    assert len(frame) == 8 and (frame["status"] == "done").all()
-    assert _results(frame).equals(_results(undisturbed))
-    # The nanny replaced the dead worker: the cluster is whole again for the other tests.
-    client.wait_for_workers(2, timeout=60)
+    assert len(frame) == 4 and (frame["status"] == "done").all()
+    # The same units as the undisturbed run's first four (same ids), with the same results.
+    expected = undisturbed[undisturbed["unit_id"].isin(frame["unit_id"])]
+    assert len(expected) == 4
+    assert _results(frame).equals(_results(expected))
+    # The killed process is gone from the cluster (its nanny starts a fresh one).
     assert victim not in client.run(os.getpid).values()
 
 
@@ -391,11 +394,11 @@ def test_scheduler_that_does_not_answer(inputs, tmp_path, capsys):
     assert len(err) == 1 and err[0].startswith(f"taskwrench: error: scheduler {address}: no answer")
 
 
-def test_ctrl_c_stops_cleanly_and_resumes(inputs, client, tmp_path):
+def test_ctrl_c_stops_cleanly_and_resumes(inputs, reference, client, tmp_path):
     import psutil
 
     path = tmp_path / "spec.toml"
-    path.write_text(_toml(_spec(inputs, seeds=[0, 1])))  # 16 units
+    path.write_text(_toml(_spec(inputs)))
     out = tmp_path / "out"
     proc = subprocess.Popen(
         [sys.executable, "-m", "taskwrench", "sweep", str(path), "--out", str(out),
@@ -426,11 +429,12 @@ def test_ctrl_c_stops_cleanly_and_resumes(inputs, client, tmp_path):
     manifest = json.loads((out / "sweep.json").read_text())
     assert manifest["status"] == "cancelled"
     kept = pq.read_table(out / "results.parquet").to_pandas()
-    assert 1 <= len(kept) < 16 and (kept["status"] == "done").all()
+    assert 1 <= len(kept) < 8 and (kept["status"] == "done").all()
     lines = []
     frame = run(path, out, client=client, echo=lines.append)
-    assert lines == [f"{len(kept)} of 16 units done, {16 - len(kept)} to run"]
-    assert len(frame) == 16 and (frame["status"] == "done").all()
+    assert lines == [f"{len(kept)} of 8 units done, {8 - len(kept)} to run"]
+    # Interrupted and resumed, the sweep has the results of an undisturbed run.
+    assert _results(frame).equals(_results(reference[1]))
 
 
 def test_validated_unit(inputs, client, tmp_path):

@@ -137,8 +137,9 @@ def _connect(
         n_workers=workers or os.cpu_count() or 1,
         threads_per_worker=1,
         processes=True,
-        dashboard_address=None,
+        dashboard_address=":0",  # any free port: a fixed one may be taken (and warns)
         silence_logs=logging.ERROR,
+        preload=["taskwrench.sweep._worker"],
     )
     try:
         local = Client(cluster, set_as_default=False)
@@ -266,7 +267,7 @@ def _submit(
     bar = tqdm(total=len(futures), unit="unit", disable=not show, desc="sweep")
     try:
         slots = max(1, sum(c.nthreads().values()))
-        for future in as_completed(futures):
+        for future in as_completed(futures, loop=c.loop):
             unit = futures[future]
             if future.status == "finished":
                 outcome = future.result()
