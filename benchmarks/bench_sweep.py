@@ -18,9 +18,9 @@ import os
 import platform
 import tempfile
 import time
-import tomllib
 from pathlib import Path
 
+import tomllib
 from distributed import Client, LocalCluster
 
 from taskwrench.sweep import TIMING_COLUMNS, run

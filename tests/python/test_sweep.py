@@ -12,6 +12,7 @@ import json
 import logging
 import math
 import os
+import re
 import shutil
 import signal
 import socket
@@ -35,10 +36,23 @@ from taskwrench.assets import asset_path  # noqa: E402
 from taskwrench.cli import main  # noqa: E402
 from taskwrench.planning import PlanRequest, load_hand, load_object, load_plan_json, plan  # noqa: E402
 from taskwrench.sweep import TIMING_COLUMNS, load_spec, run  # noqa: E402
-from taskwrench.sweep.runner import _spawned_children  # noqa: E402
 
 PLAN = {"site_spacing": 0.02, "max_candidates": 30, "top": 3}
 ROOT = Path(__file__).resolve().parents[2]
+
+
+def _spawned_children() -> set[int]:
+    """This process's children that multiprocessing spawned (Dask's worker processes are)."""
+    import psutil
+
+    found = set()
+    for child in psutil.Process().children(recursive=True):
+        try:
+            if any("spawn_main" in part for part in child.cmdline()):
+                found.add(child.pid)
+        except psutil.Error:
+            continue
+    return found
 
 
 def _small_task(src: str, dst: Path, step: int) -> Path:
@@ -72,9 +86,7 @@ def _spec(inputs, pairs=(("pencil", "writing"), ("mouse", "sliding")), **extra):
         "objectives": ["coverage", "epsilon"],
         "seeds": [0],
         "plan": dict(PLAN),
-        "pairs": [
-            {"object": inputs[o], "task": inputs[t], "shift_to_com": True} for o, t in pairs
-        ],
+        "pairs": [{"object": inputs[o], "task": inputs[t], "shift_to_com": True} for o, t in pairs],
     }
     doc.update(extra)
     return doc
@@ -150,11 +162,17 @@ def test_spec_file_paths_are_relative_to_it(inputs, tmp_path):
     shutil.copy(inputs["writing"] + ".json", tmp_path / "w.csv.json")
     spec.write_text(
         'hands = ["barrett"]\nobjectives = ["coverage"]\nseeds = [3, 4]\nfrictions = [0.5]\n'
+        "fingertip_forces = [10.0, 20.0]\n"
         f"[plan]\nmax_candidates = 10\n[[pairs]]\nobject = {json.dumps(inputs['pencil'])}\n"
         'task = "w.csv"\n'
     )
     units = load_spec(spec).units
-    assert [(u.seed, u.friction, u.f_max) for u in units] == [(3, 0.5, 20.0), (4, 0.5, 20.0)]
+    assert [(u.seed, u.friction, u.f_max) for u in units] == [
+        (3, 0.5, 10.0),
+        (3, 0.5, 20.0),
+        (4, 0.5, 10.0),
+        (4, 0.5, 20.0),
+    ]
     assert units[0].task == str(tmp_path / "w.csv")
     assert units[0].regions == str(asset_path("objects", "pencil.regions.json"))
 
@@ -324,8 +342,15 @@ def test_failing_unit_is_recorded_and_the_others_finish(inputs, client, tmp_path
     path = tmp_path / "spec.toml"
     path.write_text(_toml(spec))
     code = main(
-        ["sweep", str(path), "--out", str(tmp_path / "out"), "--scheduler",
-         client.scheduler_info()["address"], "--no-progress"]
+        [
+            "sweep",
+            str(path),
+            "--out",
+            str(tmp_path / "out"),
+            "--scheduler",
+            client.scheduler_info()["address"],
+            "--no-progress",
+        ]
     )
     printed = capsys.readouterr().out.strip().splitlines()
     assert code == 1
@@ -339,8 +364,17 @@ def test_failing_unit_is_recorded_and_the_others_finish(inputs, client, tmp_path
     assert "Failed units (1)" in (tmp_path / "out" / "report.html").read_text()
     # A failed unit is run again on resume (its error may have been fixed outside the spec).
     capsys.readouterr()
-    main(["sweep", str(path), "--out", str(tmp_path / "out"), "--scheduler",
-          client.scheduler_info()["address"], "--no-progress"])
+    main(
+        [
+            "sweep",
+            str(path),
+            "--out",
+            str(tmp_path / "out"),
+            "--scheduler",
+            client.scheduler_info()["address"],
+            "--no-progress",
+        ]
+    )
     assert capsys.readouterr().out.splitlines()[0] == "1 of 2 units done, 1 to run"
 
 
@@ -350,8 +384,12 @@ def _toml(doc) -> str:
     def value(v):
         return json.dumps(v) if not isinstance(v, bool) else ("true" if v else "false")
 
-    lines = [f"{k} = {value(v)}" for k, v in doc.items() if not isinstance(v, (dict, list)) or (
-        isinstance(v, list) and not (v and isinstance(v[0], dict)))]
+    lines = [
+        f"{k} = {value(v)}"
+        for k, v in doc.items()
+        if not isinstance(v, (dict, list))
+        or (isinstance(v, list) and not (v and isinstance(v[0], dict)))
+    ]
     for k, v in doc.items():
         if isinstance(v, dict):
             lines.append(f"[{k}]")
@@ -363,15 +401,36 @@ def _toml(doc) -> str:
 
 
 def test_out_holding_another_spec_is_refused(inputs, reference, client, capsys, tmp_path):
-    out, _ = reference
+    out = tmp_path / "copy"
+    shutil.copytree(reference[0], out)
     other = _spec(inputs, seeds=[1])
-    with pytest.raises(ValueError, match=f"out: {out} holds the results of another spec"):
+    with pytest.raises(ValueError, match=re.escape(f"out: {out} holds the results of another spec")):
         run(other, out, client=client, echo=None)
     path = tmp_path / "other.toml"
     path.write_text(_toml(other))
-    assert main(["sweep", str(path), "--out", str(out), "--scheduler", client.scheduler_info()["address"]]) == 2
+    assert (
+        main(
+            [
+                "sweep",
+                str(path),
+                "--out",
+                str(out),
+                "--scheduler",
+                client.scheduler_info()["address"],
+            ]
+        )
+        == 2
+    )
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("taskwrench: error: out: ")
+    # With --force the other spec runs there, and the table holds its units only.
+    small = _spec(inputs, pairs=(("pencil", "writing"),), seeds=[1])
+    small["hands"], small["objectives"] = ["barrett"], ["coverage"]
+    forced = run(small, out, client=client, echo=None, force=True)
+    assert list(forced["unit_id"]) == [load_spec(small).units[0].uid]
+    assert list(pq.read_table(out / "results.parquet").to_pandas()["unit_id"]) == list(
+        forced["unit_id"]
+    )
     (tmp_path / "mine").mkdir()
     (tmp_path / "mine" / "notes.txt").write_text("keep")
     with pytest.raises(ValueError, match="is not empty and holds no sweep"):
@@ -386,8 +445,16 @@ def test_scheduler_that_does_not_answer(inputs, tmp_path, capsys):
     path.write_text(_toml(_spec(inputs)))
     address = f"tcp://127.0.0.1:{port}"
     code = main(
-        ["sweep", str(path), "--out", str(tmp_path / "out"), "--scheduler", address,
-         "--connect-timeout", "1"]
+        [
+            "sweep",
+            str(path),
+            "--out",
+            str(tmp_path / "out"),
+            "--scheduler",
+            address,
+            "--connect-timeout",
+            "1",
+        ]
     )
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2
@@ -401,8 +468,18 @@ def test_ctrl_c_stops_cleanly_and_resumes(inputs, reference, client, tmp_path):
     path.write_text(_toml(_spec(inputs)))
     out = tmp_path / "out"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "taskwrench", "sweep", str(path), "--out", str(out),
-         "--workers", "2", "--no-progress"],
+        [
+            sys.executable,
+            "-m",
+            "taskwrench",
+            "sweep",
+            str(path),
+            "--out",
+            str(out),
+            "--workers",
+            "2",
+            "--no-progress",
+        ],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -454,7 +531,9 @@ def test_validated_unit(inputs, client, tmp_path):
     held = task.demonstration(labels.max()).subset(slice(0, 40))
     hand = load_hand("barrett")
     planned = plan(
-        hand, obj, task.subset(labels != labels.max()),
+        hand,
+        obj,
+        task.subset(labels != labels.max()),
         PlanRequest(**PLAN, seed=0, threads=1, progress=False),
     )
     assert planned.best.q == row["q"]

@@ -22,7 +22,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     where.add_argument(
         "--workers", type=int, help="worker processes of the embedded cluster (default: cores)"
     )
-    where.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://host:8786")
+    where.add_argument(
+        "--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://host:8786"
+    )
     p.add_argument(
         "--connect-timeout",
         type=float,

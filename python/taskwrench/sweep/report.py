@@ -53,7 +53,7 @@ def _grid(n: int) -> tuple[int, int]:
     return math.ceil(n / cols), cols
 
 
-def _q_epsilon(done: Any) -> str:
+def _q_epsilon(done: Any, top: dict[str, list[tuple[float, float]]]) -> str:
     from matplotlib.figure import Figure
 
     pairs = list(dict.fromkeys(done["pair_name"]))
@@ -67,6 +67,16 @@ def _q_epsilon(done: Any) -> str:
     for ax, pair in zip(axes.flat, pairs):
         sub = done[done["pair_name"] == pair]
         for (hand, objective), group in sub.groupby(["hand", "objective"], sort=False):
+            kept = [g for uid in group["unit_id"] for g in top.get(uid, [])[1:]]
+            if kept:
+                ax.scatter(
+                    [e for _, e in kept],
+                    [q for q, _ in kept],
+                    c=colours[hand],
+                    marker=markers[objective],
+                    s=8,
+                    alpha=0.35,
+                )
             ax.scatter(
                 group["epsilon"],
                 group["q"],
@@ -88,8 +98,14 @@ def _q_epsilon(done: Any) -> str:
             if label not in labels:
                 handles.append(h)
                 labels.append(label)
-    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 4), fontsize=8,
-               bbox_to_anchor=(0.5, 1.0))
+    fig.legend(
+        handles,
+        labels,
+        loc="lower center",
+        ncol=min(len(labels), 4),
+        fontsize=8,
+        bbox_to_anchor=(0.5, 1.0),
+    )
     fig.tight_layout()
     return _png(fig)
 
@@ -137,7 +153,13 @@ def _cell(value: Any) -> str:
     return html.escape(str(value))
 
 
-def write_report(frame: Any, path: Path, title: str, note: str = "") -> Path:
+def write_report(
+    frame: Any,
+    path: Path,
+    title: str,
+    note: str = "",
+    top: dict[str, list[tuple[float, float]]] | None = None,
+) -> Path:
     """Write the sweep report.
 
     Parameters
@@ -150,6 +172,9 @@ def write_report(frame: Any, path: Path, title: str, note: str = "") -> Path:
         The spec's name.
     note : str
         A line under the title (how many units finished, failed, were cancelled).
+    top : dict, optional
+        Unit id -> (Q(k0), epsilon) of each grasp the unit kept, best first: the ones after the
+        best are drawn small and faint beside it.
     """
     done = frame[frame["status"] == "done"]
     failed = frame[frame["status"] == "failed"]
@@ -162,8 +187,12 @@ def write_report(frame: Any, path: Path, title: str, note: str = "") -> Path:
         f"<h1>Sweep: {html.escape(title)}</h1><p>{html.escape(note)}</p>",
     ]
     if len(done):
-        parts.append("<h2>Q(k0) against epsilon (best grasp of each unit)</h2>")
-        parts.append(f"<img alt='Q against epsilon' src='data:image/png;base64,{_q_epsilon(done)}'>")
+        parts.append(
+            "<h2>Q(k0) against epsilon (best grasp of each unit; small: its other top grasps)</h2>"
+        )
+        parts.append(
+            f"<img alt='Q against epsilon' src='data:image/png;base64,{_q_epsilon(done, top or {})}'>"
+        )
         parts.append("<h2>Objectives compared (mean over seeds and settings, bars: range)</h2>")
         parts.append(f"<img alt='objectives' src='data:image/png;base64,{_objectives(done)}'>")
     if len(failed):

@@ -82,7 +82,9 @@ def results_table(records: list[dict[str, Any]]) -> Any:
     import pyarrow as pa
 
     rows = sorted((_row(r) for r in records), key=lambda row: row["index"])
-    schema = pa.schema([(name, getattr(pa, kind + "_" if kind == "bool" else kind)()) for name, kind in COLUMNS])
+    schema = pa.schema(
+        [(name, getattr(pa, kind + "_" if kind == "bool" else kind)()) for name, kind in COLUMNS]
+    )
     columns = {name: [row.get(name) for row in rows] for name, _ in COLUMNS}
     return pa.Table.from_pydict(columns, schema=schema)
 

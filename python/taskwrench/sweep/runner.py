@@ -75,30 +75,28 @@ def _write_manifest(out: Path, sweep: SweepSpec, status: str, counts: Mapping[st
     _atomic_write(_manifest_path(out), json.dumps(doc, indent=1) + "\n")
 
 
-def _spawned_children() -> set[int]:
-    """Child processes that multiprocessing spawned (Dask's worker processes are)."""
-    import psutil
-
-    found = set()
-    for child in psutil.Process().children(recursive=True):
-        try:
-            if any("spawn_main" in part for part in child.cmdline()):
-                found.add(child.pid)
-        except psutil.Error:
-            continue
-    return found
+def _worker_pids(cluster: Any) -> set[int]:
+    """The pids of a LocalCluster's worker processes, as its nannies know them now."""
+    pids = set()
+    for nanny in list(getattr(cluster, "workers", {}).values()):
+        process = getattr(getattr(nanny, "process", None), "process", None)
+        pid = getattr(process, "pid", None)
+        if pid:
+            pids.add(pid)
+    return pids
 
 
-def _reap(before: set[int]) -> None:
-    """End worker processes started since ``before`` that outlived the cluster's close."""
+def _reap(pids: set[int]) -> None:
+    """End the worker processes in ``pids`` that outlived their cluster's close."""
     import psutil
 
     left = []
-    for pid in _spawned_children() - before:
+    for pid in pids:
         try:
             proc = psutil.Process(pid)
-            proc.terminate()
-            left.append(proc)
+            if proc.status() != psutil.STATUS_ZOMBIE:
+                proc.terminate()
+                left.append(proc)
         except psutil.Error:
             continue
     _, alive = psutil.wait_procs(left, timeout=5)
@@ -132,7 +130,6 @@ def _connect(
         finally:
             remote.close()
         return
-    before = _spawned_children()
     cluster = LocalCluster(
         n_workers=workers or os.cpu_count() or 1,
         threads_per_worker=1,
@@ -148,8 +145,9 @@ def _connect(
         finally:
             local.close()
     finally:
+        pids = _worker_pids(cluster)
         cluster.close()
-        _reap(before)
+        _reap(pids)
 
 
 def _counts(records: Mapping[str, Mapping[str, Any]]) -> dict[str, int]:
@@ -214,14 +212,18 @@ def run(
         "cancelled"); the next run resumes.
     """
     sweep = load_spec(spec)
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
+    ):
         raise ValueError(f"workers: expected an integer >= 1, got {workers!r}")
     if sum(x is not None for x in (client, workers, scheduler)) > 1:
         raise ValueError("client, workers, scheduler: expected at most one of them")
     if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
         raise ValueError(f"retries: expected an integer >= 0, got {retries!r}")
     if not (isinstance(connect_timeout, (int, float)) and connect_timeout > 0):
-        raise ValueError(f"connect_timeout: expected a number of seconds > 0, got {connect_timeout!r}")
+        raise ValueError(
+            f"connect_timeout: expected a number of seconds > 0, got {connect_timeout!r}"
+        )
     out = Path(out)
     _prepare_out(out, sweep, force)
     units_dir = out / "units"
@@ -287,6 +289,21 @@ def _submit(
         bar.close()
 
 
+def _top_grasps(units_dir: Path, records: list[dict[str, Any]]) -> dict[str, list]:
+    """(Q(k0), epsilon) of every grasp each finished unit kept, from its plan.json."""
+    top = {}
+    for record in records:
+        uid = record["parameters"]["unit_id"]
+        if record["status"] != "done":
+            continue
+        try:
+            doc = json.loads((units_dir / uid / "plan.json").read_text())
+            top[uid] = [(float(g["q"]), float(g["epsilon"])) for g in doc["grasps"]]
+        except (OSError, ValueError, KeyError, TypeError):
+            continue
+    return top
+
+
 def _finish(out: Path, sweep: SweepSpec, records: dict[str, Any], status: str) -> Any:
     """Rebuild results.parquet and report.html from the unit files; update sweep.json."""
     from taskwrench.sweep.report import write_report
@@ -303,7 +320,7 @@ def _finish(out: Path, sweep: SweepSpec, records: dict[str, Any], status: str) -
         + (", cancelled before the end" if status == "cancelled" else "")
         + f" ({time.strftime('%Y-%m-%d %H:%M:%S')}, taskwrench {__version__})"
     )
-    write_report(frame, out / "report.html", sweep.name, note)
+    write_report(frame, out / "report.html", sweep.name, note, _top_grasps(out / "units", ordered))
     _write_manifest(out, sweep, status, counts)
     frame.attrs.update(status=status, units=len(sweep.units), **counts)
     return frame

@@ -170,9 +170,7 @@ class Unit:
                 "object": Path(self.object).name,
                 "task": Path(self.task).name,
                 "regions": None if self.regions is None else Path(self.regions).name,
-                "hand_sidecar": None
-                if self.hand_sidecar is None
-                else Path(self.hand_sidecar).name,
+                "hand_sidecar": None if self.hand_sidecar is None else Path(self.hand_sidecar).name,
                 "shift_to_com": self.shift_to_com,
                 "hand": self.hand_label,
                 "objective": self.objective,
@@ -307,8 +305,8 @@ def _hand(where: _Where, key: str, value: Any, base: Path) -> tuple[str, list[Pa
         return value.lower(), [urdf, urdf.with_name(urdf.stem + ".hand.json")]
     if not value.lower().endswith(".urdf"):
         raise where.error(
-            key, f"expected a bundled hand ({', '.join(BUNDLED_HANDS)}) or a .urdf file, got "
-            f"{value!r}"
+            key,
+            f"expected a bundled hand ({', '.join(BUNDLED_HANDS)}) or a .urdf file, got {value!r}",
         )
     urdf = _file(where, key, value, base)
     return str(urdf), [urdf]
@@ -370,11 +368,16 @@ def _parse(doc: Mapping, source: str, base: Path) -> SweepSpec:
         raise where.error("name", f"expected a string, got {name!r}")
     defaults = PlanRequest()
 
-    hands = [_hand(where, f"hands[{i}]", h, base) for i, h in enumerate(_list(where, doc, "hands", "hands"))]
+    hands = [
+        _hand(where, f"hands[{i}]", h, base)
+        for i, h in enumerate(_list(where, doc, "hands", "hands"))
+    ]
     objectives = _list(where, doc, "objectives", "objectives")
     for i, o in enumerate(objectives):
         if o not in OBJECTIVES:
-            raise where.error(f"objectives[{i}]", f"expected one of {', '.join(OBJECTIVES)}, got {o!r}")
+            raise where.error(
+                f"objectives[{i}]", f"expected one of {', '.join(OBJECTIVES)}, got {o!r}"
+            )
     seeds = [
         _integer(where, f"seeds[{i}]", s) for i, s in enumerate(_list(where, doc, "seeds", "seeds"))
     ]
@@ -384,9 +387,7 @@ def _parse(doc: Mapping, source: str, base: Path) -> SweepSpec:
     ]
     forces = [
         _number(where, f"fingertip_forces[{i}]", v)
-        for i, v in enumerate(
-            _list(where, doc, "fingertip_forces", "forces (N)", [defaults.f_max])
-        )
+        for i, v in enumerate(_list(where, doc, "fingertip_forces", "forces (N)", [defaults.f_max]))
     ]
     plan = _plan_table(where, doc)
     # The planner checks every field; one request per spec reports a bad value early, naming it.
@@ -433,9 +434,7 @@ def _parse(doc: Mapping, source: str, base: Path) -> SweepSpec:
         pairs.append((obj, task, regions, sidecar, shift, pair_name, files))
 
     units = []
-    combos = itertools.product(
-        enumerate(pairs), hands, objectives, seeds, frictions, forces
-    )
+    combos = itertools.product(enumerate(pairs), hands, objectives, seeds, frictions, forces)
     for index, ((pi, pair), (hand, hand_files), objective, seed, mu, f_max) in enumerate(combos):
         obj, task, regions, sidecar, shift, pair_name, files = pair
         files = dict(files)
