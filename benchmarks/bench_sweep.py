@@ -5,14 +5,15 @@
 The units are the bundled spec's (assets/sweeps/bundled.toml) eight tasks x two hands, objective
 coverage, on a seeded subset of N candidates of the 2 cm thumb-site grid (default 120, about
 1-3 s a unit on one core). Each cluster (single-threaded worker processes) is started before the
-clock runs, so the figure is the sweep's own wall time: units per second and the speed-up over
-one worker. The target (>= 1.8x with 2 workers on 2 cores) is printed beside it; the script never
+clock runs, so the figure is the sweep's own wall time (results and report included): units per second
+and the speed-up over one worker. The target (>= 1.8x with 2 workers on 2 cores) is printed beside it; the script never
 fails on it. The results of every run are checked equal (the timing columns aside).
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import logging
 import os
 import platform
@@ -51,7 +52,10 @@ def main() -> None:
         f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, load average "
         f"{os.getloadavg()[0]:.1f}"
     )
-    print(f"{'workers':>7} {'start s':>8} {'sweep s':>8} {'units/s':>8} {'speed-up':>9}")
+    print(
+        f"{'workers':>7} {'start s':>8} {'sweep s':>8} {'units/s':>8} {'speed-up':>9} "
+        f"{'unit-s':>7} {'busy':>5}"
+    )
     base = None
     frames = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -65,6 +69,8 @@ def main() -> None:
                 silence_logs=logging.ERROR,
             )
             client = Client(cluster, set_as_default=False)
+            # Workers import the planner on their first task; do it before the clock runs.
+            client.run(importlib.import_module, "taskwrench.sweep.unit")
             started = time.perf_counter() - t0
             try:
                 t0 = time.perf_counter()
@@ -75,13 +81,19 @@ def main() -> None:
                 cluster.close()
             frames.append(frame.drop(columns=list(TIMING_COLUMNS)))
             base = base or wall
+            unit_seconds = float(frame["wall_seconds"].sum())
             print(
-                f"{n:>7} {started:8.1f} {wall:8.1f} {n_units / wall:8.2f} {base / wall:8.2f}x"
+                f"{n:>7} {started:8.1f} {wall:8.1f} {n_units / wall:8.2f} {base / wall:8.2f}x "
+                f"{unit_seconds:7.1f} {unit_seconds / (n * wall):5.0%}"
                 + (f"  (target >= {TARGET_SPEEDUP_2}x)" if n == 2 else "")
             )
     same = all(f.equals(frames[0]) for f in frames[1:])
     done = int((frames[0]["status"] == "done").sum())
     print(f"units done: {done} of {n_units}; results equal across cluster sizes: {same}")
+    print(
+        "unit-s: the units' own wall seconds added up (grows when the workers compete for "
+        "cores); busy: unit-s / (workers x sweep s)"
+    )
     print(f"load average after: {os.getloadavg()[0]:.1f} (other work on the machine slows both)")
 
 

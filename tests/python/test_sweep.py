@@ -255,7 +255,9 @@ def test_two_workers_equal_one_worker(inputs, reference, tmp_path):
     assert (frame2["status"] == "done").all() and len(frame2) == 8
     assert _results(frame1).equals(_results(frame2))
     assert (frame2["valid"] > 0).all() and (frame2["q"] > 0).all()
-    # results.parquet is the returned table.
+    # results.parquet is the returned table, and says what it is.
+    meta = pq.read_schema(out2 / "results.parquet").metadata
+    assert meta[b"format"] == b"taskwrench.sweep.results/1" and meta[b"status"] == b"done"
     assert _results(pq.read_table(out2 / "results.parquet").to_pandas()).equals(_results(frame2))
     # Each unit's plan file holds what its row says.
     for row in frame2.itertuples():

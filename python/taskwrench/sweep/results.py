@@ -12,10 +12,12 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from taskwrench import __version__
 from taskwrench.sweep.unit import read_record
 
 __all__ = ["COLUMNS", "collect_records", "results_table", "write_parquet"]
 
+RESULTS_FORMAT = "taskwrench.sweep.results/1"
 # (name, Arrow type) of every column, in order: the unit's parameters, its status, the best
 # grasp's metrics, the search's counts and times, and the validation.
 COLUMNS: tuple[tuple[str, str], ...] = (
@@ -77,13 +79,18 @@ def _row(record: dict[str, Any]) -> dict[str, Any]:
     return row
 
 
-def results_table(records: list[dict[str, Any]]) -> Any:
-    """A ``pyarrow.Table`` of the records, in unit order, with the :data:`COLUMNS` schema."""
+def results_table(records: list[dict[str, Any]], metadata: dict[str, str] | None = None) -> Any:
+    """A ``pyarrow.Table`` of the records, in unit order, with the :data:`COLUMNS` schema.
+
+    ``metadata`` goes into the schema's key-value metadata (with ``format`` and the version).
+    """
     import pyarrow as pa
 
     rows = sorted((_row(r) for r in records), key=lambda row: row["index"])
+    meta = {"format": RESULTS_FORMAT, "taskwrench": __version__, **(metadata or {})}
     schema = pa.schema(
-        [(name, getattr(pa, kind + "_" if kind == "bool" else kind)()) for name, kind in COLUMNS]
+        [(name, getattr(pa, kind + "_" if kind == "bool" else kind)()) for name, kind in COLUMNS],
+        metadata=meta,
     )
     columns = {name: [row.get(name) for row in rows] for name, _ in COLUMNS}
     return pa.Table.from_pydict(columns, schema=schema)

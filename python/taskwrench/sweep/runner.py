@@ -309,7 +309,10 @@ def _finish(out: Path, sweep: SweepSpec, records: dict[str, Any], status: str) -
     from taskwrench.sweep.report import write_report
 
     ordered = [records[u.uid] for u in sweep.units if u.uid in records]
-    table = results_table(ordered)
+    table = results_table(
+        ordered,
+        {"sweep_id": sweep.sweep_id, "spec": sweep.source, "status": status, "name": sweep.name},
+    )
     write_parquet(table, out / "results.parquet")
     frame = table.to_pandas()
     counts = _counts(records)

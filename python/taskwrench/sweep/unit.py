@@ -22,7 +22,7 @@ from typing import Any
 from taskwrench import TaskwrenchError, __version__, load_twc
 from taskwrench.planning import PlanRequest, load_hand, load_object, plan
 
-__all__ = ["RECORD_FORMAT", "execute_unit", "read_record", "write_unit"]
+__all__ = ["RECORD_FORMAT", "execute_unit", "failed_record", "read_record", "write_unit"]
 
 RECORD_FORMAT = "taskwrench.sweep.record/1"
 # Errors that say the unit's inputs are bad: retrying cannot help, so they are recorded at once.
