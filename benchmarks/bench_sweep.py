@@ -54,7 +54,7 @@ def main() -> None:
     )
     print(
         f"{'workers':>7} {'start s':>8} {'sweep s':>8} {'units/s':>8} {'speed-up':>9} "
-        f"{'unit-s':>7} {'busy':>5}"
+        f"{'unit-s':>7} {'busy':>5} {'fixed s':>8}"
     )
     base = None
     frames = []
@@ -66,7 +66,7 @@ def main() -> None:
                 threads_per_worker=1,
                 processes=True,
                 dashboard_address=":0",  # any free port: a fixed one may be taken (and warns)
-                silence_logs=logging.ERROR,
+                silence_logs=logging.CRITICAL,
             )
             client = Client(cluster, set_as_default=False)
             # Workers import the planner on their first task; do it before the clock runs.
@@ -76,6 +76,11 @@ def main() -> None:
                 t0 = time.perf_counter()
                 frame = run(doc, Path(tmp) / f"w{n}", client=client, echo=None, progress=False)
                 wall = time.perf_counter() - t0
+                # The same call again finds every unit done: what is left is the fixed part
+                # (hashing the inputs, rebuilding the table and the report).
+                t0 = time.perf_counter()
+                run(doc, Path(tmp) / f"w{n}", client=client, echo=None, progress=False)
+                fixed = time.perf_counter() - t0
             finally:
                 client.close()
                 cluster.close()
@@ -84,7 +89,7 @@ def main() -> None:
             unit_seconds = float(frame["wall_seconds"].sum())
             print(
                 f"{n:>7} {started:8.1f} {wall:8.1f} {n_units / wall:8.2f} {base / wall:8.2f}x "
-                f"{unit_seconds:7.1f} {unit_seconds / (n * wall):5.0%}"
+                f"{unit_seconds:7.1f} {unit_seconds / (n * wall):5.0%} {fixed:8.1f}"
                 + (f"  (target >= {TARGET_SPEEDUP_2}x)" if n == 2 else "")
             )
     same = all(f.equals(frames[0]) for f in frames[1:])
@@ -92,7 +97,7 @@ def main() -> None:
     print(f"units done: {done} of {n_units}; results equal across cluster sizes: {same}")
     print(
         "unit-s: the units' own wall seconds added up (grows when the workers compete for "
-        "cores); busy: unit-s / (workers x sweep s)"
+        "cores); busy: unit-s / (workers x sweep s); fixed s: a rerun with every unit done"
     )
     print(f"load average after: {os.getloadavg()[0]:.1f} (other work on the machine slows both)")
 

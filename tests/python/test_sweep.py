@@ -99,7 +99,7 @@ def client():
         threads_per_worker=1,
         processes=True,
         dashboard_address=":0",  # any free port: a fixed one may be taken (and warns)
-        silence_logs=logging.ERROR,
+        silence_logs=logging.CRITICAL,
     )
     c = Client(cluster, set_as_default=False)
     yield c

@@ -44,7 +44,9 @@ MARKERS = ("o", "s", "^", "D", "v", "P")
 
 def _png(fig: Any) -> str:
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=90, bbox_inches="tight")
+    # Fixed margins (no tight layout, no tight bbox): the figure is drawn once, and drawing is
+    # most of the report's time.
+    fig.savefig(buf, format="png", dpi=90)
     return base64.b64encode(buf.getvalue()).decode("ascii")
 
 
@@ -60,7 +62,8 @@ def _q_epsilon(done: Any, top: dict[str, list[tuple[float, float]]]) -> str:
     hands = list(dict.fromkeys(done["hand"]))
     objectives = list(dict.fromkeys(done["objective"]))
     rows, cols = _grid(len(pairs))
-    fig = Figure(figsize=(3.2 * cols, 2.8 * rows))
+    height = 2.8 * rows + 0.5
+    fig = Figure(figsize=(3.2 * cols, height))
     axes = fig.subplots(rows, cols, squeeze=False)
     colours = {h: f"C{i}" for i, h in enumerate(hands)}
     markers = {o: MARKERS[i % len(MARKERS)] for i, o in enumerate(objectives)}
@@ -101,12 +104,14 @@ def _q_epsilon(done: Any, top: dict[str, list[tuple[float, float]]]) -> str:
     fig.legend(
         handles,
         labels,
-        loc="lower center",
+        loc="upper center",
         ncol=min(len(labels), 4),
         fontsize=8,
         bbox_to_anchor=(0.5, 1.0),
     )
-    fig.tight_layout()
+    fig.subplots_adjust(
+        left=0.07, right=0.98, bottom=0.5 / height, top=1 - 0.65 / height, wspace=0.3, hspace=0.5
+    )
     return _png(fig)
 
 
@@ -119,7 +124,8 @@ def _objectives(done: Any) -> str:
     groups = list(dict.fromkeys(zip(done["pair_name"], done["hand"])))
     objectives = list(dict.fromkeys(done["objective"]))
     width = 0.8 / len(objectives)
-    fig = Figure(figsize=(max(6.0, 0.9 * len(groups) + 2), 2.6 * len(metrics)))
+    height = 2.9 * len(metrics)
+    fig = Figure(figsize=(max(6.0, 0.9 * len(groups) + 2), height))
     axes = fig.subplots(len(metrics), 1, squeeze=False)[:, 0]
     for ax, (column, title) in zip(axes, metrics):
         for j, objective in enumerate(objectives):
@@ -141,7 +147,7 @@ def _objectives(done: Any) -> str:
         ax.set_xticklabels([f"{p}\n{h}" for p, h in groups], fontsize=7, rotation=30, ha="right")
         ax.tick_params(axis="y", labelsize=7)
     axes[0].legend(title="planned for", fontsize=8, title_fontsize=8)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.08, right=0.99, bottom=0.9 / height, top=0.97, hspace=0.9)
     return _png(fig)
 
 

@@ -135,7 +135,7 @@ def _connect(
         threads_per_worker=1,
         processes=True,
         dashboard_address=":0",  # any free port: a fixed one may be taken (and warns)
-        silence_logs=logging.ERROR,
+        silence_logs=logging.CRITICAL,
         preload=["taskwrench.sweep._worker"],
     )
     try:
