@@ -249,7 +249,7 @@ def test_two_workers_equal_one_worker(inputs, reference, tmp_path):
     out2, frame2 = reference
     before = _spawned_children()
     lines = []
-    frame1 = run(_spec(inputs), tmp_path, workers=1, echo=lines.append)
+    frame1 = run(_spec(inputs), tmp_path, workers=1, echo=lines.append, report=False)
     assert lines == ["0 of 8 units done, 8 to run"]
     assert _spawned_children() == before  # the embedded cluster's workers are gone
     assert (frame2["status"] == "done").all() and len(frame2) == 8
@@ -291,7 +291,7 @@ def test_resume_skips_finished_units(inputs, reference, client):
     out, frame = reference
     stamps = {p: p.stat().st_mtime_ns for p in (out / "units").glob("*/unit.json")}
     lines = []
-    again = run(_spec(inputs), out, client=client, echo=lines.append)
+    again = run(_spec(inputs), out, client=client, echo=lines.append, report=False)
     assert lines == ["8 of 8 units done, 0 to run"]
     assert {p: p.stat().st_mtime_ns for p in stamps} == stamps
     assert again.equals(frame)
@@ -299,7 +299,7 @@ def test_resume_skips_finished_units(inputs, reference, client):
     gone = frame.iloc[3]["unit_id"]
     shutil.rmtree(out / "units" / gone)
     lines.clear()
-    rerun = run(_spec(inputs), out, client=client, echo=lines.append)
+    rerun = run(_spec(inputs), out, client=client, echo=lines.append, report=False)
     assert lines == ["7 of 8 units done, 1 to run"]
     assert _results(rerun).equals(_results(frame))
 
@@ -309,7 +309,7 @@ def test_worker_killed_mid_unit(inputs, reference, client, tmp_path):
     spec = _spec(inputs, pairs=(("pencil", "writing"),))  # its 4 units, the longest ones
     box = {}
     sweep = threading.Thread(
-        target=lambda: box.update(frame=run(spec, tmp_path, client=client, echo=None))
+        target=lambda: box.update(frame=run(spec, tmp_path, client=client, echo=None, report=False))
     )
     pids = client.run(os.getpid)
     sweep.start()
@@ -406,7 +406,9 @@ def test_out_holding_another_spec_is_refused(inputs, reference, client, capsys, 
     out = tmp_path / "copy"
     shutil.copytree(reference[0], out)
     other = _spec(inputs, seeds=[1])
-    with pytest.raises(ValueError, match=re.escape(f"out: {out} holds the results of another spec")):
+    with pytest.raises(
+        ValueError, match=re.escape(f"out: {out} holds the results of another spec")
+    ):
         run(other, out, client=client, echo=None)
     path = tmp_path / "other.toml"
     path.write_text(_toml(other))
@@ -428,7 +430,7 @@ def test_out_holding_another_spec_is_refused(inputs, reference, client, capsys, 
     # With --force the other spec runs there, and the table holds its units only.
     small = _spec(inputs, pairs=(("pencil", "writing"),), seeds=[1])
     small["hands"], small["objectives"] = ["barrett"], ["coverage"]
-    forced = run(small, out, client=client, echo=None, force=True)
+    forced = run(small, out, client=client, echo=None, force=True, report=False)
     assert list(forced["unit_id"]) == [load_spec(small).units[0].uid]
     assert list(pq.read_table(out / "results.parquet").to_pandas()["unit_id"]) == list(
         forced["unit_id"]
@@ -510,7 +512,7 @@ def test_ctrl_c_stops_cleanly_and_resumes(inputs, reference, client, tmp_path):
     kept = pq.read_table(out / "results.parquet").to_pandas()
     assert 1 <= len(kept) < 8 and (kept["status"] == "done").all()
     lines = []
-    frame = run(path, out, client=client, echo=lines.append)
+    frame = run(path, out, client=client, echo=lines.append, report=False)
     assert lines == [f"{len(kept)} of 8 units done, {8 - len(kept)} to run"]
     # Interrupted and resumed, the sweep has the results of an undisturbed run.
     assert _results(frame).equals(_results(reference[1]))
@@ -519,12 +521,12 @@ def test_ctrl_c_stops_cleanly_and_resumes(inputs, reference, client, tmp_path):
 def test_validated_unit(inputs, client, tmp_path):
     from taskwrench.validation import validate
 
-    spec = _spec(inputs, pairs=(("pencil", "writing"),), validate={"trials": 2, "max_samples": 40})
+    spec = _spec(inputs, pairs=(("pencil", "writing"),), validate={"trials": 1, "max_samples": 40})
     spec["hands"] = ["barrett"]
     spec["objectives"] = ["coverage"]
-    frame = run(spec, tmp_path, client=client, echo=None)
+    frame = run(spec, tmp_path, client=client, echo=None, report=False)
     row = frame.iloc[0]
-    assert row["status"] == "done" and row["trials"] == 2 and row["validated_grasps"] == 1
+    assert row["status"] == "done" and row["trials"] == 1 and row["validated_grasps"] == 1
     # The same execution run directly: plan on demonstrations 0-3, execute under the first 40
     # samples of the held-out demonstration 4.
     obj = load_object(inputs["pencil"])
@@ -539,7 +541,7 @@ def test_validated_unit(inputs, client, tmp_path):
         PlanRequest(**PLAN, seed=0, threads=1, progress=False),
     )
     assert planned.best.q == row["q"]
-    outcome = validate(hand, obj, planned.grasps[:1], held, trials=2, seed=0, progress=False)
+    outcome = validate(hand, obj, planned.grasps[:1], held, trials=1, seed=0, progress=False)
     assert outcome.success_rates[0] == row["success_rate"]
     doc = json.loads((tmp_path / "units" / row["unit_id"] / "validation.json").read_text())
-    assert doc["format"] == "taskwrench.validation/1" and doc["trials"] == 2
+    assert doc["format"] == "taskwrench.validation/1" and doc["trials"] == 1

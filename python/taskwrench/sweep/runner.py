@@ -167,6 +167,7 @@ def run(
     retries: int = 2,
     progress: bool | None = None,
     echo: Callable[[str], Any] | None = print,
+    report: bool = True,
 ) -> Any:
     """Run a sweep (or the rest of one) and return its results.
 
@@ -195,6 +196,9 @@ def run(
         Show a progress bar (default: when stderr is a terminal).
     echo : callable, optional
         Where the "N of M units done, K to run" line goes (default ``print``; None: nowhere).
+    report : bool, default True
+        Write ``report.html`` (drawing its figures takes a second or two; the table and the
+        unit files are always written).
 
     Returns
     -------
@@ -240,13 +244,13 @@ def run(
                 _write_manifest(out, sweep, "running", _counts(records))
                 _submit(c, to_run, units_dir, records, retries, progress)
     except KeyboardInterrupt:
-        _finish(out, sweep, records, "cancelled")
+        _finish(out, sweep, records, "cancelled", report)
         raise
     except BaseException:
         if connected:
-            _finish(out, sweep, records, "error")
+            _finish(out, sweep, records, "error", report)
         raise
-    return _finish(out, sweep, records, "done")
+    return _finish(out, sweep, records, "done", report)
 
 
 def _submit(
@@ -304,7 +308,9 @@ def _top_grasps(units_dir: Path, records: list[dict[str, Any]]) -> dict[str, lis
     return top
 
 
-def _finish(out: Path, sweep: SweepSpec, records: dict[str, Any], status: str) -> Any:
+def _finish(
+    out: Path, sweep: SweepSpec, records: dict[str, Any], status: str, report: bool = True
+) -> Any:
     """Rebuild results.parquet and report.html from the unit files; update sweep.json."""
     from taskwrench.sweep.report import write_report
 
@@ -323,7 +329,9 @@ def _finish(out: Path, sweep: SweepSpec, records: dict[str, Any], status: str) -
         + (", cancelled before the end" if status == "cancelled" else "")
         + f" ({time.strftime('%Y-%m-%d %H:%M:%S')}, taskwrench {__version__})"
     )
-    write_report(frame, out / "report.html", sweep.name, note, _top_grasps(out / "units", ordered))
+    if report:
+        top = _top_grasps(out / "units", ordered)
+        write_report(frame, out / "report.html", sweep.name, note, top)
     _write_manifest(out, sweep, status, counts)
     frame.attrs.update(status=status, units=len(sweep.units), **counts)
     return frame
