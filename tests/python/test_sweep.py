@@ -448,21 +448,15 @@ def test_scheduler_that_does_not_answer(inputs, tmp_path, capsys):
     path = tmp_path / "spec.toml"
     path.write_text(_toml(_spec(inputs)))
     address = f"tcp://127.0.0.1:{port}"
-    code = main(
-        [
-            "sweep",
-            str(path),
-            "--out",
-            str(tmp_path / "out"),
-            "--scheduler",
-            address,
-            "--connect-timeout",
-            "1",
-        ]
-    )
-    err = capsys.readouterr().err.strip().splitlines()
-    assert code == 2
-    assert len(err) == 1 and err[0].startswith(f"taskwrench: error: scheduler {address}: no answer")
+    argv = ["sweep", str(path), "--out", str(tmp_path / "out"), "--scheduler", address]
+    # Twice: the folder the first attempt left is this spec's (the second is not refused as
+    # "holding no sweep"), and the scheduler is named again.
+    for _ in range(2):
+        code = main([*argv, "--connect-timeout", "1"])
+        err = capsys.readouterr().err.strip().splitlines()
+        assert code == 2
+        assert len(err) == 1
+        assert err[0].startswith(f"taskwrench: error: scheduler {address}: no answer within 1 s")
 
 
 def test_ctrl_c_stops_cleanly_and_resumes(inputs, reference, client, tmp_path):

@@ -39,12 +39,14 @@ def _prepare_out(out: Path, sweep: SweepSpec, force: bool) -> None:
     if out.exists() and not out.is_dir():
         raise ValueError(f"out: {out} exists and is not a folder")
     manifest = _manifest_path(out)
+    other = None
     if manifest.is_file():
         try:
             doc = json.loads(manifest.read_text())
         except ValueError as error:
             raise ValueError(f"out: {manifest} is not valid JSON: {error}") from None
-        other = doc.get("sweep_id") if isinstance(doc, dict) else None
+        doc = doc if isinstance(doc, dict) else {}
+        other = doc.get("sweep_id")
         if other != sweep.sweep_id and not force:
             raise ValueError(
                 f"out: {out} holds the results of another spec ({doc.get('spec')!r}, sweep "
@@ -57,6 +59,10 @@ def _prepare_out(out: Path, sweep: SweepSpec, force: bool) -> None:
             "(force=True) to write a sweep there anyway"
         )
     (out / "units").mkdir(parents=True, exist_ok=True)
+    # At once: a run stopped before any unit finished leaves a folder that is known as this
+    # spec's (and resumes), not one "holding no sweep".
+    if not manifest.is_file() or other != sweep.sweep_id:
+        _write_manifest(out, sweep, "started", {"done": 0, "failed": 0})
 
 
 def _write_manifest(out: Path, sweep: SweepSpec, status: str, counts: Mapping[str, int]) -> None:
