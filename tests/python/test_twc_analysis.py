@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import importlib.util
+import sys
 
 import numpy as np
 import pytest
@@ -145,8 +145,9 @@ def test_constant_component_and_bad_input():
         qq([1.0, np.nan, 2.0])
 
 
-@pytest.mark.skipif(importlib.util.find_spec("pandas") is not None, reason="pandas present")
-def test_as_frame_without_pandas():
+def test_as_frame_without_pandas(monkeypatch):
+    # pandas is a test dependency (sweeps), so hide it to see the error a bare install gives.
+    monkeypatch.setitem(sys.modules, "pandas", None)
     w = _rng(19).normal(size=(20, 6))
     assert isinstance(compare_to_model(w), list)
     with pytest.raises(ImportError):
