@@ -70,6 +70,9 @@ target_compile_options(taskwrench_collision PRIVATE
 # --- the planner (issue 4 sections 3-4): auto-grasp and the thumb-constrained search ----------
 add_library(taskwrench_planner
   src/hand_scene.cpp
+  src/planner_contacts.cpp
+  src/grasper.cpp
+  src/planner_ranking.cpp
   src/grasp_planner.cpp
 )
 add_library(taskwrench::planner ALIAS taskwrench_planner)

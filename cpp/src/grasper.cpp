@@ -1,0 +1,282 @@
+#include "grasper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "check.hpp"
+#include "planner_contacts.hpp"
+
+namespace taskwrench {
+namespace detail {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// A closing finger that has not touched after this many advancement steps stops where it is
+// (grazing motions slow conservative advancement down; the finger then counts as not touching).
+constexpr int kMaxSteps = 60;
+// Within this distance of the object's hull (m), finger distances are measured exactly.
+constexpr double kExactWithin = 3e-3;
+
+}  // namespace
+
+HandFacts hand_facts(const HandModel& hand, const PlanRequest& request) {
+  HandFacts f;
+  for (std::size_t i = 0; i < hand.fingers.size(); ++i) {
+    const Finger& finger = hand.fingers[i];
+    if (finger.tip_link == hand.thumb.tip_link) f.thumb_finger = static_cast<int>(i);
+    for (auto it = finger.links.rbegin(); it != finger.links.rend(); ++it)
+      if (!hand.links[static_cast<std::size_t>(*it)].collisions.empty()) {
+        f.fingertip_links.insert(*it);
+        break;
+      }
+  }
+  for (int j : hand.thumb.joints) f.thumb_links.insert(hand.joints[static_cast<std::size_t>(j)].child_link);
+  if (f.thumb_finger >= 0)
+    for (int l : hand.fingers[static_cast<std::size_t>(f.thumb_finger)].links) f.thumb_links.insert(l);
+  if (!request.grasp_type.empty()) {
+    for (const GraspType& g : hand.grasp_types)
+      if (g.name == request.grasp_type) f.grasp_type = &g;
+    if (!f.grasp_type) {
+      std::string known;
+      for (const GraspType& g : hand.grasp_types) known += (known.empty() ? "" : ", ") + g.name;
+      fail("grasp_type: expected one of the hand's grasp types (", known, "), got '",
+                   request.grasp_type, "'");
+    }
+  }
+  return f;
+}
+
+void check_request(const HandModel& hand, const PlanRequest& r) {
+  if (r.ks.empty()) fail("k: expected at least one scale, got none");
+  for (double k : r.ks) check_scale(k);
+  require_positive(r.site_spacing, "site_spacing");
+  if (r.pitches.empty()) fail("pitches: expected at least one pitch, got none");
+  for (double p : r.pitches)
+    if (!std::isfinite(p)) fail("pitches: expected finite angles, got ", p);
+  for (std::size_t i = 0; i < r.preshapes.size(); ++i) {
+    if (r.preshapes[i].size() != hand.n_dofs())
+      fail("preshapes[", i, "]: expected ", hand.n_dofs(), " values (the hand's DOFs), got ",
+                   r.preshapes[i].size());
+    require_finite(r.preshapes[i], "preshapes");
+  }
+  if (!(std::isfinite(r.friction) && r.friction >= 0))
+    fail("friction: expected a finite mu >= 0, got ", r.friction);
+  if (r.cone_edges < 3) fail("cone_edges: expected an integer >= 3, got ", r.cone_edges);
+  require_positive(r.max_penetration, "max_penetration");
+  require_positive(r.contact_distance, "contact_distance");
+  require_positive(r.closing_tolerance, "closing_tolerance");
+  resolve_threads(r.threads);
+}
+
+std::vector<VectorX> effective_preshapes(const HandModel& hand, const PlanRequest& r,
+                                         const HandFacts& facts) {
+  if (!r.preshapes.empty()) return r.preshapes;
+  VectorX q = VectorX::Zero(hand.n_dofs());
+  if (facts.grasp_type && facts.grasp_type->preshape.size() == hand.n_dofs())
+    q = facts.grasp_type->preshape;
+  return {clamp_to_limits(hand, q)};
+}
+
+AutoGrasp Grasper::run(const GraspCandidate& c) {
+  AutoGrasp out;
+  const Vec3 site = object_.mesh.vertices.row(c.vertex).transpose();
+  const Vec3 inward = -object_.vertex_normals.row(c.vertex).transpose();
+  Vec3 z = c.direction - inward * inward.dot(c.direction);
+  if (z.norm() < 1e-6) {
+    out.rejection = Rejection::BadPlacement;
+    return out;
+  }
+  z.normalize();
+  const Vec3 y = z.cross(inward);
+  Eigen::Matrix3d frame;
+  frame << inward, y, z;
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  target.linear() = frame * Eigen::AngleAxisd(c.pitch, Vec3::UnitY()).toRotationMatrix();
+  target.translation() = site;
+
+  const VectorX q0 = clamp_to_limits(hand_, preshapes_[static_cast<std::size_t>(c.preshape)]);
+  out.wrist = root_pose_for_thumb(hand_, q0, target);
+  out.dofs = q0;
+  out.joints = joint_positions(hand_, q0);
+  scene_.set_joints(out.wrist, out.joints);
+  if (scene_.scene().any_penetration(request_.max_penetration)) {
+    out.rejection = Rejection::HandCollides;
+    return out;
+  }
+  for (std::size_t f = 0; f < hand_.fingers.size(); ++f)
+    if (static_cast<int>(f) != facts_.thumb_finger) close_finger(hand_.fingers[f], out);
+  scene_.set_joints(out.wrist, out.joints);
+
+  ContactRequest cr;
+  cr.max_distance = request_.contact_distance;
+  // A small merge radius keeps the ends of each contact patch; patch_corners then reduces the
+  // patch to its corners, which is exact for the UGWS (see there).
+  cr.merge_radius = kPatchMergeRadius;
+  const std::vector<LinkContacts> per_shape = scene_.scene().contacts(cr);
+  out.contacts.assign(hand_.links.size(), LinkContacts());
+  for (std::size_t s = 0; s < per_shape.size(); ++s) {
+    const int link = scene_.link_of_shape(static_cast<int>(s));
+    LinkContacts& into = out.contacts[static_cast<std::size_t>(link)];
+    into.link = link;
+    const LinkContacts& from = per_shape[s];
+    if (from.empty()) continue;
+    const Eigen::Index n0 = into.size(), n = n0 + from.size();
+    into.points.conservativeResize(n, 3);
+    into.normals.conservativeResize(n, 3);
+    into.depths.conservativeResize(n);
+    into.merged.conservativeResize(n);
+    into.points.bottomRows(from.size()) = from.points;
+    into.normals.bottomRows(from.size()) = from.normals;
+    into.depths.tail(from.size()) = from.depths;
+    into.merged.tail(from.size()) = from.merged;
+  }
+  for (LinkContacts& lc : out.contacts) lc = patch_corners(lc);
+  return out;
+}
+
+// Moves the finger along `path` (t in [0, t_max] -> every joint value) until one of `shapes`
+// is within the closing tolerance. Conservative advancement: no point of the moving links
+// travels faster than reach * spin per unit t, so a step of distance / (reach * spin) cannot
+// pass through the object. Returns the stop parameter and the shape that stopped it (-1: none).
+template <typename Path>
+std::pair<double, int> Grasper::advance(const Path& path, double t_max,
+                                        const std::vector<int>& shapes, double reach, double spin,
+                                        const Eigen::Isometry3d& wrist) {
+  auto nearest = [&](double t, int* which) {
+    scene_.set_joints(wrist, path(t));
+    double best = kInf;
+    for (int s : shapes) {
+      // Far from the object's hull, the hull distance is a safe (lower-bound) step size; near
+      // it, the exact distance decides when the finger stops.
+      double d = scene_.scene().hull_distance(s);
+      if (d <= kExactWithin) d = scene_.scene().distance(s);
+      if (d < best) {
+        best = d;
+        *which = s;
+      }
+    }
+    return best;
+  };
+  int which = -1;
+  double t = 0.0;
+  double d = nearest(t, &which);
+  const double speed = std::max(reach * spin, 1e-9);
+  for (int step = 0; step < kMaxSteps && d > request_.closing_tolerance && t < t_max; ++step) {
+    const double dt = std::max(d / speed, 1e-6 * t_max);
+    t = std::min(t_max, t + dt);
+    d = nearest(t, &which);
+  }
+  return {t, d <= request_.closing_tolerance ? which : -1};
+}
+
+// Largest distance from a joint's axis point to a point of `shapes` now: the lever arm bound.
+double Grasper::reach_from(int joint, const std::vector<int>& shapes,
+                           const Eigen::Isometry3d& wrist, const VectorX& joints) {
+  const std::vector<Eigen::Isometry3d> poses = link_poses_from_joints(hand_, joints, wrist);
+  const Joint& j = hand_.joints[static_cast<std::size_t>(joint)];
+  const Vec3 pivot = (poses[static_cast<std::size_t>(j.child_link)]).translation();
+  double reach = 0.0;
+  for (int s : shapes) {
+    const Eigen::Isometry3d& pose = scene_.scene().link_pose(s);
+    const CollisionShape& shape = shape_of(s);
+    const double extent = shape.type == ShapeType::ConvexMesh
+                              ? shape.points.rowwise().norm().maxCoeff()
+                              : shape.size.norm();
+    reach = std::max(reach, (pose.translation() - pivot).norm() + extent);
+  }
+  return reach;
+}
+
+const CollisionShape& Grasper::shape_of(int s) {
+  const int link = scene_.link_of_shape(s);
+  const std::vector<int>& ids = scene_.shapes_of_link(link);
+  const auto k = std::find(ids.begin(), ids.end(), s) - ids.begin();
+  return hand_.links[static_cast<std::size_t>(link)].collisions[static_cast<std::size_t>(k)];
+}
+
+std::vector<int> Grasper::shapes_of(const std::vector<int>& links) {
+  std::vector<int> shapes;
+  for (int l : links)
+    for (int s : scene_.shapes_of_link(l)) shapes.push_back(s);
+  return shapes;
+}
+
+void Grasper::close_finger(const Finger& finger, AutoGrasp& g) {
+  const VectorX& rate = finger.closing;
+  if (rate.size() != hand_.n_dofs() || rate.cwiseAbs().maxCoeff() == 0.0) return;
+  const VectorX lower = hand_.lower_limits(), upper = hand_.upper_limits();
+  double t_max = kInf;
+  for (int d = 0; d < hand_.n_dofs(); ++d) {
+    if (rate[d] > 0) t_max = std::min(t_max, (upper[d] - g.dofs[d]) / rate[d]);
+    if (rate[d] < 0) t_max = std::min(t_max, (lower[d] - g.dofs[d]) / rate[d]);
+  }
+  if (!(t_max > 0) || !std::isfinite(t_max)) return;
+  const std::vector<int> shapes = shapes_of(finger.links);
+  if (shapes.empty()) return;
+  // Joint speeds per unit t (mimic multipliers included): joint_positions is affine in q.
+  const VectorX speeds =
+      (joint_positions(hand_, VectorX(g.dofs + rate)) - joint_positions(hand_, g.dofs)).cwiseAbs();
+  int first_moving = -1;
+  double spin = 0.0;
+  for (std::size_t j = 0; j < hand_.joints.size(); ++j)
+    if (speeds[static_cast<Eigen::Index>(j)] > 0) {
+      if (first_moving < 0) first_moving = static_cast<int>(j);
+      spin += speeds[static_cast<Eigen::Index>(j)];
+    }
+  if (first_moving < 0) return;
+  const double reach = reach_from(first_moving, shapes, g.wrist, g.joints);
+  const VectorX q0 = g.dofs;
+  auto path = [&](double t) { return joint_positions(hand_, VectorX(q0 + t * rate)); };
+  const auto [t_stop, stopper] = advance(path, t_max, shapes, reach, spin, g.wrist);
+  g.dofs = q0 + t_stop * rate;
+  g.joints = joint_positions(hand_, g.dofs);
+
+  // The Barrett clutch: a proximal link stopped by contact lets its distal joint close alone.
+  if (stopper < 0) return;
+  const int stopped_link = scene_.link_of_shape(stopper);
+  for (const ClutchPair& pair : hand_.clutch.pairs) {
+    const Joint& distal = hand_.joints[static_cast<std::size_t>(pair.distal_joint)];
+    const Joint& proximal = hand_.joints[static_cast<std::size_t>(pair.proximal_joint)];
+    if (proximal.dof < 0 || rate[proximal.dof] == 0.0) continue;
+    if (stopped_link != proximal.child_link) continue;
+    const auto from = std::find(finger.links.begin(), finger.links.end(), distal.child_link);
+    if (from == finger.links.end()) continue;
+    const std::vector<int> distal_shapes = shapes_of(std::vector<int>(from, finger.links.end()));
+    const double limit = std::min(hand_.clutch.distal_limit, distal.upper);
+    const double start = g.joints[pair.distal_joint];
+    if (distal_shapes.empty() || !(limit > start)) continue;
+    const VectorX base = g.joints;
+    auto distal_path = [&](double t) {
+      VectorX j = base;
+      j[pair.distal_joint] = start + t;
+      return j;
+    };
+    const double distal_reach = reach_from(pair.distal_joint, distal_shapes, g.wrist, base);
+    const auto [t2, unused] =
+        advance(distal_path, limit - start, distal_shapes, distal_reach, 1.0, g.wrist);
+    (void)unused;
+    g.joints[pair.distal_joint] = start + t2;
+  }
+}
+
+}  // namespace detail
+
+AutoGrasp auto_grasp(const HandModel& hand, const PlanningObject& object,
+                     const PlanRequest& request, const GraspCandidate& candidate) {
+  detail::check_request(hand, request);
+  const detail::HandFacts facts = detail::hand_facts(hand, request);
+  const std::vector<VectorX> preshapes = detail::effective_preshapes(hand, request, facts);
+  if (candidate.preshape < 0 || candidate.preshape >= static_cast<int>(preshapes.size()))
+    detail::fail("candidate.preshape: expected an index below ", preshapes.size(), ", got ",
+                 candidate.preshape);
+  if (candidate.vertex < 0 || candidate.vertex >= object.mesh.vertices.rows())
+    detail::fail("candidate.vertex: expected an index below ", object.mesh.vertices.rows(),
+                 ", got ", candidate.vertex);
+  detail::Grasper grasper(hand, object, request, facts, preshapes);
+  return grasper.run(candidate);
+}
+
+}  // namespace taskwrench

@@ -1,0 +1,60 @@
+// Private: finger closing. A Grasper places the hand for a candidate, closes every finger but the
+// thumb by conservative advancement (with the Barrett clutch) and reads the contacts.
+#pragma once
+
+#include <set>
+#include <utility>
+#include <vector>
+
+#include <taskwrench/grasp_planner.hpp>
+
+#include "hand_scene.hpp"
+
+namespace taskwrench::detail {
+
+// Hand facts the auto-grasp needs, derived once per hand.
+struct HandFacts {
+  int thumb_finger = -1;                 // index into hand.fingers, -1 if the thumb is none
+  std::set<int> thumb_links;             // links of the thumb chain
+  std::set<int> fingertip_links;         // last link with collision shapes of each finger
+  const GraspType* grasp_type = nullptr;
+};
+
+HandFacts hand_facts(const HandModel& hand, const PlanRequest& request);
+
+/// Throws InvalidArgument naming the first field of `r` that is out of range for `hand`.
+void check_request(const HandModel& hand, const PlanRequest& r);
+
+/// The request's preshapes, or the grasp type's preshape (else zeros) clamped to the limits.
+std::vector<VectorX> effective_preshapes(const HandModel& hand, const PlanRequest& r,
+                                         const HandFacts& facts);
+
+// The per-worker engine: a scene of the hand on the shared object mesh.
+class Grasper {
+ public:
+  Grasper(const HandModel& hand, const PlanningObject& object, const PlanRequest& request,
+          const HandFacts& facts, const std::vector<VectorX>& preshapes)
+      : hand_(hand), object_(object), request_(request), facts_(facts), preshapes_(preshapes),
+        scene_(hand, object.collision) {}
+
+  AutoGrasp run(const GraspCandidate& c);
+
+ private:
+  template <typename Path>
+  std::pair<double, int> advance(const Path& path, double t_max, const std::vector<int>& shapes,
+                                 double reach, double spin, const Eigen::Isometry3d& wrist);
+  double reach_from(int joint, const std::vector<int>& shapes, const Eigen::Isometry3d& wrist,
+                    const VectorX& joints);
+  const CollisionShape& shape_of(int s);
+  std::vector<int> shapes_of(const std::vector<int>& links);
+  void close_finger(const Finger& finger, AutoGrasp& g);
+
+  const HandModel& hand_;
+  const PlanningObject& object_;
+  const PlanRequest& request_;
+  const HandFacts& facts_;
+  const std::vector<VectorX>& preshapes_;
+  HandScene scene_;
+};
+
+}  // namespace taskwrench::detail
