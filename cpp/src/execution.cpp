@@ -17,6 +17,8 @@
 #include <taskwrench/errors.hpp>
 #include <taskwrench/execution.hpp>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 #include "check.hpp"
 #include "parallel.hpp"
@@ -372,70 +374,47 @@ struct SplitMix {
   }
 };
 
-}  // namespace
-
-// --------------------------------------------------------------------------- public
-VectorX joint_torque_limits(const HandModel& hand, double fingertip_force) {
-  detail::require_positive(fingertip_force, "fingertip_force");
-  const std::vector<Iso> poses0 = link_poses(hand, VectorX::Zero(hand.n_dofs()));
-  // The floor: the Barrett's distal lever, so a joint outside every finger still holds.
-  constexpr double kMinLever = 0.05;
-  VectorX out = VectorX::Zero(static_cast<Eigen::Index>(hand.joints.size()));
-  for (std::size_t j = 0; j < hand.joints.size(); ++j) {
-    const Joint& jt = hand.joints[j];
-    if (jt.type == JointType::Fixed) continue;
-    if (jt.type == JointType::Prismatic) {
-      out[static_cast<Eigen::Index>(j)] = fingertip_force;  // a slide pushes the tip directly
-      continue;
-    }
-    out[static_cast<Eigen::Index>(j)] =
-        fingertip_force * std::max(kMinLever, lever_of(hand, static_cast<int>(j), poses0));
-  }
-  return out;
-}
-
-ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& object,
-                              const ExecutionGrasp& grasp,
-                              const Eigen::Ref<const Wrenches>& disturbances,
-                              const ExecutionRequest& request, const Perturbation& perturbation,
-                              Progress* progress) {
-  check_request(request);
-  check_grasp(hand, grasp, "grasp");
-  check_disturbances(disturbances);
-  check_perturbation(perturbation);
-  if (!(object.mass.volume > 0.0 && object.mass.mass > 0.0))
-    fail("object: expected a solid with positive volume and mass, got volume ",
-         object.mass.volume, " m^3, mass ", object.mass.mass, " kg");
-
-  const double h = request.internal_step;
-  ExecutionResult res;
-  res.slip_distance_threshold = request.slip_distance;
-  res.slip_angle_threshold = request.slip_angle;
-  res.perturbation = perturbation;
-  res.friction = request.friction * perturbation.friction_scale;
-  res.fingertip_force = request.fingertip_force;
-  res.internal_step = h;
-  res.torque_limits = joint_torque_limits(hand, request.fingertip_force);
-  res.sequence_duration = static_cast<double>(disturbances.rows()) / request.sample_rate;
-  res.failure_time = std::numeric_limits<double>::quiet_NaN();
-
-  World w;
+// --------------------------------------------------------------------------- scene builders
+// A world with the request's gravity and a deterministic solver.
+void configure_world(World& w, const ExecutionRequest& request) {
   w.world.setGravity(bt(request.gravity));
   btContactSolverInfo& info = w.world.getSolverInfo();
   info.m_numIterations = request.solver_iterations;
   info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
   info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // determinism
+}
 
-  // ---- the hand
-  const HandPlan plan = plan_hand(hand, request.link_density);
-  const std::vector<double> rate = closing_rates(hand);
+// The hand in the world, per body of its multibody (index k): the grasp value, the start value
+// (preopened) and the range of its limit constraint.
+struct HandRig {
+  HandPlan plan;
+  std::vector<double> rate;  // closing rate per hand joint (closing_rates)
+  int n_bodies = 0;
+  std::vector<double> q0, q_start;
+  std::vector<double> range_lo, range_hi;
+  btMultiBody* mb = nullptr;
+};
+
+// The hand's fixed-base multibody at the wrist, fingers preopened, with its colliders.
+HandRig build_hand(World& w, const HandModel& hand, const ExecutionGrasp& grasp,
+                   const ExecutionRequest& request) {
+  HandRig rig;
+  rig.plan = plan_hand(hand, request.link_density);
+  rig.rate = closing_rates(hand);
+  const HandPlan& plan = rig.plan;
+  const std::vector<double>& rate = rig.rate;
   const int n_bodies = static_cast<int>(plan.bodies.size());
+  rig.n_bodies = n_bodies;
   w.hand = std::make_unique<btMultiBody>(n_bodies, std::max(plan.base.mass, 0.1),
                                          bt(plan.base.inertia.cwiseMax(Vec3::Constant(1e-4))),
                                          /*fixedBase=*/true, /*canSleep=*/false);
   btMultiBody& mb = *w.hand;
+  rig.mb = &mb;
   mb.setBaseWorldTransform(bt(grasp.wrist));  // world = the object's nominal frame
-  std::vector<double> q0(static_cast<std::size_t>(n_bodies)), q_start(q0.size());
+  std::vector<double>& q0 = rig.q0;
+  std::vector<double>& q_start = rig.q_start;
+  q0.assign(static_cast<std::size_t>(n_bodies), 0.0);
+  q_start.assign(q0.size(), 0.0);
   for (int k = 0; k < n_bodies; ++k) {
     const BodyPlan& b = plan.bodies[static_cast<std::size_t>(k)];
     const Joint& jt = hand.joints[static_cast<std::size_t>(b.joint)];
@@ -481,43 +460,64 @@ ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& objec
   };
   add_collider(-1, plan.base);
   for (int k = 0; k < n_bodies; ++k) add_collider(k, plan.bodies[static_cast<std::size_t>(k)]);
-  {
-    btAlignedObjectArray<btQuaternion> scratch_q;
-    btAlignedObjectArray<btVector3> scratch_m;
-    mb.forwardKinematics(scratch_q, scratch_m);
-    mb.updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
-  }
-  std::vector<double> range_lo(q0.size()), range_hi(q0.size());
-  for (int k = 0; k < n_bodies; ++k) {
-    const BodyPlan& b = plan.bodies[static_cast<std::size_t>(k)];
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_m;
+  mb.forwardKinematics(scratch_q, scratch_m);
+  mb.updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  return rig;
+}
+
+// One torque-capped velocity motor and one limit constraint per moving joint.
+void build_motors(World& w, const HandModel& hand, HandRig& rig, const VectorX& torque_limits,
+                  double h) {
+  btMultiBody& mb = *rig.mb;
+  rig.range_lo.assign(rig.q0.size(), 0.0);
+  rig.range_hi.assign(rig.q0.size(), 0.0);
+  for (int k = 0; k < rig.n_bodies; ++k) {
+    const BodyPlan& b = rig.plan.bodies[static_cast<std::size_t>(k)];
     const Joint& jt = hand.joints[static_cast<std::size_t>(b.joint)];
-    const double limit = res.torque_limits[b.joint];
+    const double limit = torque_limits[b.joint];
     auto motor = std::make_unique<btMultiBodyJointMotor>(&mb, k, 0.0, limit * h);
     w.world.addMultiBodyConstraint(motor.get());
     w.motors.push_back(std::move(motor));
-    // Every joint gets a limit constraint: its URDF range, which the worm-gear ratchet below
-    // narrows as the finger closes (an unbounded joint gets a range no step can cross).
+    // Every joint gets a limit constraint: its URDF range, which the worm-gear ratchet of the
+    // drive narrows as the finger closes (an unbounded joint gets a range no step can cross).
     const bool bounded = jt.type != JointType::Continuous && std::isfinite(jt.lower) &&
                          std::isfinite(jt.upper);
-    const double lo = bounded ? std::min(jt.lower, q_start[static_cast<std::size_t>(k)]) : -1e6;
-    const double hi = bounded ? std::max(jt.upper, q_start[static_cast<std::size_t>(k)]) : 1e6;
-    range_lo[static_cast<std::size_t>(k)] = lo;
-    range_hi[static_cast<std::size_t>(k)] = hi;
+    const double lo = bounded ? std::min(jt.lower, rig.q_start[static_cast<std::size_t>(k)]) : -1e6;
+    const double hi = bounded ? std::max(jt.upper, rig.q_start[static_cast<std::size_t>(k)]) : 1e6;
+    rig.range_lo[static_cast<std::size_t>(k)] = lo;
+    rig.range_hi[static_cast<std::size_t>(k)] = hi;
     auto lim = std::make_unique<btMultiBodyJointLimitConstraint>(&mb, k, lo, hi);
     w.world.addMultiBodyConstraint(lim.get());
     w.limits.push_back(std::move(lim));
   }
+}
 
-  // ---- the object: body frame B = COM with principal axes (V: principal -> object axes)
+// The object in the world: body frame B = COM with principal axes (V: principal -> object axes).
+struct ObjectRig {
+  double mass = 0.0;
+  Mat3 V = Mat3::Identity();
+  Vec3 principal = Vec3::Zero();  // principal moments of inertia (kg m^2)
+  btRigidBody* body = nullptr;
+};
+
+// The object's convex hull at its perturbed pose, created static (mass 0) so that it can be
+// placed out of the palm; the closing phase makes it dynamic unless
+// request.hold_object_while_closing.
+ObjectRig build_object(World& w, const PlanningObject& object, const ExecutionRequest& request,
+                       const Perturbation& perturbation, double friction) {
+  ObjectRig rig;
   const double mass = request.object_density > 0
                           ? request.object_density * object.mass.volume
                           : object.mass.mass;
+  rig.mass = mass;
   const Mat3 inertia = object.mass.inertia * (mass / object.mass.mass);
-  res.object_mass = mass;
   Eigen::SelfAdjointEigenSolver<Mat3> es(inertia);
   Mat3 V = es.eigenvectors();
   if (V.determinant() < 0) V.col(2) = -V.col(2);
-  const Vec3 principal = es.eigenvalues().cwiseMax(Vec3::Constant(1e-12));
+  rig.V = V;
+  rig.principal = es.eigenvalues().cwiseMax(Vec3::Constant(1e-12));
   const Vec3 com = object.mass.center_of_mass;
   auto hull = std::make_unique<btConvexHullShape>();
   for (Eigen::Index i = 0; i < object.mesh.vertices.rows(); ++i)
@@ -530,84 +530,97 @@ ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& objec
 
   const Mat3 R_pert = exp_map(perturbation.rotation);
   btTransform body_start(bt(Quat(Mat3(R_pert * V)).normalized()), bt(Vec3(com + perturbation.translation)));
-  // Created static (mass 0) so that it can be placed out of the palm below; phase 1 makes it
-  // dynamic unless request.hold_object_while_closing.
   btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, object_shape, btVector3(0, 0, 0));
   ci.m_startWorldTransform = body_start;
-  ci.m_friction = res.friction;
+  ci.m_friction = friction;
   ci.m_restitution = 0.0;
   ci.m_linearDamping = 0.0;
   ci.m_angularDamping = 0.0;
   w.object = std::make_unique<btRigidBody>(ci);
-  btRigidBody& body = *w.object;
-  w.world.addRigidBody(&body);
+  rig.body = w.object.get();
+  w.world.addRigidBody(rig.body);
   w.object_in_world = true;
+  return rig;
+}
 
-  // The planner accepts contacts a little inside the surfaces (depths up to ~0.6 mm) and Bullet's
-  // margins add the object's and the palm's on top. The fingers close on the object and push
-  // themselves clear of it, but the palm is fixed and the object is static while closing (a
-  // static pair gets no contact), so a palm overlap survived into phase 2, where the solver
-  // removed it in one step at ERP velocity (~1 m/s): the object was kicked into the ratcheted
-  // fingers, wedged and spun out of the 10 degree threshold before any disturbance. The object is
-  // rigid and cannot sit inside the palm: start it where it touches the palm instead.
-  if (btCollisionObject* palm = mb.getBaseCollider()) {
-    struct Deepest : btCollisionWorld::ContactResultCallback {
-      const btCollisionObject* object = nullptr;
-      double depth = 0.0;
-      btVector3 normal{0, 0, 0};  // the way the object must move to get out
-      btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
-                               const btCollisionObjectWrapper*, int, int) override {
-        const double d = -cp.getDistance();
-        if (d > depth) {
-          depth = d;
-          normal = a->getCollisionObject() == object ? cp.m_normalWorldOnB : -cp.m_normalWorldOnB;
-        }
-        return 0;
+// The planner accepts contacts a little inside the surfaces (depths up to ~0.6 mm) and Bullet's
+// margins add the object's and the palm's on top. The fingers close on the object and push
+// themselves clear of it, but the palm is fixed and the object is static while closing (a
+// static pair gets no contact), so a palm overlap survived into phase 2, where the solver
+// removed it in one step at ERP velocity (~1 m/s): the object was kicked into the ratcheted
+// fingers, wedged and spun out of the 10 degree threshold before any disturbance. The object is
+// rigid and cannot sit inside the palm: start it where it touches the palm instead.
+void clear_of_palm(World& w, btRigidBody& body) {
+  btCollisionObject* palm = w.hand->getBaseCollider();
+  if (!palm) return;
+  struct Deepest : btCollisionWorld::ContactResultCallback {
+    const btCollisionObject* object = nullptr;
+    double depth = 0.0;
+    btVector3 normal{0, 0, 0};  // the way the object must move to get out
+    btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
+                             const btCollisionObjectWrapper*, int, int) override {
+      const double d = -cp.getDistance();
+      if (d > depth) {
+        depth = d;
+        normal = a->getCollisionObject() == object ? cp.m_normalWorldOnB : -cp.m_normalWorldOnB;
       }
-    };
-    // A few passes: one shift along the deepest contact's normal can leave a shallower one.
-    for (int pass = 0; pass < 8; ++pass) {
-      Deepest deepest;
-      deepest.object = &body;
-      w.world.contactPairTest(&body, palm, deepest);
-      if (deepest.depth < 1e-6) break;
-      btTransform T = body.getWorldTransform();
-      T.setOrigin(T.getOrigin() + deepest.depth * deepest.normal);
-      body.setWorldTransform(T);
-      body.setCenterOfMassTransform(T);
+      return 0;
     }
-  }
-
-  auto make_dynamic = [&]() {
-    w.world.removeRigidBody(&body);
-    body.setCollisionFlags(body.getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT);
-    body.setMassProps(mass, bt(principal));
-    body.updateInertiaTensor();
-    body.setLinearVelocity(btVector3(0, 0, 0));
-    body.setAngularVelocity(btVector3(0, 0, 0));
-    body.setActivationState(DISABLE_DEACTIVATION);
-    body.setSleepingThresholds(0.0, 0.0);
-    w.world.addRigidBody(&body);  // a dynamic body gets the world's gravity here
   };
-  // Phase 1 on a free object (the default; the header says why a held one was wrong): its own
-  // mass and inertia, no gravity, damped while the fingers close, so that it is pushed to where
-  // their squeeze balances instead of being released out of balance.
-  if (!request.hold_object_while_closing) {
-    make_dynamic();
-    body.setGravity(btVector3(0, 0, 0));
-    body.setDamping(request.closing_damping, request.closing_damping);
+  // A few passes: one shift along the deepest contact's normal can leave a shallower one.
+  for (int pass = 0; pass < 8; ++pass) {
+    Deepest deepest;
+    deepest.object = &body;
+    w.world.contactPairTest(&body, palm, deepest);
+    if (deepest.depth < 1e-6) break;
+    btTransform T = body.getWorldTransform();
+    T.setOrigin(T.getOrigin() + deepest.depth * deepest.normal);
+    body.setWorldTransform(T);
+    body.setCenterOfMassTransform(T);
+  }
+}
+
+// --------------------------------------------------------------------------- the run
+// One execution in a built world: the drive of the fingers, the stepping and the object's pose.
+class Run {
+ public:
+  Run(World& w, HandRig& hand, const ObjectRig& object, const ExecutionRequest& request,
+      Progress* progress)
+      : w_(w), hand_(hand), object_(object), body_(*object.body), request_(request),
+        progress_(progress), h_(request.internal_step), most_closed_(hand.q_start) {}
+
+  // The object becomes a dynamic body of its own mass and inertia, at rest.
+  void make_dynamic() {
+    w_.world.removeRigidBody(&body_);
+    body_.setCollisionFlags(body_.getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT);
+    body_.setMassProps(object_.mass, bt(object_.principal));
+    body_.updateInertiaTensor();
+    body_.setLinearVelocity(btVector3(0, 0, 0));
+    body_.setAngularVelocity(btVector3(0, 0, 0));
+    body_.setActivationState(DISABLE_DEACTIVATION);
+    body_.setSleepingThresholds(0.0, 0.0);
+    w_.world.addRigidBody(&body_);  // a dynamic body gets the world's gravity here
   }
 
-  auto pose = [&](Vec3& p, Mat3& R) {
-    const btTransform& T = body.getCenterOfMassTransform();
+  btRigidBody& body() { return body_; }
+  double h() const { return h_; }
+
+  // The object's COM and axes in the world.
+  void pose(Vec3& p, Mat3& R) const {
+    const btTransform& T = body_.getCenterOfMassTransform();
     p = eig(T.getOrigin());
-    R = eig(T.getBasis()) * V.transpose();  // object axes in the world
-  };
-  auto slip = [](const Vec3& p, const Mat3& R, const Vec3& p_ref, const Mat3& R_ref) {
-    return std::pair<double, double>((p - p_ref).norm(),
-                                     Eigen::AngleAxisd(R * R_ref.transpose()).angle());
-  };
+    R = eig(T.getBasis()) * object_.V.transpose();  // object axes in the world
+  }
 
+  // One step of length h, the drive first; throws Cancelled when asked to stop.
+  void step() {
+    if (progress_ && progress_->cancel.load(std::memory_order_relaxed))
+      throw Cancelled("execute_grasp: cancelled");
+    drive();
+    w_.world.stepSimulation(h_, 0);  // maxSubSteps = 0: exactly one step of length h
+  }
+
+ private:
   // The drive. Closing joints: a velocity motor toward "closed further" whose impulse is capped
   // at torque_limit * h, so a stalled finger squeezes with exactly its torque limit.
   // Non-backdrivable (default, the Barrett's worm gears): a ratchet keeps every closing joint
@@ -615,68 +628,89 @@ ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& objec
   // follows it), and holding joints (the spread) are locked at the grasp value. Backdrivable: the
   // same motors also resist opening with at most the torque limit, and holding joints are held
   // by a proportional velocity servo under the same cap.
-  std::vector<double> most_closed(q_start);
-  auto drive = [&]() {
-    for (int k = 0; k < n_bodies; ++k) {
+  void drive() {
+    btMultiBody& mb = *hand_.mb;
+    for (int k = 0; k < hand_.n_bodies; ++k) {
       const auto kk = static_cast<std::size_t>(k);
-      const int j = plan.bodies[kk].joint;
-      const double r = rate[static_cast<std::size_t>(j)];
+      const int j = hand_.plan.bodies[kk].joint;
+      const double r = hand_.rate[static_cast<std::size_t>(j)];
       const double q = mb.getJointPos(k);
       double v;
       if (r != 0.0) {
-        v = r * request.closing_speed;
-        if (!request.backdrivable) {
-          most_closed[kk] = r > 0 ? std::max(most_closed[kk], q) : std::min(most_closed[kk], q);
+        v = r * request_.closing_speed;
+        if (!request_.backdrivable) {
+          most_closed_[kk] = r > 0 ? std::max(most_closed_[kk], q) : std::min(most_closed_[kk], q);
           if (r > 0)
-            w.limits[kk]->setLowerBound(std::min(most_closed[kk], range_hi[kk]));
+            w_.limits[kk]->setLowerBound(std::min(most_closed_[kk], hand_.range_hi[kk]));
           else
-            w.limits[kk]->setUpperBound(std::max(most_closed[kk], range_lo[kk]));
+            w_.limits[kk]->setUpperBound(std::max(most_closed_[kk], hand_.range_lo[kk]));
         }
-      } else if (!request.backdrivable) {
+      } else if (!request_.backdrivable) {
         v = 0.0;
-        w.limits[kk]->setLowerBound(q0[kk]);
-        w.limits[kk]->setUpperBound(q0[kk]);
+        w_.limits[kk]->setLowerBound(hand_.q0[kk]);
+        w_.limits[kk]->setUpperBound(hand_.q0[kk]);
       } else {
         // Hold the grasp value: a proportional velocity servo (bandwidth 50 rad/s).
-        v = std::clamp(50.0 * (q0[kk] - q), -request.closing_speed, request.closing_speed);
+        v = std::clamp(50.0 * (hand_.q0[kk] - q), -request_.closing_speed, request_.closing_speed);
       }
-      w.motors[kk]->setVelocityTarget(v, 1.0);
+      w_.motors[kk]->setVelocityTarget(v, 1.0);
     }
-  };
-  auto step = [&]() {
-    if (progress && progress->cancel.load(std::memory_order_relaxed))
-      throw Cancelled("execute_grasp: cancelled");
-    drive();
-    w.world.stepSimulation(h, 0);  // maxSubSteps = 0: exactly one step of length h
-  };
+  }
 
-  // ---- phase 1: closing
+  World& w_;
+  HandRig& hand_;
+  const ObjectRig& object_;
+  btRigidBody& body_;
+  const ExecutionRequest& request_;
+  Progress* progress_;
+  double h_;
+  std::vector<double> most_closed_;
+};
+
+// Distance (m) and angle (rad) from the reference pose.
+std::pair<double, double> slip(const Vec3& p, const Mat3& R, const Vec3& p_ref, const Mat3& R_ref) {
+  return std::pair<double, double>((p - p_ref).norm(),
+                                   Eigen::AngleAxisd(R * R_ref.transpose()).angle());
+}
+
+// Phase 1: the fingers close on the object. On a free object (the default; the header says why a
+// held one was wrong): its own mass and inertia, no gravity, damped while the fingers close, so
+// that it is pushed to where their squeeze balances instead of being released out of balance.
+void close_phase(Run& run, const ExecutionRequest& request, ExecutionResult& res) {
+  if (!request.hold_object_while_closing) {
+    run.make_dynamic();
+    run.body().setGravity(btVector3(0, 0, 0));
+    run.body().setDamping(request.closing_damping, request.closing_damping);
+  }
   Vec3 p_ref;
   Mat3 R_ref;
-  pose(p_ref, R_ref);  // where the object sits when the fingers start closing
-  const long close_steps = std::lround(request.close_time / h);
-  for (long i = 0; i < close_steps; ++i) step();
-  {
-    Vec3 p;
-    Mat3 R;
-    pose(p, R);
-    std::tie(res.close_slip_distance, res.close_slip_angle) = slip(p, R, p_ref, R_ref);
-  }
+  run.pose(p_ref, R_ref);  // where the object sits when the fingers start closing
+  const long close_steps = std::lround(request.close_time / run.h());
+  for (long i = 0; i < close_steps; ++i) run.step();
+  Vec3 p;
+  Mat3 R;
+  run.pose(p, R);
+  std::tie(res.close_slip_distance, res.close_slip_angle) = slip(p, R, p_ref, R_ref);
+}
 
-  // ---- phase 2: lifted, holding against gravity (undamped from here on)
+// Phase 2: lifted, holding against gravity (undamped from here on).
+void settle_phase(Run& run, const ExecutionRequest& request, ExecutionResult& res) {
   if (request.hold_object_while_closing) {
-    make_dynamic();
+    run.make_dynamic();
   } else {
-    body.setDamping(0.0, 0.0);
-    body.setGravity(bt(request.gravity));
+    run.body().setDamping(0.0, 0.0);
+    run.body().setGravity(bt(request.gravity));
   }
-  pose(p_ref, R_ref);
+  Vec3 p_ref;
+  Mat3 R_ref;
+  run.pose(p_ref, R_ref);
+  const double h = run.h();
   const long settle_steps = std::max(1L, std::lround(request.settle_time / h));
   for (long i = 0; i < settle_steps; ++i) {
-    step();
+    run.step();
     Vec3 p;
     Mat3 R;
-    pose(p, R);
+    run.pose(p, R);
     const auto [d, a] = slip(p, R, p_ref, R_ref);
     res.settle_slip_distance = std::max(res.settle_slip_distance, d);
     res.settle_slip_angle = std::max(res.settle_slip_angle, a);
@@ -686,49 +720,115 @@ ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& objec
       if (request.stop_at_failure) break;
     }
   }
+}
 
-  // ---- phase 3: the disturbance sequence
+// Phase 3: the disturbance sequence, sample k during [k/rate, (k+1)/rate); records the slip of
+// every sample in res.slip_trace.
+void disturb_phase(Run& run, const Eigen::Ref<const Wrenches>& disturbances,
+                   const ExecutionRequest& request, ExecutionResult& res) {
+  btRigidBody& body = run.body();
+  const double h = run.h();
   const Eigen::Index K = disturbances.rows();
-  res.slip_trace.setZero(0, 2);
-  if (res.failure.empty() || !request.stop_at_failure) {
-    pose(p_ref, R_ref);
-    if (request.disturbances_include_gravity) body.setGravity(btVector3(0, 0, 0));
-    const long total = std::lround(static_cast<double>(K) / (request.sample_rate * h));
-    std::vector<Eigen::RowVector2d> trace;
-    trace.reserve(static_cast<std::size_t>(K));
-    Eigen::Index last_sample = 0;
-    double sample_d = 0.0, sample_a = 0.0;
-    for (long i = 0; i < total; ++i) {
-      const double t = static_cast<double>(i) * h;
-      const Eigen::Index k =
-          std::min<Eigen::Index>(K - 1, static_cast<Eigen::Index>(std::floor(t * request.sample_rate + 1e-9)));
-      if (k != last_sample) {
-        trace.emplace_back(sample_d, sample_a);
-        last_sample = k;
-      }
-      Vec3 p;
-      Mat3 R;
-      pose(p, R);
-      const Wrench wr = disturbances.row(k).transpose();
-      body.applyCentralForce(bt(Vec3(R * wr.head<3>())));
-      body.applyTorque(bt(Vec3(R * wr.tail<3>())));
-      step();
-      pose(p, R);
-      const auto [d, a] = slip(p, R, p_ref, R_ref);
-      sample_d = d;
-      sample_a = a;
-      res.max_slip_distance = std::max(res.max_slip_distance, d);
-      res.max_slip_angle = std::max(res.max_slip_angle, a);
-      if (res.failure.empty() && (d > request.slip_distance || a > request.slip_angle)) {
-        res.failure = "disturbance";
-        res.failure_time = static_cast<double>(i + 1) * h;
-        if (request.stop_at_failure) break;
-      }
+  Vec3 p_ref;
+  Mat3 R_ref;
+  run.pose(p_ref, R_ref);
+  if (request.disturbances_include_gravity) body.setGravity(btVector3(0, 0, 0));
+  const long total = std::lround(static_cast<double>(K) / (request.sample_rate * h));
+  std::vector<Eigen::RowVector2d> trace;
+  trace.reserve(static_cast<std::size_t>(K));
+  Eigen::Index last_sample = 0;
+  double sample_d = 0.0, sample_a = 0.0;
+  for (long i = 0; i < total; ++i) {
+    const double t = static_cast<double>(i) * h;
+    const Eigen::Index k =
+        std::min<Eigen::Index>(K - 1, static_cast<Eigen::Index>(std::floor(t * request.sample_rate + 1e-9)));
+    if (k != last_sample) {
+      trace.emplace_back(sample_d, sample_a);
+      last_sample = k;
     }
-    trace.emplace_back(sample_d, sample_a);
-    res.slip_trace.resize(static_cast<Eigen::Index>(trace.size()), 2);
-    for (std::size_t r = 0; r < trace.size(); ++r) res.slip_trace.row(static_cast<Eigen::Index>(r)) = trace[r];
+    Vec3 p;
+    Mat3 R;
+    run.pose(p, R);
+    const Wrench wr = disturbances.row(k).transpose();
+    body.applyCentralForce(bt(Vec3(R * wr.head<3>())));
+    body.applyTorque(bt(Vec3(R * wr.tail<3>())));
+    run.step();
+    run.pose(p, R);
+    const auto [d, a] = slip(p, R, p_ref, R_ref);
+    sample_d = d;
+    sample_a = a;
+    res.max_slip_distance = std::max(res.max_slip_distance, d);
+    res.max_slip_angle = std::max(res.max_slip_angle, a);
+    if (res.failure.empty() && (d > request.slip_distance || a > request.slip_angle)) {
+      res.failure = "disturbance";
+      res.failure_time = static_cast<double>(i + 1) * h;
+      if (request.stop_at_failure) break;
+    }
   }
+  trace.emplace_back(sample_d, sample_a);
+  res.slip_trace.resize(static_cast<Eigen::Index>(trace.size()), 2);
+  for (std::size_t r = 0; r < trace.size(); ++r) res.slip_trace.row(static_cast<Eigen::Index>(r)) = trace[r];
+}
+
+}  // namespace
+
+// --------------------------------------------------------------------------- public
+VectorX joint_torque_limits(const HandModel& hand, double fingertip_force) {
+  detail::require_positive(fingertip_force, "fingertip_force");
+  const std::vector<Iso> poses0 = link_poses(hand, VectorX::Zero(hand.n_dofs()));
+  // The floor: the Barrett's distal lever, so a joint outside every finger still holds.
+  constexpr double kMinLever = 0.05;
+  VectorX out = VectorX::Zero(static_cast<Eigen::Index>(hand.joints.size()));
+  for (std::size_t j = 0; j < hand.joints.size(); ++j) {
+    const Joint& jt = hand.joints[j];
+    if (jt.type == JointType::Fixed) continue;
+    if (jt.type == JointType::Prismatic) {
+      out[static_cast<Eigen::Index>(j)] = fingertip_force;  // a slide pushes the tip directly
+      continue;
+    }
+    out[static_cast<Eigen::Index>(j)] =
+        fingertip_force * std::max(kMinLever, lever_of(hand, static_cast<int>(j), poses0));
+  }
+  return out;
+}
+
+ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& object,
+                              const ExecutionGrasp& grasp,
+                              const Eigen::Ref<const Wrenches>& disturbances,
+                              const ExecutionRequest& request, const Perturbation& perturbation,
+                              Progress* progress) {
+  check_request(request);
+  check_grasp(hand, grasp, "grasp");
+  check_disturbances(disturbances);
+  check_perturbation(perturbation);
+  if (!(object.mass.volume > 0.0 && object.mass.mass > 0.0))
+    fail("object: expected a solid with positive volume and mass, got volume ",
+         object.mass.volume, " m^3, mass ", object.mass.mass, " kg");
+
+  ExecutionResult res;
+  res.slip_distance_threshold = request.slip_distance;
+  res.slip_angle_threshold = request.slip_angle;
+  res.perturbation = perturbation;
+  res.friction = request.friction * perturbation.friction_scale;
+  res.fingertip_force = request.fingertip_force;
+  res.internal_step = request.internal_step;
+  res.torque_limits = joint_torque_limits(hand, request.fingertip_force);
+  res.sequence_duration = static_cast<double>(disturbances.rows()) / request.sample_rate;
+  res.failure_time = std::numeric_limits<double>::quiet_NaN();
+
+  World w;
+  configure_world(w, request);
+  HandRig hand_rig = build_hand(w, hand, grasp, request);
+  build_motors(w, hand, hand_rig, res.torque_limits, request.internal_step);
+  const ObjectRig object_rig = build_object(w, object, request, perturbation, res.friction);
+  res.object_mass = object_rig.mass;
+  clear_of_palm(w, *object_rig.body);
+
+  Run run(w, hand_rig, object_rig, request, progress);
+  close_phase(run, request, res);
+  settle_phase(run, request, res);
+  res.slip_trace.setZero(0, 2);
+  if (res.failure.empty() || !request.stop_at_failure) disturb_phase(run, disturbances, request, res);
   res.success = res.failure.empty();
   return res;
 }
