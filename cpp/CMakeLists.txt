@@ -43,6 +43,9 @@ add_library(taskwrench_model
   src/mass_properties.cpp
   src/thumb_regions.cpp
   src/hand_model.cpp
+  src/hand_urdf.cpp
+  src/hand_sidecar.cpp
+  src/hand_kinematics.cpp
 )
 add_library(taskwrench::model ALIAS taskwrench_model)
 target_include_directories(taskwrench_model PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src")

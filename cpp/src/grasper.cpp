@@ -175,7 +175,8 @@ std::pair<double, int> Grasper::advance(const Path& path, double t_max,
 // Largest distance from a joint's axis point to a point of `shapes` now: the lever arm bound.
 double Grasper::reach_from(int joint, const std::vector<int>& shapes,
                            const Eigen::Isometry3d& wrist, const VectorX& joints) {
-  const std::vector<Eigen::Isometry3d> poses = link_poses_from_joints(hand_, joints, wrist);
+  const std::vector<Eigen::Isometry3d>& poses =
+      link_poses_from_joints(hand_, joints, wrist, kinematics_);
   const Joint& j = hand_.joints[static_cast<std::size_t>(joint)];
   const Vec3 pivot = (poses[static_cast<std::size_t>(j.child_link)]).translation();
   double reach = 0.0;

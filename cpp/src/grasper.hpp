@@ -55,6 +55,7 @@ class Grasper {
   const HandFacts& facts_;
   const std::vector<VectorX>& preshapes_;
   HandScene scene_;
+  KinematicsWorkspace kinematics_;  // reach_from's forward kinematics, reused per finger
 };
 
 }  // namespace taskwrench::detail

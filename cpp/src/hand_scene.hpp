@@ -25,6 +25,7 @@ class HandScene {
 
  private:
   const HandModel& hand_;
+  KinematicsWorkspace kinematics_;  // set_joints runs in the closing loop: no allocation per call
   CollisionScene scene_;
   std::vector<int> shape_link_;
   std::vector<Eigen::Isometry3d> shape_origin_;

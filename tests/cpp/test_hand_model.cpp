@@ -153,6 +153,38 @@ TEST(ModelBarrett, ClutchBreaksTheCouplingThroughFullJointValues) {
   expect_invalid([&] { link_poses_from_joints(h, VectorX::Zero(3)); }, {"joint_values", "got 3"});
 }
 
+TEST(ModelKinematics, AWorkspaceGivesTheSamePosesAndIsReusedWithoutReallocating) {
+  // The workspace form against the allocating one, on both hands, at random postures: the same
+  // values bit for bit; after the first call the workspace keeps its storage.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const HandModel* h : {&barrett(), &shadow()}) {
+    KinematicsWorkspace ws;
+    const Eigen::Isometry3d* storage = nullptr;
+    for (int trial = 0; trial < 5; ++trial) {
+      VectorX q(h->n_dofs());
+      for (int d = 0; d < h->n_dofs(); ++d) {
+        const double lo = h->lower_limits()[d], hi = h->upper_limits()[d];
+        q[d] = lo + u(rng) * (hi - lo);
+      }
+      Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
+      root.linear() = Eigen::AngleAxisd(u(rng), Vec3(1, 2, 3).normalized()).toRotationMatrix();
+      root.translation() = Vec3(u(rng), u(rng), u(rng));
+      const VectorX all = joint_positions(*h, q);
+      const auto fresh = link_poses_from_joints(*h, all, root);
+      const auto& reused = link_poses_from_joints(*h, all, root, ws);
+      EXPECT_EQ(&reused, &ws.link_poses);
+      ASSERT_EQ(reused.size(), fresh.size());
+      for (std::size_t l = 0; l < fresh.size(); ++l)
+        EXPECT_EQ(reused[l].matrix(), fresh[l].matrix()) << h->name << " link " << l;
+      if (storage) EXPECT_EQ(ws.link_poses.data(), storage);
+      storage = ws.link_poses.data();
+    }
+    expect_invalid([&] { link_poses_from_joints(*h, VectorX::Zero(3), Eigen::Isometry3d::Identity(), ws); },
+                   {"joint_values", "got 3"});
+  }
+}
+
 TEST(ModelBarrett, WristFollowsTheThumbTip) {
   const HandModel& h = barrett();
   std::mt19937 rng(3);

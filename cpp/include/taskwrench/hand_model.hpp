@@ -1,6 +1,8 @@
 // A robot hand read from a URDF (urdfdom) plus a JSON sidecar with what the planner needs and URDF
 // cannot say (thumb chain, fingertips, palm, closing directions, grasp types, synergies, clutch),
-// and its forward kinematics. No urdfdom type appears here.
+// and its forward kinematics. No urdfdom type appears here. The model is immutable once loaded:
+// loading is in src/hand_urdf.cpp and src/hand_sidecar.cpp, the kinematics (free functions over
+// a const model, with an optional KinematicsWorkspace for scratch) in src/hand_kinematics.cpp.
 //
 // Sidecar format ("hand.json"; every joint and link must exist in the URDF):
 //   {
@@ -169,6 +171,19 @@ std::vector<Eigen::Isometry3d> link_poses(
 std::vector<Eigen::Isometry3d> link_poses_from_joints(
     const HandModel& hand, const Eigen::Ref<const VectorX>& joint_values,
     const Eigen::Isometry3d& root_pose = Eigen::Isometry3d::Identity());
+
+/// Per-call scratch of the kinematics, kept by the caller so that a loop of forward kinematics
+/// (the planner's finger closing) allocates once. The HandModel stays immutable and may be shared
+/// between threads; a workspace may not: one per thread.
+struct KinematicsWorkspace {
+  std::vector<Eigen::Isometry3d> link_poses;  ///< world pose of every link after the last call
+};
+
+/// link_poses_from_joints into workspace.link_poses (sized on the first call, then reused);
+/// returns that vector. Same values and checks as the allocating form.
+const std::vector<Eigen::Isometry3d>& link_poses_from_joints(
+    const HandModel& hand, const Eigen::Ref<const VectorX>& joint_values,
+    const Eigen::Isometry3d& root_pose, KinematicsWorkspace& workspace);
 
 /// Pose of the thumb contact frame in the tip link: origin at thumb.contact_point, x along
 /// thumb.contact_normal (out of the pad), z along thumb.pointing, y = z cross x.

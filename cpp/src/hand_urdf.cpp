@@ -1,0 +1,284 @@
+#include <taskwrench/hand_model.hpp>
+
+// Loading a hand, the URDF part: links, joints, limits, mimics and collision geometry through
+// urdfdom (meshes through assimp, reduced to their convex hulls); then the sidecar.
+
+#include <algorithm>
+#include <console_bridge/console.h>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <taskwrench/mesh.hpp>
+#include <urdf_parser/urdf_parser.h>
+
+#include "check.hpp"
+#include "hand_sidecar.hpp"
+#include "hull3d.hpp"
+
+namespace taskwrench {
+
+using detail::fail;
+namespace fs = std::filesystem;
+
+namespace {
+
+// urdfdom reports through console_bridge, which prints by default. While we parse, a handler of
+// ours collects the messages so they go into the exception instead of the terminal. The handler
+// is process-global, hence the lock.
+class CollectMessages : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!text_.empty()) text_ += "; ";
+      text_ += text;
+    }
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_;
+};
+
+std::mutex& console_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.translation() = Vec3(pose.position.x, pose.position.y, pose.position.z);
+  Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  out.linear() = q.normalized().toRotationMatrix();
+  return out;
+}
+
+std::string resolve_mesh_path(const std::string& uri, const fs::path& urdf_dir,
+                              const std::vector<std::string>& package_dirs,
+                              const std::string& urdf_path, const std::string& link) {
+  const std::string file_scheme = "file://", package_scheme = "package://";
+  if (uri.rfind(file_scheme, 0) == 0) return uri.substr(file_scheme.size());
+  if (uri.rfind(package_scheme, 0) == 0) {
+    // package://<pkg>/<rest>: look for <dir>/<pkg>/<rest>, then for <rest> below the URDF's
+    // ancestors (a hand checked out on its own usually keeps its meshes beside its URDF).
+    const std::string rest = uri.substr(package_scheme.size());
+    const auto slash = rest.find('/');
+    const std::string tail = slash == std::string::npos ? rest : rest.substr(slash + 1);
+    for (const auto& dir : package_dirs) {
+      fs::path candidate = fs::path(dir) / rest;
+      if (fs::exists(candidate)) return candidate.string();
+    }
+    for (fs::path dir = urdf_dir; !dir.empty(); dir = dir.parent_path()) {
+      if (fs::exists(dir / tail)) return (dir / tail).string();
+      if (dir == dir.parent_path()) break;
+    }
+    fail("hand URDF '", urdf_path, "': link \"", link, "\": expected mesh ", uri,
+         " under a package directory, got no such file (pass package_dirs)");
+  }
+  fs::path path(uri);
+  if (path.is_relative()) path = urdf_dir / path;
+  return path.string();
+}
+
+CollisionShape convert_geometry(const urdf::Collision& collision, const fs::path& urdf_dir,
+                                const std::vector<std::string>& package_dirs,
+                                const std::string& urdf_path, const std::string& link) {
+  CollisionShape shape;
+  shape.origin = to_isometry(collision.origin);
+  const urdf::GeometrySharedPtr& g = collision.geometry;
+  if (!g) fail("hand URDF '", urdf_path, "': link \"", link, "\": expected a collision geometry, got none");
+  switch (g->type) {
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(*g);
+      shape.type = ShapeType::Box;
+      shape.size = Vec3(box.dim.x, box.dim.y, box.dim.z);
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& cyl = static_cast<const urdf::Cylinder&>(*g);
+      shape.type = ShapeType::Cylinder;
+      shape.size = Vec3(cyl.radius, cyl.length, 0.0);
+      break;
+    }
+    case urdf::Geometry::SPHERE: {
+      shape.type = ShapeType::Sphere;
+      shape.size = Vec3(static_cast<const urdf::Sphere&>(*g).radius, 0.0, 0.0);
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(*g);
+      shape.type = ShapeType::ConvexMesh;
+      shape.mesh_file = resolve_mesh_path(m.filename, urdf_dir, package_dirs, urdf_path, link);
+      TriangleMesh mesh;
+      try {
+        mesh = load_mesh(shape.mesh_file);
+      } catch (const InvalidArgument& e) {
+        fail("hand URDF '", urdf_path, "': link \"", link, "\": ", e.what());
+      }
+      const Vec3 scale(m.scale.x, m.scale.y, m.scale.z);
+      Points scaled = mesh.vertices.array().rowwise() * scale.transpose().array();
+      const detail::Hull3d hull = detail::convex_hull_3d(scaled);
+      if (hull.ok) {
+        shape.points.resize(static_cast<Eigen::Index>(hull.vertex_ids.size()), 3);
+        for (std::size_t i = 0; i < hull.vertex_ids.size(); ++i)
+          shape.points.row(static_cast<Eigen::Index>(i)) = scaled.row(hull.vertex_ids[i]);
+      } else {
+        shape.points = scaled;  // flat: the points themselves are their hull
+      }
+      break;
+    }
+    default:
+      fail("hand URDF '", urdf_path, "': link \"", link,
+           "\": expected box, cylinder, sphere or mesh geometry, got an unknown type");
+  }
+  if (!shape.size.allFinite() || (shape.size.array() < 0).any())
+    fail("hand URDF '", urdf_path, "': link \"", link,
+         "\": expected finite, non-negative shape sizes, got ", shape.size.transpose());
+  return shape;
+}
+
+}  // namespace
+
+HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_path,
+                    const std::vector<std::string>& package_dirs) {
+  std::ifstream in(urdf_path, std::ios::binary);
+  if (!in) fail("hand URDF '", urdf_path, "': expected a readable URDF file, got none at that path");
+  std::ostringstream text;
+  text << in.rdbuf();
+
+  urdf::ModelInterfaceSharedPtr model;
+  std::string messages;
+  {
+    std::lock_guard<std::mutex> lock(console_mutex());
+    CollectMessages collector;
+    console_bridge::useOutputHandler(&collector);
+    try {
+      model = urdf::parseURDF(text.str());
+    } catch (const std::exception& e) {
+      model.reset();
+      messages = e.what();
+    }
+    console_bridge::restorePreviousOutputHandler();
+    if (messages.empty()) messages = collector.text();
+  }
+  if (!model)
+    fail("hand URDF '", urdf_path, "': expected a valid URDF, got one urdfdom rejects: ",
+         messages.empty() ? std::string("(no message)") : messages);
+  if (!model->getRoot()) fail("hand URDF '", urdf_path, "': expected a root link, got none");
+
+  HandModel hand;
+  hand.name = model->getName();
+  hand.urdf_path = urdf_path;
+  const fs::path urdf_dir = fs::path(urdf_path).parent_path();
+
+  // Depth-first from the root, children by joint name, so the DOF numbering never depends on
+  // map order inside urdfdom.
+  std::function<void(const urdf::Link&, int)> visit = [&](const urdf::Link& link, int parent_joint) {
+    const int index = static_cast<int>(hand.links.size());
+    Link out;
+    out.name = link.name;
+    out.parent_joint = parent_joint;
+    for (const auto& c : link.collision_array)
+      if (c) out.collisions.push_back(convert_geometry(*c, urdf_dir, package_dirs, urdf_path, link.name));
+    hand.links.push_back(std::move(out));
+    if (parent_joint >= 0) hand.joints[parent_joint].child_link = index;
+    std::vector<urdf::JointSharedPtr> children = link.child_joints;
+    std::sort(children.begin(), children.end(),
+              [](const auto& a, const auto& b) { return a->name < b->name; });
+    for (const auto& j : children) {
+      Joint joint;
+      joint.name = j->name;
+      joint.parent_link = index;
+      joint.origin = to_isometry(j->parent_to_joint_origin_transform);
+      switch (j->type) {
+        case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
+        case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
+        case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
+        case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
+        default:
+          fail("hand URDF '", urdf_path, "': joint \"", j->name,
+               "\": expected a revolute, continuous, prismatic or fixed joint, got another type");
+      }
+      if (joint.type != JointType::Fixed) {
+        const Vec3 axis(j->axis.x, j->axis.y, j->axis.z);
+        if (!(axis.norm() > 1e-12))
+          fail("hand URDF '", urdf_path, "': joint \"", j->name, "\": expected a non-zero axis, got zero");
+        joint.axis = axis.normalized();
+      }
+      if (j->limits) {
+        joint.effort = j->limits->effort;
+        joint.velocity = j->limits->velocity;
+        if (joint.type == JointType::Revolute || joint.type == JointType::Prismatic) {
+          joint.lower = j->limits->lower;
+          joint.upper = j->limits->upper;
+          if (!(joint.lower <= joint.upper))
+            fail("hand URDF '", urdf_path, "': joint \"", j->name,
+                 "\": expected lower <= upper limit, got ", joint.lower, " > ", joint.upper);
+        }
+      }
+      if (joint.type == JointType::Fixed) joint.lower = joint.upper = 0.0;
+      const int jindex = static_cast<int>(hand.joints.size());
+      hand.joints.push_back(joint);
+      const urdf::LinkConstSharedPtr child = model->getLink(j->child_link_name);
+      if (!child)
+        fail("hand URDF '", urdf_path, "': joint \"", j->name, "\": expected child link \"",
+             j->child_link_name, "\", got no such link");
+      visit(*child, jindex);
+    }
+  };
+  visit(*model->getRoot(), -1);
+
+  // Mimic couplings, resolved to actuated leaders (a mimic of a mimic composes).
+  std::vector<std::string> mimic_of(hand.joints.size());
+  std::vector<std::pair<double, double>> coupling(hand.joints.size(), {1.0, 0.0});
+  for (std::size_t i = 0; i < hand.joints.size(); ++i) {
+    const urdf::JointConstSharedPtr j = model->getJoint(hand.joints[i].name);
+    if (j->mimic && hand.joints[i].type != JointType::Fixed) {
+      mimic_of[i] = j->mimic->joint_name;
+      coupling[i] = {j->mimic->multiplier, j->mimic->offset};
+      if (hand.joint_index(mimic_of[i]) < 0)
+        fail("hand URDF '", urdf_path, "': joint \"", hand.joints[i].name,
+             "\": expected its mimic to name a joint of the hand, got unknown joint \"",
+             mimic_of[i], "\" (broken mimic)");
+    }
+  }
+  for (std::size_t i = 0; i < hand.joints.size(); ++i) {
+    if (mimic_of[i].empty()) continue;
+    double multiplier = coupling[i].first, offset = coupling[i].second;
+    std::set<std::size_t> seen{i};
+    std::size_t leader = static_cast<std::size_t>(hand.joint_index(mimic_of[i]));
+    while (!mimic_of[leader].empty()) {
+      if (!seen.insert(leader).second)
+        fail("hand URDF '", urdf_path, "': joint \"", hand.joints[i].name,
+             "\": expected a mimic chain ending at an actuated joint, got a cycle (broken mimic)");
+      offset = multiplier * coupling[leader].second + offset;
+      multiplier *= coupling[leader].first;
+      leader = static_cast<std::size_t>(hand.joint_index(mimic_of[leader]));
+    }
+    if (hand.joints[leader].type == JointType::Fixed)
+      fail("hand URDF '", urdf_path, "': joint \"", hand.joints[i].name, "\": expected to mimic a "
+           "moving joint, got fixed joint \"", hand.joints[leader].name, "\" (broken mimic)");
+    hand.joints[i].mimic_joint = static_cast<int>(leader);
+    hand.joints[i].multiplier = multiplier;
+    hand.joints[i].offset = offset;
+  }
+  for (std::size_t i = 0; i < hand.joints.size(); ++i) {
+    Joint& joint = hand.joints[i];
+    if (joint.type == JointType::Fixed || joint.mimic_joint >= 0) continue;
+    joint.dof = hand.n_dofs();
+    hand.dof_joints.push_back(static_cast<int>(i));
+  }
+
+  std::string sidecar = sidecar_path;
+  if (sidecar.empty()) {
+    fs::path p(urdf_path);
+    sidecar = (p.parent_path() / (p.stem().string() + ".hand.json")).string();
+  }
+  hand.sidecar_path = sidecar;
+  detail::read_sidecar(hand, sidecar);
+  return hand;
+}
+
+}  // namespace taskwrench
