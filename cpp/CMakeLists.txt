@@ -34,7 +34,7 @@ target_compile_options(taskwrench_core PRIVATE
 set_source_files_properties(src/gauge_kernel.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-ffp-contract=fast>")
 
-# --- model: object meshes, mass properties, thumb regions, hand URDF and kinematics (issue 4) --
+# --- model: object meshes, mass properties, thumb regions, hand URDF and kinematics -----------
 # assimp, urdfdom and Qhull stay PRIVATE: no third-party type appears in these public headers.
 add_library(taskwrench_model
   src/json.cpp
@@ -70,7 +70,7 @@ target_link_libraries(taskwrench_collision PUBLIC taskwrench::core PRIVATE taskw
 target_compile_options(taskwrench_collision PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 
-# --- the planner (issue 4 sections 3-4): auto-grasp and the thumb-constrained search ----------
+# --- the planner: auto-grasp and the thumb-constrained search ---------------------------------
 add_library(taskwrench_planner
   src/hand_scene.cpp
   src/planner_contacts.cpp
@@ -85,7 +85,7 @@ target_link_libraries(taskwrench_planner
 target_compile_options(taskwrench_planner PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 
-# --- sim: demonstrations in Bullet dynamics (issue 5 section 1) -------------------------------
+# --- sim: demonstrations in Bullet dynamics ---------------------------------------------------
 # Bullet stays PRIVATE: demonstration.hpp speaks Eigen only.
 add_library(taskwrench_sim src/demonstration.cpp)
 add_library(taskwrench::sim ALIAS taskwrench_sim)
@@ -97,7 +97,7 @@ target_compile_options(taskwrench_sim PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 
 # --- execution: the planned grasp executed in Bullet dynamics under a disturbance sequence -----
-# (issue 5 section 2, the Table 1 analogue). Bullet stays PRIVATE: execution.hpp speaks Eigen only.
+# (the Table 1 analogue). Bullet stays PRIVATE: execution.hpp speaks Eigen only.
 add_library(taskwrench_execution src/execution.cpp)
 add_library(taskwrench::execution ALIAS taskwrench_execution)
 target_include_directories(taskwrench_execution

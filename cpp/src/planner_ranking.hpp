@@ -46,9 +46,9 @@ inline bool ranks_before(const RankKey& a, std::size_t ia, const RankKey& b, std
 // ~4e-11 relative by default, x10 per repeated precision error), so h gets + 1e-6 * max|p_j|,
 // which covers the joggle up to four such escalations; k, k_m and epsilon get a relative 1e-6
 // (far above rounding). A point set that needs more joggle than that has metrics that are
-// artefacts of the joggle at the 1e-6 level anyway. A grasp whose best possible rank key still ranks after the current N-th grasp
-// cannot be in the top N and is not hulled (RankKey order: each true component <= its bound
-// implies the true key ranks no earlier than the bound key).
+// artefacts of the joggle at the 1e-6 level anyway. A grasp whose best possible rank key still
+// ranks after the current N-th grasp cannot be in the top N and is not hulled (RankKey order:
+// each true component <= its bound implies the true key ranks no earlier than the bound key).
 // A grasp's best possible rank key: rank_key of (Q upper, k_m lower, epsilon upper, volume +inf).
 using Bounds = RankKey;
 

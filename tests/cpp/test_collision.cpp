@@ -256,19 +256,6 @@ TEST(CollisionBadInput, ShapesPosesAndRequestsAreNamed) {
   EXPECT_INVALID(scene.contacts(link, request), "request.merge_angle");
   EXPECT_INVALID(scene.any_penetration(-1.0), "tolerance");
 
-  const auto path = [](double t) { return at(Vec3(0, 0, t)); };
-  EXPECT_INVALID(scene.first_contact(link, path, 1.0, 0.0), "lo, hi");
-  EXPECT_INVALID(scene.first_contact(link, {}, 0.0, 1.0), "path");
-  FirstContactRequest fc;
-  fc.tolerance = 0.0;
-  EXPECT_INVALID(scene.first_contact(link, path, 0.0, 1.0, fc), "request.tolerance");
-  fc = {};
-  fc.samples = 0;
-  EXPECT_INVALID(scene.first_contact(link, path, 0.0, 1.0, fc), "request.samples");
-  const auto broken = [](double t) { return at(Vec3(0, 0, t > 0.5 ? std::nan("") : 1.0)); };
-  EXPECT_INVALID(scene.first_contact(link, broken, 0.0, 1.0), "path(t)");
-  // A failed search leaves the link where it was.
-  EXPECT_TRUE(scene.link_pose(link).isApprox(at(Vec3(0, 0, 0.1))));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -533,69 +520,6 @@ TEST(CollisionCylinder, CapsuleAndCylinderLinksMeasureTheirTrueSurface) {
     for (Eigen::Index i = 0; i < c.size(); ++i)
       EXPECT_TRUE(c.normals.row(i).isApprox(Eigen::RowVector3d(0, 0, -1), kEpa));
   }
-}
-
-// ---------------------------------------------------------------------------------------------
-TEST(CollisionFirstContact, TranslationFindsTheTouchingParameter) {
-  const Mesh s = uv_sphere();
-  CollisionScene scene(s.v, s.f);
-  const double r = 0.01;
-  const int link = scene.add_link(LinkShape::sphere(r), at(Vec3(0, 0, 1)));
-  // Along -x towards the vertex (R, 0, 0): touching at x = R + r, i.e. t* = 0.2 - R - r.
-  const auto path = [](double t) { return at(Vec3(0.2 - t, 0, 0)); };
-  FirstContactRequest request;
-  request.tolerance = 1e-5;
-  const FirstContact fc = scene.first_contact(link, path, 0.0, 0.2, request);
-  const double t_star = 0.2 - kSphereR - r;
-  ASSERT_TRUE(fc.found);
-  EXPECT_FALSE(fc.at_start);
-  EXPECT_LE(fc.param, t_star + kEpa);
-  EXPECT_GE(fc.param, t_star - request.tolerance - kEpa);
-  EXPECT_GE(fc.distance, 0.0);
-  EXPECT_LE(fc.distance, request.tolerance);
-  EXPECT_TRUE(scene.link_pose(link).isApprox(at(Vec3(0, 0, 1))));  // restored
-  // The contacts there, asked with the same tolerance, are the touch point.
-  scene.set_link_pose(link, path(fc.param));
-  ContactRequest near;
-  near.max_distance = request.tolerance;
-  const LinkContacts c = scene.contacts(link, near);
-  ASSERT_EQ(c.size(), 1);
-  EXPECT_TRUE(c.points.row(0).isApprox(Eigen::RowVector3d(kSphereR, 0, 0), 1e-6));
-}
-
-TEST(CollisionFirstContact, ClosingLeverFindsTheAnalyticAngle) {
-  const double h = 0.02, r = 0.005, arm = 0.05, lift = 0.03;
-  const Mesh b = box_mesh(Vec3(h, h, h), 2);
-  CollisionScene scene(b.v, b.f);
-  const int link = scene.add_link(LinkShape::sphere(r));
-  // A fingertip on a lever pivoting about y above the top face: centre height h + lift - arm
-  // sin(theta) meets h + r at sin(theta*) = (lift - r) / arm = 1/2.
-  const Vec3 pivot(-0.04, 0.0, h + lift);  // the tip stays over the top face
-  const auto path = [&](double theta) {
-    return at(pivot + arm * Vec3(std::cos(theta), 0.0, -std::sin(theta)),
-              Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix());
-  };
-  FirstContactRequest request;
-  request.tolerance = 1e-5;
-  const FirstContact fc = scene.first_contact(link, path, 0.0, kPi / 2, request);
-  const double theta_star = kPi / 6;
-  const double slack = request.tolerance / (arm * std::cos(theta_star));  // distance -> angle
-  ASSERT_TRUE(fc.found);
-  EXPECT_LE(fc.param, theta_star + 1e-9);
-  EXPECT_GE(fc.param, theta_star - slack - 1e-9);
-  EXPECT_GE(fc.distance, 0.0);
-  EXPECT_LE(fc.distance, request.tolerance);
-
-  const FirstContact none = scene.first_contact(link, path, 0.0, 0.4, request);
-  EXPECT_FALSE(none.found);
-  EXPECT_EQ(none.param, 0.4);
-  EXPECT_NEAR(none.distance, lift - r - arm * std::sin(0.4), kEpa);
-
-  const FirstContact start = scene.first_contact(link, path, kPi / 3, kPi / 2, request);
-  EXPECT_TRUE(start.found);
-  EXPECT_TRUE(start.at_start);
-  EXPECT_EQ(start.param, kPi / 3);
-  EXPECT_LT(start.distance, 0.0);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-// Contacts between hand links and one static object, computed with Bullet (issue 4, section 3).
+// Contacts between hand links and one static object, computed with Bullet.
 //
 // The object is a triangle mesh held in a Bullet BVH; hand links are convex shapes with poses the
 // planner moves freely. Everything is in the object frame (object frame = world frame), metres.
@@ -35,7 +35,6 @@
 #pragma once
 
 #include <Eigen/Geometry>
-#include <functional>
 #include <memory>
 #include <taskwrench/types.hpp>
 #include <vector>
@@ -117,7 +116,7 @@ struct LinkShape {
 struct ContactRequest {
   /// Report points whose signed distance is at most this (metres): 0 reports touching and
   /// penetrating points only; a small positive value also reports near contacts, as a closing
-  /// finger needs. Must be finite and >= 0 (see CollisionScene::first_contact tolerance).
+  /// finger needs. Must be finite and >= 0.
   double max_distance = 0.0;
   /// Merge radius, metres (> 0): points within it of a cluster's seed may join it.
   double merge_radius = 3e-3;
@@ -146,25 +145,6 @@ struct ClosestPoints {
   double distance = 0.0;
   Vec3 object_point = Vec3::Zero();  ///< on the object surface
   Vec3 normal = Vec3::Zero();        ///< unit inward object normal at object_point
-};
-
-/// Where a link moving along a 1-D path first touches the object.
-struct FirstContact {
-  bool found = false;   ///< false: no contact anywhere in [lo, hi] (at the samples taken)
-  double param = 0.0;   ///< the parameter found (hi when not found)
-  double distance = 0.0;  ///< signed distance there: in [0, tolerance] unless touching at lo
-  bool at_start = false;  ///< the link already touches (distance <= 0) at lo
-};
-
-/// Options of CollisionScene::first_contact.
-struct FirstContactRequest {
-  /// Stop when the link is within this distance of the object, not penetrating (metres, > 0).
-  double tolerance = 1e-4;
-  /// Samples of [lo, hi] (>= 1 intervals) that bracket the first touch before bisection: the link
-  /// must not cross an object feature thinner than its motion over one interval.
-  int samples = 32;
-  /// Bisection stops when the bracket is narrower than this fraction of hi - lo (> 0).
-  double param_tolerance = 1e-12;
 };
 
 /// One static object and any number of convex hand links, with contact and distance queries.
@@ -214,14 +194,6 @@ class CollisionScene {
   /// True if any link penetrates the object deeper than tolerance (metres, >= 0), including a
   /// link wholly inside a closed mesh. For rejecting candidates in collision.
   bool any_penetration(double tolerance) const;
-
-  /// Finds the first parameter t in [lo, hi] at which `link`, placed at path(t), touches the
-  /// object: samples the path, then bisects the first bracket until the link is within
-  /// request.tolerance of the object without penetrating. The link's pose is restored afterwards.
-  /// Throws InvalidArgument for a non-finite or empty range (lo > hi), bad request fields, or a
-  /// path returning a non-finite or non-rigid pose; exceptions from path propagate.
-  FirstContact first_contact(int link, const std::function<Eigen::Isometry3d(double)>& path,
-                             double lo, double hi, const FirstContactRequest& request = {});
 
  private:
   struct Impl;

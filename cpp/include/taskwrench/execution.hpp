@@ -1,4 +1,4 @@
-// Simulated task execution (the Table 1 analogue of paper sec. 3.2, issue 5 section 2): the hand
+// Simulated task execution (the Table 1 analogue of paper sec. 3.2): the hand
 // executes a planned grasp in Bullet dynamics and a disturbance sequence is applied to the object.
 //
 // The scene, per run (one fresh Bullet world per call, so runs are deterministic and independent):
