@@ -8,10 +8,12 @@
 #include <taskwrench/collision_scene.hpp>
 #include <vector>
 
+#include "bullet_eigen.hpp"
+
 namespace taskwrench {
 
-inline btVector3 to_bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
-inline Vec3 from_bt(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+using detail::from_bt;
+using detail::to_bt;
 
 struct CollisionMesh::Impl {
   // Bullet's mesh interface points into these two arrays, so they never move after construction.

@@ -6,6 +6,7 @@
 #include "collision_detail.hpp"  // first: check.hpp expects Eigen already included
 #include "check.hpp"
 #include "hull3d.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench {
 
@@ -28,7 +29,7 @@ struct ParityCallback : btTriangleCallback {
     const Vec3 e2 = mesh.vertex(index, 2) - a;
     const Vec3 p = direction.cross(e2);
     const double det = e1.dot(p);
-    if (std::abs(det) < 1e-300) return;  // ray parallel to the triangle: no crossing
+    if (std::abs(det) < detail::tol::kRayParallel) return;  // ray parallel to the triangle: no crossing
     const Vec3 s = origin - a;
     const double u = s.dot(p) / det;
     if (u < 0.0 || u > 1.0) return;
@@ -151,7 +152,8 @@ CollisionMesh::CollisionMesh(const Eigen::Ref<const Points>& vertices,
     six_volume += (a - centre).dot((b - centre).cross(c - centre));
   }
   const double extent = (m.aabb_max - m.aabb_min).norm();
-  m.closed = manifold && std::abs(six_volume) > 1e-12 * extent * extent * extent;
+  m.closed = manifold && std::abs(six_volume) >
+                             detail::tol::kFlatVolumeRelative * extent * extent * extent;
   if (m.closed) {
     // Inward-wound meshes are fine: flip the normals so that they point out.
     if (six_volume < 0.0) m.normals = -m.normals;

@@ -16,6 +16,7 @@
 
 #include "collision_detail.hpp"  // first: check.hpp expects Eigen already included
 #include "check.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench {
 
@@ -25,8 +26,7 @@ using detail::fail;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
-// Subtracted from GJK's hull distance so the lower bound holds despite GJK's stopping tolerance.
-constexpr double kHullBoundSlack = 1e-6;
+using detail::tol::kHullBoundSlack;
 
 struct LinkData {
   std::unique_ptr<btConvexShape> shape;
@@ -56,17 +56,11 @@ void require_rigid(const Eigen::Isometry3d& pose, const char* name) {
   const double error = (pose.linear().transpose() * pose.linear() - Eigen::Matrix3d::Identity())
                            .cwiseAbs()
                            .maxCoeff();
-  if (error > 1e-6 || pose.linear().determinant() < 0.0)
+  if (error > detail::tol::kRigidRotation || pose.linear().determinant() < 0.0)
     fail(name, ": expected a rigid transform (orthonormal rotation, det +1), got a linear part ",
          "off by ", error, " with determinant ", pose.linear().determinant());
 }
 
-btTransform to_bt(const Eigen::Isometry3d& pose) {
-  const Eigen::Matrix3d& r = pose.linear();
-  return btTransform(btMatrix3x3(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0),
-                                 r(2, 1), r(2, 2)),
-                     taskwrench::to_bt(Vec3(pose.translation())));
-}
 
 double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
@@ -143,7 +137,7 @@ struct CollisionScene::Impl {
   double release_depth(const LinkData& l, const Vec3& p, const Vec3& direction) const {
     if (point_distance(l, p) >= 0.0) return 0.0;
     double a = 0.0;
-    double b = (support(l, direction) - support(l, -direction)).dot(direction) + 1e-9;
+    double b = (support(l, direction) - support(l, -direction)).dot(direction) + detail::tol::kQuerySlack;
     for (int i = 0; i < 30; ++i) {
       const double mid = 0.5 * (a + b);
       (point_distance(l, p - mid * direction) < 0.0 ? a : b) = mid;
@@ -189,7 +183,8 @@ struct CollisionScene::Impl {
     const int t = raw.triangle;
     const Vec3 v[3] = {mesh_impl.vertex(t, 0), mesh_impl.vertex(t, 1), mesh_impl.vertex(t, 2)};
     const double scale = std::max({(v[1] - v[0]).norm(), (v[2] - v[1]).norm(), (v[0] - v[2]).norm()});
-    const double feature_tol = 1e-6 * scale + 1e-9;
+    const double feature_tol =
+        detail::tol::kFeatureRelative * scale + detail::tol::kFeatureAbsolute;
     bool near_edge[3];
     int count = 0;
     for (int k = 0; k < 3; ++k) {
@@ -247,7 +242,7 @@ struct CollisionScene::Impl {
   // Every admitted triangle measurement within max_distance, into raws.
   void measure_all(const LinkData& l, double max_distance) const {
     raws.clear();
-    gather(l, std::max(max_distance, 0.0) + 1e-9);
+    gather(l, std::max(max_distance, 0.0) + detail::tol::kQuerySlack);
     Raw raw;
     for (const int t : candidates)
       if (measure(l, t, raw) && raw.signed_distance <= max_distance && admit(l, raw) &&
@@ -531,7 +526,7 @@ bool CollisionScene::any_penetration(double tolerance) const {
     // The solid's penetration is at least the deepest raw triangle depth (separating from the
     // solid separates from each of its triangles), so a deep raw reading settles it cheaply.
     const LinkData& l = impl_->link(i);
-    impl_->gather(l, 1e-9);
+    impl_->gather(l, detail::tol::kQuerySlack);
     Raw raw;
     for (const int t : impl_->candidates)
       if (impl_->measure(l, t, raw) && -raw.signed_distance > tolerance) return true;

@@ -3,6 +3,7 @@
 #include <taskwrench/contact.hpp>
 
 #include "check.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench {
 
@@ -44,7 +45,7 @@ ContactSet ContactSet::make(const Eigen::Ref<const Points>& points,
   for (Eigen::Index i = 0; i < n; ++i) {
     const Vec3 raw = normals.row(i).transpose();
     const double length = raw.norm();
-    if (!(length > 1e-12))
+    if (!(length > detail::tol::kZeroLength))
       fail("normals: expected non-zero vectors, got length ", length, " at row ", i);
     const Vec3 unit = raw / length;
     set.normals.row(i) = unit.transpose();
@@ -59,7 +60,7 @@ ContactSet ContactSet::make(const Eigen::Ref<const Points>& points,
     } else {
       const Vec3 given = tangents.row(i).transpose();
       t1 = given - unit * unit.dot(given);
-      if (!(t1.norm() > 1e-9 * std::max(1.0, given.norm())))
+      if (!(t1.norm() > detail::tol::kParallelRelative * std::max(1.0, given.norm())))
         fail("tangents: expected a vector not parallel to its normal, got row ", i);
       t1.normalize();
     }

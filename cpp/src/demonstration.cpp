@@ -11,7 +11,9 @@
 #include <taskwrench/demonstration.hpp>
 #include <vector>
 
+#include "bullet_eigen.hpp"
 #include "check.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench {
 namespace {
@@ -20,34 +22,26 @@ using detail::fail;
 using Quat = Eigen::Quaterniond;
 using Mat3 = Eigen::Matrix3d;
 
-// A knot quaternion must be unit to this tolerance: tighter than a tracker's round-off on
-// purpose, since callers (the Python loader) normalise measured data before it gets here.
-constexpr double kUnitTolerance = 1e-6;
+using detail::from_bt;
+using detail::to_bt;
+using detail::tol::kUnitQuaternion;
 
-btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Vec3 eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
-btQuaternion bt(const Quat& q) { return {q.x(), q.y(), q.z(), q.w()}; }
-Mat3 eig(const btMatrix3x3& m) {
-  Mat3 out;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) out(r, c) = m[r][c];
-  return out;
-}
 Quat quat_of(const Eigen::Vector4d& wxyz) { return {wxyz(0), wxyz(1), wxyz(2), wxyz(3)}; }
 
 /// Rotation vector (axis * angle, |angle| <= pi) of q.
 Vec3 log_map(Quat q) {
   if (q.w() < 0) q.coeffs() = -q.coeffs();
   const double s = q.vec().norm();
-  if (s < 1e-12) return 2.0 * q.vec();  // small-angle limit of 2 atan2(s, w) / s
+  // The small-angle limit of 2 atan2(s, w) / s.
+  if (s < detail::tol::kSmallAngleQuaternion) return 2.0 * q.vec();
   return (2.0 * std::atan2(s, q.w()) / s) * q.vec();
 }
 
 void check_unit(const Eigen::Vector4d& q, const std::string& name) {
   if (!q.allFinite()) fail(name, ": expected a finite quaternion (w, x, y, z), got NaN or inf");
   const double n = q.norm();
-  if (std::abs(n - 1.0) > kUnitTolerance)
-    fail(name, ": expected a unit quaternion (w, x, y, z), |q| - 1 within ", kUnitTolerance,
+  if (std::abs(n - 1.0) > kUnitQuaternion)
+    fail(name, ": expected a unit quaternion (w, x, y, z), |q| - 1 within ", kUnitQuaternion,
          ", got |q| = ", n);
 }
 
@@ -58,7 +52,8 @@ void check_nonnegative(double value, const char* name) {
 
 void check_spd(const Mat3& m, const char* name, bool allow_zero) {
   if (!m.allFinite()) fail(name, ": expected finite values, got NaN or inf");
-  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1e-30, m.cwiseAbs().maxCoeff()))
+  if ((m - m.transpose()).cwiseAbs().maxCoeff() >
+      detail::tol::kSymmetricRelative * std::max(1e-30, m.cwiseAbs().maxCoeff()))
     fail(name, ": expected a symmetric 3x3 matrix, got an asymmetric one");
   const double lo = Eigen::SelfAdjointEigenSolver<Mat3>(m, Eigen::EigenvaluesOnly).eigenvalues()(0);
   if (allow_zero ? lo < 0.0 : lo <= 0.0)
@@ -149,12 +144,13 @@ void check_inputs(const ToolModel& tool, const Environment& env, const OperatorT
   detail::require_positive(o.sample_rate, "options.sample_rate");
   detail::require_positive(o.internal_step, "options.internal_step");
   const double ratio = 1.0 / (o.sample_rate * o.internal_step);
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1)
+  if (std::abs(ratio - std::round(ratio)) > detail::tol::kWholeNumberRelative * ratio ||
+      std::round(ratio) < 1)
     fail("options.internal_step: expected the sample period 1/sample_rate to be a whole number "
          "of internal steps, got ", ratio, " steps per sample");
   if (o.solver_iterations < 1)
     fail("options.solver_iterations: expected >= 1, got ", o.solver_iterations);
-  if ((traj.times(n - 1) - traj.times(0)) * o.sample_rate < 1.0 - 1e-9)
+  if ((traj.times(n - 1) - traj.times(0)) * o.sample_rate < 1.0 - detail::tol::kSampleCountSlack)
     fail("trajectory.times: expected a span of at least one sample period (",
          1.0 / o.sample_rate, " s), got ", traj.times(n - 1) - traj.times(0), " s");
 }
@@ -171,7 +167,7 @@ btCollisionShape* make_shape(const ShapePart& p, Owned& owned) {
   switch (p.kind) {
     case ShapeKind::Box:
       // btBoxShape keeps its margin INSIDE the half extents: the box is exactly its size.
-      shape = std::make_unique<btBoxShape>(bt(p.size));
+      shape = std::make_unique<btBoxShape>(to_bt(p.size));
       break;
     case ShapeKind::Sphere:
       shape = std::make_unique<btSphereShape>(p.size(0));  // the margin is the radius itself
@@ -182,7 +178,7 @@ btCollisionShape* make_shape(const ShapePart& p, Owned& owned) {
     case ShapeKind::ConvexHull: {
       auto hull = std::make_unique<btConvexHullShape>();
       for (Eigen::Index i = 0; i < p.points.rows(); ++i)
-        hull->addPoint(bt(Vec3(p.points.row(i).transpose())), false);
+        hull->addPoint(to_bt(Vec3(p.points.row(i).transpose())), false);
       hull->recalcLocalAabb();
       shape = std::move(hull);
       break;
@@ -196,7 +192,7 @@ btCollisionShape* make_shape(const ShapePart& p, Owned& owned) {
         Vec3 a = p.points.row(p.triangles(t, 0)).transpose();
         Vec3 b = p.points.row(p.triangles(t, 1)).transpose();
         Vec3 c = p.points.row(p.triangles(t, 2)).transpose();
-        mesh->addTriangle(bt(a), bt(b), bt(c), false);
+        mesh->addTriangle(to_bt(a), to_bt(b), to_bt(c), false);
       }
       shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), true, true);
       owned.meshes.push_back(std::move(mesh));
@@ -213,7 +209,7 @@ btCollisionShape* make_shape(const ShapePart& p, Owned& owned) {
 }
 
 btTransform part_transform(const ShapePart& p) {
-  return btTransform(bt(quat_of(p.orientation).normalized()), bt(p.position));
+  return btTransform(to_bt(quat_of(p.orientation).normalized()), to_bt(p.position));
 }
 
 /// The operator's pose and (piecewise constant) velocity at time t, from the knots.
@@ -334,7 +330,8 @@ DemonstrationRecord record_demonstration(const ToolModel& tool, const Environmen
   const int substeps = static_cast<int>(std::lround(1.0 / (options.sample_rate * h)));
   const double t0 = trajectory.times(0), t_end = trajectory.times(trajectory.times.size() - 1);
   const Eigen::Index samples =
-      static_cast<Eigen::Index>(std::floor((t_end - t0) * options.sample_rate + 1e-9));
+      static_cast<Eigen::Index>(std::floor((t_end - t0) * options.sample_rate +
+                                           detail::tol::kSampleCountSlack));
   const std::size_t total_steps = static_cast<std::size_t>(samples) * substeps;
   if (progress) progress->done = 0;
 
@@ -346,7 +343,7 @@ DemonstrationRecord record_demonstration(const ToolModel& tool, const Environmen
   const Vec3 principal = eig_solver.eigenvalues();
   const Quat q_ob(V);  // B's axes in the object frame
   const Vec3 com = tool.center_of_mass;
-  const btTransform object_in_body = btTransform(bt(q_ob), bt(com)).inverse();
+  const btTransform object_in_body = btTransform(to_bt(q_ob), to_bt(com)).inverse();
 
   // A fresh world per call: nothing carries over between demonstrations (determinism).
   btDefaultCollisionConfiguration config;
@@ -354,7 +351,7 @@ DemonstrationRecord record_demonstration(const ToolModel& tool, const Environmen
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
-  world.setGravity(bt(environment.gravity));
+  world.setGravity(to_bt(environment.gravity));
   btContactSolverInfo& info = world.getSolverInfo();
   info.m_numIterations = options.solver_iterations;
   // Two friction directions: otherwise Bullet solves friction along the sliding direction only
@@ -392,9 +389,9 @@ DemonstrationRecord record_demonstration(const ToolModel& tool, const Environmen
   const OperatorState start = op.at(t0);
   const btTransform body_from_object = object_in_body.inverse();  // B in the object frame
   auto body_pose_of = [&](const Vec3& p, const Quat& q) {
-    return btTransform(bt(q), bt(p)) * body_from_object;
+    return btTransform(to_bt(q), to_bt(p)) * body_from_object;
   };
-  btRigidBody::btRigidBodyConstructionInfo ci(tool.mass, nullptr, compound_ptr, bt(principal));
+  btRigidBody::btRigidBodyConstructionInfo ci(tool.mass, nullptr, compound_ptr, to_bt(principal));
   ci.m_startWorldTransform = body_pose_of(start.position, start.rotation);
   ci.m_friction = tool.friction;
   ci.m_restitution = 0.0;
@@ -404,8 +401,8 @@ DemonstrationRecord record_demonstration(const ToolModel& tool, const Environmen
   body.setActivationState(DISABLE_DEACTIVATION);
   body.setSleepingThresholds(0.0, 0.0);
   const Mat3 R0 = start.rotation.toRotationMatrix();
-  body.setLinearVelocity(bt(Vec3(start.velocity + start.omega.cross(R0 * com))));
-  body.setAngularVelocity(bt(start.omega));
+  body.setLinearVelocity(to_bt(Vec3(start.velocity + start.omega.cross(R0 * com))));
+  body.setAngularVelocity(to_bt(start.omega));
   world.addRigidBody(&body);
 
   const Mat3 I = tool.inertia;
@@ -426,8 +423,8 @@ DemonstrationRecord record_demonstration(const ToolModel& tool, const Environmen
   // Object-frame pose of the tool (origin and rotation) from Bullet's body transform.
   auto object_pose = [&](Vec3& p_com, Mat3& R) {
     const btTransform& T = body.getCenterOfMassTransform();
-    R = eig(T.getBasis()) * V.transpose();
-    p_com = eig(T.getOrigin());
+    R = from_bt(T.getBasis()) * V.transpose();
+    p_com = from_bt(T.getOrigin());
   };
 
   std::size_t step = 0;
@@ -443,8 +440,8 @@ DemonstrationRecord record_demonstration(const ToolModel& tool, const Environmen
       Vec3 p;
       Mat3 R;
       object_pose(p, R);
-      const Vec3 v = eig(body.getLinearVelocity());
-      const Vec3 omega = eig(body.getAngularVelocity());
+      const Vec3 v = from_bt(body.getLinearVelocity());
+      const Vec3 omega = from_bt(body.getAngularVelocity());
 
       // The coupling, evaluated at the start of the step (explicit, like a haptic servo loop).
       const OperatorState o = op.at(t);
@@ -455,8 +452,8 @@ DemonstrationRecord record_demonstration(const ToolModel& tool, const Environmen
       const Vec3 e = R.transpose() * log_map(Quat(R_op * R.transpose()));
       const Vec3 tau_cp_obj = coupling.angular_stiffness * e +
                               coupling.angular_damping * (R.transpose() * (o.omega - omega));
-      body.applyCentralForce(bt(f_cp));
-      body.applyTorque(bt(Vec3(R * tau_cp_obj)));
+      body.applyCentralForce(to_bt(f_cp));
+      body.applyTorque(to_bt(Vec3(R * tau_cp_obj)));
 
       world.stepSimulation(h, 0);  // maxSubSteps = 0: exactly one step of length h
 
@@ -472,10 +469,10 @@ DemonstrationRecord record_demonstration(const ToolModel& tool, const Environmen
         for (int j = 0; j < mf->getNumContacts(); ++j) {
           const btManifoldPoint& pt = mf->getContactPoint(j);
           if (pt.getDistance() > mf->getContactProcessingThreshold()) continue;
-          const Vec3 impulse = sign * (eig(pt.m_normalWorldOnB) * pt.m_appliedImpulse +
-                                       eig(pt.m_lateralFrictionDir1) * pt.m_appliedImpulseLateral1 +
-                                       eig(pt.m_lateralFrictionDir2) * pt.m_appliedImpulseLateral2);
-          const Vec3 where = eig(tool_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+          const Vec3 impulse = sign * (from_bt(pt.m_normalWorldOnB) * pt.m_appliedImpulse +
+                                       from_bt(pt.m_lateralFrictionDir1) * pt.m_appliedImpulseLateral1 +
+                                       from_bt(pt.m_lateralFrictionDir2) * pt.m_appliedImpulseLateral2);
+          const Vec3 where = from_bt(tool_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
           const Vec3 f = impulse / h;
           f_c += f;
           tau_c += (where - p).cross(f);
@@ -487,8 +484,8 @@ DemonstrationRecord record_demonstration(const ToolModel& tool, const Environmen
       Vec3 p1;
       Mat3 R1;
       object_pose(p1, R1);
-      const Vec3 v1 = eig(body.getLinearVelocity());
-      const Vec3 omega1 = eig(body.getAngularVelocity());
+      const Vec3 v1 = from_bt(body.getLinearVelocity());
+      const Vec3 omega1 = from_bt(body.getAngularVelocity());
       const Vec3 a = (v1 - v) / h;
       const Vec3 w_b0 = R.transpose() * omega, w_b1 = R1.transpose() * omega1;
       const Vec3 alpha = (w_b1 - w_b0) / h;

@@ -20,8 +20,11 @@
 #include <utility>
 #include <vector>
 
+#include "bullet_eigen.hpp"
 #include "check.hpp"
 #include "parallel.hpp"
+#include "seeded_rng.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench {
 namespace {
@@ -31,23 +34,13 @@ using Mat3 = Eigen::Matrix3d;
 using Quat = Eigen::Quaterniond;
 using Iso = Eigen::Isometry3d;
 
-btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Vec3 eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
-btQuaternion bt(const Quat& q) { return {q.x(), q.y(), q.z(), q.w()}; }
-btTransform bt(const Iso& T) {
-  Quat q(T.rotation());
-  return btTransform(bt(q.normalized()), bt(Vec3(T.translation())));
-}
-Mat3 eig(const btMatrix3x3& m) {
-  Mat3 out;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) out(r, c) = m[r][c];
-  return out;
-}
+using detail::from_bt;
+using detail::to_bt;
+using detail::to_bt_through_quaternion;
 
 Mat3 exp_map(const Vec3& w) {
   const double a = w.norm();
-  if (a < 1e-15) return Mat3::Identity();
+  if (a < detail::tol::kSmallAngle) return Mat3::Identity();
   return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
 }
 
@@ -56,7 +49,7 @@ void check_request(const ExecutionRequest& r) {
   if (!r.gravity.allFinite()) fail("request.gravity: expected finite values, got NaN or inf");
   detail::require_positive(r.sample_rate, "request.sample_rate");
   detail::require_positive(r.internal_step, "request.internal_step");
-  if (r.internal_step * r.sample_rate > 1.0 + 1e-12)
+  if (r.internal_step * r.sample_rate > 1.0 + detail::tol::kRateProductSlack)
     fail("request.internal_step: expected at most one sample period (", 1.0 / r.sample_rate,
          " s), got ", r.internal_step);
   if (r.solver_iterations < 1)
@@ -89,10 +82,10 @@ void check_grasp(const HandModel& hand, const ExecutionGrasp& g, const std::stri
   if (!m.allFinite()) fail(name, ".wrist: expected a finite 4x4 pose, got NaN or inf");
   const Mat3 R = g.wrist.rotation();
   const double err = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
-  if (err > 1e-6 || R.determinant() < 0)
+  if (err > detail::tol::kRigidRotation || R.determinant() < 0)
     fail(name, ".wrist: expected a rigid transform (orthonormal rotation, det +1), got "
                "|R^T R - I| = ", err, ", det = ", R.determinant());
-  if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9)
+  if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > detail::tol::kHomogeneousRow)
     fail(name, ".wrist: expected a last row of (0, 0, 0, 1), got ", m.row(3));
 }
 
@@ -301,7 +294,7 @@ btCollisionShape* hand_shape(World& w, const BodyPlan& b) {
     std::unique_ptr<btCollisionShape> child;
     switch (s.type) {
       case ShapeType::Box: {
-        auto box = std::make_unique<btBoxShape>(bt(Vec3(0.5 * s.size)));
+        auto box = std::make_unique<btBoxShape>(to_bt(Vec3(0.5 * s.size)));
         // btBoxShape keeps its margin inside the extents: the box is exactly its size.
         box->setMargin(std::min(1e-3, 0.25 * s.size.minCoeff()));
         child = std::move(box);
@@ -320,14 +313,14 @@ btCollisionShape* hand_shape(World& w, const BodyPlan& b) {
       case ShapeType::ConvexMesh: {
         auto hull = std::make_unique<btConvexHullShape>();
         for (Eigen::Index i = 0; i < s.points->rows(); ++i)
-          hull->addPoint(bt(Vec3(s.points->row(i).transpose())), false);
+          hull->addPoint(to_bt(Vec3(s.points->row(i).transpose())), false);
         hull->recalcLocalAabb();
         hull->setMargin(2e-4);  // hulls grow by their margin: keep it small
         child = std::move(hull);
         break;
       }
     }
-    compound->addChildShape(bt(Iso(com_from_link * s.pose)), child.get());
+    compound->addChildShape(to_bt_through_quaternion(Iso(com_from_link * s.pose)), child.get());
     w.shapes.push_back(std::move(child));
   }
   btCollisionShape* out = compound.get();
@@ -348,36 +341,29 @@ double lever_of(const HandModel& hand, int joint, const std::vector<Iso>& poses0
   return lever;
 }
 
-// splitmix64: a tiny, fully specified generator, so perturbations are the same on every
-// platform and standard library (std::*_distribution are implementation-defined).
-struct SplitMix {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
+// A point uniform in the unit ball (rejection sampling from the cube).
+Vec3 in_unit_ball(detail::SplitMix64& rng) {
+  for (;;) {
+    const Vec3 v(2 * rng.uniform() - 1, 2 * rng.uniform() - 1, 2 * rng.uniform() - 1);
+    if (v.squaredNorm() <= 1.0) return v;
   }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  Vec3 in_unit_ball() {
-    for (;;) {
-      const Vec3 v(2 * uniform() - 1, 2 * uniform() - 1, 2 * uniform() - 1);
-      if (v.squaredNorm() <= 1.0) return v;
-    }
+}
+
+// A direction uniform on the unit sphere: a ball point pushed out, rejecting points so near the
+// centre that their direction would be rounding.
+Vec3 on_unit_sphere(detail::SplitMix64& rng) {
+  constexpr double kMinRadius = 1e-3;
+  for (;;) {
+    const Vec3 v = in_unit_ball(rng);
+    const double n = v.norm();
+    if (n > kMinRadius) return v / n;
   }
-  Vec3 on_unit_sphere() {
-    for (;;) {
-      const Vec3 v = in_unit_ball();
-      const double n = v.norm();
-      if (n > 1e-3) return v / n;
-    }
-  }
-};
+}
 
 // --------------------------------------------------------------------------- scene builders
 // A world with the request's gravity and a deterministic solver.
 void configure_world(World& w, const ExecutionRequest& request) {
-  w.world.setGravity(bt(request.gravity));
+  w.world.setGravity(to_bt(request.gravity));
   btContactSolverInfo& info = w.world.getSolverInfo();
   info.m_numIterations = request.solver_iterations;
   info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
@@ -406,11 +392,12 @@ HandRig build_hand(World& w, const HandModel& hand, const ExecutionGrasp& grasp,
   const int n_bodies = static_cast<int>(plan.bodies.size());
   rig.n_bodies = n_bodies;
   w.hand = std::make_unique<btMultiBody>(n_bodies, std::max(plan.base.mass, 0.1),
-                                         bt(plan.base.inertia.cwiseMax(Vec3::Constant(1e-4))),
+                                         to_bt(plan.base.inertia.cwiseMax(Vec3::Constant(1e-4))),
                                          /*fixedBase=*/true, /*canSleep=*/false);
   btMultiBody& mb = *w.hand;
   rig.mb = &mb;
-  mb.setBaseWorldTransform(bt(grasp.wrist));  // world = the object's nominal frame
+  // World = the object's nominal frame.
+  mb.setBaseWorldTransform(to_bt_through_quaternion(grasp.wrist));
   std::vector<double>& q0 = rig.q0;
   std::vector<double>& q_start = rig.q_start;
   q0.assign(static_cast<std::size_t>(n_bodies), 0.0);
@@ -422,11 +409,11 @@ HandRig build_hand(World& w, const HandModel& hand, const ExecutionGrasp& grasp,
     const Quat rot_parent_to_this(Mat3(b.joint_in_parent.linear().transpose()));
     const Vec3 pivot = Vec3(b.joint_in_parent.translation()) - parent_com;
     if (jt.type == JointType::Prismatic)
-      mb.setupPrismatic(k, b.mass, bt(b.inertia), b.parent, bt(rot_parent_to_this), bt(jt.axis),
-                        bt(pivot), bt(b.com), true);
+      mb.setupPrismatic(k, b.mass, to_bt(b.inertia), b.parent, to_bt(rot_parent_to_this), to_bt(jt.axis),
+                        to_bt(pivot), to_bt(b.com), true);
     else
-      mb.setupRevolute(k, b.mass, bt(b.inertia), b.parent, bt(rot_parent_to_this), bt(jt.axis),
-                       bt(pivot), bt(b.com), true);
+      mb.setupRevolute(k, b.mass, to_bt(b.inertia), b.parent, to_bt(rot_parent_to_this), to_bt(jt.axis),
+                       to_bt(pivot), to_bt(b.com), true);
     const double q = grasp.joints[b.joint];
     q0[static_cast<std::size_t>(k)] = q;
     double start = q - request.preopen * rate[static_cast<std::size_t>(b.joint)];
@@ -521,7 +508,7 @@ ObjectRig build_object(World& w, const PlanningObject& object, const ExecutionRe
   const Vec3 com = object.mass.center_of_mass;
   auto hull = std::make_unique<btConvexHullShape>();
   for (Eigen::Index i = 0; i < object.mesh.vertices.rows(); ++i)
-    hull->addPoint(bt(Vec3(V.transpose() * (object.mesh.vertices.row(i).transpose() - com))), false);
+    hull->addPoint(to_bt(Vec3(V.transpose() * (object.mesh.vertices.row(i).transpose() - com))), false);
   hull->optimizeConvexHull();  // keep only the hull's vertices: GJK support cost per vertex
   hull->recalcLocalAabb();
   hull->setMargin(request.object_margin);
@@ -529,7 +516,7 @@ ObjectRig build_object(World& w, const PlanningObject& object, const ExecutionRe
   w.shapes.push_back(std::move(hull));
 
   const Mat3 R_pert = exp_map(perturbation.rotation);
-  btTransform body_start(bt(Quat(Mat3(R_pert * V)).normalized()), bt(Vec3(com + perturbation.translation)));
+  btTransform body_start(to_bt(Quat(Mat3(R_pert * V)).normalized()), to_bt(Vec3(com + perturbation.translation)));
   btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, object_shape, btVector3(0, 0, 0));
   ci.m_startWorldTransform = body_start;
   ci.m_friction = friction;
@@ -572,7 +559,7 @@ void clear_of_palm(World& w, btRigidBody& body) {
     Deepest deepest;
     deepest.object = &body;
     w.world.contactPairTest(&body, palm, deepest);
-    if (deepest.depth < 1e-6) break;
+    if (deepest.depth < detail::tol::kPalmClear) break;
     btTransform T = body.getWorldTransform();
     T.setOrigin(T.getOrigin() + deepest.depth * deepest.normal);
     body.setWorldTransform(T);
@@ -593,7 +580,7 @@ class Run {
   void make_dynamic() {
     w_.world.removeRigidBody(&body_);
     body_.setCollisionFlags(body_.getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT);
-    body_.setMassProps(object_.mass, bt(object_.principal));
+    body_.setMassProps(object_.mass, to_bt(object_.principal));
     body_.updateInertiaTensor();
     body_.setLinearVelocity(btVector3(0, 0, 0));
     body_.setAngularVelocity(btVector3(0, 0, 0));
@@ -608,8 +595,8 @@ class Run {
   // The object's COM and axes in the world.
   void pose(Vec3& p, Mat3& R) const {
     const btTransform& T = body_.getCenterOfMassTransform();
-    p = eig(T.getOrigin());
-    R = eig(T.getBasis()) * object_.V.transpose();  // object axes in the world
+    p = from_bt(T.getOrigin());
+    R = from_bt(T.getBasis()) * object_.V.transpose();  // object axes in the world
   }
 
   // One step of length h, the drive first; throws Cancelled when asked to stop.
@@ -699,7 +686,7 @@ void settle_phase(Run& run, const ExecutionRequest& request, ExecutionResult& re
     run.make_dynamic();
   } else {
     run.body().setDamping(0.0, 0.0);
-    run.body().setGravity(bt(request.gravity));
+    run.body().setGravity(to_bt(request.gravity));
   }
   Vec3 p_ref;
   Mat3 R_ref;
@@ -740,8 +727,9 @@ void disturb_phase(Run& run, const Eigen::Ref<const Wrenches>& disturbances,
   double sample_d = 0.0, sample_a = 0.0;
   for (long i = 0; i < total; ++i) {
     const double t = static_cast<double>(i) * h;
-    const Eigen::Index k =
-        std::min<Eigen::Index>(K - 1, static_cast<Eigen::Index>(std::floor(t * request.sample_rate + 1e-9)));
+    const Eigen::Index k = std::min<Eigen::Index>(
+        K - 1, static_cast<Eigen::Index>(
+                   std::floor(t * request.sample_rate + detail::tol::kSampleCountSlack)));
     if (k != last_sample) {
       trace.emplace_back(sample_d, sample_a);
       last_sample = k;
@@ -750,8 +738,8 @@ void disturb_phase(Run& run, const Eigen::Ref<const Wrenches>& disturbances,
     Mat3 R;
     run.pose(p, R);
     const Wrench wr = disturbances.row(k).transpose();
-    body.applyCentralForce(bt(Vec3(R * wr.head<3>())));
-    body.applyTorque(bt(Vec3(R * wr.tail<3>())));
+    body.applyCentralForce(to_bt(Vec3(R * wr.head<3>())));
+    body.applyTorque(to_bt(Vec3(R * wr.tail<3>())));
     run.step();
     run.pose(p, R);
     const auto [d, a] = slip(p, R, p_ref, R_ref);
@@ -837,13 +825,14 @@ Perturbation trial_perturbation(const TrialRequest& request, int trial,
                                 std::uint64_t* trial_seed) {
   // Each trial's stream starts from its own mixed seed, so trial t does not depend on how many
   // trials run or in which order.
-  SplitMix mix{request.seed ^ (0xD1B54A32D192ED03ull * (static_cast<std::uint64_t>(trial) + 1))};
+  detail::SplitMix64 mix(request.seed ^
+                         (0xD1B54A32D192ED03ull * (static_cast<std::uint64_t>(trial) + 1)));
   const std::uint64_t s = mix.next();
   if (trial_seed) *trial_seed = s;
-  SplitMix rng{s};
+  detail::SplitMix64 rng(s);
   Perturbation p;
-  p.translation = request.pose_jitter * rng.in_unit_ball();
-  const Vec3 axis = rng.on_unit_sphere();
+  p.translation = request.pose_jitter * in_unit_ball(rng);
+  const Vec3 axis = on_unit_sphere(rng);
   p.rotation = request.angle_jitter * rng.uniform() * axis;
   p.friction_scale = 1.0 + request.friction_jitter * (2.0 * rng.uniform() - 1.0);
   return p;

@@ -7,6 +7,7 @@
 
 #include "check.hpp"
 #include "planner_contacts.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench {
 namespace detail {
@@ -85,7 +86,7 @@ AutoGrasp Grasper::run(const GraspCandidate& c) {
   const Vec3 site = object_.mesh.vertices.row(c.vertex).transpose();
   const Vec3 inward = -object_.vertex_normals.row(c.vertex).transpose();
   Vec3 z = c.direction - inward * inward.dot(c.direction);
-  if (z.norm() < 1e-6) {
+  if (z.norm() < tol::kDegenerateDirection) {
     out.rejection = Rejection::BadPlacement;
     return out;
   }
@@ -163,9 +164,9 @@ std::pair<double, int> Grasper::advance(const Path& path, double t_max,
   int which = -1;
   double t = 0.0;
   double d = nearest(t, &which);
-  const double speed = std::max(reach * spin, 1e-9);
+  const double speed = std::max(reach * spin, tol::kMinAdvanceSpeed);
   for (int step = 0; step < kMaxSteps && d > request_.closing_tolerance && t < t_max; ++step) {
-    const double dt = std::max(d / speed, 1e-6 * t_max);
+    const double dt = std::max(d / speed, tol::kMinAdvanceStep * t_max);
     t = std::min(t_max, t + dt);
     d = nearest(t, &which);
   }

@@ -9,6 +9,7 @@
 
 #include "check.hpp"
 #include "json.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench::detail {
 
@@ -124,10 +125,10 @@ void read_sidecar(HandModel& hand, const std::string& path) {
   if (const Value* v = thumb->find("pointing")) hand.thumb.pointing = s.vec3(v, "thumb.pointing");
   Vec3& n = hand.thumb.contact_normal;
   Vec3& p = hand.thumb.pointing;
-  if (!(n.norm() > 1e-9)) s.bad("thumb.contact_normal", "a non-zero vector", "zero");
+  if (!(n.norm() > tol::kZeroSidecarVector)) s.bad("thumb.contact_normal", "a non-zero vector", "zero");
   n.normalize();
   p -= p.dot(n) * n;  // only the part across the pad normal says where the thumb points
-  if (!(p.norm() > 1e-9)) s.bad("thumb.pointing", "a vector not parallel to contact_normal", "a parallel one");
+  if (!(p.norm() > tol::kZeroSidecarVector)) s.bad("thumb.pointing", "a vector not parallel to contact_normal", "a parallel one");
   p.normalize();
 
   if (const Value* fingers = doc.find("fingers")) {

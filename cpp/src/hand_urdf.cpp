@@ -17,6 +17,7 @@
 #include "check.hpp"
 #include "hand_sidecar.hpp"
 #include "hull3d.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench {
 
@@ -203,7 +204,7 @@ HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_pat
       }
       if (joint.type != JointType::Fixed) {
         const Vec3 axis(j->axis.x, j->axis.y, j->axis.z);
-        if (!(axis.norm() > 1e-12))
+        if (!(axis.norm() > detail::tol::kZeroLength))
           fail("hand URDF '", urdf_path, "': joint \"", j->name, "\": expected a non-zero axis, got zero");
         joint.axis = axis.normalized();
       }

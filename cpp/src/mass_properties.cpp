@@ -9,6 +9,7 @@
 
 #include "check.hpp"
 #include "hull3d.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench {
 
@@ -96,7 +97,7 @@ MassProperties mass_properties(const TriangleMesh& mesh, double density) {
   const Vec3 extent =
       (mesh.vertices.colwise().maxCoeff() - mesh.vertices.colwise().minCoeff()).transpose();
   // A volume below this is numerically nothing: a flat or collapsed shape.
-  const double tiny_volume = 1e-12 * std::pow(extent.norm(), 3);
+  const double tiny_volume = detail::tol::kFlatVolumeRelative * std::pow(extent.norm(), 3);
 
   bool done = false;
   if (out.watertight) {

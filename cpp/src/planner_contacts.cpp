@@ -1,4 +1,5 @@
 #include "planner_contacts.hpp"
+#include "tolerances.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -75,11 +76,12 @@ LinkContacts patch_corners(const LinkContacts& in) {
     std::vector<std::pair<Eigen::Vector2d, Eigen::Index>> hull(2 * pts.size());
     std::size_t k = 0;
     for (std::size_t i = 0; i < pts.size(); ++i) {
-      while (k >= 2 && cross(hull[k - 2].first, hull[k - 1].first, pts[i].first) <= 1e-12) --k;
+      while (k >= 2 && cross(hull[k - 2].first, hull[k - 1].first, pts[i].first) <= tol::kCollinear) --k;
       hull[k++] = pts[i];
     }
     for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
-      while (k >= t && cross(hull[k - 2].first, hull[k - 1].first, pts[i].first) <= 1e-12) --k;
+      while (k >= t && cross(hull[k - 2].first, hull[k - 1].first, pts[i].first) <= tol::kCollinear)
+        --k;
       hull[k++] = pts[i];
     }
     hull.resize(k > 1 ? k - 1 : k);

@@ -9,6 +9,8 @@
 #include <Eigen/Eigenvalues>
 
 #include "gauge_kernel.hpp"
+#include "seeded_rng.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench::detail {
 
@@ -16,27 +18,19 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// splitmix64 -> uniform in (0, 1): fully specified, so every platform draws the same directions.
-double uniform01(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return (static_cast<double>(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-}
-
-// The 12 signed axes and then `random` directions uniform on the 5-sphere (Gaussian, Box-Muller).
+// The 12 signed axes and then `random` directions uniform on the 5-sphere (Gaussian, Box-Muller),
+// seeded: every platform draws the same directions.
 Wrenches screen_directions(int random, std::uint64_t seed) {
   Wrenches d = Wrenches::Zero(12 + random, 6);
   for (int i = 0; i < 6; ++i) {
     d(2 * i, i) = 1.0;
     d(2 * i + 1, i) = -1.0;
   }
-  std::uint64_t state = seed;
+  SplitMix64 rng(seed);
   for (int r = 12; r < d.rows(); ++r) {
     for (int c = 0; c < 6; c += 2) {
-      const double radius = std::sqrt(-2.0 * std::log(uniform01(state)));
-      const double angle = 2.0 * M_PI * uniform01(state);
+      const double radius = std::sqrt(-2.0 * std::log(rng.uniform_open()));
+      const double angle = 2.0 * M_PI * rng.uniform_open();
       d(r, c) = radius * std::cos(angle);
       d(r, c + 1) = radius * std::sin(angle);
     }
@@ -69,11 +63,11 @@ double Screen::thinnest_support(const Wrenches& dirs, const VectorX& support,
       if (ha < best) best = ha, d = a;
     }
   double step = 0.5;
-  for (int it = 0; it < 40 && best > 0.0 && step > 1e-4; ++it) {
+  for (int it = 0; it < 40 && best > 0.0 && step > tol::kScreenMinStep; ++it) {
     Eigen::Index j;
     (p * d).maxCoeff(&j);
     const Wrench pj = p.row(j).transpose();
-    Wrench next = d - step * (pj - d.dot(pj) * d) / std::max(pj.norm(), 1e-300);
+    Wrench next = d - step * (pj - d.dot(pj) * d) / std::max(pj.norm(), tol::kTinyNorm);
     next.normalize();
     const double hn = h(next);
     if (hn < best) {
@@ -89,7 +83,7 @@ double Screen::thinnest_support(const Wrenches& dirs, const VectorX& support,
 Bounds Screen::bound(const Wrenches& dirs, const Wrenches& p) const {
   const Eigen::Index m = dirs.rows();
   const VectorX support = (dirs * p.transpose()).rowwise().maxCoeff().cwiseMax(0.0);
-  const double pad = 1e-6 * p.cwiseAbs().maxCoeff();
+  const double pad = tol::kScreenSupportPad * p.cwiseAbs().maxCoeff();
   // Rows S d / h(d): the gauge-kernel layout of an outer polytope in physical units.
   Wrenches rows(m, 6);
   double eps_ub = kInf;
@@ -107,7 +101,7 @@ Bounds Screen::bound(const Wrenches& dirs, const Wrenches& p) const {
   detail::max_dot(x, padded, rows.data(), m, lower.data());
 
   const Eigen::Index count = task_.size();
-  const double k_cut = k0_ * (1.0 + 1e-6);
+  const double k_cut = k0_ * (1.0 + tol::kScreenRelative);
   const VectorX& w = task_.weights();
   double km = 0.0, covered = 0.0;
   for (Eigen::Index i = 0; i < count; ++i) {
@@ -117,9 +111,10 @@ Bounds Screen::bound(const Wrenches& dirs, const Wrenches& p) const {
   }
   // Unweighted, Q is (count covered) / L exactly as CoverageCurve computes it, so the bound
   // compares exactly; weighted sums are summed in another order, hence the margin.
-  const double q_up = w.size() ? std::min(1.0, covered / w.sum() + 1e-12)
+  const double q_up = w.size() ? std::min(1.0, covered / w.sum() + tol::kScreenWeightedQ)
                                : covered / static_cast<double>(count);
-  return rank_key(objective_, q_up, km * (1.0 - 1e-6), eps_ub * (1.0 + 1e-6), kInf);
+  return rank_key(objective_, q_up, km * (1.0 - tol::kScreenRelative),
+                  eps_ub * (1.0 + tol::kScreenRelative), kInf);
 }
 
 }  // namespace taskwrench::detail

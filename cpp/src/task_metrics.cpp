@@ -7,6 +7,7 @@
 #include <taskwrench/coverage.hpp>
 
 #include "check.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench {
 
@@ -22,11 +23,11 @@ double km_ball(const GraspWrenchSpace& gws, double radius) {
 double km_ellipsoid(const GraspWrenchSpace& gws, const Wrench& center, const Mat6& shape) {
   detail::require_finite(center, "center");
   detail::require_finite(shape, "shape");
-  if (!shape.isApprox(shape.transpose(), 1e-9))
+  if (!shape.isApprox(shape.transpose(), detail::tol::kSymmetricRelative))
     detail::fail("shape: expected a symmetric 6 x 6 matrix, got an asymmetric one");
   Eigen::SelfAdjointEigenSolver<Mat6> eig(shape);
   const double scale = std::max(1.0, eig.eigenvalues().cwiseAbs().maxCoeff());
-  if (eig.eigenvalues().minCoeff() < -1e-9 * scale)
+  if (eig.eigenvalues().minCoeff() < -detail::tol::kPsdRelative * scale)
     detail::fail("shape: expected a positive semi-definite matrix, got smallest eigenvalue ",
                  eig.eigenvalues().minCoeff());
   const GaugeTable& table = gws.gauge_table();

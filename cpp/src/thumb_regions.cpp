@@ -6,6 +6,7 @@
 
 #include "check.hpp"
 #include "json.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench {
 
@@ -137,7 +138,7 @@ ThumbRegions load_thumb_regions(const TriangleMesh& mesh, const std::string& sid
                  std::all_of(dir.array.begin(), dir.array.end(),
                              [](const Value& x) { return x.is_number(); })) {
         v = Vec3(dir.array[0].number, dir.array[1].number, dir.array[2].number);
-        if (!(v.norm() > 1e-12))
+        if (!(v.norm() > detail::tol::kZeroLength))
           detail::fail(dname, ": expected a non-zero vector, got [", v.transpose(), "]");
         v.normalize();
       } else {
