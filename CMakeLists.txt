@@ -18,6 +18,7 @@ find_package(Qhull REQUIRED CONFIG)        # we link only the reentrant Qhull::q
 find_package(Threads REQUIRED)
 find_package(assimp REQUIRED CONFIG)       # meshes (objects, hand collision geometry)
 find_package(urdfdom REQUIRED CONFIG)      # hand models
+find_package(nlohmann_json 3.2 REQUIRED CONFIG)  # sidecar files (header-only)
 # Bullet ships a double-precision build beside the float one; we use doubles throughout.
 find_package(Bullet REQUIRED CONFIG CONFIGS BulletConfig-float64.cmake)
 

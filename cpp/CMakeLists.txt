@@ -35,7 +35,8 @@ set_source_files_properties(src/gauge_kernel.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-ffp-contract=fast>")
 
 # --- model: object meshes, mass properties, thumb regions, hand URDF and kinematics -----------
-# assimp, urdfdom and Qhull stay PRIVATE: no third-party type appears in these public headers.
+# assimp, urdfdom, nlohmann-json and Qhull stay PRIVATE: no third-party type appears in these
+# public headers.
 add_library(taskwrench_model
   src/json.cpp
   src/hull3d.cpp
@@ -52,7 +53,7 @@ target_include_directories(taskwrench_model PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}
 target_include_directories(taskwrench_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(taskwrench_model
   PUBLIC  taskwrench::core
-  PRIVATE assimp::assimp urdfdom::urdfdom_model Qhull::qhull_r)
+  PRIVATE assimp::assimp urdfdom::urdfdom_model Qhull::qhull_r nlohmann_json::nlohmann_json)
 target_compile_options(taskwrench_model PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 

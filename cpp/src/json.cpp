@@ -1,11 +1,10 @@
 #include "json.hpp"
 
-#include <cmath>
-#include <cstdlib>
+#include <cstdint>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
-
-#include <taskwrench/types.hpp>
+#include <taskwrench/types.hpp>  // check.hpp expects Eigen
 
 #include "check.hpp"
 
@@ -29,259 +28,160 @@ const char* kind_name(Value::Kind kind) {
   return "?";
 }
 
+std::pair<std::size_t, std::size_t> line_and_column(const std::string& text, std::size_t offset) {
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
 namespace {
 
-class Parser {
+using Sax = nlohmann::json_sax<nlohmann::json>;
+
+// Builds our tree from nlohmann's SAX events. Containers being filled are on `open_`; a parent
+// gets no new child while one of its children is open, so the pointers stay valid.
+class Builder final : public Sax {
  public:
-  Parser(const std::string& text, const std::string& source) : text_(text), source_(source) {}
+  explicit Builder(const std::string& source) : source_(source) {}
 
-  Value document() {
-    skip_space();
-    Value value = parse_value(0);
-    skip_space();
-    if (pos_ != text_.size()) error("expected the end of the document", describe_here());
-    return value;
+  Value& root() { return root_; }
+  bool failed() const { return failed_; }
+  std::size_t error_offset() const { return error_offset_; }
+  const std::string& error() const { return error_; }
+
+  bool null() override {
+    add(Value());
+    return true;
   }
-
- private:
-  // Sidecars are a few levels deep; the cap keeps a hostile file from exhausting the stack.
-  static constexpr int kMaxDepth = 64;
-
-  [[noreturn]] void error(const std::string& expected, const std::string& got) const {
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i < pos_ && i < text_.size(); ++i) {
-      if (text_[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
+  bool boolean(bool b) override {
+    Value v;
+    v.kind = Value::Kind::Bool;
+    v.boolean = b;
+    add(std::move(v));
+    return true;
+  }
+  bool number_integer(number_integer_t n) override { return number(static_cast<double>(n)); }
+  bool number_unsigned(number_unsigned_t n) override { return number(static_cast<double>(n)); }
+  bool number_float(number_float_t x, const string_t&) override { return number(x); }
+  bool string(string_t& s) override {
+    Value v;
+    v.kind = Value::Kind::String;
+    v.string = std::move(s);
+    add(std::move(v));
+    return true;
+  }
+  bool binary(binary_t&) override { return refuse("no binary values"); }
+  bool start_object(std::size_t) override { return open(Value::Kind::Object); }
+  bool key(string_t& k) override {
+    Value& object = *open_.back();
+    if (object.find(k)) return refuse("unique member names, got \"" + k + "\" twice in " + path());
+    object.object.emplace_back(std::move(k), Value());
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(Value::Kind::Array); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t position, const std::string&,
+                   const nlohmann::detail::exception& e) override {
+    // nlohmann's message reads "[json.exception.parse_error.101] parse error at line 1, column
+    // 2: <reason>" (or "[json.exception.out_of_range.406] <reason>"): keep only the reason; the
+    // line and column are ours, from the byte position.
+    std::string reason = e.what();
+    if (!reason.empty() && reason[0] == '[') {
+      const std::size_t tag = reason.find("] ");
+      if (tag != std::string::npos) reason = reason.substr(tag + 2);
     }
-    fail(source_, ": invalid JSON at line ", line, ", column ", column, ": expected ", expected,
-         ", got ", got);
-  }
-
-  std::string describe_here() const {
-    if (pos_ >= text_.size()) return "the end of the file";
-    return std::string("'") + text_[pos_] + "'";
-  }
-
-  void skip_space() {
-    while (pos_ < text_.size() &&
-           (text_[pos_] == ' ' || text_[pos_] == '\t' || text_[pos_] == '\n' || text_[pos_] == '\r'))
-      ++pos_;
-  }
-
-  bool consume(const char* word) {
-    std::size_t n = std::char_traits<char>::length(word);
-    if (text_.compare(pos_, n, word) == 0) {
-      pos_ += n;
-      return true;
+    if (reason.rfind("parse error", 0) == 0) {
+      const std::size_t colon = reason.find(": ");
+      if (colon != std::string::npos) reason = reason.substr(colon + 2);
     }
+    failed_ = true;
+    error_offset_ = position > 0 ? position - 1 : 0;
+    error_ = reason;
     return false;
   }
 
-  Value parse_value(int depth) {
-    if (depth > kMaxDepth) error("at most 64 nested levels", "deeper nesting");
-    if (pos_ >= text_.size()) error("a value", "the end of the file");
-    Value value;
-    char c = text_[pos_];
-    if (c == '{') {
-      value.kind = Value::Kind::Object;
-      ++pos_;
-      skip_space();
-      if (pos_ < text_.size() && text_[pos_] == '}') {
-        ++pos_;
-        return value;
-      }
-      while (true) {
-        skip_space();
-        if (pos_ >= text_.size() || text_[pos_] != '"') error("a member name in quotes", describe_here());
-        std::string key = parse_string();
-        if (value.find(key)) error("unique member names", "\"" + key + "\" twice");
-        skip_space();
-        if (pos_ >= text_.size() || text_[pos_] != ':') error("':'", describe_here());
-        ++pos_;
-        skip_space();
-        Value member = parse_value(depth + 1);
-        value.object.emplace_back(std::move(key), std::move(member));
-        skip_space();
-        if (pos_ < text_.size() && text_[pos_] == ',') {
-          ++pos_;
-          continue;
-        }
-        if (pos_ < text_.size() && text_[pos_] == '}') {
-          ++pos_;
-          return value;
-        }
-        error("',' or '}'", describe_here());
-      }
-    }
-    if (c == '[') {
-      value.kind = Value::Kind::Array;
-      ++pos_;
-      skip_space();
-      if (pos_ < text_.size() && text_[pos_] == ']') {
-        ++pos_;
-        return value;
-      }
-      while (true) {
-        skip_space();
-        value.array.push_back(parse_value(depth + 1));
-        skip_space();
-        if (pos_ < text_.size() && text_[pos_] == ',') {
-          ++pos_;
-          continue;
-        }
-        if (pos_ < text_.size() && text_[pos_] == ']') {
-          ++pos_;
-          return value;
-        }
-        error("',' or ']'", describe_here());
-      }
-    }
-    if (c == '"') {
-      value.kind = Value::Kind::String;
-      value.string = parse_string();
-      return value;
-    }
-    if (consume("true")) {
-      value.kind = Value::Kind::Bool;
-      value.boolean = true;
-      return value;
-    }
-    if (consume("false")) {
-      value.kind = Value::Kind::Bool;
-      return value;
-    }
-    if (consume("null")) return value;
-    if (c == '-' || (c >= '0' && c <= '9')) {
-      value.kind = Value::Kind::Number;
-      value.number = parse_number();
-      return value;
-    }
-    error("a value", describe_here());
+ private:
+  // Sidecars are a few levels deep; the cap keeps a hostile file from building a tree whose
+  // (recursive) destruction could exhaust the stack.
+  static constexpr std::size_t kMaxDepth = 64;
+
+  bool number(double x) {
+    Value v;
+    v.kind = Value::Kind::Number;
+    v.number = x;
+    add(std::move(v));
+    return true;
   }
 
-  double parse_number() {
-    std::size_t start = pos_;
-    auto digits = [&] {
-      std::size_t from = pos_;
-      while (pos_ < text_.size() && text_[pos_] >= '0' && text_[pos_] <= '9') ++pos_;
-      return pos_ - from;
-    };
-    if (text_[pos_] == '-') ++pos_;
-    if (pos_ < text_.size() && text_[pos_] == '0') {
-      ++pos_;  // JSON forbids leading zeros
-    } else if (digits() == 0) {
-      error("a digit", describe_here());
+  // The slot of the next value: the root, the pending member or a new array element.
+  Value& add(Value v) {
+    if (open_.empty()) {
+      root_ = std::move(v);
+      return root_;
     }
-    if (pos_ < text_.size() && text_[pos_] == '.') {
-      ++pos_;
-      if (digits() == 0) error("a digit after '.'", describe_here());
-    }
-    if (pos_ < text_.size() && (text_[pos_] == 'e' || text_[pos_] == 'E')) {
-      ++pos_;
-      if (pos_ < text_.size() && (text_[pos_] == '+' || text_[pos_] == '-')) ++pos_;
-      if (digits() == 0) error("a digit in the exponent", describe_here());
-    }
-    // strtod is locale-dependent only in the decimal point; the "C" locale is the default.
-    std::string token = text_.substr(start, pos_ - start);
-    double number = std::strtod(token.c_str(), nullptr);
-    if (!std::isfinite(number)) {
-      pos_ = start;
-      error("a finite number", token);
-    }
-    return number;
+    Value& parent = *open_.back();
+    if (parent.is_object()) return parent.object.back().second = std::move(v);
+    parent.array.push_back(std::move(v));
+    return parent.array.back();
   }
 
-  static void append_utf8(std::string& out, unsigned code) {
-    if (code < 0x80) {
-      out += static_cast<char>(code);
-    } else if (code < 0x800) {
-      out += static_cast<char>(0xC0 | (code >> 6));
-      out += static_cast<char>(0x80 | (code & 0x3F));
-    } else if (code < 0x10000) {
-      out += static_cast<char>(0xE0 | (code >> 12));
-      out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (code & 0x3F));
-    } else {
-      out += static_cast<char>(0xF0 | (code >> 18));
-      out += static_cast<char>(0x80 | ((code >> 12) & 0x3F));
-      out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (code & 0x3F));
-    }
+  bool open(Value::Kind kind) {
+    if (open_.size() >= kMaxDepth) return refuse("at most 64 nested levels, got deeper nesting");
+    Value v;
+    v.kind = kind;
+    open_.push_back(&add(std::move(v)));
+    return true;
   }
 
-  unsigned parse_hex4() {
-    if (pos_ + 4 > text_.size()) error("four hex digits", "the end of the file");
-    unsigned code = 0;
-    for (int i = 0; i < 4; ++i) {
-      char h = text_[pos_++];
-      code <<= 4;
-      if (h >= '0' && h <= '9') code |= unsigned(h - '0');
-      else if (h >= 'a' && h <= 'f') code |= unsigned(h - 'a' + 10);
-      else if (h >= 'A' && h <= 'F') code |= unsigned(h - 'A' + 10);
-      else { --pos_; error("a hex digit", describe_here()); }
-    }
-    return code;
+  bool close() {
+    open_.pop_back();
+    return true;
   }
 
-  std::string parse_string() {
-    ++pos_;  // opening quote
+  // The JSON path of the innermost open container, as callers name members ("fingers[0]").
+  std::string path() const {
     std::string out;
-    while (true) {
-      if (pos_ >= text_.size()) error("a closing '\"'", "the end of the file");
-      char c = text_[pos_];
-      if (c == '"') {
-        ++pos_;
-        return out;
-      }
-      if (static_cast<unsigned char>(c) < 0x20) error("no control characters in strings", "one");
-      if (c != '\\') {
-        out += c;
-        ++pos_;
-        continue;
-      }
-      ++pos_;
-      if (pos_ >= text_.size()) error("an escape", "the end of the file");
-      char e = text_[pos_++];
-      switch (e) {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
-        case 'u': {
-          unsigned code = parse_hex4();
-          if (code >= 0xD800 && code < 0xDC00 && text_.compare(pos_, 2, "\\u") == 0) {
-            pos_ += 2;
-            unsigned low = parse_hex4();
-            if (low < 0xDC00 || low >= 0xE000) error("a low surrogate", "another code");
-            code = 0x10000 + ((code - 0xD800) << 10) + (low - 0xDC00);
-          }
-          append_utf8(out, code);
-          break;
-        }
-        default:
-          --pos_;
-          error("a valid escape", describe_here());
+    for (std::size_t i = 0; i + 1 < open_.size(); ++i) {
+      const Value& parent = *open_[i];
+      if (parent.is_object()) {
+        out += (out.empty() ? "" : ".") + parent.object.back().first;
+      } else {
+        out += "[" + std::to_string(parent.array.size() - 1) + "]";
       }
     }
+    return out.empty() ? "the top level" : out;
   }
 
-  const std::string& text_;
+  bool refuse(const std::string& what) {
+    fail(source_, ": invalid JSON: expected ", what);
+  }
+
   const std::string& source_;
-  std::size_t pos_ = 0;
+  Value root_;
+  std::vector<Value*> open_;
+  bool failed_ = false;
+  std::size_t error_offset_ = 0;
+  std::string error_;
 };
 
 }  // namespace
 
 Value parse(const std::string& text, const std::string& source) {
-  return Parser(text, source).document();
+  Builder builder(source);
+  nlohmann::json::sax_parse(text, &builder, nlohmann::json::input_format_t::json, true);
+  if (builder.failed()) {
+    const auto [line, column] = line_and_column(text, builder.error_offset());
+    fail(source, ": invalid JSON at line ", line, ", column ", column, ": ", builder.error());
+  }
+  return std::move(builder.root());
 }
 
 Value parse_file(const std::string& path) {

@@ -1,12 +1,12 @@
-// Private: a small strict JSON reader for the sidecar files (RFC 8259 values; no comments, no
-// trailing commas). Debian ships no JSON development package in our dependency set, and these
-// files are tiny, so a parser of our own beats a new dependency. Errors throw InvalidArgument
-// with the file name, line and column.
+// Private: the JSON documents of the sidecar files (RFC 8259, strict: no comments, no trailing
+// commas, unique member names), read with nlohmann-json into a small tree of our own so that no
+// nlohmann type reaches the callers. Errors throw InvalidArgument naming the file and, for bad
+// syntax, the line and column; callers name the member (its JSON path) when a value has the
+// wrong type.
 #pragma once
 
-#include <map>
-#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace taskwrench::detail::json {
@@ -30,6 +30,10 @@ struct Value {
 };
 
 const char* kind_name(Value::Kind kind);
+
+/// Line and column (both from 1) of byte `offset` of `text`; an offset past the end counts as
+/// the end of the text.
+std::pair<std::size_t, std::size_t> line_and_column(const std::string& text, std::size_t offset);
 
 /// Parses `text`; `source` names the file in messages.
 Value parse(const std::string& text, const std::string& source);

@@ -446,6 +446,19 @@ TEST(ModelUrdf, BadSidecarsNameTheFile) {
            "synergies": {"joints": ["j"], "mean": [0, 1], "basis": [[1]]}})",
        {"synergies.mean", "1 numbers"}},
       {"not_json.json", "{palm_link: base}", {"invalid JSON", "line 1"}},
+      // A syntax error far into the file: the line and column of the offending character.
+      {"bad_line.json", "{\n  \"palm_link\": \"base\",\n  \"thumb\": {\"tip_link\": \"tip\",}\n}",
+       {"invalid JSON", "line 3, column 31"}},
+      {"overflow.json",
+       "{\"palm_link\": \"base\",\n \"thumb\": {\"tip_link\": \"tip\", \"pointing\": [1e999, 0, 0]}}",
+       {"invalid JSON", "line 2", "overflow"}},
+      // A well-formed value of the wrong type: the member's JSON path, what was expected, what came.
+      {"wrong_type.json",
+       R"({"palm_link": "base", "thumb": {"tip_link": "tip", "contact_point": "up"}})",
+       {"thumb.contact_point", "an array of 3 numbers", "a string"}},
+      {"twice.json",
+       R"({"palm_link": "base", "fingers": [{"name": "f", "name": "g"}]})",
+       {"invalid JSON", "\"name\" twice", "fingers[0]"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.file);

@@ -397,7 +397,8 @@ TEST(ModelThumbRegions, BadSidecarsNameTheFileAndTheProblem) {
   expect_invalid([&] { load_thumb_regions(box, zero); }, {zero, "non-zero"});
   expect_invalid([&] { load_thumb_regions(box, dir.file("none.json")); }, {"none.json"});
   const std::string trailing = dir.write("trailing.json", R"({"regions": [],})");
-  expect_invalid([&] { load_thumb_regions(box, trailing); }, {trailing, "member name"});
+  expect_invalid([&] { load_thumb_regions(box, trailing); },
+                 {trailing, "invalid JSON", "line 1, column 16", "string literal"});
 }
 
 // ---------------------------------------------------------------------------------------------
