@@ -5,23 +5,18 @@
 Writes assets/objects/{screwdriver,mouse,plug,bulb}.ply + .regions.json, in the format of the
 pencil (ASCII PLY in metres with per-vertex colours; thumb regions painted green/blue as in the
 paper's Fig. 8, grey elsewhere). Sizes come from FACTS.md. Every mesh is closed and outward-wound
-(checked), built with the loft helpers of scripts/make_assets.py (imported, not edited), and
+(checked), built with the loft helpers of scripts/asset_meshes.py, and
 translated so that its uniform-density centre of mass is the origin. A tool made of several
 closed pieces (the plug's body and blades) is one PLY holding each closed piece.
 """
 
 from __future__ import annotations
 
-import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
-_spec = importlib.util.spec_from_file_location("make_assets", ROOT / "scripts" / "make_assets.py")
-ma = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(ma)
+import asset_meshes as ma
 
 OBJECTS = ma.OBJECTS
 GREY, GREEN, BLUE = ma.GREY, ma.GREEN, ma.BLUE

@@ -26,6 +26,7 @@ def quick_report(tmp_path_factory):
     return out, report
 
 
+@pytest.mark.slow
 def test_quick_table1_repeats_exactly(quick_report, tmp_path):
     out, _ = quick_report
     first = json.loads((out / "table1.json").read_text())
@@ -37,6 +38,7 @@ def test_quick_table1_repeats_exactly(quick_report, tmp_path):
     )
 
 
+@pytest.mark.slow
 def test_table1_numbers_are_consistent(quick_report):
     out, _ = quick_report
     res = json.loads((out / "table1.json").read_text())["results"]
@@ -62,6 +64,7 @@ def test_table1_numbers_are_consistent(quick_report):
     assert res["thresholds"] == {"slip_mm": 10.0, "slip_deg": 10.0}
 
 
+@pytest.mark.slow
 def test_report_holds_every_figure_and_table(quick_report):
     out, report = quick_report
     text = report.read_text()

@@ -19,15 +19,22 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.spatial.transform import Rotation, Slerp
+from scipy.spatial.transform import Rotation
 
 from taskwrench import _core
+from taskwrench.demos.operator_path import (
+    KNOT_RATE,
+    OperatorPath,
+    ease,
+    path_trajectory,
+    place,
+    time_warp,
+)
+from taskwrench.demos.stroke_font import WORDS, resample_polyline, word_polyline
 from taskwrench.demos.tools import Tool
 from taskwrench.demos.trajectory import Trajectory, smooth_noise
 
 __all__ = ["TASKS", "Task", "resolve_task"]
-
-KNOT_RATE = 200.0  # Hz: operator knots (the recorder interpolates between them)
 
 
 @dataclass(frozen=True)
@@ -73,11 +80,6 @@ def _bounds(tool: Tool) -> tuple[np.ndarray, np.ndarray]:
     return pts.min(0), pts.max(0)
 
 
-def _place(R: Rotation, local: np.ndarray, world: np.ndarray) -> np.ndarray:
-    """Object-frame origin that puts the object point ``local`` (N, 3) at ``world`` (N, 3)."""
-    return world - R.apply(local)
-
-
 def _contact_stiffness(
     task: Task, tool: Tool, local, R: Rotation, direction=(0.0, 0.0, 1.0)
 ) -> float:
@@ -97,170 +99,7 @@ def _contact_stiffness(
     return 1.0 / (1.0 / c.linear_stiffness + m @ np.linalg.solve(kr_world, m))
 
 
-def _warp(rng: np.random.Generator, duration: float, spread: float = 0.25) -> np.ndarray:
-    """Knot times of a segment whose speed wanders by about +-spread (a monotone time warp)."""
-    n = max(int(round(duration * KNOT_RATE)), 2)
-    s = np.linspace(0.0, 1.0, n)
-    rate = 1.0 + spread * smooth_noise(rng, s * duration, 1.0, 1.5)[:, 0]
-    rate = np.clip(rate, 0.4, None)
-    u = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(s))])
-    return u / u[-1]
-
-
-def _ease(s: np.ndarray) -> np.ndarray:
-    """Smooth 0 -> 1 (zero velocity at both ends), like a hand's minimum-jerk reach."""
-    return s**3 * (10 - 15 * s + 6 * s**2)
-
-
-class _Path:
-    """Accumulates segments of (time, tip point, depth, rotation) knots."""
-
-    def __init__(self, point, rotation: Rotation, depth: float = -0.005):
-        self.t = [0.0]
-        self.p = [np.asarray(point, float)]
-        self.d = [depth]
-        self.r = [rotation]
-
-    def move(
-        self, duration, point=None, depth=None, rotation: Rotation | None = None, profile=None
-    ):
-        """Go to a new point/depth/rotation over ``duration`` s (minimum-jerk by default)."""
-        n = max(int(round(duration * KNOT_RATE)), 2)
-        s = np.linspace(0, 1, n)[1:]
-        w = _ease(s) if profile is None else profile(s)
-        p0, d0, r0 = self.p[-1], self.d[-1], self.r[-1]
-        p1 = p0 if point is None else np.asarray(point, float)
-        d1 = d0 if depth is None else depth
-        r1 = r0 if rotation is None else rotation
-        slerp = Slerp([0, 1], Rotation.concatenate([r0, r1]))
-        t0 = self.t[-1]
-        for si, wi in zip(s, w):
-            self.t.append(t0 + si * duration)
-            self.p.append(p0 + wi * (p1 - p0))
-            self.d.append(d0 + wi * (d1 - d0))
-            self.r.append(slerp([wi])[0])
-        return self
-
-    def pause(self, duration):
-        return self.move(duration)
-
-    def follow(self, times, points, depths=None, rotations=None):
-        """Append explicit knots (times relative to now)."""
-        t0 = self.t[-1]
-        for i in range(len(times)):
-            self.t.append(t0 + float(times[i]))
-            self.p.append(np.asarray(points[i], float))
-            self.d.append(self.d[-1] if depths is None else float(depths[i]))
-            self.r.append(self.r[-1] if rotations is None else rotations[i])
-        return self
-
-    def arrays(self):
-        return (np.array(self.t), np.array(self.p), np.array(self.d), Rotation.concatenate(self.r))
-
-
-def _trajectory(
-    path: _Path,
-    local_contact,
-    rng,
-    *,
-    noise_m=0.0003,
-    noise_rad=0.01,
-    pressure_noise=0.12,
-    down=(0.0, 0.0, 1.0),
-) -> Trajectory:
-    """Operator trajectory that puts the tool's ``local_contact`` point at the path point pushed
-    ``depth`` behind the surface (along -down), with slow tremor added."""
-    t, p, d, R = path.arrays()
-    # Pressure variation: the pressing depth breathes by about +-pressure_noise (relative).
-    wobble = 1.0 + pressure_noise * smooth_noise(rng, t, 1.0, 2.0)[:, 0]
-    d = np.where(d > 0, d * np.clip(wobble, 0.3, None), d)
-    target = p - np.outer(d, down) + smooth_noise(rng, t, noise_m, 3.0, 3)
-    tremor = Rotation.from_rotvec(smooth_noise(rng, t, noise_rad, 2.0, 3))
-    R = tremor * R
-    origin = _place(R, np.tile(local_contact, (len(t), 1)), target)
-    return Trajectory.from_rotations(t, origin, R)
-
-
 # ------------------------------------------------------------------------------ pencil
-# A single-stroke font on a unit grid (x-height 0.55, ascender 1): each letter is one polyline,
-# written pen down; letters of a word are joined (cursive), words are separated by a lift.
-def _arc(cx, cy, rx, ry, a0, a1, n=10):
-    a = np.radians(np.linspace(a0, a1, n))
-    return np.column_stack([cx + rx * np.cos(a), cy + ry * np.sin(a)])
-
-
-_GLYPHS = {
-    "o": (_arc(0.25, 0.275, 0.25, 0.275, 90, 450, 16), 0.5),
-    "a": (
-        np.vstack([_arc(0.25, 0.275, 0.25, 0.275, 30, 390, 14), [[0.5, 0.55], [0.5, 0.0]]]),
-        0.55,
-    ),
-    "c": (_arc(0.25, 0.275, 0.25, 0.275, 60, 300, 12), 0.45),
-    "e": (
-        np.vstack([[[0.02, 0.28], [0.5, 0.28]], _arc(0.26, 0.275, 0.24, 0.275, 0, 320, 14)]),
-        0.5,
-    ),
-    "i": (np.array([[0.05, 0.55], [0.05, 0.0]]), 0.15),
-    "l": (np.array([[0.05, 0.0], [0.1, 1.0], [0.05, 0.0]]), 0.2),
-    "t": (np.array([[0.15, 0.9], [0.15, 0.0], [0.15, 0.55], [0.0, 0.55], [0.35, 0.55]]), 0.4),
-    "n": (
-        np.vstack(
-            [[[0.0, 0.0], [0.0, 0.55]], _arc(0.22, 0.35, 0.22, 0.2, 180, 0, 8), [[0.44, 0.0]]]
-        ),
-        0.5,
-    ),
-    "u": (
-        np.vstack(
-            [
-                [[0.0, 0.55], [0.0, 0.2]],
-                _arc(0.22, 0.2, 0.22, 0.2, 180, 360, 8),
-                [[0.44, 0.55], [0.44, 0.0]],
-            ]
-        ),
-        0.5,
-    ),
-    "s": (
-        np.array([[0.45, 0.5], [0.1, 0.52], [0.03, 0.38], [0.42, 0.2], [0.38, 0.03], [0.0, 0.05]]),
-        0.5,
-    ),
-    "w": (np.array([[0.0, 0.55], [0.15, 0.0], [0.3, 0.4], [0.45, 0.0], [0.6, 0.55]]), 0.65),
-}
-_WORDS = (
-    "neat",
-    "lion",
-    "case",
-    "wait",
-    "sun",
-    "coin",
-    "tile",
-    "snow",
-    "cute",
-    "stew",
-    "one",
-    "it",
-    "sail",
-    "ounce",
-    "toast",
-)
-
-
-def _word_polyline(word: str, height: float, slant: float) -> np.ndarray:
-    pts, x = [], 0.0
-    for ch in word:
-        g, w = _GLYPHS[ch]
-        q = g.copy()
-        q[:, 0] += x + slant * q[:, 1]
-        pts.append(q)
-        x += w + 0.12
-    return np.vstack(pts) * height
-
-
-def _resample(poly: np.ndarray, spacing: float) -> np.ndarray:
-    seg = np.linalg.norm(np.diff(poly, axis=0), axis=1)
-    s = np.concatenate([[0], np.cumsum(seg)])
-    n = max(int(s[-1] / spacing), 2)
-    u = np.linspace(0, s[-1], n)
-    return np.column_stack([np.interp(u, s, poly[:, k]) for k in range(poly.shape[1])])
 
 
 def _pencil_env(tool: Tool) -> _core.Environment:
@@ -280,18 +119,18 @@ def _pencil(tool: Tool, rng: np.random.Generator) -> Trajectory:
     # The tip is held by friction while it writes, which pins the lever the rotational spring
     # would otherwise add in series: the linear stiffness sets the pressure.
     kp = TASKS["pencil_writing"].stiffness
-    path = _Path([0, 0, 0.004], R, depth=-0.003)
+    path = OperatorPath([0, 0, 0.004], R, depth=-0.003)
     x0 = 0.0
     for _ in range(rng.integers(2, 4)):
-        word = _WORDS[rng.integers(len(_WORDS))]
-        poly = _word_polyline(word, height, slant=rng.uniform(0.1, 0.3))
+        word = WORDS[rng.integers(len(WORDS))]
+        poly = word_polyline(word, height, slant=rng.uniform(0.1, 0.3))
         poly[:, 0] += x0
-        pts = _resample(poly, 0.0005)
+        pts = resample_polyline(poly, 0.0005)
         path.move(rng.uniform(0.3, 0.5), point=[pts[0, 0], pts[0, 1], 0.0])
         path.move(0.15, depth=force / kp)  # pen down
         dist = np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
         duration = dist[-1] / speed
-        u = _warp(rng, duration)
+        u = time_warp(rng, duration)
         times = u * duration
         xy = np.column_stack([np.interp(u * dist[-1], dist, pts[:, k]) for k in range(2)])
         # Pressure rises on down-strokes (the hand pushes as it pulls the pencil toward itself).
@@ -301,7 +140,7 @@ def _pencil(tool: Tool, rng: np.random.Generator) -> Trajectory:
         path.move(0.15, depth=-0.003)  # pen up
         path.pause(rng.uniform(0.1, 0.5))
         x0 = poly[:, 0].max() + rng.uniform(0.005, 0.010)
-    return _trajectory(path, tip, rng, noise_m=0.0002, noise_rad=0.02, pressure_noise=0.2)
+    return path_trajectory(path, tip, rng, noise_m=0.0002, noise_rad=0.02, pressure_noise=0.2)
 
 
 # ------------------------------------------------------------------------------ knife
@@ -337,7 +176,7 @@ def _knife_cut(tool: Tool, rng: np.random.Generator) -> Trajectory:
     kp = _contact_stiffness(TASKS["knife_cutting"], tool, edge, R0)
     force = rng.uniform(4.5, 5.5)  # N of edge pressure on the forward (cutting) stroke
     stroke = rng.uniform(0.03, 0.04)  # from x = -0.02: within the kerf's +-20 mm reach
-    path = _Path([-0.02, 0, 0.003], R0, depth=-0.002)
+    path = OperatorPath([-0.02, 0, 0.003], R0, depth=-0.002)
     path.move(0.3, depth=0.3 * force / kp)
     for _ in range(rng.integers(5, 9)):
         speed = rng.uniform(0.08, 0.15)
@@ -349,7 +188,7 @@ def _knife_cut(tool: Tool, rng: np.random.Generator) -> Trajectory:
         if rng.random() < 0.4:
             path.pause(rng.uniform(0.1, 0.4))
     path.move(0.3, depth=-0.002)
-    return _trajectory(path, edge, rng, noise_m=0.0002, noise_rad=0.005)
+    return path_trajectory(path, edge, rng, noise_m=0.0002, noise_rad=0.005)
 
 
 def _butter_env(tool: Tool) -> _core.Environment:
@@ -376,7 +215,7 @@ def _butter(tool: Tool, rng: np.random.Generator) -> Trajectory:
         kp = _contact_stiffness(TASKS["butter_spreading"], tool, contact, R)
         y0 = -face * 0.04
         if path is None:
-            path = _Path([0, y0, 0.004], R, depth=-0.004)
+            path = OperatorPath([0, y0, 0.004], R, depth=-0.004)
         else:
             path.move(0.6, point=[0, y0, 0.004], depth=-0.004, rotation=R)  # lift and turn over
         path.move(0.25, point=[0, y0, 0.0], depth=force / kp)
@@ -393,7 +232,7 @@ def _butter(tool: Tool, rng: np.random.Generator) -> Trajectory:
     return _butter_trajectory(path, x_h, x_tip, rng)
 
 
-def _butter_trajectory(path: _Path, x_h, x_tip, rng) -> Trajectory:
+def _butter_trajectory(path: OperatorPath, x_h, x_tip, rng) -> Trajectory:
     t, p, d, R = path.arrays()
     wobble = 1.0 + 0.12 * smooth_noise(rng, t, 1.0, 2.0)[:, 0]
     d = np.where(d > 0, d * np.clip(wobble, 0.3, None), d)
@@ -404,7 +243,7 @@ def _butter_trajectory(path: _Path, x_h, x_tip, rng) -> Trajectory:
     )
     target = p - np.outer(d, [0, 0, 1]) + smooth_noise(rng, t, 0.0002, 3.0, 3)
     R = Rotation.from_rotvec(smooth_noise(rng, t, 0.004, 2.0, 3)) * R
-    return Trajectory.from_rotations(t, _place(R, local, target), R)
+    return Trajectory.from_rotations(t, place(R, local, target), R)
 
 
 # ------------------------------------------------------------------------------ hammer
@@ -429,7 +268,7 @@ def _hammer(tool: Tool, rng: np.random.Generator) -> Trajectory:
     # to phi = -depth / lever drives the face below the board, which sets the press after the blow.
     t, phi = [0.0], [math.radians(5)]
 
-    def seg(duration, phi1, profile=_ease):
+    def seg(duration, phi1, profile=ease):
         n = max(int(round(duration * KNOT_RATE)), 2)
         w = profile(np.linspace(0, 1, n)[1:])
         a0 = phi[-1]
@@ -454,7 +293,7 @@ def _hammer(tool: Tool, rng: np.random.Generator) -> Trajectory:
     local = np.tile(pivot_local, (len(t), 1))
     target = np.tile(pivot_world, (len(t), 1)) + smooth_noise(rng, t, 0.0005, 2.0, 3)
     R = Rotation.from_rotvec(smooth_noise(rng, t, 0.01, 2.0, 3)) * R
-    return Trajectory.from_rotations(t, _place(R, local, target), R)
+    return Trajectory.from_rotations(t, place(R, local, target), R)
 
 
 # ------------------------------------------------------------------------------ screwdriver
@@ -485,7 +324,7 @@ def _screwdriver(tool: Tool, rng: np.random.Generator) -> Trajectory:
 
     def seg(duration, a1, d1):
         n = max(int(round(duration * KNOT_RATE)), 2)
-        w = _ease(np.linspace(0, 1, n)[1:])
+        w = ease(np.linspace(0, 1, n)[1:])
         a0, d0 = angle[-1], depth[-1]
         for wi in w:
             t.append(t[-1] + duration / (n - 1))
@@ -508,7 +347,7 @@ def _screwdriver(tool: Tool, rng: np.random.Generator) -> Trajectory:
     depth = np.where(depth > 0, depth * wobble, depth)
     target = np.column_stack([np.zeros((len(t), 2)), -_SLOT_DEPTH - depth])
     target[:, :2] += smooth_noise(rng, t, 0.0001, 2.0, 2)
-    return Trajectory.from_rotations(t, _place(R, np.tile(tip, (len(t), 1)), target), R)
+    return Trajectory.from_rotations(t, place(R, np.tile(tip, (len(t), 1)), target), R)
 
 
 # ------------------------------------------------------------------------------ mouse
@@ -525,7 +364,7 @@ def _mouse(tool: Tool, rng: np.random.Generator) -> Trajectory:
     R = Rotation.from_euler("z", rng.uniform(-8, 8), degrees=True)
     kp = _contact_stiffness(TASKS["mouse_sliding"], tool, base, R)
     corners = np.array([[0, 0], [side, 0], [side, side], [0, side]])
-    path = _Path([0, 0, 0.003], R, depth=-0.002)
+    path = OperatorPath([0, 0, 0.003], R, depth=-0.002)
     path.move(0.3, point=[0, 0, 0], depth=force / kp)
     for _ in range(rng.integers(1, 3)):
         for k in range(1, 5):
@@ -536,7 +375,7 @@ def _mouse(tool: Tool, rng: np.random.Generator) -> Trajectory:
             )
             path.pause(rng.uniform(0.05, 0.4))
     path.move(0.3, depth=-0.002)
-    return _trajectory(path, base, rng, noise_m=0.0003, noise_rad=0.01)
+    return path_trajectory(path, base, rng, noise_m=0.0003, noise_rad=0.01)
 
 
 # ------------------------------------------------------------------------------ plug
@@ -570,7 +409,7 @@ def _plug(tool: Tool, rng: np.random.Generator) -> Trajectory:
     lo, _ = _bounds(tool)
     face = np.array([0.0, 0.0, lo[2] + 0.0159])  # the body's face the blades stand on
     kp = _contact_stiffness(TASKS["plug_insertion"], tool, face, Rotation.identity())
-    path = _Path([0, 0, 0.0205], Rotation.identity(), depth=0.0)
+    path = OperatorPath([0, 0, 0.0205], Rotation.identity(), depth=0.0)
     for _ in range(rng.integers(2, 4)):
         force = rng.uniform(4.5, 6.0)
         speed = rng.uniform(0.02, 0.04)
@@ -582,7 +421,7 @@ def _plug(tool: Tool, rng: np.random.Generator) -> Trajectory:
         path.pause(rng.uniform(0.2, 0.6))
         path.move(0.0205 / speed * 0.8, point=[0, 0, 0.0205], depth=0.0)
         path.pause(rng.uniform(0.1, 0.3))
-    return _trajectory(path, face, rng, noise_m=0.0001, noise_rad=0.004)
+    return path_trajectory(path, face, rng, noise_m=0.0001, noise_rad=0.004)
 
 
 # ------------------------------------------------------------------------------ bulb
@@ -616,7 +455,7 @@ def _bulb(tool: Tool, rng: np.random.Generator) -> Trajectory:
 
     def seg(duration, a1, f1):
         n = max(int(round(duration * KNOT_RATE)), 2)
-        w = _ease(np.linspace(0, 1, n)[1:])
+        w = ease(np.linspace(0, 1, n)[1:])
         a0, f0 = angle[-1], press[-1]
         for wi in w:
             t.append(t[-1] + duration / (n - 1))
@@ -637,7 +476,7 @@ def _bulb(tool: Tool, rng: np.random.Generator) -> Trajectory:
     )
     depth = press / k_eff * (1.0 + 0.08 * smooth_noise(rng, t, 1.0, 2.0)[:, 0])
     target = np.column_stack([smooth_noise(rng, t, 0.0001, 2.0, 2), -0.025 - depth])
-    return Trajectory.from_rotations(t, _place(R, np.tile(end, (len(t), 1)), target), R)
+    return Trajectory.from_rotations(t, place(R, np.tile(end, (len(t), 1)), target), R)
 
 
 # ------------------------------------------------------------------------------ registry
