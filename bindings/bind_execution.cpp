@@ -1,8 +1,10 @@
 // Simulated grasp execution (the Table 1 analogue): one run, and seeded trials over threads.
-// Results come back as plain dicts; taskwrench.validation wraps them in documented dataclasses.
+// The requests and results are the C++ structs, bound as classes; taskwrench.validation is the
+// keyword face on them.
 #include <taskwrench/execution.hpp>
 
 #include "common.hpp"
+#include "request_fields.hpp"
 #include "watch.hpp"
 
 namespace taskwrench::bindings {
@@ -10,113 +12,6 @@ namespace taskwrench::bindings {
 Eigen::Isometry3d pose_from_python(const py::object& obj, const char* name);
 
 namespace {
-
-py::object field(const py::dict& kw, const char* key) {
-  return kw.contains(key) ? py::reinterpret_borrow<py::object>(kw[key]) : py::none();
-}
-
-void refuse_unknown(const py::dict& kw, const char* what, std::initializer_list<const char*> known) {
-  for (auto item : kw) {
-    const std::string key = py::str(item.first);
-    if (std::find_if(known.begin(), known.end(), [&](const char* k) { return key == k; }) ==
-        known.end())
-      throw py::value_error(std::string(what) + ": unknown field '" + key + "'");
-  }
-}
-
-ExecutionRequest make_request(const py::dict& kw) {
-  refuse_unknown(kw, "request",
-                 {"gravity", "disturbances_include_gravity", "sample_rate", "internal_step",
-                  "solver_iterations", "friction", "fingertip_force", "closing_speed", "preopen",
-                  "close_time", "settle_time", "slip_distance", "slip_angle", "object_density",
-                  "link_density", "object_margin", "backdrivable", "stop_at_failure",
-                  "hold_object_while_closing", "closing_damping"});
-  ExecutionRequest r;
-  if (!field(kw, "gravity").is_none()) r.gravity = vector_of(field(kw, "gravity"), "gravity", 3, false);
-  auto num = [&](const char* key, double& into) {
-    if (!field(kw, key).is_none()) into = field(kw, key).cast<double>();
-  };
-  auto flag = [&](const char* key, bool& into) {
-    if (!field(kw, key).is_none()) into = field(kw, key).cast<bool>();
-  };
-  flag("disturbances_include_gravity", r.disturbances_include_gravity);
-  num("sample_rate", r.sample_rate);
-  num("internal_step", r.internal_step);
-  if (!field(kw, "solver_iterations").is_none()) r.solver_iterations = field(kw, "solver_iterations").cast<int>();
-  num("friction", r.friction);
-  num("fingertip_force", r.fingertip_force);
-  num("closing_speed", r.closing_speed);
-  num("preopen", r.preopen);
-  num("close_time", r.close_time);
-  num("settle_time", r.settle_time);
-  num("slip_distance", r.slip_distance);
-  num("slip_angle", r.slip_angle);
-  num("object_density", r.object_density);
-  num("link_density", r.link_density);
-  num("object_margin", r.object_margin);
-  flag("backdrivable", r.backdrivable);
-  flag("stop_at_failure", r.stop_at_failure);
-  flag("hold_object_while_closing", r.hold_object_while_closing);
-  num("closing_damping", r.closing_damping);
-  return r;
-}
-
-TrialRequest make_trials(const py::dict& kw) {
-  refuse_unknown(kw, "trials", {"trials", "seed", "pose_jitter", "angle_jitter", "friction_jitter",
-                                "threads"});
-  TrialRequest t;
-  if (!field(kw, "trials").is_none()) t.trials = field(kw, "trials").cast<int>();
-  if (!field(kw, "seed").is_none()) {
-    const long long s = field(kw, "seed").cast<long long>();
-    if (s < 0) throw py::value_error("seed: expected an integer >= 0, got " + std::to_string(s));
-    t.seed = static_cast<std::uint64_t>(s);
-  }
-  if (!field(kw, "pose_jitter").is_none()) t.pose_jitter = field(kw, "pose_jitter").cast<double>();
-  if (!field(kw, "angle_jitter").is_none()) t.angle_jitter = field(kw, "angle_jitter").cast<double>();
-  if (!field(kw, "friction_jitter").is_none()) t.friction_jitter = field(kw, "friction_jitter").cast<double>();
-  if (!field(kw, "threads").is_none()) t.threads = field(kw, "threads").cast<int>();
-  return t;
-}
-
-Perturbation make_perturbation(const py::object& obj) {
-  Perturbation p;
-  if (obj.is_none()) return p;
-  const py::dict kw = obj.cast<py::dict>();
-  refuse_unknown(kw, "perturbation", {"translation", "rotation", "friction_scale"});
-  if (!field(kw, "translation").is_none()) p.translation = vector_of(field(kw, "translation"), "perturbation.translation", 3, false);
-  if (!field(kw, "rotation").is_none()) p.rotation = vector_of(field(kw, "rotation"), "perturbation.rotation", 3, false);
-  if (!field(kw, "friction_scale").is_none()) p.friction_scale = field(kw, "friction_scale").cast<double>();
-  return p;
-}
-
-py::dict to_dict(const ExecutionResult& r) {
-  py::dict d;
-  d["success"] = r.success;
-  d["failure"] = r.failure;
-  d["failure_time"] = r.failure_time;
-  d["max_slip_distance"] = r.max_slip_distance;
-  d["max_slip_angle"] = r.max_slip_angle;
-  d["settle_slip_distance"] = r.settle_slip_distance;
-  d["settle_slip_angle"] = r.settle_slip_angle;
-  d["close_slip_distance"] = r.close_slip_distance;
-  d["close_slip_angle"] = r.close_slip_angle;
-  d["slip_distance_threshold"] = r.slip_distance_threshold;
-  d["slip_angle_threshold"] = r.slip_angle_threshold;
-  d["slip_trace"] = MatrixXr(r.slip_trace);
-  py::dict p;
-  p["translation"] = Vec3(r.perturbation.translation);
-  p["rotation"] = Vec3(r.perturbation.rotation);
-  p["friction_scale"] = r.perturbation.friction_scale;
-  d["perturbation"] = p;
-  d["friction"] = r.friction;
-  d["seed"] = r.seed;
-  d["torque_limits"] = VectorX(r.torque_limits);
-  d["fingertip_force"] = r.fingertip_force;
-  d["object_mass"] = r.object_mass;
-  d["internal_step"] = r.internal_step;
-  d["sequence_duration"] = r.sequence_duration;
-  return d;
-}
 
 Wrenches wrenches_of(const py::object& obj) {
   DoubleArray a = as_array(obj, "disturbances");
@@ -134,31 +29,149 @@ ExecutionGrasp grasp_of(const HandModel& hand, const py::object& wrist, const py
 }  // namespace
 
 void bind_execution(py::module_& m) {
+  using fields::flag;
+  using fields::integer;
+  using fields::real;
+  const auto vec3 = [](const py::object& v, const char* name) -> Vec3 { return vector_of(v, name, 3, false); };
+
+  py::class_<ExecutionRequest> req(m, "ExecutionRequest", R"doc(
+Every knob of one simulated execution (the C++ ``taskwrench::ExecutionRequest``; the protocol is
+described in cpp/include/taskwrench/execution.hpp and taskwrench.validation). Every default is
+the C++ default; :meth:`validate` is the one check (ValueError naming the field).
+)doc");
+  req.def(py::init<>())
+      .def(py::init<const ExecutionRequest&>(), py::arg("other"), "A copy.")
+      .def("__copy__", [](const ExecutionRequest& r) { return ExecutionRequest(r); })
+      .def("__deepcopy__", [](const ExecutionRequest& r, const py::dict&) { return ExecutionRequest(r); },
+           py::arg("memo"))
+      .def("validate", &ExecutionRequest::validate, "ValueError naming the first bad field.");
+  fields::property(req, "gravity", &ExecutionRequest::gravity, vec3,
+                   "(3,) float, m/s^2, default (0, 0, -9.80665): in the object's nominal frame.");
+  fields::property(req, "disturbances_include_gravity", &ExecutionRequest::disturbances_include_gravity, flag,
+                   "bool, default False: the samples hold the object's weight, so world gravity on "
+                   "the object is off during the disturbance phase.");
+  fields::property(req, "sample_rate", &ExecutionRequest::sample_rate, real,
+                   "float > 0, Hz, default 100: rate of the disturbance sequence.");
+  fields::property(req, "internal_step", &ExecutionRequest::internal_step, real,
+                   "float > 0, s, default 5e-4: Bullet's fixed step (at most one sample period).");
+  fields::property(req, "solver_iterations", &ExecutionRequest::solver_iterations, integer,
+                   "int >= 1, default 100: sequential-impulse iterations.");
+  fields::property(req, "friction", &ExecutionRequest::friction, real,
+                   "float > 0, default 1: Coulomb mu between hand and object (the paper's).");
+  fields::property(req, "fingertip_force", &ExecutionRequest::fingertip_force, real,
+                   "float > 0, N, default 20: sets every joint's torque limit (force x lever).");
+  fields::property(req, "closing_speed", &ExecutionRequest::closing_speed, real,
+                   "float > 0, rad/s (m/s prismatic), default 1: speed of the closing motors.");
+  fields::property(req, "preopen", &ExecutionRequest::preopen, real,
+                   "float >= 0, rad, default 0.05: the closing joints start this much more open.");
+  fields::property(req, "close_time", &ExecutionRequest::close_time, real,
+                   "float >= 0, s, default 0.25: phase 1 (closing).");
+  fields::property(req, "hold_object_while_closing", &ExecutionRequest::hold_object_while_closing, flag,
+                   "bool, default False: hold the object static while the fingers close (the "
+                   "earlier protocol) instead of free, without gravity and damped.");
+  fields::property(req, "closing_damping", &ExecutionRequest::closing_damping, real,
+                   "float in [0, 1], default 0.99: Bullet damping of the free object in phase 1.");
+  fields::property(req, "settle_time", &ExecutionRequest::settle_time, real,
+                   "float > 0, s, default 0.5: phase 2 (held against gravity).");
+  fields::property(req, "slip_distance", &ExecutionRequest::slip_distance, real,
+                   "float > 0, m, default 0.01: the position threshold of success.");
+  fields::property(req, "slip_angle", &ExecutionRequest::slip_angle, real,
+                   "float > 0, rad, default 10 degrees: the orientation threshold of success.");
+  fields::property(req, "object_density", &ExecutionRequest::object_density, real,
+                   "float >= 0, kg/m^3, default 0 (the PlanningObject's own mass).");
+  fields::property(req, "link_density", &ExecutionRequest::link_density, real,
+                   "float > 0, kg/m^3, default 2700 (aluminium): hand link masses.");
+  fields::property(req, "object_margin", &ExecutionRequest::object_margin, real,
+                   "float >= 0, m, default 3e-4: Bullet margin of the object hull.");
+  fields::property(req, "backdrivable", &ExecutionRequest::backdrivable, flag,
+                   "bool, default False: the joints do not backdrive (the Barrett's worm gears).");
+  fields::property(req, "stop_at_failure", &ExecutionRequest::stop_at_failure, flag,
+                   "bool, default True: stop at the first threshold crossing.");
+
+  py::class_<TrialRequest> trial(m, "TrialRequest", R"doc(
+Seeded trials of every grasp (the C++ ``taskwrench::TrialRequest``): trial i meets the same
+object-placement and friction perturbation for every grasp.
+)doc");
+  trial.def(py::init<>())
+      .def(py::init<const TrialRequest&>(), py::arg("other"), "A copy.")
+      .def("validate", &TrialRequest::validate, "ValueError naming the first bad field.");
+  fields::property(trial, "trials", &TrialRequest::trials, integer, "int >= 1, default 10: per grasp.");
+  fields::property(trial, "seed", &TrialRequest::seed, fields::count, "int >= 0, default 0.");
+  fields::property(trial, "pose_jitter", &TrialRequest::pose_jitter, real,
+                   "float >= 0, m, default 0.003: translation uniform in a ball of this radius.");
+  fields::property(trial, "angle_jitter", &TrialRequest::angle_jitter, real,
+                   "float >= 0, rad, default 3 degrees: rotation angle uniform in [0, this] about a "
+                   "uniform axis.");
+  fields::property(trial, "friction_jitter", &TrialRequest::friction_jitter, real,
+                   "float in [0, 1), default 0.2: friction scale uniform in [1 - j, 1 + j].");
+  fields::property(trial, "threads", &TrialRequest::threads, integer,
+                   "int >= 0, default 0 (one per hardware thread).");
+
+  py::class_<Perturbation> pert(m, "Perturbation", R"doc(
+Where the object actually sits relative to the planned pose, and how far friction differs.
+)doc");
+  pert.def(py::init<>()).def("validate", &Perturbation::validate, "ValueError naming the first bad field.");
+  fields::property(pert, "translation", &Perturbation::translation, vec3,
+                   "(3,) float, m: COM offset, object nominal frame.");
+  fields::property(pert, "rotation", &Perturbation::rotation, vec3,
+                   "(3,) float, rad: rotation vector about the COM, nominal frame.");
+  fields::property(pert, "friction_scale", &Perturbation::friction_scale, real,
+                   "float > 0, default 1: mu used = request.friction x this.");
+
+  py::class_<ExecutionResult>(m, "ExecutionResult", "The outcome of one execution (C++ taskwrench::ExecutionResult).")
+      .def_readwrite("success", &ExecutionResult::success, "bool")
+      .def_readwrite("failure", &ExecutionResult::failure,
+                     "str: '' on success, 'settle' (lost while held against gravity) or 'disturbance'")
+      .def_readwrite("failure_time", &ExecutionResult::failure_time,
+                     "float, s since the start of the failing phase; nan on success")
+      .def_readwrite("max_slip_distance", &ExecutionResult::max_slip_distance,
+                     "float, m: largest COM slip during the disturbance phase")
+      .def_readwrite("max_slip_angle", &ExecutionResult::max_slip_angle,
+                     "float, rad: largest rotation during the disturbance phase")
+      .def_readwrite("settle_slip_distance", &ExecutionResult::settle_slip_distance, "float, m: drift while held")
+      .def_readwrite("settle_slip_angle", &ExecutionResult::settle_slip_angle, "float, rad: drift while held")
+      .def_readwrite("close_slip_distance", &ExecutionResult::close_slip_distance,
+                     "float, m: drift of the free object while the fingers closed")
+      .def_readwrite("close_slip_angle", &ExecutionResult::close_slip_angle,
+                     "float, rad: drift of the free object while the fingers closed")
+      .def_readwrite("slip_distance_threshold", &ExecutionResult::slip_distance_threshold, "float, m, as used")
+      .def_readwrite("slip_angle_threshold", &ExecutionResult::slip_angle_threshold, "float, rad, as used")
+      .def_readwrite("slip_trace", &ExecutionResult::slip_trace,
+                     "(K, 2) float: slip distance (m) and angle (rad) after each disturbance sample")
+      .def_readwrite("perturbation", &ExecutionResult::perturbation, "Perturbation, as applied")
+      .def_readwrite("friction", &ExecutionResult::friction, "float: mu as used")
+      .def_readwrite("seed", &ExecutionResult::seed, "int: the trial's seed (0 for one execute_grasp)")
+      .def_readwrite("torque_limits", &ExecutionResult::torque_limits,
+                     "(n_joints,) float, N m (N prismatic); 0 for fixed joints")
+      .def_readwrite("fingertip_force", &ExecutionResult::fingertip_force, "float, N")
+      .def_readwrite("object_mass", &ExecutionResult::object_mass, "float, kg, as simulated")
+      .def_readwrite("internal_step", &ExecutionResult::internal_step, "float, s")
+      .def_readwrite("sequence_duration", &ExecutionResult::sequence_duration, "float, s of disturbances");
+
+  py::class_<TrialsResult>(m, "TrialsResult", "The trials of one grasp (C++ taskwrench::TrialsResult).")
+      .def_readwrite("trials", &TrialsResult::trials, "list of ExecutionResult")
+      .def_readwrite("success_rate", &TrialsResult::success_rate, "float: successes / trials")
+      .def_readwrite("seed", &TrialsResult::seed, "int");
+
   m.def(
       "_execute_grasp",
       [](const HandModel& hand, const PlanningObject& object, const py::object& wrist,
-         const py::object& joints, const py::object& disturbances, const py::dict& request,
-         const py::object& perturbation) {
+         const py::object& joints, const py::object& disturbances, const ExecutionRequest& request,
+         const Perturbation& perturbation) {
         const ExecutionGrasp g = grasp_of(hand, wrist, joints, "wrist");
         const Wrenches w = wrenches_of(disturbances);
-        const ExecutionRequest r = make_request(request);
-        const Perturbation p = make_perturbation(perturbation);
-        ExecutionResult out;
-        {
-          py::gil_scoped_release release;
-          out = execute_grasp(hand, object, g, w, r, p);
-        }
-        return to_dict(out);
+        py::gil_scoped_release release;
+        return execute_grasp(hand, object, g, w, request, perturbation);
       },
       py::arg("hand"), py::arg("object"), py::arg("wrist"), py::arg("joints"),
-      py::arg("disturbances"), py::arg("request"), py::arg("perturbation") = py::none(),
+      py::arg("disturbances"), py::arg("request"), py::arg("perturbation") = Perturbation(),
       "Native single execution behind taskwrench.validation.execute_grasp (see there).");
 
   m.def(
       "_run_trials",
       [](const HandModel& hand, const PlanningObject& object, const py::object& wrists,
-         const py::object& joints, const py::object& disturbances, const py::dict& request,
-         const py::dict& trials, const py::object& on_progress) {
+         const py::object& joints, const py::object& disturbances, const ExecutionRequest& request,
+         const TrialRequest& trials, const py::object& on_progress) {
         const py::list ws = wrists.cast<py::list>(), js = joints.cast<py::list>();
         if (ws.size() != js.size())
           throw py::value_error("grasps: expected as many joint vectors as wrist poses, got " +
@@ -169,23 +182,10 @@ void bind_execution(py::module_& m) {
           grasps.push_back(grasp_of(hand, ws[i], js[i], name.c_str()));
         }
         const Wrenches w = wrenches_of(disturbances);
-        const ExecutionRequest r = make_request(request);
-        const TrialRequest t = make_trials(trials);
         Progress progress;
-        const auto results = run_watched(
-            [&] { return run_trials(hand, object, grasps, w, r, t, &progress); }, progress,
-            on_progress);
-        py::list out;
-        for (const TrialsResult& tr : results) {
-          py::dict d;
-          py::list runs;
-          for (const ExecutionResult& e : tr.trials) runs.append(to_dict(e));
-          d["trials"] = runs;
-          d["success_rate"] = tr.success_rate;
-          d["seed"] = tr.seed;
-          out.append(d);
-        }
-        return out;
+        return run_watched(
+            [&] { return run_trials(hand, object, grasps, w, request, trials, &progress); },
+            progress, on_progress);
       },
       py::arg("hand"), py::arg("object"), py::arg("wrists"), py::arg("joints"),
       py::arg("disturbances"), py::arg("request"), py::arg("trials"),

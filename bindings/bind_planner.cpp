@@ -2,93 +2,48 @@
 #include <taskwrench/grasp_planner.hpp>
 
 #include "common.hpp"
+#include "request_fields.hpp"
 #include "watch.hpp"
 
 namespace taskwrench::bindings {
 
-Eigen::Isometry3d pose_from_python(const py::object& obj, const char* name);
-
 namespace {
-
-Objective parse_objective(const std::string& s) {
-  if (s == "coverage") return Objective::Coverage;
-  if (s == "epsilon") return Objective::Epsilon;
-  if (s == "volume") return Objective::Volume;
-  if (s == "km" || s == "k_m") return Objective::Km;
-  throw py::value_error("objective: expected 'coverage', 'epsilon', 'volume' or 'km', got '" + s + "'");
-}
-
-PlanRequest make_request(const HandModel& hand, const py::dict& kw) {
-  PlanRequest r;
-  auto get = [&](const char* key) -> py::object {
-    return kw.contains(key) ? py::reinterpret_borrow<py::object>(kw[key]) : py::none();
-  };
-  static const char* known[] = {"objective", "ks", "grasp_type", "site_spacing", "pitches",
-                                "preshapes", "max_candidates", "seed", "friction", "cone_edges",
-                                "max_penetration", "contact_distance", "closing_tolerance", "top",
-                                "threads", "screen"};
-  for (auto item : kw) {
-    const std::string key = py::str(item.first);
-    if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key == k; }) ==
-        std::end(known))
-      throw py::value_error("request: unknown field '" + key + "'");
-  }
-  if (!get("objective").is_none()) r.objective = parse_objective(get("objective").cast<std::string>());
-  if (!get("ks").is_none()) {
-    VectorX ks = vector_of(get("ks"), "k", -1, true);
-    r.ks.assign(ks.data(), ks.data() + ks.size());
-  }
-  if (!get("grasp_type").is_none()) r.grasp_type = get("grasp_type").cast<std::string>();
-  if (!get("site_spacing").is_none()) r.site_spacing = get("site_spacing").cast<double>();
-  if (!get("pitches").is_none()) {
-    VectorX p = vector_of(get("pitches"), "pitches", -1, true);
-    r.pitches.assign(p.data(), p.data() + p.size());
-  }
-  if (!get("preshapes").is_none()) {
-    DoubleArray a = as_array(get("preshapes"), "preshapes");
-    if (a.ndim() != 2 || a.shape(1) != hand.n_dofs())
-      throw py::value_error("preshapes: expected shape (P, " + std::to_string(hand.n_dofs()) +
-                            ") for the hand's DOFs");
-    for (py::ssize_t i = 0; i < a.shape(0); ++i)
-      r.preshapes.push_back(Eigen::Map<const VectorX>(a.data() + i * a.shape(1), a.shape(1)));
-  }
-  auto size_field = [&](const char* key, std::size_t& into) {
-    if (get(key).is_none()) return;
-    const long long v = get(key).cast<long long>();
-    if (v < 0) throw py::value_error(std::string(key) + ": expected an integer >= 0, got " + std::to_string(v));
-    into = static_cast<std::size_t>(v);
-  };
-  size_field("max_candidates", r.max_candidates);
-  size_field("top", r.top);
-  if (!get("seed").is_none()) r.seed = get("seed").cast<std::uint64_t>();
-  if (!get("friction").is_none()) r.friction = get("friction").cast<double>();
-  if (!get("cone_edges").is_none()) r.cone_edges = get("cone_edges").cast<int>();
-  if (!get("max_penetration").is_none()) r.max_penetration = get("max_penetration").cast<double>();
-  if (!get("contact_distance").is_none()) r.contact_distance = get("contact_distance").cast<double>();
-  if (!get("closing_tolerance").is_none()) r.closing_tolerance = get("closing_tolerance").cast<double>();
-  if (!get("threads").is_none()) r.threads = get("threads").cast<int>();
-  if (!get("screen").is_none()) r.screen = get("screen").cast<bool>();
-  return r;
-}
 
 std::vector<GraspCandidate> candidates_from(const py::object& obj) {
   std::vector<GraspCandidate> out;
+  std::size_t i = 0;
   for (auto item : obj) {
-    auto t = py::reinterpret_borrow<py::sequence>(item);
-    if (t.size() != 4)
-      throw py::value_error("candidates: expected (vertex, direction (3,), pitch, preshape) tuples");
-    GraspCandidate c;
-    c.vertex = t[0].cast<int>();
-    c.direction = vector_of(t[1], "candidates direction", 3, false);
-    c.pitch = t[2].cast<double>();
-    c.preshape = t[3].cast<int>();
-    out.push_back(c);
+    if (!py::isinstance<GraspCandidate>(item))
+      throw py::value_error("candidates[" + std::to_string(i) + "]: expected a GraspCandidate, got " +
+                            fields::repr_of(item));
+    out.push_back(item.cast<GraspCandidate>());
+    ++i;
   }
   return out;
 }
 
-py::tuple candidate_tuple(const GraspCandidate& c) {
-  return py::make_tuple(c.vertex, Vec3(c.direction), c.pitch, c.preshape);
+std::vector<VectorX> preshapes_from(const py::handle& value) {
+  std::vector<VectorX> out;
+  if (value.is_none()) return out;
+  DoubleArray a = as_array(value, "preshapes");
+  if (a.ndim() == 1) a = a.reshape({py::ssize_t(1), a.shape(0)});
+  if (a.ndim() != 2 || a.shape(0) == 0)
+    throw py::value_error("preshapes: expected None or a (P >= 1, n_dofs) array, got shape " +
+                          fields::repr_of(py::getattr(a, "shape")));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i)
+    out.push_back(Eigen::Map<const VectorX>(a.data() + i * a.shape(1), a.shape(1)));
+  return out;
+}
+
+py::object preshapes_to(const std::vector<VectorX>& preshapes) {
+  if (preshapes.empty()) return py::none();
+  const auto n = preshapes.front().size();
+  MatrixXr out(static_cast<Eigen::Index>(preshapes.size()), n);
+  for (std::size_t i = 0; i < preshapes.size(); ++i) {
+    if (preshapes[i].size() != n) return py::cast(preshapes);  // ragged: validate() refuses it
+    out.row(static_cast<Eigen::Index>(i)) = preshapes[i].transpose();
+  }
+  return py::cast(out);
 }
 
 }  // namespace
@@ -117,87 +72,281 @@ density : float, kg/m^3, default 1000
                              "(3,) m: the COM, the torque reference point")
       .def_property_readonly("torque_scale", &PlanningObject::torque_scale, "rho, m");
 
-  py::class_<GraspResult>(m, "_GraspResult")
-      .def_readonly("candidate_index", &GraspResult::candidate_index)
-      .def_property_readonly("candidate", [](const GraspResult& g) { return candidate_tuple(g.candidate); })
-      .def_property_readonly("wrist", [](const GraspResult& g) { return Eigen::Matrix4d(g.wrist.matrix()); })
-      .def_readonly("dofs", &GraspResult::dofs)
-      .def_readonly("joints", &GraspResult::joints)
-      .def_readonly("contacts", &GraspResult::contacts)
-      .def_readonly("contact_links", &GraspResult::contact_links)
-      .def_readonly("contact_depths", &GraspResult::contact_depths)
-      .def_readonly("coverage", &GraspResult::coverage)
-      .def_readonly("epsilon", &GraspResult::epsilon)
-      .def_readonly("volume", &GraspResult::volume)
-      .def_readonly("k_m", &GraspResult::k_m)
-      .def_readonly("force_closure", &GraspResult::force_closure)
-      .def_readonly("rank", &GraspResult::rank)
-      .def_readonly("score", &GraspResult::score);
+  py::tuple objectives(4);
+  int i = 0;
+  for (Objective o : {Objective::Coverage, Objective::Epsilon, Objective::Volume, Objective::Km})
+    objectives[static_cast<std::size_t>(i++)] = objective_name(o);
+  m.attr("OBJECTIVES") = objectives;
 
-  py::class_<PlanResult>(m, "_PlanResult")
-      .def_readonly("grasps", &PlanResult::grasps)
-      .def_readonly("candidates", &PlanResult::candidates)
-      .def_readonly("evaluated", &PlanResult::evaluated)
-      .def_readonly("valid", &PlanResult::valid)
-      .def_readonly("screened", &PlanResult::screened)
+  py::class_<PlanRequest>(m, "PlanRequest", R"doc(
+What the planner searches and how it ranks the grasps (the C++ ``taskwrench::PlanRequest``).
+
+Every default is the C++ default; :meth:`validate` is the one check (it raises ValueError naming
+the field, what was expected and what came). Setting a field checks its type only.
+``taskwrench.planning.PlanRequest`` is the keyword face on this class.
+)doc")
+      .def(py::init<>())
+      .def(py::init<const PlanRequest&>(), py::arg("other"), "A copy.")
+      .def("__copy__", [](const PlanRequest& r) { return PlanRequest(r); })
+      .def("__deepcopy__", [](const PlanRequest& r, const py::dict&) { return PlanRequest(r); },
+           py::arg("memo"))
+      .def("validate", &PlanRequest::validate,
+           "Check every field that does not depend on the hand; ValueError naming the field.")
+      .def_property(
+          "objective", [](const PlanRequest& r) { return std::string(objective_name(r.objective)); },
+          [](PlanRequest& r, const py::object& v) {
+            r.objective = parse_objective(fields::text(v, "objective"));
+          },
+          "str, default 'coverage': rank by task coverage Q at k (eq. 9), 'epsilon' (Ferrari-Canny, "
+          "L1), 'volume' (UGWS volume, scaled space) or 'km' (k_m of eq. 6, smaller is better).")
+      .def_property(
+          "k", [](const PlanRequest& r) { return r.k; },
+          [](PlanRequest& r, const py::object& v) {
+            if (v.is_none()) r.k.reset();
+            else r.k = fields::real(v, "k");
+          },
+          "float > 0 or None, N: contact-force scale of Q and of the objective; None (default): "
+          "k0 = min(max_i ||f_i||, f_max) of the task (eq. 10).")
+      .def_property(
+          "f_max", [](const PlanRequest& r) { return r.f_max; },
+          [](PlanRequest& r, const py::object& v) { r.f_max = fields::real(v, "f_max"); },
+          "float > 0, N, default 20: the hand's largest contact force for eq. 10 (Barrett BH8-280).")
+      .def_property(
+          "ks", [](const PlanRequest& r) { return r.ks; },
+          [](PlanRequest& r, const py::object& v) {
+            r.ks = v.is_none() ? std::vector<double>() : fields::reals(v, "ks");
+          },
+          "list of float > 0, N: scales of each grasp's Q-k curve (used ascending); empty "
+          "(default): 40 evenly spaced scales from k/20 to 3 k.")
+      .def_property(
+          "grasp_type", [](const PlanRequest& r) { return r.grasp_type; },
+          [](PlanRequest& r, const py::object& v) {
+            r.grasp_type = v.is_none() ? std::string() : fields::text(v, "grasp_type");
+          },
+          "str, default '' (any): a grasp type of the hand's sidecar ('power': palm contact, "
+          "'precision': fingertips only for the bundled hands).")
+      .def_property(
+          "site_spacing", [](const PlanRequest& r) { return r.site_spacing; },
+          [](PlanRequest& r, const py::object& v) { r.site_spacing = fields::real(v, "site_spacing"); },
+          "float > 0, m, default 0.01: thumb sites are the painted vertices thinned to one per grid "
+          "cell of this size.")
+      .def_property(
+          "pitches", [](const PlanRequest& r) { return r.pitches; },
+          [](PlanRequest& r, const py::object& v) { r.pitches = fields::reals(v, "pitches"); },
+          "list of float, rad, default -30, -15, 0, 15, 30 degrees: pitches of the hand about the "
+          "thumb contact.")
+      .def_property(
+          "preshapes", [](const PlanRequest& r) { return preshapes_to(r.preshapes); },
+          [](PlanRequest& r, const py::object& v) { r.preshapes = preshapes_from(v); },
+          "(P, n_dofs) float or None, rad or m: the remaining hand DOFs tried at every site, "
+          "direction and pitch; None (default): one preshape, the grasp type's (else zeros).")
+      .def_property(
+          "max_candidates", [](const PlanRequest& r) { return r.max_candidates; },
+          [](PlanRequest& r, const py::object& v) {
+            r.max_candidates = static_cast<std::size_t>(fields::count(v, "max_candidates"));
+          },
+          "int >= 0, default 0: if > 0 and the grid is larger, a seeded random subset of this many.")
+      .def_property(
+          "seed", [](const PlanRequest& r) { return r.seed; },
+          [](PlanRequest& r, const py::object& v) { r.seed = fields::count(v, "seed"); },
+          "int >= 0, default 0: seed of every random choice; recorded in results.")
+      .def_property(
+          "friction", [](const PlanRequest& r) { return r.friction; },
+          [](PlanRequest& r, const py::object& v) { r.friction = fields::real(v, "friction"); },
+          "float > 0, default 1: Coulomb coefficient of the contacts (the paper's mu = 1).")
+      .def_property(
+          "cone_edges", [](const PlanRequest& r) { return r.cone_edges; },
+          [](PlanRequest& r, const py::object& v) { r.cone_edges = fields::integer(v, "cone_edges"); },
+          "int >= 3, default 8: edges of each linearised friction cone.")
+      .def_property(
+          "max_penetration", [](const PlanRequest& r) { return r.max_penetration; },
+          [](PlanRequest& r, const py::object& v) {
+            r.max_penetration = fields::real(v, "max_penetration");
+          },
+          "float > 0, m, default 1e-3: a link deeper than this in the object before closing rejects "
+          "the candidate.")
+      .def_property(
+          "contact_distance", [](const PlanRequest& r) { return r.contact_distance; },
+          [](PlanRequest& r, const py::object& v) {
+            r.contact_distance = fields::real(v, "contact_distance");
+          },
+          "float > 0, m, default 4e-4: links within this distance of the object after closing count "
+          "as touching (twice the closing tolerance).")
+      .def_property(
+          "closing_tolerance", [](const PlanRequest& r) { return r.closing_tolerance; },
+          [](PlanRequest& r, const py::object& v) {
+            r.closing_tolerance = fields::real(v, "closing_tolerance");
+          },
+          "float > 0, m, default 2e-4: how close a closing finger comes before it stops.")
+      .def_property(
+          "top", [](const PlanRequest& r) { return r.top; },
+          [](PlanRequest& r, const py::object& v) { r.top = static_cast<std::size_t>(fields::count(v, "top")); },
+          "int >= 0, default 10: grasps kept, best first (0 keeps every valid grasp).")
+      .def_property(
+          "screen", [](const PlanRequest& r) { return r.screen; },
+          [](PlanRequest& r, const py::object& v) { r.screen = fields::flag(v, "screen"); },
+          "bool, default True: with top > 0 (objectives other than 'volume'), skip the hull of "
+          "grasps whose certified bounds cannot reach the top (the same top grasps).")
+      .def_property(
+          "threads", [](const PlanRequest& r) { return r.threads; },
+          [](PlanRequest& r, const py::object& v) { r.threads = fields::integer(v, "threads"); },
+          "int >= 0, default 0 (one per hardware thread): worker threads; results do not depend "
+          "on it.")
+      .def_property_readonly_static(
+          "default_pitches", [](const py::object&) { return PlanRequest::default_pitches(); },
+          "The default pitches (rad).")
+      .def("__repr__", [](const PlanRequest& r) {
+        return "<taskwrench.PlanRequest objective=" + std::string(objective_name(r.objective)) +
+               " top=" + std::to_string(r.top) + ">";
+      });
+
+  py::class_<GraspCandidate>(m, "GraspCandidate", R"doc(
+One point of the search space: a thumb site, a direction, a pitch and a preshape.
+)doc")
+      .def(py::init([](int vertex, const py::object& direction, double pitch, int preshape) {
+             GraspCandidate c;
+             c.vertex = vertex;
+             c.direction = vector_of(direction, "direction", 3, false);
+             c.pitch = pitch;
+             c.preshape = preshape;
+             return c;
+           }),
+           py::arg("vertex"), py::arg("direction"), py::arg("pitch") = 0.0, py::arg("preshape") = 0)
+      .def_readwrite("vertex", &GraspCandidate::vertex, "int: object vertex the thumb contact sits on")
+      .def_property(
+          "direction", [](const GraspCandidate& c) { return Vec3(c.direction); },
+          [](GraspCandidate& c, const py::object& v) { c.direction = vector_of(v, "direction", 3, false); },
+          "(3,) float: thumb direction before pitching (unit, object frame)")
+      .def_readwrite("pitch", &GraspCandidate::pitch, "float, rad")
+      .def_readwrite("preshape", &GraspCandidate::preshape, "int: index into the request's preshapes")
+      .def("__repr__", [](const GraspCandidate& c) {
+        return "<taskwrench.GraspCandidate vertex=" + std::to_string(c.vertex) +
+               " pitch=" + std::to_string(c.pitch) + " preshape=" + std::to_string(c.preshape) + ">";
+      });
+
+  py::class_<GraspResult>(m, "GraspResult", R"doc(
+A planned grasp with every metric (the C++ ``taskwrench::GraspResult``); taskwrench.planning
+wraps it with names, the thumb site and JSON I/O.
+)doc")
+      .def_readwrite("candidate_index", &GraspResult::candidate_index,
+                     "int: index of the candidate in the search's list")
+      .def_readwrite("candidate", &GraspResult::candidate, "GraspCandidate")
+      .def_property_readonly("wrist", [](const GraspResult& g) { return Eigen::Matrix4d(g.wrist.matrix()); },
+                             "(4, 4) float: pose of the hand's root link in the object frame, m")
+      .def_readwrite("dofs", &GraspResult::dofs, "(n_dofs,) float: actuated values after closing")
+      .def_readwrite("joints", &GraspResult::joints,
+                     "(n_joints,) float: every joint after closing (the clutch may break mimics)")
+      .def_readwrite("contacts", &GraspResult::contacts, "Contacts on the object, inward normals")
+      .def_readwrite("contact_links", &GraspResult::contact_links, "list of int: hand link of each contact")
+      .def_readwrite("contact_depths", &GraspResult::contact_depths, "(n,) float, m: > 0 penetrating")
+      .def_readwrite("q", &GraspResult::q, "float: Q at the result's k (eq. 9)")
+      .def_readwrite("coverage", &GraspResult::coverage, "(m,) float: Q at each of the result's ks")
+      .def_readwrite("epsilon", &GraspResult::epsilon, "float: Ferrari-Canny epsilon (L1, scaled space)")
+      .def_readwrite("volume", &GraspResult::volume, "float: UGWS volume, scaled space")
+      .def_readwrite("k_m", &GraspResult::k_m, "float, N: eq. 6; inf if some disturbance is never covered")
+      .def_readwrite("force_closure", &GraspResult::force_closure, "bool")
+      .def_readwrite("rank", &GraspResult::rank, "int: rank of the UGWS (6 unless degenerate)")
+      .def_readwrite("score", &GraspResult::score,
+                     "float: the objective's value (higher is better; -k_m for 'km')");
+
+  py::class_<PlanResult>(m, "PlanResult", R"doc(
+The outcome of a native search (the C++ ``taskwrench::PlanResult``).
+)doc")
+      .def_readwrite("grasps", &PlanResult::grasps, "list of GraspResult, best first")
+      .def_readwrite("candidates", &PlanResult::candidates, "int: candidates in the search space")
+      .def_readwrite("evaluated", &PlanResult::evaluated,
+                     "int: candidates processed (fewer than candidates if cancelled)")
+      .def_readwrite("valid", &PlanResult::valid, "int: candidates that gave a grasp (scored or screened)")
+      .def_readwrite("screened", &PlanResult::screened,
+                     "int: valid grasps ranked out by their bounds, never hulled")
       .def_property_readonly("rejected", [](const PlanResult& r) {
         py::dict d;
         for (std::size_t i = 1; i < r.rejected.size(); ++i)
           d[rejection_name(static_cast<Rejection>(i))] = r.rejected[i];
         return d;
-      })
-      .def_readonly("contact_seconds", &PlanResult::contact_seconds)
-      .def_readonly("screen_seconds", &PlanResult::screen_seconds)
-      .def_readonly("hull_seconds", &PlanResult::hull_seconds)
-      .def_readonly("coverage_seconds", &PlanResult::coverage_seconds)
-      .def_readonly("torque_scale", &PlanResult::torque_scale)
-      .def_readonly("threads", &PlanResult::threads)
-      .def_readonly("cancelled", &PlanResult::cancelled)
-      .def_readonly("seed", &PlanResult::seed);
+      }, "dict of str -> int: rejected candidates per reason")
+      .def_readwrite("contact_seconds", &PlanResult::contact_seconds,
+                     "float, s (summed over workers): placing and closing the hand, reading contacts")
+      .def_readwrite("screen_seconds", &PlanResult::screen_seconds, "float, s: screening bounds")
+      .def_readwrite("hull_seconds", &PlanResult::hull_seconds, "float, s: building hulls")
+      .def_readwrite("coverage_seconds", &PlanResult::coverage_seconds, "float, s: gauge and Q")
+      .def_readwrite("torque_scale", &PlanResult::torque_scale, "float, m: rho of every hull")
+      .def_readwrite("k", &PlanResult::k, "float, N: the k of each grasp's q")
+      .def_readwrite("ks", &PlanResult::ks, "list of float, N: the scales of each grasp's coverage")
+      .def_readwrite("threads", &PlanResult::threads, "int: worker threads used")
+      .def_readwrite("cancelled", &PlanResult::cancelled, "bool: stopped early (best so far kept)")
+      .def_readwrite("seed", &PlanResult::seed, "int");
+
+  m.def(
+      "rank_key",
+      [](const std::string& objective, double q, double k_m, double epsilon, double volume) {
+        return rank_key(parse_objective(objective), q, k_m, epsilon, volume);
+      },
+      py::arg("objective"), py::arg("q"), py::arg("k_m"),
+        py::arg("epsilon"), py::arg("volume"), R"doc(
+The planner's ranking key of a grasp: three numbers compared lexicographically, larger is better
+(ties then go to the lower candidate index). The other metrics break ties on the objective; an
+infinite k_m ranks last.
+
+Parameters
+----------
+objective : {"coverage", "epsilon", "volume", "km"}
+q : float
+    Q at k.
+k_m : float, N
+epsilon, volume : float
+)doc");
+
+  m.def(
+      "plan_scales",
+      [](const PlanRequest& request, const py::object& disturbances) {
+        auto d = to_disturbances(disturbances, py::none());
+        const PlanScales s = resolve_scales(request, *d);
+        return py::make_tuple(s.k, s.ks);
+      },
+      py::arg("request"), py::arg("disturbances"),
+      "(k, ks) of a request on a task: k0 by eq. 10 unless request.k is set, and the Q-k curve's "
+      "scales (the default curve when request.ks is empty).");
 
   m.def(
       "_enumerate_candidates",
-      [](const HandModel& hand, const PlanningObject& object, const py::dict& request) {
-        const PlanRequest r = make_request(hand, request);
-        py::list out;
-        for (const GraspCandidate& c : enumerate_candidates(object, r)) out.append(candidate_tuple(c));
-        return out;
+      [](const PlanningObject& object, const PlanRequest& request) {
+        return enumerate_candidates(object, request);
       },
-      py::arg("hand"), py::arg("object"), py::arg("request"),
-      "Candidates (vertex, direction, pitch, preshape) of a request, in search order.");
+      py::arg("object"), py::arg("request"), "Candidates of a request, in search order.");
 
   m.def(
       "_plan",
       [](const HandModel& hand, const PlanningObject& object, const py::object& disturbances,
-         const py::dict& request, const py::object& candidates, const py::object& on_progress) {
-        const PlanRequest r = make_request(hand, request);
+         const PlanRequest& request, const py::object& candidates, const py::object& on_progress) {
         auto d = to_disturbances(disturbances, py::none());
         std::optional<std::vector<GraspCandidate>> given;
         if (!candidates.is_none()) given = candidates_from(candidates);
         Progress progress;
+        py::object report = py::none();
+        if (!on_progress.is_none())
+          report = py::cpp_function([&progress, on_progress](std::size_t done) {
+            on_progress(done, progress.total.load());
+          });
         return run_watched(
             [&] {
-              return given ? evaluate_candidates(hand, object, *d, r, *given, &progress)
-                           : plan_grasps(hand, object, *d, r, &progress);
+              return given ? evaluate_candidates(hand, object, *d, request, *given, &progress)
+                           : plan_grasps(hand, object, *d, request, &progress);
             },
-            progress, on_progress, /*keep_partial=*/true);
+            progress, report, /*keep_partial=*/true);
       },
       py::arg("hand"), py::arg("object"), py::arg("disturbances"), py::arg("request"),
       py::arg("candidates") = py::none(), py::arg("on_progress") = py::none(),
-      "Native search behind taskwrench.planning.plan (see there).");
+      "Native search behind taskwrench.planning.plan (see there); on_progress(done, total).");
 
   m.def(
       "_auto_grasp",
-      [](const HandModel& hand, const PlanningObject& object, const py::dict& request,
-         const py::object& candidate) {
-        const PlanRequest r = make_request(hand, request);
-        py::list one;
-        one.append(candidate);
-        const GraspCandidate c = candidates_from(one)[0];
+      [](const HandModel& hand, const PlanningObject& object, const PlanRequest& request,
+         const GraspCandidate& candidate) {
         AutoGrasp g;
         {
           py::gil_scoped_release release;
-          g = auto_grasp(hand, object, r, c);
+          g = auto_grasp(hand, object, request, candidate);
         }
         py::dict out;
         out["wrist"] = Eigen::Matrix4d(g.wrist.matrix());

@@ -69,6 +69,7 @@ target_compile_options(taskwrench_collision PRIVATE
 
 # --- the planner (issue 4 sections 3-4): auto-grasp and the thumb-constrained search ----------
 add_library(taskwrench_planner
+  src/plan_request.cpp
   src/hand_scene.cpp
   src/grasp_planner.cpp
 )

@@ -733,6 +733,22 @@ ExecutionResult execute_grasp(const HandModel& hand, const PlanningObject& objec
   return res;
 }
 
+void ExecutionRequest::validate() const { check_request(*this); }
+
+void Perturbation::validate() const { check_perturbation(*this); }
+
+void TrialRequest::validate() const {
+  if (trials < 1) fail("trials.trials: expected >= 1, got ", trials);
+  auto nonneg = [](double v, const char* name) {
+    if (!(std::isfinite(v) && v >= 0.0)) fail(name, ": expected a finite value >= 0, got ", v);
+  };
+  nonneg(pose_jitter, "trials.pose_jitter");
+  nonneg(angle_jitter, "trials.angle_jitter");
+  if (!(std::isfinite(friction_jitter) && friction_jitter >= 0.0 && friction_jitter < 1.0))
+    fail("trials.friction_jitter: expected a value in [0, 1), got ", friction_jitter);
+  if (threads < 0) fail("trials.threads: expected >= 0 (0: every core), got ", threads);
+}
+
 Perturbation trial_perturbation(const TrialRequest& request, int trial,
                                 std::uint64_t* trial_seed) {
   // Each trial's stream starts from its own mixed seed, so trial t does not depend on how many
@@ -759,15 +775,7 @@ std::vector<TrialsResult> run_trials(const HandModel& hand, const PlanningObject
   if (grasps.empty()) fail("grasps: expected at least one grasp, got none");
   for (std::size_t g = 0; g < grasps.size(); ++g)
     check_grasp(hand, grasps[g], "grasps[" + std::to_string(g) + "]");
-  if (trials.trials < 1) fail("trials.trials: expected >= 1, got ", trials.trials);
-  auto nonneg = [](double v, const char* name) {
-    if (!(std::isfinite(v) && v >= 0.0)) fail(name, ": expected a finite value >= 0, got ", v);
-  };
-  nonneg(trials.pose_jitter, "trials.pose_jitter");
-  nonneg(trials.angle_jitter, "trials.angle_jitter");
-  if (!(std::isfinite(trials.friction_jitter) && trials.friction_jitter >= 0.0 &&
-        trials.friction_jitter < 1.0))
-    fail("trials.friction_jitter: expected a value in [0, 1), got ", trials.friction_jitter);
+  trials.validate();
 
   const auto n_trials = static_cast<std::size_t>(trials.trials);
   std::vector<Perturbation> perturbations(n_trials);

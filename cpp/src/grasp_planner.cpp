@@ -90,26 +90,13 @@ HandFacts hand_facts(const HandModel& hand, const PlanRequest& request) {
   return f;
 }
 
+// The request's own checks, then those against the hand (the grasp type is hand_facts').
 void check_request(const HandModel& hand, const PlanRequest& r) {
-  if (r.ks.empty()) detail::fail("k: expected at least one scale, got none");
-  for (double k : r.ks) check_scale(k);
-  detail::require_positive(r.site_spacing, "site_spacing");
-  if (r.pitches.empty()) detail::fail("pitches: expected at least one pitch, got none");
-  for (double p : r.pitches)
-    if (!std::isfinite(p)) detail::fail("pitches: expected finite angles, got ", p);
-  for (std::size_t i = 0; i < r.preshapes.size(); ++i) {
+  r.validate();
+  for (std::size_t i = 0; i < r.preshapes.size(); ++i)
     if (r.preshapes[i].size() != hand.n_dofs())
       detail::fail("preshapes[", i, "]: expected ", hand.n_dofs(), " values (the hand's DOFs), got ",
                    r.preshapes[i].size());
-    detail::require_finite(r.preshapes[i], "preshapes");
-  }
-  if (!(std::isfinite(r.friction) && r.friction >= 0))
-    detail::fail("friction: expected a finite mu >= 0, got ", r.friction);
-  if (r.cone_edges < 3) detail::fail("cone_edges: expected an integer >= 3, got ", r.cone_edges);
-  detail::require_positive(r.max_penetration, "max_penetration");
-  detail::require_positive(r.contact_distance, "contact_distance");
-  detail::require_positive(r.closing_tolerance, "closing_tolerance");
-  resolve_threads(r.threads);
 }
 
 std::vector<VectorX> effective_preshapes(const HandModel& hand, const PlanRequest& r,
@@ -401,24 +388,9 @@ class Grasper {
 };
 
 // ----------------------------------------------------------------------------- ranking
-// The goodness of a grasp for an objective, compared lexicographically (larger is better), then
-// by the lower candidate index. Ties on the objective (many grasps cover all of a small task)
-// are broken by the other metrics; python/taskwrench/planning/search.py::_sort_key is the same.
-using RankKey = std::array<double, 3>;
-
-RankKey rank_key(Objective o, double q, double k_m, double epsilon, double volume) {
-  const double small_km = -k_m;  // an infinite k_m ranks last
-  switch (o) {
-    case Objective::Coverage: return {q, small_km, epsilon};
-    case Objective::Epsilon: return {epsilon, q, small_km};
-    case Objective::Volume: return {volume, q, epsilon};
-    case Objective::Km: return {small_km, q, epsilon};
-  }
-  return {q, small_km, epsilon};
-}
-
+// rank_key (grasp_planner.hpp) of a scored grasp.
 RankKey rank_key(Objective o, const GraspResult& r) {
-  return rank_key(o, r.coverage[0], r.k_m, r.epsilon, r.volume);
+  return taskwrench::rank_key(o, r.q, r.k_m, r.epsilon, r.volume);
 }
 
 // Whether (a, ia) ranks strictly before (b, ib).
@@ -570,6 +542,17 @@ double objective_score(Objective o, const GraspResult& r) { return rank_key(o, r
 
 }  // namespace
 
+RankKey rank_key(Objective o, double q, double k_m, double epsilon, double volume) {
+  const double small_km = -k_m;  // an infinite k_m ranks last
+  switch (o) {
+    case Objective::Coverage: return {q, small_km, epsilon};
+    case Objective::Epsilon: return {epsilon, q, small_km};
+    case Objective::Volume: return {volume, q, epsilon};
+    case Objective::Km: return {small_km, q, epsilon};
+  }
+  return {q, small_km, epsilon};
+}
+
 const char* rejection_name(Rejection r) {
   switch (r) {
     case Rejection::None: return "none";
@@ -602,7 +585,7 @@ PlanningObject make_planning_object(const TriangleMesh& mesh, const ThumbRegions
 
 std::vector<GraspCandidate> enumerate_candidates(const PlanningObject& object,
                                                  const PlanRequest& request) {
-  detail::require_positive(request.site_spacing, "site_spacing");
+  request.validate();
   const std::size_t preshapes = std::max<std::size_t>(1, request.preshapes.size());
   std::vector<GraspCandidate> out;
   for (const ThumbRegion& region : object.regions.regions) {
@@ -684,8 +667,12 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
                    ", a preshape below ", preshapes.size(), " and finite pitch and direction");
   }
 
+  const PlanScales scales = resolve_scales(request, task);
+  if (progress) progress->total = candidates.size();
   PlanResult result;
   result.candidates = candidates.size();
+  result.k = scales.k;
+  result.ks = scales.ks;
   result.rejected.assign(static_cast<std::size_t>(Rejection::Count), 0);
   result.torque_scale = object.torque_scale();
   result.seed = request.seed;
@@ -700,8 +687,10 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
   // Thousands of hulls of 7-10 contacts: the joggled hull is twice as fast and its facets are
   // within ~1e-8 of the exact ones, far below anything that changes a ranking.
   gws_options.joggle = true;
-  const VectorX ks = Eigen::Map<const VectorX>(request.ks.data(),
-                                               static_cast<Eigen::Index>(request.ks.size()));
+  // Q at k, then at the curve's scales: one gauge pass gives both.
+  VectorX ks(static_cast<Eigen::Index>(scales.ks.size() + 1));
+  ks[0] = scales.k;
+  for (std::size_t i = 0; i < scales.ks.size(); ++i) ks[static_cast<Eigen::Index>(i + 1)] = scales.ks[i];
 
   // A valid grasp before its hull: everything but the metrics.
   struct Pending {
@@ -784,7 +773,9 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
     me.hull += seconds_since(start);
     start = Clock::now();
     const CoverageCurve curve(*gws, task);
-    r.coverage = curve.coverage(ks);
+    const VectorX q = curve.coverage(ks);
+    r.q = q[0];
+    r.coverage = q.tail(q.size() - 1);
     r.k_m = curve.k_m();
     me.coverage += seconds_since(start);
     r.epsilon = gws->epsilon();
@@ -814,7 +805,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
     // candidate of the chunk and bound it coarsely; then score the valid ones best bound first,
     // skipping those whose bound ranks after the current N-th grasp. progress->done counts
     // candidates whose outcome is final (rejected, screened or scored).
-    const Screen screen(task, request.objective, request.ks[0], object.torque_scale());
+    const Screen screen(task, request.objective, scales.k, object.torque_scale());
     std::vector<GraspResult> top;  // best first, at most request.top
     std::mutex top_mutex;
     auto cannot_rank = [&](const Bounds& b, std::size_t index) {

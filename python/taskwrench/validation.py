@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 
 from taskwrench import _core
+from taskwrench.planning.task_frame import about_center
 from taskwrench.twc import TaskWrenchCluster
 from taskwrench.twc.cluster import as_wrench_array
 
@@ -124,15 +125,15 @@ class ExecutionOutcome:
     sequence_duration: float
 
     @classmethod
-    def _from_native(cls, d: dict[str, Any]) -> ExecutionOutcome:
-        d = dict(d)
-        d["slip_trace"] = np.asarray(d["slip_trace"], dtype=float).reshape(-1, 2)
-        d["torque_limits"] = np.asarray(d["torque_limits"], dtype=float)
-        p = d["perturbation"]
+    def _from_native(cls, r: _core.ExecutionResult) -> ExecutionOutcome:
+        d = {name: getattr(r, name) for name in cls.__dataclass_fields__}
+        d["slip_trace"] = np.array(r.slip_trace, dtype=float).reshape(-1, 2)
+        d["torque_limits"] = np.array(r.torque_limits, dtype=float)
+        p = r.perturbation
         d["perturbation"] = {
-            "translation": np.asarray(p["translation"], dtype=float),
-            "rotation": np.asarray(p["rotation"], dtype=float),
-            "friction_scale": float(p["friction_scale"]),
+            "translation": np.array(p.translation, dtype=float),
+            "rotation": np.array(p.rotation, dtype=float),
+            "friction_scale": float(p.friction_scale),
         }
         return cls(**d)
 
@@ -317,14 +318,17 @@ def task_sequence(
     sample_rate: float | None = None,
     task_gravity: str | None = None,
     demonstration: int | None = None,
+    shift_to_com: bool = False,
 ) -> tuple[np.ndarray, float, str]:
     """The disturbance sequence of a task: (wrenches (K, 6), sample rate Hz, task gravity).
 
     Parameters
     ----------
     task : TaskWrenchCluster or (K, 6) array
-        Disturbances, N and N m, object frame. A cluster's torques are moved from its
-        ``reference_point`` to the object's COM; an array's must already be about the COM.
+        Disturbances, N and N m, object frame. A cluster follows the planner's frame policy
+        (:func:`taskwrench.planning.task_frame.about_center`): about a point farther than 1 mm
+        from the object's COM it is refused unless ``shift_to_com``; an array's torques must
+        already be about the COM.
     obj : PlanningObject
     sample_rate : float, Hz, optional
         Default: the cluster's ``metadata.sample_rate``, else the median spacing of its
@@ -333,11 +337,15 @@ def task_sequence(
         Overrides the cluster's ``metadata.gravity``; for an array the default is "removed".
     demonstration : int, optional
         Keep only the samples of this demonstration (a cluster's ``labels``): a held-out
-        demonstration, as the issue asks for.
+        demonstration.
+    shift_to_com : bool, default False
+        Move a cluster's torques to the object's COM instead of refusing a cluster about
+        another point (CLI: ``--shift-to-com``).
     """
     if task_gravity is not None and task_gravity not in _GRAVITY:
         raise ValueError(f"task_gravity: expected 'included' or 'removed', got {task_gravity!r}")
     if isinstance(task, TaskWrenchCluster):
+        task = about_center(task, obj.center, shift_to_com)
         m = task.metadata
         w = np.array(task.wrenches, dtype=float)
         if demonstration is not None:
@@ -350,10 +358,6 @@ def task_sequence(
                     f"(labels present: {sorted(set(np.asarray(task.labels).tolist()))})"
                 )
             w = w[keep]
-        if m.frame != "object":
-            raise ValueError(f"task: expected wrenches in the object frame, got frame {m.frame!r}")
-        shift = np.asarray(m.reference_point, dtype=float) - np.asarray(obj.center, dtype=float)
-        w[:, 3:] += np.cross(shift, w[:, :3])  # tau_com = tau_ref + (ref - com) x f
         gravity = task_gravity or m.gravity
         if gravity not in _GRAVITY:
             raise ValueError(
@@ -377,6 +381,22 @@ def task_sequence(
     return np.ascontiguousarray(w), rate, gravity
 
 
+# The fields of the native ExecutionRequest that the keyword arguments set (in other units).
+_FACE_FIELDS = ("slip_distance", "slip_angle", "friction", "sample_rate")
+
+
+def _perturbation(doc: dict[str, Any] | None) -> _core.Perturbation:
+    """The native perturbation of a dict (translation, rotation, friction_scale)."""
+    p = _core.Perturbation()
+    for name, value in (doc or {}).items():
+        if name not in ("translation", "rotation", "friction_scale"):
+            raise ValueError(
+                f"perturbation: unknown field {name!r} (translation, rotation, friction_scale)"
+            )
+        setattr(p, name, value)
+    return p
+
+
 def _request(
     slip_mm: float,
     slip_deg: float,
@@ -384,20 +404,28 @@ def _request(
     rate: float,
     gravity: str,
     options: dict[str, Any],
-) -> dict[str, Any]:
-    for name, value in (("slip_mm", slip_mm), ("slip_deg", slip_deg), ("friction", friction)):
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise ValueError(f"{name}: expected a number > 0, got {value!r}")
-    req = dict(options)
-    if "gravity" in req and req["gravity"] is not None:
-        req["gravity"] = np.asarray(req["gravity"], dtype=float)
-    req.update(
-        slip_distance=slip_mm / 1000.0,
-        slip_angle=math.radians(slip_deg),
-        friction=float(friction),
-        sample_rate=rate,
-        disturbances_include_gravity=gravity == "included",
-    )
+) -> _core.ExecutionRequest:
+    """The native request: C++ defaults, the options, the keyword arguments; validated in C++."""
+    req = _core.ExecutionRequest()
+    known = [n for n in dir(req) if not n.startswith("_") and n != "validate"]
+    for name, value in options.items():
+        if name not in known or name in _FACE_FIELDS or name == "disturbances_include_gravity":
+            raise ValueError(
+                f"options: unknown field {name!r} (execution options: "
+                f"{', '.join(n for n in known if n not in _FACE_FIELDS)}; slip, friction and "
+                "rate have their own arguments)"
+            )
+        if value is not None:
+            setattr(req, name, value)
+    for name, value in (("slip_mm", slip_mm), ("slip_deg", slip_deg)):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
+            raise ValueError(f"{name}: expected a number, got {value!r}")
+    req.slip_distance = slip_mm / 1000.0
+    req.slip_angle = math.radians(slip_deg)
+    req.friction = friction
+    req.sample_rate = rate
+    req.disturbances_include_gravity = gravity == "included"
+    req.validate()
     return req
 
 
@@ -414,6 +442,7 @@ def execute_grasp(
     slip_deg: float = 10.0,
     friction: float = 1.0,
     perturbation: dict[str, Any] | None = None,
+    shift_to_com: bool = False,
     **options: Any,
 ) -> ExecutionOutcome:
     """Execute one grasp under a disturbance sequence, once, without jitter.
@@ -433,6 +462,8 @@ def execute_grasp(
         Coulomb mu between hand and object (paper: 1).
     perturbation : dict, optional
         ``translation`` (3,) m, ``rotation`` (3,) rad about the COM, ``friction_scale``.
+    shift_to_com : bool, default False
+        See :func:`task_sequence`.
     **options
         Further execution options of the C++ ``ExecutionRequest``: ``gravity`` (3,) m/s^2 in the
         object frame, ``fingertip_force`` (N, default 20), ``backdrivable`` (default False),
@@ -447,10 +478,12 @@ def execute_grasp(
     ExecutionOutcome
     """
     wrist, joints = as_grasp(hand, grasp)
-    w, rate, gravity = task_sequence(disturbances, obj, sample_rate, task_gravity)
+    w, rate, gravity = task_sequence(
+        disturbances, obj, sample_rate, task_gravity, shift_to_com=shift_to_com
+    )
     req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
     return ExecutionOutcome._from_native(
-        _core._execute_grasp(hand, obj, wrist, joints, w, req, perturbation)
+        _core._execute_grasp(hand, obj, wrist, joints, w, req, _perturbation(perturbation))
     )
 
 
@@ -473,6 +506,7 @@ def validate(
     sample_rate: float | None = None,
     task_gravity: str | None = None,
     demonstration: int | None = None,
+    shift_to_com: bool = False,
     **options: Any,
 ) -> ValidationResult:
     """Seeded trials of every grasp under a task's disturbance sequence (Table 1 in simulation).
@@ -502,7 +536,7 @@ def validate(
         Worker threads (default: one per core); one Bullet world per run.
     progress : bool
         Show a tqdm bar over grasps x trials.
-    sample_rate, task_gravity, demonstration
+    sample_rate, task_gravity, demonstration, shift_to_com
         See :func:`task_sequence`.
     **options
         Execution options (see :func:`execute_grasp`).
@@ -511,29 +545,25 @@ def validate(
     -------
     ValidationResult
     """
-    if isinstance(trials, bool) or int(trials) != trials or trials < 1:
-        raise ValueError(f"trials: expected an integer >= 1, got {trials!r}")
-    if isinstance(seed, bool) or int(seed) != seed or seed < 0:
-        raise ValueError(f"seed: expected an integer >= 0, got {seed!r}")
+    trial_req = _core.TrialRequest()
+    trial_req.trials = trials
+    trial_req.seed = seed
     for name, value in (("pose_jitter_mm", pose_jitter_mm), ("pose_jitter_deg", pose_jitter_deg)):
-        if not (math.isfinite(value) and value >= 0):
-            raise ValueError(f"{name}: expected a number >= 0, got {value!r}")
-    if not (math.isfinite(friction_jitter) and 0 <= friction_jitter < 1):
-        raise ValueError(f"friction_jitter: expected a number in [0, 1), got {friction_jitter!r}")
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
+            raise ValueError(f"{name}: expected a number, got {value!r}")
+    trial_req.pose_jitter = pose_jitter_mm / 1000.0
+    trial_req.angle_jitter = math.radians(pose_jitter_deg)
+    trial_req.friction_jitter = friction_jitter
+    trial_req.threads = 0 if threads is None else threads
+    trial_req.validate()
     grasps = list(grasps)
     if not grasps:
         raise ValueError("grasps: expected at least one grasp, got none")
     pairs = [as_grasp(hand, g, f"grasps[{i}]") for i, g in enumerate(grasps)]
-    w, rate, gravity = task_sequence(task, obj, sample_rate, task_gravity, demonstration)
+    w, rate, gravity = task_sequence(
+        task, obj, sample_rate, task_gravity, demonstration, shift_to_com
+    )
     req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
-    trial_req = {
-        "trials": int(trials),
-        "seed": int(seed),
-        "pose_jitter": pose_jitter_mm / 1000.0,
-        "angle_jitter": math.radians(pose_jitter_deg),
-        "friction_jitter": friction_jitter,
-        "threads": 0 if threads is None else int(threads),
-    }
 
     bar = None
     on_progress = None
@@ -555,19 +585,14 @@ def validate(
 
     out = []
     for i, g in enumerate(native):
-        runs = [ExecutionOutcome._from_native(t) for t in g["trials"]]
-        out.append(GraspValidation(i, float(g["success_rate"]), sum(r.success for r in runs), runs))
+        runs = [ExecutionOutcome._from_native(t) for t in g.trials]
+        out.append(GraspValidation(i, float(g.success_rate), sum(r.success for r in runs), runs))
+    # The options the caller gave (the rest are the C++ defaults), as used.
     kept = {
         k: (v.tolist() if isinstance(v, np.ndarray) else v)
-        for k, v in req.items()
-        if k
-        not in (
-            "slip_distance",
-            "slip_angle",
-            "friction",
-            "sample_rate",
-            "disturbances_include_gravity",
-        )
+        for k in options
+        if options[k] is not None
+        for v in [getattr(req, k)]
     }
     return ValidationResult(
         grasps=out,

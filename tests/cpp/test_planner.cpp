@@ -84,7 +84,8 @@ TEST(Planner, ResultsDoNotDependOnTheThreadCount) {
   }
   const Disturbances task(w);
   PlanRequest request;
-  request.ks = {2.0, 4.0};
+  request.k = 2.0;
+  request.ks = {4.0};
   request.site_spacing = 0.03;
   request.pitches = {-0.2, 0.0, 0.2};
   request.preshapes = {b.preshape(0.0, 0.3), b.preshape(0.8, 0.5)};
@@ -103,7 +104,7 @@ TEST(Planner, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_EQ(one.grasps[i].score, two.grasps[i].score);
     EXPECT_TRUE(one.grasps[i].joints == two.grasps[i].joints);
   }
-  // Ranked best first by the objective (Q at ks[0]), ties by candidate order.
+  // Ranked best first by the objective (Q at k), ties by candidate order.
   for (std::size_t i = 1; i < one.grasps.size(); ++i)
     EXPECT_GE(one.grasps[i - 1].score, one.grasps[i].score);
   std::size_t accounted = one.valid;
@@ -127,7 +128,8 @@ TEST(Planner, ScreeningKeepsTheExactTopGrasps) {
     weights[i] = 0.5 + 0.5 * std::abs(std::sin(11 * i));
   }
   PlanRequest request;
-  request.ks = {1.5, 3.0};
+  request.k = 1.5;
+  request.ks = {3.0};
   request.site_spacing = 0.01;
   request.pitches = {-0.2, 0.0, 0.2};
   request.preshapes = {b.preshape(0.0, 0.3), b.preshape(0.8, 0.5)};
@@ -156,6 +158,7 @@ TEST(Planner, ScreeningKeepsTheExactTopGrasps) {
         ASSERT_EQ(fast.grasps.size(), n_top);
         for (std::size_t i = 0; i < n_top; ++i) {
           EXPECT_EQ(fast.grasps[i].candidate_index, full.grasps[i].candidate_index) << "rank " << i;
+          EXPECT_EQ(fast.grasps[i].q, full.grasps[i].q);
           EXPECT_EQ(fast.grasps[i].coverage, full.grasps[i].coverage);
           EXPECT_EQ(fast.grasps[i].epsilon, full.grasps[i].epsilon);
           EXPECT_EQ(fast.grasps[i].k_m, full.grasps[i].k_m);
@@ -199,7 +202,13 @@ TEST(Planner, BadRequestsAreRefused) {
   PlanRequest r;
   r.ks = {0.0};
   EXPECT_THROW(plan_grasps(b.hand, object, task, r), InvalidArgument);
-  r.ks = {1.0};
+  r.ks = {};
+  r.k = 0.0;
+  EXPECT_THROW(plan_grasps(b.hand, object, task, r), InvalidArgument);
+  r.k.reset();
+  r.friction = 0.0;  // mu > 0, as everywhere else
+  EXPECT_THROW(r.validate(), InvalidArgument);
+  r.friction = 1.0;
   r.grasp_type = "pinch";
   EXPECT_THROW(plan_grasps(b.hand, object, task, r), InvalidArgument);
   r.grasp_type = "";

@@ -52,11 +52,10 @@ def _grasp_at_ring(hand, obj, ring: int) -> dict:
     where F1 or F2 (25 mm off the thumb's plane) passes beyond the face."""
     preshape = np.zeros(hand.n_dofs)
     preshape[hand.dof_index("f3_prox_joint")] = 0.3
+    request = _core.PlanRequest()
+    request.preshapes = preshape[None, :]
     g = _core._auto_grasp(
-        hand,
-        obj,
-        {"ks": [1.0], "preshapes": preshape[None, :]},
-        (ring * SEG, np.array([0.0, 1.0, 0.0]), 0.0, 0),
+        hand, obj, request, _core.GraspCandidate(ring * SEG, np.array([0.0, 1.0, 0.0]), 0.0, 0)
     )
     assert g["rejection"] == "none"
     g["touching"] = len(g["contacts"])
@@ -202,14 +201,31 @@ def test_a_cluster_with_gravity_included_is_applied_as_recorded(barrett, rod):
         execute_grasp(barrett, rod, g, unknown, **QUICK)
 
 
+def test_validation_follows_the_planner_frame_policy(barrett, rod):
+    """A cluster about a point 5 mm from the COM is refused, as the planner refuses it; with
+    shift_to_com its torques are moved by twc.frames.shift_reference, exactly."""
+    from taskwrench.twc.frames import shift_reference
+
+    g = _grasp_at_ring(barrett, rod, 10)
+    w = _push([0.5, 0.0, 0.0], samples=10)
+    ref = np.asarray(rod.center) + [0.0, 0.0, 0.005]
+    twc = TaskWrenchCluster(w, gravity="removed", sample_rate=100.0, reference_point=tuple(ref))
+    with pytest.raises(ValueError, match=r"5\.0 mm away.*--shift-to-com"):
+        execute_grasp(barrett, rod, g, twc, **QUICK)
+    shifted = execute_grasp(barrett, rod, g, twc, shift_to_com=True, **QUICK)
+    by_hand = execute_grasp(barrett, rod, g, shift_reference(w, ref, rod.center), **QUICK)
+    assert shifted.max_slip_distance == by_hand.max_slip_distance
+    np.testing.assert_array_equal(shifted.slip_trace, by_hand.slip_trace)
+
+
 def test_bad_input_is_refused_with_a_clear_message(barrett, rod):
     g = _grasp_at_ring(barrett, rod, 10)
     task = _push([1.0, 0.0, 0.0], samples=5)
     with pytest.raises(ValueError, match="task"):
         validate(barrett, rod, [g], np.zeros((0, 6)), trials=1, progress=False)
-    with pytest.raises(ValueError, match="slip_mm"):
+    with pytest.raises(ValueError, match="slip_distance"):
         validate(barrett, rod, [g], task, trials=1, slip_mm=0.0, progress=False)
-    with pytest.raises(ValueError, match="slip_deg"):
+    with pytest.raises(ValueError, match="slip_angle"):
         validate(barrett, rod, [g], task, trials=1, slip_deg=-5.0, progress=False)
     with pytest.raises(ValueError, match="trials"):
         validate(barrett, rod, [g], task, trials=0, progress=False)

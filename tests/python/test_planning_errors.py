@@ -142,12 +142,6 @@ def test_twc_in_unknown_units(tmp_path, hand, pencil):
         plan(hand, pencil, csv, QUICK)
 
 
-def test_twc_declaring_non_si_units(hand, pencil):
-    task = _small_task(pencil, extra={"force_unit": "kN"})
-    with pytest.raises(ValueError, match="units N and N\\*m, got kN"):
-        plan(hand, pencil, task, QUICK)
-
-
 @pytest.mark.parametrize("bad", [np.zeros((5, 3)), np.zeros((0, 6)), np.full((2, 6), np.nan)])
 def test_bad_disturbance_arrays(hand, pencil, bad):
     with pytest.raises(ValueError, match="task"):
@@ -161,7 +155,6 @@ def test_bad_disturbance_arrays(hand, pencil, bad):
         ("k", 0.0),
         ("k", -1.0),
         ("objective", "speed"),
-        ("grasp_type", "hook"),
         ("site_spacing", 0.0),
         ("pitches", ()),
         ("friction", -0.5),
@@ -170,7 +163,7 @@ def test_bad_disturbance_arrays(hand, pencil, bad):
         ("max_candidates", 1.5),
         ("threads", 0),
         ("f_max", float("nan")),
-        ("extra_ks", (1.0, -2.0)),
+        ("ks", (1.0, -2.0)),
         ("screen", "yes"),
         ("progress", 1),
     ],
@@ -182,7 +175,7 @@ def test_bad_request_fields(field, value):
 
 def test_preshapes_of_the_wrong_width(hand, pencil):
     task = _small_task(pencil)
-    with pytest.raises(ValueError, match=r"preshapes: expected shape \(P, 4\)"):
+    with pytest.raises(ValueError, match=r"preshapes\[0\]: expected 4 values \(the hand's DOFs\)"):
         plan(hand, pencil, task, QUICK.replace(preshapes=np.zeros((2, 3))))
 
 
@@ -190,3 +183,12 @@ def test_zero_task_force_needs_an_explicit_k(hand, pencil):
     task = np.zeros((4, 6))
     with pytest.raises(ValueError, match="^k: "):
         plan(hand, pencil, task, QUICK)
+
+
+def test_grasp_types_come_from_the_hand_sidecar(hand, pencil):
+    # Any name is a valid request; the hand decides, listing the types its sidecar defines.
+    request = QUICK.replace(grasp_type="hook")
+    assert request.grasp_type == "hook"
+    with pytest.raises(ValueError, match=r"^grasp_type: .*\(power, precision\), got 'hook'"):
+        plan(hand, pencil, _small_task(pencil), request)
+    assert set(hand.grasp_types) == {"power", "precision"}

@@ -177,8 +177,10 @@ def test_cylinder_auto_grasp_is_symmetric(barrett, spread, thumb):
     mesh = _cylinder(r, 0.16)
     obj = _planning_object(mesh)
     vertex = int(np.flatnonzero(np.all(np.abs(mesh.vertices - [r, 0, 0]) < 1e-12, axis=1))[0])
-    request = {"ks": [1.0], "preshapes": np.array([[spread, 0.0, 0.0, thumb]])}
-    g = _core._auto_grasp(barrett, obj, request, (vertex, np.array([0.0, 1.0, 0.0]), 0.0, 0))
+    request = _core.PlanRequest()
+    request.preshapes = np.array([[spread, 0.0, 0.0, thumb]])
+    candidate = _core.GraspCandidate(vertex, np.array([0.0, 1.0, 0.0]), 0.0, 0)
+    g = _core._auto_grasp(barrett, obj, request, candidate)
     assert g["rejection"] == "none"
     names = barrett.link_names
     by_finger: dict[str, list] = {"f1": [], "f2": [], "f3": []}

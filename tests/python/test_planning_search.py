@@ -64,7 +64,7 @@ def coverage_plan(hand, pencil, tip_task, coarse):
 
 @pytest.fixture(scope="module")
 def default_grid_plan(hand, pencil, tip_task):
-    """Every valid grasp of 1,500 seeded candidates of the default grid (5 mm sites, five
+    """Every valid grasp of 1,500 seeded candidates of the default grid (1 cm sites, five
     pitches, nine preshapes). The 2 cm grid is too coarse for this case: there the
     epsilon-optimal grasp is one of the few near the tip as well."""
     return plan(hand, pencil, tip_task, PlanRequest(max_candidates=1500, progress=False, top=0))
@@ -102,7 +102,7 @@ def test_metrics_match_independent_references(coverage_plan, tip_task, pencil):
         assert np.all(np.diff(g.curve_q) >= 0)  # an empirical CDF
     qs = [g.q for g in r.grasps]
     assert qs == sorted(qs, reverse=True)
-    assert [g.rank for g in r.grasps] == list(range(1, len(r.grasps) + 1))
+    assert [g.position for g in r.grasps] == list(range(1, len(r.grasps) + 1))
 
 
 def test_contacts_sit_on_the_hand_links_they_name(coverage_plan, hand):
@@ -228,7 +228,7 @@ def test_ctrl_c_returns_the_partial_result_with_a_warning(hand, pencil, tip_task
     warns and returns the best grasps so far."""
     calls = {"n": 0}
 
-    def interrupt(self, done):
+    def interrupt(self, done, total):
         calls["n"] += 1
         raise KeyboardInterrupt
 
@@ -238,3 +238,27 @@ def test_ctrl_c_returns_the_partial_result_with_a_warning(hand, pencil, tip_task
         r = plan(hand, pencil, tip_task, req)
     assert calls["n"] >= 1
     assert r.cancelled and r.evaluated < r.candidates
+
+
+def test_progress_reports_the_total_once_known(hand, pencil, tip_task, monkeypatch):
+    """The native search passes (done, total) to the bar; the total is the candidate count, so
+    plan() does not enumerate the candidates itself."""
+    seen = []
+    monkeypatch.setattr(search_module._Bar, "__call__", lambda self, d, t: seen.append((d, t)))
+    req = PlanRequest(site_spacing=0.02, pitches=(0.0,), max_candidates=40, progress=True)
+    r = plan(hand, pencil, tip_task, req)
+    assert seen and seen[-1] == (r.evaluated, r.candidates) == (40, 40)
+    assert all(t in (0, r.candidates) and d <= r.candidates for d, t in seen)
+
+
+def test_rerank_is_the_native_ranking(hand, pencil, tip_task, coarse, coverage_plan):
+    """Re-ranking a full search by another objective gives the order the native planner gives
+    when it ranks by that objective itself (one ranking, C++ rank_key)."""
+    for objective in ("epsilon", "km", "volume"):
+        native = plan(hand, pencil, tip_task, coarse.replace(objective=objective, top=0))
+        again = rerank(coverage_plan, objective)
+        assert [g.candidate_index for g in again.grasps] == [
+            g.candidate_index for g in native.grasps
+        ], objective
+        assert [g.score for g in again.grasps] == [g.score for g in native.grasps], objective
+        assert [g.position for g in again.grasps] == list(range(1, len(native.grasps) + 1))

@@ -10,10 +10,12 @@
 
 namespace taskwrench {
 
-/// Shared state a caller can watch from another thread: how many items are done, and a flag that
-/// asks the workers to stop (they finish the item at hand and return).
+/// Shared state a caller can watch from another thread: how many items are done out of how many
+/// (total is 0 until the work knows it), and a flag that asks the workers to stop (they finish
+/// the item at hand and return).
 struct Progress {
   std::atomic<std::size_t> done{0};
+  std::atomic<std::size_t> total{0};
   std::atomic<bool> cancel{false};
 };
 

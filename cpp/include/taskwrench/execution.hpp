@@ -140,6 +140,10 @@ struct ExecutionRequest {
   bool backdrivable = false;
   /// Stop at the first threshold crossing (max slip then reads the value at failure).
   bool stop_at_failure = true;
+
+  /// Throws InvalidArgument naming the first bad field ("request.<field>"), what was expected
+  /// and what came. execute_grasp and run_trials call it.
+  void validate() const;
 };
 
 /// A perturbation of one trial: where the object actually sits relative to the planned pose, and
@@ -148,6 +152,9 @@ struct Perturbation {
   Vec3 translation = Vec3::Zero();  ///< m, COM offset, object nominal frame
   Vec3 rotation = Vec3::Zero();     ///< rotation vector (rad) about the COM, nominal frame
   double friction_scale = 1.0;      ///< mu used = request.friction * friction_scale, > 0
+
+  /// Throws InvalidArgument naming the first bad field ("perturbation.<field>").
+  void validate() const;
 };
 
 /// The outcome of one execution.
@@ -202,10 +209,15 @@ struct TrialRequest {
   int trials = 10;                  ///< per grasp, >= 1
   std::uint64_t seed = 0;
   double pose_jitter = 0.003;       ///< m: translation uniform in a ball of this radius, >= 0
-  double angle_jitter = 0.05235987755982988;  ///< rad (3 deg): rotation angle uniform in
-                                              ///< [0, this] about a uniform axis, >= 0
+  /// rad (3 deg): rotation angle uniform in [0, this] about a uniform axis, >= 0. The value is
+  /// 3 * (pi / 180) as Python's math.radians(3) rounds it, one ulp above the double nearest to
+  /// 3 pi / 180: the value every validation ran with while Python passed it in.
+  double angle_jitter = 0.05235987755982989;
   double friction_jitter = 0.2;     ///< friction scale uniform in [1 - j, 1 + j], 0 <= j < 1
-  int threads = 0;                  ///< 0: one per hardware thread
+  int threads = 0;                  ///< 0: one per hardware thread, >= 0
+
+  /// Throws InvalidArgument naming the first bad field ("trials.<field>").
+  void validate() const;
 };
 
 /// The perturbation of trial `trial` for `seed` (a splitmix64 stream of its own per trial, so

@@ -9,8 +9,10 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <taskwrench/batch.hpp>
 #include <taskwrench/collision_scene.hpp>
@@ -45,44 +47,88 @@ PlanningObject make_planning_object(const TriangleMesh& mesh, const ThumbRegions
 /// What to rank grasps by. Every result carries every metric regardless.
 enum class Objective { Coverage, Epsilon, Volume, Km };
 
-/// A grasp type the result must satisfy (from the hand's sidecar), or Any.
+/// "coverage", "epsilon", "volume" or "km".
+const char* objective_name(Objective objective);
+/// The objective of a name (objective_name's, or "k_m"); throws InvalidArgument naming the field.
+Objective parse_objective(const std::string& name);
+
+/// Everything a search needs besides the hand, the object and the task. These defaults are the
+/// defaults of every caller (the Python face reads them from here); validate() is the one check.
 struct PlanRequest {
+  /// What the ranking maximises (Km: the smallest k_m first).
   Objective objective = Objective::Coverage;
-  /// Scales k (N) at which Q is reported; ks[0] is the k of the objective. Each > 0.
+  /// Contact-force scale k (N) of Q and of the objective, > 0. Unset: k0 = min(max_i ||f_i||,
+  /// f_max) of the task (eq. 10).
+  std::optional<double> k;
+  /// The hand's largest contact force (N) for eq. 10, > 0 (Barrett BH8-280: 20 N, FACTS.md).
+  double f_max = 20.0;
+  /// Scales (N) of each grasp's Q-k curve, each > 0, used in ascending order. Empty: 40 evenly
+  /// spaced scales from k/20 to 3 k.
   std::vector<double> ks;
   /// Name of a grasp type in the hand's sidecar ("power", "precision"), or "" for any.
   std::string grasp_type;
   /// Thumb sites: painted vertices thinned on a grid of this spacing (m, > 0): one vertex per
   /// occupied cell, the one nearest the cell's centre.
-  double site_spacing = 0.005;
-  /// Pitches (rad) tried at every site and direction.
-  std::vector<double> pitches = {0.0};
+  double site_spacing = 0.01;
+  /// Pitches (rad, finite, at least one) tried at every site and direction: -30, -15, 0, 15 and
+  /// 30 degrees.
+  std::vector<double> pitches = default_pitches();
   /// Preshapes (each n_dofs actuated values) tried at every site, direction and pitch: they carry
-  /// the remaining hand DOFs (Barrett spread, Shadow synergy coefficients).
+  /// the remaining hand DOFs (Barrett spread, Shadow synergy coefficients). Empty: one preshape,
+  /// the grasp type's (else every DOF at 0), clamped to the limits.
   std::vector<VectorX> preshapes;
   /// If > 0 and the grid holds more candidates, a seeded random subset of this many is taken.
   std::size_t max_candidates = 0;
+  /// Seed of every random choice (the candidate subset); recorded in the result.
   std::uint64_t seed = 0;
-  /// Contact model of the resulting grasps.
+  /// Coulomb coefficient of the resulting grasps' contacts (> 0; the paper's mu = 1).
   double friction = 1.0;
+  /// Edges of each linearised friction cone, >= 3.
   int cone_edges = 8;
-  /// A link deeper than this (m) in the object before closing rejects the candidate.
+  /// A link deeper than this (m, > 0) in the object before closing rejects the candidate.
   double max_penetration = 1e-3;
-  /// Links within this distance (m) of the object after closing count as touching: twice the
-  /// closing tolerance (a link further away is not pressed on the object when the hand closes).
+  /// Links within this distance (m, > 0) of the object after closing count as touching: twice
+  /// the closing tolerance (a link further away is not pressed on the object when the hand
+  /// closes).
   double contact_distance = 4e-4;
-  /// How close (m) a closing finger comes before it stops.
+  /// How close (m, > 0) a closing finger comes before it stops.
   double closing_tolerance = 2e-4;
   /// Results kept in full (best first); 0 keeps every valid grasp.
   std::size_t top = 10;
   /// Branch and bound (only when top > 0 and the objective is not Volume): before its hull is
-  /// built, each valid grasp gets certified bounds on Q(k0), k_m and epsilon from the support of
+  /// built, each valid grasp gets certified bounds on Q(k), k_m and epsilon from the support of
   /// its primitive wrenches in a fixed set of directions (no Qhull), and grasps whose bounds
   /// cannot reach the current top are not scored. The top grasps are exactly those of the full
   /// search, whatever the thread count; only the screened count may vary with threads.
   bool screen = true;
+  /// Worker threads, >= 0; 0: one per hardware thread. Results do not depend on it.
   int threads = 0;
+
+  /// Checks every field that does not depend on the hand (the planner also checks the preshape
+  /// width and the grasp type against the hand). Throws InvalidArgument naming the field, what
+  /// was expected and what came.
+  void validate() const;
+
+  /// -30, -15, 0, 15, 30 degrees in rad.
+  static std::vector<double> default_pitches();
 };
+
+/// The scales of a search: k of Q and of the objective, and the Q-k curve's scales.
+struct PlanScales {
+  double k = 0.0;            ///< N
+  std::vector<double> ks;    ///< N, ascending
+};
+
+/// The request's k (k0 of eq. 10 from the task when unset) and curve scales (the default curve
+/// when empty). Throws InvalidArgument when k0 is 0 (a task without force) and k is unset.
+PlanScales resolve_scales(const PlanRequest& request, const Disturbances& task);
+
+/// The goodness of a grasp for an objective, compared lexicographically, larger is better; ties
+/// are broken by the lower candidate index (so a ranking never depends on the thread count). The
+/// other metrics break ties on the objective (many grasps cover all of a small task); an
+/// infinite k_m ranks last.
+using RankKey = std::array<double, 3>;
+RankKey rank_key(Objective objective, double q, double k_m, double epsilon, double volume);
 
 /// One candidate: a thumb site, a direction, a pitch and a preshape (indices into the request).
 struct GraspCandidate {
@@ -115,12 +161,13 @@ struct GraspResult {
   ContactSet contacts;     ///< contacts on the object, inward normals
   std::vector<int> contact_links;  ///< hand link of each contact
   VectorX contact_depths;  ///< (n,) m, > 0 penetrating
-  VectorX coverage;        ///< Q at each PlanRequest::ks (eq. 9)
-  double epsilon = 0.0;
-  double volume = 0.0;
-  double k_m = 0.0;        ///< +inf when some disturbance is never covered
+  double q = 0.0;          ///< Q at PlanResult::k (eq. 9)
+  VectorX coverage;        ///< Q at each of PlanResult::ks (the Q-k curve)
+  double epsilon = 0.0;    ///< Ferrari-Canny epsilon (L1 UGWS, scaled space); 0 without closure
+  double volume = 0.0;     ///< UGWS volume in the scaled space [f, tau / rho]
+  double k_m = 0.0;        ///< N (eq. 6); +inf when some disturbance is never covered
   bool force_closure = false;
-  int rank = 0;
+  int rank = 0;            ///< rank of the UGWS (6 unless degenerate)
   double score = 0.0;      ///< the objective's value (higher is better; -k_m for Km)
 };
 
@@ -135,7 +182,9 @@ struct PlanResult {
   /// Seconds summed over workers: placing and closing the hand and reading contacts; the
   /// screening bounds; building the hulls; the gauge and Q.
   double contact_seconds = 0.0, screen_seconds = 0.0, hull_seconds = 0.0, coverage_seconds = 0.0;
-  double torque_scale = 0.0;
+  double torque_scale = 0.0;        ///< rho (m) of every hull
+  double k = 0.0;                   ///< N: the k of GraspResult::q
+  std::vector<double> ks;           ///< N: the scales of GraspResult::coverage
   int threads = 1;
   bool cancelled = false;
   std::uint64_t seed = 0;
@@ -146,8 +195,10 @@ struct PlanResult {
 std::vector<GraspCandidate> enumerate_candidates(const PlanningObject& object,
                                                  const PlanRequest& request);
 
-/// Evaluates `candidates` and ranks the grasps. Results do not depend on the thread count; a
-/// set progress->cancel stops early and returns the best so far (cancelled = true).
+/// Evaluates `candidates` and ranks the grasps. Results do not depend on the thread count.
+/// progress->total is the number of candidates, progress->done counts those processed; a set
+/// progress->cancel stops early and returns the best so far (cancelled = true). Throws
+/// InvalidArgument for a request that fails PlanRequest::validate() or does not fit the hand.
 PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& object,
                                const Disturbances& task, const PlanRequest& request,
                                const std::vector<GraspCandidate>& candidates,

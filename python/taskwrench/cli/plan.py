@@ -5,8 +5,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+import numpy as np
+
 # Imported from the modules, not the package, so the CLI also works from an editable install
 # whose file map predates taskwrench/planning/__init__.py.
+from taskwrench import _core
 from taskwrench.planning.models import load_hand, load_object
 from taskwrench.planning.plotting import grasp_html, plot_grasp, plot_q_k
 from taskwrench.planning.request import OBJECTIVES, PlanRequest
@@ -16,6 +19,8 @@ from taskwrench.twc import load_twc
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    # The defaults are the native request's, read here for the help text only.
+    default = _core.PlanRequest()
     p = sub.add_parser(
         "plan",
         help="plan the grasps that best cover a task",
@@ -34,17 +39,23 @@ def register(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="move the TWC's torques from its reference point to the object's COM",
     )
-    p.add_argument("--objective", default="coverage", choices=list(OBJECTIVES))
+    p.add_argument("--objective", default=default.objective, choices=list(OBJECTIVES))
     group = p.add_mutually_exclusive_group()
     group.add_argument("--k", type=float, help="contact-force scale k, N (default: k0, eq. 10)")
     group.add_argument(
         "--f-max",
         type=float,
-        default=20.0,
-        help="hand force limit for k0 = min(max|f|, f_max) (default 20 N)",
+        help=f"hand force limit for k0 = min(max|f|, f_max) (default {default.f_max:g} N)",
     )
-    p.add_argument("--grasp-type", choices=["power", "precision"])
-    p.add_argument("--spacing", type=float, default=0.01, help="thumb-site spacing, m (0.01)")
+    p.add_argument(
+        "--grasp-type",
+        help="a grasp type of the hand's sidecar (the bundled hands: power, precision)",
+    )
+    p.add_argument(
+        "--spacing",
+        type=float,
+        help=f"thumb-site spacing, m (default {default.site_spacing:g})",
+    )
     p.add_argument(
         "--pitches",
         type=float,
@@ -55,10 +66,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--max-candidates",
         type=int,
-        default=0,
+        default=default.max_candidates,
         help="seeded random subset of this many candidates (0: all)",
     )
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=default.seed)
     p.add_argument("--threads", type=int, help="worker threads (default: all cores)")
     p.add_argument("--top", type=int, default=5, help="grasps kept and drawn (default 5)")
     p.add_argument("--out", required=True, help="output folder")
@@ -73,7 +84,7 @@ def write_outputs(
     out.mkdir(parents=True, exist_ok=True)
     written = [result.save_json(out / f"{stem}plan.json")]
     for g in result.grasps:
-        written.append(plot_grasp(g, hand, obj, out / f"{stem}grasp_{g.rank}.png"))
+        written.append(plot_grasp(g, hand, obj, out / f"{stem}grasp_{g.position}.png"))
     if result.grasps:
         written.append(plot_q_k(result, out / f"{stem}q_k.png"))
         if html:
@@ -90,22 +101,20 @@ def run(args: argparse.Namespace) -> int:
     task = load_twc(args.task)
     if args.shift_to_com:
         task = task.shifted(obj.center)
-    pitches = None
-    if args.pitches:
-        import numpy as np
-
-        pitches = tuple(np.deg2rad(args.pitches))
+    given = {
+        "f_max": args.f_max,
+        "site_spacing": args.spacing,
+        "pitches": None if not args.pitches else tuple(np.deg2rad(args.pitches)),
+    }
     request = PlanRequest(
         objective=args.objective,
         k=args.k,
-        f_max=args.f_max,
         grasp_type=args.grasp_type,
-        site_spacing=args.spacing,
         max_candidates=args.max_candidates,
         seed=args.seed,
         threads=args.threads,
         top=args.top,
-        **({"pitches": pitches} if pitches is not None else {}),
+        **{name: value for name, value in given.items() if value is not None},
     )
     result = plan(hand, obj, task, request)
     print(

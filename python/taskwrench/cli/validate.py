@@ -63,6 +63,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="override the task's metadata: does it hold the object's weight?",
     )
+    p.add_argument(
+        "--shift-to-com",
+        action="store_true",
+        help="move the TWC's torques from its reference point to the object's COM (as plan)",
+    )
     p.add_argument("--top", type=int, default=None, help="validate only the first N grasps")
     p.add_argument("--threads", type=int, default=None, help="worker threads (default: all)")
     p.add_argument("--out", default=None, help="write the result JSON here")
@@ -159,6 +164,7 @@ def run(args: argparse.Namespace) -> int:
         progress=not args.no_progress,
         task_gravity=args.task_gravity,
         demonstration=args.demonstration,
+        shift_to_com=args.shift_to_com,
     )
     print(result.table())
     if args.out:

@@ -90,7 +90,7 @@ def _pool(results: dict[str, Any], n: int) -> list[tuple[Any, list[str]]]:
     for objective in ("coverage", "epsilon", "volume"):
         for g in results[objective].grasps[:n]:
             entry = chosen.setdefault(g.candidate_index, (g, []))
-            entry[1].append(f"{objective}#{g.rank}")
+            entry[1].append(f"{objective}#{g.position}")
     return list(chosen.values())
 
 

@@ -15,13 +15,12 @@ Quick tour::
 
 from taskwrench.planning.models import BUNDLED_HANDS, default_preshapes, load_hand, load_object
 from taskwrench.planning.plotting import grasp_html, plot_grasp, plot_q_k
-from taskwrench.planning.request import GRASP_TYPES, OBJECTIVES, PlanRequest
+from taskwrench.planning.request import OBJECTIVES, PlanRequest
 from taskwrench.planning.result import GraspResult, PlanResult, load_plan_json
 from taskwrench.planning.search import optimize, plan, rerank, resolve_task
 
 __all__ = [
     "BUNDLED_HANDS",
-    "GRASP_TYPES",
     "OBJECTIVES",
     "GraspResult",
     "PlanRequest",

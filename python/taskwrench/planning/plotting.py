@@ -192,7 +192,7 @@ def plot_grasp(
     km = f"{g.k_m:.2f} N" if np.isfinite(g.k_m) else "inf"
     ax.set_title(
         title
-        or f"{g.hand}, rank {g.rank}: Q({g.k:.2f} N) = {g.q:.3f}, "
+        or f"{g.hand}, #{g.position}: Q({g.k:.2f} N) = {g.q:.3f}, "
         f"eps = {g.epsilon:.3f}, k_m = {km}",
         fontsize=8,
     )
@@ -295,7 +295,7 @@ def grasp_html(
     fig = go.Figure(data=data)
     fig.update_layout(
         title=title
-        or f"{g.hand}, rank {g.rank}: Q({g.k:.2f} N) = {g.q:.3f}, "
+        or f"{g.hand}, #{g.position}: Q({g.k:.2f} N) = {g.q:.3f}, "
         f"epsilon = {g.epsilon:.3f}, k_m = {km}",
         scene={
             "aspectmode": "data",
@@ -338,7 +338,7 @@ def plot_q_k(
     fig = _new_figure(path, (5.5, 3.6), dpi)
     ax = fig.add_subplot()
     for i, g in enumerate(items):
-        label = labels[i] if labels is not None else f"rank {g.rank}: Q = {g.q:.3f}"
+        label = labels[i] if labels is not None else f"#{g.position}: Q = {g.q:.3f}"
         ax.plot(g.curve_ks, g.curve_q, label=label)
     for k0 in sorted({round(g.k, 12) for g in items}):
         ax.axvline(k0, color="grey", linestyle="--", linewidth=1)

@@ -1,39 +1,53 @@
-"""The planning request: what to search and how to rank (paper section 2.6)."""
+"""The planning request: what to search and how to rank (paper section 2.6).
+
+:class:`PlanRequest` is the keyword face on the native ``taskwrench._core.PlanRequest``: every
+default and every check is the C++ one (``cpp/include/taskwrench/grasp_planner.hpp``), so a C++
+caller and a Python caller get the same search from "the defaults". Python adds two things only:
+``None`` for the fields whose C++ form is an empty value (``k``, ``ks``, ``grasp_type``,
+``preshapes``, ``threads``), and ``progress`` (a tqdm bar, which C++ has no use for).
+"""
 
 from __future__ import annotations
 
-import math
-from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
-__all__ = ["GRASP_TYPES", "OBJECTIVES", "PlanRequest"]
+from taskwrench import _core
 
-OBJECTIVES = ("coverage", "epsilon", "volume", "km")
-GRASP_TYPES = ("power", "precision")
+__all__ = ["NATIVE_FIELDS", "OBJECTIVES", "PlanRequest"]
+
+OBJECTIVES: tuple[str, ...] = tuple(_core.OBJECTIVES)
+
+# The fields of the native request, in the order of the C++ struct.
+NATIVE_FIELDS = (
+    "objective",
+    "k",
+    "f_max",
+    "ks",
+    "grasp_type",
+    "site_spacing",
+    "pitches",
+    "preshapes",
+    "max_candidates",
+    "seed",
+    "friction",
+    "cone_edges",
+    "max_penetration",
+    "contact_distance",
+    "closing_tolerance",
+    "top",
+    "screen",
+    "threads",
+)
+# Python None <-> the C++ empty value.
+_EMPTY = {"ks": [], "grasp_type": "", "threads": 0}
 
 
-def _default_pitches() -> tuple[float, ...]:
-    return tuple(float(v) for v in np.deg2rad([-30.0, -15.0, 0.0, 15.0, 30.0]))
-
-
-def _positive(name: str, value: Any, integer: bool = False, allow_zero: bool = False) -> None:
-    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
-    if ok:
-        v = float(value)
-        ok = math.isfinite(v) and (v >= 0 if allow_zero else v > 0)
-        if integer:
-            ok = ok and v == int(v)
-    if not ok:
-        kind = "an integer" if integer else "a finite number"
-        bound = ">= 0" if allow_zero else "> 0"
-        raise ValueError(f"{name}: expected {kind} {bound}, got {value!r}")
-
-
-@dataclass(frozen=True)
 class PlanRequest:
-    """What the planner searches and how it ranks the grasps.
+    """What the planner searches and how it ranks the grasps (keyword arguments only).
+
+    Every default below is read from the native ``taskwrench._core.PlanRequest()``.
 
     Attributes
     ----------
@@ -41,22 +55,25 @@ class PlanRequest:
         What to rank by: task coverage Q at k (eq. 9), the Ferrari-Canny epsilon (L1), the UGWS
         volume in the scaled space, or k_m (eq. 6; smaller is better). Every result carries
         every metric regardless.
-    k : float, N, optional
-        Contact-force scale of Q. Default: k0 = min(max_i ||f_i||, f_max) (eq. 10).
-    f_max : float, N, default 20
+    k : float > 0, N, optional
+        Contact-force scale of Q and of the objective. None (default): k0 = min(max_i ||f_i||,
+        f_max) of the task (eq. 10).
+    f_max : float > 0, N, default 20
         The hand's largest contact force for eq. 10 (20 N for the Barrett BH8-280, FACTS.md).
-    extra_ks : sequence of float, N, optional
-        Scales of each grasp's Q-k curve. Default: 40 points from k/20 to 3 k.
-    grasp_type : {"power", "precision"} or None
-        Grasp type the result must satisfy (power: palm contact; precision: fingertips only);
-        None accepts any.
-    site_spacing : float, m, default 0.01
+    ks : sequence of float > 0, N, optional
+        Scales of each grasp's Q-k curve (used in ascending order). None (default): 40 evenly
+        spaced scales from k/20 to 3 k.
+    grasp_type : str, optional
+        A grasp type of the hand's sidecar (the bundled hands: "power", palm contact;
+        "precision", fingertips only); checked against the hand when planning. None accepts any.
+    site_spacing : float > 0, m, default 0.01
         Thumb sites: painted vertices thinned to one per grid cell of this size.
     pitches : sequence of float, rad, default -30, -15, 0, 15, 30 degrees
-        Pitches of the hand about the thumb contact.
+        Pitches of the hand about the thumb contact (at least one, finite).
     preshapes : (P, n_dofs) float, optional
         Remaining hand DOFs (Barrett spread and thumb flexion, Shadow synergy postures).
-        Default: :func:`taskwrench.planning.default_preshapes`.
+        None (default): :func:`taskwrench.planning.default_preshapes` of the hand (the native
+        planner alone would try the grasp type's one preshape).
     max_candidates : int >= 0, default 0
         If > 0 and the grid is larger, a random subset of this many (seeded by ``seed``).
     seed : int >= 0, default 0
@@ -65,6 +82,14 @@ class PlanRequest:
         Coulomb coefficient of the contacts (the paper's mu = 1).
     cone_edges : int >= 3, default 8
         Edges of each linearised friction cone.
+    max_penetration : float > 0, m, default 1e-3
+        A link deeper than this in the object before closing rejects the candidate.
+    contact_distance : float > 0, m, default 4e-4
+        Links within this distance of the object after closing count as touching (twice the
+        closing tolerance: a link further away is not pressed on the object when the hand
+        closes, and simulated execution showed such planned contacts never form).
+    closing_tolerance : float > 0, m, default 2e-4
+        How close a closing finger comes before it stops.
     top : int >= 0, default 10
         Grasps kept, best first (0 keeps every valid grasp).
     screen : bool, default True
@@ -73,120 +98,168 @@ class PlanRequest:
         cannot reach the top: the same top grasps, several times faster. Off, or ``top=0``,
         every valid grasp is scored in full.
     threads : int >= 1, optional
-        Worker threads; None uses every core. Results do not depend on it.
+        Worker threads; None (default) uses every core. Results do not depend on it.
     progress : bool, default True
-        Show a tqdm progress bar.
-    max_penetration : float, m, default 1e-3
-        A link deeper than this in the object before closing rejects the candidate.
-    contact_distance : float, m, default 4e-4
-        Links within this distance of the object after closing count as touching (twice the
-        closing tolerance: a link further away is not pressed on the object when the hand
-        closes, and simulated execution showed such planned contacts never form).
-    closing_tolerance : float, m, default 2e-4
-        How close a closing finger comes before it stops.
+        Show a tqdm progress bar (Python only).
 
     Raises
     ------
     ValueError
-        On construction, naming the field: k <= 0, an unknown objective or grasp type, a
-        non-positive spacing, empty pitches, a bad preshape array...
+        On construction, naming the field, what was expected and what came (the native
+        ``validate()``): k <= 0, an unknown objective, a non-positive spacing, empty pitches, a
+        bad preshape array, a value of the wrong type...
+    TypeError
+        An unknown keyword.
     """
 
-    objective: str = "coverage"
-    k: float | None = None
-    f_max: float = 20.0
-    extra_ks: tuple[float, ...] | None = None
-    grasp_type: str | None = None
-    site_spacing: float = 0.01
-    pitches: tuple[float, ...] = field(default_factory=_default_pitches)
-    preshapes: Any = None
-    max_candidates: int = 0
-    seed: int = 0
-    friction: float = 1.0
-    cone_edges: int = 8
-    top: int = 10
-    screen: bool = True
-    threads: int | None = None
-    progress: bool = True
-    max_penetration: float = 1e-3
-    contact_distance: float = 4e-4
-    closing_tolerance: float = 2e-4
+    __slots__ = ("_native", "_progress")
 
-    def __post_init__(self) -> None:
-        if self.objective not in OBJECTIVES:
-            raise ValueError(
-                f"objective: expected one of {', '.join(OBJECTIVES)}, got {self.objective!r}"
-            )
-        if self.k is not None:
-            _positive("k", self.k)
-            object.__setattr__(self, "k", float(self.k))
-        _positive("f_max", self.f_max)
-        if self.extra_ks is not None:
-            ks = np.asarray(self.extra_ks, dtype=float).ravel()
-            if ks.size == 0 or not np.all(np.isfinite(ks)) or np.any(ks <= 0):
-                raise ValueError(
-                    f"extra_ks: expected finite k values > 0 (N), got {self.extra_ks!r}"
+    def __init__(self, *, progress: bool = True, **fields: Any) -> None:
+        native = _core.PlanRequest()
+        for name, value in fields.items():
+            if name not in NATIVE_FIELDS:
+                raise TypeError(
+                    f"PlanRequest: unexpected keyword {name!r} (fields: "
+                    f"{', '.join((*NATIVE_FIELDS, 'progress'))})"
                 )
-            object.__setattr__(self, "extra_ks", tuple(float(v) for v in ks))
-        if self.grasp_type is not None and self.grasp_type not in GRASP_TYPES:
-            raise ValueError(
-                f"grasp_type: expected one of {', '.join(GRASP_TYPES)} or None, got "
-                f"{self.grasp_type!r}"
-            )
-        _positive("site_spacing", self.site_spacing)
-        pitches = np.asarray(self.pitches, dtype=float).ravel()
-        if pitches.size == 0 or not np.all(np.isfinite(pitches)):
-            raise ValueError(
-                f"pitches: expected one or more finite angles (rad), got {self.pitches!r}"
-            )
-        object.__setattr__(self, "pitches", tuple(float(v) for v in pitches))
-        if self.preshapes is not None:
-            pre = np.array(self.preshapes, dtype=float)
-            if pre.ndim == 1:
-                pre = pre[None, :]
-            if pre.ndim != 2 or pre.shape[0] == 0 or not np.all(np.isfinite(pre)):
-                raise ValueError(
-                    f"preshapes: expected a finite (P >= 1, n_dofs) array, got shape "
-                    f"{np.shape(self.preshapes)}"
-                )
-            pre.setflags(write=False)
-            object.__setattr__(self, "preshapes", pre)
-        _positive("max_candidates", self.max_candidates, integer=True, allow_zero=True)
-        _positive("seed", self.seed, integer=True, allow_zero=True)
-        _positive("friction", self.friction)
-        _positive("cone_edges", self.cone_edges, integer=True)
-        if self.cone_edges < 3:
-            raise ValueError(f"cone_edges: expected an integer >= 3, got {self.cone_edges}")
-        _positive("top", self.top, integer=True, allow_zero=True)
-        for name in ("screen", "progress"):
-            if not isinstance(getattr(self, name), (bool, np.bool_)):
-                raise ValueError(f"{name}: expected True or False, got {getattr(self, name)!r}")
-            object.__setattr__(self, name, bool(getattr(self, name)))
-        if self.threads is not None:
-            _positive("threads", self.threads, integer=True)
-        for name in ("max_penetration", "contact_distance", "closing_tolerance"):
-            _positive(name, getattr(self, name))
+            if value is None and name in _EMPTY:
+                value = _EMPTY[name]
+            elif name == "threads" and value == 0 and not isinstance(value, bool):
+                raise ValueError(f"threads: expected an integer >= 1 or None, got {value!r}")
+            setattr(native, name, value)
+        native.validate()
+        if not isinstance(progress, (bool, np.bool_)):
+            raise ValueError(f"progress: expected True or False, got {progress!r}")
+        object.__setattr__(self, "_native", native)
+        object.__setattr__(self, "_progress", bool(progress))
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"PlanRequest is immutable; use request.replace({name}=...)")
+
+    # ------------------------------------------------------------------ fields
+    @property
+    def objective(self) -> str:
+        return str(self._native.objective)
+
+    @property
+    def k(self) -> float | None:
+        return self._native.k
+
+    @property
+    def f_max(self) -> float:
+        return float(self._native.f_max)
+
+    @property
+    def ks(self) -> tuple[float, ...] | None:
+        return tuple(self._native.ks) or None
+
+    @property
+    def grasp_type(self) -> str | None:
+        return self._native.grasp_type or None
+
+    @property
+    def site_spacing(self) -> float:
+        return float(self._native.site_spacing)
+
+    @property
+    def pitches(self) -> tuple[float, ...]:
+        return tuple(self._native.pitches)
+
+    @property
+    def preshapes(self) -> np.ndarray | None:
+        pre = self._native.preshapes
+        if pre is None:
+            return None
+        pre = np.array(pre, dtype=float)
+        pre.setflags(write=False)
+        return pre
+
+    @property
+    def max_candidates(self) -> int:
+        return int(self._native.max_candidates)
+
+    @property
+    def seed(self) -> int:
+        return int(self._native.seed)
+
+    @property
+    def friction(self) -> float:
+        return float(self._native.friction)
+
+    @property
+    def cone_edges(self) -> int:
+        return int(self._native.cone_edges)
+
+    @property
+    def max_penetration(self) -> float:
+        return float(self._native.max_penetration)
+
+    @property
+    def contact_distance(self) -> float:
+        return float(self._native.contact_distance)
+
+    @property
+    def closing_tolerance(self) -> float:
+        return float(self._native.closing_tolerance)
+
+    @property
+    def top(self) -> int:
+        return int(self._native.top)
+
+    @property
+    def screen(self) -> bool:
+        return bool(self._native.screen)
+
+    @property
+    def threads(self) -> int | None:
+        return int(self._native.threads) or None
+
+    @property
+    def progress(self) -> bool:
+        return self._progress
+
+    # ------------------------------------------------------------------ conversions
+    def native(self) -> _core.PlanRequest:
+        """A copy of the native request (mutable; changing it does not change this one)."""
+        return _core.PlanRequest(self._native)
 
     def replace(self, **changes: Any) -> PlanRequest:
         """A copy with some fields changed (validated again)."""
-        return replace(self, **changes)
+        fields = {name: getattr(self, name) for name in (*NATIVE_FIELDS, "progress")}
+        fields.update(changes)
+        return PlanRequest(**fields)
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready fields (preshapes as nested lists)."""
-        doc = asdict(self)
-        doc["pitches"] = list(self.pitches)
-        doc["extra_ks"] = None if self.extra_ks is None else list(self.extra_ks)
-        doc["preshapes"] = None if self.preshapes is None else np.asarray(self.preshapes).tolist()
+        """JSON-ready fields (tuples as lists, preshapes as nested lists)."""
+        doc: dict[str, Any] = {}
+        for name in (*NATIVE_FIELDS, "progress"):
+            value = getattr(self, name)
+            if isinstance(value, tuple):
+                value = list(value)
+            elif isinstance(value, np.ndarray):
+                value = value.tolist()
+            doc[name] = value
         return doc
 
     @classmethod
     def from_dict(cls, doc: dict[str, Any]) -> PlanRequest:
-        """Inverse of :meth:`to_dict`."""
+        """Inverse of :meth:`to_dict` (also reads the ``extra_ks`` of earlier plan files)."""
         doc = dict(doc)
-        for key in ("pitches", "extra_ks"):
-            if doc.get(key) is not None:
-                doc[key] = tuple(doc[key])
+        if "extra_ks" in doc:
+            doc.setdefault("ks", doc.pop("extra_ks"))
         try:
             return cls(**doc)
         except TypeError as error:
             raise ValueError(f"request: {error}") from None
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, PlanRequest):
+            return NotImplemented
+        return self.to_dict() == other.to_dict()
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        default = PlanRequest().to_dict()
+        changed = [f"{k}={v!r}" for k, v in self.to_dict().items() if default[k] != v]
+        return f"PlanRequest({', '.join(changed)})"

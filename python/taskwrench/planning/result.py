@@ -14,7 +14,10 @@ from taskwrench import _core
 
 __all__ = ["FORMAT", "GraspResult", "PlanResult", "load_plan_json"]
 
-FORMAT = "taskwrench.plan/1"
+FORMAT = "taskwrench.plan/2"
+# Plans written before ``GraspResult.rank`` became ``position`` (and the request's ``extra_ks``
+# became ``ks``); read, never written.
+READABLE_FORMATS = ("taskwrench.plan/1", FORMAT)
 
 
 def _array(value: Any, shape_tail: tuple[int, ...] = ()) -> np.ndarray:
@@ -36,8 +39,8 @@ class GraspResult:
 
     Attributes
     ----------
-    rank : int
-        Position in its search's ranking, 1 = best.
+    position : int
+        Place in its search's ranking, 1 = best (not ``gws_rank``, the rank of the UGWS).
     candidate_index : int
         Index of the candidate in the search's candidate list.
     thumb_vertex : int
@@ -94,7 +97,7 @@ class GraspResult:
         Object mesh source (file).
     """
 
-    rank: int
+    position: int
     candidate_index: int
     thumb_vertex: int
     thumb_site: np.ndarray
@@ -158,6 +161,8 @@ class GraspResult:
     def from_dict(cls, doc: dict[str, Any]) -> GraspResult:
         """Inverse of :meth:`to_dict`."""
         d = dict(doc)
+        if "rank" in d and "position" not in d:  # a taskwrench.plan/1 document
+            d["position"] = d.pop("rank")
         try:
             for name in (
                 "thumb_site",
@@ -288,7 +293,7 @@ class PlanResult:
 
     @classmethod
     def from_dict(cls, doc: dict[str, Any], what: str = "plan") -> PlanResult:
-        if not isinstance(doc, dict) or doc.get("format") != FORMAT:
+        if not isinstance(doc, dict) or doc.get("format") not in READABLE_FORMATS:
             got = doc.get("format") if isinstance(doc, dict) else type(doc).__name__
             raise ValueError(f"{what}: expected a {FORMAT!r} document, got {got!r}")
         d = {k: v for k, v in doc.items() if k != "format"}
@@ -310,7 +315,8 @@ class PlanResult:
         return p
 
     def table(self, n: int | None = None) -> str:
-        """A short text table of the top grasps: rank, Q, epsilon, k_m, contacts, thumb site."""
+        """A short text table of the top grasps: ranking position, Q, epsilon, k_m, contacts,
+        thumb site."""
         rows = [
             f"{'rank':>4} {'Q(k)':>7} {'epsilon':>8} {'k_m (N)':>8} {'FC':>3} "
             f"{'contacts':>8}  thumb site (mm)"
@@ -319,7 +325,7 @@ class PlanResult:
             km = f"{g.k_m:8.3f}" if math.isfinite(g.k_m) else f"{'inf':>8}"
             site = " ".join(f"{1000 * v:+6.1f}" for v in g.thumb_site)
             rows.append(
-                f"{g.rank:>4} {g.q:7.4f} {g.epsilon:8.4f} {km} "
+                f"{g.position:>4} {g.q:7.4f} {g.epsilon:8.4f} {km} "
                 f"{'yes' if g.force_closure else 'no':>3} {g.n_contacts:>8}  {site}"
             )
         return "\n".join(rows)

@@ -9,7 +9,6 @@ import time
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import replace
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -18,152 +17,38 @@ from taskwrench import _core
 from taskwrench.planning.models import THUMB_FRACTIONS, default_preshapes, free_dofs
 from taskwrench.planning.request import PlanRequest
 from taskwrench.planning.result import GraspResult, PlanResult
-from taskwrench.twc import TaskWrenchCluster, load_twc
+from taskwrench.planning.task_frame import REFERENCE_TOLERANCE, resolve_task
 
-__all__ = ["REFERENCE_TOLERANCE", "optimize", "plan", "rerank", "resolve_task"]
-
-# How far (m) a TWC's torque reference point may sit from the object's COM. Farther, its torques
-# mean something else than the planner's, and Q would be silently wrong.
-REFERENCE_TOLERANCE = 1e-3
-OBJECT_FRAMES = ("object",)
+__all__ = ["REFERENCE_TOLERANCE", "optimize", "plan", "rank_order", "rerank", "resolve_task"]
 
 
-def resolve_task(task: Any, obj: _core.PlanningObject) -> tuple[_core.Disturbances, str]:
-    """The task's disturbances about the object's COM, checked.
-
-    Parameters
-    ----------
-    task : TaskWrenchCluster, path to a TWC file, Disturbances or (L, 6) array
-        Disturbances (N, N*m) in the object frame. A TWC must be in the object frame, in SI
-        units, with its torque reference point within 1 mm of ``obj.center``; arrays and
-        Disturbances are taken to be about ``obj.center`` already.
-    obj : PlanningObject
-
-    Returns
-    -------
-    (Disturbances, str)
-        The native disturbances and a description of where they came from.
-
-    Raises
-    ------
-    ValueError
-        A TWC in another frame, in other units or about another point (naming the file), or an
-        array of the wrong shape or with non-finite values.
-    """
-    if isinstance(task, (str, Path)):
-        task = load_twc(task)
-    if isinstance(task, TaskWrenchCluster):
-        meta = task.metadata
-        name = meta.source or meta.task or "task wrench cluster"
-        if meta.frame not in OBJECT_FRAMES:
-            raise ValueError(
-                f"task {name}: expected disturbances in the object frame ('object'), got frame "
-                f"{meta.frame!r}; transform the cluster with TaskWrenchCluster.transformed first"
-            )
-        units = (meta.extra.get("force_unit", "N"), meta.extra.get("torque_unit", "N*m"))
-        if units != ("N", "N*m"):
-            raise ValueError(
-                f"task {name}: expected units N and N*m, got {units[0]} and {units[1]}"
-            )
-        ref = task.reference_point
-        offset = float(np.linalg.norm(ref - np.asarray(obj.center)))
-        if offset > REFERENCE_TOLERANCE:
-            raise ValueError(
-                f"task {name}: expected torques about the object's centre of mass "
-                f"{np.round(obj.center, 5).tolist()} m, got reference point "
-                f"{np.round(ref, 5).tolist()} m ({1000 * offset:.1f} mm away); use "
-                f"task.shifted(obj.center) (CLI: --shift-to-com)"
-            )
-        return task.disturbances, name
-    if isinstance(task, _core.Disturbances):
-        return task, f"{len(task)} disturbances"
-    w = np.asarray(task, dtype=float)
-    if w.ndim != 2 or w.shape[1] != 6 or w.shape[0] == 0:
-        raise ValueError(
-            f"task: expected a TaskWrenchCluster or an (L >= 1, 6) array of "
-            f"disturbances, got shape {w.shape}"
-        )
-    if not np.all(np.isfinite(w)):
-        raise ValueError("task: expected finite disturbances, got NaN or inf")
-    return _core.Disturbances(w), f"{w.shape[0]} disturbances"
+def _native_request(hand: _core.HandModel, request: PlanRequest) -> _core.PlanRequest:
+    """The native request, with the hand's default preshape grid when the request has none."""
+    native = request.native()
+    if native.preshapes is None:
+        native.preshapes = default_preshapes(hand)
+    return native
 
 
-def _resolve_k(request: PlanRequest, dist: _core.Disturbances) -> tuple[float, np.ndarray]:
-    k = request.k if request.k is not None else float(_core.select_k(dist, request.f_max))
-    if not k > 0:
-        raise ValueError(
-            f"k: the task's largest force is 0, so k0 = 0 (eq. 10); give k > 0 "
-            f"explicitly, got k = {k}"
-        )
-    if request.extra_ks is not None:
-        ks = np.array(sorted(request.extra_ks))
-    else:
-        ks = np.linspace(k / 20, 3 * k, 40)
-    return k, ks
+def rank_order(objective: str) -> Callable[[Any], tuple]:
+    """Sort key (ascending = best first) of the native planner's ranking: ``_core.rank_key``
+    (larger is better), then the lower candidate index, so the ranking never depends on the
+    thread count. Works on native and Python grasp results alike (``q``, ``k_m``, ``epsilon``,
+    ``volume``, ``candidate_index``)."""
 
+    def key(g: Any) -> tuple:
+        native = _core.rank_key(objective, g.q, g.k_m, g.epsilon, g.volume)
+        return (*(-v for v in native), g.candidate_index)
 
-def _native_request(
-    hand: _core.HandModel, request: PlanRequest, k: float, ks: np.ndarray, preshapes: np.ndarray
-) -> dict[str, Any]:
-    if request.grasp_type is not None and request.grasp_type not in hand.grasp_types:
-        raise ValueError(
-            f"grasp_type: hand {hand.name!r} defines {list(hand.grasp_types)}, got "
-            f"{request.grasp_type!r}"
-        )
-    return {
-        "objective": request.objective,
-        "ks": [k, *ks.tolist()],
-        "grasp_type": request.grasp_type or "",
-        "site_spacing": request.site_spacing,
-        "pitches": list(request.pitches),
-        "preshapes": preshapes,
-        "max_candidates": request.max_candidates,
-        "seed": request.seed,
-        "friction": request.friction,
-        "cone_edges": request.cone_edges,
-        "max_penetration": request.max_penetration,
-        "contact_distance": request.contact_distance,
-        "closing_tolerance": request.closing_tolerance,
-        # The native search ranks with the same key as _sort_key (ties broken by the other
-        # metrics, then candidate order) and, with top > 0, screens out grasps whose certified
-        # bounds cannot reach the top N without building their hulls.
-        "top": request.top,
-        "screen": request.screen,
-        "threads": request.threads or 0,
-    }
-
-
-def _preshapes(hand: _core.HandModel, request: PlanRequest) -> np.ndarray:
-    pre = default_preshapes(hand) if request.preshapes is None else np.asarray(request.preshapes)
-    if pre.shape[1] != hand.n_dofs:
-        raise ValueError(
-            f"preshapes: expected shape (P, {hand.n_dofs}) for hand {hand.name!r} "
-            f"({', '.join(hand.dof_names)}), got {pre.shape}"
-        )
-    return np.ascontiguousarray(pre, dtype=float)
-
-
-def _sort_key(objective: str) -> Callable[[Any], tuple]:
-    """Best first; ties on the objective are broken by the other metrics, then candidate order
-    (so the ranking never depends on the thread count)."""
-
-    def km(g: Any) -> float:
-        return g.k_m if math.isfinite(g.k_m) else math.inf
-
-    if objective == "coverage":
-        return lambda g: (-g.coverage[0], km(g), -g.epsilon, g.candidate_index)
-    if objective == "epsilon":
-        return lambda g: (-g.epsilon, -g.coverage[0], km(g), g.candidate_index)
-    if objective == "volume":
-        return lambda g: (-g.volume, -g.coverage[0], -g.epsilon, g.candidate_index)
-    return lambda g: (km(g), -g.coverage[0], -g.epsilon, g.candidate_index)
+    return key
 
 
 def rerank(result: PlanResult, objective: str, top: int | None = None) -> PlanResult:
     """The same grasps ranked by another objective (every grasp carries every metric).
 
     Only the grasps the result kept are ranked, so plan with ``top=0`` to rank the whole search
-    both ways from one run (as the demo compares coverage- and epsilon-optimal grasps).
+    both ways from one run (as the demo compares coverage- and epsilon-optimal grasps). The
+    ranking is the native planner's (:func:`rank_order`).
 
     Parameters
     ----------
@@ -173,23 +58,17 @@ def rerank(result: PlanResult, objective: str, top: int | None = None) -> PlanRe
         Grasps kept (default: all).
     """
     request = PlanRequest.from_dict({**result.request, "objective": objective, "top": top or 0})
-    key = _sort_key(objective)
-
-    class _View:  # the sort keys read the native field names
-        def __init__(self, g: GraspResult) -> None:
-            self.g, self.coverage, self.k_m = g, (g.q,), g.k_m
-            self.epsilon, self.volume, self.candidate_index = g.epsilon, g.volume, g.candidate_index
-
-    ranked = sorted((_View(g) for g in result.grasps), key=key)
+    ranked = sorted(result.grasps, key=rank_order(objective))
     if top:
         ranked = ranked[:top]
-    score = {
-        "coverage": lambda g: g.q,
-        "epsilon": lambda g: g.epsilon,
-        "volume": lambda g: g.volume,
-        "km": lambda g: -g.k_m,
-    }[objective]
-    grasps = [replace(v.g, rank=i + 1, score=float(score(v.g))) for i, v in enumerate(ranked)]
+    grasps = [
+        replace(
+            g,
+            position=i + 1,
+            score=float(_core.rank_key(objective, g.q, g.k_m, g.epsilon, g.volume)[0]),
+        )
+        for i, g in enumerate(ranked)
+    ]
     doc = request.to_dict()
     doc["preshapes"] = result.request.get("preshapes")
     return replace(result, grasps=grasps, objective=objective, request=doc)
@@ -197,7 +76,7 @@ def rerank(result: PlanResult, objective: str, top: int | None = None) -> PlanRe
 
 def _grasp(
     native: Any,
-    rank: int,
+    position: int,
     hand: _core.HandModel,
     obj: _core.PlanningObject,
     preshapes: np.ndarray,
@@ -206,15 +85,14 @@ def _grasp(
     rho: float,
     seed: int,
     friction: float,
-    candidate: tuple | None = None,
+    candidate: Any = None,
 ) -> GraspResult:
     # For the optimiser, `candidate` carries the preshape's index over all generations, which
     # also serves as the candidate's index over the whole run.
-    vertex, direction, pitch, pre = candidate if candidate is not None else native.candidate
-    index = int(native.candidate_index) if candidate is None else int(pre)
+    cand = native.candidate if candidate is None else candidate
+    index = int(native.candidate_index) if candidate is None else int(cand.preshape)
     c = native.contacts
     links = np.array(native.contact_links, dtype=int)
-    cov = np.asarray(native.coverage, dtype=float)
 
     def ro(a: Any) -> np.ndarray:
         arr = np.array(a, dtype=float)
@@ -223,13 +101,13 @@ def _grasp(
 
     links.setflags(write=False)
     return GraspResult(
-        rank=rank,
+        position=position,
         candidate_index=index,
-        thumb_vertex=int(vertex),
-        thumb_site=ro(obj.mesh.vertices[int(vertex)]),
-        thumb_direction=ro(direction),
-        pitch=float(pitch),
-        preshape=ro(preshapes[int(pre)]),
+        thumb_vertex=int(cand.vertex),
+        thumb_site=ro(obj.mesh.vertices[int(cand.vertex)]),
+        thumb_direction=ro(cand.direction),
+        pitch=float(cand.pitch),
+        preshape=ro(preshapes[int(cand.preshape)]),
         wrist=ro(native.wrist),
         dofs=ro(native.dofs),
         joints=ro(native.joints),
@@ -239,7 +117,7 @@ def _grasp(
         contact_link_names=tuple(hand.link_names[i] for i in links),
         contact_depths=ro(native.contact_depths),
         friction=float(friction),
-        q=float(cov[0]),
+        q=float(native.q),
         epsilon=float(native.epsilon),
         volume=float(native.volume),
         k_m=float(native.k_m),
@@ -247,7 +125,7 @@ def _grasp(
         gws_rank=int(native.rank),
         score=float(native.score),
         curve_ks=ro(ks),
-        curve_q=ro(cov[1:]),
+        curve_q=ro(native.coverage),
         rho=float(rho),
         k=float(k),
         center=ro(obj.center),
@@ -258,16 +136,18 @@ def _grasp(
 
 
 class _Bar:
-    """A tqdm bar driven by the native on_progress callback (shown after 1 s only)."""
+    """A tqdm bar driven by the native on_progress(done, total) callback: created once the
+    search knows its total, shown after 1 s only."""
 
-    def __init__(self, total: int, enabled: bool, desc: str) -> None:
+    def __init__(self, desc: str) -> None:
+        self.desc = desc
         self.bar = None
-        if enabled and total > 0:
+
+    def __call__(self, done: int, total: int) -> None:
+        if self.bar is None and total > 0:
             from tqdm.auto import tqdm
 
-            self.bar = tqdm(total=total, desc=desc, unit="grasp", delay=1.0, leave=False)
-
-    def __call__(self, done: int) -> None:
+            self.bar = tqdm(total=int(total), desc=self.desc, unit="grasp", delay=1.0, leave=False)
         if self.bar is not None:
             self.bar.update(max(0, int(done) - self.bar.n))
 
@@ -314,21 +194,19 @@ def plan(
     Raises
     ------
     ValueError
-        Bad task (frame, units, reference point, shape), k <= 0, a grasp type the hand does not
-        define, preshapes of the wrong width.
+        Bad task (frame, reference point, shape), k0 = 0 without an explicit k, a grasp type
+        the hand's sidecar does not define, preshapes of the wrong width.
     """
     request = PlanRequest() if request is None else request
     if not isinstance(request, PlanRequest):
         raise ValueError(f"request: expected a PlanRequest, got {type(request).__name__}")
     dist, _ = resolve_task(task, obj)
-    k, ks = _resolve_k(request, dist)
-    preshapes = _preshapes(hand, request)
-    native_req = _native_request(hand, request, k, ks, preshapes)
+    native = _native_request(hand, request)
+    preshapes = np.asarray(native.preshapes, dtype=float)
     start = time.perf_counter()
-    total = len(_core._enumerate_candidates(hand, obj, native_req)) if request.progress else 0
-    bar = _Bar(total, request.progress, "planning")
+    bar = _Bar("planning")
     try:
-        raw = _core._plan(hand, obj, dist, native_req, on_progress=bar)
+        raw = _core._plan(hand, obj, dist, native, on_progress=bar if request.progress else None)
     finally:
         bar.close()
     wall = time.perf_counter() - start
@@ -338,8 +216,8 @@ def plan(
         obj,
         request,
         preshapes,
-        k,
-        ks,
+        float(raw.k),
+        np.array(raw.ks, dtype=float),
         wall,
         len(dist),
         "exhaustive",
@@ -359,14 +237,14 @@ def _finish(
     n_dist: int,
     method: str,
     candidates: int,
-    candidate_lists: Sequence[Sequence[tuple]] | None = None,
+    candidate_lists: Sequence[Sequence[Any]] | None = None,
 ) -> PlanResult:
-    pool: list[tuple[Any, tuple | None, int]] = []
+    pool: list[tuple[Any, Any, int]] = []
     for j, raw in enumerate(raws):
         for g in raw.grasps:
             cand = None if candidate_lists is None else candidate_lists[j][g.candidate_index]
             pool.append((g, cand, j))
-    key = _sort_key(request.objective)
+    key = rank_order(request.objective)
     pool.sort(key=lambda item: (key(item[0]), item[2]))
     if method != "exhaustive":
         # The optimiser revisits points: keep the first of identical grasps.
@@ -427,15 +305,17 @@ def _finish(
 
 
 def _site_directions(
-    hand: _core.HandModel, obj: _core.PlanningObject, request: PlanRequest, preshape: np.ndarray
+    obj: _core.PlanningObject, base: _core.PlanRequest, preshape: np.ndarray
 ) -> list[tuple[int, list]]:
     """Thumb sites (thinned as the exhaustive grid thins them), each with its allowed directions,
     ordered along the object's principal axis so that neighbouring indices are neighbours."""
-    base = _native_request(hand, request, 1.0, np.array([1.0]), preshape[None, :])
-    base.update(pitches=[0.0], max_candidates=0)
+    req = _core.PlanRequest(base)
+    req.preshapes = preshape[None, :]
+    req.pitches = [0.0]
+    req.max_candidates = 0
     by_site: dict[int, list] = {}
-    for vertex, direction, _, _ in _core._enumerate_candidates(hand, obj, base):
-        by_site.setdefault(int(vertex), []).append(np.asarray(direction, dtype=float))
+    for c in _core._enumerate_candidates(obj, req):
+        by_site.setdefault(int(c.vertex), []).append(np.asarray(c.direction, dtype=float))
     if not by_site:
         raise ValueError("object: no thumb site to search (no painted vertex)")
     verts = np.asarray(obj.mesh.vertices)
@@ -491,7 +371,12 @@ def optimize(
         if int(value) != value or value < low:
             raise ValueError(f"{name}: expected an integer >= {low}, got {value!r}")
     dist, _ = resolve_task(task, obj)
-    k, ks = _resolve_k(request, dist)
+    base = _native_request(hand, request)
+    k, ks = _core.plan_scales(base, dist)
+    ks = np.array(ks, dtype=float)
+    # Every generation uses these scales: no top cut, no screening (every grasp's score feeds
+    # the optimiser).
+    base.k, base.ks, base.top = k, list(ks), 0
     lo, hi = np.asarray(hand.lower_limits), np.asarray(hand.upper_limits)
     basis = np.asarray(hand.synergy_basis)
     if basis.shape[0] > 0:
@@ -514,7 +399,7 @@ def optimize(
             return q
 
     mid = posture(np.array([(x + y) / 2 for x, y in pre_bounds]))
-    sites = _site_directions(hand, obj, request, mid)
+    sites = _site_directions(obj, base, mid)
     max_dirs = max(len(d) for _, d in sites)
     bounds = [
         (0, len(sites) - 1),
@@ -531,7 +416,7 @@ def optimize(
     if max_dirs == 1:
         bounds[1], integrality[1] = (-0.5, 0.5), False
     raws: list[Any] = []
-    lists: list[list[tuple]] = []
+    lists: list[list[Any]] = []
     pres: list[np.ndarray] = []
     offset = [0]
     start = time.perf_counter()
@@ -541,16 +426,16 @@ def optimize(
         x = np.asarray(x, dtype=float).reshape(len(bounds), -1)
         n = x.shape[1]
         shapes = np.array([posture(x[3:, j]) for j in range(n)]).reshape(n, hand.n_dofs)
-        cands = []
+        cands, local = [], []
         for j in range(n):
             vertex, dirs = sites[int(np.clip(np.rint(x[0, j]), 0, len(sites) - 1))]
             slot = int(np.rint(x[1, j])) % len(dirs)
-            cands.append((vertex, dirs[slot], float(x[2, j]), offset[0] + j))
+            # Candidates index this call's preshapes; the result records the global index.
+            cands.append(_core.GraspCandidate(vertex, dirs[slot], float(x[2, j]), offset[0] + j))
+            local.append(_core.GraspCandidate(vertex, dirs[slot], float(x[2, j]), j))
         pres.append(shapes)
-        # Every grasp's score feeds the optimiser: no top cut, no screening.
-        req = {**_native_request(hand, request, k, ks, shapes), "top": 0}
-        # Candidates index this call's preshapes; record the global index for the result.
-        local = [(v, d, p, j - offset[0]) for v, d, p, j in cands]
+        req = _core.PlanRequest(base)
+        req.preshapes = shapes
         raw = _core._plan(hand, obj, dist, req, candidates=local)
         raws.append(raw)
         lists.append(cands)

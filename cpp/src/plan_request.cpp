@@ -1,0 +1,87 @@
+// The planning request: its defaults, its one check, and the scales a search reports Q at.
+#include <taskwrench/grasp_planner.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <taskwrench/errors.hpp>
+
+#include "check.hpp"
+
+namespace taskwrench {
+
+const char* objective_name(Objective objective) {
+  switch (objective) {
+    case Objective::Coverage: return "coverage";
+    case Objective::Epsilon: return "epsilon";
+    case Objective::Volume: return "volume";
+    case Objective::Km: return "km";
+  }
+  return "coverage";
+}
+
+Objective parse_objective(const std::string& name) {
+  for (Objective o : {Objective::Coverage, Objective::Epsilon, Objective::Volume, Objective::Km})
+    if (name == objective_name(o)) return o;
+  if (name == "k_m") return Objective::Km;
+  detail::fail("objective: expected one of coverage, epsilon, volume, km, got '", name, "'");
+}
+
+std::vector<double> PlanRequest::default_pitches() {
+  // Degrees times pi/180, the way numpy.deg2rad computes them, so the values are the ones the
+  // Python layer used before it read them from here.
+  constexpr double kRadPerDeg = M_PI / 180.0;
+  return {-30.0 * kRadPerDeg, -15.0 * kRadPerDeg, 0.0 * kRadPerDeg, 15.0 * kRadPerDeg,
+          30.0 * kRadPerDeg};
+}
+
+void PlanRequest::validate() const {
+  if (k) detail::require_positive(*k, "k");
+  detail::require_positive(f_max, "f_max");
+  for (double v : ks)
+    if (!(std::isfinite(v) && v > 0.0))
+      detail::fail("ks: expected finite scales > 0 (N), got ", v);
+  detail::require_positive(site_spacing, "site_spacing");
+  if (pitches.empty()) detail::fail("pitches: expected at least one pitch, got none");
+  for (double p : pitches)
+    if (!std::isfinite(p)) detail::fail("pitches: expected finite angles (rad), got ", p);
+  for (std::size_t i = 0; i < preshapes.size(); ++i) {
+    if (preshapes[i].size() != preshapes.front().size())
+      detail::fail("preshapes[", i, "]: expected ", preshapes.front().size(),
+                   " values like preshapes[0], got ", preshapes[i].size());
+    detail::require_finite(preshapes[i], "preshapes");
+  }
+  detail::require_positive(friction, "friction");
+  if (cone_edges < 3) detail::fail("cone_edges: expected an integer >= 3, got ", cone_edges);
+  detail::require_positive(max_penetration, "max_penetration");
+  detail::require_positive(contact_distance, "contact_distance");
+  detail::require_positive(closing_tolerance, "closing_tolerance");
+  if (threads < 0) detail::fail("threads: expected an integer >= 0 (0: every core), got ", threads);
+}
+
+PlanScales resolve_scales(const PlanRequest& request, const Disturbances& task) {
+  request.validate();
+  PlanScales out;
+  out.k = request.k ? *request.k : select_k(task, request.f_max);
+  if (!(out.k > 0.0))
+    detail::fail("k: the task's largest force is 0, so k0 = 0 (eq. 10); give k > 0 explicitly, "
+                 "got k = ", out.k);
+  if (request.ks.empty()) {
+    // 40 scales from k/20 to 3 k, computed as numpy.linspace computes them (i * step + start,
+    // the last one exactly the stop).
+    constexpr int kCurve = 40;
+    const double start = out.k / 20.0, stop = 3.0 * out.k;
+    const double step = (stop - start) / static_cast<double>(kCurve - 1);
+    out.ks.resize(kCurve);
+    for (int i = 0; i < kCurve - 1; ++i) {
+      const double offset = static_cast<double>(i) * step;
+      out.ks[static_cast<std::size_t>(i)] = offset + start;
+    }
+    out.ks.back() = stop;
+  } else {
+    out.ks = request.ks;
+    std::sort(out.ks.begin(), out.ks.end());
+  }
+  return out;
+}
+
+}  // namespace taskwrench
