@@ -71,6 +71,9 @@ target_compile_options(taskwrench_collision PRIVATE
 add_library(taskwrench_planner
   src/plan_request.cpp
   src/hand_scene.cpp
+  src/planner_contacts.cpp
+  src/grasper.cpp
+  src/planner_ranking.cpp
   src/grasp_planner.cpp
 )
 add_library(taskwrench::planner ALIAS taskwrench_planner)

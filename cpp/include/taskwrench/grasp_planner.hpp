@@ -128,7 +128,16 @@ PlanScales resolve_scales(const PlanRequest& request, const Disturbances& task);
 /// other metrics break ties on the objective (many grasps cover all of a small task); an
 /// infinite k_m ranks last.
 using RankKey = std::array<double, 3>;
-RankKey rank_key(Objective objective, double q, double k_m, double epsilon, double volume);
+inline RankKey rank_key(Objective objective, double q, double k_m, double epsilon, double volume) {
+  const double small_km = -k_m;  // an infinite k_m ranks last
+  switch (objective) {
+    case Objective::Coverage: return {q, small_km, epsilon};
+    case Objective::Epsilon: return {epsilon, q, small_km};
+    case Objective::Volume: return {volume, q, epsilon};
+    case Objective::Km: return {small_km, q, epsilon};
+  }
+  return {q, small_km, epsilon};
+}
 
 /// One candidate: a thumb site, a direction, a pitch and a preshape (indices into the request).
 struct GraspCandidate {
