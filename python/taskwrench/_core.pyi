@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'PlanningObject', 'QhullError', 'ShapeKind', 'ShapePart', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TriangleMesh', 'default_torque_scale', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'primitive_wrenches', 'record_demonstration', 'resolve_threads', 'save_mesh', 'select_k']
+__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'OBJECTIVES', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'QhullError', 'ShapeKind', 'ShapePart', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'default_torque_scale', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_threads', 'save_mesh', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -484,94 +484,475 @@ class PlanningObject:
     @property
     def vertex_normals(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
         ...
-class _GraspResult:
+class PlanRequest:
+    """
+    What the planner searches and how it ranks the grasps (the C++ ``taskwrench::PlanRequest``).
+    
+    Every default is the C++ default; :meth:`validate` is the one check (it raises ValueError naming
+    the field, what was expected and what came). Setting a field checks its type only.
+    ``taskwrench.planning.PlanRequest`` is the keyword face on this class.
+    """
+    default_pitches: typing.ClassVar[list] = [-0.5235987755982988, -0.2617993877991494, 0.0, 0.2617993877991494, 0.5235987755982988]
+    def __copy__(self) -> PlanRequest:
+        ...
+    def __deepcopy__(self, memo: dict) -> PlanRequest:
+        ...
+    @typing.overload
+    def __init__(self) -> None:
+        ...
+    @typing.overload
+    def __init__(self, other: PlanRequest) -> None:
+        """
+        A copy.
+        """
+    def __repr__(self) -> str:
+        ...
+    def validate(self) -> None:
+        """
+        Check every field that does not depend on the hand; ValueError naming the field.
+        """
     @property
-    def candidate(self) -> tuple:
+    def closing_tolerance(self) -> float:
+        """
+        float > 0, m, default 2e-4: how close a closing finger comes before it stops.
+        """
+    @closing_tolerance.setter
+    def closing_tolerance(self, arg1: typing.Any) -> None:
         ...
     @property
-    def candidate_index(self) -> int:
+    def cone_edges(self) -> int:
+        """
+        int >= 3, default 8: edges of each linearised friction cone.
+        """
+    @cone_edges.setter
+    def cone_edges(self, arg1: typing.Any) -> None:
         ...
     @property
-    def contact_depths(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def contact_distance(self) -> float:
+        """
+        float > 0, m, default 4e-4: links within this distance of the object after closing count as touching (twice the closing tolerance).
+        """
+    @contact_distance.setter
+    def contact_distance(self, arg1: typing.Any) -> None:
         ...
     @property
-    def contact_links(self) -> list[int]:
+    def f_max(self) -> float:
+        """
+        float > 0, N, default 20: the hand's largest contact force for eq. 10 (Barrett BH8-280).
+        """
+    @f_max.setter
+    def f_max(self, arg1: typing.Any) -> None:
         ...
     @property
-    def contacts(self) -> Contacts:
+    def friction(self) -> float:
+        """
+        float > 0, default 1: Coulomb coefficient of the contacts (the paper's mu = 1).
+        """
+    @friction.setter
+    def friction(self, arg1: typing.Any) -> None:
         ...
     @property
-    def coverage(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def grasp_type(self) -> str:
+        """
+        str, default '' (any): a grasp type of the hand's sidecar ('power': palm contact, 'precision': fingertips only for the bundled hands).
+        """
+    @grasp_type.setter
+    def grasp_type(self, arg1: typing.Any) -> None:
         ...
     @property
-    def dofs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def k(self) -> float | None:
+        """
+        float > 0 or None, N: contact-force scale of Q and of the objective; None (default): k0 = min(max_i ||f_i||, f_max) of the task (eq. 10).
+        """
+    @k.setter
+    def k(self, arg1: typing.Any) -> None:
         ...
     @property
-    def epsilon(self) -> float:
+    def ks(self) -> list[float]:
+        """
+        list of float > 0, N: scales of each grasp's Q-k curve (used ascending); empty (default): 40 evenly spaced scales from k/20 to 3 k.
+        """
+    @ks.setter
+    def ks(self, arg1: typing.Any) -> None:
         ...
     @property
-    def force_closure(self) -> bool:
+    def max_candidates(self) -> int:
+        """
+        int >= 0, default 0: if > 0 and the grid is larger, a seeded random subset of this many.
+        """
+    @max_candidates.setter
+    def max_candidates(self, arg1: typing.Any) -> None:
         ...
     @property
-    def joints(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def max_penetration(self) -> float:
+        """
+        float > 0, m, default 1e-3: a link deeper than this in the object before closing rejects the candidate.
+        """
+    @max_penetration.setter
+    def max_penetration(self, arg1: typing.Any) -> None:
         ...
     @property
-    def k_m(self) -> float:
+    def objective(self) -> str:
+        """
+        str, default 'coverage': rank by task coverage Q at k (eq. 9), 'epsilon' (Ferrari-Canny, L1), 'volume' (UGWS volume, scaled space) or 'km' (k_m of eq. 6, smaller is better).
+        """
+    @objective.setter
+    def objective(self, arg1: typing.Any) -> None:
         ...
     @property
-    def rank(self) -> int:
+    def pitches(self) -> list[float]:
+        """
+        list of float, rad, default -30, -15, 0, 15, 30 degrees: pitches of the hand about the thumb contact.
+        """
+    @pitches.setter
+    def pitches(self, arg1: typing.Any) -> None:
         ...
     @property
-    def score(self) -> float:
+    def preshapes(self) -> typing.Any:
+        """
+        (P, n_dofs) float or None, rad or m: the remaining hand DOFs tried at every site, direction and pitch; None (default): one preshape, the grasp type's (else zeros).
+        """
+    @preshapes.setter
+    def preshapes(self, arg1: typing.Any) -> None:
         ...
     @property
-    def volume(self) -> float:
-        ...
-    @property
-    def wrist(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
-        ...
-class _PlanResult:
-    @property
-    def cancelled(self) -> bool:
-        ...
-    @property
-    def candidates(self) -> int:
-        ...
-    @property
-    def contact_seconds(self) -> float:
-        ...
-    @property
-    def coverage_seconds(self) -> float:
-        ...
-    @property
-    def evaluated(self) -> int:
-        ...
-    @property
-    def grasps(self) -> list[_GraspResult]:
-        ...
-    @property
-    def hull_seconds(self) -> float:
-        ...
-    @property
-    def rejected(self) -> dict:
-        ...
-    @property
-    def screen_seconds(self) -> float:
-        ...
-    @property
-    def screened(self) -> int:
+    def screen(self) -> bool:
+        """
+        bool, default True: with top > 0 (objectives other than 'volume'), skip the hull of grasps whose certified bounds cannot reach the top (the same top grasps).
+        """
+    @screen.setter
+    def screen(self, arg1: typing.Any) -> None:
         ...
     @property
     def seed(self) -> int:
+        """
+        int >= 0, default 0: seed of every random choice; recorded in results.
+        """
+    @seed.setter
+    def seed(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def site_spacing(self) -> float:
+        """
+        float > 0, m, default 0.01: thumb sites are the painted vertices thinned to one per grid cell of this size.
+        """
+    @site_spacing.setter
+    def site_spacing(self, arg1: typing.Any) -> None:
         ...
     @property
     def threads(self) -> int:
+        """
+        int >= 0, default 0 (one per hardware thread): worker threads; results do not depend on it.
+        """
+    @threads.setter
+    def threads(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def top(self) -> int:
+        """
+        int >= 0, default 10: grasps kept, best first (0 keeps every valid grasp).
+        """
+    @top.setter
+    def top(self, arg1: typing.Any) -> None:
+        ...
+class GraspCandidate:
+    """
+    One point of the search space: a thumb site, a direction, a pitch and a preshape.
+    """
+    def __init__(self, vertex: typing.SupportsInt | typing.SupportsIndex, direction: typing.Any, pitch: typing.SupportsFloat | typing.SupportsIndex = 0.0, preshape: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def direction(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) float: thumb direction before pitching (unit, object frame)
+        """
+    @direction.setter
+    def direction(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def pitch(self) -> float:
+        """
+        float, rad
+        """
+    @pitch.setter
+    def pitch(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def preshape(self) -> int:
+        """
+        int: index into the request's preshapes
+        """
+    @preshape.setter
+    def preshape(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def vertex(self) -> int:
+        """
+        int: object vertex the thumb contact sits on
+        """
+    @vertex.setter
+    def vertex(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class GraspResult:
+    """
+    A planned grasp with every metric (the C++ ``taskwrench::GraspResult``); taskwrench.planning
+    wraps it with names, the thumb site and JSON I/O.
+    """
+    @property
+    def candidate(self) -> GraspCandidate:
+        """
+        GraspCandidate
+        """
+    @candidate.setter
+    def candidate(self, arg0: GraspCandidate) -> None:
+        ...
+    @property
+    def candidate_index(self) -> int:
+        """
+        int: index of the candidate in the search's list
+        """
+    @candidate_index.setter
+    def candidate_index(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def contact_depths(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n,) float, m: > 0 penetrating
+        """
+    @contact_depths.setter
+    def contact_depths(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        ...
+    @property
+    def contact_links(self) -> list[int]:
+        """
+        list of int: hand link of each contact
+        """
+    @contact_links.setter
+    def contact_links(self, arg0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def contacts(self) -> Contacts:
+        """
+        Contacts on the object, inward normals
+        """
+    @contacts.setter
+    def contacts(self, arg0: Contacts) -> None:
+        ...
+    @property
+    def coverage(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (m,) float: Q at each of the result's ks
+        """
+    @coverage.setter
+    def coverage(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        ...
+    @property
+    def dofs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_dofs,) float: actuated values after closing
+        """
+    @dofs.setter
+    def dofs(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        ...
+    @property
+    def epsilon(self) -> float:
+        """
+        float: Ferrari-Canny epsilon (L1, scaled space)
+        """
+    @epsilon.setter
+    def epsilon(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def force_closure(self) -> bool:
+        """
+        bool
+        """
+    @force_closure.setter
+    def force_closure(self, arg0: bool) -> None:
+        ...
+    @property
+    def joints(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) float: every joint after closing (the clutch may break mimics)
+        """
+    @joints.setter
+    def joints(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        ...
+    @property
+    def k_m(self) -> float:
+        """
+        float, N: eq. 6; inf if some disturbance is never covered
+        """
+    @k_m.setter
+    def k_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def q(self) -> float:
+        """
+        float: Q at the result's k (eq. 9)
+        """
+    @q.setter
+    def q(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rank(self) -> int:
+        """
+        int: rank of the UGWS (6 unless degenerate)
+        """
+    @rank.setter
+    def rank(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def score(self) -> float:
+        """
+        float: the objective's value (higher is better; -k_m for 'km')
+        """
+    @score.setter
+    def score(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def volume(self) -> float:
+        """
+        float: UGWS volume, scaled space
+        """
+    @volume.setter
+    def volume(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wrist(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) float: pose of the hand's root link in the object frame, m
+        """
+class PlanResult:
+    """
+    The outcome of a native search (the C++ ``taskwrench::PlanResult``).
+    """
+    @property
+    def cancelled(self) -> bool:
+        """
+        bool: stopped early (best so far kept)
+        """
+    @cancelled.setter
+    def cancelled(self, arg0: bool) -> None:
+        ...
+    @property
+    def candidates(self) -> int:
+        """
+        int: candidates in the search space
+        """
+    @candidates.setter
+    def candidates(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def contact_seconds(self) -> float:
+        """
+        float, s (summed over workers): placing and closing the hand, reading contacts
+        """
+    @contact_seconds.setter
+    def contact_seconds(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def coverage_seconds(self) -> float:
+        """
+        float, s: gauge and Q
+        """
+    @coverage_seconds.setter
+    def coverage_seconds(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def evaluated(self) -> int:
+        """
+        int: candidates processed (fewer than candidates if cancelled)
+        """
+    @evaluated.setter
+    def evaluated(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def grasps(self) -> list[GraspResult]:
+        """
+        list of GraspResult, best first
+        """
+    @grasps.setter
+    def grasps(self, arg0: collections.abc.Sequence[GraspResult]) -> None:
+        ...
+    @property
+    def hull_seconds(self) -> float:
+        """
+        float, s: building hulls
+        """
+    @hull_seconds.setter
+    def hull_seconds(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def k(self) -> float:
+        """
+        float, N: the k of each grasp's q
+        """
+    @k.setter
+    def k(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ks(self) -> list[float]:
+        """
+        list of float, N: the scales of each grasp's coverage
+        """
+    @ks.setter
+    def ks(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
+        ...
+    @property
+    def rejected(self) -> dict:
+        """
+        dict of str -> int: rejected candidates per reason
+        """
+    @property
+    def screen_seconds(self) -> float:
+        """
+        float, s: screening bounds
+        """
+    @screen_seconds.setter
+    def screen_seconds(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def screened(self) -> int:
+        """
+        int: valid grasps ranked out by their bounds, never hulled
+        """
+    @screened.setter
+    def screened(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def seed(self) -> int:
+        """
+        int
+        """
+    @seed.setter
+    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def threads(self) -> int:
+        """
+        int: worker threads used
+        """
+    @threads.setter
+    def threads(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def torque_scale(self) -> float:
+        """
+        float, m: rho of every hull
+        """
+    @torque_scale.setter
+    def torque_scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def valid(self) -> int:
+        """
+        int: candidates that gave a grasp (scored or screened)
+        """
+    @valid.setter
+    def valid(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
 class ShapeKind:
     """
@@ -813,7 +1194,480 @@ class Coupling:
     @linear_stiffness.setter
     def linear_stiffness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
-def _auto_grasp(hand: HandModel, object: PlanningObject, request: dict, candidate: typing.Any) -> dict:
+class ExecutionRequest:
+    """
+    Every knob of one simulated execution (the C++ ``taskwrench::ExecutionRequest``; the protocol is
+    described in cpp/include/taskwrench/execution.hpp and taskwrench.validation). Every default is
+    the C++ default; :meth:`validate` is the one check (ValueError naming the field).
+    """
+    def __copy__(self) -> ExecutionRequest:
+        ...
+    def __deepcopy__(self, memo: dict) -> ExecutionRequest:
+        ...
+    @typing.overload
+    def __init__(self) -> None:
+        ...
+    @typing.overload
+    def __init__(self, other: ExecutionRequest) -> None:
+        """
+        A copy.
+        """
+    def validate(self) -> None:
+        """
+        ValueError naming the first bad field.
+        """
+    @property
+    def backdrivable(self) -> bool:
+        """
+        bool, default False: the joints do not backdrive (the Barrett's worm gears).
+        """
+    @backdrivable.setter
+    def backdrivable(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def close_time(self) -> float:
+        """
+        float >= 0, s, default 0.25: phase 1 (closing).
+        """
+    @close_time.setter
+    def close_time(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def closing_damping(self) -> float:
+        """
+        float in [0, 1], default 0.99: Bullet damping of the free object in phase 1.
+        """
+    @closing_damping.setter
+    def closing_damping(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def closing_speed(self) -> float:
+        """
+        float > 0, rad/s (m/s prismatic), default 1: speed of the closing motors.
+        """
+    @closing_speed.setter
+    def closing_speed(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def disturbances_include_gravity(self) -> bool:
+        """
+        bool, default False: the samples hold the object's weight, so world gravity on the object is off during the disturbance phase.
+        """
+    @disturbances_include_gravity.setter
+    def disturbances_include_gravity(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def fingertip_force(self) -> float:
+        """
+        float > 0, N, default 20: sets every joint's torque limit (force x lever).
+        """
+    @fingertip_force.setter
+    def fingertip_force(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def friction(self) -> float:
+        """
+        float > 0, default 1: Coulomb mu between hand and object (the paper's).
+        """
+    @friction.setter
+    def friction(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def gravity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) float, m/s^2, default (0, 0, -9.80665): in the object's nominal frame.
+        """
+    @gravity.setter
+    def gravity(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def hold_object_while_closing(self) -> bool:
+        """
+        bool, default False: hold the object static while the fingers close (the earlier protocol) instead of free, without gravity and damped.
+        """
+    @hold_object_while_closing.setter
+    def hold_object_while_closing(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def internal_step(self) -> float:
+        """
+        float > 0, s, default 5e-4: Bullet's fixed step (at most one sample period).
+        """
+    @internal_step.setter
+    def internal_step(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def link_density(self) -> float:
+        """
+        float > 0, kg/m^3, default 2700 (aluminium): hand link masses.
+        """
+    @link_density.setter
+    def link_density(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def object_density(self) -> float:
+        """
+        float >= 0, kg/m^3, default 0 (the PlanningObject's own mass).
+        """
+    @object_density.setter
+    def object_density(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def object_margin(self) -> float:
+        """
+        float >= 0, m, default 3e-4: Bullet margin of the object hull.
+        """
+    @object_margin.setter
+    def object_margin(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def preopen(self) -> float:
+        """
+        float >= 0, rad, default 0.05: the closing joints start this much more open.
+        """
+    @preopen.setter
+    def preopen(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def sample_rate(self) -> float:
+        """
+        float > 0, Hz, default 100: rate of the disturbance sequence.
+        """
+    @sample_rate.setter
+    def sample_rate(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def settle_time(self) -> float:
+        """
+        float > 0, s, default 0.5: phase 2 (held against gravity).
+        """
+    @settle_time.setter
+    def settle_time(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def slip_angle(self) -> float:
+        """
+        float > 0, rad, default 10 degrees: the orientation threshold of success.
+        """
+    @slip_angle.setter
+    def slip_angle(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def slip_distance(self) -> float:
+        """
+        float > 0, m, default 0.01: the position threshold of success.
+        """
+    @slip_distance.setter
+    def slip_distance(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def solver_iterations(self) -> int:
+        """
+        int >= 1, default 100: sequential-impulse iterations.
+        """
+    @solver_iterations.setter
+    def solver_iterations(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def stop_at_failure(self) -> bool:
+        """
+        bool, default True: stop at the first threshold crossing.
+        """
+    @stop_at_failure.setter
+    def stop_at_failure(self, arg1: typing.Any) -> None:
+        ...
+class TrialRequest:
+    """
+    Seeded trials of every grasp (the C++ ``taskwrench::TrialRequest``): trial i meets the same
+    object-placement and friction perturbation for every grasp.
+    """
+    @typing.overload
+    def __init__(self) -> None:
+        ...
+    @typing.overload
+    def __init__(self, other: TrialRequest) -> None:
+        """
+        A copy.
+        """
+    def validate(self) -> None:
+        """
+        ValueError naming the first bad field.
+        """
+    @property
+    def angle_jitter(self) -> float:
+        """
+        float >= 0, rad, default 3 degrees: rotation angle uniform in [0, this] about a uniform axis.
+        """
+    @angle_jitter.setter
+    def angle_jitter(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def friction_jitter(self) -> float:
+        """
+        float in [0, 1), default 0.2: friction scale uniform in [1 - j, 1 + j].
+        """
+    @friction_jitter.setter
+    def friction_jitter(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def pose_jitter(self) -> float:
+        """
+        float >= 0, m, default 0.003: translation uniform in a ball of this radius.
+        """
+    @pose_jitter.setter
+    def pose_jitter(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def seed(self) -> int:
+        """
+        int >= 0, default 0.
+        """
+    @seed.setter
+    def seed(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def threads(self) -> int:
+        """
+        int >= 0, default 0 (one per hardware thread).
+        """
+    @threads.setter
+    def threads(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def trials(self) -> int:
+        """
+        int >= 1, default 10: per grasp.
+        """
+    @trials.setter
+    def trials(self, arg1: typing.Any) -> None:
+        ...
+class Perturbation:
+    """
+    Where the object actually sits relative to the planned pose, and how far friction differs.
+    """
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        ValueError naming the first bad field.
+        """
+    @property
+    def friction_scale(self) -> float:
+        """
+        float > 0, default 1: mu used = request.friction x this.
+        """
+    @friction_scale.setter
+    def friction_scale(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def rotation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) float, rad: rotation vector about the COM, nominal frame.
+        """
+    @rotation.setter
+    def rotation(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def translation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) float, m: COM offset, object nominal frame.
+        """
+    @translation.setter
+    def translation(self, arg1: typing.Any) -> None:
+        ...
+class ExecutionResult:
+    """
+    The outcome of one execution (C++ taskwrench::ExecutionResult).
+    """
+    @property
+    def close_slip_angle(self) -> float:
+        """
+        float, rad: drift of the free object while the fingers closed
+        """
+    @close_slip_angle.setter
+    def close_slip_angle(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def close_slip_distance(self) -> float:
+        """
+        float, m: drift of the free object while the fingers closed
+        """
+    @close_slip_distance.setter
+    def close_slip_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def failure(self) -> str:
+        """
+        str: '' on success, 'settle' (lost while held against gravity) or 'disturbance'
+        """
+    @failure.setter
+    def failure(self, arg0: str) -> None:
+        ...
+    @property
+    def failure_time(self) -> float:
+        """
+        float, s since the start of the failing phase; nan on success
+        """
+    @failure_time.setter
+    def failure_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def fingertip_force(self) -> float:
+        """
+        float, N
+        """
+    @fingertip_force.setter
+    def fingertip_force(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def friction(self) -> float:
+        """
+        float: mu as used
+        """
+    @friction.setter
+    def friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def internal_step(self) -> float:
+        """
+        float, s
+        """
+    @internal_step.setter
+    def internal_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_slip_angle(self) -> float:
+        """
+        float, rad: largest rotation during the disturbance phase
+        """
+    @max_slip_angle.setter
+    def max_slip_angle(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_slip_distance(self) -> float:
+        """
+        float, m: largest COM slip during the disturbance phase
+        """
+    @max_slip_distance.setter
+    def max_slip_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def object_mass(self) -> float:
+        """
+        float, kg, as simulated
+        """
+    @object_mass.setter
+    def object_mass(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def perturbation(self) -> Perturbation:
+        """
+        Perturbation, as applied
+        """
+    @perturbation.setter
+    def perturbation(self, arg0: Perturbation) -> None:
+        ...
+    @property
+    def seed(self) -> int:
+        """
+        int: the trial's seed (0 for one execute_grasp)
+        """
+    @seed.setter
+    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sequence_duration(self) -> float:
+        """
+        float, s of disturbances
+        """
+    @sequence_duration.setter
+    def sequence_duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def settle_slip_angle(self) -> float:
+        """
+        float, rad: drift while held
+        """
+    @settle_slip_angle.setter
+    def settle_slip_angle(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def settle_slip_distance(self) -> float:
+        """
+        float, m: drift while held
+        """
+    @settle_slip_distance.setter
+    def settle_slip_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def slip_angle_threshold(self) -> float:
+        """
+        float, rad, as used
+        """
+    @slip_angle_threshold.setter
+    def slip_angle_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def slip_distance_threshold(self) -> float:
+        """
+        float, m, as used
+        """
+    @slip_distance_threshold.setter
+    def slip_distance_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def slip_trace(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (K, 2) float: slip distance (m) and angle (rad) after each disturbance sample
+        """
+    @slip_trace.setter
+    def slip_trace(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"]) -> None:
+        ...
+    @property
+    def success(self) -> bool:
+        """
+        bool
+        """
+    @success.setter
+    def success(self, arg0: bool) -> None:
+        ...
+    @property
+    def torque_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) float, N m (N prismatic); 0 for fixed joints
+        """
+    @torque_limits.setter
+    def torque_limits(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        ...
+class TrialsResult:
+    """
+    The trials of one grasp (C++ taskwrench::TrialsResult).
+    """
+    @property
+    def seed(self) -> int:
+        """
+        int
+        """
+    @seed.setter
+    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def success_rate(self) -> float:
+        """
+        float: successes / trials
+        """
+    @success_rate.setter
+    def success_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def trials(self) -> list[ExecutionResult]:
+        """
+        list of ExecutionResult
+        """
+    @trials.setter
+    def trials(self, arg0: collections.abc.Sequence[ExecutionResult]) -> None:
+        ...
+def _auto_grasp(hand: HandModel, object: PlanningObject, request: PlanRequest, candidate: GraspCandidate) -> dict:
     """
     Auto-grasp one candidate: wrist, joints, per-link contacts (link, points, normals, depths).
     """
@@ -821,15 +1675,15 @@ def _convex_hull(points: typing.Any) -> tuple[typing.Annotated[numpy.typing.NDAr
     """
     Testing hook: the raw Qhull backend, (normals, offsets, volume) of conv(points).
     """
-def _enumerate_candidates(hand: HandModel, object: PlanningObject, request: dict) -> list:
+def _enumerate_candidates(object: PlanningObject, request: PlanRequest) -> list[GraspCandidate]:
     """
-    Candidates (vertex, direction, pitch, preshape) of a request, in search order.
+    Candidates of a request, in search order.
     """
 def _evaluate_grasps(contact_sets: collections.abc.Sequence[Contacts], disturbances: typing.Any, ks: typing.Any, threads: typing.SupportsInt | typing.SupportsIndex = 0, center: typing.Any = (0.0, 0.0, 0.0), torque_scale: typing.Any = None, cone_edges: typing.SupportsInt | typing.SupportsIndex = 8, norm: str = 'L1', max_minkowski_points: typing.SupportsInt | typing.SupportsIndex = 200000, on_progress: typing.Any = None) -> dict:
     """
     Native batch evaluation behind taskwrench.evaluate_grasps (see its docstring).
     """
-def _execute_grasp(hand: HandModel, object: PlanningObject, wrist: typing.Any, joints: typing.Any, disturbances: typing.Any, request: dict, perturbation: typing.Any = None) -> dict:
+def _execute_grasp(hand: HandModel, object: PlanningObject, wrist: typing.Any, joints: typing.Any, disturbances: typing.Any, request: ExecutionRequest, perturbation: Perturbation = ...) -> ExecutionResult:
     """
     Native single execution behind taskwrench.validation.execute_grasp (see there).
     """
@@ -837,11 +1691,11 @@ def _joint_torque_limits(hand: HandModel, fingertip_force: typing.SupportsFloat 
     """
     Torque limit (N m) of every joint: fingertip_force x the joint's lever to its fingertip.
     """
-def _plan(hand: HandModel, object: PlanningObject, disturbances: typing.Any, request: dict, candidates: typing.Any = None, on_progress: typing.Any = None) -> _PlanResult:
+def _plan(hand: HandModel, object: PlanningObject, disturbances: typing.Any, request: PlanRequest, candidates: typing.Any = None, on_progress: typing.Any = None) -> PlanResult:
     """
-    Native search behind taskwrench.planning.plan (see there).
+    Native search behind taskwrench.planning.plan (see there); on_progress(done, total).
     """
-def _run_trials(hand: HandModel, object: PlanningObject, wrists: typing.Any, joints: typing.Any, disturbances: typing.Any, request: dict, trials: dict, on_progress: typing.Any = None) -> list:
+def _run_trials(hand: HandModel, object: PlanningObject, wrists: typing.Any, joints: typing.Any, disturbances: typing.Any, request: ExecutionRequest, trials: TrialRequest, on_progress: typing.Any = None) -> list[TrialsResult]:
     """
     Native seeded trials behind taskwrench.validation.validate (see there).
     """
@@ -887,6 +1741,10 @@ def mass_properties(mesh: TriangleMesh, density: typing.SupportsFloat | typing.S
     """
     Volume, mass, COM, inertia and largest radius of a mesh's solid at `density` kg/m^3.
     """
+def plan_scales(request: PlanRequest, disturbances: typing.Any) -> tuple[float, list[float]]:
+    """
+    (k, ks) of a request on a task: k0 by eq. 10 unless request.k is set, and the Q-k curve's scales (the default curve when request.ks is empty).
+    """
 def primitive_wrenches(contacts: Contacts, center: typing.Any, torque_scale: typing.SupportsFloat | typing.SupportsIndex, cone_edges: typing.SupportsInt | typing.SupportsIndex = 8) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]"]:
     """
     Primitive wrenches [f_ij, ((p_i - c) x f_ij) / rho] in the scaled space.
@@ -894,6 +1752,20 @@ def primitive_wrenches(contacts: Contacts, center: typing.Any, torque_scale: typ
     Returns
     -------
     (n * m, 6) float
+    """
+def rank_key(objective: str, q: typing.SupportsFloat | typing.SupportsIndex, k_m: typing.SupportsFloat | typing.SupportsIndex, epsilon: typing.SupportsFloat | typing.SupportsIndex, volume: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(3)"]:
+    """
+    The planner's ranking key of a grasp: three numbers compared lexicographically, larger is better
+    (ties then go to the lower candidate index). The other metrics break ties on the objective; an
+    infinite k_m ranks last.
+    
+    Parameters
+    ----------
+    objective : {"coverage", "epsilon", "volume", "km"}
+    q : float
+        Q at k.
+    k_m : float, N
+    epsilon, volume : float
     """
 def record_demonstration(tool: ToolModel, environment: Environment, times: typing.Any, positions: typing.Any, orientations: typing.Any, coupling: Coupling, sample_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, internal_step: typing.SupportsFloat | typing.SupportsIndex = 0.001, solver_iterations: typing.SupportsInt | typing.SupportsIndex = 50, on_progress: typing.Any = None) -> dict:
     """
@@ -944,4 +1816,5 @@ def select_k(disturbances: typing.Any, f_max: typing.SupportsFloat | typing.Supp
     -------
     float, N
     """
+OBJECTIVES: tuple = ('coverage', 'epsilon', 'volume', 'km')
 __version__: str = '0.1.0'

@@ -50,7 +50,7 @@ def test_plan_end_to_end(tmp_path, capsys):
     assert (out / "grasp_1.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "plotly" in (out / "grasp_1.html").read_text()[:5_000_000].lower()
     doc = json.loads((out / "plan.json").read_text())
-    assert doc["grasps"][0]["rank"] == 1
+    assert doc["grasps"][0]["position"] == 1
 
 
 def test_plan_reports_bad_input_without_a_traceback(tmp_path, capsys):
