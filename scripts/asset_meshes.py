@@ -117,6 +117,10 @@ def signed_volume(v: np.ndarray, t: np.ndarray) -> float:
 
 
 def centre_of_mass(v: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """(3,) m: the uniform-density centre of mass, about the origin. Not _core.mass_properties:
+    that one sums about another reference point, so its last bits differ, and the ~1e-17 m
+    residues this leaves on the symmetry planes are written to the PLY files: the bundled assets
+    (and every result planned on them) would change. Tested equal to _core's to 1e-12 m."""
     a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
     det = np.einsum("ij,ij->i", a, np.cross(b, c))
     return (det[:, None] * (a + b + c)).sum(0) / 4.0 / det.sum()
