@@ -139,6 +139,9 @@ def check_closed(v: np.ndarray, t: np.ndarray) -> None:
 
 
 def write_ply(path: Path, v: np.ndarray, t: np.ndarray, colors: np.ndarray, comment: str) -> None:
+    """An ASCII PLY (7 significant digits, per-vertex colours, a comment saying what it is).
+    Not _core.save_mesh, which writes binary doubles without comments: the bundled meshes stay
+    readable and diffable, and their float32 values are the ones every result was planned on."""
     lines = [
         "ply",
         "format ascii 1.0",
