@@ -109,3 +109,16 @@ def test_native_setters_name_the_field():
     e.settle_time = -1.0
     with pytest.raises(ValueError, match=r"^request\.settle_time: expected a finite value > 0"):
         e.validate()
+
+
+def test_a_request_pickles_and_copies_by_value():
+    import copy
+    import pickle
+
+    r = PlanRequest(objective="epsilon", k=2.5, ks=(1.0, 2.0), preshapes=np.ones((2, 4)), top=3)
+    for back in (pickle.loads(pickle.dumps(r)), copy.deepcopy(r), copy.copy(r)):
+        assert back == r and back is not r
+        np.testing.assert_array_equal(back.preshapes, r.preshapes)
+    assert r.replace(top=4) != r and r.replace(top=4).top == 4 and r.top == 3
+    with pytest.raises(AttributeError):
+        r.top = 5

@@ -252,6 +252,11 @@ class PlanRequest:
         except TypeError as error:
             raise ValueError(f"request: {error}") from None
 
+    def __reduce__(self) -> tuple:
+        # Pickle and copy by fields (the native object is not picklable): requests travel to
+        # worker processes.
+        return (_rebuild, (self.to_dict(),))
+
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, PlanRequest):
             return NotImplemented
@@ -263,3 +268,7 @@ class PlanRequest:
         default = PlanRequest().to_dict()
         changed = [f"{k}={v!r}" for k, v in self.to_dict().items() if default[k] != v]
         return f"PlanRequest({', '.join(changed)})"
+
+
+def _rebuild(fields: dict[str, Any]) -> PlanRequest:
+    return PlanRequest(**fields)
