@@ -73,6 +73,7 @@ target_compile_options(taskwrench_collision PRIVATE
 
 # --- the planner: auto-grasp and the thumb-constrained search ---------------------------------
 add_library(taskwrench_planner
+  src/plan_request.cpp
   src/hand_scene.cpp
   src/planner_contacts.cpp
   src/grasper.cpp

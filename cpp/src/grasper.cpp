@@ -50,26 +50,13 @@ HandFacts hand_facts(const HandModel& hand, const PlanRequest& request) {
   return f;
 }
 
+// The request's own checks, then those against the hand (the grasp type is hand_facts').
 void check_request(const HandModel& hand, const PlanRequest& r) {
-  if (r.ks.empty()) fail("k: expected at least one scale, got none");
-  for (double k : r.ks) check_scale(k);
-  require_positive(r.site_spacing, "site_spacing");
-  if (r.pitches.empty()) fail("pitches: expected at least one pitch, got none");
-  for (double p : r.pitches)
-    if (!std::isfinite(p)) fail("pitches: expected finite angles, got ", p);
-  for (std::size_t i = 0; i < r.preshapes.size(); ++i) {
+  r.validate();
+  for (std::size_t i = 0; i < r.preshapes.size(); ++i)
     if (r.preshapes[i].size() != hand.n_dofs())
       fail("preshapes[", i, "]: expected ", hand.n_dofs(), " values (the hand's DOFs), got ",
-                   r.preshapes[i].size());
-    require_finite(r.preshapes[i], "preshapes");
-  }
-  if (!(std::isfinite(r.friction) && r.friction >= 0))
-    fail("friction: expected a finite mu >= 0, got ", r.friction);
-  if (r.cone_edges < 3) fail("cone_edges: expected an integer >= 3, got ", r.cone_edges);
-  require_positive(r.max_penetration, "max_penetration");
-  require_positive(r.contact_distance, "contact_distance");
-  require_positive(r.closing_tolerance, "closing_tolerance");
-  resolve_threads(r.threads);
+           r.preshapes[i].size());
 }
 
 std::vector<VectorX> effective_preshapes(const HandModel& hand, const PlanRequest& r,
