@@ -45,6 +45,7 @@ from typing import Any
 
 from taskwrench import __version__
 from taskwrench.planning import BUNDLED_HANDS, OBJECTIVES, PlanRequest
+from taskwrench.planning.request import NATIVE_FIELDS
 
 try:
     import tomllib
@@ -83,16 +84,10 @@ RUN_FIELDS = ("threads", "progress")
 def plan_request_fields() -> tuple[str, ...]:
     """Names of the fields :class:`PlanRequest` accepts as keyword arguments.
 
-    Read from a default request, so the list follows PlanRequest wherever it is defined.
+    The native request's fields plus the Python-only ``progress``: one list, defined by
+    :mod:`taskwrench.planning.request`.
     """
-    default = PlanRequest()
-    if dataclasses.is_dataclass(default):
-        return tuple(f.name for f in dataclasses.fields(default))
-    return tuple(
-        name
-        for name in dir(default)
-        if not name.startswith("_") and not callable(getattr(default, name))
-    )
+    return (*NATIVE_FIELDS, "progress")
 
 
 def _sha256(path: Path) -> str:
