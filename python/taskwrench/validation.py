@@ -204,6 +204,10 @@ class ValidationResult:
         The remaining execution options (gravity vector, fingertip force, times, step...).
     hand, object : str
         Hand name and object source, when known.
+    simulator : {"bullet", "mujoco"}
+        The engine that ran the trials.
+    protocol : {"task", "directions"}
+        The disturbance protocol (see :mod:`taskwrench.simulators`).
     """
 
     grasps: list[GraspValidation]
@@ -222,6 +226,8 @@ class ValidationResult:
     options: dict[str, Any] = field(default_factory=dict)
     hand: str = ""
     object: str = ""
+    simulator: str = "bullet"
+    protocol: str = "task"
 
     def to_dict(self, trace: bool = False) -> dict[str, Any]:
         """JSON-ready dict; per-trial slip traces only if ``trace``."""
@@ -414,6 +420,7 @@ def execute_grasp(
     slip_deg: float = 10.0,
     friction: float = 1.0,
     perturbation: dict[str, Any] | None = None,
+    simulator: str = "bullet",
     **options: Any,
 ) -> ExecutionOutcome:
     """Execute one grasp under a disturbance sequence, once, without jitter.
@@ -441,14 +448,23 @@ def execute_grasp(
         while the fingers close), ``closing_damping`` (default 0.99, phase 1 only),
         ``closing_speed`` (rad/s), ``object_density``, ``link_density`` (kg/m^3),
         ``solver_iterations``, ``object_margin`` (m), ``stop_at_failure``.
+    simulator : {"bullet", "mujoco"}
+        The engine (see :mod:`taskwrench.simulators`).
 
     Returns
     -------
     ExecutionOutcome
     """
+    from taskwrench.simulators import check_simulator
+
+    check_simulator(simulator)
     wrist, joints = as_grasp(hand, grasp)
     w, rate, gravity = task_sequence(disturbances, obj, sample_rate, task_gravity)
     req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
+    if simulator == "mujoco":
+        from taskwrench.simulators.mujoco_exec import execute_one
+
+        return ExecutionOutcome._from_native(execute_one(hand, obj, wrist, joints, w, req, perturbation))
     return ExecutionOutcome._from_native(
         _core._execute_grasp(hand, obj, wrist, joints, w, req, perturbation)
     )
@@ -473,6 +489,8 @@ def validate(
     sample_rate: float | None = None,
     task_gravity: str | None = None,
     demonstration: int | None = None,
+    simulator: str = "bullet",
+    protocol: str = "task",
     **options: Any,
 ) -> ValidationResult:
     """Seeded trials of every grasp under a task's disturbance sequence (Table 1 in simulation).
@@ -504,13 +522,23 @@ def validate(
         Show a tqdm bar over grasps x trials.
     sample_rate, task_gravity, demonstration
         See :func:`task_sequence`.
+    simulator : {"bullet", "mujoco"}
+        The engine (see :mod:`taskwrench.simulators`); same protocol, seeds and perturbations.
+    protocol : {"task", "directions"}
+        The task's sequence (``task``), or the benchmark's six directional forces
+        (``directions``, :mod:`taskwrench.simulators.protocols`; ``task`` may be None).
     **options
-        Execution options (see :func:`execute_grasp`).
+        Execution options (see :func:`execute_grasp`; MuJoCo's in
+        :mod:`taskwrench.simulators.mujoco_exec`).
 
     Returns
     -------
     ValidationResult
     """
+    from taskwrench.simulators import check_protocol, check_simulator, protocol_sequence, trial_runner
+
+    check_simulator(simulator)
+    check_protocol(protocol)
     if isinstance(trials, bool) or int(trials) != trials or trials < 1:
         raise ValueError(f"trials: expected an integer >= 1, got {trials!r}")
     if isinstance(seed, bool) or int(seed) != seed or seed < 0:
@@ -524,7 +552,9 @@ def validate(
     if not grasps:
         raise ValueError("grasps: expected at least one grasp, got none")
     pairs = [as_grasp(hand, g, f"grasps[{i}]") for i, g in enumerate(grasps)]
-    w, rate, gravity = task_sequence(task, obj, sample_rate, task_gravity, demonstration)
+    w, rate, gravity, options = protocol_sequence(
+        protocol, task, obj, sample_rate, task_gravity, demonstration, options
+    )
     req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
     trial_req = {
         "trials": int(trials),
@@ -546,7 +576,7 @@ def validate(
             bar.update(done - bar.n)
 
     try:
-        native = _core._run_trials(
+        native = trial_runner(simulator)(
             hand, obj, [p[0] for p in pairs], [p[1] for p in pairs], w, req, trial_req, on_progress
         )
     finally:
@@ -586,4 +616,6 @@ def validate(
         options=kept,
         hand=str(getattr(hand, "name", "")),
         object=str(getattr(obj.mesh, "source", "")),
+        simulator=simulator,
+        protocol=protocol,
     )

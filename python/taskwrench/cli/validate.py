@@ -1,4 +1,8 @@
-"""``taskwrench validate``: planned grasps executed in Bullet under a task's disturbances.
+"""``taskwrench validate``: planned grasps executed in Bullet or MuJoCo under a task's disturbances.
+
+``--simulator both`` runs the same trials in both and reports the agreement (per grasp, per trial,
+and every disagreement with its failure phases); ``--protocol directions`` replaces the task's
+sequence by the benchmark's six directional forces (:mod:`taskwrench.simulators.protocols`).
 
 Reads a grasp file written by ``taskwrench.planning`` (``PlanResult.save_json``): a JSON object
 with a ``"grasps"`` list whose entries hold ``"wrist"`` (4 x 4 nested list, the hand's root link
@@ -30,7 +34,7 @@ HANDS = {
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "validate",
-        help="execute planned grasps in Bullet under a task's disturbances (Table 1)",
+        help="execute planned grasps in Bullet or MuJoCo under a task's disturbances (Table 1)",
         description="Seeded trials of every grasp in a plan file: the hand closes on the object, "
         "holds it against gravity, and the task's disturbance sequence is applied; a trial "
         "succeeds when the object slips less than the thresholds relative to the hand.",
@@ -38,9 +42,26 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--grasps", required=True, help="plan JSON (PlanResult.save_json)")
     p.add_argument(
         "--task",
-        required=True,
+        default=None,
         help="disturbance sequence: a TWC file (CSV + sidecar, NPZ) or a bundled task "
-        "name (assets/tasks/NAME.csv)",
+        "name (assets/tasks/NAME.csv); required by --protocol task",
+    )
+    p.add_argument(
+        "--simulator",
+        default="bullet",
+        help="bullet (default), mujoco, or both (the same trials in each, with their agreement)",
+    )
+    p.add_argument(
+        "--protocol",
+        default="task",
+        help="task (default: the task's disturbance sequence) or directions (a force of "
+        "--directions-factor x the weight along +-x, +-y, +-z of the object frame in turn)",
+    )
+    p.add_argument(
+        "--directions-factor",
+        type=float,
+        default=None,
+        help="force of the directions protocol, in object weights (default 1)",
     )
     p.add_argument("--trials", type=int, default=10, help="trials per grasp (default 10)")
     p.add_argument(
@@ -126,8 +147,13 @@ def check_hand(hand: _core.HandModel, doc: dict[str, Any], path: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from taskwrench.simulators import check_protocol, check_simulator
     from taskwrench.validation import validate
 
+    simulator = check_simulator(args.simulator, allow_both=True)
+    protocol = check_protocol(args.protocol)
+    if protocol == "task" and args.task is None:
+        raise ValueError("task: --protocol task needs --task (a TWC file or a bundled task name)")
     doc = read_grasp_file(args.grasps)
     hand_name = args.hand or doc.get("hand") or doc["grasps"][0].get("hand")
     if not hand_name:
@@ -145,21 +171,44 @@ def run(args: argparse.Namespace) -> int:
     mesh = _core.load_mesh(str(mesh_path), "m")
     obj = _core.PlanningObject(mesh, _core.load_thumb_regions(mesh), args.density)
     grasps = doc["grasps"][: args.top] if args.top else doc["grasps"]
-    task = resolve_task(args.task)
-    result = validate(
-        hand,
-        obj,
-        grasps,
-        task,
-        trials=args.trials,
-        seed=args.seed,
-        slip_mm=args.slip_mm,
-        slip_deg=args.slip_deg,
-        threads=args.threads,
-        progress=not args.no_progress,
-        task_gravity=args.task_gravity,
-        demonstration=args.demonstration,
-    )
+    task = resolve_task(args.task) if args.task is not None else None
+    extra = {}
+    if args.directions_factor is not None:
+        extra["directions_factor"] = args.directions_factor
+    runs = {}
+    for sim in ("bullet", "mujoco") if simulator == "both" else (simulator,):
+        runs[sim] = validate(
+            hand,
+            obj,
+            grasps,
+            task,
+            trials=args.trials,
+            seed=args.seed,
+            slip_mm=args.slip_mm,
+            slip_deg=args.slip_deg,
+            threads=args.threads,
+            progress=not args.no_progress,
+            task_gravity=args.task_gravity,
+            demonstration=args.demonstration,
+            simulator=sim,
+            protocol=protocol,
+            **extra,
+        )
+    if simulator == "both":
+        from taskwrench.simulators.agreement import compare, table
+
+        doc = compare(runs)
+        print(table(doc))
+        if args.out:
+            out = Path(args.out)
+            out.parent.mkdir(parents=True, exist_ok=True)
+            tmp = out.with_name(out.name + ".tmp")
+            tmp.write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n")
+            tmp.replace(out)
+            print(f"wrote {out}")
+        return 0
+    result = runs[simulator]
+    print(f"simulator: {simulator}, protocol: {protocol}")
     print(result.table())
     if args.out:
         print(f"wrote {result.save_json(args.out)}")

@@ -1,0 +1,400 @@
+"""The MuJoCo scene of one execution, built with :class:`mujoco.MjSpec` from a hand and an object.
+
+World frame = the object's nominal frame (the frame its mesh, the grasp and the disturbances are
+written in), as in the Bullet harness.
+
+* **Hand.** The root link is a body fixed at the grasp's wrist pose (the arm holds it). Every
+  link is a body; a revolute / continuous joint is a hinge, a prismatic joint a slide, a fixed
+  joint none (the child is welded to its parent). Collision shapes map one to one: box, capsule,
+  cylinder, sphere, convex mesh (MuJoCo takes the hull of the points). Link masses come from the
+  shapes at ``link_density`` (MuJoCo integrates each geom's volume). Hand geoms collide with the
+  object only (``contype`` 1, ``conaffinity`` 0; the object the other way round), as Bullet's
+  self-collision is off.
+* **Joints that only hold** (rate 0 in every finger's closing, e.g. the Barrett spread) are
+  welded at their grasp value when the hand is not backdrivable (the Barrett's worm gears lock
+  them); when it is, they are hinges held by the velocity servo described below.
+* **Drive.** Every moving joint is a DC motor: a constant torque toward "closed" equal to the
+  joint's torque limit (``_core._joint_torque_limits``: fingertip force x lever, the numbers the
+  Bullet harness uses) against the joint's viscous damping ``limit / (rate x closing_speed)``, so
+  a free joint closes at its rate x ``closing_speed`` and a stalled one squeezes with exactly its
+  limit, as Bullet's impulse-capped velocity motor does. (A stiff velocity servo would be closer
+  to Bullet's motor while moving, but MuJoCo integrates a saturated servo explicitly and the
+  light links chattered between the force limits; damping is integrated implicitly.) Mimic couplings are not constraints: each mimic
+  joint is driven at ``multiplier`` x its leader's speed, so once a proximal link stalls, its
+  distal joint closes on alone -- the Barrett clutch (TorqueSwitch) breaking away, the same
+  equivalent the Bullet harness uses. The worm-gear ratchet (a closing joint never reopens past the
+  most closed value it reached) is applied by the executor each step by moving the joint's range
+  (:mod:`taskwrench.simulators.mujoco_exec`).
+* **Object.** A free body whose frame is the object frame, with the PlanningObject's mass, COM
+  and inertia (explicit inertial: COM and principal axes), and its mesh as one convex-hull geom.
+  ``gravcomp`` is compiled in (1: weightless while the fingers close), so the executor can switch
+  the object's weight on and off without rebuilding.
+* **Contacts.** Elliptic friction cones, ``condim`` 3 (sliding friction) by default or 4 (plus
+  torsional friction, coefficient ``torsional`` in metres: the radius of the contact patch the
+  spin resistance corresponds to). MuJoCo's multi-point convex collision (MultiCCD, on by
+  default) gives a flat link on a face several contact points, the patch the planner models by
+  its corners; Bullet's GJK/EPA gives one.
+
+Solver settings and why
+-----------------------
+``timestep`` 1 ms (Bullet: 0.5 ms): with the implicit-in-velocity integrator (``implicitfast``)
+the stiff velocity servos are stable at this step, and halving it does not change the outcome of
+the bundled grasps (``benchmarks/mujoco_convergence.py`` and the convergence test). Newton solver
+(exact second-order, converges in a few iterations on contact-rich grasps) with up to 100
+iterations and tolerance 1e-10. ``impratio`` 10: the frictional part of an elliptic cone is made
+10 times stiffer than the normal part, which MuJoCo's documentation recommends against the slow
+creep of soft friction in grasping. ``solref`` (4 ms, 1): contacts twice as stiff as the default
+(20 ms) but still at least four steps, so a 20 N squeeze sinks well under 1 mm into a face.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from taskwrench.simulators.hand_adapter import HandDescription, joint_transform
+
+__all__ = [
+    "SCENE_DEFAULTS",
+    "Scene",
+    "build_scene",
+    "closing_rates",
+    "contact_friction",
+    "mat_to_quat",
+    "set_contact",
+    "set_solver",
+]
+
+# The solver and contact settings (see the module docstring for why).
+SCENE_DEFAULTS = {
+    "internal_step": 1e-3,
+    "condim": 3,
+    "torsional": 0.005,
+    "impratio": 10.0,
+    "solref_time": 0.004,
+    "solver_iterations": 100,
+    "link_density": 2700.0,
+    "armature": 1e-3,
+}
+
+
+def mat_to_quat(R: np.ndarray) -> np.ndarray:
+    """(w, x, y, z) unit quaternion of a rotation matrix (MuJoCo's order)."""
+    q = np.zeros(4)
+    mujoco.mju_mat2Quat(q, np.ascontiguousarray(R, dtype=float).ravel())
+    return q
+
+
+def set_solver(spec: mujoco.MjSpec, settings: dict) -> None:
+    """The solver options every execution scene uses (see the module docstring for why)."""
+    opt = spec.option
+    opt.timestep = float(settings["internal_step"])
+    opt.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    opt.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    opt.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    opt.iterations = int(settings["solver_iterations"])
+    opt.tolerance = 1e-10
+    opt.impratio = float(settings["impratio"])
+    opt.gravity = [0.0, 0.0, 0.0]  # set by the executor (the request's gravity)
+
+
+def contact_friction(mu: float, settings: dict) -> np.ndarray:
+    """A geom's (sliding, torsional, rolling) friction: torsional = ``torsional`` (m) x mu with
+    condim 4, 0 with condim 3; no rolling friction."""
+    mu_t = float(settings["torsional"]) * mu if int(settings["condim"]) >= 4 else 0.0
+    return np.array([float(mu), mu_t, 0.0])
+
+
+def set_contact(geom, mu: float, settings: dict) -> None:
+    """The contact parameters of a hand or object geom (condim, friction, solref)."""
+    geom.friction = contact_friction(mu, settings)
+    geom.condim = int(settings["condim"])
+    geom.solref = [float(settings["solref_time"]), 1.0]
+
+
+def closing_rates(hand, desc: HandDescription) -> np.ndarray:
+    """Closing rate of every joint (``hand.joint_names`` order), as the Bullet harness defines it:
+    the fingers' closing rates for actuated joints, multiplier x the leader's for mimic joints,
+    0 for joints that only hold and for fixed joints."""
+    dof_names = list(hand.dof_names)
+    rate_dof = np.zeros(len(dof_names))
+    for f in hand.fingers:
+        c = np.asarray(f["closing"], dtype=float)
+        if c.size == rate_dof.size:
+            rate_dof += c
+    out = np.zeros(len(desc.joints))
+    for j, info in enumerate(desc.joints):
+        if info.type == "fixed":
+            continue
+        if info.name in dof_names:
+            out[j] = rate_dof[dof_names.index(info.name)]
+        elif info.mimic >= 0 and desc.joints[info.mimic].name in dof_names:
+            out[j] = info.multiplier * rate_dof[dof_names.index(desc.joints[info.mimic].name)]
+    return out
+
+
+@dataclass
+class Scene:
+    """A compiled scene and the indices the executor needs.
+
+    Attributes
+    ----------
+    model : mujoco.MjModel
+    joints : list of int
+        Hand joint index (``hand.joint_names`` order) of every MuJoCo hinge/slide, in MuJoCo
+        joint order (MuJoCo joint id = position in this list; the object's free joint is last).
+    qpos_adr, dof_adr : (n,) int
+        Addresses of those joints in qpos and qvel.
+    rates : (n,) float
+        Closing rate of each (0: held).
+    actuator_of : (n,) int
+        Actuator id per listed joint.
+    object_body : int
+    object_qpos, object_dof : int
+        Addresses of the free joint (7 qpos, 6 dof).
+    object_geom : int
+    base_geoms : set of int
+        Geoms of the fixed root body (the palm).
+    mass : float, kg
+    """
+
+    model: mujoco.MjModel
+    joints: list[int]
+    qpos_adr: np.ndarray
+    dof_adr: np.ndarray
+    rates: np.ndarray
+    actuator_of: np.ndarray
+    object_body: int
+    object_qpos: int
+    object_dof: int
+    object_geom: int
+    base_geoms: set[int]
+    mass: float
+
+
+def _add_shape(spec: mujoco.MjSpec, body, shape, name: str, friction: np.ndarray, contact: dict):
+    g = body.add_geom()
+    g.name = name
+    g.pos = shape.pose[:3, 3]
+    g.quat = mat_to_quat(shape.pose[:3, :3])
+    h = shape.half_sizes
+    if shape.type == "box":
+        g.type = mujoco.mjtGeom.mjGEOM_BOX
+        g.size = h
+    elif shape.type == "cylinder":
+        g.type = mujoco.mjtGeom.mjGEOM_CYLINDER
+        g.size = [h[0], h[1], 0.0]
+    elif shape.type == "capsule":
+        g.type = mujoco.mjtGeom.mjGEOM_CAPSULE
+        g.size = [h[0], h[1], 0.0]
+    elif shape.type == "sphere":
+        g.type = mujoco.mjtGeom.mjGEOM_SPHERE
+        g.size = [h[0], 0.0, 0.0]
+    else:
+        if shape.points.shape[0] < 4:
+            raise ValueError(f"hand: convex mesh shape {name!r} has fewer than 4 points")
+        mesh = spec.add_mesh()
+        mesh.name = f"{name}_mesh"
+        mesh.uservert = shape.points.ravel().tolist()
+        mesh.inertia = mujoco.mjtMeshInertia.mjMESH_INERTIA_CONVEX
+        g.type = mujoco.mjtGeom.mjGEOM_MESH
+        g.meshname = mesh.name
+    g.contype, g.conaffinity = 1, 0
+    g.friction = friction
+    g.condim = contact["condim"]
+    g.solref = [contact["solref_time"], 1.0]
+    g.density = contact["link_density"]
+    return g
+
+
+def build_scene(
+    hand,
+    desc: HandDescription,
+    obj,
+    wrist: np.ndarray,
+    q_start: np.ndarray,
+    q_grasp: np.ndarray,
+    torque_limits: np.ndarray,
+    *,
+    friction: float,
+    closing_speed: float,
+    backdrivable: bool,
+    mass: float,
+    settings: dict,
+) -> Scene:
+    """Compile the scene of one execution.
+
+    Parameters
+    ----------
+    hand : HandModel
+    desc : HandDescription
+        From :func:`taskwrench.simulators.hand_adapter.hand_description`.
+    obj : PlanningObject
+    wrist : (4, 4) float, m
+        Root link pose in the object frame.
+    q_start : (n_joints,) float
+        Every joint's starting value (the closing joints pre-opened).
+    q_grasp : (n_joints,) float
+        The planned values (held joints are welded here when not backdrivable).
+    torque_limits : (n_joints,) float, N m
+    friction : float
+        Coulomb mu of every hand-object contact.
+    closing_speed : float, rad/s
+    backdrivable : bool
+    mass : float, kg
+        Object mass (inertia scaled with it).
+    settings : dict
+        ``internal_step``, ``condim``, ``torsional``, ``impratio``, ``solref_time``,
+        ``solver_iterations``, ``link_density`` (see :data:`SCENE_DEFAULTS`).
+    """
+    rates = closing_rates(hand, desc)
+    spec = mujoco.MjSpec()
+    spec.modelname = "taskwrench_execution"
+    spec.compiler.degree = False  # joint ranges in radians, as the HandModel gives them
+    set_solver(spec, settings)
+    condim = int(settings["condim"])
+    fr = contact_friction(friction, settings)
+    contact = {
+        "condim": condim,
+        "solref_time": float(settings["solref_time"]),
+        "link_density": float(settings["link_density"]),
+    }
+
+    bodies: dict[int, object] = {}
+    root = spec.worldbody.add_body()
+    root.name = desc.links[desc.root].name
+    root.pos = wrist[:3, 3]
+    root.quat = mat_to_quat(wrist[:3, :3])
+    bodies[desc.root] = root
+    base_names = []
+    for s, shape in enumerate(desc.links[desc.root].shapes):
+        base_names.append(f"{root.name}_geom{s}")
+        _add_shape(spec, root, shape, base_names[-1], fr, contact)
+
+    listed: list[int] = []
+    pending = list(range(len(desc.joints)))
+    while pending:
+        rest = []
+        for j in pending:
+            info = desc.joints[j]
+            parent = bodies.get(info.parent)
+            if parent is None:
+                rest.append(j)
+                continue
+            held = rates[j] == 0.0 and not backdrivable
+            b = parent.add_body()
+            b.name = desc.links[info.child].name
+            T = joint_transform(info, q_grasp[j]) if (info.type == "fixed" or held) else info.origin
+            T = info.origin if info.type == "fixed" else T
+            b.pos = T[:3, 3]
+            b.quat = mat_to_quat(T[:3, :3])
+            if info.type != "fixed" and not held:
+                jt = b.add_joint()
+                jt.name = info.name
+                jt.type = (
+                    mujoco.mjtJoint.mjJNT_SLIDE
+                    if info.type == "prismatic"
+                    else mujoco.mjtJoint.mjJNT_HINGE
+                )
+                jt.axis = info.axis
+                if math.isfinite(info.lower) and math.isfinite(info.upper):
+                    jt.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+                    jt.range = [min(info.lower, q_start[j]), max(info.upper, q_start[j])]
+                else:
+                    jt.limited = mujoco.mjtLimited.mjLIMITED_TRUE  # the ratchet moves it
+                    jt.range = [-1e6, 1e6]
+                # Reflected motor inertia (the Barrett drives every joint through a worm gear):
+                # it keeps the light links' constraint rows well-conditioned.
+                jt.armature = float(settings["armature"])
+                # The range is the worm-gear ratchet's stop: nearly hard (impedance 0.9999).
+                # MuJoCo scales a constraint's softness by the joint's own small inertia, so at
+                # the default (0.9, 0.95) impedance the object's squeeze pushed a finger a tenth
+                # of a radian through its stop.
+                jt.solref_limit = [2.0 * float(settings["internal_step"]), 1.0]
+                jt.solimp_limit = [0.99, 0.9999, 0.001, 0.5, 2.0]
+                # A DC motor: constant torque toward "closed" (the limit) against the joint's
+                # own viscous damping, so the free joint runs at rate x closing_speed and a
+                # stalled one squeezes with exactly its limit. Joint damping is integrated
+                # implicitly (a velocity servo's gain is not once its force saturates: the
+                # light links then chatter between the force limits at any useful gain).
+                speed = abs(rates[j]) * closing_speed if rates[j] != 0.0 else closing_speed
+                jt.damping = [float(torque_limits[j]) / speed, 0.0, 0.0]
+                a = spec.add_actuator()
+                a.name = f"{info.name}_motor"
+                a.target = info.name
+                a.trntype = mujoco.mjtTrn.mjTRN_JOINT
+                a.gaintype = mujoco.mjtGain.mjGAIN_FIXED
+                a.gainprm[0] = 1.0
+                a.biastype = mujoco.mjtBias.mjBIAS_NONE
+                a.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+                a.forcerange = [-float(torque_limits[j]), float(torque_limits[j])]
+                a.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+                listed.append(j)
+            for s, shape in enumerate(desc.links[info.child].shapes):
+                _add_shape(spec, b, shape, f"{b.name}_geom{s}", fr, contact)
+            if info.type != "fixed" and not held and not desc.links[info.child].shapes:
+                # A moving link without geometry still needs a mass (Bullet's floor, too).
+                b.explicitinertial = True
+                b.mass = 0.005
+                b.inertia = [1e-7, 1e-7, 1e-7]
+            bodies[info.child] = b
+        if len(rest) == len(pending):
+            raise ValueError("hand: the joint tree has a link that no chain reaches")
+        pending = rest
+
+    # The object: body frame = object frame, explicit inertial at the COM / principal axes.
+    m_obj = obj.mass
+    inertia = np.asarray(m_obj.inertia, dtype=float) * (mass / float(m_obj.mass))
+    evals, V = np.linalg.eigh(inertia)
+    if np.linalg.det(V) < 0:
+        V[:, 2] = -V[:, 2]
+    ob = spec.worldbody.add_body()
+    ob.name = "object"
+    ob.add_freejoint().name = "object_free"
+    ob.explicitinertial = True
+    ob.mass = float(mass)
+    ob.ipos = np.asarray(m_obj.center_of_mass, dtype=float)
+    ob.iquat = mat_to_quat(V)
+    ob.inertia = np.maximum(evals, 1e-12)
+    ob.gravcomp = 1.0
+    mesh = spec.add_mesh()
+    mesh.name = "object_mesh"
+    mesh.uservert = np.asarray(obj.mesh.vertices, dtype=float).ravel().tolist()
+    mesh.inertia = mujoco.mjtMeshInertia.mjMESH_INERTIA_CONVEX
+    og = ob.add_geom()
+    og.name = "object_geom"
+    og.type = mujoco.mjtGeom.mjGEOM_MESH
+    og.meshname = "object_mesh"
+    og.contype, og.conaffinity = 0, 1
+    og.friction = fr
+    og.condim = condim
+    og.solref = [contact["solref_time"], 1.0]
+    og.density = 1.0  # unused: the body's inertial is explicit
+    try:
+        model = spec.compile()
+    except Exception as error:  # MuJoCo raises its own error type; make it a ValueError
+        raise ValueError(f"MuJoCo scene: the compiler refused the scene: {error}") from None
+
+    jid = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, desc.joints[j].name) for j in listed]
+    aid = [
+        mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{desc.joints[j].name}_motor")
+        for j in listed
+    ]
+    free = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "object_free")
+    return Scene(
+        model=model,
+        joints=listed,
+        qpos_adr=np.array([model.jnt_qposadr[i] for i in jid], dtype=int),
+        dof_adr=np.array([model.jnt_dofadr[i] for i in jid], dtype=int),
+        rates=np.array([rates[j] for j in listed]),
+        actuator_of=np.array(aid, dtype=int),
+        object_body=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "object"),
+        object_qpos=int(model.jnt_qposadr[free]),
+        object_dof=int(model.jnt_dofadr[free]),
+        object_geom=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "object_geom"),
+        base_geoms={mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) for n in base_names},
+        mass=float(mass),
+    )
