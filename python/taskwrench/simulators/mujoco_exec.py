@@ -104,6 +104,9 @@ def check_options(options: dict[str, Any]) -> dict[str, Any]:
     it = out["solver_iterations"]
     if isinstance(it, bool) or int(it) != it or it < 1:
         raise ValueError(f"solver_iterations: expected an integer >= 1, got {it!r}")
+    it = out["noslip_iterations"]
+    if isinstance(it, bool) or int(it) != it or it < 0:
+        raise ValueError(f"noslip_iterations: expected an integer >= 0, got {it!r}")
     if "sample_rate" in out and float(out["internal_step"]) * float(out["sample_rate"]) > 1 + 1e-12:
         raise ValueError(
             f"internal_step: expected at most one sample period ({1 / out['sample_rate']} s), "

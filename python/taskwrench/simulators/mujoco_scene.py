@@ -78,6 +78,7 @@ SCENE_DEFAULTS = {
     "solver_iterations": 100,
     "link_density": 2700.0,
     "armature": 1e-3,
+    "noslip_iterations": 0,
 }
 
 
@@ -98,6 +99,7 @@ def set_solver(spec: mujoco.MjSpec, settings: dict) -> None:
     opt.iterations = int(settings["solver_iterations"])
     opt.tolerance = 1e-10
     opt.impratio = float(settings["impratio"])
+    opt.noslip_iterations = int(settings["noslip_iterations"])
     opt.gravity = [0.0, 0.0, 0.0]  # set by the executor (the request's gravity)
 
 
