@@ -7,6 +7,7 @@ import html
 import json
 import re
 
+import numpy as np
 import pytest
 
 from taskwrench.cli import main
@@ -40,26 +41,61 @@ def test_quick_table1_repeats_exactly(quick_report, tmp_path):
 def test_table1_numbers_are_consistent(quick_report):
     out, _ = quick_report
     res = json.loads((out / "table1.json").read_text())["results"]
-    trials = res["overall"]["trials_per_grasp"]
+    assert res["simulators"] == ["bullet", "mujoco"]
+    trials = res["sizes"]["trials"]
     assert trials == 3
     for task in table1.TASKS:
         r = res["tasks"][task]
         # Planning and execution used different demonstrations.
         assert r["held_out_demonstration"] not in r["planning_demonstrations"]
         assert r["held_out_samples"] == 150
-        # The coverage-optimal grasp has the largest Q of the search, the epsilon-optimal the
-        # largest epsilon, and both were executed.
-        assert r["coverage"]["q"] == max(g["q"] for g in r["pool"])
-        assert r["epsilon"]["epsilon"] == max(g["epsilon"] for g in r["pool"])
-        assert r["coverage"]["success_rate"] == r["coverage"]["successes"] / trials
+        # The coverage arm has the largest Q of the search (the Q spread includes the top), and
+        # the two arms are always different grasps.
+        assert r["coverage"]["q"] == max(g["q"] for g in r["correlation_grasps"])
+        assert r["coverage"]["candidate_index"] != r["epsilon"]["candidate_index"]
+        if not r["same_grasp_by_both"]:
+            assert r["epsilon"]["epsilon"] >= max(g["epsilon"] for g in r["correlation_grasps"])
+        else:
+            assert r["epsilon"]["q"] < r["coverage"]["q"]
+        for sim in res["simulators"]:
+            cell = r["cells"][sim]["coverage"]
+            assert cell["success_rate"] == cell["successes"] / trials
+            c = r["consistency"][sim]
+            assert c["settle_survival"] == c["survived"] / c["trials"]
         assert len(r["trial_seeds"]) == trials
-    o = res["overall"]
-    assert o["coverage_rate"] == pytest.approx(
-        sum(res["tasks"][t]["coverage"]["successes"] for t in table1.TASKS) / (3 * trials)
-    )
-    assert f"{100 * o['coverage_rate']:.1f} %" in res["interpretation"]
-    assert f"{100 * o['epsilon_rate']:.1f} %" in res["interpretation"]
+        # MuJoCo ran every correlation grasp, Bullet the evenly spread subset.
+        assert all("mujoco" in g["success_rate"] for g in r["correlation_grasps"])
+        assert sum("bullet" in g["success_rate"] for g in r["correlation_grasps"]) == min(
+            res["sizes"]["bullet_correlation_grasps"], len(r["correlation_grasps"])
+        )
+    for sim in res["simulators"]:
+        o = res["overall"][sim]
+        assert o["coverage_rate"] == pytest.approx(
+            sum(res["tasks"][t]["cells"][sim]["coverage"]["successes"] for t in table1.TASKS)
+            / (3 * trials)
+        )
+        assert f"{100 * o['coverage_rate']:.1f} %" in res["interpretation"]
+        assert f"{100 * o['epsilon_rate']:.1f} %" in res["interpretation"]
+    a = res["agreement"]["table1"]
+    assert a["trials"] == 3 * 2 * trials
+    assert len(a["disagreements"]) == round((1 - a["agreement"]) * a["trials"])
     assert res["thresholds"] == {"slip_mm": 10.0, "slip_deg": 10.0}
+
+
+def test_bootstrap_and_partial_rank_correlations_on_known_cases():
+    rng = np.random.default_rng(4)
+    q, e = rng.normal(size=200), rng.normal(size=200)
+    s = table1.bootstrap_spearman(q, 2 * q + 1, 200, 0)
+    assert s["rho"] == pytest.approx(1.0) and s["ci"] == pytest.approx([1.0, 1.0])
+    s = table1.bootstrap_spearman(q, e, 500, 0)
+    assert s["ci"][0] < s["rho"] < s["ci"][1] and s["ci"][0] < 0 < s["ci"][1]
+    # Success that follows Q alone: Q's partial correlation given epsilon stays near 1; success
+    # that follows epsilon alone: near 0, its interval covering 0.
+    p = table1.partial_spearman(q, q, e, 300, 1)
+    assert p["rho"] > 0.99
+    p = table1.partial_spearman(e, q, e, 300, 1)
+    assert abs(p["rho"]) < 0.1 and p["ci"][0] < 0 < p["ci"][1]
+    assert table1.partial_spearman([1, 1, 1, 1], [1, 2, 3, 4], [4, 3, 2, 1], 10, 0)["rho"] is None
 
 
 def test_report_holds_every_figure_and_table(quick_report):
@@ -111,3 +147,11 @@ def test_bad_seed_is_refused(tmp_path, seed):
 def test_cli_reports_a_bad_seed(tmp_path, capsys):
     assert main(["reproduce", "--quick", "--seed", "-1", "--out", str(tmp_path / "r")]) == 2
     assert "seed: expected an integer >= 0, got -1" in capsys.readouterr().err
+
+
+def test_an_unknown_simulator_is_refused_before_any_work(tmp_path, capsys):
+    out = tmp_path / "r"
+    assert main(["reproduce", "--quick", "--simulator", "physx", "--out", str(out)]) == 2
+    assert "simulator: expected one of bullet, mujoco, both, got 'physx'" in capsys.readouterr().err
+    with pytest.raises(ValueError, match="simulator"):
+        run_experiment("table1", tmp_path, quick=True, simulator="ode")

@@ -1,4 +1,5 @@
-"""``taskwrench reproduce``: the paper's experiments (Figs. 10-12, Fig. 14, Table 1 in simulation)
+"""``taskwrench reproduce``: the paper's experiments (Figs. 10-12, Fig. 14, Table 1 in simulation,
+in Bullet and MuJoCo)
 and one self-contained HTML report with every figure, table, command, seed and version."""
 
 from __future__ import annotations
@@ -30,6 +31,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="NAME",
         help=f"run only this experiment ({', '.join(EXPERIMENTS)}); repeatable",
     )
+    p.add_argument(
+        "--simulator",
+        default="both",
+        help="simulators of Table 1: both (default; with their agreement), bullet or mujoco",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
@@ -43,6 +49,7 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         experiments=args.only,
         progress=not args.no_progress,
+        simulator=args.simulator,
     )
     print(f"wrote {report} and {report.with_name('results.json')}")
     return 0

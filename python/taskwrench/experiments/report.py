@@ -34,7 +34,7 @@ def software_versions() -> dict[str, str]:
         "platform": platform.platform(),
         "taskwrench": __version__,
     }
-    for pkg in ("numpy", "scipy", "matplotlib", "tqdm"):
+    for pkg in ("numpy", "scipy", "matplotlib", "tqdm", "mujoco"):
         try:
             out[pkg] = metadata.version(pkg)
         except metadata.PackageNotFoundError:
@@ -42,8 +42,10 @@ def software_versions() -> dict[str, str]:
     return out
 
 
-def _command(quick: bool, seed: int, out_dir: Path, names: list[str]) -> str:
+def _command(quick: bool, seed: int, out_dir: Path, names: list[str], simulator: str = "both") -> str:
     cmd = f"taskwrench reproduce{' --quick' if quick else ''} --seed {seed} --out {out_dir}"
+    if simulator != "both":
+        cmd += f" --simulator {simulator}"
     if names != list(EXPERIMENTS):
         cmd += "".join(f" --only {n}" for n in names)
     return cmd
@@ -93,8 +95,9 @@ def _html(doc: dict[str, Any], out: Path) -> str:
         "<h1>Grasp planning to maximize task coverage: the experiments reproduced</h1>",
         "<p>Lin &amp; Sun, IJRR 2015, sec. 3: Figs. 10-12, Fig. 14 and Table 1, on the bundled "
         "recorded tasks (Bullet demonstrations, 5 per task, seed 0) with the Barrett BH8-280 "
-        "(and the Shadow hand on the hammer). Table 1 is measured in simulation, not on a "
-        "robot.</p>",
+        "(and the Shadow hand on the hammer). Table 1 is measured in simulation (Bullet and "
+        "MuJoCo, the same grasps and perturbations), not on a robot; the paper's real-robot "
+        "rates stand beside it.</p>",
     ]
     if doc["quick"]:
         parts.append(
@@ -154,6 +157,7 @@ def reproduce(
     *,
     experiments: Sequence[str] | None = None,
     progress: bool = True,
+    simulator: str = "both",
 ) -> Path:
     """Run the experiments and write ``report.html`` and ``results.json``.
 
@@ -169,6 +173,8 @@ def reproduce(
         Names from :data:`taskwrench.experiments.EXPERIMENTS` (default: all, in that order).
     progress : bool
         One tqdm bar over every step of every experiment.
+    simulator : {"both", "bullet", "mujoco"}
+        The simulators Table 1 executes in (default both, with their agreement).
 
     Returns
     -------
@@ -180,7 +186,10 @@ def reproduce(
     ValueError
         An unknown experiment name or a seed that is not an integer >= 0.
     """
+    from taskwrench.simulators import check_simulator
+
     names = check_names(experiments)
+    check_simulator(simulator, allow_both=True)
     out = check_args(out_dir, quick, seed)
     from tqdm.auto import tqdm
 
@@ -202,6 +211,8 @@ def reproduce(
     try:
         for n in names:
             shared = {"plans": plans} if n in ("fig14", "table1") else {}
+            if n == "table1":
+                shared["simulator"] = simulator
             docs[n] = EXPERIMENTS[n].run(out, quick=quick, seed=seed, advance=advance, **shared)
     finally:
         bar.close()
@@ -209,7 +220,8 @@ def reproduce(
         "format": FORMAT,
         "quick": bool(quick),
         "seed": int(seed),
-        "command": _command(bool(quick), int(seed), out, names),
+        "command": _command(bool(quick), int(seed), out, names, simulator),
+        "simulator": simulator,
         "versions": software_versions(),
         "wall_s": time.perf_counter() - start,
         "steps": steps,

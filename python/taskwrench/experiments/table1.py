@@ -475,8 +475,8 @@ def run(
         interpretation), ``tables``, ``figures``, ``settings``, ``seed``, ``timing`` (wall
         seconds, the only part that is not reproducible).
     """
-    out = check_args(out_dir, quick, seed)
     sim_arg = check_simulator(simulator, allow_both=True)
+    out = check_args(out_dir, quick, seed)
     sims = list(SIMULATORS) if sim_arg == "both" else [sim_arg]
     advance = advance or noop
     settings = settings_for(quick)
