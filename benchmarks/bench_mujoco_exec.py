@@ -41,25 +41,57 @@ def main() -> None:
         fc = [g for g in rerank(p.result, "coverage").grasps if g.force_closure][: args.grasps]
         seq = p.held.subset(slice(0, args.samples))
         out = {}
-        for label, sim, step in (("mujoco 1 ms", "mujoco", 1e-3), ("mujoco 0.5 ms", "mujoco", 5e-4),
-                                 ("bullet 0.5 ms", "bullet", 5e-4)):
+        for label, sim, step in (
+            ("mujoco 1 ms", "mujoco", 1e-3),
+            ("mujoco 0.5 ms", "mujoco", 5e-4),
+            ("bullet 0.5 ms", "bullet", 5e-4),
+        ):
             t = time.perf_counter()
-            v = validate(hand, p.obj, fc, seq, trials=args.trials, seed=0, progress=False,
-                         simulator=sim, internal_step=step)
+            v = validate(
+                hand,
+                p.obj,
+                fc,
+                seq,
+                trials=args.trials,
+                seed=0,
+                progress=False,
+                simulator=sim,
+                internal_step=step,
+            )
             wall = time.perf_counter() - t
-            out[label] = ([("ok" if tr.success else tr.failure) for g in v.grasps for tr in g.trials],
-                          wall / (len(fc) * args.trials))
+            out[label] = (
+                [("ok" if tr.success else tr.failure) for g in v.grasps for tr in g.trials],
+                wall / (len(fc) * args.trials),
+            )
         a, b = out["mujoco 1 ms"][0], out["mujoco 0.5 ms"][0]
-        changed = [(i // args.trials, i % args.trials, x, y) for i, (x, y) in enumerate(zip(a, b)) if x != y]
+        changed = [
+            (i // args.trials, i % args.trials, x, y)
+            for i, (x, y) in enumerate(zip(a, b))
+            if x != y
+        ]
         changed_all += [(task, *c) for c in changed]
-        rows.append((task, len(a), sum(x == "ok" for x in a), sum(x == "ok" for x in b),
-                     sum(x == "ok" for x in out["bullet 0.5 ms"][0]), len(changed),
-                     out["mujoco 1 ms"][1], out["mujoco 0.5 ms"][1], out["bullet 0.5 ms"][1]))
-    print(f"{'task':<16} {'trials':>6} {'ok 1ms':>7} {'ok .5ms':>8} {'ok bullet':>9} {'changed':>8}"
-          f" {'s/trial mj 1ms':>15} {'mj .5ms':>8} {'bullet':>8} {'bullet/mj':>9}")
+        rows.append(
+            (
+                task,
+                len(a),
+                sum(x == "ok" for x in a),
+                sum(x == "ok" for x in b),
+                sum(x == "ok" for x in out["bullet 0.5 ms"][0]),
+                len(changed),
+                out["mujoco 1 ms"][1],
+                out["mujoco 0.5 ms"][1],
+                out["bullet 0.5 ms"][1],
+            )
+        )
+    print(
+        f"{'task':<16} {'trials':>6} {'ok 1ms':>7} {'ok .5ms':>8} {'ok bullet':>9} {'changed':>8}"
+        f" {'s/trial mj 1ms':>15} {'mj .5ms':>8} {'bullet':>8} {'bullet/mj':>9}"
+    )
     for r in rows:
-        print(f"{r[0]:<16} {r[1]:>6} {r[2]:>7} {r[3]:>8} {r[4]:>9} {r[5]:>8} {r[6]:>15.3f} "
-              f"{r[7]:>8.3f} {r[8]:>8.3f} {r[8] / r[6]:>9.1f}")
+        print(
+            f"{r[0]:<16} {r[1]:>6} {r[2]:>7} {r[3]:>8} {r[4]:>9} {r[5]:>8} {r[6]:>15.3f} "
+            f"{r[7]:>8.3f} {r[8]:>8.3f} {r[8] / r[6]:>9.1f}"
+        )
     for c in changed_all:
         print(f"  changed with the step halved: {c[0]} grasp {c[1]} trial {c[2]}: {c[3]} -> {c[4]}")
 

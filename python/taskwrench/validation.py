@@ -464,7 +464,9 @@ def execute_grasp(
     if simulator == "mujoco":
         from taskwrench.simulators.mujoco_exec import execute_one
 
-        return ExecutionOutcome._from_native(execute_one(hand, obj, wrist, joints, w, req, perturbation))
+        return ExecutionOutcome._from_native(
+            execute_one(hand, obj, wrist, joints, w, req, perturbation)
+        )
     return ExecutionOutcome._from_native(
         _core._execute_grasp(hand, obj, wrist, joints, w, req, perturbation)
     )
@@ -535,7 +537,12 @@ def validate(
     -------
     ValidationResult
     """
-    from taskwrench.simulators import check_protocol, check_simulator, protocol_sequence, trial_runner
+    from taskwrench.simulators import (
+        check_protocol,
+        check_simulator,
+        protocol_sequence,
+        trial_runner,
+    )
 
     check_simulator(simulator)
     check_protocol(protocol)

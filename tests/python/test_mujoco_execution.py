@@ -48,8 +48,20 @@ def test_the_scene_puts_every_link_where_the_hand_model_does(urdf, rod):
     wrist[:3, 3] = [0.3, -0.1, 0.2]
     limits = np.asarray(_core._joint_torque_limits(hand, 20.0))
     # Backdrivable: every moving joint is a MuJoCo joint, set to q below.
-    scene = build_scene(hand, desc, rod, wrist, q, q, limits, friction=1.0, closing_speed=1.0,
-                        backdrivable=True, mass=0.25, settings=EXECUTION_DEFAULTS)
+    scene = build_scene(
+        hand,
+        desc,
+        rod,
+        wrist,
+        q,
+        q,
+        limits,
+        friction=1.0,
+        closing_speed=1.0,
+        backdrivable=True,
+        mass=0.25,
+        settings=EXECUTION_DEFAULTS,
+    )
     data = mujoco.MjData(scene.model)
     data.qpos[scene.qpos_adr] = q[scene.joints]
     mujoco.mj_kinematics(scene.model, data)
@@ -81,8 +93,9 @@ def test_a_poor_grasp_fails_under_a_large_torque_that_the_enclosing_grasp_holds(
     # 30 N sideways at the rod's top end: 3 N m about the COM, against two contacts 10 mm from
     # the bottom face (thumb and one finger) or three fingers round the COM.
     task = _push([30.0, 0.0, 0.0], samples=30, lever=[0.0, 0.0, 0.1])
-    res = validate(barrett, rod, [centred, end], task, trials=3, seed=3, progress=False,
-                   threads=2, **MJ)
+    res = validate(
+        barrett, rod, [centred, end], task, trials=3, seed=3, progress=False, threads=2, **MJ
+    )
     assert res.simulator == "mujoco" and res.protocol == "task"
     assert res.grasps[0].success_rate == 1.0
     assert res.grasps[1].success_rate == 0.0
@@ -106,20 +119,25 @@ def test_both_simulators_meet_the_same_perturbations_and_agreement_is_reported(b
     task = _push([1.0, 0.0, 0.0], samples=3)
     fast = {"settle_time": 0.05, "close_time": 0.1}
     runs = {
-        sim: validate(barrett, rod, [g], task, trials=3, seed=11, progress=False, simulator=sim,
-                      **fast)
+        sim: validate(
+            barrett, rod, [g], task, trials=3, seed=11, progress=False, simulator=sim, **fast
+        )
         for sim in ("bullet", "mujoco")
     }
     for tb, tm in zip(runs["bullet"].grasps[0].trials, runs["mujoco"].grasps[0].trials):
         assert tb.seed == tm.seed
-        np.testing.assert_array_equal(tb.perturbation["translation"], tm.perturbation["translation"])
+        np.testing.assert_array_equal(
+            tb.perturbation["translation"], tm.perturbation["translation"]
+        )
         np.testing.assert_array_equal(tb.perturbation["rotation"], tm.perturbation["rotation"])
         assert tb.perturbation["friction_scale"] == tm.perturbation["friction_scale"]
     p, s = trial_perturbation(11, 0, 0.003, np.radians(3.0), 0.2)
     assert s == runs["mujoco"].grasps[0].trials[0].seed
     doc = compare(runs)
-    agree = sum(tb.success == tm.success for tb, tm in zip(
-        runs["bullet"].grasps[0].trials, runs["mujoco"].grasps[0].trials))
+    agree = sum(
+        tb.success == tm.success
+        for tb, tm in zip(runs["bullet"].grasps[0].trials, runs["mujoco"].grasps[0].trials)
+    )
     assert doc["agreement"] == agree / 3
     assert len(doc["disagreements"]) == 3 - agree
     assert doc["results"]["mujoco"]["simulator"] == "mujoco"
@@ -133,8 +151,17 @@ def test_the_directions_protocol_applies_six_forces_of_the_weight_times_the_fact
     assert ok.task_gravity == "included"
     assert ok.grasps[0].success_rate == 1.0
     # 80 weights (about 200 N) in every direction: more than friction can give along the axis.
-    bad = validate(barrett, rod, [g], None, trials=1, progress=False, protocol="directions",
-                   directions_factor=80.0, **MJ)
+    bad = validate(
+        barrett,
+        rod,
+        [g],
+        None,
+        trials=1,
+        progress=False,
+        protocol="directions",
+        directions_factor=80.0,
+        **MJ,
+    )
     assert bad.grasps[0].trials[0].failure == "disturbance"
 
 
@@ -142,9 +169,13 @@ def test_halving_the_timestep_leaves_the_outcomes_unchanged(barrett, rod):
     grasps = [_grasp_at_ring(barrett, rod, 10), _grasp_at_ring(barrett, rod, 1)]
     task = _push([30.0, 0.0, 0.0], samples=20, lever=[0.0, 0.0, 0.1])
     out = [
-        [t.success for g in validate(barrett, rod, grasps, task, trials=2, seed=1,
-                                     progress=False, internal_step=h, **MJ).grasps
-         for t in g.trials]
+        [
+            t.success
+            for g in validate(
+                barrett, rod, grasps, task, trials=2, seed=1, progress=False, internal_step=h, **MJ
+            ).grasps
+            for t in g.trials
+        ]
         for h in (1e-3, 5e-4)
     ]
     assert out[0] == out[1] == [True, True, False, False]
@@ -196,15 +227,35 @@ def test_cli_runs_mujoco_and_both_and_refuses_bad_input(tmp_path, barrett, rod, 
     assert doc["results"]["mujoco"]["simulator"] == "mujoco"
     assert "agreement" in capsys.readouterr().out
     out = tmp_path / "directions.json"
-    assert main([*base, "--protocol", "directions", "--simulator", "mujoco", "--out", str(out)]) == 0
+    assert (
+        main([*base, "--protocol", "directions", "--simulator", "mujoco", "--out", str(out)]) == 0
+    )
     doc = json.loads(out.read_text())
     assert doc["protocol"] == "directions" and doc["simulator"] == "mujoco"
     capsys.readouterr()
     assert main([*base, "--simulator", "physx", "--protocol", "directions"]) == 2
-    assert "taskwrench: error: simulator: expected one of bullet, mujoco, both" in capsys.readouterr().err
+    assert (
+        "taskwrench: error: simulator: expected one of bullet, mujoco, both"
+        in capsys.readouterr().err
+    )
     assert main([*base, "--protocol", "wobble"]) == 2
     assert "protocol: expected one of task, directions" in capsys.readouterr().err
     other = _plan_file(tmp_path, [g], hand="shadow_hand", obj_path=str(mesh_path))
-    assert main(["validate", "--grasps", str(other), "--hand", "barrett", "--simulator",
-                 "mujoco", "--protocol", "directions", "--no-progress"]) == 2
+    assert (
+        main(
+            [
+                "validate",
+                "--grasps",
+                str(other),
+                "--hand",
+                "barrett",
+                "--simulator",
+                "mujoco",
+                "--protocol",
+                "directions",
+                "--no-progress",
+            ]
+        )
+        == 2
+    )
     assert "planned for hand 'shadow_hand'" in capsys.readouterr().err

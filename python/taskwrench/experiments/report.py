@@ -42,7 +42,9 @@ def software_versions() -> dict[str, str]:
     return out
 
 
-def _command(quick: bool, seed: int, out_dir: Path, names: list[str], simulator: str = "both") -> str:
+def _command(
+    quick: bool, seed: int, out_dir: Path, names: list[str], simulator: str = "both"
+) -> str:
     cmd = f"taskwrench reproduce{' --quick' if quick else ''} --seed {seed} --out {out_dir}"
     if simulator != "both":
         cmd += f" --simulator {simulator}"

@@ -176,7 +176,12 @@ def partial_spearman(success: Any, q: Any, eps: Any, n: int, seed: int) -> dict[
     """
     s, qv, ev = (np.asarray(v, dtype=float) for v in (success, q, eps))
     if s.size < 4:
-        return {"rho": None, "ci": None, "n": int(s.size), "note": f"undefined: only {s.size} grasps"}
+        return {
+            "rho": None,
+            "ci": None,
+            "n": int(s.size),
+            "note": f"undefined: only {s.size} grasps",
+        }
 
     def one(i: np.ndarray) -> float | None:
         if min(np.ptp(s[i]), np.ptp(qv[i]), np.ptp(ev[i])) == 0:
@@ -186,8 +191,12 @@ def partial_spearman(success: Any, q: Any, eps: Any, n: int, seed: int) -> dict[
 
     rho = one(np.arange(s.size))
     if rho is None:
-        return {"rho": None, "ci": None, "n": int(s.size),
-                "note": "undefined: success, Q or epsilon is constant"}
+        return {
+            "rho": None,
+            "ci": None,
+            "n": int(s.size),
+            "note": "undefined: success, Q or epsilon is constant",
+        }
     rng = np.random.default_rng(seed)
     boots = [v for v in (one(rng.integers(0, s.size, s.size)) for _ in range(n)) if v is not None]
     ci = (
@@ -267,6 +276,7 @@ def _interpretation(res: dict[str, Any]) -> str:
         if sq["rho"] is None or se["rho"] is None:
             parts.append(f"Pooled rank correlations are undefined ({sq['note'] or se['note']}).")
         else:
+
             def ci(d: dict[str, Any]) -> str:
                 return "" if d["ci"] is None else f" [{d['ci'][0]:+.2f}, {d['ci'][1]:+.2f}]"
 
@@ -305,8 +315,12 @@ def _plot_rates(res: dict[str, Any], path: Path) -> Path:
     names = [*TASKS, "overall"]
     x = np.arange(len(names))
     width = 0.8 / (2 * len(sims))
-    colours = {("bullet", "coverage"): "tab:blue", ("bullet", "epsilon"): "tab:orange",
-               ("mujoco", "coverage"): "tab:green", ("mujoco", "epsilon"): "tab:red"}
+    colours = {
+        ("bullet", "coverage"): "tab:blue",
+        ("bullet", "epsilon"): "tab:orange",
+        ("mujoco", "coverage"): "tab:green",
+        ("mujoco", "epsilon"): "tab:red",
+    }
     k = 0
     for sim in sims:
         for arm in ("coverage", "epsilon"):
@@ -314,8 +328,13 @@ def _plot_rates(res: dict[str, Any], path: Path) -> Path:
                 res["overall"][sim][f"{arm}_rate"]
             ]
             dx = -0.4 + width * (k + 0.5)
-            bars = ax.bar(x + dx, 100 * np.array(rates), width, color=colours[(sim, arm)],
-                          label=f"{arm} arm, {sim}")
+            bars = ax.bar(
+                x + dx,
+                100 * np.array(rates),
+                width,
+                color=colours[(sim, arm)],
+                label=f"{arm} arm, {sim}",
+            )
             ax.bar_label(bars, fmt="%.0f", fontsize=6, padding=1)
             k += 1
     pc = [PAPER[t][0] for t in TASKS] + [PAPER_OVERALL[0]]
@@ -347,9 +366,14 @@ def _plot_correlation(res: dict[str, Any], path: Path) -> Path:
         ax = axes[r, 0]
         for i, t in enumerate(TASKS):
             rows = [g for g in res["tasks"][t]["correlation_grasps"] if sim in g["success_rate"]]
-            ax.plot([g["q"] for g in rows],
-                    [100 * g["success_rate"][sim] + (i - 1) * 1.5 for g in rows],
-                    "o", ms=4, alpha=0.7, label=t.replace("_", " "))
+            ax.plot(
+                [g["q"] for g in rows],
+                [100 * g["success_rate"][sim] + (i - 1) * 1.5 for g in rows],
+                "o",
+                ms=4,
+                alpha=0.7,
+                label=t.replace("_", " "),
+            )
         ax.set_xlabel("task coverage Q(k0)")
         ax.set_ylabel(f"success, {sim} (%)")
         ax.set_ylim(-5, 105)
@@ -357,13 +381,18 @@ def _plot_correlation(res: dict[str, Any], path: Path) -> Path:
         ax.legend(fontsize=7)
         ax = axes[r, 1]
         for j, (key, label, colour) in enumerate(
-            (("q", "rho(Q, success)", "tab:blue"),
-             ("epsilon", "rho(epsilon, success)", "tab:orange"),
-             ("partial_q_given_epsilon", "partial rho(Q | epsilon)", "tab:green"))
+            (
+                ("q", "rho(Q, success)", "tab:blue"),
+                ("epsilon", "rho(epsilon, success)", "tab:orange"),
+                ("partial_q_given_epsilon", "partial rho(Q | epsilon)", "tab:green"),
+            )
         ):
             for i, scope in enumerate(scopes):
-                c = (res["correlation"][sim]["pooled"] if scope == "pooled"
-                     else res["correlation"][sim]["tasks"][scope])[key]
+                c = (
+                    res["correlation"][sim]["pooled"]
+                    if scope == "pooled"
+                    else res["correlation"][sim]["tasks"][scope]
+                )[key]
                 if c["rho"] is None:
                     continue
                 y = i + (j - 1) * 0.22
@@ -371,8 +400,16 @@ def _plot_correlation(res: dict[str, Any], path: Path) -> Path:
                 if c["ci"] is not None:
                     # A percentile interval need not contain the estimate: clip at 0.
                     err = [[max(0.0, c["rho"] - c["ci"][0])], [max(0.0, c["ci"][1] - c["rho"])]]
-                ax.errorbar(c["rho"], y, xerr=err, fmt="o", color=colour, ms=4, capsize=2,
-                            label=label if i == 0 else None)
+                ax.errorbar(
+                    c["rho"],
+                    y,
+                    xerr=err,
+                    fmt="o",
+                    color=colour,
+                    ms=4,
+                    capsize=2,
+                    label=label if i == 0 else None,
+                )
         ax.axvline(0, color="k", lw=0.8)
         ax.set_yticks(range(len(scopes)), [s.replace("_", " ") for s in scopes])
         ax.set_xlim(-1.05, 1.05)
@@ -487,8 +524,9 @@ def run(
     hand = load_hand("barrett")
     tasks: dict[str, Any] = {}
     runs_t1: dict[str, list[Any]] = {s: [] for s in sims}
-    run_kw = dict(seed=seed, slip_mm=SLIP_MM, slip_deg=SLIP_DEG, threads=settings.threads,
-                  progress=False)
+    run_kw = dict(
+        seed=seed, slip_mm=SLIP_MM, slip_deg=SLIP_DEG, threads=settings.threads, progress=False
+    )
     v = None
     for task in TASKS:
         with timed(timing, f"{task}: plan"):
@@ -510,14 +548,22 @@ def run(
         corr_fail: dict[str, dict[str, int]] = {}
         for sim in sims:
             with timed(timing, f"{task}: execute ({sim})"):
-                v = validate(hand, obj, [gq, ge], sequence, trials=sizes.trials, simulator=sim,
-                             **run_kw)
+                v = validate(
+                    hand, obj, [gq, ge], sequence, trials=sizes.trials, simulator=sim, **run_kw
+                )
                 runs_t1[sim].append(v)
                 cells[sim] = {"coverage": _cell(v.grasps[0]), "epsilon": _cell(v.grasps[1])}
                 if fc:
                     # Settling does not depend on the sequence: one sample keeps it short.
-                    c = validate(hand, obj, fc, held.subset(slice(0, 1)),
-                                 trials=sizes.consistency_trials, simulator=sim, **run_kw)
+                    c = validate(
+                        hand,
+                        obj,
+                        fc,
+                        held.subset(slice(0, 1)),
+                        trials=sizes.consistency_trials,
+                        simulator=sim,
+                        **run_kw,
+                    )
                     trials = [t for g in c.grasps for t in g.trials]
                     survived = sum(t.failure != "settle" for t in trials)
                     consistency[sim] = {
@@ -526,20 +572,33 @@ def run(
                         "survived": survived,
                         "settle_survival": survived / len(trials),
                         "drops": [
-                            {"grasp": g.index, "trial": i,
-                             "failure_time_s": float(t.failure_time),
-                             "close_slip_mm": 1000 * float(t.close_slip_distance),
-                             "settle_slip_mm": 1000 * float(t.settle_slip_distance),
-                             "settle_slip_deg": math.degrees(t.settle_slip_angle)}
-                            for g in c.grasps for i, t in enumerate(g.trials)
+                            {
+                                "grasp": g.index,
+                                "trial": i,
+                                "failure_time_s": float(t.failure_time),
+                                "close_slip_mm": 1000 * float(t.close_slip_distance),
+                                "settle_slip_mm": 1000 * float(t.settle_slip_distance),
+                                "settle_slip_deg": math.degrees(t.settle_slip_angle),
+                            }
+                            for g in c.grasps
+                            for i, t in enumerate(g.trials)
                             if t.failure == "settle"
                         ],
                     }
-                chosen = spread if sim == "mujoco" else [
-                    g for g in spread if g.candidate_index in bullet_ids
-                ]
-                cv = validate(hand, obj, chosen, short, trials=sizes.correlation_trials,
-                              simulator=sim, **run_kw)
+                chosen = (
+                    spread
+                    if sim == "mujoco"
+                    else [g for g in spread if g.candidate_index in bullet_ids]
+                )
+                cv = validate(
+                    hand,
+                    obj,
+                    chosen,
+                    short,
+                    trials=sizes.correlation_trials,
+                    simulator=sim,
+                    **run_kw,
+                )
                 corr_fail[sim] = {"settle": 0, "disturbance": 0}
                 for g, gv in zip(chosen, cv.grasps):
                     corr_rates.setdefault(g.candidate_index, {})[sim] = float(gv.success_rate)
@@ -547,10 +606,7 @@ def run(
                         corr_fail[sim][k] = corr_fail[sim].get(k, 0) + n
         advance(f"table1 {task}: executed")
         timing[f"{task}: search wall (planner)"] = search_timing(result)["wall_s"]
-        rows = [
-            {**grasp_numbers(g), "success_rate": corr_rates[g.candidate_index]}
-            for g in spread
-        ]
+        rows = [{**grasp_numbers(g), "success_rate": corr_rates[g.candidate_index]} for g in spread]
         tasks[task] = {
             "object": spec.tool,
             "k0": float(result.k),
@@ -604,7 +660,9 @@ def run(
         res["correlation"][sim] = {
             "pooled": _correlations(pooled, sim, sizes.bootstrap, seed),
             "tasks": {
-                t: _correlations(tasks[t]["correlation_grasps"], sim, sizes.bootstrap, seed + 10 * (i + 1))
+                t: _correlations(
+                    tasks[t]["correlation_grasps"], sim, sizes.bootstrap, seed + 10 * (i + 1)
+                )
                 for i, t in enumerate(TASKS)
             },
         }
@@ -724,11 +782,20 @@ def run(
     corr_rows = []
     for sim in sims:
         for scope in ["pooled", *TASKS]:
-            c = (res["correlation"][sim]["pooled"] if scope == "pooled"
-                 else res["correlation"][sim]["tasks"][scope])
+            c = (
+                res["correlation"][sim]["pooled"]
+                if scope == "pooled"
+                else res["correlation"][sim]["tasks"][scope]
+            )
             corr_rows.append(
-                [sim, scope.replace("_", " "), str(c["q"]["n"]), corr_cell(c["q"]),
-                 corr_cell(c["epsilon"]), corr_cell(c["partial_q_given_epsilon"])]
+                [
+                    sim,
+                    scope.replace("_", " "),
+                    str(c["q"]["n"]),
+                    corr_cell(c["q"]),
+                    corr_cell(c["epsilon"]),
+                    corr_cell(c["partial_q_given_epsilon"]),
+                ]
             )
     table(
         doc,
@@ -736,8 +803,14 @@ def run(
         f"over Q ({sizes.correlation_trials} trials each, the first "
         f"{sizes.correlation_sequence} samples of the held-out demonstration), bootstrap 95 % "
         "intervals, and the partial rank correlation of success with Q given epsilon",
-        ["simulator", "grasps", "n", "rho(Q, success)", "rho(epsilon, success)",
-         "partial rho(Q, success | epsilon)"],
+        [
+            "simulator",
+            "grasps",
+            "n",
+            "rho(Q, success)",
+            "rho(epsilon, success)",
+            "partial rho(Q, success | epsilon)",
+        ],
         corr_rows,
     )
     if "agreement" in res:
@@ -760,9 +833,14 @@ def run(
                 ]
                 for t in TASKS
             ]
-            + [["all", f"{100 * a['agreement']:.1f} % of {a['trials']}",
-                f"success in Bullet only {a['only']['bullet']}, in MuJoCo only "
-                f"{a['only']['mujoco']}"]],
+            + [
+                [
+                    "all",
+                    f"{100 * a['agreement']:.1f} % of {a['trials']}",
+                    f"success in Bullet only {a['only']['bullet']}, in MuJoCo only "
+                    f"{a['only']['mujoco']}",
+                ]
+            ],
         )
     with timed(timing, "figures"):
         figure(

@@ -95,7 +95,9 @@ def compare(results: dict[str, Any]) -> dict[str, Any]:
 
 def table(doc: dict[str, Any]) -> str:
     """Per grasp success in each simulator and their agreement, then the disagreements."""
-    rows = [f"{'grasp':>5} {'bullet':>7} {'mujoco':>7} {'agree':>6}  ({doc['trials']} trials, seed {doc['seed']})"]
+    rows = [
+        f"{'grasp':>5} {'bullet':>7} {'mujoco':>7} {'agree':>6}  ({doc['trials']} trials, seed {doc['seed']})"
+    ]
     for g in doc["grasps"]:
         r = g["success_rate"]
         rows.append(

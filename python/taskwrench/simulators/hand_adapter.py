@@ -123,7 +123,14 @@ def _floats(text: str | None, n: int, what: str, default: tuple[float, ...]) -> 
 
 
 def _rpy(r: float, p: float, y: float) -> np.ndarray:
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(r),
+        math.sin(r),
+        math.cos(p),
+        math.sin(p),
+        math.cos(y),
+        math.sin(y),
+    )
     rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
     ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
     rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
@@ -204,15 +211,21 @@ def hand_description(hand) -> HandDescription:
             raise ValueError(f"hand: joint {name!r} of the model is not in {path}")
         kind = el.get("type", "")
         if kind not in _JOINT_TYPES:
-            raise ValueError(f"hand: {path}: joint {name!r} has type {kind!r}, expected one of {_JOINT_TYPES}")
+            raise ValueError(
+                f"hand: {path}: joint {name!r} has type {kind!r}, expected one of {_JOINT_TYPES}"
+            )
         parent = el.find("parent")
         child = el.find("child")
         p = link_index.get(parent.get("link") if parent is not None else None)
         c = link_index.get(child.get("link") if child is not None else None)
         if p is None or c is None:
             raise ValueError(f"hand: {path}: joint {name!r} names a link the model does not have")
-        axis = _floats(el.find("axis").get("xyz") if el.find("axis") is not None else None, 3,
-                       f"{path}: joint {name!r} axis", (1.0, 0.0, 0.0))
+        axis = _floats(
+            el.find("axis").get("xyz") if el.find("axis") is not None else None,
+            3,
+            f"{path}: joint {name!r} axis",
+            (1.0, 0.0, 0.0),
+        )
         if kind != "fixed":
             n = float(np.linalg.norm(axis))
             if n < 1e-12:
@@ -232,14 +245,29 @@ def hand_description(hand) -> HandDescription:
             mimic = names.index(leader)
             mult = float(mim.get("multiplier", 1.0))
             off = float(mim.get("offset", 0.0))
-        joints.append(JointInfo(name, kind, p, c, _origin(el.find("origin"), f"{path}: joint {name!r}"),
-                                axis, lower, upper, mimic, mult, off))
+        joints.append(
+            JointInfo(
+                name,
+                kind,
+                p,
+                c,
+                _origin(el.find("origin"), f"{path}: joint {name!r}"),
+                axis,
+                lower,
+                upper,
+                mimic,
+                mult,
+                off,
+            )
+        )
     parent_joint = [-1] * len(link_names)
     for j, info in enumerate(joints):
         parent_joint[info.child] = j
     roots = [i for i, pj in enumerate(parent_joint) if pj < 0]
     if len(roots) != 1:
-        raise ValueError(f"hand: {path}: expected one root link, got {[link_names[i] for i in roots]}")
+        raise ValueError(
+            f"hand: {path}: expected one root link, got {[link_names[i] for i in roots]}"
+        )
     shapes: list[list[ShapeInfo]] = [[] for _ in link_names]
     for d in hand.collision_shapes:
         shapes[int(d["link_index"])].append(_shape(d))
@@ -249,7 +277,9 @@ def hand_description(hand) -> HandDescription:
     return desc
 
 
-def link_poses(desc: HandDescription, values: np.ndarray, root: np.ndarray | None = None) -> np.ndarray:
+def link_poses(
+    desc: HandDescription, values: np.ndarray, root: np.ndarray | None = None
+) -> np.ndarray:
     """World poses of every link, (n_links, 4, 4), for every joint's value."""
     poses: list[np.ndarray | None] = [None] * len(desc.links)
     poses[desc.root] = np.eye(4) if root is None else np.asarray(root, dtype=float)

@@ -7,7 +7,10 @@ The protocol is the one ``cpp/include/taskwrench/execution.hpp`` documents, step
    ``preopen`` rad more open than the grasp and close at ``closing_speed`` until contact stalls
    them. The object is free but weightless (``gravcomp`` 1) and its velocity is damped by
    ``closing_damping`` (the fraction lost per second), so the squeezes push it to where they
-   balance. Its drift is recorded (``close_slip_*``), not judged.
+   balance. Its drift is recorded (``close_slip_*``), not judged. With
+   ``hold_object_while_closing`` the object is pinned where it was placed instead (the earlier
+   Bullet protocol, kept to compare: in MuJoCo it drops more, too -- every top-5 force-closure
+   plug grasp at settle, against 12 of 20 trials with the free object).
 2. **Holding** (``settle_time``, 0.5 s): the object's weight acts, undamped. The pose at the end is
    the reference; the drift must stay within the thresholds (else failure ``"settle"``).
 3. **Disturbance**: sample k (object frame, about the COM) is applied during [k/rate,
@@ -56,12 +59,18 @@ EXECUTION_DEFAULTS = {
     "object_density": 0.0,
     "backdrivable": False,
     "stop_at_failure": True,
+    "hold_object_while_closing": False,
     **SCENE_DEFAULTS,
 }
 # Bullet-only knobs: refused with a message, not silently ignored.
-_BULLET_ONLY = ("object_margin", "hold_object_while_closing")
-_REQUEST_KEYS = ("slip_distance", "slip_angle", "friction", "sample_rate",
-                 "disturbances_include_gravity")
+_BULLET_ONLY = ("object_margin",)
+_REQUEST_KEYS = (
+    "slip_distance",
+    "slip_angle",
+    "friction",
+    "sample_rate",
+    "disturbances_include_gravity",
+)
 _MASK = (1 << 64) - 1
 
 
@@ -88,8 +97,17 @@ def check_options(options: dict[str, Any]) -> dict[str, Any]:
     if g.shape != (3,) or not np.all(np.isfinite(g)):
         raise ValueError(f"gravity: expected 3 finite values (m/s^2), got {out['gravity']!r}")
     out["gravity"] = g
-    for key in ("fingertip_force", "closing_speed", "settle_time", "internal_step", "torsional",
-                "impratio", "solref_time", "link_density", "armature"):
+    for key in (
+        "fingertip_force",
+        "closing_speed",
+        "settle_time",
+        "internal_step",
+        "torsional",
+        "impratio",
+        "solref_time",
+        "link_density",
+        "armature",
+    ):
         v = out[key]
         if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise ValueError(f"{key}: expected a number > 0, got {v!r}")
@@ -98,9 +116,13 @@ def check_options(options: dict[str, Any]) -> dict[str, Any]:
         if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
             raise ValueError(f"{key}: expected a number >= 0, got {v!r}")
     if not (0.0 <= float(out["closing_damping"]) <= 1.0):
-        raise ValueError(f"closing_damping: expected a value in [0, 1], got {out['closing_damping']!r}")
+        raise ValueError(
+            f"closing_damping: expected a value in [0, 1], got {out['closing_damping']!r}"
+        )
     if out["condim"] not in (3, 4):
-        raise ValueError(f"condim: expected 3 (sliding friction) or 4 (and torsional), got {out['condim']!r}")
+        raise ValueError(
+            f"condim: expected 3 (sliding friction) or 4 (and torsional), got {out['condim']!r}"
+        )
     it = out["solver_iterations"]
     if isinstance(it, bool) or int(it) != it or it < 1:
         raise ValueError(f"solver_iterations: expected an integer >= 1, got {it!r}")
@@ -241,7 +263,11 @@ def execute(
     t_off = np.asarray(p.get("translation", np.zeros(3)), dtype=float)
     r_off = np.asarray(p.get("rotation", np.zeros(3)), dtype=float)
     f_scale = float(p.get("friction_scale", 1.0))
-    if t_off.shape != (3,) or r_off.shape != (3,) or not (np.all(np.isfinite(t_off)) and np.all(np.isfinite(r_off))):
+    if (
+        t_off.shape != (3,)
+        or r_off.shape != (3,)
+        or not (np.all(np.isfinite(t_off)) and np.all(np.isfinite(r_off)))
+    ):
         raise ValueError("perturbation: expected finite (3,) translation and rotation")
     if not (math.isfinite(f_scale) and f_scale > 0):
         raise ValueError(f"perturbation.friction_scale: expected a number > 0, got {f_scale!r}")
@@ -254,9 +280,18 @@ def execute(
         if math.isfinite(info.lower) and math.isfinite(info.upper):
             q_start[j] = min(max(q_start[j], min(info.lower, q0[j])), max(info.upper, q0[j]))
     scene = build_scene(
-        ctx.hand, desc, ctx.obj, wrist, q_start, q0, ctx.limits,
-        friction=friction, closing_speed=float(o["closing_speed"]),
-        backdrivable=bool(o["backdrivable"]), mass=ctx.mass, settings=o,
+        ctx.hand,
+        desc,
+        ctx.obj,
+        wrist,
+        q_start,
+        q0,
+        ctx.limits,
+        friction=friction,
+        closing_speed=float(o["closing_speed"]),
+        backdrivable=bool(o["backdrivable"]),
+        mass=ctx.mass,
+        settings=o,
     )
     model = scene.model
     data = mujoco.MjData(model)
@@ -293,8 +328,10 @@ def execute(
         ctrl = np.where(closing, ctrl_closing, held)
         data.ctrl[scene.actuator_of] = ctrl
         if not backdrivable and closing.any():
-            np.copyto(most_closed, np.where(sign > 0, np.maximum(most_closed, q),
-                                            np.minimum(most_closed, q)))
+            np.copyto(
+                most_closed,
+                np.where(sign > 0, np.maximum(most_closed, q), np.minimum(most_closed, q)),
+            )
             lo = np.where(closing & (sign > 0), np.minimum(most_closed, range_hi), range_lo)
             hi = np.where(closing & (sign < 0), np.maximum(most_closed, range_lo), range_hi)
             jrange[jid, 0] = lo
@@ -307,15 +344,23 @@ def execute(
         return float(np.linalg.norm(p - p_ref)), _angle(R @ R_ref.T)
 
     res: dict[str, Any] = {
-        "success": False, "failure": "", "failure_time": math.nan,
-        "max_slip_distance": 0.0, "max_slip_angle": 0.0,
-        "settle_slip_distance": 0.0, "settle_slip_angle": 0.0,
-        "close_slip_distance": 0.0, "close_slip_angle": 0.0,
+        "success": False,
+        "failure": "",
+        "failure_time": math.nan,
+        "max_slip_distance": 0.0,
+        "max_slip_angle": 0.0,
+        "settle_slip_distance": 0.0,
+        "settle_slip_angle": 0.0,
+        "close_slip_distance": 0.0,
+        "close_slip_angle": 0.0,
         "slip_distance_threshold": float(o["slip_distance"]),
         "slip_angle_threshold": float(o["slip_angle"]),
         "perturbation": {"translation": t_off, "rotation": r_off, "friction_scale": f_scale},
-        "friction": friction, "seed": int(seed), "torque_limits": ctx.limits.copy(),
-        "fingertip_force": float(o["fingertip_force"]), "object_mass": ctx.mass,
+        "friction": friction,
+        "seed": int(seed),
+        "torque_limits": ctx.limits.copy(),
+        "fingertip_force": float(o["fingertip_force"]),
+        "object_mass": ctx.mass,
         "internal_step": h,
         "sequence_duration": disturbances.shape[0] / float(o["sample_rate"]),
     }
@@ -327,10 +372,18 @@ def execute(
     p_ref, R_ref = pose()
     keep = (1.0 - float(o["closing_damping"])) ** h
     dof = slice(scene.object_dof, scene.object_dof + 6)
+    held = bool(o["hold_object_while_closing"])
+    pinned = data.qpos[scene.object_qpos : scene.object_qpos + 7].copy()
     for _ in range(int(round(float(o["close_time"]) / h))):
         drive()
         mujoco.mj_step(model, data)
-        data.qvel[dof] *= keep
+        if held:  # the object stays where it was placed while the fingers close on it
+            data.qpos[scene.object_qpos : scene.object_qpos + 7] = pinned
+            data.qvel[dof] = 0.0
+        else:
+            data.qvel[dof] *= keep
+    if held:
+        mujoco.mj_forward(model, data)
     p, R = pose()
     res["close_slip_distance"], res["close_slip_angle"] = slip(p, R, p_ref, R_ref)
 
@@ -413,8 +466,13 @@ def run_trials(
     w = np.ascontiguousarray(disturbances, dtype=float)
     n = int(trials["trials"])
     perts = [
-        trial_perturbation(trials["seed"], t, trials["pose_jitter"], trials["angle_jitter"],
-                           trials["friction_jitter"])
+        trial_perturbation(
+            trials["seed"],
+            t,
+            trials["pose_jitter"],
+            trials["angle_jitter"],
+            trials["friction_jitter"],
+        )
         for t in range(n)
     ]
     items = [(g, t) for g in range(len(wrists)) for t in range(n)]
@@ -459,5 +517,6 @@ def execute_one(
             raise ValueError(f"perturbation: unknown field {sorted(unknown)[0]!r}")
     ctx = _Context(hand, obj, check_options(request))
     w = np.ascontiguousarray(disturbances, dtype=float)
-    return execute(ctx, np.asarray(wrist, dtype=float), np.asarray(joints, dtype=float), w,
-                   perturbation)
+    return execute(
+        ctx, np.asarray(wrist, dtype=float), np.asarray(joints, dtype=float), w, perturbation
+    )

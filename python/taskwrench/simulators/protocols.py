@@ -22,8 +22,13 @@ import math
 
 import numpy as np
 
-__all__ = ["DIRECTIONS", "DIRECTIONS_FACTOR", "DIRECTION_RATE", "DIRECTION_SECONDS",
-           "directions_sequence"]
+__all__ = [
+    "DIRECTIONS",
+    "DIRECTIONS_FACTOR",
+    "DIRECTION_RATE",
+    "DIRECTION_SECONDS",
+    "directions_sequence",
+]
 
 DIRECTIONS = ("+x", "-x", "+y", "-y", "+z", "-z")
 DIRECTIONS_FACTOR = 1.0
