@@ -237,6 +237,34 @@ def _spread(grasps: list[Any], n: int) -> list[Any]:
     return [by_q[i] for i in idx]
 
 
+def _why_dropped(hand: Any, obj: Any, grasps: list[Any], result: Any) -> dict[Any, Any]:
+    """For every MuJoCo settle drop: the planned contact links that did not form while the
+    fingers closed (the squeeze pushed the free object off them), replayed through the closing
+    phase with the trial's perturbation."""
+    from taskwrench.simulators.mujoco_exec import contacts_after_closing
+
+    req = {
+        "slip_distance": SLIP_MM / 1000.0,
+        "slip_angle": math.radians(SLIP_DEG),
+        "friction": result.friction,
+        "sample_rate": result.sample_rate,
+        "disturbances_include_gravity": result.task_gravity == "included",
+    }
+    out = {}
+    for g, gv in zip(grasps, result.grasps):
+        for i, t in enumerate(gv.trials):
+            if t.failure != "settle":
+                continue
+            c = contacts_after_closing(hand, obj, g.wrist, g.joints, req, t.perturbation)
+            planned = sorted(set(g.contact_link_names))
+            out[(gv.index, i)] = {
+                "planned_links": planned,
+                "links_after_closing": sorted(c["contacts"]),
+                "planned_links_missing": sorted(set(planned) - set(c["contacts"])),
+            }
+    return out
+
+
 def _cell(gv: Any) -> dict[str, Any]:
     return {
         "success_rate": float(gv.success_rate),
@@ -244,6 +272,9 @@ def _cell(gv: Any) -> dict[str, Any]:
         "failures": _failures(gv.trials),
         "median_max_slip_mm": float(1000 * np.median([t.max_slip_distance for t in gv.trials])),
     }
+
+
+_NAMES = {"bullet": "Bullet", "mujoco": "MuJoCo"}
 
 
 def _interpretation(res: dict[str, Any]) -> str:
@@ -261,7 +292,7 @@ def _interpretation(res: dict[str, Any]) -> str:
         verdict = "more often than" if c > e else "less often than" if c < e else "as often as"
         p = o["fisher_p"]
         parts.append(
-            f"{sim.capitalize()}: coverage-optimal grasps succeeded {verdict} the epsilon arm, "
+            f"{_NAMES[sim]}: coverage-optimal grasps succeeded {verdict} the epsilon arm, "
             f"{100 * c:.1f} % against {100 * e:.1f} % of {o['trials_per_arm']} trials (Fisher "
             f"p = {fmt(p)}, {'' if p is not None and p < 0.05 else 'not '}distinguishable from "
             "chance; trials share perturbations, so p is a rough guide)."
@@ -271,6 +302,14 @@ def _interpretation(res: dict[str, Any]) -> str:
             f"{100 * cs['settle_survival']:.0f} % of the top-5 force-closure grasps' trials "
             f"survived settling ({cs['survived']}/{cs['trials']})."
         )
+        dropped = cs["trials"] - cs["survived"]
+        if sim == "mujoco" and dropped:
+            parts.append(
+                f"In {cs['drops_with_a_planned_contact_missing']} of those {dropped} drops a "
+                "planned contact had not formed when the fingers had closed: the first fingers' "
+                "squeeze pushed the free object off it (the squeeze balance while closing), "
+                "leaving a pinch that gravity turns."
+            )
         corr = res["correlation"][sim]["pooled"]
         sq, se, sp = corr["q"], corr["epsilon"], corr["partial_q_given_epsilon"]
         if sq["rho"] is None or se["rho"] is None:
@@ -566,6 +605,7 @@ def run(
                     )
                     trials = [t for g in c.grasps for t in g.trials]
                     survived = sum(t.failure != "settle" for t in trials)
+                    why = _why_dropped(hand, obj, fc, c) if sim == "mujoco" else {}
                     consistency[sim] = {
                         "grasps": len(fc),
                         "trials": len(trials),
@@ -579,6 +619,7 @@ def run(
                                 "close_slip_mm": 1000 * float(t.close_slip_distance),
                                 "settle_slip_mm": 1000 * float(t.settle_slip_distance),
                                 "settle_slip_deg": math.degrees(t.settle_slip_angle),
+                                **why.get((g.index, i), {}),
                             }
                             for g in c.grasps
                             for i, t in enumerate(g.trials)
@@ -651,11 +692,16 @@ def run(
     for sim in sims:
         trials_all = sum(tasks[t]["consistency"].get(sim, {}).get("trials", 0) for t in TASKS)
         survived = sum(tasks[t]["consistency"].get(sim, {}).get("survived", 0) for t in TASKS)
+        drops = [d for t in TASKS for d in tasks[t]["consistency"].get(sim, {}).get("drops", [])]
         res["consistency"][sim] = {
             "trials": trials_all,
             "survived": survived,
             "settle_survival": survived / trials_all if trials_all else None,
         }
+        if sim == "mujoco":
+            res["consistency"][sim]["drops_with_a_planned_contact_missing"] = sum(
+                bool(d.get("planned_links_missing")) for d in drops
+            )
         pooled = [r for t in TASKS for r in tasks[t]["correlation_grasps"]]
         res["correlation"][sim] = {
             "pooled": _correlations(pooled, sim, sizes.bootstrap, seed),

@@ -249,6 +249,48 @@ def _push_out_of_palm(model, data, scene, com_world: np.ndarray) -> None:
         data.qpos[scene.object_qpos : scene.object_qpos + 3] += deepest * normal
 
 
+def _link_forces(model, data, scene) -> dict[str, float]:
+    """Normal force (N) of every hand body touching the object, summed over its contacts."""
+    out: dict[str, float] = {}
+    f = np.zeros(6)
+    for i in range(data.ncon):
+        c = data.contact[i]
+        if scene.object_geom not in (int(c.geom1), int(c.geom2)):
+            continue
+        other = int(c.geom2) if int(c.geom1) == scene.object_geom else int(c.geom1)
+        mujoco.mj_contactForce(model, data, i, f)
+        name = model.body(int(model.geom_bodyid[other])).name
+        out[name] = out.get(name, 0.0) + float(f[0])
+    return {k: v for k, v in out.items() if v > 0.05}
+
+
+def contacts_after_closing(
+    hand,
+    obj,
+    wrist: np.ndarray,
+    joints: np.ndarray,
+    request: dict[str, Any],
+    perturbation: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """The hand links that touch the object when the fingers have closed (phase 1 only), with
+    their normal forces: which planned contacts formed, to say why a grasp dropped.
+
+    Returns
+    -------
+    dict
+        ``contacts`` {link name: N}, ``close_slip_distance`` m.
+    """
+    ctx = _Context(hand, obj, check_options(request))
+    return execute(
+        ctx,
+        np.asarray(wrist, dtype=float),
+        np.asarray(joints, dtype=float),
+        np.zeros((1, 6)),
+        perturbation,
+        close_only=True,
+    )
+
+
 def execute(
     ctx: _Context,
     wrist: np.ndarray,
@@ -256,8 +298,11 @@ def execute(
     disturbances: np.ndarray,
     perturbation: dict[str, Any] | None = None,
     seed: int = 0,
+    close_only: bool = False,
 ) -> dict[str, Any]:
-    """One run of the protocol; returns the fields of :class:`~taskwrench.validation.ExecutionOutcome`."""
+    """One run of the protocol; returns the fields of :class:`~taskwrench.validation.ExecutionOutcome`
+    (``close_only``: stop after closing and return ``{"contacts": {link: normal force N},
+    "close_slip_distance": m}`` instead, for diagnosing drops)."""
     o = ctx.options
     p = perturbation or {}
     t_off = np.asarray(p.get("translation", np.zeros(3)), dtype=float)
@@ -386,6 +431,11 @@ def execute(
         mujoco.mj_forward(model, data)
     p, R = pose()
     res["close_slip_distance"], res["close_slip_angle"] = slip(p, R, p_ref, R_ref)
+    if close_only:
+        return {
+            "contacts": _link_forces(model, data, scene),
+            "close_slip_distance": res["close_slip_distance"],
+        }
 
     # ---- phase 2: the weight acts, undamped
     model.body_gravcomp[body] = 0.0
