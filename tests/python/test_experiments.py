@@ -93,8 +93,10 @@ def test_bootstrap_and_partial_rank_correlations_on_known_cases():
     # that follows epsilon alone: near 0, its interval covering 0.
     p = table1.partial_spearman(q, q, e, 300, 1)
     assert p["rho"] > 0.99
-    p = table1.partial_spearman(e, q, e, 300, 1)
-    assert abs(p["rho"]) < 0.1 and p["ci"][0] < 0 < p["ci"][1]
+    p = table1.partial_spearman(e + 0.3 * rng.normal(size=200), q, e, 300, 1)
+    assert abs(p["rho"]) < 0.15 and p["ci"][0] < 0 < p["ci"][1]
+    # Success identical to epsilon leaves nothing for Q to explain: undefined, not 0.
+    assert table1.partial_spearman(e, q, e, 10, 1)["rho"] is None
     assert table1.partial_spearman([1, 1, 1, 1], [1, 2, 3, 4], [4, 3, 2, 1], 10, 0)["rho"] is None
 
 
