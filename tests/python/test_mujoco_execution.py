@@ -77,14 +77,17 @@ def test_the_scene_puts_every_link_where_the_hand_model_does(urdf, rod):
     assert np.count_nonzero(scene.rates) == np.count_nonzero(rates)
 
 
-def test_enclosing_grasp_holds_a_small_push_and_fails_far_above_20_newtons(barrett, rod):
+def test_enclosing_grasp_holds_a_small_push_and_fails_far_above_its_squeeze(barrett, rod):
     good = _grasp_at_ring(barrett, rod, 10)
     small = execute_grasp(barrett, rod, good, _push([2.0, 0.0, 2.0]), **MJ)
     assert small.success, (small.failure, small.settle_slip_distance, small.max_slip_distance)
     assert small.max_slip_distance < 0.5 * small.slip_distance_threshold
     assert small.slip_trace.shape == (40, 2)
     np.testing.assert_allclose(small.torque_limits[barrett.joint_names.index("f1_prox_joint")], 2.4)
-    big = execute_grasp(barrett, rod, good, _push([0.0, 0.0, 200.0]), **MJ)
+    # Along the axis only friction holds: at most mu x the squeeze. The ratchet keeps the squeeze
+    # the fingers reached while closing, which in MuJoCo sums to 170-290 N of normal force on
+    # this rod (links pressing near their joints), so 200 N still holds and 800 N slides out.
+    big = execute_grasp(barrett, rod, good, _push([0.0, 0.0, 800.0]), **MJ)
     assert not big.success and big.failure == "disturbance"
 
 

@@ -43,7 +43,12 @@ the bundled grasps (``benchmarks/mujoco_convergence.py`` and the convergence tes
 (exact second-order, converges in a few iterations on contact-rich grasps) with up to 100
 iterations and tolerance 1e-10. ``impratio`` 10: the frictional part of an elliptic cone is made
 10 times stiffer than the normal part, which MuJoCo's documentation recommends against the slow
-creep of soft friction in grasping. ``solref`` (4 ms, 1): contacts twice as stiff as the default
+creep of soft friction in grasping. ``noslip_iterations`` 10: MuJoCo's friction is soft, and a held object crept under a steady load
+without it -- the best-Q mouse grasp (force closure, Q 0.80) turned 1.3 degrees per second
+under the sliding task's 3.7 N and crossed the 10 degree threshold after 7 s (Bullet's
+sequential-impulse solver creeps the same way, 1.1 degrees per second); the noslip pass, the
+remedy MuJoCo documents, leaves 0.09 degrees after 8.4 s. ``solref`` (4 ms, 1): contacts twice as
+stiff as the default
 (20 ms) but still at least four steps, so a 20 N squeeze sinks well under 1 mm into a face.
 """
 
@@ -78,7 +83,7 @@ SCENE_DEFAULTS = {
     "solver_iterations": 100,
     "link_density": 2700.0,
     "armature": 1e-3,
-    "noslip_iterations": 0,
+    "noslip_iterations": 10,
 }
 
 
