@@ -125,6 +125,20 @@ class ExecutionOutcome:
     sequence_duration: float
 
     @classmethod
+    def _from_dict(cls, d: dict[str, Any]) -> ExecutionOutcome:
+        """From a Python simulator's outcome dict (the native result's field names)."""
+        d = dict(d)
+        d["slip_trace"] = np.asarray(d["slip_trace"], dtype=float).reshape(-1, 2)
+        d["torque_limits"] = np.asarray(d["torque_limits"], dtype=float)
+        p = d["perturbation"]
+        d["perturbation"] = {
+            "translation": np.asarray(p["translation"], dtype=float),
+            "rotation": np.asarray(p["rotation"], dtype=float),
+            "friction_scale": float(p["friction_scale"]),
+        }
+        return cls(**d)
+
+    @classmethod
     def _from_native(cls, r: _core.ExecutionResult) -> ExecutionOutcome:
         d = {name: getattr(r, name) for name in cls.__dataclass_fields__}
         d["slip_trace"] = np.array(r.slip_trace, dtype=float).reshape(-1, 2)
@@ -205,6 +219,10 @@ class ValidationResult:
         The remaining execution options (gravity vector, fingertip force, times, step...).
     hand, object : str
         Hand name and object source, when known.
+    simulator : {"bullet", "mujoco"}
+        The engine that ran the trials.
+    protocol : {"task", "directions"}
+        The disturbance protocol (see :mod:`taskwrench.simulators`).
     """
 
     grasps: list[GraspValidation]
@@ -223,6 +241,8 @@ class ValidationResult:
     options: dict[str, Any] = field(default_factory=dict)
     hand: str = ""
     object: str = ""
+    simulator: str = "bullet"
+    protocol: str = "task"
 
     def to_dict(self, trace: bool = False) -> dict[str, Any]:
         """JSON-ready dict; per-trial slip traces only if ``trace``."""
@@ -429,6 +449,34 @@ def _request(
     return req
 
 
+def _mujoco_request(
+    slip_mm: float,
+    slip_deg: float,
+    friction: float,
+    rate: float,
+    gravity: str,
+    options: dict[str, Any],
+) -> dict[str, Any]:
+    """MuJoCo's request: the execution options (checked, with their defaults, by
+    :func:`taskwrench.simulators.mujoco_exec.check_options`) plus the fields the native request
+    takes from the keyword arguments, in the native units."""
+    for name, value in (("slip_mm", slip_mm), ("slip_deg", slip_deg)):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
+            raise ValueError(f"{name}: expected a number, got {value!r}")
+    from taskwrench.simulators.mujoco_exec import check_options
+
+    return check_options(
+        {
+            **options,
+            "slip_distance": slip_mm / 1000.0,
+            "slip_angle": math.radians(slip_deg),
+            "friction": friction,
+            "sample_rate": rate,
+            "disturbances_include_gravity": gravity == "included",
+        }
+    )
+
+
 # --------------------------------------------------------------------------- entry points
 def execute_grasp(
     hand: _core.HandModel,
@@ -443,6 +491,7 @@ def execute_grasp(
     friction: float = 1.0,
     perturbation: dict[str, Any] | None = None,
     shift_to_com: bool = False,
+    simulator: str = "bullet",
     **options: Any,
 ) -> ExecutionOutcome:
     """Execute one grasp under a disturbance sequence, once, without jitter.
@@ -472,15 +521,27 @@ def execute_grasp(
         while the fingers close), ``closing_damping`` (default 0.99, phase 1 only),
         ``closing_speed`` (rad/s), ``object_density``, ``link_density`` (kg/m^3),
         ``solver_iterations``, ``object_margin`` (m), ``stop_at_failure``.
+    simulator : {"bullet", "mujoco"}
+        The engine (see :mod:`taskwrench.simulators`).
 
     Returns
     -------
     ExecutionOutcome
     """
+    from taskwrench.simulators import check_simulator
+
+    check_simulator(simulator)
     wrist, joints = as_grasp(hand, grasp)
     w, rate, gravity = task_sequence(
         disturbances, obj, sample_rate, task_gravity, shift_to_com=shift_to_com
     )
+    if simulator == "mujoco":
+        from taskwrench.simulators.mujoco_exec import execute_one
+
+        req = _mujoco_request(slip_mm, slip_deg, friction, rate, gravity, options)
+        return ExecutionOutcome._from_dict(
+            execute_one(hand, obj, wrist, joints, w, req, perturbation)
+        )
     req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
     return ExecutionOutcome._from_native(
         _core._execute_grasp(hand, obj, wrist, joints, w, req, _perturbation(perturbation))
@@ -507,6 +568,8 @@ def validate(
     task_gravity: str | None = None,
     demonstration: int | None = None,
     shift_to_com: bool = False,
+    simulator: str = "bullet",
+    protocol: str = "task",
     **options: Any,
 ) -> ValidationResult:
     """Seeded trials of every grasp under a task's disturbance sequence (Table 1 in simulation).
@@ -538,13 +601,23 @@ def validate(
         Show a tqdm bar over grasps x trials.
     sample_rate, task_gravity, demonstration, shift_to_com
         See :func:`task_sequence`.
+    simulator : {"bullet", "mujoco"}
+        The engine (see :mod:`taskwrench.simulators`); same protocol, seeds and perturbations.
+    protocol : {"task", "directions"}
+        The task's sequence (``task``), or the benchmark's six directional forces
+        (``directions``, :mod:`taskwrench.simulators.protocols`; ``task`` may be None).
     **options
-        Execution options (see :func:`execute_grasp`).
+        Execution options (see :func:`execute_grasp`; MuJoCo's in
+        :mod:`taskwrench.simulators.mujoco_exec`).
 
     Returns
     -------
     ValidationResult
     """
+    from taskwrench.simulators import check_protocol, check_simulator, protocol_sequence
+
+    check_simulator(simulator)
+    check_protocol(protocol)
     trial_req = _core.TrialRequest()
     trial_req.trials = trials
     trial_req.seed = seed
@@ -560,10 +633,9 @@ def validate(
     if not grasps:
         raise ValueError("grasps: expected at least one grasp, got none")
     pairs = [as_grasp(hand, g, f"grasps[{i}]") for i, g in enumerate(grasps)]
-    w, rate, gravity = task_sequence(
-        task, obj, sample_rate, task_gravity, demonstration, shift_to_com
+    w, rate, gravity, options = protocol_sequence(
+        protocol, task, obj, sample_rate, task_gravity, demonstration, options, shift_to_com
     )
-    req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
 
     bar = None
     on_progress = None
@@ -575,24 +647,42 @@ def validate(
         def on_progress(done: int) -> None:
             bar.update(done - bar.n)
 
+    wrists, joints = [p[0] for p in pairs], [p[1] for p in pairs]
+    out = []
     try:
-        native = _core._run_trials(
-            hand, obj, [p[0] for p in pairs], [p[1] for p in pairs], w, req, trial_req, on_progress
-        )
+        if simulator == "mujoco":
+            from taskwrench.simulators.mujoco_exec import run_trials
+
+            req = _mujoco_request(slip_mm, slip_deg, friction, rate, gravity, options)
+            trials_doc = {
+                name: getattr(trial_req, name)
+                for name in ("trials", "seed", "pose_jitter", "angle_jitter", "friction_jitter")
+            }
+            trials_doc["threads"] = trial_req.threads
+            for i, g in enumerate(
+                run_trials(hand, obj, wrists, joints, w, req, trials_doc, on_progress)
+            ):
+                runs = [ExecutionOutcome._from_dict(t) for t in g["trials"]]
+                out.append(
+                    GraspValidation(i, float(g["success_rate"]), sum(r.success for r in runs), runs)
+                )
+        else:
+            req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
+            native = _core._run_trials(hand, obj, wrists, joints, w, req, trial_req, on_progress)
+            for i, g in enumerate(native):
+                runs = [ExecutionOutcome._from_native(t) for t in g.trials]
+                out.append(
+                    GraspValidation(i, float(g.success_rate), sum(r.success for r in runs), runs)
+                )
     finally:
         if bar is not None:
             bar.close()
-
-    out = []
-    for i, g in enumerate(native):
-        runs = [ExecutionOutcome._from_native(t) for t in g.trials]
-        out.append(GraspValidation(i, float(g.success_rate), sum(r.success for r in runs), runs))
-    # The options the caller gave (the rest are the C++ defaults), as used.
+    # The options the caller gave (the rest are the simulator's defaults), as used.
     kept = {
         k: (v.tolist() if isinstance(v, np.ndarray) else v)
         for k in options
         if options[k] is not None
-        for v in [getattr(req, k)]
+        for v in [req[k] if isinstance(req, dict) else getattr(req, k)]
     }
     return ValidationResult(
         grasps=out,
@@ -611,4 +701,6 @@ def validate(
         options=kept,
         hand=str(getattr(hand, "name", "")),
         object=str(getattr(obj.mesh, "source", "")),
+        simulator=simulator,
+        protocol=protocol,
     )
