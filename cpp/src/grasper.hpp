@@ -22,7 +22,8 @@ struct HandFacts {
 
 HandFacts hand_facts(const HandModel& hand, const PlanRequest& request);
 
-/// Throws InvalidArgument naming the first field of `r` that is out of range for `hand`.
+/// PlanRequest::validate(), then the preshapes' width against `hand`: throws InvalidArgument
+/// naming the first bad field.
 void check_request(const HandModel& hand, const PlanRequest& r);
 
 /// The request's preshapes, or the grasp type's preshape (else zeros) clamped to the limits.

@@ -10,24 +10,13 @@
 
 namespace taskwrench::detail {
 
-// The goodness of a grasp for an objective, compared lexicographically (larger is better), then
-// by the lower candidate index. Ties on the objective (many grasps cover all of a small task)
-// are broken by the other metrics; python/taskwrench/planning/search.py::_sort_key is the same.
-using RankKey = std::array<double, 3>;
-
-inline RankKey rank_key(Objective o, double q, double k_m, double epsilon, double volume) {
-  const double small_km = -k_m;  // an infinite k_m ranks last
-  switch (o) {
-    case Objective::Coverage: return {q, small_km, epsilon};
-    case Objective::Epsilon: return {epsilon, q, small_km};
-    case Objective::Volume: return {volume, q, epsilon};
-    case Objective::Km: return {small_km, q, epsilon};
-  }
-  return {q, small_km, epsilon};
-}
+// The rank key (grasp_planner.hpp, inline there so the hot sort comparisons stay inlined) of a
+// scored grasp; Python ranks with the same function (taskwrench._core.rank_key).
+using taskwrench::RankKey;
+using taskwrench::rank_key;
 
 inline RankKey rank_key(Objective o, const GraspResult& r) {
-  return rank_key(o, r.coverage[0], r.k_m, r.epsilon, r.volume);
+  return rank_key(o, r.q, r.k_m, r.epsilon, r.volume);
 }
 
 // Whether (a, ia) ranks strictly before (b, ib).

@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 
 from taskwrench import _core
+from taskwrench.planning.task_frame import about_center
 from taskwrench.twc import TaskWrenchCluster
 from taskwrench.twc.cluster import as_wrench_array
 
@@ -124,7 +125,8 @@ class ExecutionOutcome:
     sequence_duration: float
 
     @classmethod
-    def _from_native(cls, d: dict[str, Any]) -> ExecutionOutcome:
+    def _from_dict(cls, d: dict[str, Any]) -> ExecutionOutcome:
+        """From a Python simulator's outcome dict (the native result's field names)."""
         d = dict(d)
         d["slip_trace"] = np.asarray(d["slip_trace"], dtype=float).reshape(-1, 2)
         d["torque_limits"] = np.asarray(d["torque_limits"], dtype=float)
@@ -133,6 +135,19 @@ class ExecutionOutcome:
             "translation": np.asarray(p["translation"], dtype=float),
             "rotation": np.asarray(p["rotation"], dtype=float),
             "friction_scale": float(p["friction_scale"]),
+        }
+        return cls(**d)
+
+    @classmethod
+    def _from_native(cls, r: _core.ExecutionResult) -> ExecutionOutcome:
+        d = {name: getattr(r, name) for name in cls.__dataclass_fields__}
+        d["slip_trace"] = np.array(r.slip_trace, dtype=float).reshape(-1, 2)
+        d["torque_limits"] = np.array(r.torque_limits, dtype=float)
+        p = r.perturbation
+        d["perturbation"] = {
+            "translation": np.array(p.translation, dtype=float),
+            "rotation": np.array(p.rotation, dtype=float),
+            "friction_scale": float(p.friction_scale),
         }
         return cls(**d)
 
@@ -204,6 +219,10 @@ class ValidationResult:
         The remaining execution options (gravity vector, fingertip force, times, step...).
     hand, object : str
         Hand name and object source, when known.
+    simulator : {"bullet", "mujoco"}
+        The engine that ran the trials.
+    protocol : {"task", "directions"}
+        The disturbance protocol (see :mod:`taskwrench.simulators`).
     """
 
     grasps: list[GraspValidation]
@@ -222,6 +241,8 @@ class ValidationResult:
     options: dict[str, Any] = field(default_factory=dict)
     hand: str = ""
     object: str = ""
+    simulator: str = "bullet"
+    protocol: str = "task"
 
     def to_dict(self, trace: bool = False) -> dict[str, Any]:
         """JSON-ready dict; per-trial slip traces only if ``trace``."""
@@ -317,14 +338,17 @@ def task_sequence(
     sample_rate: float | None = None,
     task_gravity: str | None = None,
     demonstration: int | None = None,
+    shift_to_com: bool = False,
 ) -> tuple[np.ndarray, float, str]:
     """The disturbance sequence of a task: (wrenches (K, 6), sample rate Hz, task gravity).
 
     Parameters
     ----------
     task : TaskWrenchCluster or (K, 6) array
-        Disturbances, N and N m, object frame. A cluster's torques are moved from its
-        ``reference_point`` to the object's COM; an array's must already be about the COM.
+        Disturbances, N and N m, object frame. A cluster follows the planner's frame policy
+        (:func:`taskwrench.planning.task_frame.about_center`): about a point farther than 1 mm
+        from the object's COM it is refused unless ``shift_to_com``; an array's torques must
+        already be about the COM.
     obj : PlanningObject
     sample_rate : float, Hz, optional
         Default: the cluster's ``metadata.sample_rate``, else the median spacing of its
@@ -333,11 +357,15 @@ def task_sequence(
         Overrides the cluster's ``metadata.gravity``; for an array the default is "removed".
     demonstration : int, optional
         Keep only the samples of this demonstration (a cluster's ``labels``): a held-out
-        demonstration, as the issue asks for.
+        demonstration.
+    shift_to_com : bool, default False
+        Move a cluster's torques to the object's COM instead of refusing a cluster about
+        another point (CLI: ``--shift-to-com``).
     """
     if task_gravity is not None and task_gravity not in _GRAVITY:
         raise ValueError(f"task_gravity: expected 'included' or 'removed', got {task_gravity!r}")
     if isinstance(task, TaskWrenchCluster):
+        task = about_center(task, obj.center, shift_to_com)
         m = task.metadata
         w = np.array(task.wrenches, dtype=float)
         if demonstration is not None:
@@ -350,10 +378,6 @@ def task_sequence(
                     f"(labels present: {sorted(set(np.asarray(task.labels).tolist()))})"
                 )
             w = w[keep]
-        if m.frame != "object":
-            raise ValueError(f"task: expected wrenches in the object frame, got frame {m.frame!r}")
-        shift = np.asarray(m.reference_point, dtype=float) - np.asarray(obj.center, dtype=float)
-        w[:, 3:] += np.cross(shift, w[:, :3])  # tau_com = tau_ref + (ref - com) x f
         gravity = task_gravity or m.gravity
         if gravity not in _GRAVITY:
             raise ValueError(
@@ -377,6 +401,22 @@ def task_sequence(
     return np.ascontiguousarray(w), rate, gravity
 
 
+# The fields of the native ExecutionRequest that the keyword arguments set (in other units).
+_FACE_FIELDS = ("slip_distance", "slip_angle", "friction", "sample_rate")
+
+
+def _perturbation(doc: dict[str, Any] | None) -> _core.Perturbation:
+    """The native perturbation of a dict (translation, rotation, friction_scale)."""
+    p = _core.Perturbation()
+    for name, value in (doc or {}).items():
+        if name not in ("translation", "rotation", "friction_scale"):
+            raise ValueError(
+                f"perturbation: unknown field {name!r} (translation, rotation, friction_scale)"
+            )
+        setattr(p, name, value)
+    return p
+
+
 def _request(
     slip_mm: float,
     slip_deg: float,
@@ -384,21 +424,57 @@ def _request(
     rate: float,
     gravity: str,
     options: dict[str, Any],
-) -> dict[str, Any]:
-    for name, value in (("slip_mm", slip_mm), ("slip_deg", slip_deg), ("friction", friction)):
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise ValueError(f"{name}: expected a number > 0, got {value!r}")
-    req = dict(options)
-    if "gravity" in req and req["gravity"] is not None:
-        req["gravity"] = np.asarray(req["gravity"], dtype=float)
-    req.update(
-        slip_distance=slip_mm / 1000.0,
-        slip_angle=math.radians(slip_deg),
-        friction=float(friction),
-        sample_rate=rate,
-        disturbances_include_gravity=gravity == "included",
-    )
+) -> _core.ExecutionRequest:
+    """The native request: C++ defaults, the options, the keyword arguments; validated in C++."""
+    req = _core.ExecutionRequest()
+    known = [n for n in dir(req) if not n.startswith("_") and n != "validate"]
+    for name, value in options.items():
+        if name not in known or name in _FACE_FIELDS or name == "disturbances_include_gravity":
+            raise ValueError(
+                f"options: unknown field {name!r} (execution options: "
+                f"{', '.join(n for n in known if n not in _FACE_FIELDS)}; slip, friction and "
+                "rate have their own arguments)"
+            )
+        if value is not None:
+            setattr(req, name, value)
+    for name, value in (("slip_mm", slip_mm), ("slip_deg", slip_deg)):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
+            raise ValueError(f"{name}: expected a number, got {value!r}")
+    req.slip_distance = slip_mm / 1000.0
+    req.slip_angle = math.radians(slip_deg)
+    req.friction = friction
+    req.sample_rate = rate
+    req.disturbances_include_gravity = gravity == "included"
+    req.validate()
     return req
+
+
+def _mujoco_request(
+    slip_mm: float,
+    slip_deg: float,
+    friction: float,
+    rate: float,
+    gravity: str,
+    options: dict[str, Any],
+) -> dict[str, Any]:
+    """MuJoCo's request: the execution options (checked, with their defaults, by
+    :func:`taskwrench.simulators.mujoco_exec.check_options`) plus the fields the native request
+    takes from the keyword arguments, in the native units."""
+    for name, value in (("slip_mm", slip_mm), ("slip_deg", slip_deg)):
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
+            raise ValueError(f"{name}: expected a number, got {value!r}")
+    from taskwrench.simulators.mujoco_exec import check_options
+
+    return check_options(
+        {
+            **options,
+            "slip_distance": slip_mm / 1000.0,
+            "slip_angle": math.radians(slip_deg),
+            "friction": friction,
+            "sample_rate": rate,
+            "disturbances_include_gravity": gravity == "included",
+        }
+    )
 
 
 # --------------------------------------------------------------------------- entry points
@@ -414,6 +490,8 @@ def execute_grasp(
     slip_deg: float = 10.0,
     friction: float = 1.0,
     perturbation: dict[str, Any] | None = None,
+    shift_to_com: bool = False,
+    simulator: str = "bullet",
     **options: Any,
 ) -> ExecutionOutcome:
     """Execute one grasp under a disturbance sequence, once, without jitter.
@@ -433,6 +511,8 @@ def execute_grasp(
         Coulomb mu between hand and object (paper: 1).
     perturbation : dict, optional
         ``translation`` (3,) m, ``rotation`` (3,) rad about the COM, ``friction_scale``.
+    shift_to_com : bool, default False
+        See :func:`task_sequence`.
     **options
         Further execution options of the C++ ``ExecutionRequest``: ``gravity`` (3,) m/s^2 in the
         object frame, ``fingertip_force`` (N, default 20), ``backdrivable`` (default False),
@@ -441,16 +521,30 @@ def execute_grasp(
         while the fingers close), ``closing_damping`` (default 0.99, phase 1 only),
         ``closing_speed`` (rad/s), ``object_density``, ``link_density`` (kg/m^3),
         ``solver_iterations``, ``object_margin`` (m), ``stop_at_failure``.
+    simulator : {"bullet", "mujoco"}
+        The engine (see :mod:`taskwrench.simulators`).
 
     Returns
     -------
     ExecutionOutcome
     """
+    from taskwrench.simulators import check_simulator
+
+    check_simulator(simulator)
     wrist, joints = as_grasp(hand, grasp)
-    w, rate, gravity = task_sequence(disturbances, obj, sample_rate, task_gravity)
+    w, rate, gravity = task_sequence(
+        disturbances, obj, sample_rate, task_gravity, shift_to_com=shift_to_com
+    )
+    if simulator == "mujoco":
+        from taskwrench.simulators.mujoco_exec import execute_one
+
+        req = _mujoco_request(slip_mm, slip_deg, friction, rate, gravity, options)
+        return ExecutionOutcome._from_dict(
+            execute_one(hand, obj, wrist, joints, w, req, perturbation)
+        )
     req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
     return ExecutionOutcome._from_native(
-        _core._execute_grasp(hand, obj, wrist, joints, w, req, perturbation)
+        _core._execute_grasp(hand, obj, wrist, joints, w, req, _perturbation(perturbation))
     )
 
 
@@ -473,6 +567,9 @@ def validate(
     sample_rate: float | None = None,
     task_gravity: str | None = None,
     demonstration: int | None = None,
+    shift_to_com: bool = False,
+    simulator: str = "bullet",
+    protocol: str = "task",
     **options: Any,
 ) -> ValidationResult:
     """Seeded trials of every grasp under a task's disturbance sequence (Table 1 in simulation).
@@ -502,38 +599,43 @@ def validate(
         Worker threads (default: one per core); one Bullet world per run.
     progress : bool
         Show a tqdm bar over grasps x trials.
-    sample_rate, task_gravity, demonstration
+    sample_rate, task_gravity, demonstration, shift_to_com
         See :func:`task_sequence`.
+    simulator : {"bullet", "mujoco"}
+        The engine (see :mod:`taskwrench.simulators`); same protocol, seeds and perturbations.
+    protocol : {"task", "directions"}
+        The task's sequence (``task``), or the benchmark's six directional forces
+        (``directions``, :mod:`taskwrench.simulators.protocols`; ``task`` may be None).
     **options
-        Execution options (see :func:`execute_grasp`).
+        Execution options (see :func:`execute_grasp`; MuJoCo's in
+        :mod:`taskwrench.simulators.mujoco_exec`).
 
     Returns
     -------
     ValidationResult
     """
-    if isinstance(trials, bool) or int(trials) != trials or trials < 1:
-        raise ValueError(f"trials: expected an integer >= 1, got {trials!r}")
-    if isinstance(seed, bool) or int(seed) != seed or seed < 0:
-        raise ValueError(f"seed: expected an integer >= 0, got {seed!r}")
+    from taskwrench.simulators import check_protocol, check_simulator, protocol_sequence
+
+    check_simulator(simulator)
+    check_protocol(protocol)
+    trial_req = _core.TrialRequest()
+    trial_req.trials = trials
+    trial_req.seed = seed
     for name, value in (("pose_jitter_mm", pose_jitter_mm), ("pose_jitter_deg", pose_jitter_deg)):
-        if not (math.isfinite(value) and value >= 0):
-            raise ValueError(f"{name}: expected a number >= 0, got {value!r}")
-    if not (math.isfinite(friction_jitter) and 0 <= friction_jitter < 1):
-        raise ValueError(f"friction_jitter: expected a number in [0, 1), got {friction_jitter!r}")
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
+            raise ValueError(f"{name}: expected a number, got {value!r}")
+    trial_req.pose_jitter = pose_jitter_mm / 1000.0
+    trial_req.angle_jitter = math.radians(pose_jitter_deg)
+    trial_req.friction_jitter = friction_jitter
+    trial_req.threads = 0 if threads is None else threads
+    trial_req.validate()
     grasps = list(grasps)
     if not grasps:
         raise ValueError("grasps: expected at least one grasp, got none")
     pairs = [as_grasp(hand, g, f"grasps[{i}]") for i, g in enumerate(grasps)]
-    w, rate, gravity = task_sequence(task, obj, sample_rate, task_gravity, demonstration)
-    req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
-    trial_req = {
-        "trials": int(trials),
-        "seed": int(seed),
-        "pose_jitter": pose_jitter_mm / 1000.0,
-        "angle_jitter": math.radians(pose_jitter_deg),
-        "friction_jitter": friction_jitter,
-        "threads": 0 if threads is None else int(threads),
-    }
+    w, rate, gravity, options = protocol_sequence(
+        protocol, task, obj, sample_rate, task_gravity, demonstration, options, shift_to_com
+    )
 
     bar = None
     on_progress = None
@@ -545,29 +647,42 @@ def validate(
         def on_progress(done: int) -> None:
             bar.update(done - bar.n)
 
+    wrists, joints = [p[0] for p in pairs], [p[1] for p in pairs]
+    out = []
     try:
-        native = _core._run_trials(
-            hand, obj, [p[0] for p in pairs], [p[1] for p in pairs], w, req, trial_req, on_progress
-        )
+        if simulator == "mujoco":
+            from taskwrench.simulators.mujoco_exec import run_trials
+
+            req = _mujoco_request(slip_mm, slip_deg, friction, rate, gravity, options)
+            trials_doc = {
+                name: getattr(trial_req, name)
+                for name in ("trials", "seed", "pose_jitter", "angle_jitter", "friction_jitter")
+            }
+            trials_doc["threads"] = trial_req.threads
+            for i, g in enumerate(
+                run_trials(hand, obj, wrists, joints, w, req, trials_doc, on_progress)
+            ):
+                runs = [ExecutionOutcome._from_dict(t) for t in g["trials"]]
+                out.append(
+                    GraspValidation(i, float(g["success_rate"]), sum(r.success for r in runs), runs)
+                )
+        else:
+            req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
+            native = _core._run_trials(hand, obj, wrists, joints, w, req, trial_req, on_progress)
+            for i, g in enumerate(native):
+                runs = [ExecutionOutcome._from_native(t) for t in g.trials]
+                out.append(
+                    GraspValidation(i, float(g.success_rate), sum(r.success for r in runs), runs)
+                )
     finally:
         if bar is not None:
             bar.close()
-
-    out = []
-    for i, g in enumerate(native):
-        runs = [ExecutionOutcome._from_native(t) for t in g["trials"]]
-        out.append(GraspValidation(i, float(g["success_rate"]), sum(r.success for r in runs), runs))
+    # The options the caller gave (the rest are the simulator's defaults), as used.
     kept = {
         k: (v.tolist() if isinstance(v, np.ndarray) else v)
-        for k, v in req.items()
-        if k
-        not in (
-            "slip_distance",
-            "slip_angle",
-            "friction",
-            "sample_rate",
-            "disturbances_include_gravity",
-        )
+        for k in options
+        if options[k] is not None
+        for v in [req[k] if isinstance(req, dict) else getattr(req, k)]
     }
     return ValidationResult(
         grasps=out,
@@ -586,4 +701,6 @@ def validate(
         options=kept,
         hand=str(getattr(hand, "name", "")),
         object=str(getattr(obj.mesh, "source", "")),
+        simulator=simulator,
+        protocol=protocol,
     )
