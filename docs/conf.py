@@ -16,6 +16,7 @@ Everything that can drift from the code is generated at build time, from the cod
 
 from __future__ import annotations
 
+import inspect
 import os
 import sys
 from pathlib import Path
@@ -159,8 +160,31 @@ NATIVE_CONSTANT_DOCS = {
 }
 
 
+def _in_class_attributes(prop) -> bool:
+    """Whether an undocumented property is described in its class's Attributes section."""
+    fget = getattr(prop, "fget", None)
+    if prop.__doc__ or fget is None or "." not in getattr(fget, "__qualname__", ""):
+        return False
+    owner_path, _, attr = fget.__qualname__.rpartition(".")
+    owner = sys.modules.get(fget.__module__)
+    for part in owner_path.split("."):
+        owner = getattr(owner, part, None)
+    if owner is None:
+        return False
+    from numpydoc.docscrape import NumpyDocString
+
+    section = NumpyDocString(inspect.getdoc(owner) or "")["Attributes"]
+    return attr in {n.strip() for item in section for n in item.name.split(",")}
+
+
 def _skip_plain_class_attributes(app, what, name, obj, skip, options):
-    if what == "class" and not (callable(obj) or isinstance(obj, (property, classmethod))):
+    """Dataclass fields and properties are documented in their class's Attributes section:
+    not listed again (an undocumented property not named there is, so GL08 reports it)."""
+    if what != "class":
+        return None
+    if isinstance(obj, property):
+        return True if _in_class_attributes(obj) else None
+    if not (callable(obj) or isinstance(obj, classmethod)):
         return True
     return None
 

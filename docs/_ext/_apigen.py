@@ -62,6 +62,7 @@ def write_api_pages(api_dir: Path, modules: Sequence[str]) -> list[str]:
                 stale.unlink()
             continue
         present.append(name)
+    wanted: set[str] = set()
     for name in present:
         module = importlib.import_module(name)
         own, reexported = [], []
@@ -96,6 +97,11 @@ def write_api_pages(api_dir: Path, modules: Sequence[str]) -> list[str]:
             lines += [f"   ~{a.removeprefix(name + '.')}" for a in reexported]
             lines.append("")
         _write(api_dir / f"{name}.rst", "\n".join(lines))
+        wanted.update(f"{name}.{a}.rst" for a in own)
+    # autosummary never deletes a page: one for a name no longer public would still be read.
+    for stale in (api_dir / "generated").glob("*.rst"):
+        if stale.name not in wanted:
+            stale.unlink()
     return present
 
 

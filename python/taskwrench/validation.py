@@ -60,6 +60,7 @@ __all__ = [
     "validate",
 ]
 
+#: The ``format`` of the documents :meth:`ValidationResult.to_dict` writes.
 FORMAT = "taskwrench.validation/1"
 _GRAVITY = ("included", "removed")
 

@@ -480,6 +480,8 @@ def _bulb(tool: Tool, rng: np.random.Generator) -> Trajectory:
 
 
 # ------------------------------------------------------------------------------ registry
+#: The bundled tasks by name: the tool, environment, coupling and scripted operator motion of
+#: each (:class:`Task`).
 TASKS: dict[str, Task] = {
     task.name: task
     for task in (

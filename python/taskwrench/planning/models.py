@@ -16,7 +16,7 @@ from taskwrench.assets import asset_path
 
 __all__ = ["BUNDLED_HANDS", "default_preshapes", "load_hand", "load_object"]
 
-# Names ``load_hand`` resolves to the bundled URDFs (assets/hands/).
+#: Names :func:`load_hand` resolves to the bundled URDFs (assets/hands/).
 BUNDLED_HANDS = {"barrett": "barrett_bh8_280.urdf", "shadow": "shadow_hand.urdf"}
 
 # Thumb flexion presets as fractions of each thumb DOF's range. The thumb is placed, not closed

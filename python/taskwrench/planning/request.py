@@ -17,6 +17,7 @@ from taskwrench import _core
 
 __all__ = ["NATIVE_FIELDS", "OBJECTIVES", "PlanRequest"]
 
+#: What a search can rank by (``PlanRequest.objective``), as the native planner names them.
 OBJECTIVES: tuple[str, ...] = tuple(_core.OBJECTIVES)
 
 # The fields of the native request, in the order of the C++ struct.

@@ -131,6 +131,7 @@ class GraspResult:
 
     @property
     def n_contacts(self) -> int:
+        """Number of contact points (rows of ``contact_points``)."""
         return int(self.contact_points.shape[0])
 
     def contacts(self) -> _core.Contacts:
@@ -281,6 +282,8 @@ class PlanResult:
         return self.evaluated / self.wall_seconds if self.wall_seconds > 0 else math.nan
 
     def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict: ``format`` (:data:`FORMAT`), every field, each grasp's
+        :meth:`GraspResult.to_dict`."""
         doc: dict[str, Any] = {"format": FORMAT}
         for name in self.__dataclass_fields__:
             value = getattr(self, name)
@@ -293,6 +296,13 @@ class PlanResult:
 
     @classmethod
     def from_dict(cls, doc: dict[str, Any], what: str = "plan") -> PlanResult:
+        """Inverse of :meth:`to_dict`; also reads the earlier plan formats.
+
+        Raises
+        ------
+        ValueError
+            A document of another format or with a missing or malformed field, naming ``what``.
+        """
         if not isinstance(doc, dict) or doc.get("format") not in READABLE_FORMATS:
             got = doc.get("format") if isinstance(doc, dict) else type(doc).__name__
             raise ValueError(f"{what}: expected a {FORMAT!r} document, got {got!r}")

@@ -18,8 +18,8 @@ from taskwrench.sweep.unit import read_record
 __all__ = ["COLUMNS", "collect_records", "results_table", "write_parquet"]
 
 RESULTS_FORMAT = "taskwrench.sweep.results/1"
-# (name, Arrow type) of every column, in order: the unit's parameters, its status, the best
-# grasp's metrics, the search's counts and times, and the validation.
+#: (name, Arrow type) of every column, in order: the unit's parameters, its status, the best
+#: grasp's metrics, the search's counts and times, and the validation.
 COLUMNS: tuple[tuple[str, str], ...] = (
     ("unit_id", "string"),
     ("index", "int64"),
@@ -56,7 +56,7 @@ COLUMNS: tuple[tuple[str, str], ...] = (
     ("validated_grasps", "int64"),
     ("trials", "int64"),
 )
-# Columns that measure time (or place), not results: two runs of one spec agree on all others.
+#: Columns that measure time (or place), not results: two runs of one spec agree on all others.
 TIMING_COLUMNS = ("plan_seconds", "wall_seconds")
 
 

@@ -27,7 +27,8 @@ from taskwrench.sweep.unit import _atomic_write, execute_unit, failed_record, wr
 __all__ = ["MANIFEST_FORMAT", "run"]
 
 MANIFEST_FORMAT = "taskwrench.sweep/1"
-DEFAULT_CONNECT_TIMEOUT = 10.0  # s: how long a --scheduler address may take to answer
+#: How long a ``--scheduler`` address may take to answer, s.
+DEFAULT_CONNECT_TIMEOUT = 10.0
 
 
 def _manifest_path(out: Path) -> Path:
