@@ -195,6 +195,7 @@ class Unit:
         }
 
     def to_dict(self) -> dict[str, Any]:
+        """The unit's fields as a JSON-ready dict (``dataclasses.asdict``)."""
         return dataclasses.asdict(self)
 
 

@@ -87,7 +87,7 @@ def unit_factor(unit: str, kind: str) -> float:
 
 
 def convert_units(wrenches: Any, force_unit: str = "N", torque_unit: str = "N*m") -> np.ndarray:
-    """Wrenches given in ``force_unit`` / ``torque_unit``, in SI (N, N*m). (N, 6) -> (N, 6)."""
+    """Wrenches given in ``force_unit`` / ``torque_unit``, in SI (N, ``N*m``). (N, 6) -> (N, 6)."""
     w = _wrenches(wrenches)
     out = w.copy()
     out[:, :3] *= unit_factor(force_unit, "force")
