@@ -1,6 +1,7 @@
 """Benchmark of the grasp planner (issue 4, section 6). Prints one table.
 
     .venv/bin/python benchmarks/bench_plan.py [--candidates N] [--quick] [--repeat R]
+    .venv/bin/python benchmarks/bench_plan.py --mesh-hand [--candidates N]
 
 The Barrett BH8-280 on the bundled pencil against a 5,000-wrench TWC (the bundled writing model,
 2,000 samples, tiled and jittered to 5,000, torques moved to the COM), on a seeded subset of the
@@ -28,6 +29,7 @@ from taskwrench.twc import TaskWrenchCluster, load_twc
 
 TARGET_PER_CORE = 200.0  # grasps / s / core
 TARGET_SPEEDUP_2 = 1.8
+TARGET_MESH_RATIO = 3.0  # mesh hand / box hand, seconds per candidate
 
 
 def task_5000(center: np.ndarray, seed: int = 0) -> TaskWrenchCluster:
@@ -38,6 +40,62 @@ def task_5000(center: np.ndarray, seed: int = 0) -> TaskWrenchCluster:
     w = np.tile(base.wrenches, (3, 1))[:5000]
     w = w * (1 + 0.01 * rng.standard_normal(w.shape))
     return TaskWrenchCluster(w, reference_point=tuple(center), task="pencil writing x5000")
+
+
+def mesh_hand(n: int, repeat: int) -> None:
+    """Box hand against mesh hand, per candidate (see the module docstring)."""
+    import json
+    import tempfile
+    from pathlib import Path
+
+    from taskwrench.example_hands import write_barrett_urdf
+    from taskwrench.planning.draft import draft_sidecar
+    from taskwrench.planning.models import load_hand_kinematics
+
+    obj = load_object(asset_path("objects", "pencil.ply"))
+    task = task_5000(obj.center)
+    with tempfile.TemporaryDirectory() as tmp:
+        box = write_barrett_urdf(Path(tmp) / "box", shapes="box", mimic=True, name="bh_box")
+        mesh = write_barrett_urdf(Path(tmp) / "mesh", mimic=True, points=400, name="bh_mesh")
+        kin, _, _ = load_hand_kinematics(box)
+        sidecar = Path(tmp) / "bh.hand.json"
+        sidecar.write_text(json.dumps(draft_sidecar(kin, thumb="bh_finger_3_tip_link")))
+        hands = {
+            "box": load_hand(box, sidecar=sidecar),
+            "mesh": load_hand(mesh, sidecar=sidecar),
+            "mesh, no hull budget": load_hand(mesh, sidecar=sidecar, max_hull_vertices=100_000),
+        }
+        req = PlanRequest(max_candidates=n, seed=0, progress=False, top=10, threads=1)
+        plan(hands["box"], obj, task, req.replace(max_candidates=30))  # warm-up
+        per, counts = {}, {}
+        for _ in range(max(1, repeat)):
+            for name, hand in hands.items():
+                m = min(n, 40) if name == "mesh, no hull budget" else n
+                r = plan(hand, obj, task, req.replace(max_candidates=m))
+                per[name] = min(per.get(name, np.inf), r.wall_seconds / r.candidates)
+                counts[name] = (r.candidates, r.valid, len(r.grasps))
+        vertices = {
+            name: max(len(s["points"]) for s in h.collision_shapes) if name != "box" else 0
+            for name, h in hands.items()
+        }
+        deviation = max(s["hull_deviation"] for s in hands["mesh"].collision_shapes)
+    print(
+        f"bench_plan --mesh-hand: Barrett (generated) on pencil.ply, {len(task)} disturbances, "
+        f"1 thread, fastest of {max(1, repeat)}"
+    )
+    print(
+        f"{'hand':>22} {'candidates':>10} {'valid':>6} {'ms/candidate':>13} {'hull vertices':>14}"
+    )
+    for name in hands:
+        c, v, _ = counts[name]
+        print(f"{name:>22} {c:>10} {v:>6} {1000 * per[name]:13.2f} {vertices[name] or '-':>14}")
+    ratio = per["mesh"] / per["box"]
+    print(
+        f"target: mesh hand <= {TARGET_MESH_RATIO:.0f}x the box hand per candidate -> "
+        f"{ratio:.2f}x ({'met' if ratio <= TARGET_MESH_RATIO else 'NOT met'}); hulls within "
+        f"{1000 * deviation:.2f} mm of the meshes; without the hull budget "
+        f"{per['mesh, no hull budget'] / per['box']:.1f}x"
+    )
 
 
 def main() -> None:
@@ -55,8 +113,16 @@ def main() -> None:
         default=3,
         help="runs per configuration; the fastest is reported (noise only adds time; default 3)",
     )
+    ap.add_argument(
+        "--mesh-hand",
+        action="store_true",
+        help="time a mesh-link hand against the same hand with boxes instead",
+    )
     args = ap.parse_args()
     n = 300 if args.quick else args.candidates
+    if args.mesh_hand:
+        mesh_hand(n, args.repeat)
+        return
     hand = load_hand("barrett")
     obj = load_object(asset_path("objects", "pencil.ply"))
     task = task_5000(obj.center)

@@ -35,6 +35,7 @@ const char* shape_name(ShapeType t) {
     case ShapeType::Box: return "box";
     case ShapeType::Cylinder: return "cylinder";
     case ShapeType::Sphere: return "sphere";
+    case ShapeType::Capsule: return "capsule";
     case ShapeType::ConvexMesh: return "convex_mesh";
   }
   return "?";
@@ -174,9 +175,49 @@ A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, syn
       })
       .def_property_readonly("lower_limits", &HandModel::lower_limits, "(n_dofs,) rad or m")
       .def_property_readonly("upper_limits", &HandModel::upper_limits, "(n_dofs,) rad or m")
-      .def_property_readonly("palm_link", [](const HandModel& h) {
-        return h.links[static_cast<std::size_t>(h.palm_link)].name;
-      })
+      .def_property_readonly("palm_link", [](const HandModel& h) -> py::object {
+        if (h.palm_link < 0) return py::none();
+        return py::str(h.links[static_cast<std::size_t>(h.palm_link)].name);
+      }, "the palm link's name (None for a kinematics-only model)")
+      .def_property_readonly("thumb_tip_link", [](const HandModel& h) -> py::object {
+        if (h.thumb.tip_link < 0) return py::none();
+        return py::str(h.links[static_cast<std::size_t>(h.thumb.tip_link)].name);
+      }, "the thumb's tip link (None for a kinematics-only model)")
+      .def_property_readonly("thumb_contact_point", [](const HandModel& h) { return Vec3(h.thumb.contact_point); },
+                             "(3,) m, the pad point in the thumb tip link frame")
+      .def_property_readonly("thumb_contact_normal", [](const HandModel& h) { return Vec3(h.thumb.contact_normal); },
+                             "(3,) unit, out of the pad, thumb tip link frame")
+      .def_property_readonly("thumb_pointing", [](const HandModel& h) { return Vec3(h.thumb.pointing); },
+                             "(3,) unit, where the thumb points, thumb tip link frame")
+      .def_property_readonly("thumb_contact_frame", [](const HandModel& h) {
+        return Eigen::Matrix4d(thumb_contact_frame(h).matrix());
+      }, "(4, 4) the pad frame in the tip link: x out of the pad, z along pointing")
+      .def_property_readonly("joints", [](const HandModel& h) {
+        py::list out;
+        for (const Joint& j : h.joints) {
+          py::dict d;
+          d["name"] = j.name;
+          d["type"] = j.type == JointType::Revolute     ? "revolute"
+                      : j.type == JointType::Continuous ? "continuous"
+                      : j.type == JointType::Prismatic  ? "prismatic"
+                                                        : "fixed";
+          d["parent_link"] = j.parent_link;
+          d["child_link"] = j.child_link;
+          d["origin"] = Eigen::Matrix4d(j.origin.matrix());
+          d["axis"] = Vec3(j.axis);
+          d["lower"] = j.lower;
+          d["upper"] = j.upper;
+          d["dof"] = j.dof;
+          d["mimic"] = j.mimic_joint >= 0 ? py::object(py::str(h.joints[static_cast<std::size_t>(j.mimic_joint)].name))
+                                          : py::object(py::none());
+          d["multiplier"] = j.multiplier;
+          d["offset"] = j.offset;
+          out.append(d);
+        }
+        return out;
+      }, "every joint: name, type, parent_link and child_link (indices into link_names), origin "
+         "4x4, axis, lower, upper, dof (-1 if none), mimic (the actuated leader or None), "
+         "multiplier, offset")
       .def_property_readonly("thumb_dofs", [](const HandModel& h) {
         std::vector<int> dofs;
         for (int j : h.thumb.joints)
@@ -213,10 +254,12 @@ A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, syn
             d["size"] = Vec3(s.size);
             d["origin"] = Eigen::Matrix4d(s.origin.matrix());
             d["points"] = Points(s.points);
+            d["hull_deviation"] = s.hull_deviation;
             out.append(d);
           }
         return out;
-      }, "every collision shape: link, type, size (box full sides; cylinder (r, length)), origin 4x4, points")
+      }, "every collision shape: link, type, size (box full sides; cylinder and capsule (r, length)), "
+         "origin 4x4, points, hull_deviation (m)")
       .def("dof_index", &HandModel::dof_index, py::arg("joint"))
       .def("joint_positions", [](const HandModel& h, const py::object& q) {
         return joint_positions(h, vector_of(q, "q", h.n_dofs(), false));
@@ -241,19 +284,130 @@ A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, syn
       });
   m.def(
       "load_hand",
-      [](const std::string& urdf, const py::object& sidecar, const std::vector<std::string>& packages) {
-        return std::make_shared<HandModel>(
-            load_hand(urdf, sidecar.is_none() ? std::string() : sidecar.cast<std::string>(), packages));
+      [](const std::string& urdf, const py::object& sidecar, const std::vector<std::string>& packages,
+         bool kinematics_only, int max_hull_vertices, double hull_tolerance) {
+        const HullOptions hulls{max_hull_vertices, hull_tolerance};
+        if (kinematics_only) {
+          if (!sidecar.is_none())
+            throw py::value_error("sidecar: expected None with kinematics_only=True, got a path");
+          return std::make_shared<HandModel>(build_hand(parse_urdf(urdf, packages), "", hulls));
+        }
+        return std::make_shared<HandModel>(load_hand(
+            urdf, sidecar.is_none() ? std::string() : sidecar.cast<std::string>(), packages, hulls));
       },
       py::arg("urdf"), py::arg("sidecar") = py::none(), py::arg("package_dirs") = std::vector<std::string>(),
+      py::arg("kinematics_only") = false, py::arg("max_hull_vertices") = HullOptions{}.max_vertices,
+      py::arg("hull_tolerance") = HullOptions{}.tolerance,
       R"doc(
 Load a hand from a URDF and its sidecar (default ``<urdf stem>.hand.json`` beside it).
+
+Parameters
+----------
+urdf : str
+sidecar : str, optional
+package_dirs : list of str
+    Where ``package://`` mesh URIs are searched.
+kinematics_only : bool, default False
+    Read the URDF alone (no sidecar: no palm, thumb or fingers), for drafting a sidecar.
+max_hull_vertices : int >= 4, default 48
+hull_tolerance : float, m, default 0.5e-3
+    Mesh collision shapes become their convex hull reduced to at most ``max_hull_vertices``
+    vertices, stopping once every hull vertex is within ``hull_tolerance``.
 
 Raises
 ------
 ValueError
-    A URDF or sidecar that does not parse, a missing link, a broken mimic, no thumb chain
-    (the message names the file).
+    A URDF or sidecar that does not parse, a missing link, a broken mimic or coupling, no thumb
+    chain (the message names the file).
+)doc");
+  m.def(
+      "build_hand",
+      [](const py::dict& d, const py::object& sidecar, int max_hull_vertices, double hull_tolerance) {
+        HandDescription desc;
+        auto str = [&](const py::handle& obj, const char* key) {
+          if (!obj.contains(key)) throw py::value_error(std::string("description: expected a \"") + key + "\" entry");
+          return obj[key].cast<std::string>();
+        };
+        auto pose = [&](const py::handle& obj, const char* name) {
+          return pose_of(obj.contains("origin") ? py::reinterpret_borrow<py::object>(obj["origin"]) : py::none(), name);
+        };
+        desc.name = str(d, "name");
+        desc.source = str(d, "source");
+        for (const py::handle& l : d["links"].cast<py::list>()) {
+          Link link;
+          link.name = str(l, "name");
+          for (const py::handle& sh : l["shapes"].cast<py::list>()) {
+            CollisionShape shape;
+            const std::string type = str(sh, "type");
+            shape.origin = pose(sh, "shape origin");
+            if (type == "box") shape.type = ShapeType::Box;
+            else if (type == "sphere") shape.type = ShapeType::Sphere;
+            else if (type == "cylinder") shape.type = ShapeType::Cylinder;
+            else if (type == "capsule") shape.type = ShapeType::Capsule;
+            else if (type == "convex_mesh") shape.type = ShapeType::ConvexMesh;
+            else throw py::value_error("description: link \"" + link.name + "\": expected shape type box, sphere, "
+                                       "cylinder, capsule or convex_mesh, got \"" + type + "\"");
+            if (shape.type == ShapeType::ConvexMesh) {
+              DoubleArray pts = as_array(sh["points"], "points");
+              shape.points = rows_of<3>(pts, "points", "n");
+            } else {
+              shape.size = vector_of(sh["size"], "size", 3, false);
+            }
+            link.collisions.push_back(std::move(shape));
+          }
+          desc.links.push_back(std::move(link));
+        }
+        for (const py::handle& jd : d["joints"].cast<py::list>()) {
+          Joint joint;
+          joint.name = str(jd, "name");
+          const std::string type = str(jd, "type");
+          if (type == "revolute") joint.type = JointType::Revolute;
+          else if (type == "continuous") joint.type = JointType::Continuous;
+          else if (type == "prismatic") joint.type = JointType::Prismatic;
+          else if (type == "fixed") joint.type = JointType::Fixed;
+          else throw py::value_error("description: joint \"" + joint.name + "\": expected type revolute, "
+                                     "continuous, prismatic or fixed, got \"" + type + "\"");
+          joint.parent_link = jd["parent"].cast<int>();
+          joint.child_link = jd["child"].cast<int>();
+          joint.origin = pose(jd, "joint origin");
+          joint.axis = vector_of(jd["axis"], "axis", 3, false);
+          joint.lower = jd["lower"].cast<double>();
+          joint.upper = jd["upper"].cast<double>();
+          MimicSpec mimic;
+          if (jd.contains("mimic") && !jd["mimic"].is_none()) {
+            const py::handle mm = jd["mimic"];
+            mimic = {str(mm, "joint"), mm["multiplier"].cast<double>(), mm["offset"].cast<double>()};
+          }
+          desc.joints.push_back(std::move(joint));
+          desc.mimics.push_back(std::move(mimic));
+        }
+        const std::string path = sidecar.is_none() ? std::string() : sidecar.cast<std::string>();
+        py::gil_scoped_release release;
+        return std::make_shared<HandModel>(build_hand(desc, path, HullOptions{max_hull_vertices, hull_tolerance}));
+      },
+      py::arg("description"), py::arg("sidecar") = py::none(),
+      py::arg("max_hull_vertices") = HullOptions{}.max_vertices, py::arg("hull_tolerance") = HullOptions{}.tolerance,
+      R"doc(
+Build a hand from a description (what ``taskwrench.planning.mjcf.read_mjcf`` returns): the same
+native model a URDF gives, with its forward kinematics.
+
+Parameters
+----------
+description : dict
+    ``name``, ``source``, ``links`` (root first; each ``name`` and ``shapes``: ``type`` box,
+    sphere, cylinder, capsule or convex_mesh, ``origin`` 4x4, ``size`` (3,) as in
+    ``collision_shapes`` or ``points`` (n, 3) m) and ``joints`` (``name``, ``type``, ``parent``
+    and ``child`` link indices, ``origin`` 4x4, ``axis``, ``lower``, ``upper``, ``mimic``
+    None or ``{"joint", "multiplier", "offset"}``).
+sidecar : str, optional
+    The hand sidecar; None gives a kinematics-only model.
+max_hull_vertices, hull_tolerance
+    As in :func:`load_hand`.
+
+Raises
+------
+ValueError
+    A malformed description (the entry named), and every error of :func:`load_hand`.
 )doc");
 }
 

@@ -216,6 +216,14 @@ HandPlan plan_hand(const HandModel& hand, double density) {
           local.row(0) = -s.size.x() * Eigen::RowVector3d::Ones();
           local.row(1) = s.size.x() * Eigen::RowVector3d::Ones();
           break;
+        case ShapeType::Capsule: {
+          const double r = s.size.x(), half = 0.5 * s.size.y();
+          volume = M_PI * r * r * s.size.y() + 4.0 / 3.0 * M_PI * r * r * r;
+          local = Points(2, 3);
+          local.row(0) << -r, -r, -(half + r);
+          local.row(1) << r, r, half + r;
+          break;
+        }
         case ShapeType::ConvexMesh:
           local = *s.points;
           break;
@@ -314,6 +322,9 @@ btCollisionShape* hand_shape(World& w, const BodyPlan& b) {
       }
       case ShapeType::Sphere:
         child = std::make_unique<btSphereShape>(s.size.x());
+        break;
+      case ShapeType::Capsule:
+        child = std::make_unique<btCapsuleShapeZ>(s.size.x(), s.size.y());  // margin = radius
         break;
       case ShapeType::ConvexMesh: {
         auto hull = std::make_unique<btConvexHullShape>();

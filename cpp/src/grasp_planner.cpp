@@ -314,7 +314,8 @@ class Grasper {
       const CollisionShape& shape = shape_of(s);
       const double extent = shape.type == ShapeType::ConvexMesh
                                 ? shape.points.rowwise().norm().maxCoeff()
-                                : shape.size.norm();
+                            : shape.type == ShapeType::Capsule ? shape.size[0] + 0.5 * shape.size[1]
+                                                               : shape.size.norm();
       reach = std::max(reach, (pose.translation() - pivot).norm() + extent);
     }
     return reach;

@@ -247,15 +247,19 @@ bool chain(const HandModel& hand, int from, int to, std::vector<int>* links, std
   return true;
 }
 
-void read_sidecar(HandModel& hand, const std::string& path) {
+Value parse_sidecar(const std::string& path) {
   if (!fs::exists(path))
     fail("hand sidecar '", path, "': expected a JSON file naming the thumb chain (no thumb chain "
-         "without it), got no such file");
-  const Value doc = detail::json::parse_file(path);
+         "without it), got no such file (draft one with: taskwrench hand init HAND_FILE --thumb "
+         "LINK --out SIDECAR)");
+  return detail::json::parse_file(path);
+}
+
+void read_sidecar(HandModel& hand, const Value& doc, const std::string& path) {
   const Sidecar s{path, &hand};
   s.only(doc, "top level",
-         {"format", "name", "urdf", "palm_link", "thumb", "fingers", "grasp_types", "synergies",
-          "clutch"});
+         {"format", "name", "urdf", "mjcf_body", "palm_link", "thumb", "fingers", "grasp_types",
+          "synergies", "clutch", "couplings"});
   if (const Value* format = doc.find("format");
       format && !(format->is_string() && format->string.rfind("taskwrench.hand/", 0) == 0))
     s.bad("\"format\"", "\"taskwrench.hand/1\"", s.describe(format));
@@ -372,8 +376,21 @@ void read_sidecar(HandModel& hand, const std::string& path) {
       if (!a || !a->is_string()) s.bad(m + ".proximal", "a joint name", s.describe(a));
       if (!b || !b->is_string()) s.bad(m + ".distal", "a joint name", s.describe(b));
       ClutchPair pair{s.joint(a->string, m + ".proximal"), s.joint(b->string, m + ".distal")};
-      if (hand.joints[pair.distal_joint].mimic_joint != pair.proximal_joint)
-        s.bad(m + ".distal", "a mimic of \"" + a->string + "\"", "\"" + b->string + "\", which is not");
+      const Joint& distal = hand.joints[pair.distal_joint];
+      if (distal.mimic_joint != pair.proximal_joint) {
+        const double r = hand.clutch.ratio;
+        const std::string now =
+            distal.mimic_joint >= 0
+                ? "coupled to \"" + hand.joints[distal.mimic_joint].name + "\" instead"
+                : std::string(distal.dof >= 0 ? "an independent joint" : "a fixed joint");
+        std::ostringstream fix;
+        fix << "\"" << b->string << "\", which is " << now << ". The clutch needs the distal "
+            << "joint to follow the proximal one. Either add <mimic joint=\"" << a->string
+            << "\" multiplier=\"" << r << "\" offset=\"0\"/> to joint \"" << b->string
+            << "\" in the model, or add \"couplings\": {\"" << b->string << "\": {\"follows\": \""
+            << a->string << "\", \"ratio\": " << r << ", \"offset\": 0}} to this sidecar";
+        s.bad(m + ".distal", "a joint coupled to \"" + a->string + "\"", fix.str());
+      }
       hand.clutch.pairs.push_back(pair);
     }
   }
@@ -381,8 +398,8 @@ void read_sidecar(HandModel& hand, const std::string& path) {
 
 }  // namespace
 
-HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_path,
-                    const std::vector<std::string>& package_dirs) {
+HandDescription parse_urdf(const std::string& urdf_path,
+                           const std::vector<std::string>& package_dirs) {
   std::ifstream in(urdf_path, std::ios::binary);
   if (!in) fail("hand URDF '", urdf_path, "': expected a readable URDF file, got none at that path");
   std::ostringstream text;
@@ -408,9 +425,9 @@ HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_pat
          messages.empty() ? std::string("(no message)") : messages);
   if (!model->getRoot()) fail("hand URDF '", urdf_path, "': expected a root link, got none");
 
-  HandModel hand;
+  HandDescription hand;
   hand.name = model->getName();
-  hand.urdf_path = urdf_path;
+  hand.source = urdf_path;
   const fs::path urdf_dir = fs::path(urdf_path).parent_path();
 
   // Depth-first from the root, children by joint name, so the DOF numbering never depends on
@@ -461,6 +478,10 @@ HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_pat
       if (joint.type == JointType::Fixed) joint.lower = joint.upper = 0.0;
       const int jindex = static_cast<int>(hand.joints.size());
       hand.joints.push_back(joint);
+      MimicSpec mimic;
+      if (j->mimic && joint.type != JointType::Fixed)
+        mimic = {j->mimic->joint_name, j->mimic->multiplier, j->mimic->offset};
+      hand.mimics.push_back(mimic);
       const urdf::LinkConstSharedPtr child = model->getLink(j->child_link_name);
       if (!child)
         fail("hand URDF '", urdf_path, "': joint \"", j->name, "\": expected child link \"",
@@ -469,36 +490,150 @@ HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_pat
     }
   };
   visit(*model->getRoot(), -1);
+  return hand;
+}
 
-  // Mimic couplings, resolved to actuated leaders (a mimic of a mimic composes).
-  std::vector<std::string> mimic_of(hand.joints.size());
-  std::vector<std::pair<double, double>> coupling(hand.joints.size(), {1.0, 0.0});
-  for (std::size_t i = 0; i < hand.joints.size(); ++i) {
-    const urdf::JointConstSharedPtr j = model->getJoint(hand.joints[i].name);
-    if (j->mimic && hand.joints[i].type != JointType::Fixed) {
-      mimic_of[i] = j->mimic->joint_name;
-      coupling[i] = {j->mimic->multiplier, j->mimic->offset};
-      if (hand.joint_index(mimic_of[i]) < 0)
-        fail("hand URDF '", urdf_path, "': joint \"", hand.joints[i].name,
-             "\": expected its mimic to name a joint of the hand, got unknown joint \"",
-             mimic_of[i], "\" (broken mimic)");
+namespace {
+
+// A coupling target named by the sidecar or the model, for messages.
+struct Leader {
+  std::string name;
+  double multiplier = 1.0, offset = 0.0;
+  std::string from;  // "model" or "sidecar"
+};
+
+void check_description(const HandDescription& d, const std::string& label) {
+  if (d.links.empty()) fail(label, ": expected at least one link, got none");
+  if (!d.mimics.empty() && d.mimics.size() != d.joints.size())
+    fail(label, ": expected one mimic entry per joint (", d.joints.size(), "), got ", d.mimics.size());
+  std::vector<int> parent_of(d.links.size(), -1);
+  for (std::size_t j = 0; j < d.joints.size(); ++j) {
+    const Joint& joint = d.joints[j];
+    const int n = static_cast<int>(d.links.size());
+    if (joint.parent_link < 0 || joint.parent_link >= n || joint.child_link <= 0 || joint.child_link >= n)
+      fail(label, ": joint \"", joint.name, "\": expected parent and child link indices in [0, ", n,
+           "), the child not the root, got ", joint.parent_link, " and ", joint.child_link);
+    if (joint.parent_link >= joint.child_link)
+      fail(label, ": joint \"", joint.name, "\": expected links listed parents first, got parent ",
+           joint.parent_link, " after child ", joint.child_link);
+    if (parent_of[joint.child_link] >= 0)
+      fail(label, ": link \"", d.links[joint.child_link].name, "\": expected one parent joint, got two");
+    parent_of[joint.child_link] = static_cast<int>(j);
+    if (!joint.origin.matrix().allFinite() || !joint.axis.allFinite())
+      fail(label, ": joint \"", joint.name, "\": expected a finite origin and axis");
+    if (joint.type != JointType::Fixed && !(joint.axis.norm() > 1e-12))
+      fail(label, ": joint \"", joint.name, "\": expected a non-zero axis, got zero");
+    if (std::isnan(joint.lower) || std::isnan(joint.upper) || !(joint.lower <= joint.upper))
+      fail(label, ": joint \"", joint.name, "\": expected lower <= upper limit, got ", joint.lower,
+           " > ", joint.upper);
+  }
+  for (std::size_t l = 1; l < d.links.size(); ++l)
+    if (parent_of[l] < 0) fail(label, ": link \"", d.links[l].name, "\": expected a parent joint, got none");
+  for (const Link& link : d.links)
+    for (const CollisionShape& shape : link.collisions) {
+      if (!shape.size.allFinite() || (shape.size.array() < 0).any() || !shape.points.allFinite() ||
+          !shape.origin.matrix().allFinite())
+        fail(label, ": link \"", link.name, "\": expected finite, non-negative shape sizes and "
+             "finite points, got size ", shape.size.transpose());
+      if (shape.type == ShapeType::ConvexMesh && shape.points.rows() == 0)
+        fail(label, ": link \"", link.name, "\": expected mesh points, got none");
+    }
+}
+
+}  // namespace
+
+HandModel build_hand(const HandDescription& description, const std::string& sidecar_path,
+                     const HullOptions& hulls) {
+  const bool is_urdf = fs::path(description.source).extension() == ".urdf";
+  const std::string label = std::string("hand ") + (is_urdf ? "URDF" : "model") + " '" +
+                            description.source + "'";
+  if (hulls.max_vertices < 4) fail("hulls.max_vertices: expected an integer >= 4, got ", hulls.max_vertices);
+  detail::require_positive(hulls.tolerance, "hulls.tolerance");
+  check_description(description, label);
+  HandModel hand;
+  hand.name = description.name;
+  hand.urdf_path = description.source;
+  hand.links = description.links;
+  hand.joints = description.joints;
+  for (Link& link : hand.links) link.parent_joint = -1;
+  for (std::size_t j = 0; j < hand.joints.size(); ++j) {
+    Joint& joint = hand.joints[j];
+    joint.dof = -1;
+    joint.mimic_joint = -1;
+    joint.multiplier = 1.0;
+    joint.offset = 0.0;
+    if (joint.type != JointType::Fixed) joint.axis.normalize();
+    if (joint.type == JointType::Fixed) joint.lower = joint.upper = 0.0;
+    hand.links[static_cast<std::size_t>(joint.child_link)].parent_joint = static_cast<int>(j);
+  }
+  for (Link& link : hand.links)
+    for (CollisionShape& shape : link.collisions)
+      if (shape.type == ShapeType::ConvexMesh && shape.points.rows() > hulls.max_vertices) {
+        const detail::SimplifiedHull simple =
+            detail::simplify_hull(shape.points, hulls.max_vertices, hulls.tolerance);
+        shape.points = simple.points;
+        shape.hull_deviation = simple.deviation;
+      }
+
+  // Couplings: the model's mimics, then the sidecar's couplings on joints that have none.
+  std::vector<Leader> leader_of(hand.joints.size());
+  for (std::size_t i = 0; i < description.mimics.size(); ++i)
+    if (!description.mimics[i].leader.empty())
+      leader_of[i] = {description.mimics[i].leader, description.mimics[i].multiplier,
+                      description.mimics[i].offset, "model"};
+  Value doc;
+  const bool with_sidecar = !sidecar_path.empty();
+  if (with_sidecar) {
+    doc = parse_sidecar(sidecar_path);
+    const Sidecar s{sidecar_path, &hand};
+    if (const Value* couplings = doc.find("couplings")) {
+      if (!couplings->is_object()) s.bad("\"couplings\"", "an object {joint: {\"follows\": ...}}", s.describe(couplings));
+      for (const auto& [follower, spec] : couplings->object) {
+        const std::string m = "couplings." + follower;
+        const int j = s.joint(follower, m);
+        s.only(spec, m, {"follows", "ratio", "offset"});
+        const Value* follows = spec.find("follows");
+        if (!follows || !follows->is_string()) s.bad(m + ".follows", "the name of the joint it follows", s.describe(follows));
+        s.joint(follows->string, m + ".follows");
+        const double ratio = s.number(spec.find("ratio"), m + ".ratio");
+        const double offset = spec.find("offset") ? s.number(spec.find("offset"), m + ".offset") : 0.0;
+        if (!std::isfinite(ratio) || !std::isfinite(offset))
+          s.bad(m, "a finite ratio and offset", "ratio " + std::to_string(ratio) + ", offset " + std::to_string(offset));
+        if (hand.joints[j].type == JointType::Fixed)
+          s.bad(m, "a moving joint to couple", "fixed joint \"" + follower + "\"");
+        if (follows->string == follower) s.bad(m + ".follows", "another joint", "the joint itself");
+        if (leader_of[j].from == "model" && leader_of[j].name != follows->string)
+          s.bad(m, "a joint the model leaves free",
+                "\"" + follower + "\", which already mimics \"" + leader_of[j].name +
+                    "\" in the model: remove the coupling or the <mimic> tag");
+        leader_of[j] = {follows->string, ratio, offset, "sidecar"};
+      }
     }
   }
+  // Resolve to actuated leaders (a mimic of a mimic composes).
+  auto where = [&](const Leader& l) {
+    return l.from == "sidecar" ? "hand sidecar '" + sidecar_path + "': couplings" : label;
+  };
+  for (std::size_t i = 0; i < hand.joints.size(); ++i)
+    if (!leader_of[i].name.empty() && hand.joint_index(leader_of[i].name) < 0)
+      fail(where(leader_of[i]), ": joint \"", hand.joints[i].name,
+           "\": expected its mimic to name a joint of the hand, got unknown joint \"",
+           leader_of[i].name, "\" (broken mimic)");
   for (std::size_t i = 0; i < hand.joints.size(); ++i) {
-    if (mimic_of[i].empty()) continue;
-    double multiplier = coupling[i].first, offset = coupling[i].second;
+    if (leader_of[i].name.empty() || hand.joints[i].type == JointType::Fixed) continue;
+    double multiplier = leader_of[i].multiplier, offset = leader_of[i].offset;
     std::set<std::size_t> seen{i};
-    std::size_t leader = static_cast<std::size_t>(hand.joint_index(mimic_of[i]));
-    while (!mimic_of[leader].empty()) {
+    std::size_t leader = static_cast<std::size_t>(hand.joint_index(leader_of[i].name));
+    while (!leader_of[leader].name.empty()) {
       if (!seen.insert(leader).second)
-        fail("hand URDF '", urdf_path, "': joint \"", hand.joints[i].name,
+        fail(where(leader_of[i]), ": joint \"", hand.joints[i].name,
              "\": expected a mimic chain ending at an actuated joint, got a cycle (broken mimic)");
-      offset = multiplier * coupling[leader].second + offset;
-      multiplier *= coupling[leader].first;
-      leader = static_cast<std::size_t>(hand.joint_index(mimic_of[leader]));
+      offset = multiplier * leader_of[leader].offset + offset;
+      multiplier *= leader_of[leader].multiplier;
+      leader = static_cast<std::size_t>(hand.joint_index(leader_of[leader].name));
     }
     if (hand.joints[leader].type == JointType::Fixed)
-      fail("hand URDF '", urdf_path, "': joint \"", hand.joints[i].name, "\": expected to mimic a "
+      fail(where(leader_of[i]), ": joint \"", hand.joints[i].name, "\": expected to mimic a "
            "moving joint, got fixed joint \"", hand.joints[leader].name, "\" (broken mimic)");
     hand.joints[i].mimic_joint = static_cast<int>(leader);
     hand.joints[i].multiplier = multiplier;
@@ -510,15 +645,22 @@ HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_pat
     joint.dof = hand.n_dofs();
     hand.dof_joints.push_back(static_cast<int>(i));
   }
+  hand.synergies.mean = VectorX::Zero(hand.n_dofs());
+  hand.synergies.basis = MatrixXr::Zero(0, hand.n_dofs());
+  if (!with_sidecar) return hand;
+  hand.sidecar_path = sidecar_path;
+  read_sidecar(hand, doc, sidecar_path);
+  return hand;
+}
 
+HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_path,
+                    const std::vector<std::string>& package_dirs, const HullOptions& hulls) {
   std::string sidecar = sidecar_path;
   if (sidecar.empty()) {
     fs::path p(urdf_path);
     sidecar = (p.parent_path() / (p.stem().string() + ".hand.json")).string();
   }
-  hand.sidecar_path = sidecar;
-  read_sidecar(hand, sidecar);
-  return hand;
+  return build_hand(parse_urdf(urdf_path, package_dirs), sidecar, hulls);
 }
 
 namespace {

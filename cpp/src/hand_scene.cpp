@@ -12,6 +12,8 @@ LinkShape to_link_shape(const CollisionShape& shape) {
       return LinkShape::cylinder(shape.size[0], shape.size[1]);
     case ShapeType::Sphere:
       return LinkShape::sphere(shape.size[0]);
+    case ShapeType::Capsule:
+      return LinkShape::capsule(shape.size[0], shape.size[1]);
     case ShapeType::ConvexMesh:
       return LinkShape::convex_hull(shape.points);
   }

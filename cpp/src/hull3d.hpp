@@ -18,4 +18,17 @@ struct Hull3d {
 /// Convex hull of (N, 3) points, triangulated ('Qt'). Thread-safe; Qhull never prints.
 Hull3d convex_hull_3d(const Points& points);
 
+struct SimplifiedHull {
+  Points points;           ///< (k, 3) a subset of the input's hull vertices
+  double deviation = 0.0;  ///< largest distance of an input point outside their hull, m
+};
+
+/// A subset of at most `max_vertices` (>= 4) of the hull vertices of `points` whose hull lies
+/// inside the input's hull and misses no input point by more than `tolerance` (m) where the
+/// budget allows: greedy farthest-point insertion from the extreme points along the axes,
+/// stopping as soon as every input point is within tolerance. Deviations are measured as the
+/// largest facet-plane distance (exact for points beyond a facet, a lower bound at edges).
+/// Flat or tiny inputs come back whole with deviation 0.
+SimplifiedHull simplify_hull(const Points& points, int max_vertices, double tolerance);
+
 }  // namespace taskwrench::detail

@@ -16,7 +16,12 @@
 //                      "precision": { "fingertips_only": true, "preshape": { "j": 0.2 } } },
 //     "synergies": { "joints": [names], "mean": [..], "basis": [[..], [..]], "note": "..." },
 //     "clutch": { "pairs": [ { "proximal": "a", "distal": "b" } ], "ratio": 0.333,
-//                 "distal_limit": 0.84, "note": "..." }
+//                 "distal_limit": 0.84, "note": "..." },
+//     "couplings": { "b": { "follows": "a", "ratio": 0.333, "offset": 0 } },
+//                  joint b = ratio * a + offset, exactly like a URDF <mimic> tag on b (which the
+//                  model may then lack); the clutch works on either
+//     "urdf": "hand.urdf", "mjcf_body": "palm"      (optional: the model file and, for MJCF,
+//                                                    the body the hand hangs from)
 //   }
 #pragma once
 
@@ -50,17 +55,30 @@ struct Joint {
   double offset = 0.0;
 };
 
-enum class ShapeType { Box, Cylinder, Sphere, ConvexMesh };
+enum class ShapeType { Box, Cylinder, Sphere, Capsule, ConvexMesh };
 
 /// A convex collision shape attached to a link.
 struct CollisionShape {
   ShapeType type = ShapeType::Box;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in the link frame
   /// Box: full side lengths. Cylinder: (radius, length, 0), axis z. Sphere: (radius, 0, 0).
+  /// Capsule: (radius, length between the cap centres, 0), axis z.
   Vec3 size = Vec3::Zero();
-  /// ConvexMesh: the convex hull's vertices in the shape frame (mesh scale applied), metres.
+  /// ConvexMesh: vertices of the (simplified) convex hull in the shape frame (mesh scale
+  /// applied), metres. See HullOptions.
   Points points = Points(0, 3);
   std::string mesh_file;  ///< ConvexMesh: the resolved file
+  /// ConvexMesh: how far (m) the mesh's full hull reaches outside `points`' hull (0 if whole).
+  double hull_deviation = 0.0;
+};
+
+/// How mesh collision shapes are reduced: the convex hull, then at most max_vertices of its
+/// vertices chosen greedily (farthest first) until every hull vertex is within tolerance of
+/// their hull. A hand link's GJK cost grows with its vertex count, and hulls of CAD meshes have
+/// hundreds; 48 vertices keep a rounded link within about 0.1 mm.
+struct HullOptions {
+  int max_vertices = 48;     ///< >= 4
+  double tolerance = 0.5e-3;  ///< m, > 0
 };
 
 struct Link {
@@ -112,6 +130,24 @@ struct Clutch {
   std::string note;
 };
 
+/// A hand's tree as a model file gives it, before couplings are resolved and DOFs numbered:
+/// what the URDF parser and the MJCF reader (Python, through the bindings) both produce.
+/// links[0] is the root; links come parents first and each joint's child_link is a link whose
+/// parent_joint is that joint. Joint::dof and Joint::mimic_joint are ignored (build_hand sets
+/// them); mimics[j] names joint j's leader ("" when it is no mimic).
+struct MimicSpec {
+  std::string leader;
+  double multiplier = 1.0;
+  double offset = 0.0;
+};
+struct HandDescription {
+  std::string name;
+  std::string source;  ///< the model file, for messages
+  std::vector<Link> links;
+  std::vector<Joint> joints;
+  std::vector<MimicSpec> mimics;  ///< one per joint (may be empty: no mimics)
+};
+
 struct HandModel {
   std::string name;         ///< the URDF robot name
   std::string urdf_path;
@@ -149,7 +185,27 @@ struct HandModel {
 /// or a mimic cycle, a missing thumb chain (no "thumb", or its tip not below the palm link), any
 /// unknown link or joint name in the sidecar, a mesh that does not load.
 HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_path = "",
-                    const std::vector<std::string>& package_dirs = {});
+                    const std::vector<std::string>& package_dirs = {},
+                    const HullOptions& hulls = {});
+
+/// A URDF's tree and shapes as they are (no sidecar read): what load_hand parses first.
+/// Throws as load_hand does for the URDF itself.
+HandDescription parse_urdf(const std::string& urdf_path,
+                           const std::vector<std::string>& package_dirs = {});
+
+/// A hand from a description and a sidecar. The sidecar's "couplings" join the model's mimics
+/// before the DOFs are numbered; then the rest of the sidecar is read as load_hand does.
+/// `sidecar_path` empty: a kinematics-only model (no palm, thumb or fingers: palm_link and
+/// thumb.tip_link are -1), for drafting a sidecar. Mesh shapes with more than
+/// hulls.max_vertices points are simplified (HullOptions).
+/// Throws InvalidArgument naming the source or sidecar on: a malformed tree (indices, order,
+/// non-finite or negative sizes), the mimic errors of load_hand, a coupling naming an unknown or
+/// fixed joint, a coupling on a joint that already mimics another in the model, a coupling
+/// cycle, and every sidecar error of load_hand. A clutch pair whose distal joint is not coupled
+/// to its proximal one is refused with both fixes: a mimic in the model or a coupling in the
+/// sidecar.
+HandModel build_hand(const HandDescription& description, const std::string& sidecar_path,
+                     const HullOptions& hulls = {});
 
 /// Values of every joint (joints.size()) for actuated values q (n_dofs): mimic joints follow
 /// their leader, fixed joints are 0. Throws InvalidArgument if q has the wrong size or is not

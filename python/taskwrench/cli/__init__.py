@@ -13,10 +13,10 @@ from collections.abc import Sequence
 
 from taskwrench import __version__
 from taskwrench._core import TaskwrenchError
-from taskwrench.cli import demo, plan, quality, record, reproduce, twc, validate
+from taskwrench.cli import demo, hand, plan, quality, record, reproduce, twc, validate
 
 # Subcommand modules, in the order `taskwrench --help` lists them.
-SUBCOMMANDS = [quality, plan, demo, twc, record, validate, reproduce]
+SUBCOMMANDS = [quality, plan, hand, demo, twc, record, validate, reproduce]
 
 
 def build_parser() -> argparse.ArgumentParser:

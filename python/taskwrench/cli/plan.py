@@ -7,7 +7,7 @@ from pathlib import Path
 
 # Imported from the modules, not the package, so the CLI also works from an editable install
 # whose file map predates taskwrench/planning/__init__.py.
-from taskwrench.planning.models import load_hand, load_object
+from taskwrench.planning.models import DEFAULT_PRESHAPES, default_preshapes, load_hand, load_object
 from taskwrench.planning.plotting import grasp_html, plot_grasp, plot_q_k
 from taskwrench.planning.request import OBJECTIVES, PlanRequest
 from taskwrench.planning.result import PlanResult
@@ -27,7 +27,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--regions", help="thumb-region sidecar (default: <mesh stem>.regions.json)")
     p.add_argument("--units", default="m", choices=["m", "cm", "mm"], help="mesh length unit")
     p.add_argument("--density", type=float, default=1000.0, help="kg/m^3 (default 1000)")
-    p.add_argument("--hand", required=True, help="barrett, shadow, or a URDF file")
+    p.add_argument("--hand", required=True, help="barrett, shadow, a URDF or an MJCF .xml file")
+    p.add_argument(
+        "--hand-sidecar",
+        metavar="SIDECAR",
+        help="the hand's sidecar (default: <hand stem>.hand.json beside it; draft one with "
+        "'taskwrench hand init')",
+    )
+    p.add_argument(
+        "--preshapes",
+        type=int,
+        default=DEFAULT_PRESHAPES,
+        metavar="N",
+        help="largest preshape grid used whole; above it, a seeded low-discrepancy sample of N "
+        f"preshapes (default {DEFAULT_PRESHAPES})",
+    )
     p.add_argument("--task", required=True, help="task wrench cluster (.csv or .npz)")
     p.add_argument(
         "--shift-to-com",
@@ -86,7 +100,9 @@ def write_outputs(
 
 def run(args: argparse.Namespace) -> int:
     obj = load_object(args.object, regions=args.regions, unit=args.units, density=args.density)
-    hand = load_hand(args.hand)
+    hand = load_hand(args.hand, sidecar=args.hand_sidecar)
+    if args.preshapes < 1:
+        raise ValueError(f"--preshapes: expected an integer >= 1, got {args.preshapes}")
     task = load_twc(args.task)
     if args.shift_to_com:
         task = task.shifted(obj.center)
@@ -105,6 +121,7 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         threads=args.threads,
         top=args.top,
+        preshapes=default_preshapes(hand, n_preshapes=args.preshapes, seed=args.seed),
         **({"pitches": pitches} if pitches is not None else {}),
     )
     result = plan(hand, obj, task, request)

@@ -1,7 +1,9 @@
 """Pictures of planned grasps: a static matplotlib view, an interactive plotly view, Q-k curves.
 
 All views draw in the object frame, in millimetres: the object mesh, the hand's collision shapes
-at the grasp pose (boxes and cylinders as polygons), the contacts and their inward normals.
+at the grasp pose (boxes, cylinders and capsules as polygons, meshes as light translucent hulls
+without edges), the contacts and their inward normals and the thumb site, drawn on top of
+everything, and a default view centred on the contacts.
 """
 
 from __future__ import annotations
@@ -15,10 +17,13 @@ import numpy as np
 from taskwrench import _core
 from taskwrench.planning.result import GraspResult, PlanResult
 
-__all__ = ["grasp_html", "hand_polygons", "plot_grasp", "plot_q_k"]
+__all__ = ["grasp_html", "hand_polygons", "plot_grasp", "plot_hand_check", "plot_q_k"]
 
 MM = 1000.0  # figures are in millimetres: hand-sized objects read better than in metres
 NORMAL_LENGTH = 0.015  # m, drawn length of a contact normal
+VIEW_MARGIN = 0.03  # m, room around the contacts in the default view
+HAND_FACE = "#7fa7d1"
+HAND_EDGE = "#2f4f6f"
 
 
 def _as_grasp(item: GraspResult | PlanResult) -> GraspResult:
@@ -65,6 +70,32 @@ def _sphere_faces(radius: float, segments: int = 8) -> list[np.ndarray]:
     ]
 
 
+def _capsule_faces(radius: float, length: float, segments: int = 12) -> list[np.ndarray]:
+    # A cylinder side and two hemispheres of latitude rings: the rings share their points, so
+    # the picture shows one smooth surface.
+    a = np.linspace(0, 2 * np.pi, segments + 1)
+    lat = np.linspace(0, np.pi / 2, segments // 3 + 1)
+    faces = []
+    for sign in (-1.0, 1.0):
+        for i in range(len(lat) - 1):
+            r0, r1 = radius * np.cos(lat[i]), radius * np.cos(lat[i + 1])
+            z0 = sign * (length / 2 + radius * np.sin(lat[i]))
+            z1 = sign * (length / 2 + radius * np.sin(lat[i + 1]))
+            for j in range(segments):
+                faces.append(
+                    np.array(
+                        [
+                            [r0 * np.cos(a[j]), r0 * np.sin(a[j]), z0],
+                            [r0 * np.cos(a[j + 1]), r0 * np.sin(a[j + 1]), z0],
+                            [r1 * np.cos(a[j + 1]), r1 * np.sin(a[j + 1]), z1],
+                            [r1 * np.cos(a[j]), r1 * np.sin(a[j]), z1],
+                        ]
+                    )
+                )
+    side = _cylinder_faces(radius, length, segments)[:segments]
+    return side + faces
+
+
 def _hull_faces(points: np.ndarray) -> list[np.ndarray]:
     from scipy.spatial import ConvexHull
 
@@ -74,31 +105,83 @@ def _hull_faces(points: np.ndarray) -> list[np.ndarray]:
     return [points[s] for s in hull.simplices]
 
 
+def _shape_faces(shape: dict[str, Any]) -> list[np.ndarray]:
+    kind, size = shape["type"], np.asarray(shape["size"], dtype=float)
+    if kind == "box":
+        return _box_faces(size)
+    if kind == "cylinder":
+        return _cylinder_faces(size[0], size[1])
+    if kind == "sphere":
+        return _sphere_faces(size[0])
+    if kind == "capsule":
+        return _capsule_faces(size[0], size[1])
+    return _hull_faces(np.asarray(shape["points"], dtype=float))
+
+
+def hand_polygons_at(
+    hand: _core.HandModel, joints: np.ndarray, wrist: np.ndarray | None = None
+) -> list[tuple[str, np.ndarray, str]]:
+    """The hand's collision shapes for the values of every joint and a wrist pose.
+
+    Parameters
+    ----------
+    hand : HandModel
+    joints : (n_joints,) float, rad or m
+        Every joint's value (``hand.joint_positions(q)`` for actuated values q).
+    wrist : (4, 4) float, optional
+        Root pose (default identity).
+
+    Returns
+    -------
+    list of (link name, (k, 3) float in m, shape type)
+        One planar polygon per face.
+    """
+    poses = hand.link_poses_from_joints(np.asarray(joints, dtype=float), wrist)
+    out = []
+    for shape in hand.collision_shapes:
+        T = poses[shape["link_index"]] @ np.asarray(shape["origin"])
+        for f in _shape_faces(shape):
+            out.append((shape["link"], f @ T[:3, :3].T + T[:3, 3], shape["type"]))
+    return out
+
+
 def hand_polygons(hand: _core.HandModel, grasp: GraspResult) -> list[tuple[str, np.ndarray]]:
     """The hand's collision shapes at the grasp pose as polygons in the object frame.
 
     Returns
     -------
     list of (link name, (k, 3) float, m)
-        One planar polygon per face (box faces, cylinder side quads and caps, sphere patches,
-        convex-mesh hull triangles).
+        One planar polygon per face (box faces, cylinder side quads and caps, capsule and sphere
+        patches, convex-mesh hull triangles).
     """
-    poses = hand.link_poses_from_joints(np.asarray(grasp.joints), np.asarray(grasp.wrist))
-    out = []
-    for shape in hand.collision_shapes:
-        kind, size = shape["type"], np.asarray(shape["size"], dtype=float)
-        if kind == "box":
-            faces = _box_faces(size)
-        elif kind == "cylinder":
-            faces = _cylinder_faces(size[0], size[1])
-        elif kind == "sphere":
-            faces = _sphere_faces(size[0])
-        else:
-            faces = _hull_faces(np.asarray(shape["points"], dtype=float))
-        T = poses[shape["link_index"]] @ np.asarray(shape["origin"])
-        for f in faces:
-            out.append((shape["link"], f @ T[:3, :3].T + T[:3, 3]))
-    return out
+    return [
+        (link, poly)
+        for link, poly, _ in hand_polygons_at(hand, np.asarray(grasp.joints), grasp.wrist)
+    ]
+
+
+def _draw_hand(ax: Any, polys: list[tuple[str, np.ndarray, str]], alpha: float = 0.35) -> None:
+    """Primitive shapes with thin edges; mesh hulls as light translucent surfaces without edges
+    (their many small triangles would otherwise hide everything behind a dense wireframe)."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    prim = [p * MM for _, p, kind in polys if kind != "convex_mesh"]
+    mesh = [p * MM for _, p, kind in polys if kind == "convex_mesh"]
+    if prim:
+        ax.add_collection3d(
+            Poly3DCollection(
+                prim,
+                facecolor=HAND_FACE,
+                edgecolor=HAND_EDGE,
+                linewidth=0.3,
+                alpha=alpha,
+                zorder=1,
+            )
+        )
+    if mesh:
+        ax.add_collection3d(
+            Poly3DCollection(mesh, facecolor=HAND_FACE, edgecolor="none", alpha=0.25, zorder=1)
+        )
 
 
 def _new_figure(path: Any, figsize: tuple[float, float], dpi: int) -> Any:
@@ -161,30 +244,33 @@ def plot_grasp(
 
     g = _as_grasp(grasp)
     fig = _new_figure(path, (5.5, 5.5), dpi)
-    ax = fig.add_subplot(projection="3d")
+    # Drawing order, not depth, decides what is on top: contacts and the thumb site always show.
+    ax = fig.add_subplot(projection="3d", computed_zorder=False)
     v = np.asarray(obj.mesh.vertices) * MM
     tri = np.asarray(obj.mesh.triangles)
-    ax.add_collection3d(Poly3DCollection(v[tri], facecolor="#d8b365", edgecolor="none", alpha=0.55))
-    polys = hand_polygons(hand, g)
     ax.add_collection3d(
-        Poly3DCollection(
-            [p * MM for _, p in polys],
-            facecolor="#7fa7d1",
-            edgecolor="#2f4f6f",
-            linewidth=0.3,
-            alpha=0.35,
-        )
+        Poly3DCollection(v[tri], facecolor="#d8b365", edgecolor="none", alpha=0.55, zorder=0)
     )
+    polys = hand_polygons_at(hand, np.asarray(g.joints), g.wrist)
+    _draw_hand(ax, polys)
     p = g.contact_points * MM
     n = g.contact_normals * NORMAL_LENGTH * MM
     if len(p):
-        ax.scatter(*p.T, color="#c0392b", s=14, depthshade=False, label="contacts")
         # Arrows end at the contact: the finger pushes along the inward normal into the object.
-        ax.quiver(*(p - n).T, *n.T, color="#c0392b", linewidth=1.0, arrow_length_ratio=0.25)
+        ax.quiver(
+            *(p - n).T, *n.T, color="#c0392b", linewidth=1.0, arrow_length_ratio=0.25, zorder=5
+        )
+        ax.scatter(*p.T, color="#c0392b", s=16, depthshade=False, label="contacts", zorder=6)
     site = g.thumb_site * MM
-    ax.scatter(*site, color="#27ae60", marker="*", s=60, depthshade=False, label="thumb site")
-    everything = np.vstack([v, *[q * MM for _, q in polys]])
-    _set_equal(ax, everything)
+    ax.scatter(
+        *site, color="#27ae60", marker="*", s=80, depthshade=False, label="thumb site", zorder=7
+    )
+    # The default view looks at the contacts (and the thumb site), with some room around them;
+    # the object and hand run on past the frame when they are larger.
+    focus = np.vstack([p, site[None, :]])
+    centre = (focus.min(axis=0) + focus.max(axis=0)) / 2
+    half = max(np.abs(focus - centre).max(), 1.0) + VIEW_MARGIN * MM
+    _set_equal(ax, np.vstack([centre - half, centre + half]))
     ax.view_init(elev=elev, azim=azim)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
@@ -197,6 +283,99 @@ def plot_grasp(
         fontsize=8,
     )
     ax.legend(fontsize=7, loc="upper left")
+    if path is None:
+        return fig
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out)
+    return out
+
+
+def _check_postures(hand: _core.HandModel) -> tuple[np.ndarray, np.ndarray]:
+    """Open and closed postures for the check picture: the fingers' closing DOFs at their open
+    end and 60 % of the way to the other end; the thumb DOFs at the ends of the thumb presets."""
+    from taskwrench.planning.models import THUMB_FRACTIONS, _closing_rates
+
+    lo, hi = np.asarray(hand.lower_limits), np.asarray(hand.upper_limits)
+    lo_f, hi_f = np.where(np.isfinite(lo), lo, -np.pi / 2), np.where(np.isfinite(hi), hi, np.pi / 2)
+    rate = _closing_rates(hand)
+    start = np.clip(np.zeros(hand.n_dofs), lo_f, hi_f)
+    start = np.where(rate > 0, lo_f, np.where(rate < 0, hi_f, start))
+    end = np.where(rate > 0, hi_f, np.where(rate < 0, lo_f, start))
+    closed = start + 0.6 * (end - start)
+    opened = start.copy()
+    for i in hand.thumb_dofs:
+        opened[i] = lo_f[i] + THUMB_FRACTIONS[0] * (hi_f[i] - lo_f[i])
+        closed[i] = lo_f[i] + THUMB_FRACTIONS[1] * (hi_f[i] - lo_f[i])
+    return opened, closed
+
+
+def plot_hand_check(hand: _core.HandModel, path: str | Path | None = None, dpi: int = 110) -> Any:
+    """The picture ``taskwrench hand init`` writes beside a drafted sidecar: the hand at an open
+    and at a closed preshape, the thumb pad frame (pad point, its normal in red, ``pointing`` in
+    green) and each finger's closing direction (blue arrows at the fingertips), palm frame, mm.
+
+    Parameters
+    ----------
+    hand : HandModel
+        A hand loaded with its sidecar.
+    path : path, optional
+        PNG to write (the path is returned); else the Figure.
+    """
+    from taskwrench.planning.draft import HandGeometry
+
+    geo = HandGeometry.of(hand)
+    names = list(hand.link_names)
+    palm = names.index(hand.palm_link)
+    fig = _new_figure(path, (10.0, 5.2), dpi)
+    frame = np.asarray(hand.thumb_contact_frame)
+    for k, (label, q) in enumerate(zip(("open", "closed"), _check_postures(hand), strict=True)):
+        ax = fig.add_subplot(1, 2, k + 1, projection="3d", computed_zorder=False)
+        poses = np.asarray(hand.link_poses(q))
+        to_palm = np.linalg.inv(poses[palm])
+        root = to_palm  # draw in the palm frame
+        polys = hand_polygons_at(hand, hand.joint_positions(q), root)
+        _draw_hand(ax, polys, alpha=0.3)
+        everything = [p * MM for _, p, _ in polys]
+        tip = root @ poses[names.index(hand.thumb_tip_link)] @ frame
+        o = tip[:3, 3] * MM
+        for col, color, name in ((0, "#c0392b", "pad normal"), (2, "#27ae60", "pointing")):
+            d = tip[:3, col] * 0.02 * MM
+            ax.quiver(
+                *o, *d, color=color, linewidth=1.6, arrow_length_ratio=0.25, zorder=6, label=name
+            )
+        ax.scatter(*o, color="#c0392b", s=20, depthshade=False, zorder=7)
+        for finger in hand.fingers:
+            chain = geo.chain(palm, names.index(finger["tip_link"])) or []
+            if not chain:
+                continue
+            link = geo.geometry_link(chain)
+            c = geo.centre(link)
+            rate = np.asarray(finger["closing"])
+            a = (root @ poses[link])[:3, :3] @ c + (root @ poses[link])[:3, 3]
+            b_pose = root @ np.asarray(hand.link_poses(hand.clamp(q + 1e-3 * rate)))[link]
+            b = b_pose[:3, :3] @ c + b_pose[:3, 3]
+            d = b - a
+            if np.linalg.norm(d) > 1e-12:
+                d = d / np.linalg.norm(d) * 0.02 * MM
+                ax.quiver(
+                    *(a * MM), *d, color="#2c5fa8", linewidth=1.2, arrow_length_ratio=0.3, zorder=5
+                )
+        _set_equal(ax, np.vstack(everything) if everything else np.zeros((1, 3)))
+        ax.view_init(elev=25, azim=-60)
+        ax.set_title(f"{hand.name}: {label} preshape", fontsize=8)
+        ax.set_xlabel("x (mm)", fontsize=7)
+        ax.set_ylabel("y (mm)", fontsize=7)
+        ax.set_zlabel("z (mm)", fontsize=7)
+        if k == 0:
+            ax.legend(fontsize=7, loc="upper left")
+    fig.text(
+        0.5,
+        0.02,
+        "blue: closing direction of each fingertip; red dot: thumb pad point",
+        ha="center",
+        fontsize=7,
+    )
     if path is None:
         return fig
     out = Path(path)

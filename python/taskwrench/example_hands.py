@@ -1,0 +1,249 @@
+"""Generated third-party-style hands, for tests, benchmarks and the README's worked example.
+
+Real hand files come in shapes the bundled ones do not: mesh collisions, no ``<mimic>`` tags,
+other joint names, MJCF scenes with the hand mounted somewhere. These writers make such files
+from the Barrett BH8-280 dimensions of FACTS.md (no file is copied from anywhere), so every test
+can run the newcomer's path (``hand init`` then ``plan``) without a download.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import ConvexHull
+
+from taskwrench import _core
+
+__all__ = ["rounded_box_mesh", "write_barrett_urdf", "write_capsule_hand_mjcf"]
+
+# Barrett BH8-280 links (FACTS.md; the same numbers as assets/hands/barrett_bh8_280.urdf).
+PALM_BOX = ((0.089, 0.1095, 0.066), (0.0, 0.0, 0.033))  # full size, centre in the palm frame
+KNUCKLE_BOX = ((0.02, 0.03, 0.014), (0.0, 0.05, 0.0269))
+PROX_BOX = ((0.02, 0.018, 0.07), (0.0, 0.0, 0.035))
+DIST_BOX = ((0.018, 0.016, 0.05), (0.0, 0.0, 0.025))
+
+
+def rounded_box_mesh(
+    size: tuple[float, float, float], radius: float = 0.002, points: int = 400
+) -> tuple[np.ndarray, np.ndarray]:
+    """A closed, outward-wound box of full ``size`` with edges rounded by ``radius``: the
+    Minkowski sum of a smaller box and a ball, one vertex per direction of a Fibonacci sphere of
+    ``points`` directions, so every vertex lies on the convex hull (as in a CAD link's mesh).
+
+    Returns
+    -------
+    vertices : (points, 3) float, metres, centred at the origin
+    triangles : (T, 3) int
+    """
+    half = np.asarray(size, dtype=float) / 2
+    if np.any(half <= radius) or radius <= 0:
+        raise ValueError(f"radius: expected 0 < radius < every half size {half}, got {radius}")
+    i = np.arange(points) + 0.5
+    phi, theta = np.arccos(1 - 2 * i / points), np.pi * (1 + 5**0.5) * i
+    n = np.column_stack([np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)])
+    hull = ConvexHull(n)
+    tri = hull.simplices.copy()
+    # Outward winding: the normal of each triangle must point away from the centre.
+    a, b, c = n[tri[:, 0]], n[tri[:, 1]], n[tri[:, 2]]
+    flip = np.einsum("ij,ij->i", np.cross(b - a, c - a), a) < 0
+    tri[flip] = tri[flip][:, ::-1]
+    vertices = (half - radius) * np.sign(n) + radius * n
+    return vertices, tri.astype(np.int32)
+
+
+def _save(path: Path, vertices: np.ndarray, triangles: np.ndarray) -> None:
+    _core.save_mesh(_core.TriangleMesh(vertices, triangles), str(path))
+
+
+def _xyz(v) -> str:
+    return " ".join(f"{float(x):.6g}" for x in v)
+
+
+def write_barrett_urdf(
+    folder: str | Path,
+    *,
+    shapes: str = "mesh",
+    mimic: bool = False,
+    radius: float = 0.002,
+    points: int = 400,
+    name: str = "bh8_mesh",
+) -> Path:
+    """A third-party-style Barrett BH8-280 URDF, by default with STL mesh collisions.
+
+    Joint and link names follow the ``bh_j11_joint`` style of public Barrett models; each link is
+    a finely meshed rounded box (``points`` hull vertices) of the bundled box's size.
+
+    Parameters
+    ----------
+    folder : path
+        Where the URDF and its ``meshes/`` go (created).
+    shapes : {"mesh", "box"}
+        "box" writes the same hand with box collisions of the same sizes (the reference the mesh
+        hand's speed is measured against).
+    mimic : bool, default False
+        Write ``<mimic>`` tags (distal = proximal / 3, F2 spread = F1 spread). Without them every
+        joint is a DOF of its own, as in the public model that has none.
+    radius : float, m
+        Edge rounding of the link meshes.
+    points : int
+        Vertices per link mesh (all on its convex hull).
+
+    Returns
+    -------
+    Path of the URDF.
+    """
+    if shapes not in ("mesh", "box"):
+        raise ValueError(f"shapes: expected 'mesh' or 'box', got {shapes!r}")
+    folder = Path(folder)
+    (folder / "meshes").mkdir(parents=True, exist_ok=True)
+    boxes = {"palm": PALM_BOX, "knuckle": KNUCKLE_BOX, "prox": PROX_BOX, "dist": DIST_BOX}
+    meshes = {}
+    for key, (size, _) in {
+        "palm": PALM_BOX,
+        "knuckle": KNUCKLE_BOX,
+        "prox": PROX_BOX,
+        "dist": DIST_BOX,
+    }.items():
+        v, t = rounded_box_mesh(size, radius, points)
+        _save(folder / "meshes" / f"{key}.stl", v, t)
+        meshes[key] = f"meshes/{key}.stl"
+
+    def link(name: str, key: str | None, centre=None) -> str:
+        if key is None:
+            return f'  <link name="{name}"/>\n'
+        if shapes == "box":
+            return (
+                f'  <link name="{name}">\n    <collision>\n      <origin xyz="{_xyz(centre)}"/>\n'
+                f'      <geometry><box size="{_xyz(boxes[key][0])}"/></geometry>\n'
+                "    </collision>\n  </link>\n"
+            )
+        return (
+            f'  <link name="{name}">\n    <collision>\n      <origin xyz="{_xyz(centre)}"/>\n'
+            f'      <geometry><mesh filename="{meshes[key]}"/></geometry>\n'
+            "    </collision>\n  </link>\n"
+        )
+
+    def joint(name, kind, parent, child, xyz, axis=None, lo=0.0, hi=0.0, follows=None, r=1.0):
+        s = f'  <joint name="{name}" type="{kind}">\n    <parent link="{parent}"/>\n'
+        s += f'    <child link="{child}"/>\n    <origin xyz="{_xyz(xyz)}"/>\n'
+        if axis is not None:
+            s += f'    <axis xyz="{_xyz(axis)}"/>\n'
+            s += f'    <limit lower="{lo}" upper="{hi}" effort="2" velocity="2"/>\n'
+        if mimic and follows:
+            s += f'    <mimic joint="{follows}" multiplier="{r}" offset="0"/>\n'
+        return s + "  </joint>\n"
+
+    body = link("bh_base_link", "palm", PALM_BOX[1])
+    fingers = {1: (0.025, [0, 0, -1]), 2: (-0.025, [0, 0, 1]), 3: None}
+    for f, spread in fingers.items():
+        if spread is not None:
+            body += link(f"bh_finger_{f}1_link", "knuckle", KNUCKLE_BOX[1])
+            body += joint(
+                f"bh_j{f}1_joint",
+                "revolute",
+                "bh_base_link",
+                f"bh_finger_{f}1_link",
+                [spread[0], 0, 0.0415],
+                spread[1],
+                0,
+                3.141592654,
+                follows="bh_j11_joint" if f == 2 else None,
+            )
+            parent, knuckle_xyz = f"bh_finger_{f}1_link", [0, 0.05, 0.0339]
+        else:
+            parent, knuckle_xyz = "bh_base_link", [0, -0.05, 0.0754]
+        body += link(f"bh_finger_{f}2_link", "prox", PROX_BOX[1])
+        body += link(f"bh_finger_{f}3_link", "dist", DIST_BOX[1])
+        body += link(f"bh_finger_{f}_tip_link", None)
+        # F3 faces F1 and F2 across the palm: its knuckle is turned half a turn about z.
+        axis = [1, 0, 0] if spread is not None else [-1, 0, 0]
+        body += joint(
+            f"bh_j{f}2_joint",
+            "revolute",
+            parent,
+            f"bh_finger_{f}2_link",
+            knuckle_xyz,
+            axis,
+            0,
+            2.443460953,
+        )
+        body += joint(
+            f"bh_j{f}3_joint",
+            "revolute",
+            f"bh_finger_{f}2_link",
+            f"bh_finger_{f}3_link",
+            [0, 0, 0.07],
+            axis,
+            0,
+            0.837758041,
+            follows=f"bh_j{f}2_joint",
+            r=1 / 3,
+        )
+        body += joint(
+            f"bh_finger_{f}_tip_joint",
+            "fixed",
+            f"bh_finger_{f}3_link",
+            f"bh_finger_{f}_tip_link",
+            [0, 0, 0.05],
+        )
+    path = folder / f"{name}.urdf"
+    path.write_text(f'<?xml version="1.0"?>\n<robot name="{name}">\n{body}</robot>\n')
+    return path
+
+
+def write_capsule_hand_mjcf(folder: str | Path, name: str = "capsule_hand") -> Path:
+    """An MJCF scene with a three-finger capsule hand mounted on a post above a table, a free
+    box on the table, and each finger's distal joint coupled to its proximal one by an actuated
+    fixed tendon (as MJCF hands couple underactuated joints).
+
+    Returns
+    -------
+    Path of the ``.xml`` file.
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    fingers = ""
+    tendons = ""
+    actuators = ""
+    for k, (x, y, yaw) in enumerate([(0.025, 0.065, 0), (-0.025, 0.065, 0), (0.0, -0.065, 180)]):
+        n = f"f{k + 1}"
+        fingers += f"""
+        <body name="{n}_prox" pos="{x} {y} 0.07" euler="0 0 {yaw}">
+          <joint name="{n}_j1" type="hinge" axis="1 0 0" range="0 100"/>
+          <geom type="capsule" fromto="0 0 0 0 0 0.06" size="0.009"/>
+          <body name="{n}_dist" pos="0 0 0.06">
+            <joint name="{n}_j2" type="hinge" axis="1 0 0" range="0 90"/>
+            <geom type="capsule" fromto="0 0 0 0 0 0.04" size="0.008"/>
+            <body name="{n}_tip" pos="0 0 0.048"/>
+          </body>
+        </body>"""
+        tendons += f"""
+    <fixed name="{n}_flex"><joint joint="{n}_j1" coef="1"/><joint joint="{n}_j2" coef="2"/></fixed>"""
+        actuators += f"""
+    <position name="{n}_act" tendon="{n}_flex" kp="5" ctrlrange="0 3.9"/>"""
+    xml = f"""<mujoco model="{name}">
+  <compiler angle="degree"/>
+  <worldbody>
+    <geom name="table" type="box" size="0.4 0.4 0.02" pos="0 0 -0.02"/>
+    <body name="object" pos="0.2 0 0.05">
+      <freejoint/>
+      <geom type="box" size="0.02 0.02 0.05"/>
+    </body>
+    <body name="post" pos="0 0 0.3">
+      <geom type="cylinder" size="0.02 0.1" contype="0" conaffinity="0"/>
+      <body name="palm" pos="0 0 0.1" euler="180 0 0">
+        <geom type="box" size="0.045 0.075 0.035" pos="0 0 0.035"/>
+        <geom type="box" size="0.03 0.03 0.01" pos="0 0 -0.01" contype="0" conaffinity="0"/>{fingers}
+      </body>
+    </body>
+  </worldbody>
+  <tendon>{tendons}
+  </tendon>
+  <actuator>{actuators}
+  </actuator>
+</mujoco>
+"""
+    path = folder / f"{name}.xml"
+    path.write_text(xml)
+    return path
