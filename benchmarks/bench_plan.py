@@ -67,12 +67,13 @@ def mesh_hand(n: int, repeat: int) -> None:
         }
         req = PlanRequest(max_candidates=n, seed=0, progress=False, top=10, threads=1)
         plan(hands["box"], obj, task, req.replace(max_candidates=30))  # warm-up
-        per, counts = {}, {}
+        per, contact, counts = {}, {}, {}
         for _ in range(max(1, repeat)):
             for name, hand in hands.items():
                 m = min(n, 40) if name == "mesh, no hull budget" else n
                 r = plan(hand, obj, task, req.replace(max_candidates=m))
                 per[name] = min(per.get(name, np.inf), r.wall_seconds / r.candidates)
+                contact[name] = min(contact.get(name, np.inf), r.contact_seconds / r.candidates)
                 counts[name] = (r.candidates, r.valid, len(r.grasps))
         vertices = {
             name: max(len(s["points"]) for s in h.collision_shapes) if name != "box" else 0
@@ -84,11 +85,19 @@ def mesh_hand(n: int, repeat: int) -> None:
         f"1 thread, fastest of {max(1, repeat)}"
     )
     print(
-        f"{'hand':>22} {'candidates':>10} {'valid':>6} {'ms/candidate':>13} {'hull vertices':>14}"
+        f"{'hand':>22} {'candidates':>10} {'valid':>6} {'ms/candidate':>13} "
+        f"{'contact ms':>11} {'hull vertices':>14}"
     )
     for name in hands:
         c, v, _ = counts[name]
-        print(f"{name:>22} {c:>10} {v:>6} {1000 * per[name]:13.2f} {vertices[name] or '-':>14}")
+        print(
+            f"{name:>22} {c:>10} {v:>6} {1000 * per[name]:13.2f} {1000 * contact[name]:11.2f} "
+            f"{vertices[name] or '-':>14}"
+        )
+    print(
+        "contact sampling alone (placing, closing, reading contacts): "
+        f"{contact['mesh'] / contact['box']:.2f}x"
+    )
     ratio = per["mesh"] / per["box"]
     print(
         f"target: mesh hand <= {TARGET_MESH_RATIO:.0f}x the box hand per candidate -> "

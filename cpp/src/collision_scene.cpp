@@ -27,12 +27,21 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 // Subtracted from GJK's hull distance so the lower bound holds despite GJK's stopping tolerance.
 constexpr double kHullBoundSlack = 1e-6;
+// The box bound is exact geometry; GJK's answers are within about 1e-6 m of it, so a triangle is
+// skipped only when its bound clears the threshold by more than this (m): a skipped triangle is
+// never one GJK would have reported.
+constexpr double kBoxBoundSlack = 1e-5;
 
 struct LinkData {
   std::unique_ptr<btConvexShape> shape;
   double inner = 0.0;  // margin inside the true surface (boxes, cylinders, spheres, capsules)
   double outer = 0.0;  // margin outside the true surface (hulls): subtracted from distances
   Vec3 centre = Vec3::Zero();  // link frame: the point used for the inside test
+  // The true shape's bounding box in the link frame: with a triangle's box in the same frame it
+  // bounds the link-triangle distance from below for a few flops, so GJK runs only on the
+  // triangles that can matter (the early-out every query below takes first).
+  Vec3 box_centre = Vec3::Zero();
+  Vec3 box_half = Vec3::Zero();
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   btTransform transform = btTransform::getIdentity();
 };
@@ -151,6 +160,22 @@ struct CollisionScene::Impl {
     return 0.5 * (a + b);
   }
 
+  // A lower bound on the distance from the link's true shape to triangle t: the gap between the
+  // link's box and the triangle's box, both in the link frame (each contains its shape).
+  double box_bound(const LinkData& l, int t) const {
+    const CollisionMesh::Impl& mesh_impl = m();
+    const Eigen::Matrix3d rt = l.pose.linear().transpose();
+    const Vec3 offset = rt * l.pose.translation() + l.box_centre;
+    Vec3 lo = Vec3::Constant(kInf), hi = Vec3::Constant(-kInf);
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 p = rt * mesh_impl.vertex(t, k) - offset;
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Vec3 gap = (lo - l.box_half).cwiseMax(-hi - l.box_half).cwiseMax(0.0);
+    return gap.norm() - kBoxBoundSlack;
+  }
+
   // Measures the link against one triangle. Returns false when Bullet gives no answer.
   bool measure(const LinkData& l, int t, Raw& out) const {
     const CollisionMesh::Impl& mesh_impl = m();
@@ -250,7 +275,8 @@ struct CollisionScene::Impl {
     gather(l, std::max(max_distance, 0.0) + 1e-9);
     Raw raw;
     for (const int t : candidates)
-      if (measure(l, t, raw) && raw.signed_distance <= max_distance && admit(l, raw) &&
+      if (box_bound(l, t) <= max_distance && measure(l, t, raw) &&
+          raw.signed_distance <= max_distance && admit(l, raw) &&
           raw.signed_distance <= max_distance)
         raws.push_back(raw);
   }
@@ -279,7 +305,9 @@ struct CollisionScene::Impl {
       }
       Raw raw;
       for (const int t : candidates)
-        if (measure(l, t, raw) && raw.signed_distance < best.signed_distance) best = raw;
+        if (box_bound(l, t) <= best.signed_distance && measure(l, t, raw) &&
+            raw.signed_distance < best.signed_distance)
+          best = raw;
       if (all || best.signed_distance <= grow) return best;
     }
   }
@@ -365,12 +393,14 @@ int CollisionScene::add_link(const LinkShape& shape, const Eigen::Isometry3d& po
       box->setMargin(std::min(margin, 0.5 * shape.size.minCoeff()));
       l.inner = box->getMargin();
       l.shape = std::move(box);
+      l.box_half = shape.size;
       break;
     }
     case LinkShape::Type::Sphere: {
       if (!(shape.size.x() > 0.0)) fail("shape: expected a sphere radius > 0");
       l.shape = std::make_unique<btSphereShape>(shape.size.x());  // margin = radius: exact
       l.inner = shape.size.x();
+      l.box_half = Vec3::Constant(shape.size.x());
       break;
     }
     case LinkShape::Type::Cylinder: {
@@ -381,6 +411,7 @@ int CollisionScene::add_link(const LinkShape& shape, const Eigen::Isometry3d& po
       cylinder->setMargin(std::min({margin, 0.5 * shape.size.x(), 0.25 * shape.size.y()}));
       l.inner = cylinder->getMargin();
       l.shape = std::move(cylinder);
+      l.box_half = Vec3(shape.size.x(), shape.size.x(), 0.5 * shape.size.y());
       break;
     }
     case LinkShape::Type::Capsule: {
@@ -388,6 +419,7 @@ int CollisionScene::add_link(const LinkShape& shape, const Eigen::Isometry3d& po
         fail("shape: expected a capsule radius > 0 and length >= 0");
       l.shape = std::make_unique<btCapsuleShapeZ>(shape.size.x(), shape.size.y());  // margin = radius
       l.inner = shape.size.x();
+      l.box_half = Vec3(shape.size.x(), shape.size.x(), 0.5 * shape.size.y() + shape.size.x());
       break;
     }
     case LinkShape::Type::ConvexHull: {
@@ -400,6 +432,12 @@ int CollisionScene::add_link(const LinkShape& shape, const Eigen::Isometry3d& po
       l.outer = margin;
       l.centre = shape.points.colwise().mean().transpose();
       l.shape = std::move(hull);
+      {
+        const Vec3 lo = shape.points.colwise().minCoeff().transpose();
+        const Vec3 hi = shape.points.colwise().maxCoeff().transpose();
+        l.box_centre = 0.5 * (lo + hi);
+        l.box_half = 0.5 * (hi - lo);
+      }
       break;
     }
   }
@@ -534,7 +572,9 @@ bool CollisionScene::any_penetration(double tolerance) const {
     impl_->gather(l, 1e-9);
     Raw raw;
     for (const int t : impl_->candidates)
-      if (impl_->measure(l, t, raw) && -raw.signed_distance > tolerance) return true;
+      if (impl_->box_bound(l, t) <= 0.0 && impl_->measure(l, t, raw) &&
+          -raw.signed_distance > tolerance)
+        return true;
     if (penetration(i) > tolerance) return true;
   }
   return false;

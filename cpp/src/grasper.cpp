@@ -19,6 +19,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaxSteps = 60;
 // Within this distance of the object's hull (m), finger distances are measured exactly.
 constexpr double kExactWithin = 3e-3;
+// Slack of the early-out bounds (m): covers the margins the hull distance corrects for (0.5 mm
+// each side) and GJK's tolerance, so a skipped shape is never one the full scan would pick.
+constexpr double kBoundSlack = 1.5e-3;
 
 }  // namespace
 
@@ -78,6 +81,31 @@ std::vector<VectorX> effective_preshapes(const HandModel& hand, const PlanReques
   if (facts.grasp_type && facts.grasp_type->preshape.size() == hand.n_dofs())
     q = facts.grasp_type->preshape;
   return {clamp_to_limits(hand, q)};
+}
+
+Grasper::Grasper(const HandModel& hand, const PlanningObject& object, const PlanRequest& request,
+                 const HandFacts& facts, const std::vector<VectorX>& preshapes)
+    : hand_(hand), object_(object), request_(request), facts_(facts), preshapes_(preshapes),
+      scene_(hand, object.collision) {
+  extent_.assign(static_cast<std::size_t>(scene_.shape_count()), 0.0);
+  for (std::size_t l = 0; l < hand.links.size(); ++l) {
+    const std::vector<int>& ids = scene_.shapes_of_link(static_cast<int>(l));
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const CollisionShape& shape = hand.links[l].collisions[k];
+      extent_[static_cast<std::size_t>(ids[k])] =
+          shape.type == ShapeType::ConvexMesh ? shape.points.rowwise().norm().maxCoeff()
+          : shape.type == ShapeType::Capsule  ? shape.size[0] + 0.5 * shape.size[1]
+                                              : shape.size.norm();
+    }
+  }
+  for (const Finger& finger : hand.fingers) finger_shapes_.push_back(shapes_of(finger.links));
+  const Points& v = object.mesh.vertices;
+  if (v.rows() > 0) {
+    object_centre_ = 0.5 * (v.colwise().minCoeff() + v.colwise().maxCoeff()).transpose();
+    object_radius_ = (v.rowwise() - object_centre_.transpose()).rowwise().norm().maxCoeff();
+  }
+  bound_.assign(extent_.size(), -kInf);
+  bound_t_.assign(extent_.size(), 0.0);
 }
 
 AutoGrasp Grasper::run(const GraspCandidate& c) {
@@ -145,13 +173,30 @@ template <typename Path>
 std::pair<double, int> Grasper::advance(const Path& path, double t_max,
                                         const std::vector<int>& shapes, double reach, double spin,
                                         const Eigen::Isometry3d& wrist) {
+  const double speed = std::max(reach * spin, 1e-9);
+  for (int s : shapes) bound_[static_cast<std::size_t>(s)] = -kInf;
+  // Early-outs, in the order of their cost: a shape whose lower bound exceeds the nearest
+  // distance found so far cannot be the nearest, so its GJK queries are skipped. Bounds: the
+  // last measured distance less the most any point of the finger can have travelled since
+  // (speed per unit t), and the gap between the shape's bounding sphere and the object's.
+  // Shapes are visited in their fixed order and skipped only on a strict inequality, so the
+  // nearest shape, its distance and the stop are exactly those without the early-outs.
   auto nearest = [&](double t, int* which) {
     scene_.set_joints(wrist, path(t));
     double best = kInf;
     for (int s : shapes) {
+      const auto i = static_cast<std::size_t>(s);
+      const double travelled = bound_[i] - speed * (t - bound_t_[i]) - kBoundSlack;
+      if (travelled > best) continue;
+      const double sphere = (scene_.scene().link_pose(s).translation() - object_centre_).norm() -
+                            extent_[i] - object_radius_ - kBoundSlack;
+      if (sphere > best) continue;
       // Far from the object's hull, the hull distance is a safe (lower-bound) step size; near
-      // it, the exact distance decides when the finger stops.
+      // it, the exact distance decides when the finger stops. The hull distance is the bound
+      // kept: the distance a later step reads is never below it less the travel.
       double d = scene_.scene().hull_distance(s);
+      bound_[i] = d;
+      bound_t_[i] = t;
       if (d <= kExactWithin) d = scene_.scene().distance(s);
       if (d < best) {
         best = d;
@@ -163,7 +208,6 @@ std::pair<double, int> Grasper::advance(const Path& path, double t_max,
   int which = -1;
   double t = 0.0;
   double d = nearest(t, &which);
-  const double speed = std::max(reach * spin, 1e-9);
   for (int step = 0; step < kMaxSteps && d > request_.closing_tolerance && t < t_max; ++step) {
     const double dt = std::max(d / speed, 1e-6 * t_max);
     t = std::min(t_max, t + dt);
@@ -179,22 +223,10 @@ double Grasper::reach_from(int joint, const std::vector<int>& shapes,
   const Joint& j = hand_.joints[static_cast<std::size_t>(joint)];
   const Vec3 pivot = (poses[static_cast<std::size_t>(j.child_link)]).translation();
   double reach = 0.0;
-  for (int s : shapes) {
-    const Eigen::Isometry3d& pose = scene_.scene().link_pose(s);
-    const CollisionShape& shape = shape_of(s);
-    const double extent = shape.type == ShapeType::ConvexMesh
-                              ? shape.points.rowwise().norm().maxCoeff()
-                              : shape.size.norm();
-    reach = std::max(reach, (pose.translation() - pivot).norm() + extent);
-  }
+  for (int s : shapes)
+    reach = std::max(reach, (scene_.scene().link_pose(s).translation() - pivot).norm() +
+                                extent_[static_cast<std::size_t>(s)]);
   return reach;
-}
-
-const CollisionShape& Grasper::shape_of(int s) {
-  const int link = scene_.link_of_shape(s);
-  const std::vector<int>& ids = scene_.shapes_of_link(link);
-  const auto k = std::find(ids.begin(), ids.end(), s) - ids.begin();
-  return hand_.links[static_cast<std::size_t>(link)].collisions[static_cast<std::size_t>(k)];
 }
 
 std::vector<int> Grasper::shapes_of(const std::vector<int>& links) {
@@ -214,7 +246,8 @@ void Grasper::close_finger(const Finger& finger, AutoGrasp& g) {
     if (rate[d] < 0) t_max = std::min(t_max, (lower[d] - g.dofs[d]) / rate[d]);
   }
   if (!(t_max > 0) || !std::isfinite(t_max)) return;
-  const std::vector<int> shapes = shapes_of(finger.links);
+  const std::vector<int>& shapes =
+      finger_shapes_[static_cast<std::size_t>(&finger - hand_.fingers.data())];
   if (shapes.empty()) return;
   // Joint speeds per unit t (mimic multipliers included): joint_positions is affine in q.
   const VectorX speeds =

@@ -33,9 +33,7 @@ std::vector<VectorX> effective_preshapes(const HandModel& hand, const PlanReques
 class Grasper {
  public:
   Grasper(const HandModel& hand, const PlanningObject& object, const PlanRequest& request,
-          const HandFacts& facts, const std::vector<VectorX>& preshapes)
-      : hand_(hand), object_(object), request_(request), facts_(facts), preshapes_(preshapes),
-        scene_(hand, object.collision) {}
+          const HandFacts& facts, const std::vector<VectorX>& preshapes);
 
   AutoGrasp run(const GraspCandidate& c);
 
@@ -45,7 +43,6 @@ class Grasper {
                                  double reach, double spin, const Eigen::Isometry3d& wrist);
   double reach_from(int joint, const std::vector<int>& shapes, const Eigen::Isometry3d& wrist,
                     const VectorX& joints);
-  const CollisionShape& shape_of(int s);
   std::vector<int> shapes_of(const std::vector<int>& links);
   void close_finger(const Finger& finger, AutoGrasp& g);
 
@@ -55,6 +52,16 @@ class Grasper {
   const HandFacts& facts_;
   const std::vector<VectorX>& preshapes_;
   HandScene scene_;
+  // Per-worker caches, fixed for the hand and object: each scene shape's bounding radius about
+  // its frame origin (the lever-arm bound of conservative advancement, and with the object's
+  // bounding sphere a cheap lower bound on its distance), each finger's shapes, and the
+  // per-shape lower bounds that let one advancement step skip the shapes that cannot be nearest.
+  std::vector<double> extent_;
+  std::vector<std::vector<int>> finger_shapes_;
+  Vec3 object_centre_ = Vec3::Zero();
+  double object_radius_ = 0.0;
+  std::vector<double> bound_;    // per shape: a lower bound on its distance at bound_t_
+  std::vector<double> bound_t_;  // per shape: the path parameter where bound_ was measured
 };
 
 }  // namespace taskwrench::detail
