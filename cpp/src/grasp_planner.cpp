@@ -80,7 +80,7 @@ PlanningObject make_planning_object(const TriangleMesh& mesh, const ThumbRegions
 
 std::vector<GraspCandidate> enumerate_candidates(const PlanningObject& object,
                                                  const PlanRequest& request) {
-  detail::require_positive(request.site_spacing, "site_spacing");
+  request.validate();
   const std::size_t preshapes = std::max<std::size_t>(1, request.preshapes.size());
   std::vector<GraspCandidate> out;
   for (const ThumbRegion& region : object.regions.regions) {
@@ -148,8 +148,12 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
                    ", a preshape below ", preshapes.size(), " and finite pitch and direction");
   }
 
+  const PlanScales scales = resolve_scales(request, task);
+  if (progress) progress->total = candidates.size();
   PlanResult result;
   result.candidates = candidates.size();
+  result.k = scales.k;
+  result.ks = scales.ks;
   result.rejected.assign(static_cast<std::size_t>(Rejection::Count), 0);
   result.torque_scale = object.torque_scale();
   result.seed = request.seed;
@@ -164,8 +168,10 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
   // Thousands of hulls of 7-10 contacts: the joggled hull is twice as fast and its facets are
   // within ~1e-8 of the exact ones, far below anything that changes a ranking.
   gws_options.joggle = true;
-  const VectorX ks = Eigen::Map<const VectorX>(request.ks.data(),
-                                               static_cast<Eigen::Index>(request.ks.size()));
+  // Q at k, then at the curve's scales: one gauge pass gives both.
+  VectorX ks(static_cast<Eigen::Index>(scales.ks.size() + 1));
+  ks[0] = scales.k;
+  for (std::size_t i = 0; i < scales.ks.size(); ++i) ks[static_cast<Eigen::Index>(i + 1)] = scales.ks[i];
 
   // A valid grasp before its hull: everything but the metrics.
   struct Pending {
@@ -248,7 +254,9 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
     me.hull += seconds_since(start);
     start = Clock::now();
     const CoverageCurve curve(*gws, task);
-    r.coverage = curve.coverage(ks);
+    const VectorX q = curve.coverage(ks);
+    r.q = q[0];
+    r.coverage = q.tail(q.size() - 1);
     r.k_m = curve.k_m();
     me.coverage += seconds_since(start);
     r.epsilon = gws->epsilon();
@@ -278,7 +286,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
     // candidate of the chunk and bound it coarsely; then score the valid ones best bound first,
     // skipping those whose bound ranks after the current N-th grasp. progress->done counts
     // candidates whose outcome is final (rejected, screened or scored).
-    const Screen screen(task, request.objective, request.ks[0], object.torque_scale());
+    const Screen screen(task, request.objective, scales.k, object.torque_scale());
     std::vector<GraspResult> top;  // best first, at most request.top
     std::mutex top_mutex;
     auto cannot_rank = [&](const Bounds& b, std::size_t index) {
