@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'OBJECTIVES', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'QhullError', 'ShapeKind', 'ShapePart', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'default_torque_scale', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_threads', 'save_mesh', 'select_k']
+__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'OBJECTIVES', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'QhullError', 'ShapeKind', 'ShapePart', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_torque_scale', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_threads', 'save_mesh', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -390,7 +390,7 @@ class HandModel:
     @property
     def collision_shapes(self) -> list:
         """
-        every collision shape: link, type, size (box full sides; cylinder (r, length)), origin 4x4, points
+        every collision shape: link, type, size (box full sides; cylinder and capsule (r, length)), origin 4x4, points, hull_deviation (m)
         """
     @property
     def dof_names(self) -> list[str]:
@@ -409,6 +409,11 @@ class HandModel:
     def joint_names(self) -> list[str]:
         ...
     @property
+    def joints(self) -> list:
+        """
+        every joint: name, type, parent_link and child_link (indices into link_names), origin 4x4, axis, lower, upper, dof (-1 if none), mimic (the actuated leader or None), multiplier, offset
+        """
+    @property
     def link_names(self) -> list[str]:
         ...
     @property
@@ -423,8 +428,10 @@ class HandModel:
     def name(self) -> str:
         ...
     @property
-    def palm_link(self) -> str:
-        ...
+    def palm_link(self) -> typing.Any:
+        """
+        the palm link's name (None for a kinematics-only model)
+        """
     @property
     def sidecar_path(self) -> str:
         ...
@@ -437,9 +444,34 @@ class HandModel:
     def synergy_mean(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
     @property
+    def thumb_contact_frame(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) the pad frame in the tip link: x out of the pad, z along pointing
+        """
+    @property
+    def thumb_contact_normal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) unit, out of the pad, thumb tip link frame
+        """
+    @property
+    def thumb_contact_point(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) m, the pad point in the thumb tip link frame
+        """
+    @property
     def thumb_dofs(self) -> list[int]:
         """
         indices of the actuated DOFs on the thumb chain
+        """
+    @property
+    def thumb_pointing(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) unit, where the thumb points, thumb tip link frame
+        """
+    @property
+    def thumb_tip_link(self) -> typing.Any:
+        """
+        the thumb's tip link (None for a kinematics-only model)
         """
     @property
     def upper_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
@@ -1699,6 +1731,29 @@ def _run_trials(hand: HandModel, object: PlanningObject, wrists: typing.Any, joi
     """
     Native seeded trials behind taskwrench.validation.validate (see there).
     """
+def build_hand(description: dict, sidecar: typing.Any = None, max_hull_vertices: typing.SupportsInt | typing.SupportsIndex = 48, hull_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0005) -> HandModel:
+    """
+    Build a hand from a description (what ``taskwrench.planning.mjcf.read_mjcf`` returns): the same
+    native model a URDF gives, with its forward kinematics.
+    
+    Parameters
+    ----------
+    description : dict
+        ``name``, ``source``, ``links`` (root first; each ``name`` and ``shapes``: ``type`` box,
+        sphere, cylinder, capsule or convex_mesh, ``origin`` 4x4, ``size`` (3,) as in
+        ``collision_shapes`` or ``points`` (n, 3) m) and ``joints`` (``name``, ``type``, ``parent``
+        and ``child`` link indices, ``origin`` 4x4, ``axis``, ``lower``, ``upper``, ``mimic``
+        None or ``{"joint", "multiplier", "offset"}``).
+    sidecar : str, optional
+        The hand sidecar; None gives a kinematics-only model.
+    max_hull_vertices, hull_tolerance
+        As in :func:`load_hand`.
+    
+    Raises
+    ------
+    ValueError
+        A malformed description (the entry named), and every error of :func:`load_hand`.
+    """
 def default_torque_scale(contacts: Contacts, center: typing.Any = (0.0, 0.0, 0.0)) -> float:
     """
     Largest distance from center to a contact, metres (1 if all sit at the center).
@@ -1707,15 +1762,28 @@ def gauge_kernel_variant() -> str:
     """
     Which compiled variant of the coverage kernel this CPU runs.
     """
-def load_hand(urdf: str, sidecar: typing.Any = None, package_dirs: collections.abc.Sequence[str] = []) -> HandModel:
+def load_hand(urdf: str, sidecar: typing.Any = None, package_dirs: collections.abc.Sequence[str] = [], kinematics_only: bool = False, max_hull_vertices: typing.SupportsInt | typing.SupportsIndex = 48, hull_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0005) -> HandModel:
     """
     Load a hand from a URDF and its sidecar (default ``<urdf stem>.hand.json`` beside it).
+    
+    Parameters
+    ----------
+    urdf : str
+    sidecar : str, optional
+    package_dirs : list of str
+        Where ``package://`` mesh URIs are searched.
+    kinematics_only : bool, default False
+        Read the URDF alone (no sidecar: no palm, thumb or fingers), for drafting a sidecar.
+    max_hull_vertices : int >= 4, default 48
+    hull_tolerance : float, m, default 0.5e-3
+        Mesh collision shapes become their convex hull reduced to at most ``max_hull_vertices``
+        vertices, stopping once every hull vertex is within ``hull_tolerance``.
     
     Raises
     ------
     ValueError
-        A URDF or sidecar that does not parse, a missing link, a broken mimic, no thumb chain
-        (the message names the file).
+        A URDF or sidecar that does not parse, a missing link, a broken mimic or coupling, no thumb
+        chain (the message names the file).
     """
 def load_mesh(path: str, unit: str = 'm') -> TriangleMesh:
     """
