@@ -335,6 +335,7 @@ def test_hand_check_names_what_to_change(tmp_path, capsys):
     assert "change its rate to 1" in out
     assert "thumb.contact_normal" in out and "drafted value" in out
     assert main(["hand", "check", "barrett"]) == 0
+    assert main(["hand", "check", "shadow"]) == 0
 
 
 # ----------------------------------------------------------------------------- couplings
@@ -448,3 +449,46 @@ def test_preshape_sample_replaces_an_exploding_grid(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         default_preshapes(hand, n_preshapes=200)
+
+
+# ----------------------------------------------------------------------------- pictures
+def test_grasp_picture_of_a_mesh_hand_shows_the_contacts(mesh_urdf, tmp_path):
+    from matplotlib.collections import PathCollection
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    from taskwrench.planning.plotting import plot_grasp
+
+    kin, _, _ = load_hand_kinematics(mesh_urdf)
+    side = tmp_path / "s.json"
+    side.write_text(json.dumps(draft_sidecar(kin, thumb="bh_finger_3_tip_link")))
+    hand = load_hand(mesh_urdf, sidecar=side)
+    mesh, task = handle_object(tmp_path)
+    with pytest.warns(UserWarning, match="no painted thumb region|every vertex"):
+        obj = load_object(mesh)
+    result = plan(
+        hand,
+        obj,
+        str(task),
+        PlanRequest(site_spacing=0.02, pitches=(0.0,), max_candidates=60, seed=1, top=1,
+                    progress=False),
+    )  # fmt: skip
+    g = result.best
+    fig = plot_grasp(g, hand, obj)
+    ax = fig.axes[0]
+    # Drawing order decides visibility, and the markers come after every surface.
+    assert ax.computed_zorder is False
+    surfaces = [c for c in ax.collections if isinstance(c, Poly3DCollection)]
+    markers = [c for c in ax.collections if isinstance(c, PathCollection)]
+    assert len(markers) == 2  # contacts and the thumb site
+    assert min(m.get_zorder() for m in markers) > max(s.get_zorder() for s in surfaces)
+    # Mesh hulls: translucent, no edges (no dense wireframe).
+    hand_mesh = [s for s in surfaces if len(s.get_facecolor()) and s.get_alpha() == 0.25]
+    assert hand_mesh and all(len(s.get_edgecolor()) == 0 or s.get_edgecolor()[:, 3].max() == 0
+                             for s in hand_mesh)  # fmt: skip
+    # The default view is at the contacts: every contact and the site inside it, and narrower
+    # than the whole object (110 mm long).
+    p = np.vstack([g.contact_points, g.thumb_site[None, :]]) * 1000
+    for axis, (lo, hi) in enumerate([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()]):
+        assert np.all(p[:, axis] >= lo) and np.all(p[:, axis] <= hi)
+    span = ax.get_xlim()[1] - ax.get_xlim()[0]
+    assert span <= (np.ptp(p, axis=0).max() + 2 * 30.0) + 1e-6

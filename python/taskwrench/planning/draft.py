@@ -428,6 +428,8 @@ def check_sidecar(hand: _core.HandModel) -> list[str]:
     problems = []
     for i, finger in enumerate(hand.fingers):
         tip = names.index(finger["tip_link"])
+        if finger["tip_link"] == hand.thumb_tip_link:
+            continue  # the planner places the thumb from the preshape: its closing is not used
         chain = geo.chain(palm, tip) or [tip]
         tip_geom = geo.geometry_link(chain)
         rate = np.asarray(finger["closing"])
