@@ -280,10 +280,12 @@ def thumb_pad(
     point_w = _ray_exit(pts_w, centre_w, normal)
     Tt = poses[tip_link]
     R, t = Tt[:3, :3], Tt[:3, 3]
+    # Rounded to 10 um and 1e-4 (the ray and the sweeps leave noise below that); + 0.0 turns a
+    # rounded -0.0 into 0.0.
     return {
-        "contact_point": [round(float(x), 6) for x in R.T @ (point_w - t)],
-        "contact_normal": [round(float(x), 6) for x in R.T @ normal],
-        "pointing": [round(float(x), 6) for x in R.T @ pointing],
+        "contact_point": [round(float(x), 5) + 0.0 for x in R.T @ (point_w - t)],
+        "contact_normal": [round(float(x), 4) + 0.0 for x in R.T @ normal],
+        "pointing": [round(float(x), 4) + 0.0 for x in R.T @ pointing],
     }
 
 
