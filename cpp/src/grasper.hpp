@@ -53,6 +53,7 @@ class Grasper {
   const HandFacts& facts_;
   const std::vector<VectorX>& preshapes_;
   HandScene scene_;
+  KinematicsWorkspace kinematics_;  // reach_from's forward kinematics, reused per finger
   // Per-worker caches, fixed for the hand and object: each scene shape's bounding radius about
   // its frame origin (the lever-arm bound of conservative advancement, and with the object's
   // bounding sphere a cheap lower bound on its distance), each finger's shapes, and the
