@@ -192,10 +192,13 @@ def write_barrett_urdf(
     return path
 
 
-def write_capsule_hand_mjcf(folder: str | Path, name: str = "capsule_hand") -> Path:
+def write_capsule_hand_mjcf(
+    folder: str | Path, name: str = "capsule_hand", mount_joint: bool = False
+) -> Path:
     """An MJCF scene with a three-finger capsule hand mounted on a post above a table, a free
     box on the table, and each finger's distal joint coupled to its proximal one by an actuated
-    fixed tendon (as MJCF hands couple underactuated joints).
+    fixed tendon (as MJCF hands couple underactuated joints). ``mount_joint`` adds an arm's last two
+    joints above the palm (a yaw at the post, a pitch in a wrist body).
 
     Returns
     -------
@@ -230,7 +233,7 @@ def write_capsule_hand_mjcf(folder: str | Path, name: str = "capsule_hand") -> P
       <freejoint/>
       <geom type="box" size="0.02 0.02 0.05"/>
     </body>
-    <body name="post" pos="0 0 0.3">
+    <body name="post" pos="0 0 0.3">{{mount}}
       <geom type="cylinder" size="0.02 0.1" contype="0" conaffinity="0"/>
       <body name="palm" pos="0 0 0.1" euler="180 0 0">
         <geom type="box" size="0.045 0.075 0.035" pos="0 0 0.035"/>
@@ -244,6 +247,18 @@ def write_capsule_hand_mjcf(folder: str | Path, name: str = "capsule_hand") -> P
   </actuator>
 </mujoco>
 """
+    if mount_joint:
+        # An arm's last two joints: a yaw at the post and a pitch in a wrist body that carries
+        # the palm (the post's own joint is dropped with the root; the wrist's is not).
+        xml = xml.replace("{mount}", '\n      <joint name="post_yaw" axis="0 0 1" range="-90 90"/>')
+        xml = xml.replace(
+            '<body name="palm" pos="0 0 0.1" euler="180 0 0">',
+            '<body name="wrist" pos="0 0 0.1"><joint name="wrist_pitch" axis="1 0 0" '
+            'range="-45 45"/><geom type="sphere" size="0.015" contype="0" conaffinity="0"/>'
+            '<inertial pos="0 0 0" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>\n'
+            '      <body name="palm" pos="0 0 0" euler="180 0 0">',
+        )
+        xml = xml.replace("    </body>\n  </worldbody>", "    </body></body>\n  </worldbody>")
     path = folder / f"{name}.xml"
-    path.write_text(xml)
+    path.write_text(xml.replace("{mount}", ""))
     return path

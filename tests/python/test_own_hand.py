@@ -492,3 +492,29 @@ def test_grasp_picture_of_a_mesh_hand_shows_the_contacts(mesh_urdf, tmp_path):
         assert np.all(p[:, axis] >= lo) and np.all(p[:, axis] <= hi)
     span = ax.get_xlim()[1] - ax.get_xlim()[0]
     assert span <= (np.ptp(p, axis=0).max() + 2 * 30.0) + 1e-6
+
+
+def test_hand_init_reads_an_arm_mounted_mjcf_hand_from_its_palm(tmp_path, capsys):
+    xml = write_capsule_hand_mjcf(tmp_path, mount_joint=True)
+    sidecar = tmp_path / "arm.hand.json"
+    assert main(["hand", "init", str(xml), "--thumb", "f3_tip", "--out", str(sidecar)]) == 0
+    out = capsys.readouterr().out
+    assert "note: wrist_pitch only moves the palm: reading the hand from body 'palm'" in out
+    doc = json.loads(sidecar.read_text())
+    assert doc["mjcf_body"] == "palm"
+    hand = load_hand(xml, sidecar=sidecar)  # the body comes from the sidecar
+    assert hand.n_dofs == 3 and "wrist_pitch" not in hand.joint_names
+    # Read from the default root (the post, whose own joint drops), the wrist joint is a DOF.
+    kin, _, root = load_hand_kinematics(xml)
+    assert root == "post" and "post_yaw" not in kin.joint_names
+    assert "wrist_pitch" in kin.dof_names
+    # Loaded that way with the palm's sidecar, the wrist DOF is no preshape axis: it only moves
+    # the palm, and the wrist pose follows from the thumb.
+    doc.pop("mjcf_body")
+    side2 = tmp_path / "post.hand.json"
+    side2.write_text(json.dumps(doc))
+    from_post = load_hand(xml, sidecar=side2, body="post")
+    assert "wrist_pitch" in from_post.dof_names
+    assert preshape_grid_size(from_post) == preshape_grid_size(hand)
+    wrist = from_post.dof_index("wrist_pitch")
+    assert np.all(default_preshapes(from_post)[:, wrist] == 0.0)

@@ -9,7 +9,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from taskwrench.planning.draft import check_sidecar, draft_sidecar
+from taskwrench.planning.draft import check_sidecar, default_palm, draft_sidecar, joints_above
 from taskwrench.planning.models import load_hand, load_hand_kinematics
 
 
@@ -70,6 +70,18 @@ def run_init(args: argparse.Namespace) -> int:
     if out.exists() and hand_file.exists() and out.samefile(hand_file):
         raise ValueError("--out: is the hand file itself")
     hand, couplings, root_body = load_hand_kinematics(hand_file, body=args.body)
+    if args.body is None and root_body is not None:
+        # An MJCF scene may mount the hand on an arm: joints above the palm only move the palm,
+        # so the hand is read again from the palm's body.
+        palm = args.palm or default_palm(hand)
+        above = joints_above(hand, palm)
+        if above:
+            verb = "moves" if len(above) == 1 else "move"
+            print(
+                f"note: {', '.join(above)} only {verb} the palm: reading the hand from body "
+                f"{palm!r} (--body chooses another)"
+            )
+            hand, couplings, root_body = load_hand_kinematics(hand_file, body=palm)
     doc = draft_sidecar(
         hand,
         thumb=args.thumb,

@@ -38,7 +38,14 @@ from scipy.spatial import ConvexHull, QhullError
 
 from taskwrench import _core
 
-__all__ = ["CLOSING_SCORE", "HandGeometry", "check_sidecar", "draft_sidecar"]
+__all__ = [
+    "CLOSING_SCORE",
+    "HandGeometry",
+    "check_sidecar",
+    "default_palm",
+    "draft_sidecar",
+    "joints_above",
+]
 
 CLOSING_SCORE = 0.05  # (distance gained towards the palm) / (tip path length) for a closing DOF
 FLEX_AXIS_DEG = 45.0  # a flexion joint's axis is within this of the distal joint's
@@ -228,6 +235,24 @@ def _lca(geo: HandGeometry, links: list[int]) -> int:
         mine = set(ancestors(link))
         common = [a for a in common if a in mine]
     return common[0]
+
+
+def default_palm(hand: _core.HandModel) -> str:
+    """The drafted palm: the lowest common ancestor of all leaf links."""
+    geo = HandGeometry.of(hand)
+    leaves = [i for i in range(len(hand.link_names)) if not geo.children[i]]
+    return hand.link_names[_lca(geo, leaves)]
+
+
+def joints_above(hand: _core.HandModel, link: str) -> list[str]:
+    """The moving joints between the root and ``link`` (an arm or wrist the hand hangs from)."""
+    geo = HandGeometry.of(hand)
+    chain = geo.chain(0, geo.link(link, "link")) or []
+    return [
+        geo.joints[geo.parent_joint[i]]["name"]
+        for i in chain
+        if geo.joints[geo.parent_joint[i]]["type"] != "fixed"
+    ]
 
 
 def _ray_exit(points: np.ndarray, origin: np.ndarray, direction: np.ndarray) -> np.ndarray:

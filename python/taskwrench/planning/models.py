@@ -233,9 +233,29 @@ def load_hand_kinematics(
     return _core.load_hand(str(path), kinematics_only=True), {}, None
 
 
+def _dofs_below_palm(hand: _core.HandModel) -> set[int]:
+    """DOFs that move a link below the palm (a wrist or arm above it only moves the palm, and
+    the wrist pose follows from the thumb anyway)."""
+    joints = list(hand.joints)
+    parent = {j["child_link"]: j for j in joints}
+    palm = list(hand.link_names).index(hand.palm_link)
+    dofs: set[int] = set()
+    for j in joints:
+        link = j["child_link"]
+        while link in parent and link != palm:
+            link = parent[link]["parent_link"]
+        if link != palm or j["child_link"] == palm:
+            continue
+        if j["dof"] >= 0:
+            dofs.add(j["dof"])
+        elif j["mimic"] is not None:
+            dofs.add(joints[[k["name"] for k in joints].index(j["mimic"])]["dof"])
+    return dofs
+
+
 def free_dofs(hand: _core.HandModel) -> list[int]:
-    """DOFs that neither a non-thumb finger closes nor the thumb chain holds (e.g. the Barrett
-    spread): the search must choose them, since closing never moves them."""
+    """DOFs below the palm that neither a non-thumb finger closes nor the thumb chain holds (e.g.
+    the Barrett spread): the search must choose them, since closing never moves them."""
     thumb = set(hand.thumb_dofs)
     closed: set[int] = set()
     for finger in hand.fingers:
@@ -243,7 +263,8 @@ def free_dofs(hand: _core.HandModel) -> list[int]:
         if dofs & thumb:
             continue  # the thumb's own closing rule does not count: it is placed, not closed
         closed |= dofs
-    return [i for i in range(hand.n_dofs) if i not in closed and i not in thumb]
+    below = _dofs_below_palm(hand)
+    return [i for i in range(hand.n_dofs) if i not in closed and i not in thumb and i in below]
 
 
 def _closing_rates(hand: _core.HandModel) -> np.ndarray:
@@ -305,7 +326,8 @@ def default_preshapes(
       (the thumb is placed, not closed, so its flexion must be preset). Thumb values default to
       ``linspace`` over 0.2 to 0.55 of the thumb DOF's range (Barrett F3: 0.49, 0.92, 1.34 rad).
       DOFs the fingers close start open: at the lower limit when they close upwards, at the
-      upper when they close downwards;
+      upper when they close downwards; DOFs above the palm (a wrist) stay as near 0 as their
+      limits allow, since they only move the palm;
     * when that grid has more than ``n_preshapes`` postures (``n_free ** F * n_thumb ** T``
       grows as 3^n: 6,561 for eight free DOFs), a scrambled Halton sample of ``n_preshapes``
       points over the same box (each DOF between its grid's smallest and largest value), seeded
@@ -363,6 +385,11 @@ def default_preshapes(
     axes = _preshape_axes(hand, n_free, n_thumb, thumb_values)
     rate = _closing_rates(hand)
     base = np.where(rate < 0, hi, lo)
+    # DOFs above the palm (a wrist, an arm) only move the palm: they stay as near 0 as their
+    # limits allow.
+    below = _dofs_below_palm(hand)
+    above = np.array([i not in below for i in range(hand.n_dofs)], dtype=bool)
+    base = np.where(above, np.clip(0.0, lo, hi), base)
     base = np.where(np.isfinite(base), base, 0.0)
     grid = int(np.prod([len(v) for _, v in axes]))
     if grid <= n_preshapes:
