@@ -7,6 +7,7 @@
 
 #include "check.hpp"
 #include "planner_contacts.hpp"
+#include "tolerances.hpp"
 
 namespace taskwrench {
 namespace detail {
@@ -100,7 +101,7 @@ AutoGrasp Grasper::run(const GraspCandidate& c) {
   const Vec3 site = object_.mesh.vertices.row(c.vertex).transpose();
   const Vec3 inward = -object_.vertex_normals.row(c.vertex).transpose();
   Vec3 z = c.direction - inward * inward.dot(c.direction);
-  if (z.norm() < 1e-6) {
+  if (z.norm() < tol::kDegenerateDirection) {
     out.rejection = Rejection::BadPlacement;
     return out;
   }
@@ -160,7 +161,7 @@ template <typename Path>
 std::pair<double, int> Grasper::advance(const Path& path, double t_max,
                                         const std::vector<int>& shapes, double reach, double spin,
                                         const Eigen::Isometry3d& wrist) {
-  const double speed = std::max(reach * spin, 1e-9);
+  const double speed = std::max(reach * spin, tol::kMinAdvanceSpeed);
   for (int s : shapes) bound_[static_cast<std::size_t>(s)] = -kInf;
   // Early-outs, in the order of their cost: a shape whose lower bound exceeds the nearest
   // distance found so far cannot be the nearest, so its GJK queries are skipped. Bounds: the
@@ -196,7 +197,7 @@ std::pair<double, int> Grasper::advance(const Path& path, double t_max,
   double t = 0.0;
   double d = nearest(t, &which);
   for (int step = 0; step < kMaxSteps && d > request_.closing_tolerance && t < t_max; ++step) {
-    const double dt = std::max(d / speed, 1e-6 * t_max);
+    const double dt = std::max(d / speed, tol::kMinAdvanceStep * t_max);
     t = std::min(t_max, t + dt);
     d = nearest(t, &which);
   }
