@@ -45,6 +45,7 @@ add_library(taskwrench_model
   src/thumb_regions.cpp
   src/hand_model.cpp
   src/hand_urdf.cpp
+  src/hand_build.cpp
   src/hand_sidecar.cpp
   src/hand_kinematics.cpp
 )

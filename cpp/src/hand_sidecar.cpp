@@ -1,9 +1,11 @@
 #include "hand_sidecar.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <initializer_list>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -95,15 +97,48 @@ bool chain(const HandModel& hand, int from, int to, std::vector<int>* links, std
 
 }  // namespace
 
-void read_sidecar(HandModel& hand, const std::string& path) {
+Value parse_sidecar(const std::string& path) {
   if (!fs::exists(path))
     fail("hand sidecar '", path, "': expected a JSON file naming the thumb chain (no thumb chain "
-         "without it), got no such file");
-  const Value doc = json::parse_file(path);
+         "without it), got no such file (draft one with: taskwrench hand init HAND_FILE --thumb "
+         "LINK --out SIDECAR)");
+  return json::parse_file(path);
+}
+
+std::vector<SidecarCoupling> read_couplings(const HandModel& hand, const Value& doc,
+                                            const std::string& path) {
+  std::vector<SidecarCoupling> out;
+  const Value* couplings = doc.is_object() ? doc.find("couplings") : nullptr;
+  if (!couplings) return out;
+  const Sidecar s{path, &hand};
+  if (!couplings->is_object())
+    s.bad("\"couplings\"", "an object {joint: {\"follows\": ...}}", s.describe(couplings));
+  for (const auto& [follower, spec] : couplings->object) {
+    const std::string m = "couplings." + follower;
+    SidecarCoupling c;
+    c.follower = s.joint(follower, m);
+    s.only(spec, m, {"follows", "ratio", "offset"});
+    const Value* follows = spec.find("follows");
+    if (!follows || !follows->is_string())
+      s.bad(m + ".follows", "the name of the joint it follows", s.describe(follows));
+    c.leader = s.joint(follows->string, m + ".follows");
+    c.ratio = s.number(spec.find("ratio"), m + ".ratio");
+    if (const Value* offset = spec.find("offset")) c.offset = s.number(offset, m + ".offset");
+    if (!std::isfinite(c.ratio) || !std::isfinite(c.offset))
+      s.bad(m, "a finite ratio and offset", "a non-finite one");
+    if (hand.joints[static_cast<std::size_t>(c.follower)].type == JointType::Fixed)
+      s.bad(m, "a moving joint to couple", "fixed joint \"" + follower + "\"");
+    if (c.leader == c.follower) s.bad(m + ".follows", "another joint", "the joint itself");
+    out.push_back(c);
+  }
+  return out;
+}
+
+void read_sidecar(HandModel& hand, const Value& doc, const std::string& path) {
   const Sidecar s{path, &hand};
   s.only(doc, "top level",
-         {"format", "name", "urdf", "palm_link", "thumb", "fingers", "grasp_types", "synergies",
-          "clutch"});
+         {"format", "name", "urdf", "mjcf_body", "palm_link", "thumb", "fingers", "grasp_types",
+          "synergies", "clutch", "couplings"});
   if (const Value* format = doc.find("format");
       format && !(format->is_string() && format->string.rfind("taskwrench.hand/", 0) == 0))
     s.bad("\"format\"", "\"taskwrench.hand/1\"", s.describe(format));
@@ -220,8 +255,21 @@ void read_sidecar(HandModel& hand, const std::string& path) {
       if (!a || !a->is_string()) s.bad(m + ".proximal", "a joint name", s.describe(a));
       if (!b || !b->is_string()) s.bad(m + ".distal", "a joint name", s.describe(b));
       ClutchPair pair{s.joint(a->string, m + ".proximal"), s.joint(b->string, m + ".distal")};
-      if (hand.joints[pair.distal_joint].mimic_joint != pair.proximal_joint)
-        s.bad(m + ".distal", "a mimic of \"" + a->string + "\"", "\"" + b->string + "\", which is not");
+      const Joint& distal = hand.joints[static_cast<std::size_t>(pair.distal_joint)];
+      if (distal.mimic_joint != pair.proximal_joint) {
+        const double r = hand.clutch.ratio;
+        const std::string now =
+            distal.mimic_joint >= 0
+                ? "coupled to \"" + hand.joints[static_cast<std::size_t>(distal.mimic_joint)].name + "\" instead"
+                : std::string(distal.dof >= 0 ? "an independent joint" : "a fixed joint");
+        std::ostringstream fix;
+        fix << "\"" << b->string << "\", which is " << now << ". The clutch needs the distal "
+            << "joint to follow the proximal one. Either add <mimic joint=\"" << a->string
+            << "\" multiplier=\"" << r << "\" offset=\"0\"/> to joint \"" << b->string
+            << "\" in the model, or add \"couplings\": {\"" << b->string << "\": {\"follows\": \""
+            << a->string << "\", \"ratio\": " << r << ", \"offset\": 0}} to this sidecar";
+        s.bad(m + ".distal", "a joint coupled to \"" + a->string + "\"", fix.str());
+      }
       hand.clutch.pairs.push_back(pair);
     }
   }
