@@ -55,10 +55,10 @@ ValueError
           "(n, 3) float: unit first tangents t1 of the cones (read-only view).")
       .def(
           "cone_edges",
-          [](const ContactSet& c, Eigen::Index i, int m) {
-            if (i < 0 || i >= c.size())
-              throw py::value_error("index: expected 0 <= index < " + std::to_string(c.size()) +
-                                    ", got " + std::to_string(i));
+          [](const ContactSet& c, const py::object& index, const py::object& edges) {
+            const auto i = static_cast<Eigen::Index>(
+                integer_arg(index, "index", 0, static_cast<long long>(c.size()) - 1));
+            const int m = static_cast<int>(integer_arg(edges, "cone_edges", 3, kMaxConeEdges));
             return friction_cone_edges(c, i, m);
           },
           py::arg("index"), py::arg("cone_edges") = 8,
@@ -69,9 +69,15 @@ ValueError
 
   m.def(
       "primitive_wrenches",
-      [](const ContactSet& c, const py::object& center, double torque_scale, int cone_edges) {
+      [](const ContactSet& c, const py::object& center, const py::object& torque_scale,
+         const py::object& cone_edges) {
         VectorX cc = vector_of(center, "center", 3, false);
-        return primitive_wrenches(c, cc, torque_scale, cone_edges);
+        const double rho = number_arg(torque_scale, "torque_scale");
+        const int m = static_cast<int>(integer_arg(cone_edges, "cone_edges", 3, kMaxConeEdges));
+        if (static_cast<double>(c.size()) * m > 5e7)
+          throw py::value_error("cone_edges: expected contacts x cone_edges <= 5e7 wrenches, got " +
+                                std::to_string(c.size()) + " x " + std::to_string(m));
+        return primitive_wrenches(c, cc, rho, m);
       },
       py::arg("contacts"), py::arg("center"), py::arg("torque_scale"), py::arg("cone_edges") = 8,
       R"doc(

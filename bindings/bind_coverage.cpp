@@ -61,8 +61,9 @@ weights : (L,) float, optional
 
   m.def(
       "select_k",
-      [](const py::object& disturbances, double f_max) {
-        return select_k(*to_disturbances(disturbances, py::none()), f_max);
+      [](const py::object& disturbances, const py::object& f_max) {
+        const double f = number_arg(f_max, "f_max");
+        return select_k(*to_disturbances(disturbances, py::none()), f);
       },
       py::arg("disturbances"), py::arg("f_max"), R"doc(
 The scale k0 = min(max_i ||f_i||, f_max) of the paper's eq. 10.

@@ -1,5 +1,11 @@
 #include <algorithm>
 #include <cctype>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <system_error>
+#include <thread>
 #include <taskwrench/coverage.hpp>
 #include <taskwrench/grasp_wrench_space.hpp>
 #include <taskwrench/task_metrics.hpp>
@@ -17,14 +23,21 @@ Norm parse_norm(const std::string& text) {
   throw py::value_error("norm: expected 'L1' or 'Linf', got '" + text + "'");
 }
 
-GwsOptions gws_options(const py::object& center, const py::object& torque_scale, int cone_edges,
-                       const std::string& norm, std::size_t max_minkowski_points) {
+GwsOptions gws_options(const py::object& center, const py::object& torque_scale,
+                       const py::object& cone_edges, const py::object& norm,
+                       const py::object& max_minkowski_points, const py::object& max_hull_points) {
   GwsOptions o;
   o.center = vector_of(center, "center", 3, false);
-  if (!torque_scale.is_none()) o.torque_scale = torque_scale.cast<double>();
-  o.cone_edges = cone_edges;
-  o.norm = parse_norm(norm);
-  o.max_minkowski_points = max_minkowski_points;
+  if (!torque_scale.is_none()) o.torque_scale = number_arg(torque_scale, "torque_scale");
+  o.cone_edges = static_cast<int>(integer_arg(cone_edges, "cone_edges", 3, kMaxConeEdges));
+  if (!py::isinstance<py::str>(norm))
+    throw py::type_error("norm: expected 'L1' or 'Linf', got " +
+                         std::string(py::str(py::type::of(norm).attr("__name__"))));
+  o.norm = parse_norm(norm.cast<std::string>());
+  o.max_minkowski_points = static_cast<std::size_t>(
+      integer_arg(max_minkowski_points, "max_minkowski_points", 1, std::int64_t(1) << 40));
+  o.max_hull_points = static_cast<std::size_t>(
+      integer_arg(max_hull_points, "max_hull_points", 1, std::int64_t(1) << 40));
   return o;
 }
 
@@ -35,6 +48,61 @@ using GwsPtr = std::shared_ptr<GraspWrenchSpace>;
 VectorX gauge_of(const GraspWrenchSpace& g, const Disturbances& d) {
   py::gil_scoped_release release;
   return gauge(g, d);
+}
+
+// Hulls this small finish in well under a second: built on the calling thread.
+constexpr std::size_t kInlineHullPoints = 160;
+
+// Builds the hull on a detached worker while the calling thread watches for Ctrl-C. Qhull has no
+// callback to stop it, so an interrupt returns at once (KeyboardInterrupt) and the worker, which
+// owns copies of its inputs, finishes its bounded hull (max_hull_points) in the background and
+// frees it. Small hulls are built inline.
+GwsPtr build_interruptibly(const ContactSet& contacts, const GwsOptions& options) {
+  const std::size_t points =
+      static_cast<std::size_t>(contacts.size()) * static_cast<std::size_t>(options.cone_edges);
+  if (points <= kInlineHullPoints || points > options.max_hull_points) {
+    py::gil_scoped_release release;
+    return std::make_shared<GraspWrenchSpace>(contacts, options);
+  }
+  struct State {
+    std::mutex mutex;
+    std::condition_variable cv;
+    bool done = false;
+    GwsPtr result;
+    std::exception_ptr error;
+  };
+  auto state = std::make_shared<State>();
+  try {
+    std::thread([state, contacts, options] {
+      GwsPtr r;
+      std::exception_ptr e;
+      try {
+        r = std::make_shared<GraspWrenchSpace>(contacts, options);
+      } catch (...) {
+        e = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(state->mutex);
+      state->result = std::move(r);
+      state->error = e;
+      state->done = true;
+      state->cv.notify_all();
+    }).detach();
+  } catch (const std::system_error&) {
+    // No thread to be had (a process limit): build it here, uninterruptibly.
+    py::gil_scoped_release release;
+    return std::make_shared<GraspWrenchSpace>(contacts, options);
+  }
+  for (;;) {
+    {
+      py::gil_scoped_release release;
+      std::unique_lock<std::mutex> lock(state->mutex);
+      if (state->cv.wait_for(lock, std::chrono::milliseconds(100), [&] { return state->done; }))
+        break;
+    }
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+  if (state->error) std::rethrow_exception(state->error);
+  return state->result;
 }
 
 }  // namespace
@@ -61,6 +129,10 @@ norm : {"L1", "Linf"}, default "L1"
     L1: normal forces sum to at most 1 (eq. 4). Linf: each normal force at most 1 (the
     Minkowski sum of per-contact sets; refused when (m + 1)^n > max_minkowski_points).
 max_minkowski_points : int, default 200000
+max_hull_points : int, default 1024
+    Contact sets with more primitive wrenches (contacts x cone_edges) are refused: a 6-D hull
+    costs about the cube of its points and Qhull cannot be stopped part-way. Ctrl-C during a
+    large hull returns at once (KeyboardInterrupt); the bounded hull finishes in the background.
 
 Raises
 ------
@@ -68,16 +140,17 @@ ValueError
     Bad options. taskwrench.QhullError if Qhull fails (with Qhull's message).
 )doc")
       .def(py::init([](const ContactSet& contacts, const py::object& center,
-                       const py::object& torque_scale, int cone_edges, const std::string& norm,
-                       std::size_t max_minkowski_points) {
-             GwsOptions o = gws_options(center, torque_scale, cone_edges, norm,
-                                        max_minkowski_points);
-             py::gil_scoped_release release;
-             return std::make_shared<GraspWrenchSpace>(contacts, o);
+                       const py::object& torque_scale, const py::object& cone_edges,
+                       const py::object& norm, const py::object& max_minkowski_points,
+                       const py::object& max_hull_points) {
+             const GwsOptions o = gws_options(center, torque_scale, cone_edges, norm,
+                                              max_minkowski_points, max_hull_points);
+             return build_interruptibly(contacts, o);
            }),
            py::arg("contacts"), py::arg("center") = py::make_tuple(0.0, 0.0, 0.0),
            py::arg("torque_scale") = py::none(), py::arg("cone_edges") = 8,
-           py::arg("norm") = "L1", py::arg("max_minkowski_points") = 200000)
+           py::arg("norm") = "L1", py::arg("max_minkowski_points") = 200000,
+           py::arg("max_hull_points") = GwsOptions().max_hull_points)
       .def_property_readonly(
           "contacts", [](const GraspWrenchSpace& g) { return g.contacts(); },
           "Contacts: a copy of the contact set.")
@@ -141,8 +214,9 @@ Returns
 )doc")
       .def(
           "coverage",
-          [](const GraspWrenchSpace& g, const py::object& disturbances, double k,
+          [](const GraspWrenchSpace& g, const py::object& disturbances, const py::object& k_arg,
              const py::object& weights) {
+            const double k = number_arg(k_arg, "k");
             check_scale(k);
             auto d = to_disturbances(disturbances, weights);
             py::gil_scoped_release release;
@@ -188,7 +262,12 @@ Returns
           },
           py::arg("disturbances"),
           "k_m = max gamma (eq. 6): the smallest k covering every disturbance (inf if none).")
-      .def("km_ball", &km_ball, py::arg("radius"),
+      .def(
+          "km_ball",
+          [](const GraspWrenchSpace& g, const py::object& radius) {
+            return km_ball(g, number_arg(radius, "radius"));
+          },
+          py::arg("radius"),
            "k_m of a ball of `radius` about the origin in the scaled space (eq. 6): "
            "radius / epsilon, inf without force closure.")
       .def(
@@ -229,7 +308,9 @@ shape : (6, 6) float, symmetric positive semi-definite
       "_convex_hull",
       [](const py::object& points) {
         DoubleArray a = as_array(points, "points");
-        if (a.ndim() != 2) throw py::value_error("points: expected a 2-D array");
+        if (a.ndim() != 2 || a.shape(1) < 2 || a.shape(1) > 8 || a.shape(0) > 20000)
+          throw py::value_error("points: expected a 2-D array of at most 20000 points in 2 to "
+                                "8 dimensions");
         MatrixXr p = Eigen::Map<const MatrixXr>(a.data(), a.shape(0), a.shape(1));
         detail::Hull h;
         {

@@ -34,6 +34,64 @@ Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Cols, Eigen::RowMajor>> r
   return {array.data(), array.shape(0), Cols};
 }
 
+/// A Python real number (int, float or a numpy scalar; not str, bytes or bool) as a double.
+/// Raises TypeError naming the argument and the type that came, ValueError when it does not fit
+/// a double (an int of 400 digits).
+inline double number_arg(const py::handle& obj, const char* name) {
+  PyObject* o = obj.ptr();
+  const bool numeric = o && !PyBool_Check(o) && !PyUnicode_Check(o) && !PyBytes_Check(o) &&
+                       (PyFloat_Check(o) || PyLong_Check(o) || PyNumber_Check(o));
+  if (!numeric)
+    throw py::type_error(std::string(name) + ": expected a real number, got " +
+                         std::string(py::str(py::type::of(obj).attr("__name__"))) +
+                         (o && (PyUnicode_Check(o) || PyBytes_Check(o))
+                              ? " " + std::string(py::repr(obj)).substr(0, 40)
+                              : std::string()));
+  const double v = PyFloat_AsDouble(o);
+  if (v == -1.0 && PyErr_Occurred()) {
+    const bool overflow = PyErr_ExceptionMatches(PyExc_OverflowError);
+    PyErr_Clear();
+    if (overflow)
+      throw py::value_error(std::string(name) + ": expected a number that fits a double, got an "
+                            "integer too large for one");
+    throw py::type_error(std::string(name) + ": expected a real number, got " +
+                         std::string(py::str(py::type::of(obj).attr("__name__"))));
+  }
+  return v;
+}
+
+/// A Python integer (int or a numpy integer; not bool, float or str) in [lo, hi]. Raises
+/// TypeError naming the argument for another type and ValueError, with the range, outside it
+/// (integers beyond 64 bits included).
+inline long long integer_arg(const py::handle& obj, const char* name, long long lo, long long hi) {
+  PyObject* o = obj.ptr();
+  const std::string range = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!o || PyBool_Check(o) || PyFloat_Check(o) || !PyIndex_Check(o))
+    throw py::type_error(std::string(name) + ": expected " + range + ", got " +
+                         std::string(py::str(py::type::of(obj).attr("__name__"))) +
+                         (o && PyFloat_Check(o) ? " " + std::string(py::repr(obj)) : std::string()));
+  PyObject* index = PyNumber_Index(o);
+  if (!index) {
+    PyErr_Clear();
+    throw py::type_error(std::string(name) + ": expected " + range);
+  }
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(index, &overflow);
+  const std::string text = std::string(py::str(py::handle(index)));
+  Py_DECREF(index);
+  if (overflow != 0 || v < lo || v > hi)
+    throw py::value_error(std::string(name) + ": expected " + range + ", got " +
+                          (text.size() > 40 ? text.substr(0, 20) + "... (" +
+                                                  std::to_string(text.size()) + " digits)"
+                                            : text));
+  return v;
+}
+
+/// The largest value an `int` argument (thread counts) may take.
+inline constexpr long long kIntMax = 2147483647;
+/// The most friction cone edges any call accepts (a hull refuses far fewer: max_hull_points).
+inline constexpr long long kMaxConeEdges = 1 << 20;
+
 /// A 1-D float64 array of `size` values (size < 0: any), or a scalar broadcast when allowed.
 VectorX vector_of(const py::handle& obj, const char* name, py::ssize_t size, bool scalar_ok);
 

@@ -40,6 +40,8 @@ add_library(taskwrench_model
   src/json.cpp
   src/hull3d.cpp
   src/mesh.cpp
+  src/ply_reader.cpp
+  src/xml_guard.cpp
   src/mass_properties.cpp
   src/thumb_regions.cpp
   src/hand_model.cpp

@@ -42,11 +42,15 @@ ContactSet ContactSet::make(const Eigen::Ref<const Points>& points,
   set.tangents.resize(n, 3);
   set.friction.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
+    // Scaled by the largest component first, so that 1e308 * (a unit vector) stays that unit
+    // vector instead of overflowing its norm to inf and dividing down to zero.
     const Vec3 raw = normals.row(i).transpose();
-    const double length = raw.norm();
+    const double largest = raw.cwiseAbs().maxCoeff();
+    const Vec3 direction = largest > 0.0 ? Vec3(raw / largest) : raw;
+    const double length = largest * direction.norm();
     if (!(length > 1e-12))
       fail("normals: expected non-zero vectors, got length ", length, " at row ", i);
-    const Vec3 unit = raw / length;
+    const Vec3 unit = direction.normalized();
     set.normals.row(i) = unit.transpose();
 
     const double mu = friction.size() == 1 ? friction[0] : friction[i];
@@ -57,7 +61,9 @@ ContactSet ContactSet::make(const Eigen::Ref<const Points>& points,
     if (tangents.rows() == 0) {
       t1 = default_tangent(unit);
     } else {
-      const Vec3 given = tangents.row(i).transpose();
+      const Vec3 row = tangents.row(i).transpose();
+      const double big = row.cwiseAbs().maxCoeff();
+      const Vec3 given = big > 1.0 ? Vec3(row / big) : row;  // no overflow in the projection
       t1 = given - unit * unit.dot(given);
       if (!(t1.norm() > 1e-9 * std::max(1.0, given.norm())))
         fail("tangents: expected a vector not parallel to its normal, got row ", i);

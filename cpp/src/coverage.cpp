@@ -34,6 +34,12 @@ Disturbances::Disturbances(const Eigen::Ref<const Wrenches>& wrenches,
   }
   wrenches_ = wrenches;
   weights_ = weights;
+  // Coverage depends only on the weights' ratios; weights whose sum overflows (1e308 each) or
+  // sinks into subnormals are divided by their largest, so every sum of them stays exact enough.
+  if (weights.size() != 0) {
+    const double sum = weights.sum();
+    if (!std::isfinite(sum) || sum < 1e-290) weights_ = weights / weights.maxCoeff();
+  }
   max_force_norm_ = wrenches_.leftCols<3>().rowwise().norm().maxCoeff();
 
   padded_ = (count + detail::kGaugeBlock - 1) / detail::kGaugeBlock * detail::kGaugeBlock;

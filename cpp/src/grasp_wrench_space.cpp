@@ -56,6 +56,14 @@ GraspWrenchSpace::GraspWrenchSpace(const ContactSet& contacts, const GwsOptions&
   if (contacts.size() < 1) detail::fail("contacts: expected at least one contact, got 0");
   if (options.cone_edges < 3)
     detail::fail("cone_edges: expected an integer >= 3, got ", options.cone_edges);
+  const std::size_t primitives =
+      static_cast<std::size_t>(contacts.size()) * static_cast<std::size_t>(options.cone_edges);
+  if (primitives > options.max_hull_points)
+    detail::fail("contacts: expected at most max_hull_points = ", options.max_hull_points,
+                 " primitive wrenches (contacts x cone_edges), got ", contacts.size(), " x ",
+                 options.cone_edges, " = ", primitives,
+                 "; a 6-D hull costs about the cube of its points: use fewer contacts or cone "
+                 "edges, or raise max_hull_points");
   detail::require_finite(options.center, "center");
   if (options.torque_scale) {
     detail::require_positive(*options.torque_scale, "torque_scale");

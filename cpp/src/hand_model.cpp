@@ -14,6 +14,7 @@
 #include "check.hpp"
 #include "hull3d.hpp"
 #include "json.hpp"
+#include "xml_guard.hpp"
 
 namespace taskwrench {
 
@@ -387,6 +388,7 @@ HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_pat
   if (!in) fail("hand URDF '", urdf_path, "': expected a readable URDF file, got none at that path");
   std::ostringstream text;
   text << in.rdbuf();
+  detail::check_xml(text.str(), "hand URDF '" + urdf_path + "'");
 
   urdf::ModelInterfaceSharedPtr model;
   std::string messages;

@@ -5,7 +5,20 @@
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <unordered_map>
 #include <array>
 #include <cstdint>
 #include <cctype>
@@ -16,6 +29,7 @@
 #include <vector>
 
 #include "check.hpp"
+#include "ply_reader.hpp"
 
 namespace taskwrench {
 
@@ -104,16 +118,8 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
             any_colors);
 }
 
-bool file_exists(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return static_cast<bool>(in);
-}
-
-}  // namespace
-
-TriangleMesh load_mesh(const std::string& path, LengthUnit unit) {
-  if (!file_exists(path))
-    detail::fail("mesh file '", path, "': expected a readable file, got none at that path");
+// The mesh as assimp reads it (every format but PLY). Runs in the import child only.
+TriangleMesh load_with_assimp(const std::string& path, LengthUnit unit) {
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // Drop points and lines so only triangle meshes remain.
@@ -168,15 +174,287 @@ TriangleMesh load_mesh(const std::string& path, LengthUnit unit) {
   return mesh;
 }
 
-namespace {
+// A PLY read by our own reader becomes the same mesh assimp's pipeline made of it: identical
+// vertices (same position and colour) joined, vertices no triangle uses dropped, metres.
+TriangleMesh finish_ply(detail::PlyData&& ply, LengthUnit unit, const std::string& path) {
+  if (ply.triangles.empty())
+    detail::fail("mesh file '", path, "': expected at least one triangle, got none (",
+                 ply.vertices.size(), " vertices)");
+  const bool colored = !ply.colors.empty();
+  struct Key {
+    std::array<double, 3> p;
+    std::array<std::uint8_t, 3> c;
+    bool operator==(const Key& o) const { return p == o.p && c == o.c; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::size_t h = 1469598103934665603ull;
+      for (double x : k.p) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &x, sizeof bits);
+        h = (h ^ bits) * 1099511628211ull;
+      }
+      return h ^ (std::size_t(k.c[0]) << 16 | std::size_t(k.c[1]) << 8 | k.c[2]);
+    }
+  };
+  auto plus_zero = [](double x) { return x == 0.0 ? 0.0 : x; };  // -0 and +0 are one point
+  std::unordered_map<Key, int, KeyHash> index;
+  std::vector<int> remap(ply.vertices.size(), -1);
+  std::vector<int> first;  // for each output vertex, its first input vertex
+  for (const auto& t : ply.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int v = t[k];
+      if (remap[v] >= 0) continue;
+      const Vec3& p = ply.vertices[v];
+      Key key{{plus_zero(p.x()), plus_zero(p.y()), plus_zero(p.z())},
+              colored ? ply.colors[v] : std::array<std::uint8_t, 3>{0, 0, 0}};
+      auto [it, inserted] = index.emplace(key, static_cast<int>(first.size()));
+      if (inserted) first.push_back(v);
+      remap[v] = it->second;
+    }
+  const double scale = metres_per_unit(unit);
+  TriangleMesh mesh;
+  mesh.source = path;
+  mesh.vertices.resize(static_cast<Eigen::Index>(first.size()), 3);
+  if (colored) mesh.colors.resize(static_cast<Eigen::Index>(first.size()), 3);
+  for (std::size_t o = 0; o < first.size(); ++o) {
+    const Eigen::Index r = static_cast<Eigen::Index>(o);
+    mesh.vertices.row(r) = ply.vertices[first[o]].transpose() * scale;
+    if (colored)
+      for (int k = 0; k < 3; ++k) mesh.colors(r, k) = ply.colors[first[o]][k];
+  }
+  mesh.triangles.resize(static_cast<Eigen::Index>(ply.triangles.size()), 3);
+  for (std::size_t t = 0; t < ply.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      mesh.triangles(static_cast<Eigen::Index>(t), k) = remap[ply.triangles[t][k]];
+  detail::require_finite(mesh.vertices, ("mesh file '" + path + "': vertices in metres").c_str());
+  return mesh;
+}
+
+// --- the import child ------------------------------------------------------------------------
+// assimp aborts, reads out of bounds or spins on some malformed files, so it runs in a forked
+// child: a crash there is a signal we report, a hang a time limit we enforce; the caller's
+// process (a Jupyter kernel) survives both. The child sends the finished arrays through a pipe.
+
+constexpr double kDefaultImportTimeout = 60.0;
+std::atomic<void (*)()> g_interrupt_check{nullptr};
+
+double import_timeout(const MeshLoadOptions& options) {
+  if (options.timeout > 0) return options.timeout;
+  if (const char* env = std::getenv("TASKWRENCH_MESH_TIMEOUT"); env && *env) {
+    char* end = nullptr;
+    const double t = std::strtod(env, &end);
+    if (end == env || *end != '\0' || !(t > 0) || !std::isfinite(t))
+      detail::fail("TASKWRENCH_MESH_TIMEOUT: expected a number of seconds > 0, got \"", env, "\"");
+    return t;
+  }
+  return kDefaultImportTimeout;
+}
+
+void write_all(int fd, const void* data, std::size_t size) {
+  const char* p = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t n = ::write(fd, p, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) ::_exit(3);
+    p += n;
+    size -= static_cast<std::size_t>(n);
+  }
+}
+
+[[noreturn]] void run_import_child(int fd, const std::string& path, LengthUnit unit) {
+  std::signal(SIGINT, SIG_DFL);  // Ctrl-C ends the child with the parent
+  char status = 1;
+  std::string message;
+  TriangleMesh mesh;
+  try {
+    mesh = load_with_assimp(path, unit);
+    status = 0;
+  } catch (const std::bad_alloc&) {
+    message = "mesh file '" + path + "': expected a mesh that fits in memory, got one whose "
+              "import ran out of memory";
+  } catch (const std::exception& e) {
+    message = e.what();
+  } catch (...) {
+    message = "mesh file '" + path + "': expected a mesh assimp can read, got an unknown error";
+  }
+  write_all(fd, &status, 1);
+  if (status == 0) {
+    const std::uint64_t counts[3] = {std::uint64_t(mesh.vertices.rows()),
+                                     std::uint64_t(mesh.triangles.rows()),
+                                     std::uint64_t(mesh.colors.rows())};
+    write_all(fd, counts, sizeof counts);
+    write_all(fd, mesh.vertices.data(), sizeof(double) * 3 * counts[0]);
+    write_all(fd, mesh.triangles.data(), sizeof(int) * 3 * counts[1]);
+    write_all(fd, mesh.colors.data(), 3 * counts[2]);
+  } else {
+    write_all(fd, message.data(), message.size());
+  }
+  ::close(fd);
+  ::_exit(0);
+}
+
+// Kills and reaps the child however the parent leaves (time limit, Ctrl-C, error).
+struct ChildGuard {
+  pid_t pid = -1;
+  int fd = -1;
+  int status = 0;
+  bool reaped = false;
+  void reap(bool kill_first) {
+    if (pid <= 0 || reaped) return;
+    if (kill_first) ::kill(pid, SIGKILL);
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    reaped = true;
+  }
+  ~ChildGuard() {
+    if (fd >= 0) ::close(fd);
+    reap(true);
+  }
+};
+
+const char* signal_name(int sig) {
+  switch (sig) {
+    case SIGSEGV: return "SIGSEGV";
+    case SIGBUS: return "SIGBUS";
+    case SIGABRT: return "SIGABRT";
+    case SIGFPE: return "SIGFPE";
+    case SIGILL: return "SIGILL";
+    case SIGKILL: return "SIGKILL";
+    default: return "a signal";
+  }
+}
+
+TriangleMesh import_in_child(const std::string& path, LengthUnit unit,
+                             const MeshLoadOptions& options) {
+  const double timeout = import_timeout(options);
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    detail::fail("mesh file '", path, "': expected to start the import, got pipe(): ",
+                 std::strerror(errno));
+  ChildGuard child;
+  child.pid = ::fork();
+  if (child.pid < 0) {
+    const int e = errno;
+    ::close(fds[0]);
+    ::close(fds[1]);
+    detail::fail("mesh file '", path, "': expected to start the import child, got fork(): ",
+                 std::strerror(e));
+  }
+  if (child.pid == 0) {
+    ::close(fds[0]);
+    run_import_child(fds[1], path, unit);
+  }
+  ::close(fds[1]);
+  child.fd = fds[0];
+
+  std::string data;
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<char> chunk(1 << 16);
+  for (;;) {
+    // Checked before every wait, so a limit or a cancel already due takes effect at once.
+    if (options.cancel && options.cancel->load())
+      throw Cancelled("mesh file '" + path + "': import cancelled");
+    if (auto check = g_interrupt_check.load()) check();  // may throw (Ctrl-C in Python)
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed > timeout)
+      detail::fail("mesh file '", path, "': expected the import to finish within ", timeout,
+                   " s (the limit; set TASKWRENCH_MESH_TIMEOUT or timeout=), got an importer "
+                   "still running: the file is malformed or too large");
+    pollfd p{child.fd, POLLIN, 0};
+    if (::poll(&p, 1, 50) <= 0) continue;
+    const ssize_t n = ::read(child.fd, chunk.data(), chunk.size());
+    if (n > 0) {
+      data.append(chunk.data(), static_cast<std::size_t>(n));
+      continue;
+    }
+    if (n == 0) break;  // the child closed its end: done or dead
+    if (errno != EINTR && errno != EAGAIN) break;
+  }
+  child.reap(false);
+  if (WIFSIGNALED(child.status))
+    detail::fail("mesh file '", path, "': expected a file assimp can read, got one that crashed "
+                 "the importer (", signal_name(WTERMSIG(child.status)), " in the import child)");
+  if (data.empty() || !WIFEXITED(child.status) || WEXITSTATUS(child.status) != 0)
+    detail::fail("mesh file '", path, "': expected a file assimp can read, got an import child "
+                 "that ended without a result");
+  if (data[0] != 0) throw InvalidArgument(data.substr(1));
+  std::uint64_t counts[3];
+  if (data.size() < 1 + sizeof counts)
+    detail::fail("mesh file '", path, "': import child sent a truncated result");
+  std::memcpy(counts, data.data() + 1, sizeof counts);
+  if (counts[0] > data.size() / 24 || counts[1] > data.size() / 12 || counts[2] > data.size() / 3 ||
+      data.size() != 1 + sizeof counts + 24 * counts[0] + 12 * counts[1] + 3 * counts[2])
+    detail::fail("mesh file '", path, "': import child sent a truncated result");
+  const char* p = data.data() + 1 + sizeof counts;
+  TriangleMesh mesh;
+  mesh.source = path;
+  mesh.vertices.resize(static_cast<Eigen::Index>(counts[0]), 3);
+  std::memcpy(mesh.vertices.data(), p, 24 * counts[0]);
+  p += 24 * counts[0];
+  mesh.triangles.resize(static_cast<Eigen::Index>(counts[1]), 3);
+  std::memcpy(mesh.triangles.data(), p, 12 * counts[1]);
+  p += 12 * counts[1];
+  mesh.colors.resize(static_cast<Eigen::Index>(counts[2]), 3);
+  std::memcpy(mesh.colors.data(), p, 3 * counts[2]);
+  return mesh;
+}
 
 std::string lower_extension(const std::string& path) {
+  const auto slash = path.find_last_of('/');
   const auto dot = path.find_last_of('.');
-  if (dot == std::string::npos) return "";
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
   std::string ext = path.substr(dot + 1);
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext;
 }
+
+constexpr std::uint64_t kMaxMeshBytes = std::uint64_t(4) << 30;
+
+}  // namespace
+
+void set_mesh_interrupt_check(void (*check)()) { g_interrupt_check = check; }
+
+TriangleMesh load_mesh(const std::string& path, LengthUnit unit) {
+  return load_mesh(path, unit, MeshLoadOptions{});
+}
+
+TriangleMesh load_mesh(const std::string& path, LengthUnit unit, const MeshLoadOptions& options) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    detail::fail("mesh file '", path, "': expected a readable file, got none at that path");
+  // A FIFO or a device would block or never end: only regular files are read.
+  if (!S_ISREG(st.st_mode))
+    detail::fail("mesh file '", path, "': expected a regular file, got ",
+                 S_ISDIR(st.st_mode) ? "a directory" : "a special file");
+  if (std::uint64_t(st.st_size) > kMaxMeshBytes)
+    detail::fail("mesh file '", path, "': expected at most 4 GiB, got ", st.st_size, " bytes");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) detail::fail("mesh file '", path, "': expected a readable file, got one that cannot be opened");
+  char magic[5] = {0, 0, 0, 0, 0};
+  in.read(magic, 5);
+  const std::string_view head(magic, static_cast<std::size_t>(in.gcount()));
+  const bool ply = lower_extension(path) == "ply" || head.substr(0, 4) == "ply\n" ||
+                   head.substr(0, 5) == "ply\r\n";
+  if (!ply) {
+    in.close();
+    return import_in_child(path, unit, options);
+  }
+  try {
+    std::string bytes(static_cast<std::size_t>(st.st_size), '\0');
+    in.clear();
+    in.seekg(0);
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+    return finish_ply(detail::read_ply(bytes, path), unit, path);
+  } catch (const std::bad_alloc&) {
+    detail::fail("mesh file '", path, "': expected a mesh that fits in memory, got one that "
+                 "does not (", st.st_size, " bytes)");
+  }
+}
+
+namespace {
 
 // Binary little-endian PLY written by hand: assimp 5.2's binary PLY exporter declares uchar
 // colours but writes floats, which makes the file unreadable.
@@ -205,7 +483,27 @@ void write_ply(const TriangleMesh& mesh, const std::string& path) {
       out.write(reinterpret_cast<const char*>(&i), sizeof i);
     }
   }
+  out.close();
   if (!out) detail::fail("mesh file '", path, "': expected to write it, got a write error");
+}
+
+// A temporary name in the target's folder: renaming it into place is atomic, so a reader never
+// sees a half-written mesh and a failed write leaves the previous file as it was.
+std::string temporary_beside(const std::string& path) {
+  static std::atomic<unsigned> counter{0};
+  const auto slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+  const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  return dir + "." + name + ".tmp" + std::to_string(::getpid()) + "-" +
+         std::to_string(counter.fetch_add(1));
+}
+
+void commit_temporary(const std::string& temp, const std::string& path) {
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(temp.c_str());
+    detail::fail("mesh file '", path, "': expected to write it, got rename(): ", std::strerror(e));
+  }
 }
 
 }  // namespace
@@ -215,7 +513,14 @@ void save_mesh(const TriangleMesh& mesh, const std::string& path) {
   std::string format;
   if (ext == "ply") {
     TriangleMesh::make(mesh.vertices, mesh.triangles, mesh.colors, path);  // validates
-    write_ply(mesh, path);
+    const std::string temp = temporary_beside(path);
+    try {
+      write_ply(mesh, temp);
+    } catch (...) {
+      std::remove(temp.c_str());
+      throw;
+    }
+    commit_temporary(temp, path);
     return;
   }
   else if (ext == "obj") format = "objnomtl";
@@ -260,9 +565,16 @@ void save_mesh(const TriangleMesh& mesh, const std::string& path) {
     for (int k = 0; k < 3; ++k) out->mFaces[f].mIndices[k] = static_cast<unsigned>(mesh.triangles(f, k));
   }
   Assimp::Exporter exporter;
-  if (exporter.Export(scene.get(), format, path) != aiReturn_SUCCESS)
+  // glTF writes its buffers next to the .gltf under names derived from the path it is given, so
+  // only the single-file formats go through a temporary name.
+  const bool single_file = ext != "gltf";
+  const std::string target = single_file ? temporary_beside(path) : path;
+  if (exporter.Export(scene.get(), format, target) != aiReturn_SUCCESS) {
+    if (single_file) std::remove(target.c_str());
     detail::fail("mesh file '", path, "': expected to write it, got an error: ",
                  exporter.GetErrorString());
+  }
+  if (single_file) commit_temporary(target, path);
 }
 
 }  // namespace taskwrench

@@ -4,7 +4,10 @@
 
 #include <atomic>
 #include <cstddef>
+#include <algorithm>
 #include <exception>
+#include <new>
+#include <system_error>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -13,8 +16,12 @@
 
 namespace taskwrench::detail {
 
-/// Runs body(worker, item) for every item in [0, count) over `threads` workers (the caller's
-/// thread is one of them). Stops early when progress->cancel is set. The first exception (lowest
+/// More workers than this are never started, whatever was asked: far past any core count, and
+/// low enough that a request for thousands of threads cannot exhaust the process.
+inline constexpr int kMaxWorkers = 256;
+
+/// Runs body(worker, item) for every item in [0, count) over at most `threads` workers (the
+/// caller's thread is one of them; at most kMaxWorkers; fewer if threads cannot start). Stops early when progress->cancel is set. The first exception (lowest
 /// item index) is rethrown once all workers have stopped. Each finished item adds 1 to
 /// progress->done unless count_done is false (the body then reports progress itself).
 template <typename Body>
@@ -46,10 +53,18 @@ void parallel_for(std::size_t count, int threads, Progress* progress, Body&& bod
     }
   };
 
-  const int workers = std::max(1, std::min<int>(threads, static_cast<int>(count)));
+  const int workers = std::max(
+      1, std::min<int>({threads, static_cast<int>(std::min<std::size_t>(count, kMaxWorkers)),
+                        kMaxWorkers}));
   std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(workers - 1));
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
+  try {
+    pool.reserve(static_cast<std::size_t>(workers - 1));
+    // A thread that cannot start (a process or memory limit) leaves the pool smaller: items are
+    // pulled from one counter, so fewer workers give the same results, only later.
+    for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
+  } catch (const std::system_error&) {
+  } catch (const std::bad_alloc&) {
+  }
   work(0);
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);

@@ -14,6 +14,7 @@ gtest_discover_tests(taskwrench_core_tests DISCOVERY_TIMEOUT 60)
 add_executable(taskwrench_model_tests
   test_mesh.cpp
   test_hand_model.cpp
+  test_robust_inputs.cpp
 )
 target_link_libraries(taskwrench_model_tests PRIVATE taskwrench::model GTest::gtest_main)
 # Test data: the bundled assets, found from the source tree.

@@ -2,6 +2,7 @@
 // header: only Eigen types cross the boundary).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <taskwrench/types.hpp>
@@ -38,6 +39,15 @@ struct TriangleMesh {
                            const std::string& source = "");
 };
 
+/// How load_mesh runs the importer of the formats other than PLY.
+struct MeshLoadOptions {
+  /// Seconds the import may take before it is abandoned with InvalidArgument; <= 0: the value of
+  /// the environment variable TASKWRENCH_MESH_TIMEOUT, else 60.
+  double timeout = 0.0;
+  /// When set (from another thread) the import is abandoned with Cancelled.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
 /// Loads every triangle of a PLY, OBJ, STL, DAE (Collada), glTF/GLB (or any format assimp reads)
 /// into one mesh, node transforms applied, scaled from `unit` to metres. Identical vertices are
 /// joined (STL repeats them per triangle); polygons are triangulated; points and lines are
@@ -46,11 +56,23 @@ struct TriangleMesh {
 /// (URDF meshes are authored z-up in their link frame).
 /// Throws InvalidArgument naming the file when it is missing, does not parse, or holds no
 /// triangle.
+///
+/// No file can take the process down: PLY (every bundled object) is read by our own bounded
+/// reader (counts checked against the bytes present, line or byte offset in every message;
+/// polygons fan-triangulated, identical position + colour joined); every other format is read
+/// by assimp in a forked child process, so an importer crash becomes InvalidArgument naming the
+/// signal, and an import running past options.timeout is killed and reported.
 TriangleMesh load_mesh(const std::string& path, LengthUnit unit = LengthUnit::Metre);
+TriangleMesh load_mesh(const std::string& path, LengthUnit unit, const MeshLoadOptions& options);
+
+/// A function load_mesh calls every 50 ms while it waits for the import child; it may throw to
+/// abandon the import (the Python bindings raise KeyboardInterrupt there). nullptr: none.
+void set_mesh_interrupt_check(void (*check)());
 
 /// Writes a mesh; the format follows the extension: .ply (binary, doubles, with colours; our own
 /// writer), and through assimp .obj, .stl, .dae, .gltf, .glb (geometry only). Coordinates are
-/// written in metres. Throws InvalidArgument
+/// written in metres. The file is written under a temporary name in the same folder and renamed
+/// into place (except .gltf, whose buffers are named after it). Throws InvalidArgument
 /// naming the file on an unknown extension or a write failure.
 void save_mesh(const TriangleMesh& mesh, const std::string& path);
 

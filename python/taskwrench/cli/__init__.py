@@ -1,18 +1,22 @@
 """The ``taskwrench`` command line. Each subcommand lives in its own module with a ``register``
 function that adds its parser; ``main`` dispatches to the chosen one.
 
-Errors the user can fix (bad files, bad values) print one line ``taskwrench: error: ...`` and exit
-with status 2; no traceback.
+Exit codes, the same for every command: 0 done; 1 the work ran but some of it failed (the command
+prints a summary), or an internal error; 2 bad input or usage, with one line
+``taskwrench: error: ...`` and no traceback; 130 interrupted by Ctrl-C (one line; work that keeps
+partial results has written them). Set ``TASKWRENCH_DEBUG=1`` to see the traceback of an
+internal error.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
 from taskwrench import __version__
-from taskwrench._core import TaskwrenchError
+from taskwrench._core import Cancelled, TaskwrenchError
 from taskwrench.cli import demo, plan, quality, record, reproduce, twc, validate
 
 # Subcommand modules, in the order `taskwrench --help` lists them.
@@ -31,17 +35,41 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+def _one_line(error: BaseException) -> str:
+    text = " ".join(str(error).split())
+    return text if len(text) <= 2000 else text[:2000] + " ..."
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if not getattr(args, "run", None):
-        parser.print_help()
-        return 0
+    """Run the command line; returns the exit code (see the module docstring)."""
     try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        if not getattr(args, "run", None):
+            parser.print_help()
+            return EXIT_OK
         return int(args.run(args) or 0)
-    except (ValueError, FileNotFoundError, TaskwrenchError) as error:
-        print(f"taskwrench: error: {error}", file=sys.stderr)
-        return 2
+    except (KeyboardInterrupt, Cancelled):
+        print("taskwrench: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except (ValueError, OSError, TaskwrenchError) as error:
+        # OSError covers a missing, unreadable or unwritable file (it names the path).
+        print(f"taskwrench: error: {_one_line(error)}", file=sys.stderr)
+        return EXIT_USAGE
+    except SystemExit:
+        raise
+    except Exception as error:
+        if os.environ.get("TASKWRENCH_DEBUG"):
+            raise
+        print(
+            f"taskwrench: internal error: {type(error).__name__}: {_one_line(error)} "
+            "(TASKWRENCH_DEBUG=1 shows the traceback)",
+            file=sys.stderr,
+        )
+        return EXIT_FAILED
 
 
 if __name__ == "__main__":

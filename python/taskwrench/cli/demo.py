@@ -15,6 +15,7 @@ import numpy as np
 
 from taskwrench.assets import asset_path
 from taskwrench.cli.plan import write_outputs
+from taskwrench.io import check_output_dir
 from taskwrench.planning.models import load_hand, load_object
 from taskwrench.planning.plotting import plot_q_k
 from taskwrench.planning.request import PlanRequest
@@ -44,11 +45,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         help=f"seeded subset of the default grid (default {MAX_CANDIDATES}; 0: all)",
     )
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--force", action="store_true", help="write into a non-empty --out folder")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    out = Path(args.out)
+    # Refused before a minute of search, not after it.
+    out = check_output_dir(args.out, force=args.force)
     hand = load_hand("barrett")
     obj = load_object(asset_path("objects", "pencil.ply"))
     task_file = asset_path("tasks", "pencil_writing_model.csv")

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
+
+from taskwrench.io import check_output
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -22,6 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--out", required=True, help="output .csv (with a .json sidecar) or .npz")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--force", action="store_true", help="replace an existing output")
     p.set_defaults(run=run)
 
 
@@ -29,6 +33,11 @@ def run(args: argparse.Namespace) -> int:
     from taskwrench import demos
 
     task = demos.resolve_task(args.task)  # ValueError lists the known tasks
+    out = Path(args.out)
+    # Refused before the demonstrations run: the file, and the sidecar a CSV gets.
+    check_output(out, force=args.force, what="--out")
+    if out.suffix.lower() == ".csv":
+        check_output(out.with_name(out.name + ".json"), force=args.force, what="--out sidecar")
     twc = demos.record(task, demos=args.demos, seed=args.seed, progress=not args.no_progress)
     path = twc.save(args.out)
     f = np.linalg.norm(twc.forces, axis=1)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 
 from taskwrench.experiments import EXPERIMENTS
+from taskwrench.io import check_output_dir
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -31,12 +32,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         help=f"run only this experiment ({', '.join(EXPERIMENTS)}); repeatable",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--force", action="store_true", help="write into a non-empty --out folder")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from taskwrench.experiments.report import reproduce
 
+    check_output_dir(args.out, force=args.force)
     report = reproduce(
         args.out,
         quick=args.quick,

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from taskwrench.io import atomic_write
 from taskwrench.assets import asset_path
 from taskwrench.demos import TASKS
 from taskwrench.planning import PlanRequest, default_preshapes, load_hand, load_object, plan
@@ -303,7 +304,7 @@ def clean_json(value: Any) -> Any:
 
 
 def write_json(doc: dict[str, Any], path: Path) -> Path:
-    path.write_text(json.dumps(clean_json(doc), indent=1, allow_nan=False) + "\n")
+    atomic_write(path, json.dumps(clean_json(doc), indent=1, allow_nan=False) + "\n")
     return path
 
 

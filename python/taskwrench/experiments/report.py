@@ -18,6 +18,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from taskwrench.io import atomic_write
 from taskwrench import __version__
 from taskwrench.experiments import EXPERIMENTS, check_names
 from taskwrench.experiments.common import check_args, clean_json
@@ -215,7 +216,7 @@ def reproduce(
         "steps": steps,
         "experiments": docs,
     }
-    (out / "results.json").write_text(json.dumps(clean_json(doc), indent=1, allow_nan=False) + "\n")
+    atomic_write(out / "results.json", json.dumps(clean_json(doc), indent=1, allow_nan=False) + "\n")
     report = out / "report.html"
-    report.write_text(_html(doc, out))
+    atomic_write(report, _html(doc, out))
     return report
