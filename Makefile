@@ -4,13 +4,13 @@ PY        := $(VENV)/bin/python
 CPP_BUILD ?= build/cpp
 JOBS      ?= $(shell nproc)
 
-.PHONY: setup demo test test-cpp test-python bench stubs lint clean
+.PHONY: setup demo test test-cpp test-python bench stubs lint clean fuzz sanitize
 
 setup:
 	@bash scripts/setup.sh
 
 demo: setup
-	$(PY) -m taskwrench demo --out build/demo
+	$(PY) -m taskwrench demo --out build/demo --force
 
 # GoogleTest through ctest, then pytest. The C++ tests build in their own CMake tree.
 test: setup test-cpp test-python
@@ -23,6 +23,29 @@ test-cpp:
 
 test-python:
 	$(PY) -m pytest tests/python
+
+# A longer fuzz campaign than the one in `make test`: SEED and CASES (per target) are arguments,
+# TARGETS a comma-separated subset. Prints a table per target and every finding.
+SEED    ?= 1
+CASES   ?= 500
+TARGETS ?=
+fuzz: setup
+	$(PY) tests/python/fuzz/campaign.py --seed $(SEED) --cases $(CASES) $(if $(TARGETS),--targets $(TARGETS))
+
+# The C++ library and its GoogleTest suite built with AddressSanitizer and UndefinedBehaviorSanitizer
+# in their own tree, then ctest. Any report fails the run (halt_on_error, no recovery from UBSan).
+SAN_BUILD ?= build/sanitize
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1
+sanitize:
+	cmake -S . -B $(SAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	      -DTASKWRENCH_BUILD_PYTHON=OFF -DTASKWRENCH_BUILD_TESTS=ON \
+	      -DCMAKE_CXX_FLAGS="$(SAN_FLAGS)" -DCMAKE_C_FLAGS="$(SAN_FLAGS)" \
+	      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+	      -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined"
+	cmake --build $(SAN_BUILD) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=1 \
+	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	ctest --test-dir $(SAN_BUILD) --output-on-failure -j $(JOBS)
 
 bench: setup
 	$(PY) benchmarks/bench_core.py
