@@ -129,7 +129,7 @@ norm : {"L1", "Linf"}, default "L1"
     L1: normal forces sum to at most 1 (eq. 4). Linf: each normal force at most 1 (the
     Minkowski sum of per-contact sets; refused when (m + 1)^n > max_minkowski_points).
 max_minkowski_points : int, default 200000
-max_hull_points : int, default 1024
+max_hull_points : int, default 512
     Contact sets with more primitive wrenches (contacts x cone_edges) are refused: a 6-D hull
     costs about the cube of its points and Qhull cannot be stopped part-way. Ctrl-C during a
     large hull returns at once (KeyboardInterrupt); the bounded hull finishes in the background.

@@ -3,9 +3,11 @@ aborts the interpreter, and extreme values give the right numbers, not silently 
 
 from __future__ import annotations
 
+import signal
 import subprocess
 import sys
 import textwrap
+import time
 
 import numpy as np
 import pytest
@@ -51,7 +53,7 @@ def test_floats_and_strings_for_integers_are_type_errors() -> None:
 
 def test_hull_size_guard_refuses_big_sets_and_is_configurable() -> None:
     big = _core.Contacts(np.random.default_rng(0).normal(size=(10_000, 3)), np.ones((10_000, 3)))
-    with pytest.raises(ValueError, match=r"max_hull_points = 1024 .* 10000 x 8 = 80000"):
+    with pytest.raises(ValueError, match=r"max_hull_points = 512 .* 10000 x 8 = 80000"):
         _core.GraspWrenchSpace(big)
     with pytest.raises(ValueError, match=r"1 x 100000 = 100000"):
         _core.GraspWrenchSpace(ring(1), cone_edges=100_000)
@@ -125,3 +127,32 @@ def test_out_of_memory_is_a_value_error_and_a_memory_error() -> None:
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     assert run.stdout.split() == ["OutOfMemoryError"]
+
+
+def test_ctrl_c_during_a_large_hull_raises_keyboard_interrupt_and_exits_cleanly() -> None:
+    # 64 contacts x 8 edges: a hull of seconds. The watcher returns KeyboardInterrupt while the
+    # detached worker finishes; the interpreter then exits normally with the worker still running.
+    code = textwrap.dedent(
+        """
+        import numpy as np
+        from taskwrench import _core
+        d = np.random.default_rng(0).normal(size=(64, 3))
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        c = _core.Contacts(0.05 * d, -d, 0.6)
+        print("start", flush=True)
+        try:
+            _core.GraspWrenchSpace(c)
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted")
+        """
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    assert proc.stdout.readline().strip() == "start"
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err
+    assert out.split() == ["interrupted"]

@@ -23,8 +23,8 @@ struct GwsOptions {
   std::size_t max_minkowski_points = 200000;
   /// A 6-D hull costs about the cube of its point count and Qhull cannot be interrupted, so a
   /// contact set with more than this many primitive wrenches (contacts x cone_edges) is refused
-  /// (about 20 s on one core of the reference machine at the default; raise it knowingly).
-  std::size_t max_hull_points = 1024;
+  /// (512 contact points spread on a sphere took 18 s on the busy 2-core reference machine).
+  std::size_t max_hull_points = 512;
   /// Build the hull on joggled input (Qhull 'QJ'): about twice as fast in 6-D, with facets
   /// within ~1e-8 (relative) of the exact ones and simplicial. The planner uses it; the default
   /// is the exact merged hull.
