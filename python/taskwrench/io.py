@@ -316,7 +316,9 @@ def read_wrench_csv(
             if row and not row[0].lstrip().startswith("#"):
                 rows.append((reader.line_num, row))
     except csv.Error as error:
-        raise ValueError(f"{what}: {p} line {reader.line_num + 1}: not valid CSV: {error}") from None
+        raise ValueError(
+            f"{what}: {p} line {reader.line_num + 1}: not valid CSV: {error}"
+        ) from None
     if not rows:
         raise ValueError(f"{what}: {p} has no header line")
     header_line, header = rows[0]
@@ -370,8 +372,10 @@ def load_contacts(path: str | Path) -> _core.Contacts:
         except json.JSONDecodeError as error:
             raise ValueError(f"contacts file: {p} is not valid JSON: {error}") from None
         except RecursionError:
-            raise ValueError(f"contacts file: {p}: expected JSON nested a few levels deep, got "
-                             "deeper than Python can parse") from None
+            raise ValueError(
+                f"contacts file: {p}: expected JSON nested a few levels deep, got "
+                "deeper than Python can parse"
+            ) from None
         if not isinstance(doc, dict) or "points" not in doc or "normals" not in doc:
             raise ValueError(f"contacts file: {p}: expected an object with 'points' and 'normals'")
         try:

@@ -20,9 +20,9 @@ from typing import Any
 
 import numpy as np
 
-from taskwrench.io import atomic_write
 from taskwrench.assets import asset_path
 from taskwrench.demos import TASKS
+from taskwrench.io import atomic_write
 from taskwrench.planning import PlanRequest, default_preshapes, load_hand, load_object, plan
 from taskwrench.twc import TaskWrenchCluster, load_twc
 

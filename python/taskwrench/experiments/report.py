@@ -18,10 +18,10 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from taskwrench.io import atomic_write
 from taskwrench import __version__
 from taskwrench.experiments import EXPERIMENTS, check_names
 from taskwrench.experiments.common import check_args, clean_json
+from taskwrench.io import atomic_write
 
 __all__ = ["reproduce", "software_versions"]
 
@@ -216,7 +216,9 @@ def reproduce(
         "steps": steps,
         "experiments": docs,
     }
-    atomic_write(out / "results.json", json.dumps(clean_json(doc), indent=1, allow_nan=False) + "\n")
+    atomic_write(
+        out / "results.json", json.dumps(clean_json(doc), indent=1, allow_nan=False) + "\n"
+    )
     report = out / "report.html"
     atomic_write(report, _html(doc, out))
     return report

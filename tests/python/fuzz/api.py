@@ -16,12 +16,48 @@ import numpy as np
 def odd_values(rng: random.Random) -> list[Any]:
     nan, inf = float("nan"), float("inf")
     return [
-        None, "1", b"1", "L1\x00", True, 0, -1, 2**31, 2**32, 2**63, 10**400, -(2**63) - 1,
-        nan, inf, -inf, 1e308, -1e308, 1e-320, 0.0, -0.0, 3.5, complex(1, 2), [], [[]], {},
-        object(), np.array(["a", "b"]), np.zeros((0, 3)), np.zeros((0, 6)), np.ones((2, 3, 4)),
-        np.full((3, 3), nan), np.full((3, 3), 1e308), np.full((3, 6), 1e308), np.full(3, inf),
-        np.int64(2**62), np.float32(1.5), np.ones((3, 3), dtype=np.int8), np.ones((4, 6)),
-        [[1, 2], [3]], np.array([1e308] * 3), np.eye(6) * 1e308, np.ones((rng.randrange(1, 5), 6)),
+        None,
+        "1",
+        b"1",
+        "L1\x00",
+        True,
+        0,
+        -1,
+        2**31,
+        2**32,
+        2**63,
+        10**400,
+        -(2**63) - 1,
+        nan,
+        inf,
+        -inf,
+        1e308,
+        -1e308,
+        1e-320,
+        0.0,
+        -0.0,
+        3.5,
+        complex(1, 2),
+        [],
+        [[]],
+        {},
+        object(),
+        np.array(["a", "b"]),
+        np.zeros((0, 3)),
+        np.zeros((0, 6)),
+        np.ones((2, 3, 4)),
+        np.full((3, 3), nan),
+        np.full((3, 3), 1e308),
+        np.full((3, 6), 1e308),
+        np.full(3, inf),
+        np.int64(2**62),
+        np.float32(1.5),
+        np.ones((3, 3), dtype=np.int8),
+        np.ones((4, 6)),
+        [[1, 2], [3]],
+        np.array([1e308] * 3),
+        np.eye(6) * 1e308,
+        np.ones((rng.randrange(1, 5), 6)),
     ]
 
 
@@ -34,7 +70,9 @@ def _contacts_args(rng: random.Random) -> dict[str, Any]:
 
 def _wrenches(rng: random.Random, n: int | None = None) -> np.ndarray:
     n = n or rng.randrange(1, 40)
-    return np.array([[rng.gauss(0, 1) * (1 if c < 3 else 0.03) for c in range(6)] for _ in range(n)])
+    return np.array(
+        [[rng.gauss(0, 1) * (1 if c < 3 else 0.03) for c in range(6)] for _ in range(n)]
+    )
 
 
 def build_call(rng: random.Random) -> tuple[str, Callable[[], Any]]:
@@ -68,8 +106,13 @@ def build_call(rng: random.Random) -> tuple[str, Callable[[], Any]]:
         "resolve_threads": (_core.resolve_threads, {"threads": 2}),
         "evaluate_grasps": (
             evaluate_grasps,
-            {"contact_sets": [good_contacts] * rng.randrange(1, 4), "disturbances": w, "k": 1.0,
-             "threads": 2, "cone_edges": 8},
+            {
+                "contact_sets": [good_contacts] * rng.randrange(1, 4),
+                "disturbances": w,
+                "k": 1.0,
+                "threads": 2,
+                "cone_edges": 8,
+            },
         ),
         "TriangleMesh": (
             _core.TriangleMesh,

@@ -21,8 +21,19 @@ from pathlib import Path
 
 WORKER = Path(__file__).with_name("worker.py")
 TARGET_NAMES = [
-    "ply_ascii", "ply_binary", "stl", "obj", "urdf", "hand_sidecar", "regions_sidecar",
-    "twc_csv", "twc_sidecar", "twc_npz", "ft_log", "contacts_file", "core_api",
+    "ply_ascii",
+    "ply_binary",
+    "stl",
+    "obj",
+    "urdf",
+    "hand_sidecar",
+    "regions_sidecar",
+    "twc_csv",
+    "twc_sidecar",
+    "twc_npz",
+    "ft_log",
+    "contacts_file",
+    "core_api",
 ]
 MEMORY = 4 << 30  # bytes of address space per worker
 CASE_TIMEOUT = 30.0  # s; the mesh import limit inside is 10 s, so an importer hang is a refusal
@@ -47,24 +58,43 @@ class Stats:
 def _env() -> dict[str, str]:
     env = dict(os.environ)
     env.update(
-        OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", MPLBACKEND="Agg",
-        TASKWRENCH_MESH_TIMEOUT="10", PYTHONFAULTHANDLER="1",
+        OPENBLAS_NUM_THREADS="1",
+        OMP_NUM_THREADS="1",
+        MKL_NUM_THREADS="1",
+        MPLBACKEND="Agg",
+        TASKWRENCH_MESH_TIMEOUT="10",
+        PYTHONFAULTHANDLER="1",
     )
     return env
 
 
-def _run(target: str, seed: int, first: int, stop: int, timeout: float) -> tuple[dict, set, int, str]:
-    spec = {"target": target, "seed": seed, "first": first, "stop": stop, "timeout": timeout,
-            "memory": MEMORY}
+def _run(
+    target: str, seed: int, first: int, stop: int, timeout: float
+) -> tuple[dict, set, int, str]:
+    spec = {
+        "target": target,
+        "seed": seed,
+        "first": first,
+        "stop": stop,
+        "timeout": timeout,
+        "memory": MEMORY,
+    }
     try:
         proc = subprocess.run(
             [sys.executable, str(WORKER), json.dumps(spec)],
-            capture_output=True, text=True, env=_env(), errors="replace",
+            capture_output=True,
+            text=True,
+            env=_env(),
+            errors="replace",
             timeout=timeout * (stop - first) + 120,
         )
         out, err, code = proc.stdout, proc.stderr, proc.returncode
     except subprocess.TimeoutExpired as expired:
-        out = expired.stdout.decode(errors="replace") if isinstance(expired.stdout, bytes) else (expired.stdout or "")
+        out = (
+            expired.stdout.decode(errors="replace")
+            if isinstance(expired.stdout, bytes)
+            else (expired.stdout or "")
+        )
         err, code = "Timeout (backstop)", -9
     done, started = {}, set()
     for line in out.splitlines():
@@ -89,8 +119,9 @@ def _death(code: int, err: str) -> tuple[str, str]:
     return "crash", f"exit {code}: {tail}"
 
 
-def run_target(target: str, seed: int, cases: int, batch: int = 100,
-               timeout: float = CASE_TIMEOUT) -> Stats:
+def run_target(
+    target: str, seed: int, cases: int, batch: int = 100, timeout: float = CASE_TIMEOUT
+) -> Stats:
     stats = Stats(target)
     first = 0
     while first < cases:

@@ -20,16 +20,30 @@ ASSETS = Path(__file__).resolve().parents[3] / "assets"
 
 BOX_V = [(x, y, z) for z in (-1, 1) for y in (-1, 1) for x in (-1, 1)]
 BOX_F = [
-    (0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5),
+    (0, 2, 3, 1),
+    (4, 5, 7, 6),
+    (0, 1, 5, 4),
+    (2, 6, 7, 3),
+    (0, 4, 6, 2),
+    (1, 3, 7, 5),
 ]  # quads, outward
 
 
 def ply_ascii() -> bytes:
     lines = [
-        "ply", "format ascii 1.0", "comment fuzz seed", f"element vertex {len(BOX_V)}",
-        "property float x", "property float y", "property float z",
-        "property uchar red", "property uchar green", "property uchar blue",
-        f"element face {len(BOX_F)}", "property list uchar int vertex_indices", "end_header",
+        "ply",
+        "format ascii 1.0",
+        "comment fuzz seed",
+        f"element vertex {len(BOX_V)}",
+        "property float x",
+        "property float y",
+        "property float z",
+        "property uchar red",
+        "property uchar green",
+        "property uchar blue",
+        f"element face {len(BOX_F)}",
+        "property list uchar int vertex_indices",
+        "end_header",
     ]
     lines += [f"{x} {y} {z} {255 * (z > 0)} 0 {255 * (z < 0)}" for x, y, z in BOX_V]
     lines += ["4 " + " ".join(map(str, f)) for f in BOX_F]
@@ -107,18 +121,78 @@ def contacts_json() -> bytes:
 # --- the mutator ------------------------------------------------------------------------------
 
 TOKENS = [
-    b"0", b"-1", b"1", b"3", b"nan", b"NaN", b"inf", b"-inf", b"1e308", b"-1e308", b"1e-320",
-    b"2147483648", b"4294967296", b"18446744073709551616", b"9" * 400, b"\n", b"\n\n", b"\r\n",
-    b" ", b"\t", b"\x00", b"\xff\xfe", b"\xc3\x28", b"<", b">", b"/>", b'"', b"'", b"{", b"}",
-    b"[", b"]", b",", b":", b"#", b"end_header\n", b"element vertex 4294967295\n",
-    b"element face 2147483647\n", b"property list uchar int vertex_indices\n",
-    b"property list int int vertex_indices\n", b"0\n", b"3 0 0 0\n", b"0 \n", b"255 ",
-    b"format binary_big_endian 1.0\n", b"format binary_little_endian 1.0\n",
-    b"format ascii 1.0\n", b"solid ", b"facet normal 0 0 0\n", b"f 1 2\n", b"f 0 0 0\n",
-    b"f -100 1 2\n", b"v 1e308 1e308 1e308\n", b"mtllib x.mtl\n", b"<link name='x'/>",
-    b'<box size="nan nan nan"/>', b'<origin xyz="1e400 0 0"/>', b"&amp;", b"&#0;",
-    b"<!--", b"-->", b"<![CDATA[", b"null", b"true", b"[]", b"{}", b'"x"', b"1" * 40,
-    b'"#00ff00"', b'"+x"', b'"-z"', b"\xef\xbb\xbf",
+    b"0",
+    b"-1",
+    b"1",
+    b"3",
+    b"nan",
+    b"NaN",
+    b"inf",
+    b"-inf",
+    b"1e308",
+    b"-1e308",
+    b"1e-320",
+    b"2147483648",
+    b"4294967296",
+    b"18446744073709551616",
+    b"9" * 400,
+    b"\n",
+    b"\n\n",
+    b"\r\n",
+    b" ",
+    b"\t",
+    b"\x00",
+    b"\xff\xfe",
+    b"\xc3\x28",
+    b"<",
+    b">",
+    b"/>",
+    b'"',
+    b"'",
+    b"{",
+    b"}",
+    b"[",
+    b"]",
+    b",",
+    b":",
+    b"#",
+    b"end_header\n",
+    b"element vertex 4294967295\n",
+    b"element face 2147483647\n",
+    b"property list uchar int vertex_indices\n",
+    b"property list int int vertex_indices\n",
+    b"0\n",
+    b"3 0 0 0\n",
+    b"0 \n",
+    b"255 ",
+    b"format binary_big_endian 1.0\n",
+    b"format binary_little_endian 1.0\n",
+    b"format ascii 1.0\n",
+    b"solid ",
+    b"facet normal 0 0 0\n",
+    b"f 1 2\n",
+    b"f 0 0 0\n",
+    b"f -100 1 2\n",
+    b"v 1e308 1e308 1e308\n",
+    b"mtllib x.mtl\n",
+    b"<link name='x'/>",
+    b'<box size="nan nan nan"/>',
+    b'<origin xyz="1e400 0 0"/>',
+    b"&amp;",
+    b"&#0;",
+    b"<!--",
+    b"-->",
+    b"<![CDATA[",
+    b"null",
+    b"true",
+    b"[]",
+    b"{}",
+    b'"x"',
+    b"1" * 40,
+    b'"#00ff00"',
+    b'"+x"',
+    b'"-z"',
+    b"\xef\xbb\xbf",
 ]
 DEEP = {"xml": b"<a>" * 100_000, "json": b"[" * 100_000}
 
@@ -302,8 +376,13 @@ TARGETS: dict[str, Target] = {
     "contacts_file": Target("contacts_file", "json", lambda r: contacts_json(), _contacts),
 }
 # Seeds that come from a prepared context (files written by the package itself).
-CONTEXT_SEED = {"urdf": "urdf", "hand_sidecar": "sidecar", "twc_csv": "csv",
-                "twc_sidecar": "sidecar", "twc_npz": "npz"}
+CONTEXT_SEED = {
+    "urdf": "urdf",
+    "hand_sidecar": "sidecar",
+    "twc_csv": "csv",
+    "twc_sidecar": "sidecar",
+    "twc_npz": "npz",
+}
 
 
 def case_rng(seed: int, target: str, case: int) -> random.Random:
