@@ -65,7 +65,8 @@ inline double number_arg(const py::handle& obj, const char* name) {
 /// (integers beyond 64 bits included).
 inline long long integer_arg(const py::handle& obj, const char* name, long long lo, long long hi) {
   PyObject* o = obj.ptr();
-  const std::string range = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  const std::string range =
+      "an integer >= " + std::to_string(lo) + " and <= " + std::to_string(hi);
   if (!o || PyBool_Check(o) || PyFloat_Check(o) || !PyIndex_Check(o))
     throw py::type_error(std::string(name) + ": expected " + range + ", got " +
                          std::string(py::str(py::type::of(obj).attr("__name__"))) +

@@ -35,11 +35,11 @@ def test_torque_scale_of_the_wrong_type_is_a_named_type_error() -> None:
 
 @pytest.mark.parametrize("value", [2**31, 2**63, 10**400, -(2**64)])
 def test_huge_integers_name_the_argument_and_the_range(value: int) -> None:
-    with pytest.raises(ValueError, match=r"cone_edges: expected an integer in \[3, "):
+    with pytest.raises(ValueError, match=r"cone_edges: expected an integer >= 3 and <= "):
         _core.GraspWrenchSpace(ring(), cone_edges=value)
-    with pytest.raises(ValueError, match=r"threads: expected an integer in \[0, 2147483647\]"):
+    with pytest.raises(ValueError, match=r"threads: expected an integer >= 0 and <= 2147483647"):
         _core.resolve_threads(value)
-    with pytest.raises(ValueError, match="index: expected an integer in"):
+    with pytest.raises(ValueError, match="index: expected an integer >= 0 and <= 3"):
         ring().cone_edges(value)
 
 
