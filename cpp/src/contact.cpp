@@ -44,10 +44,16 @@ ContactSet ContactSet::make(const Eigen::Ref<const Points>& points,
   set.friction.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Vec3 raw = normals.row(i).transpose();
-    const double length = raw.norm();
+    // Only a vector whose norm would overflow (or underflow) is scaled by its largest component
+    // first, so 1e308 * (a unit vector) stays that unit vector instead of dividing down to zero;
+    // every other normal is divided by its norm exactly as before.
+    const double largest = raw.cwiseAbs().maxCoeff();
+    const bool scale = largest > 1e150 || (largest > 0.0 && largest < 1e-150);
+    const Vec3 direction = scale ? Vec3(raw / largest) : raw;
+    const double length = scale ? largest * direction.norm() : raw.norm();
     if (!(length > detail::tol::kZeroLength))
       fail("normals: expected non-zero vectors, got length ", length, " at row ", i);
-    const Vec3 unit = raw / length;
+    const Vec3 unit = scale ? Vec3(direction.normalized()) : Vec3(raw / length);
     set.normals.row(i) = unit.transpose();
 
     const double mu = friction.size() == 1 ? friction[0] : friction[i];
@@ -58,7 +64,9 @@ ContactSet ContactSet::make(const Eigen::Ref<const Points>& points,
     if (tangents.rows() == 0) {
       t1 = default_tangent(unit);
     } else {
-      const Vec3 given = tangents.row(i).transpose();
+      const Vec3 row = tangents.row(i).transpose();
+      const double big = row.cwiseAbs().maxCoeff();
+      const Vec3 given = big > 1e150 ? Vec3(row / big) : row;  // no overflow in the projection
       t1 = given - unit * unit.dot(given);
       if (!(t1.norm() > detail::tol::kParallelRelative * std::max(1.0, given.norm())))
         fail("tangents: expected a vector not parallel to its normal, got row ", i);

@@ -17,6 +17,7 @@
 #include "check.hpp"
 #include "hull3d.hpp"
 #include "tolerances.hpp"
+#include "xml_guard.hpp"
 
 namespace taskwrench {
 
@@ -147,6 +148,9 @@ HandDescription parse_urdf(const std::string& urdf_path,
   if (!in) fail("hand URDF '", urdf_path, "': expected a readable URDF file, got none at that path");
   std::ostringstream text;
   text << in.rdbuf();
+  // urdfdom's XML parser recurses per element and reads NaN sizes as given: bounded depth and
+  // finite geometry are checked first.
+  detail::check_xml(text.str(), "hand URDF '" + urdf_path + "'");
 
   urdf::ModelInterfaceSharedPtr model;
   std::string messages;

@@ -21,6 +21,7 @@ from typing import Any
 from taskwrench import __version__
 from taskwrench.experiments import EXPERIMENTS, check_names
 from taskwrench.experiments.common import check_args, clean_json
+from taskwrench.io import atomic_write
 
 __all__ = ["reproduce", "software_versions"]
 
@@ -229,7 +230,9 @@ def reproduce(
         "steps": steps,
         "experiments": docs,
     }
-    (out / "results.json").write_text(json.dumps(clean_json(doc), indent=1, allow_nan=False) + "\n")
+    atomic_write(
+        out / "results.json", json.dumps(clean_json(doc), indent=1, allow_nan=False) + "\n"
+    )
     report = out / "report.html"
-    report.write_text(_html(doc, out))
+    atomic_write(report, _html(doc, out))
     return report
