@@ -41,10 +41,13 @@ add_library(taskwrench_model
   src/json.cpp
   src/hull3d.cpp
   src/mesh.cpp
+  src/ply_reader.cpp
+  src/xml_guard.cpp
   src/mass_properties.cpp
   src/thumb_regions.cpp
   src/hand_model.cpp
   src/hand_urdf.cpp
+  src/hand_build.cpp
   src/hand_sidecar.cpp
   src/hand_kinematics.cpp
 )

@@ -15,9 +15,9 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "check.hpp"
-#include "hand_sidecar.hpp"
 #include "hull3d.hpp"
 #include "tolerances.hpp"
+#include "xml_guard.hpp"
 
 namespace taskwrench {
 
@@ -142,12 +142,15 @@ CollisionShape convert_geometry(const urdf::Collision& collision, const fs::path
 
 }  // namespace
 
-HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_path,
-                    const std::vector<std::string>& package_dirs) {
+HandDescription parse_urdf(const std::string& urdf_path,
+                           const std::vector<std::string>& package_dirs) {
   std::ifstream in(urdf_path, std::ios::binary);
   if (!in) fail("hand URDF '", urdf_path, "': expected a readable URDF file, got none at that path");
   std::ostringstream text;
   text << in.rdbuf();
+  // urdfdom's XML parser recurses per element and reads NaN sizes as given: bounded depth and
+  // finite geometry are checked first.
+  detail::check_xml(text.str(), "hand URDF '" + urdf_path + "'");
 
   urdf::ModelInterfaceSharedPtr model;
   std::string messages;
@@ -169,9 +172,9 @@ HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_pat
          messages.empty() ? std::string("(no message)") : messages);
   if (!model->getRoot()) fail("hand URDF '", urdf_path, "': expected a root link, got none");
 
-  HandModel hand;
+  HandDescription hand;
   hand.name = model->getName();
-  hand.urdf_path = urdf_path;
+  hand.source = urdf_path;
   const fs::path urdf_dir = fs::path(urdf_path).parent_path();
 
   // Depth-first from the root, children by joint name, so the DOF numbering never depends on
@@ -222,6 +225,10 @@ HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_pat
       if (joint.type == JointType::Fixed) joint.lower = joint.upper = 0.0;
       const int jindex = static_cast<int>(hand.joints.size());
       hand.joints.push_back(joint);
+      MimicSpec mimic;
+      if (j->mimic && joint.type != JointType::Fixed)
+        mimic = {j->mimic->joint_name, j->mimic->multiplier, j->mimic->offset};
+      hand.mimics.push_back(mimic);
       const urdf::LinkConstSharedPtr child = model->getLink(j->child_link_name);
       if (!child)
         fail("hand URDF '", urdf_path, "': joint \"", j->name, "\": expected child link \"",
@@ -230,56 +237,17 @@ HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_pat
     }
   };
   visit(*model->getRoot(), -1);
+  return hand;
+}
 
-  // Mimic couplings, resolved to actuated leaders (a mimic of a mimic composes).
-  std::vector<std::string> mimic_of(hand.joints.size());
-  std::vector<std::pair<double, double>> coupling(hand.joints.size(), {1.0, 0.0});
-  for (std::size_t i = 0; i < hand.joints.size(); ++i) {
-    const urdf::JointConstSharedPtr j = model->getJoint(hand.joints[i].name);
-    if (j->mimic && hand.joints[i].type != JointType::Fixed) {
-      mimic_of[i] = j->mimic->joint_name;
-      coupling[i] = {j->mimic->multiplier, j->mimic->offset};
-      if (hand.joint_index(mimic_of[i]) < 0)
-        fail("hand URDF '", urdf_path, "': joint \"", hand.joints[i].name,
-             "\": expected its mimic to name a joint of the hand, got unknown joint \"",
-             mimic_of[i], "\" (broken mimic)");
-    }
-  }
-  for (std::size_t i = 0; i < hand.joints.size(); ++i) {
-    if (mimic_of[i].empty()) continue;
-    double multiplier = coupling[i].first, offset = coupling[i].second;
-    std::set<std::size_t> seen{i};
-    std::size_t leader = static_cast<std::size_t>(hand.joint_index(mimic_of[i]));
-    while (!mimic_of[leader].empty()) {
-      if (!seen.insert(leader).second)
-        fail("hand URDF '", urdf_path, "': joint \"", hand.joints[i].name,
-             "\": expected a mimic chain ending at an actuated joint, got a cycle (broken mimic)");
-      offset = multiplier * coupling[leader].second + offset;
-      multiplier *= coupling[leader].first;
-      leader = static_cast<std::size_t>(hand.joint_index(mimic_of[leader]));
-    }
-    if (hand.joints[leader].type == JointType::Fixed)
-      fail("hand URDF '", urdf_path, "': joint \"", hand.joints[i].name, "\": expected to mimic a "
-           "moving joint, got fixed joint \"", hand.joints[leader].name, "\" (broken mimic)");
-    hand.joints[i].mimic_joint = static_cast<int>(leader);
-    hand.joints[i].multiplier = multiplier;
-    hand.joints[i].offset = offset;
-  }
-  for (std::size_t i = 0; i < hand.joints.size(); ++i) {
-    Joint& joint = hand.joints[i];
-    if (joint.type == JointType::Fixed || joint.mimic_joint >= 0) continue;
-    joint.dof = hand.n_dofs();
-    hand.dof_joints.push_back(static_cast<int>(i));
-  }
-
+HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_path,
+                    const std::vector<std::string>& package_dirs, const HullOptions& hulls) {
   std::string sidecar = sidecar_path;
   if (sidecar.empty()) {
     fs::path p(urdf_path);
     sidecar = (p.parent_path() / (p.stem().string() + ".hand.json")).string();
   }
-  hand.sidecar_path = sidecar;
-  detail::read_sidecar(hand, sidecar);
-  return hand;
+  return build_hand(parse_urdf(urdf_path, package_dirs), sidecar, hulls);
 }
 
 }  // namespace taskwrench

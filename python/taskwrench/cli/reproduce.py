@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 
 from taskwrench.experiments import EXPERIMENTS
+from taskwrench.io import check_output_dir
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -37,12 +38,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="simulators of Table 1: both (default; with their agreement), bullet or mujoco",
     )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--force", action="store_true", help="write into a non-empty --out folder")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from taskwrench.experiments.report import reproduce
 
+    check_output_dir(args.out, force=args.force)
     report = reproduce(
         args.out,
         quick=args.quick,
