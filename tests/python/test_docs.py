@@ -47,7 +47,8 @@ def site(tmp_path_factory):
 def test_builds_without_warnings(site):
     done, html = site
     assert done.returncode == 0, done.stderr[-5000:]
-    assert "WARNING" not in done.stderr, done.stderr[-5000:]
+    # Sphinx's own warnings ("WARNING: ..."); -W already turns each into a failed build.
+    assert "WARNING:" not in done.stderr, done.stderr[-5000:]
     assert (html / "index.html").is_file()
 
 
