@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'OBJECTIVES', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'QhullError', 'ShapeKind', 'ShapePart', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_torque_scale', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_threads', 'save_mesh', 'select_k']
+__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'QhullError', 'ShapeKind', 'ShapePart', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_torque_scale', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_threads', 'save_mesh', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -46,7 +46,7 @@ class Contacts:
         ...
     def __repr__(self) -> str:
         ...
-    def cone_edges(self, index: typing.SupportsInt | typing.SupportsIndex, cone_edges: typing.SupportsInt | typing.SupportsIndex = 8) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+    def cone_edges(self, index: typing.Any, cone_edges: typing.Any = 8) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
         """
         Edges f_j = n + mu (cos a_j t1 + sin a_j t2) of contact `index`'s cone, (m, 3).
         """
@@ -128,17 +128,21 @@ class GraspWrenchSpace:
         L1: normal forces sum to at most 1 (eq. 4). Linf: each normal force at most 1 (the
         Minkowski sum of per-contact sets; refused when (m + 1)^n > max_minkowski_points).
     max_minkowski_points : int, default 200000
+    max_hull_points : int, default 512
+        Contact sets with more primitive wrenches (contacts x cone_edges) are refused: a 6-D hull
+        costs about the cube of its points and Qhull cannot be stopped part-way. Ctrl-C during a
+        large hull returns at once (KeyboardInterrupt); the bounded hull finishes in the background.
     
     Raises
     ------
     ValueError
         Bad options. taskwrench.QhullError if Qhull fails (with Qhull's message).
     """
-    def __init__(self, contacts: Contacts, center: typing.Any = (0.0, 0.0, 0.0), torque_scale: typing.Any = None, cone_edges: typing.SupportsInt | typing.SupportsIndex = 8, norm: str = 'L1', max_minkowski_points: typing.SupportsInt | typing.SupportsIndex = 200000) -> None:
+    def __init__(self, contacts: Contacts, center: typing.Any = (0.0, 0.0, 0.0), torque_scale: typing.Any = None, cone_edges: typing.Any = 8, norm: typing.Any = 'L1', max_minkowski_points: typing.Any = 200000, max_hull_points: typing.Any = 512) -> None:
         ...
     def __repr__(self) -> str:
         ...
-    def coverage(self, disturbances: typing.Any, k: typing.SupportsFloat | typing.SupportsIndex, weights: typing.Any = None) -> float:
+    def coverage(self, disturbances: typing.Any, k: typing.Any, weights: typing.Any = None) -> float:
         """
         Task coverage Q(k) (paper eq. 9): the (weighted) fraction of disturbances with gamma <= k.
         
@@ -179,7 +183,7 @@ class GraspWrenchSpace:
         """
         k_m = max gamma (eq. 6): the smallest k covering every disturbance (inf if none).
         """
-    def km_ball(self, radius: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    def km_ball(self, radius: typing.Any) -> float:
         """
         k_m of a ball of `radius` about the origin in the scaled space (eq. 6): radius / epsilon, inf without force closure.
         """
@@ -257,6 +261,10 @@ class GraspWrenchSpace:
         """
         Hull volume in the scaled space (0 when rank < 6).
         """
+class OutOfMemoryError(ValueError, MemoryError):
+    """
+    A request needed more memory than the process could get (a ValueError and a MemoryError).
+    """
 class TriangleMesh:
     """
     A triangle mesh in metres (object frame), with optional per-vertex RGB colours.
@@ -1711,7 +1719,7 @@ def _enumerate_candidates(object: PlanningObject, request: PlanRequest) -> list[
     """
     Candidates of a request, in search order.
     """
-def _evaluate_grasps(contact_sets: collections.abc.Sequence[Contacts], disturbances: typing.Any, ks: typing.Any, threads: typing.SupportsInt | typing.SupportsIndex = 0, center: typing.Any = (0.0, 0.0, 0.0), torque_scale: typing.Any = None, cone_edges: typing.SupportsInt | typing.SupportsIndex = 8, norm: str = 'L1', max_minkowski_points: typing.SupportsInt | typing.SupportsIndex = 200000, on_progress: typing.Any = None) -> dict:
+def _evaluate_grasps(contact_sets: collections.abc.Sequence[Contacts], disturbances: typing.Any, ks: typing.Any, threads: typing.Any = 0, center: typing.Any = (0.0, 0.0, 0.0), torque_scale: typing.Any = None, cone_edges: typing.Any = 8, norm: typing.Any = 'L1', max_minkowski_points: typing.Any = 200000, max_hull_points: typing.Any = 512, on_progress: typing.Any = None) -> dict:
     """
     Native batch evaluation behind taskwrench.evaluate_grasps (see its docstring).
     """
@@ -1813,7 +1821,7 @@ def plan_scales(request: PlanRequest, disturbances: typing.Any) -> tuple[float, 
     """
     (k, ks) of a request on a task: k0 by eq. 10 unless request.k is set, and the Q-k curve's scales (the default curve when request.ks is empty).
     """
-def primitive_wrenches(contacts: Contacts, center: typing.Any, torque_scale: typing.SupportsFloat | typing.SupportsIndex, cone_edges: typing.SupportsInt | typing.SupportsIndex = 8) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]"]:
+def primitive_wrenches(contacts: Contacts, center: typing.Any, torque_scale: typing.Any, cone_edges: typing.Any = 8) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]"]:
     """
     Primitive wrenches [f_ij, ((p_i - c) x f_ij) / rho] in the scaled space.
     
@@ -1862,7 +1870,7 @@ def record_demonstration(tool: ToolModel, environment: Environment, times: typin
         about the COM, averaged over each sample window. ``positions`` (K, 3) m and ``orientations``
         (K, 4) (w, x, y, z) of the object frame at the window ends; ``contact_points`` (K,).
     """
-def resolve_threads(threads: typing.SupportsInt | typing.SupportsIndex = 0) -> int:
+def resolve_threads(threads: typing.Any = 0) -> int:
     """
     Workers a request for `threads` gets (0 = one per hardware thread).
     """
@@ -1870,7 +1878,7 @@ def save_mesh(mesh: TriangleMesh, path: str) -> None:
     """
     Write a mesh (PLY keeps vertex colours; OBJ/STL/DAE/glTF through assimp).
     """
-def select_k(disturbances: typing.Any, f_max: typing.SupportsFloat | typing.SupportsIndex) -> float:
+def select_k(disturbances: typing.Any, f_max: typing.Any) -> float:
     """
     The scale k0 = min(max_i ||f_i||, f_max) of the paper's eq. 10.
     
