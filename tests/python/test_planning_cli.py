@@ -109,3 +109,26 @@ def test_demo_small(tmp_path, capsys):
     q = load_plan_json(tmp_path / "coverage_plan.json").best
     e = load_plan_json(tmp_path / "epsilon_plan.json").best
     assert q.q >= e.q and e.epsilon >= q.epsilon
+
+
+def test_plan_refuses_its_output_before_searching(tmp_path, capsys):
+    # An existing file as --out, and a folder that already holds files, are refused at once
+    # (exit 2, one error line); --force writes into the folder.
+    existing = tmp_path / "plan.json"
+    existing.write_text("{}")
+    base = ["plan", "--object", PENCIL, "--hand", "barrett", "--task", TASK, "--shift-to-com"]
+    base += ["--top", "1"]
+    base += ["--max-candidates", "40", "--threads", "1", "--no-html"]
+    assert main([*base, "--out", str(existing)]) == 2
+    err = capsys.readouterr().err
+    assert "taskwrench: error: --out: expected a folder" in err and "Traceback" not in err
+    assert existing.read_text() == "{}"  # untouched
+    full = tmp_path / "full"
+    full.mkdir()
+    (full / "keep.txt").write_text("mine")
+    assert main([*base, "--out", str(full)]) == 2
+    assert "pass --force" in capsys.readouterr().err
+    assert main([*base, "--out", str(full), "--force"]) in (0, 1)
+    assert (full / "keep.txt").read_text() == "mine"
+    # Atomic writes leave no temporary files behind.
+    assert not [p.name for p in full.iterdir() if p.name.endswith(".tmp")]

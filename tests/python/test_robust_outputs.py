@@ -133,7 +133,9 @@ def test_ctrl_c_during_a_mesh_import_interrupts_it(tmp_path: Path) -> None:
     # A large OBJ keeps the import child busy for seconds; SIGINT must end the wait at once
     # (KeyboardInterrupt), kill the child, and leave no process behind.
     big = tmp_path / "big.obj"
-    big.write_bytes(b"v 1 2 3\nv 2 3 4\nv 3 4 6\n" * 1_500_000 + b"f 1 2 3\n")
+    # About 2 s of import on a quiet machine (0.6 s at a quarter of the size: too close to the
+    # signal's 0.5 s), so the signal always lands inside it.
+    big.write_bytes(b"v 1 2 3\nv 2 3 4\nv 3 4 6\n" * 6_000_000 + b"f 1 2 3\n")
     code = textwrap.dedent(
         f"""
         import sys

@@ -10,6 +10,7 @@ import numpy as np
 # Imported from the modules, not the package, so the CLI also works from an editable install
 # whose file map predates taskwrench/planning/__init__.py.
 from taskwrench import _core
+from taskwrench.io import check_output_dir
 from taskwrench.planning.models import DEFAULT_PRESHAPES, default_preshapes, load_hand, load_object
 from taskwrench.planning.plotting import grasp_html, plot_grasp, plot_q_k
 from taskwrench.planning.request import OBJECTIVES, PlanRequest
@@ -86,7 +87,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=default.seed)
     p.add_argument("--threads", type=int, help="worker threads (default: all cores)")
     p.add_argument("--top", type=int, default=5, help="grasps kept and drawn (default 5)")
-    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--out", required=True, help="output folder (new or empty, unless --force)")
+    p.add_argument(
+        "--force", action="store_true", help="write into a folder that already holds files"
+    )
     p.add_argument("--no-html", action="store_true", help="skip the interactive HTML view")
     p.set_defaults(run=run)
 
@@ -110,6 +114,9 @@ def write_outputs(
 
 
 def run(args: argparse.Namespace) -> int:
+    # Refused before anything is loaded or searched: a wrong --out must not cost a search.
+    inputs = [a for a in (args.object, args.regions, args.hand, args.hand_sidecar, args.task) if a]
+    check_output_dir(args.out, force=args.force, inputs=inputs)
     obj = load_object(args.object, regions=args.regions, unit=args.units, density=args.density)
     hand = load_hand(args.hand, sidecar=args.hand_sidecar)
     if args.preshapes < 1:

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from taskwrench import _core
+from taskwrench.io import atomic_output, atomic_write
 from taskwrench.planning.result import GraspResult, PlanResult
 
 __all__ = ["grasp_html", "hand_polygons", "plot_grasp", "plot_hand_check", "plot_q_k"]
@@ -199,6 +200,14 @@ def _new_figure(path: Any, figsize: tuple[float, float], dpi: int) -> Any:
     return plt.figure(figsize=figsize, dpi=dpi)
 
 
+def _save_figure(fig: Any, out: Path) -> Path:
+    """Save a matplotlib figure to a temporary file beside ``out`` and rename it into place, so
+    an interrupted save never leaves a truncated picture (the format follows the suffix)."""
+    with atomic_output(out, "wb") as handle:
+        fig.savefig(handle, format=out.suffix.lstrip(".").lower() or "png")
+    return out
+
+
 def _set_equal(ax: Any, points: np.ndarray) -> None:
     points = points[np.all(np.isfinite(points), axis=1)]
     if len(points) == 0:
@@ -287,8 +296,7 @@ def plot_grasp(
         return fig
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out)
-    return out
+    return _save_figure(fig, out)
 
 
 def _check_postures(hand: _core.HandModel) -> tuple[np.ndarray, np.ndarray]:
@@ -380,8 +388,7 @@ def plot_hand_check(hand: _core.HandModel, path: str | Path | None = None, dpi: 
         return fig
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out)
-    return out
+    return _save_figure(fig, out)
 
 
 def grasp_html(
@@ -487,8 +494,8 @@ def grasp_html(
         return fig
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.write_html(out, include_plotlyjs=True, full_html=True)
-    return out
+    # Written whole to a temporary file and renamed, like every output.
+    return atomic_write(out, fig.to_html(include_plotlyjs=True, full_html=True))
 
 
 def plot_q_k(
@@ -539,5 +546,4 @@ def plot_q_k(
         return fig
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out)
-    return out
+    return _save_figure(fig, out)

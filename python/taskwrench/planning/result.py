@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from taskwrench import _core
+from taskwrench.io import atomic_write
 
 __all__ = ["FORMAT", "GraspResult", "PlanResult", "load_plan_json"]
 
@@ -321,8 +322,7 @@ class PlanResult:
         p = Path(path)
         p.parent.mkdir(parents=True, exist_ok=True)
         # allow_nan=False: an inf or nan that slipped through would make invalid JSON.
-        p.write_text(json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n")
-        return p
+        return atomic_write(p, json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n")
 
     def table(self, n: int | None = None) -> str:
         """A short text table of the top grasps: ranking position, Q, epsilon, k_m, contacts,
