@@ -1,4 +1,5 @@
 // The grasp planner: planning objects, candidates, auto-grasp and the threaded search.
+#include <taskwrench/errors.hpp>
 #include <taskwrench/grasp_planner.hpp>
 
 #include "common.hpp"
@@ -99,6 +100,28 @@ the field, what was expected and what came). Setting a field checks its type onl
           },
           "str, default 'coverage': rank by task coverage Q at k (eq. 9), 'epsilon' (Ferrari-Canny, "
           "L1), 'volume' (UGWS volume, scaled space) or 'km' (k_m of eq. 6, smaller is better).")
+      .def_property(
+          "objectives",
+          [](const PlanRequest& r) {
+            std::vector<std::string> out;
+            for (Objective o : r.objectives) out.push_back(objective_name(o));
+            return out;
+          },
+          [](PlanRequest& r, const py::object& v) {
+            std::vector<Objective> out;
+            for (const std::string& name : fields::texts(v, "objectives")) {
+              try {
+                out.push_back(parse_objective(name));
+              } catch (const InvalidArgument&) {
+                throw py::value_error("objectives: expected names among coverage, epsilon, "
+                                      "volume, km, got '" + name + "'");
+              }
+            }
+            r.objectives = std::move(out);
+          },
+          "list of str, default []: further objectives whose top lists the same search keeps "
+          "(PlanResult.tops), distinct; 'objective' is always the first list. The screen keeps "
+          "a grasp while it could still enter any of them.")
       .def_property(
           "k", [](const PlanRequest& r) { return r.k; },
           [](PlanRequest& r, const py::object& v) {
@@ -253,6 +276,14 @@ wraps it with names, the thumb site and JSON I/O.
 The outcome of a native search (the C++ ``taskwrench::PlanResult``).
 )doc")
       .def_readwrite("grasps", &PlanResult::grasps, "list of GraspResult, best first")
+      .def_property_readonly("objectives", [](const PlanResult& r) {
+        std::vector<std::string> out;
+        for (Objective o : r.objectives) out.push_back(objective_name(o));
+        return out;
+      }, "list of str: the objective of each list of tops (the request's objective first)")
+      .def_readwrite("tops", &PlanResult::tops,
+                     "list of list of GraspResult: per objective of objectives, its grasps best "
+                     "first, scored by that objective; tops[0] is grasps")
       .def_readwrite("candidates", &PlanResult::candidates, "int: candidates in the search space")
       .def_readwrite("evaluated", &PlanResult::evaluated,
                      "int: candidates processed (fewer than candidates if cancelled)")

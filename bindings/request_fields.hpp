@@ -75,6 +75,18 @@ inline std::string text(const py::handle& value, const char* name) {
   return value.cast<std::string>();
 }
 
+/// A sequence of strings (a list or a tuple; not a string itself), as a vector.
+inline std::vector<std::string> texts(const py::handle& value, const char* name) {
+  if (py::isinstance<py::str>(value) || !py::isinstance<py::sequence>(value))
+    refuse(name, "a sequence of strings", value);
+  std::vector<std::string> out;
+  for (const py::handle item : py::reinterpret_borrow<py::sequence>(value)) {
+    if (!py::isinstance<py::str>(item)) refuse(name, "a sequence of strings", value);
+    out.push_back(item.cast<std::string>());
+  }
+  return out;
+}
+
 /// A sequence of real numbers (a 1-D array, a list or a tuple), as a vector.
 inline std::vector<double> reals(const py::handle& value, const char* name) {
   if (py::isinstance<py::str>(value) || is_bool(value)) refuse(name, "a sequence of numbers", value);

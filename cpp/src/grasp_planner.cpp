@@ -274,7 +274,12 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
   };
 
   std::size_t undecided = 0;  // valid grasps neither scored nor screened (cancelled)
-  const bool screening = request.screen && request.top > 0 && request.objective != Objective::Volume;
+  const std::vector<Objective> objectives = request.ranked_objectives();
+  const bool screening =
+      request.screen && request.top > 0 &&
+      std::find(objectives.begin(), objectives.end(), Objective::Volume) == objectives.end();
+  // Per objective, its grasps best first (the screened search keeps them as it goes).
+  std::vector<std::vector<GraspResult>> tops(objectives.size());
   if (!screening) {
     detail::parallel_for(candidates.size(), result.threads, progress, [&](int w, std::size_t item) {
       Worker& me = worker_for(w);
@@ -284,16 +289,27 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
   } else {
     // Branch and bound, chunk by chunk (so that Ctrl-C loses at most one chunk): sample every
     // candidate of the chunk and bound it coarsely; then score the valid ones best bound first,
-    // skipping those whose bound ranks after the current N-th grasp. progress->done counts
-    // candidates whose outcome is final (rejected, screened or scored).
-    const Screen screen(task, request.objective, scales.k, object.torque_scale());
-    std::vector<GraspResult> top;  // best first, at most request.top
+    // skipping those whose bound ranks after the current N-th grasp of every objective (a
+    // grasp is hulled while it could still enter any objective's top N; tops only get harder
+    // to enter, so a grasp skipped once could never have entered). The chunk is ordered by the
+    // first objective's bound. progress->done counts candidates whose outcome is final
+    // (rejected, screened or scored).
+    const Screen screen(task,
+                        std::find(objectives.begin(), objectives.end(), Objective::Epsilon) !=
+                            objectives.end(),
+                        scales.k, object.torque_scale());
     std::mutex top_mutex;
     auto cannot_rank = [&](const Bounds& b, std::size_t index) {
       std::lock_guard<std::mutex> lock(top_mutex);
-      if (top.size() < request.top) return false;
-      const GraspResult& last = top.back();
-      return ranks_before(rank_key(request.objective, last), last.candidate_index, b, index);
+      for (std::size_t o = 0; o < objectives.size(); ++o) {
+        const std::vector<GraspResult>& top = tops[o];
+        if (top.size() < request.top) return false;
+        const GraspResult& last = top.back();
+        if (!ranks_before(rank_key(objectives[o], last), last.candidate_index,
+                          b.key(objectives[o]), index))
+          return false;
+      }
+      return true;
     };
     const std::size_t chunk = std::max<std::size_t>(256, 64 * static_cast<std::size_t>(result.threads));
     std::vector<Pending> pending;
@@ -320,7 +336,8 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
       for (std::size_t i = 0; i < count; ++i)
         if (pending[i].valid) order.push_back(i);
       std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return ranks_before(pending[a].bounds, first + a, pending[b].bounds, first + b);
+        return ranks_before(pending[a].bounds.key(objectives[0]), first + a,
+                            pending[b].bounds.key(objectives[0]), first + b);
       });
       detail::parallel_for(order.size(), result.threads, progress, [&](int w, std::size_t j) {
         Worker& me = worker_for(w);
@@ -337,13 +354,16 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
           ++me.screened;
         } else if (score(me, p.grasp)) {
           std::lock_guard<std::mutex> lock(top_mutex);
-          const RankKey key = rank_key(request.objective, p.grasp);
-          auto at = std::find_if(top.begin(), top.end(), [&](const GraspResult& g) {
-            return ranks_before(key, index, rank_key(request.objective, g), g.candidate_index);
-          });
-          if (static_cast<std::size_t>(at - top.begin()) < request.top) {
-            top.insert(at, std::move(p.grasp));
-            if (top.size() > request.top) top.pop_back();
+          for (std::size_t o = 0; o < objectives.size(); ++o) {
+            std::vector<GraspResult>& top = tops[o];
+            const RankKey key = rank_key(objectives[o], p.grasp);
+            auto at = std::find_if(top.begin(), top.end(), [&](const GraspResult& g) {
+              return ranks_before(key, index, rank_key(objectives[o], g), g.candidate_index);
+            });
+            if (static_cast<std::size_t>(at - top.begin()) < request.top) {
+              top.insert(at, p.grasp);
+              if (top.size() > request.top) top.pop_back();
+            }
           }
         }
         decided.fetch_add(1, std::memory_order_relaxed);
@@ -351,7 +371,6 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
       }, false);
       undecided += order.size() - decided.exchange(0);
     }
-    result.grasps = std::move(top);
   }
 
   for (Worker& w : workers) {
@@ -369,12 +388,23 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
   result.valid = result.evaluated - rejected;  // scored and screened
   result.cancelled = progress && progress->cancel.load() &&
                      (result.evaluated < candidates.size() || undecided > 0);
-  std::sort(result.grasps.begin(), result.grasps.end(),
-            [&](const GraspResult& a, const GraspResult& b) {
-              return ranks_before(rank_key(request.objective, a), a.candidate_index,
-                                  rank_key(request.objective, b), b.candidate_index);
-            });
-  if (request.top > 0 && result.grasps.size() > request.top) result.grasps.resize(request.top);
+  if (!screening) {
+    // Every valid grasp is in result.grasps: each objective's list is its sorted prefix.
+    for (std::size_t o = objectives.size(); o-- > 0;) {
+      std::vector<GraspResult> all = o == 0 ? std::move(result.grasps) : result.grasps;
+      std::sort(all.begin(), all.end(), [&](const GraspResult& a, const GraspResult& b) {
+        return ranks_before(rank_key(objectives[o], a), a.candidate_index,
+                            rank_key(objectives[o], b), b.candidate_index);
+      });
+      if (request.top > 0 && all.size() > request.top) all.resize(request.top);
+      tops[o] = std::move(all);
+    }
+  }
+  for (std::size_t o = 0; o < objectives.size(); ++o)
+    for (GraspResult& g : tops[o]) g.score = objective_score(objectives[o], g);
+  result.objectives = objectives;
+  result.grasps = tops[0];
+  result.tops = std::move(tops);
   return result;
 }
 

@@ -55,7 +55,19 @@ void PlanRequest::validate() const {
   detail::require_positive(max_penetration, "max_penetration");
   detail::require_positive(contact_distance, "contact_distance");
   detail::require_positive(closing_tolerance, "closing_tolerance");
+  for (std::size_t i = 0; i < objectives.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (objectives[i] == objectives[j])
+        detail::fail("objectives: expected distinct objectives, got '", objective_name(objectives[i]),
+                     "' at positions ", j, " and ", i);
   if (threads < 0) detail::fail("threads: expected an integer >= 0 (0: every core), got ", threads);
+}
+
+std::vector<Objective> PlanRequest::ranked_objectives() const {
+  std::vector<Objective> out{objective};
+  for (Objective o : objectives)
+    if (o != objective) out.push_back(o);
+  return out;
 }
 
 PlanScales resolve_scales(const PlanRequest& request, const Disturbances& task) {

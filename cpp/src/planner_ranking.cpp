@@ -41,8 +41,8 @@ Wrenches screen_directions(int random, std::uint64_t seed) {
 
 }  // namespace
 
-Screen::Screen(const Disturbances& task, Objective objective, double k0, double torque_scale)
-    : task_(task), objective_(objective), k0_(k0), rho_(torque_scale),
+Screen::Screen(const Disturbances& task, bool epsilon, double k0, double torque_scale)
+    : task_(task), epsilon_(epsilon), k0_(k0), rho_(torque_scale),
       coarse_(screen_directions(kCoarse, 1)), fine_(screen_directions(kFine, 2)) {}
 
 // min over unit d of h(d) is epsilon itself (the inscribed radius about the origin), so any d
@@ -92,7 +92,7 @@ Bounds Screen::bound(const Wrenches& dirs, const Wrenches& p) const {
     eps_ub = std::min(eps_ub, h);
     for (int c = 0; c < 6; ++c) rows(i, c) = dirs(i, c) * (c < 3 ? 1.0 : 1.0 / rho_) / h;
   }
-  if (objective_ == Objective::Epsilon) eps_ub = std::min(eps_ub, thinnest_support(dirs, support, p) + pad);
+  if (epsilon_) eps_ub = std::min(eps_ub, thinnest_support(dirs, support, p) + pad);
   const Eigen::Index padded = task_.padded_size();
   thread_local std::vector<double> lower;
   lower.assign(static_cast<std::size_t>(padded), 0.0);
@@ -113,8 +113,7 @@ Bounds Screen::bound(const Wrenches& dirs, const Wrenches& p) const {
   // compares exactly; weighted sums are summed in another order, hence the margin.
   const double q_up = w.size() ? std::min(1.0, covered / w.sum() + tol::kScreenWeightedQ)
                                : covered / static_cast<double>(count);
-  return rank_key(objective_, q_up, km * (1.0 - tol::kScreenRelative),
-                  eps_ub * (1.0 + tol::kScreenRelative), kInf);
+  return {q_up, km * (1.0 - tol::kScreenRelative), eps_ub * (1.0 + tol::kScreenRelative)};
 }
 
 }  // namespace taskwrench::detail

@@ -4,6 +4,8 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
+#include <vector>
 
 #include <taskwrench/coverage.hpp>
 #include <taskwrench/grasp_planner.hpp>
@@ -38,8 +40,14 @@ inline bool ranks_before(const RankKey& a, std::size_t ia, const RankKey& b, std
 // artefacts of the joggle at the 1e-6 level anyway. A grasp whose best possible rank key still
 // ranks after the current N-th grasp cannot be in the top N and is not hulled (RankKey order:
 // each true component <= its bound implies the true key ranks no earlier than the bound key).
-// A grasp's best possible rank key: rank_key of (Q upper, k_m lower, epsilon upper, volume +inf).
-using Bounds = RankKey;
+// A grasp's best possible rank key for an objective: rank_key of (Q upper, k_m lower, epsilon
+// upper, volume +inf).
+struct Bounds {
+  double q = 0.0, k_m = 0.0, epsilon = 0.0;  // Q(k) upper, k_m lower, epsilon upper
+  RankKey key(Objective o) const {
+    return rank_key(o, q, k_m, epsilon, std::numeric_limits<double>::infinity());
+  }
+};
 
 class Screen {
  public:
@@ -49,7 +57,9 @@ class Screen {
   // bound, 2,048 fine ones ~7 % to Qhull; each bound costs ~0.8 us per direction at L = 5,000.
   static constexpr int kCoarse = 256 - 12, kFine = 2048 - 12;
 
-  Screen(const Disturbances& task, Objective objective, double k0, double torque_scale);
+  // The bounds serve every objective; `epsilon` asks for the tighter (descended) epsilon bound,
+  // worth its cost only when some ranked objective puts epsilon first.
+  Screen(const Disturbances& task, bool epsilon, double k0, double torque_scale);
 
   Bounds coarse(const Wrenches& primitives) const { return bound(coarse_, primitives); }
   Bounds fine(const Wrenches& primitives) const { return bound(fine_, primitives); }
@@ -59,7 +69,7 @@ class Screen {
   Bounds bound(const Wrenches& dirs, const Wrenches& p) const;
 
   const Disturbances& task_;
-  Objective objective_;
+  bool epsilon_;
   double k0_, rho_;
   Wrenches coarse_, fine_;
 };

@@ -160,6 +160,101 @@ def test_screening_keeps_the_top_of_the_full_search(hand, pencil, tip_task, obje
         assert fast.screened > 0 and fast.hull_seconds < full.hull_seconds
 
 
+@pytest.fixture(scope="module")
+def multi_base(hand):
+    """A small seeded search shared by the several-objectives tests."""
+    return PlanRequest(
+        site_spacing=0.01,
+        max_candidates=200,
+        seed=11,
+        progress=False,
+        top=6,
+        preshapes=default_preshapes(hand, n_free=2, n_thumb=2),
+    )
+
+
+@pytest.fixture(scope="module")
+def full_searches(hand, pencil, tip_task, multi_base):
+    """The independent reference: one full search (every valid grasp hulled) per objective."""
+    return {
+        o: plan(hand, pencil, tip_task, multi_base.replace(objective=o, screen=False))
+        for o in ("coverage", "epsilon", "km")
+    }
+
+
+def _listing(grasps):
+    return [(g.position, g.candidate_index, g.q, g.epsilon, g.k_m, g.score) for g in grasps]
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+@pytest.mark.parametrize("objectives", [("coverage", "epsilon"), ("coverage", "epsilon", "km")])
+def test_one_screened_search_keeps_every_objectives_top(
+    hand, pencil, tip_task, multi_base, full_searches, objectives, threads
+):
+    """One screened search with several objectives returns, per objective, exactly the top list
+    of that objective's own full search, whatever the thread count."""
+    req = multi_base.replace(objective=objectives[0], objectives=objectives, threads=threads)
+    multi = plan(hand, pencil, tip_task, req)
+    assert multi.valid == full_searches["coverage"].valid > 20
+    assert multi.screened > 0  # the bound did rule grasps out
+    assert set(multi.tops) == set(objectives[1:])
+    for o in objectives:
+        assert len(multi.top_by(o)) == multi_base.top
+        assert _listing(multi.top_by(o)) == _listing(full_searches[o].grasps), o
+    assert multi.top_by(objectives[0]) is multi.grasps
+    # The primary list is the single-objective search's, screened or not.
+    single = plan(hand, pencil, tip_task, multi_base.replace(objective=objectives[0]))
+    assert _listing(single.grasps) == _listing(multi.grasps)
+    assert single.tops == {}
+
+
+def test_objectives_order_and_a_listed_primary(hand, pencil, tip_task, multi_base, full_searches):
+    """The primary objective may also be listed; another primary reorders nothing else."""
+    multi = plan(
+        hand, pencil, tip_task, multi_base.replace(objective="epsilon", objectives=("km", "coverage"))
+    )
+    assert multi.objective == "epsilon" and list(multi.tops) == ["km", "coverage"]
+    for o in ("epsilon", "km", "coverage"):
+        assert _listing(multi.top_by(o)) == _listing(full_searches[o].grasps), o
+    assert multi.top_by("k_m") is multi.tops["km"]
+
+
+def test_several_objectives_with_volume_score_in_full(hand, pencil, tip_task, multi_base):
+    """Volume has no screening bound: the search hulls everything and still ranks each list."""
+    req = multi_base.replace(objectives=("volume",))
+    multi = plan(hand, pencil, tip_task, req)
+    assert multi.screened == 0
+    full = plan(hand, pencil, tip_task, multi_base.replace(objective="volume", screen=False))
+    assert _listing(multi.top_by("volume")) == _listing(full.grasps)
+
+
+def test_several_objectives_round_trip_and_rerank(hand, pencil, tip_task, multi_base, tmp_path):
+    multi = plan(hand, pencil, tip_task, multi_base.replace(objectives=("epsilon",)))
+    back = load_plan_json(multi.save_json(tmp_path / "plan.json"))
+    assert back.request["objectives"] == ["epsilon"]
+    assert _listing(back.top_by("epsilon")) == _listing(multi.top_by("epsilon"))
+    assert _listing(back.top_by("coverage")) == _listing(multi.grasps)
+    swapped = rerank(multi, "epsilon")
+    assert swapped.objective == "epsilon"
+    assert _listing(swapped.top_by("coverage")) == _listing(multi.grasps)
+    with pytest.raises(ValueError, match="objective: expected one of the searched objectives"):
+        multi.top_by("volume")
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        (("coverage", "coverage"), "objectives: expected distinct objectives, got 'coverage'"),
+        ("epsilon", "objectives: expected a sequence of strings, got 'epsilon'"),
+        (("epsilon", 3), "objectives: expected a sequence of strings"),
+        (("speed",), "objectives: expected names among coverage, epsilon, volume, km, got 'speed'"),
+    ],
+)
+def test_bad_objectives_are_refused(value, message):
+    with pytest.raises(ValueError, match=message):
+        PlanRequest(objectives=value)
+
+
 def test_json_round_trip(coverage_plan, tmp_path):
     r = replace(coverage_plan, grasps=coverage_plan.grasps[:3])
     # An uncovered task gives k_m = inf, which JSON stores as null.

@@ -57,6 +57,10 @@ Objective parse_objective(const std::string& name);
 struct PlanRequest {
   /// What the ranking maximises (Km: the smallest k_m first).
   Objective objective = Objective::Coverage;
+  /// Further objectives whose top lists one search also keeps (PlanResult::tops), without
+  /// duplicates; `objective` may appear (it is always first). Empty: just `objective`. The
+  /// screen keeps a grasp while it could still enter any of these top lists.
+  std::vector<Objective> objectives;
   /// Contact-force scale k (N) of Q and of the objective, > 0. Unset: k0 = min(max_i ||f_i||,
   /// f_max) of the task (eq. 10).
   std::optional<double> k;
@@ -108,6 +112,9 @@ struct PlanRequest {
   /// width and the grasp type against the hand). Throws InvalidArgument naming the field, what
   /// was expected and what came.
   void validate() const;
+
+  /// `objective` first, then the other entries of `objectives` in their order.
+  std::vector<Objective> ranked_objectives() const;
 
   /// -30, -15, 0, 15, 30 degrees in rad.
   static std::vector<double> default_pitches();
@@ -183,6 +190,11 @@ struct GraspResult {
 /// The outcome of a search.
 struct PlanResult {
   std::vector<GraspResult> grasps;  ///< best first, at most request.top (all if 0)
+  /// PlanRequest::ranked_objectives(): the objective of each list of `tops`.
+  std::vector<Objective> objectives;
+  /// Per objective of `objectives`, its grasps best first (at most request.top, all if 0), each
+  /// with the score of that objective; tops[0] is `grasps`.
+  std::vector<std::vector<GraspResult>> tops;
   std::size_t candidates = 0;       ///< candidates in the search space
   std::size_t evaluated = 0;        ///< candidates processed (less than candidates if cancelled)
   std::size_t valid = 0;            ///< candidates that gave a grasp (scored or screened)

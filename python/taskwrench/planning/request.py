@@ -22,6 +22,7 @@ OBJECTIVES: tuple[str, ...] = tuple(_core.OBJECTIVES)
 # The fields of the native request, in the order of the C++ struct.
 NATIVE_FIELDS = (
     "objective",
+    "objectives",
     "k",
     "f_max",
     "ks",
@@ -41,7 +42,7 @@ NATIVE_FIELDS = (
     "threads",
 )
 # Python None <-> the C++ empty value.
-_EMPTY = {"ks": [], "grasp_type": "", "threads": 0}
+_EMPTY = {"objectives": [], "ks": [], "grasp_type": "", "threads": 0}
 
 
 class PlanRequest:
@@ -55,6 +56,11 @@ class PlanRequest:
         What to rank by: task coverage Q at k (eq. 9), the Ferrari-Canny epsilon (L1), the UGWS
         volume in the scaled space, or k_m (eq. 6; smaller is better). Every result carries
         every metric regardless.
+    objectives : sequence of str, optional
+        Further objectives (distinct, from the same set) whose top lists the same search keeps,
+        ``objective`` always first: :meth:`PlanResult.top_by` gives each list. The screen keeps
+        a grasp while it could still enter any of them, so one screened search replaces a full
+        search per objective. None (default): just ``objective``.
     k : float > 0, N, optional
         Contact-force scale of Q and of the objective. None (default): k0 = min(max_i ||f_i||,
         f_max) of the task (eq. 10).
@@ -140,6 +146,10 @@ class PlanRequest:
     @property
     def objective(self) -> str:
         return str(self._native.objective)
+
+    @property
+    def objectives(self) -> tuple[str, ...] | None:
+        return tuple(str(o) for o in self._native.objectives) or None
 
     @property
     def k(self) -> float | None:

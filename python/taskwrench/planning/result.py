@@ -239,6 +239,9 @@ class PlanResult:
         Samples in the task.
     request : dict
         The request (``PlanRequest.to_dict``), preshapes resolved.
+    tops : dict of str -> list of GraspResult
+        The best grasps by each further objective of ``request["objectives"]``, ranked by the
+        same search (:meth:`top_by`); empty for a single objective.
     """
 
     grasps: list[GraspResult]
@@ -265,6 +268,23 @@ class PlanResult:
     request: dict[str, Any] = field(default_factory=dict)
     screened: int = 0
     screen_seconds: float = 0.0
+    tops: dict[str, list[GraspResult]] = field(default_factory=dict)
+
+    def top_by(self, objective: str) -> list[GraspResult]:
+        """The best grasps by one of the searched objectives (``objective`` or one of the
+        request's ``objectives``), best first, each scored by that objective.
+
+        Raises ValueError for an objective the search did not rank by."""
+        if objective == "k_m":
+            objective = "km"
+        if objective == self.objective:
+            return self.grasps
+        if objective in self.tops:
+            return self.tops[objective]
+        raise ValueError(
+            f"objective: expected one of the searched objectives "
+            f"{', '.join([self.objective, *self.tops])}, got {objective!r}"
+        )
 
     @property
     def best(self) -> GraspResult:
@@ -286,6 +306,8 @@ class PlanResult:
             value = getattr(self, name)
             if name == "grasps":
                 value = [g.to_dict() for g in value]
+            elif name == "tops":
+                value = {o: [g.to_dict() for g in gs] for o, gs in value.items()}
             elif isinstance(value, np.ndarray):
                 value = value.tolist()
             doc[name] = value
@@ -299,6 +321,10 @@ class PlanResult:
         d = {k: v for k, v in doc.items() if k != "format"}
         try:
             d["grasps"] = [GraspResult.from_dict(g) for g in d["grasps"]]
+            d["tops"] = {
+                str(o): [GraspResult.from_dict(g) for g in gs]
+                for o, gs in d.get("tops", {}).items()
+            }
             d["ks"] = _array(d["ks"])
             d["center"] = _array(d["center"])
             d["rejected"] = {str(k): int(v) for k, v in d["rejected"].items()}

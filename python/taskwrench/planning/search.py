@@ -71,7 +71,11 @@ def rerank(result: PlanResult, objective: str, top: int | None = None) -> PlanRe
     ]
     doc = request.to_dict()
     doc["preshapes"] = result.request.get("preshapes")
-    return replace(result, grasps=grasps, objective=objective, request=doc)
+    # The lists of the other searched objectives stay; the old ranking becomes one of them.
+    tops = {o: gs for o, gs in result.tops.items() if o != objective}
+    if result.tops:
+        tops[result.objective] = result.grasps
+    return replace(result, grasps=grasps, objective=objective, request=doc, tops=tops)
 
 
 def _grasp(
@@ -239,30 +243,37 @@ def _finish(
     candidates: int,
     candidate_lists: Sequence[Sequence[Any]] | None = None,
 ) -> PlanResult:
-    pool: list[tuple[Any, Any, int]] = []
-    for j, raw in enumerate(raws):
-        for g in raw.grasps:
-            cand = None if candidate_lists is None else candidate_lists[j][g.candidate_index]
-            pool.append((g, cand, j))
-    key = rank_order(request.objective)
-    pool.sort(key=lambda item: (key(item[0]), item[2]))
-    if method != "exhaustive":
-        # The optimiser revisits points: keep the first of identical grasps.
-        seen, unique = set(), []
-        for item in pool:
-            g = item[0]
-            sig = (np.round(np.asarray(g.wrist), 9).tobytes(), np.round(g.dofs, 9).tobytes())
-            if sig not in seen:
-                seen.add(sig)
-                unique.append(item)
-        pool = unique
-    if request.top > 0:
-        pool = pool[: request.top]
     rho = float(raws[0].torque_scale) if raws else float(obj.torque_scale)
-    grasps = [
-        _grasp(g, i + 1, hand, obj, preshapes, k, ks, rho, request.seed, request.friction, cand)
-        for i, (g, cand, _) in enumerate(pool)
-    ]
+
+    def ranked(objective: str, which: int) -> list[GraspResult]:
+        # The best of every run's list `which` (0: the request's objective, the native order).
+        pool: list[tuple[Any, Any, int]] = []
+        for j, raw in enumerate(raws):
+            for g in raw.tops[which] if raw.tops else raw.grasps:
+                cand = None if candidate_lists is None else candidate_lists[j][g.candidate_index]
+                pool.append((g, cand, j))
+        key = rank_order(objective)
+        pool.sort(key=lambda item: (key(item[0]), item[2]))
+        if method != "exhaustive":
+            # The optimiser revisits points: keep the first of identical grasps.
+            seen, unique = set(), []
+            for item in pool:
+                g = item[0]
+                sig = (np.round(np.asarray(g.wrist), 9).tobytes(), np.round(g.dofs, 9).tobytes())
+                if sig not in seen:
+                    seen.add(sig)
+                    unique.append(item)
+            pool = unique
+        if request.top > 0:
+            pool = pool[: request.top]
+        return [
+            _grasp(g, i + 1, hand, obj, preshapes, k, ks, rho, request.seed, request.friction, cand)
+            for i, (g, cand, _) in enumerate(pool)
+        ]
+
+    grasps = ranked(request.objective, 0)
+    objectives = list(raws[0].objectives) if raws else [request.objective]
+    tops = {o: ranked(o, i) for i, o in enumerate(objectives) if i > 0}
     rejected: dict[str, int] = {}
     for raw in raws:
         for reason, count in raw.rejected.items():
@@ -301,6 +312,7 @@ def _finish(
         center=np.array(obj.center, dtype=float),
         n_disturbances=int(n_dist),
         request=req,
+        tops=tops,
     )
 
 
