@@ -2,6 +2,7 @@
 
     .venv/bin/python benchmarks/bench_plan.py [--candidates N] [--quick] [--repeat R]
     .venv/bin/python benchmarks/bench_plan.py --mesh-hand [--candidates N]
+    .venv/bin/python benchmarks/bench_plan.py --multi [--candidates N] [--repeat R]
 
 The Barrett BH8-280 on the bundled pencil against a 5,000-wrench TWC (the bundled writing model,
 2,000 samples, tiled and jittered to 5,000, torques moved to the COM), on a seeded subset of the
@@ -12,6 +13,11 @@ default branch and bound (grasps whose certified bounds cannot reach the top 10 
 and once with every valid grasp hulled (screen=False), the reference. Targets are printed
 beside the figures (>= 200 grasps/s per core, >= 1.8x on 2 cores); the script never fails on
 them.
+
+--multi: the top 10 by coverage and by epsilon from one screened search (PlanRequest.objectives)
+on 1 thread, against the full scoring that re-ranking one result needs (screen=False), with
+whether both lists equal those of the two separate full searches (target >= 350 grasps/s per
+core).
 """
 
 from __future__ import annotations
@@ -29,6 +35,7 @@ from taskwrench.twc import TaskWrenchCluster, load_twc
 
 TARGET_PER_CORE = 200.0  # grasps / s / core
 TARGET_SPEEDUP_2 = 1.8
+TARGET_MULTI_PER_CORE = 350.0  # grasps / s / core, two objectives from one screened search
 TARGET_MESH_RATIO = 3.0  # mesh hand / box hand, seconds per candidate
 
 
@@ -107,6 +114,49 @@ def mesh_hand(n: int, repeat: int) -> None:
     )
 
 
+def multi(n: int, repeat: int) -> None:
+    """One screened search for the top 10 by coverage and by epsilon, against the full
+    searches (every valid grasp hulled) of each objective, all on 1 thread."""
+    hand = load_hand("barrett")
+    obj = load_object(asset_path("objects", "pencil.ply"))
+    task = task_5000(obj.center)
+    req = PlanRequest(max_candidates=n, seed=0, progress=False, top=10, threads=1)
+    plan(hand, obj, task, req.replace(max_candidates=50))  # warm-up
+    both = req.replace(objective="coverage", objectives=("epsilon",))
+    fast = None
+    for _ in range(max(1, repeat)):
+        r = plan(hand, obj, task, both)
+        if fast is None or r.wall_seconds < fast.wall_seconds:
+            fast = r
+    full = {o: plan(hand, obj, task, req.replace(objective=o, screen=False)) for o in ("coverage", "epsilon")}
+    print(
+        f"bench_plan --multi: {hand.name} on pencil.ply, {len(task)} disturbances, {n} candidates "
+        f"(seed 0), top {req.top} by coverage and by epsilon, 1 thread, fastest of "
+        f"{max(1, repeat)} screened runs"
+    )
+    print(f"{'search':>28} {'wall s':>7} {'grasps/s/core':>13} {'valid':>6} {'hulled':>6}")
+    rows = [("one screened, both objectives", fast)]
+    rows += [(f"full, {o}", r) for o, r in full.items()]
+    for name, r in rows:
+        print(
+            f"{name:>28} {r.wall_seconds:7.2f} {r.evaluated / r.wall_seconds:13.1f} "
+            f"{r.valid:>6} {r.valid - r.screened:>6}"
+        )
+    rate = fast.evaluated / fast.wall_seconds
+    reference = full["coverage"].evaluated / full["coverage"].wall_seconds
+    two = sum(r.wall_seconds for r in full.values())
+    print(
+        f"target: >= {TARGET_MULTI_PER_CORE:.0f} grasps/s per core -> {rate:.1f} "
+        f"({'met' if rate >= TARGET_MULTI_PER_CORE else 'NOT met'}); {rate / reference:.2f}x the "
+        f"full scoring ({reference:.1f} grasps/s per core, what rerank needs); "
+        f"{two / fast.wall_seconds:.2f}x faster than the two full searches"
+    )
+    for o, r in full.items():
+        mine = [(g.candidate_index, g.q, g.epsilon, g.k_m) for g in fast.top_by(o)]
+        ref = [(g.candidate_index, g.q, g.epsilon, g.k_m) for g in r.grasps]
+        print(f"top {req.top} by {o} equal to its full search's: {mine == ref}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
@@ -127,8 +177,16 @@ def main() -> None:
         action="store_true",
         help="time a mesh-link hand against the same hand with boxes instead",
     )
+    ap.add_argument(
+        "--multi",
+        action="store_true",
+        help="top 10 by coverage and by epsilon from one screened search, against full searches",
+    )
     args = ap.parse_args()
     n = 300 if args.quick else args.candidates
+    if args.multi:
+        multi(n, args.repeat)
+        return
     if args.mesh_hand:
         mesh_hand(n, args.repeat)
         return

@@ -632,6 +632,14 @@ class PlanRequest:
     def objective(self, arg1: typing.Any) -> None:
         ...
     @property
+    def objectives(self) -> list[str]:
+        """
+        list of str, default []: further objectives whose top lists the same search keeps (PlanResult.tops), distinct; 'objective' is always the first list. The screen keeps a grasp while it could still enter any of them.
+        """
+    @objectives.setter
+    def objectives(self, arg1: typing.Any) -> None:
+        ...
+    @property
     def pitches(self) -> list[float]:
         """
         list of float, rad, default -30, -15, 0, 15, 30 degrees: pitches of the hand about the thumb contact.
@@ -934,6 +942,11 @@ class PlanResult:
     def ks(self, arg0: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> None:
         ...
     @property
+    def objectives(self) -> list[str]:
+        """
+        list of str: the objective of each list of tops (the request's objective first)
+        """
+    @property
     def rejected(self) -> dict:
         """
         dict of str -> int: rejected candidates per reason
@@ -969,6 +982,14 @@ class PlanResult:
         """
     @threads.setter
     def threads(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tops(self) -> list[list[GraspResult]]:
+        """
+        list of list of GraspResult: per objective of objectives, its grasps best first, scored by that objective; tops[0] is grasps
+        """
+    @tops.setter
+    def tops(self, arg0: collections.abc.Sequence[collections.abc.Sequence[GraspResult]]) -> None:
         ...
     @property
     def torque_scale(self) -> float:
