@@ -335,10 +335,31 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
       std::vector<std::size_t> order;
       for (std::size_t i = 0; i < count; ++i)
         if (pending[i].valid) order.push_back(i);
-      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return ranks_before(pending[a].bounds.key(objectives[0]), first + a,
-                            pending[b].bounds.key(objectives[0]), first + b);
-      });
+      auto by = [&](Objective o) {
+        std::vector<std::size_t> sorted = order;
+        std::sort(sorted.begin(), sorted.end(), [&](std::size_t a, std::size_t b) {
+          return ranks_before(pending[a].bounds.key(o), first + a, pending[b].bounds.key(o),
+                              first + b);
+        });
+        return sorted;
+      };
+      if (objectives.size() == 1) {
+        order = by(objectives[0]);
+      } else {
+        // Best bound of each objective in turn, so that every top list fills with strong grasps
+        // early and its N-th grasp rules the others out sooner.
+        std::vector<std::vector<std::size_t>> lists;
+        for (Objective o : objectives) lists.push_back(by(o));
+        std::vector<char> taken(count, 0);
+        std::vector<std::size_t> merged;
+        for (std::size_t rank = 0; merged.size() < order.size(); ++rank)
+          for (const std::vector<std::size_t>& list : lists)
+            if (!taken[list[rank]]) {
+              taken[list[rank]] = 1;
+              merged.push_back(list[rank]);
+            }
+        order.swap(merged);
+      }
       detail::parallel_for(order.size(), result.threads, progress, [&](int w, std::size_t j) {
         Worker& me = worker_for(w);
         Pending& p = pending[order[j]];
