@@ -15,7 +15,7 @@ from taskwrench.planning import PlanRequest
 from taskwrench.planning.request import NATIVE_FIELDS
 
 # Fields whose C++ "empty" value the Python face spells None.
-EMPTY = {"k": None, "ks": [], "grasp_type": "", "preshapes": None, "threads": 0}
+EMPTY = {"objectives": [], "k": None, "ks": [], "grasp_type": "", "preshapes": None, "threads": 0}
 
 
 def _native_fields(obj) -> set[str]:
