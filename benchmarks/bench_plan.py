@@ -128,7 +128,10 @@ def multi(n: int, repeat: int) -> None:
         r = plan(hand, obj, task, both)
         if fast is None or r.wall_seconds < fast.wall_seconds:
             fast = r
-    full = {o: plan(hand, obj, task, req.replace(objective=o, screen=False)) for o in ("coverage", "epsilon")}
+    full = {
+        o: plan(hand, obj, task, req.replace(objective=o, screen=False))
+        for o in ("coverage", "epsilon")
+    }
     print(
         f"bench_plan --multi: {hand.name} on pencil.ply, {len(task)} disturbances, {n} candidates "
         f"(seed 0), top {req.top} by coverage and by epsilon, 1 thread, fastest of "

@@ -211,7 +211,10 @@ def test_one_screened_search_keeps_every_objectives_top(
 def test_objectives_order_and_a_listed_primary(hand, pencil, tip_task, multi_base, full_searches):
     """The primary objective may also be listed; another primary reorders nothing else."""
     multi = plan(
-        hand, pencil, tip_task, multi_base.replace(objective="epsilon", objectives=("km", "coverage"))
+        hand,
+        pencil,
+        tip_task,
+        multi_base.replace(objective="epsilon", objectives=("km", "coverage")),
     )
     assert multi.objective == "epsilon" and list(multi.tops) == ["km", "coverage"]
     for o in ("epsilon", "km", "coverage"):
