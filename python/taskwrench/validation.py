@@ -142,15 +142,13 @@ class ExecutionOutcome:
     @classmethod
     def _from_native(cls, r: _core.ExecutionResult) -> ExecutionOutcome:
         d = {name: getattr(r, name) for name in cls.__dataclass_fields__}
-        d["slip_trace"] = np.array(r.slip_trace, dtype=float).reshape(-1, 2)
-        d["torque_limits"] = np.array(r.torque_limits, dtype=float)
         p = r.perturbation
         d["perturbation"] = {
-            "translation": np.array(p.translation, dtype=float),
-            "rotation": np.array(p.rotation, dtype=float),
-            "friction_scale": float(p.friction_scale),
+            "translation": p.translation,
+            "rotation": p.rotation,
+            "friction_scale": p.friction_scale,
         }
-        return cls(**d)
+        return cls._from_dict(d)
 
     def to_dict(self, trace: bool = False) -> dict[str, Any]:
         """JSON-ready dict (nan failure time as None; the slip trace only if ``trace``)."""

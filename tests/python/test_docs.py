@@ -153,8 +153,9 @@ def test_site_renders_in_chromium(site):
     assert shot.is_file() and shot.stat().st_size > 10_000, run.stderr[-2000:]
     assert not _console_errors(run.stderr)
 
-    page = _browse((html / "api" / "generated" / "taskwrench.GraspWrenchSpace.html").as_uri(),
-                   "--dump-dom")
+    page = _browse(
+        (html / "api" / "generated" / "taskwrench.GraspWrenchSpace.html").as_uri(), "--dump-dom"
+    )
     assert re.search(r"<title>[^<]*GraspWrenchSpace[^<]*taskwrench", page.stdout), page.stdout[:500]
     assert "coverage_curve" in page.stdout
     assert not _console_errors(page.stderr)

@@ -90,7 +90,8 @@ def plan_request_fields() -> tuple[str, ...]:
     return (*NATIVE_FIELDS, "progress")
 
 
-def _sha256(path: Path) -> str:
+def file_digest(path: str | Path) -> str:
+    """SHA-256 of a file's contents (hex), read in 1 MiB blocks; a unit id hashes these."""
     h = hashlib.sha256()
     with open(path, "rb") as f:
         for block in iter(lambda: f.read(1 << 20), b""):
@@ -419,14 +420,14 @@ def _parse(doc: Mapping, source: str, base: Path) -> SweepSpec:
         pair_name = p.get("name", f"{obj.stem}/{task.stem}")
         if not isinstance(pair_name, str):
             raise where.error(f"{key}.name", f"expected a string, got {pair_name!r}")
-        files = {"object": _sha256(obj), "task": _sha256(task)}
+        files = {"object": file_digest(obj), "task": file_digest(task)}
         task_sidecar = task.with_name(task.name + ".json")
         if task_sidecar.is_file():
-            files["task_sidecar"] = _sha256(task_sidecar)
+            files["task_sidecar"] = file_digest(task_sidecar)
         if regions is not None:
-            files["regions"] = _sha256(regions)
+            files["regions"] = file_digest(regions)
         if sidecar is not None:
-            files["hand_sidecar"] = _sha256(sidecar)
+            files["hand_sidecar"] = file_digest(sidecar)
         pairs.append((obj, task, regions, sidecar, shift, pair_name, files))
 
     units = []
@@ -434,7 +435,7 @@ def _parse(doc: Mapping, source: str, base: Path) -> SweepSpec:
     for index, ((pi, pair), (hand, hand_files), objective, seed, mu, f_max) in enumerate(combos):
         obj, task, regions, sidecar, shift, pair_name, files = pair
         files = dict(files)
-        files["hand"] = "+".join(_sha256(f) for f in hand_files if f.is_file())
+        files["hand"] = "+".join(file_digest(f) for f in hand_files if f.is_file())
         draft = Unit(
             uid="",
             index=index,

@@ -9,7 +9,6 @@ touches the output folder (workers need to read the inputs, not to share the out
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 import os
@@ -21,6 +20,7 @@ from typing import Any
 
 from taskwrench import TaskwrenchError, __version__, load_twc
 from taskwrench.planning import PlanRequest, load_hand, load_object, plan
+from taskwrench.sweep.spec import file_digest
 
 __all__ = ["RECORD_FORMAT", "execute_unit", "failed_record", "read_record", "write_unit"]
 
@@ -28,14 +28,6 @@ RECORD_FORMAT = "taskwrench.sweep.record/1"
 # Errors that say the unit's inputs are bad: retrying cannot help, so they are recorded at once.
 # Anything else propagates to Dask, which retries the unit on another worker first.
 INPUT_ERRORS = (ValueError, TaskwrenchError, FileNotFoundError)
-
-
-def _sha256(path: str) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def _check_inputs(unit: Any) -> None:
@@ -50,7 +42,7 @@ def _check_inputs(unit: Any) -> None:
     for role, path in paths.items():
         if not os.path.isfile(path):
             raise FileNotFoundError(f"{role} file {path}: not found on worker {platform.node()}")
-        if _sha256(path) != unit.files[role]:
+        if file_digest(path) != unit.files[role]:
             raise ValueError(
                 f"{role} file {path}: its contents changed since the sweep started "
                 "(rerun the sweep: the unit gets a new id)"
