@@ -6,9 +6,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import tempfile
 from pathlib import Path
 
+from taskwrench.io import atomic_write
 from taskwrench.planning.draft import check_sidecar, default_palm, draft_sidecar, joints_above
 from taskwrench.planning.models import load_hand, load_hand_kinematics
 
@@ -49,17 +49,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=lambda args: p.print_help() or 0)
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def run_init(args: argparse.Namespace) -> int:
     hand_file = Path(args.hand_file)
     out = Path(args.out)
@@ -91,7 +80,7 @@ def run_init(args: argparse.Namespace) -> int:
         mjcf_body=root_body,
     )
     out.parent.mkdir(parents=True, exist_ok=True)
-    _atomic_write(out, json.dumps(doc, indent=2) + "\n")
+    atomic_write(out, json.dumps(doc, indent=2) + "\n")
     # The draft must load: the native loader checks every name and member again.
     full = load_hand(hand_file, sidecar=out)
     print(

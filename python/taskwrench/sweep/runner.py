@@ -20,9 +20,10 @@ from pathlib import Path
 from typing import Any
 
 from taskwrench import __version__
+from taskwrench.io import atomic_write
 from taskwrench.sweep.results import collect_records, results_table, write_parquet
 from taskwrench.sweep.spec import SweepSpec, load_spec
-from taskwrench.sweep.unit import _atomic_write, execute_unit, failed_record, write_unit
+from taskwrench.sweep.unit import execute_unit, failed_record, write_unit
 
 __all__ = ["MANIFEST_FORMAT", "run"]
 
@@ -79,7 +80,7 @@ def _write_manifest(out: Path, sweep: SweepSpec, status: str, counts: Mapping[st
         "command": sys.argv,
         "unit_ids": [u.uid for u in sweep.units],
     }
-    _atomic_write(_manifest_path(out), json.dumps(doc, indent=1) + "\n")
+    atomic_write(_manifest_path(out), json.dumps(doc, indent=1) + "\n")
 
 
 def _worker_pids(cluster: Any) -> set[int]:

@@ -13,12 +13,12 @@ import json
 import math
 import os
 import platform
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
 from taskwrench import TaskwrenchError, __version__, load_twc
+from taskwrench.io import atomic_write
 from taskwrench.planning import PlanRequest, load_hand, load_object, plan
 from taskwrench.sweep.spec import file_digest
 
@@ -194,20 +194,6 @@ def failed_record(unit: Any, error: BaseException | str) -> dict[str, Any]:
     }
 
 
-def _atomic_write(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def _dump(doc: Any) -> str:
     return json.dumps(doc, indent=1, allow_nan=False) + "\n"
 
@@ -223,10 +209,10 @@ def write_unit(units_dir: Path, outcome: dict[str, Any]) -> Path:
     for name in ("plan", "validation"):
         path = folder / f"{name}.json"
         if outcome.get(name) is not None:
-            _atomic_write(path, _dump(outcome[name]))
+            atomic_write(path, _dump(outcome[name]))
         elif path.exists():
             path.unlink()
-    _atomic_write(folder / "unit.json", _dump(record))
+    atomic_write(folder / "unit.json", _dump(record))
     return folder
 
 

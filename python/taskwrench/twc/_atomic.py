@@ -16,6 +16,8 @@ import tempfile
 from collections.abc import Iterable
 from pathlib import Path
 
+from taskwrench.io import atomic_write, same_file
+
 __all__ = ["check_output", "digest", "write_atomic", "write_pair_atomic"]
 
 
@@ -53,15 +55,9 @@ def _sync_dir(folder: Path) -> None:
 
 
 def write_atomic(path: str | Path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename."""
-    p = Path(path)
-    tmp = _stage(p, data)
-    try:
-        os.replace(tmp, p)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename
+    (:func:`taskwrench.io.atomic_write`), then sync the folder so the rename is durable too."""
+    p = atomic_write(path, data)
     _sync_dir(p.parent)
     return p
 
@@ -89,14 +85,6 @@ def write_pair_atomic(data_path: Path, data: bytes, sidecar: Path, sidecar_data:
                 os.unlink(tmp)
         raise
     _sync_dir(data_path.parent)
-
-
-def _same_file(a: Path, b: Path) -> bool:
-    try:
-        sa, sb = a.stat(), b.stat()
-    except OSError:
-        return False
-    return (sa.st_dev, sa.st_ino) == (sb.st_dev, sb.st_ino)
 
 
 def check_output(
@@ -134,7 +122,7 @@ def check_output(
         if target.is_dir():
             raise ValueError(f"{option}: expected a file name, got the folder {target}")
         for item in inputs:
-            if _same_file(target, Path(item)):
+            if same_file(target, item):
                 raise ValueError(
                     f"{option}: {target} is the input {item} (same file); choose another name "
                     "(inputs are never modified)"
