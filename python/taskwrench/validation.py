@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 
 from taskwrench import _core
+from taskwrench.io import atomic_write
 from taskwrench.planning.task_frame import about_center
 from taskwrench.twc import TaskWrenchCluster
 from taskwrench.twc.cluster import as_wrench_array
@@ -267,8 +268,7 @@ class ValidationResult:
         """Write :meth:`to_dict` as JSON; returns the path."""
         p = Path(path)
         p.parent.mkdir(parents=True, exist_ok=True)
-        p.write_text(json.dumps(self.to_dict(trace), indent=1, allow_nan=False) + "\n")
-        return p
+        return atomic_write(p, json.dumps(self.to_dict(trace), indent=1, allow_nan=False) + "\n")
 
     def table(self) -> str:
         """Success rate per grasp, Table 1 style."""

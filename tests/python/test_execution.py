@@ -347,3 +347,21 @@ def test_cli_validates_a_plan_file_and_refuses_another_hands(tmp_path, barrett, 
         == 2
     )
     assert "joint values" in capsys.readouterr().err
+
+
+def test_validate_refuses_an_existing_output_before_running(tmp_path, capsys):
+    # The grasp file itself, or an existing --out without --force, is refused at once (exit 2)
+    # and left as it was.
+    from taskwrench.cli import main
+
+    existing = tmp_path / "validation.json"
+    existing.write_text("{}")
+    grasps = tmp_path / "plan.json"
+    grasps.write_text("{}")
+    base = ["validate", "--grasps", str(grasps), "--task", "mouse_sliding", "--trials", "1"]
+    assert main([*base, "--out", str(existing)]) == 2
+    assert "pass --force" in capsys.readouterr().err
+    assert existing.read_text() == "{}"
+    assert main([*base, "--out", str(grasps), "--force"]) == 2
+    assert "is the input" in capsys.readouterr().err
+    assert grasps.read_text() == "{}"

@@ -20,6 +20,7 @@ from typing import Any
 
 from taskwrench import _core
 from taskwrench.assets import asset_path
+from taskwrench.io import atomic_write, check_output
 from taskwrench.twc import load_twc
 
 # Hand names the CLI resolves to bundled URDFs (the names the planner's JSON records, too).
@@ -92,6 +93,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--top", type=int, default=None, help="validate only the first N grasps")
     p.add_argument("--threads", type=int, default=None, help="worker threads (default: all)")
     p.add_argument("--out", default=None, help="write the result JSON here")
+    p.add_argument("--force", action="store_true", help="replace an existing --out file")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
@@ -157,6 +159,11 @@ def run(args: argparse.Namespace) -> int:
 
     simulator = check_simulator(args.simulator, allow_both=True)
     protocol = check_protocol(args.protocol)
+    if args.out:
+        # Refused before any trial runs: never an input, and an existing file only with --force.
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        inputs = [a for a in (args.grasps, args.task) if a]
+        check_output(args.out, force=args.force, inputs=inputs, what="--out")
     if protocol == "task" and args.task is None:
         raise ValueError("task: --protocol task needs --task (a TWC file or a bundled task name)")
     doc = read_grasp_file(args.grasps)
@@ -206,11 +213,7 @@ def run(args: argparse.Namespace) -> int:
         doc = compare(runs)
         print(table(doc))
         if args.out:
-            out = Path(args.out)
-            out.parent.mkdir(parents=True, exist_ok=True)
-            tmp = out.with_name(out.name + ".tmp")
-            tmp.write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n")
-            tmp.replace(out)
+            out = atomic_write(args.out, json.dumps(doc, indent=1, allow_nan=False) + "\n")
             print(f"wrote {out}")
         return 0
     result = runs[simulator]
