@@ -31,6 +31,7 @@ TARGET_NAMES = [
     "twc_csv",
     "twc_sidecar",
     "twc_npz",
+    "mjcf_hand",
     "ft_log",
     "contacts_file",
     "core_api",

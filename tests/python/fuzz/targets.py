@@ -339,6 +339,18 @@ def _twc(which: str) -> Callable[[Path, bytes, dict], Any]:
     return run
 
 
+def _prepare_mjcf(folder: Path) -> dict:
+    from taskwrench.example_hands import write_capsule_hand_mjcf
+
+    return {"mjcf": write_capsule_hand_mjcf(folder / "seed").read_bytes()}
+
+
+def _mjcf(folder: Path, data: bytes, ctx: dict) -> Any:
+    from taskwrench.planning.models import load_hand_kinematics
+
+    return load_hand_kinematics(_write(folder, "hand.xml", data))
+
+
 def _ftlog(folder: Path, data: bytes, ctx: dict) -> Any:
     from taskwrench.twc.ftlog import read_ft_log
 
@@ -372,6 +384,7 @@ TARGETS: dict[str, Target] = {
     "twc_csv": Target("twc_csv", "text", None, _twc("csv"), _prepare_twc),
     "twc_sidecar": Target("twc_sidecar", "json", None, _twc("sidecar"), _prepare_twc),
     "twc_npz": Target("twc_npz", "binary", None, _twc("npz"), _prepare_twc),
+    "mjcf_hand": Target("mjcf_hand", "xml", None, _mjcf, _prepare_mjcf),
     "ft_log": Target("ft_log", "text", lambda r: ft_log(), _ftlog),
     "contacts_file": Target("contacts_file", "json", lambda r: contacts_json(), _contacts),
 }
@@ -382,6 +395,7 @@ CONTEXT_SEED = {
     "twc_csv": "csv",
     "twc_sidecar": "sidecar",
     "twc_npz": "npz",
+    "mjcf_hand": "mjcf",
 }
 
 
