@@ -390,14 +390,16 @@ TriangleMesh import_in_child(const std::string& path, LengthUnit unit,
   const char* p = data.data() + 1 + sizeof counts;
   TriangleMesh mesh;
   mesh.source = path;
-  mesh.vertices.resize(static_cast<Eigen::Index>(counts[0]), 3);
-  std::memcpy(mesh.vertices.data(), p, 24 * counts[0]);
-  p += 24 * counts[0];
-  mesh.triangles.resize(static_cast<Eigen::Index>(counts[1]), 3);
-  std::memcpy(mesh.triangles.data(), p, 12 * counts[1]);
-  p += 12 * counts[1];
-  mesh.colors.resize(static_cast<Eigen::Index>(counts[2]), 3);
-  std::memcpy(mesh.colors.data(), p, 3 * counts[2]);
+  // An empty Eigen matrix's data() is null, and memcpy from or to null is undefined even for
+  // zero bytes (UBSan reports it), so empty blocks are not copied.
+  auto copy = [&p](auto& matrix, std::uint64_t rows, std::size_t row_bytes) {
+    matrix.resize(static_cast<Eigen::Index>(rows), 3);
+    if (rows > 0) std::memcpy(matrix.data(), p, row_bytes * rows);
+    p += row_bytes * rows;
+  };
+  copy(mesh.vertices, counts[0], 24);
+  copy(mesh.triangles, counts[1], 12);
+  copy(mesh.colors, counts[2], 3);
   return mesh;
 }
 
