@@ -11,6 +11,7 @@ pybind11_add_module(_core MODULE
   bind_batch.cpp
   bind_model.cpp
   bind_planner.cpp
+  bind_preshapes.cpp
   bind_sim.cpp
   bind_execution.cpp
 )

@@ -2,6 +2,7 @@
 #include <taskwrench/hand_model.hpp>
 #include <taskwrench/mass_properties.hpp>
 #include <taskwrench/mesh.hpp>
+#include <taskwrench/preshapes.hpp>
 #include <taskwrench/thumb_regions.hpp>
 
 #include "common.hpp"
@@ -218,12 +219,8 @@ A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, syn
       }, "every joint: name, type, parent_link and child_link (indices into link_names), origin "
          "4x4, axis, lower, upper, dof (-1 if none), mimic (the actuated leader or None), "
          "multiplier, offset")
-      .def_property_readonly("thumb_dofs", [](const HandModel& h) {
-        std::vector<int> dofs;
-        for (int j : h.thumb.joints)
-          if (h.joints[static_cast<std::size_t>(j)].dof >= 0) dofs.push_back(h.joints[static_cast<std::size_t>(j)].dof);
-        return dofs;
-      }, "indices of the actuated DOFs on the thumb chain")
+      .def_property_readonly("thumb_dofs", [](const HandModel& h) { return thumb_dofs(h); },
+                             "indices of the actuated DOFs on the thumb chain, palm first")
       .def_property_readonly("fingers", [](const HandModel& h) {
         py::list out;
         for (const Finger& f : h.fingers) {

@@ -162,7 +162,8 @@ the field, what was expected and what came). Setting a field checks its type onl
           "preshapes", [](const PlanRequest& r) { return preshapes_to(r.preshapes); },
           [](PlanRequest& r, const py::object& v) { r.preshapes = preshapes_from(v); },
           "(P, n_dofs) float or None, rad or m: the remaining hand DOFs tried at every site, "
-          "direction and pitch; None (default): one preshape, the grasp type's (else zeros).")
+          "direction and pitch; None (default): the hand's default_preshapes with the request's seed "
+          "(resolve_preshapes).")
       .def_property(
           "max_candidates", [](const PlanRequest& r) { return r.max_candidates; },
           [](PlanRequest& r, const py::object& v) {

@@ -11,8 +11,19 @@ namespace taskwrench::bindings {
 namespace {
 using TriangleIndices = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
-Eigen::Vector4d quat_arg(const py::handle& obj, const char* name) {
-  return vector_of(obj, name, 4, false);
+// One orientation from Python: a (4,) (w, x, y, z) array or a scipy Rotation, checked and
+// converted by the package's one quaternion helper (taskwrench._quaternion.as_wxyz).
+Eigen::Quaterniond quat_arg(const py::handle& obj, const char* name) {
+  static const py::handle as_wxyz =
+      py::module_::import("taskwrench._quaternion").attr("as_wxyz").cast<py::object>().release();
+  const VectorX q = vector_of(as_wxyz(obj, name, py::arg("series") = false), name, 4, false);
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+}
+
+VectorX wxyz_of(const Eigen::Quaterniond& q) {
+  VectorX out(4);
+  out << q.w(), q.x(), q.y(), q.z();
+  return out;
 }
 Vec3 vec3_arg(const py::handle& obj, const char* name) { return vector_of(obj, name, 3, false); }
 
@@ -40,7 +51,8 @@ void bind_sim(py::module_& m) {
 
   py::class_<ShapePart>(m, "ShapePart", R"doc(
 One convex part of a tool (object frame) or one static part of the environment (world frame).
-Build with the static factories; pose by ``position`` (m) and ``orientation`` (w, x, y, z).
+Build with the static factories; pose by ``position`` (m) and ``orientation``: a unit quaternion
+(w, x, y, z) as a (4,) array, or a scipy Rotation (read back as the (4,) (w, x, y, z) array).
 Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid) and
 ``contact_damping`` (N s/m). ``margin`` (m) is Bullet's collision margin (hulls grow by it).)doc")
       .def_static(
@@ -51,7 +63,7 @@ Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid
           },
           py::arg("half_extents"), py::arg("position") = py::make_tuple(0.0, 0.0, 0.0),
           py::arg("orientation") = py::make_tuple(1.0, 0.0, 0.0, 0.0),
-          "A box of half extents (3,) m.")
+          "A box of half extents (3,) m; orientation (4,) (w, x, y, z) or a scipy Rotation.")
       .def_static(
           "sphere",
           [](double radius, const py::object& position) {
@@ -68,7 +80,7 @@ Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid
           py::arg("radius"), py::arg("half_height"),
           py::arg("position") = py::make_tuple(0.0, 0.0, 0.0),
           py::arg("orientation") = py::make_tuple(1.0, 0.0, 0.0, 0.0),
-          "A cylinder along the part's z axis.")
+          "A cylinder along the part's z axis; orientation (4,) (w, x, y, z) or a scipy Rotation.")
       .def_static(
           "convex_hull",
           [](const py::object& points) {
@@ -100,7 +112,11 @@ Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid
       .def_readonly("size", &ShapePart::size)
       .def_readonly("points", &ShapePart::points)
       .def_readwrite("position", &ShapePart::position)
-      .def_readwrite("orientation", &ShapePart::orientation)
+      .def_property(
+          "orientation", [](const ShapePart& p) { return wxyz_of(p.orientation); },
+          [](ShapePart& p, const py::object& q) { p.orientation = quat_arg(q, "orientation"); },
+          "(4,) float: unit quaternion (w, x, y, z), the part's axes in its owner's frame; set "
+          "from a (4,) (w, x, y, z) array or a scipy Rotation")
       .def_readwrite("margin", &ShapePart::margin)
       .def_readwrite("friction", &ShapePart::friction)
       .def_readwrite("contact_stiffness", &ShapePart::contact_stiffness)

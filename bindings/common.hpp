@@ -121,6 +121,7 @@ void bind_gws(py::module_& m);
 void bind_batch(py::module_& m);
 void bind_model(py::module_& m);
 void bind_planner(py::module_& m);
+void bind_preshapes(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_execution(py::module_& m);
 

@@ -40,6 +40,7 @@ PYBIND11_MODULE(_core, m) {
   bind_batch(m);
   bind_model(m);
   bind_planner(m);
+  bind_preshapes(m);
   bind_sim(m);
   bind_execution(m);
 }

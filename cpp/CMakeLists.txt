@@ -77,6 +77,7 @@ target_compile_options(taskwrench_collision PRIVATE
 # --- the planner: auto-grasp and the thumb-constrained search ---------------------------------
 add_library(taskwrench_planner
   src/plan_request.cpp
+  src/preshapes.cpp
   src/hand_scene.cpp
   src/planner_contacts.cpp
   src/grasper.cpp

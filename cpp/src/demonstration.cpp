@@ -45,6 +45,10 @@ void check_unit(const Eigen::Vector4d& q, const std::string& name) {
          ", got |q| = ", n);
 }
 
+void check_unit(const Quat& q, const std::string& name) {
+  check_unit(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()), name);
+}
+
 void check_nonnegative(double value, const char* name) {
   if (!(std::isfinite(value) && value >= 0.0)) fail(name, ": expected a finite value >= 0, got ",
                                                     value);
@@ -209,7 +213,7 @@ btCollisionShape* make_shape(const ShapePart& p, Owned& owned) {
 }
 
 btTransform part_transform(const ShapePart& p) {
-  return btTransform(to_bt(quat_of(p.orientation).normalized()), to_bt(p.position));
+  return btTransform(to_bt(p.orientation.normalized()), to_bt(p.position));
 }
 
 /// The operator's pose and (piecewise constant) velocity at time t, from the knots.
@@ -249,7 +253,7 @@ class Interpolator {
 
 // ------------------------------------------------------------------------------ factories
 ShapePart ShapePart::box(const Vec3& half_extents, const Vec3& position,
-                         const Eigen::Vector4d& orientation) {
+                         const Eigen::Quaterniond& orientation) {
   ShapePart p;
   p.kind = ShapeKind::Box;
   p.size = half_extents;
@@ -267,7 +271,7 @@ ShapePart ShapePart::sphere(double radius, const Vec3& position) {
 }
 
 ShapePart ShapePart::cylinder(double radius, double half_height, const Vec3& position,
-                              const Eigen::Vector4d& orientation) {
+                              const Eigen::Quaterniond& orientation) {
   ShapePart p;
   p.kind = ShapeKind::Cylinder;
   p.size = Vec3(radius, half_height, 0);
@@ -290,8 +294,7 @@ ShapePart ShapePart::plane(const Vec3& normal, const Vec3& point) {
   ShapePart p;
   p.kind = ShapeKind::Plane;
   p.position = point;
-  const Quat q = Quat::FromTwoVectors(Vec3::UnitZ(), normal / n);
-  p.orientation = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+  p.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), normal / n);
   return p;
 }
 

@@ -40,7 +40,6 @@ using detail::HandFacts;
 using detail::RankKey;
 using detail::Screen;
 using detail::check_request;
-using detail::effective_preshapes;
 using detail::hand_facts;
 using detail::objective_score;
 using detail::rank_key;
@@ -138,7 +137,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
                                Progress* progress) {
   check_request(hand, request);
   const HandFacts facts = hand_facts(hand, request);
-  const std::vector<VectorX> preshapes = effective_preshapes(hand, request, facts);
+  const std::vector<VectorX> preshapes = resolve_preshapes(hand, request);
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const GraspCandidate& c = candidates[i];
     if (c.vertex < 0 || c.vertex >= object.mesh.vertices.rows() || c.preshape < 0 ||
@@ -431,7 +430,9 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
 
 PlanResult plan_grasps(const HandModel& hand, const PlanningObject& object,
                        const Disturbances& task, const PlanRequest& request, Progress* progress) {
-  return evaluate_candidates(hand, object, task, request, enumerate_candidates(object, request),
+  PlanRequest resolved = request;
+  resolved.preshapes = resolve_preshapes(hand, request);
+  return evaluate_candidates(hand, object, task, resolved, enumerate_candidates(object, resolved),
                              progress);
 }
 

@@ -62,15 +62,6 @@ void check_request(const HandModel& hand, const PlanRequest& r) {
            r.preshapes[i].size());
 }
 
-std::vector<VectorX> effective_preshapes(const HandModel& hand, const PlanRequest& r,
-                                         const HandFacts& facts) {
-  if (!r.preshapes.empty()) return r.preshapes;
-  VectorX q = VectorX::Zero(hand.n_dofs());
-  if (facts.grasp_type && facts.grasp_type->preshape.size() == hand.n_dofs())
-    q = facts.grasp_type->preshape;
-  return {clamp_to_limits(hand, q)};
-}
-
 Grasper::Grasper(const HandModel& hand, const PlanningObject& object, const PlanRequest& request,
                  const HandFacts& facts, const std::vector<VectorX>& preshapes)
     : hand_(hand), object_(object), request_(request), facts_(facts), preshapes_(preshapes),
@@ -290,7 +281,7 @@ AutoGrasp auto_grasp(const HandModel& hand, const PlanningObject& object,
                      const PlanRequest& request, const GraspCandidate& candidate) {
   detail::check_request(hand, request);
   const detail::HandFacts facts = detail::hand_facts(hand, request);
-  const std::vector<VectorX> preshapes = detail::effective_preshapes(hand, request, facts);
+  const std::vector<VectorX> preshapes = resolve_preshapes(hand, request);
   if (candidate.preshape < 0 || candidate.preshape >= static_cast<int>(preshapes.size()))
     detail::fail("candidate.preshape: expected an index below ", preshapes.size(), ", got ",
                  candidate.preshape);

@@ -26,10 +26,6 @@ HandFacts hand_facts(const HandModel& hand, const PlanRequest& request);
 /// naming the first bad field.
 void check_request(const HandModel& hand, const PlanRequest& r);
 
-/// The request's preshapes, or the grasp type's preshape (else zeros) clamped to the limits.
-std::vector<VectorX> effective_preshapes(const HandModel& hand, const PlanRequest& r,
-                                         const HandFacts& facts);
-
 // The per-worker engine: a scene of the hand on the shared object mesh.
 class Grasper {
  public:

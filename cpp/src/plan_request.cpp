@@ -96,4 +96,14 @@ PlanScales resolve_scales(const PlanRequest& request, const Disturbances& task) 
   return out;
 }
 
+std::vector<VectorX> resolve_preshapes(const HandModel& hand, const PlanRequest& request) {
+  if (!request.preshapes.empty()) return request.preshapes;
+  PreshapeOptions options;
+  options.seed = request.seed;
+  const MatrixXr rows = default_preshapes(hand, options);
+  std::vector<VectorX> out;
+  for (Eigen::Index r = 0; r < rows.rows(); ++r) out.push_back(rows.row(r).transpose());
+  return out;
+}
+
 }  // namespace taskwrench

@@ -33,7 +33,7 @@ target_link_libraries(taskwrench_sim_tests PRIVATE taskwrench::sim GTest::gtest_
 gtest_discover_tests(taskwrench_sim_tests DISCOVERY_TIMEOUT 60)
 
 # --- planner tests (auto-grasp, search): suites named Planner* ----------------------------------
-add_executable(taskwrench_planner_tests test_planner.cpp)
+add_executable(taskwrench_planner_tests test_planner.cpp test_preshapes.cpp)
 target_link_libraries(taskwrench_planner_tests PRIVATE taskwrench::planner GTest::gtest_main)
 target_compile_definitions(taskwrench_planner_tests PRIVATE
   TASKWRENCH_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

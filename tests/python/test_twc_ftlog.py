@@ -41,7 +41,7 @@ def _rotating_mass_log():
     raw = raw_si.copy()
     raw[:, :3] *= 1e3  # N -> mN
     raw[:, 3:] *= 1e3  # N*m -> N*mm
-    return t, raw, orient.as_quat(), weight_o
+    return t, raw, orient.as_quat()[:, [3, 0, 1, 2]], weight_o  # (w, x, y, z), the API's order
 
 
 def _convert(gravity):

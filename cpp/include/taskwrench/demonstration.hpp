@@ -6,6 +6,7 @@
 // and dies inside one call of record_demonstration.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <string>
 #include <taskwrench/batch.hpp>
 #include <taskwrench/types.hpp>
@@ -13,7 +14,10 @@
 
 namespace taskwrench {
 
-/// (N, 4) quaternions, scalar FIRST: (w, x, y, z), row-major like Points.
+/// (N, 4) unit quaternions, one per row, scalar FIRST: (w, x, y, z), row-major like Points. This
+/// is the project's one quaternion order (MuJoCo's and Eigen's constructor's); a single
+/// orientation is an Eigen::Quaterniond, never a bare 4-vector (whose storage order is not its
+/// constructor's).
 using Quaternions = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>;
 
 /// Geometry of one convex collision part (of the tool) or one static part (of the environment).
@@ -35,7 +39,8 @@ struct ShapePart {
   Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> triangles =
       Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>(0, 3);
   Vec3 position = Vec3::Zero();                     ///< m, part origin in the owner's frame
-  Eigen::Vector4d orientation{1.0, 0.0, 0.0, 0.0};  ///< (w, x, y, z), unit
+  /// The part's axes in the owner's frame; unit within 1e-6.
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   /// Bullet's collision margin (m). Convex shapes are rounded by it (hulls grow by it), so keep it
   /// well below the thinnest feature (a 1.8 mm knife blade): 0.2 mm by default.
   double margin = 2e-4;
@@ -49,11 +54,11 @@ struct ShapePart {
   double contact_damping = 0.0;
 
   static ShapePart box(const Vec3& half_extents, const Vec3& position = Vec3::Zero(),
-                       const Eigen::Vector4d& orientation = Eigen::Vector4d(1, 0, 0, 0));
+                       const Eigen::Quaterniond& orientation = Eigen::Quaterniond::Identity());
   static ShapePart sphere(double radius, const Vec3& position = Vec3::Zero());
   static ShapePart cylinder(double radius, double half_height,
                             const Vec3& position = Vec3::Zero(),
-                            const Eigen::Vector4d& orientation = Eigen::Vector4d(1, 0, 0, 0));
+                            const Eigen::Quaterniond& orientation = Eigen::Quaterniond::Identity());
   static ShapePart convex_hull(const Eigen::Ref<const Points>& points);
   /// The plane through `point` with outward unit `normal` (solid below it).
   static ShapePart plane(const Vec3& normal, const Vec3& point = Vec3::Zero());

@@ -21,6 +21,7 @@
 #include <taskwrench/hand_model.hpp>
 #include <taskwrench/mass_properties.hpp>
 #include <taskwrench/mesh.hpp>
+#include <taskwrench/preshapes.hpp>
 #include <taskwrench/thumb_regions.hpp>
 #include <vector>
 
@@ -78,8 +79,9 @@ struct PlanRequest {
   /// 30 degrees.
   std::vector<double> pitches = default_pitches();
   /// Preshapes (each n_dofs actuated values) tried at every site, direction and pitch: they carry
-  /// the remaining hand DOFs (Barrett spread, Shadow synergy coefficients). Empty: one preshape,
-  /// the grasp type's (else every DOF at 0), clamped to the limits.
+  /// the remaining hand DOFs (Barrett spread, Shadow synergy coefficients). Empty: the hand's
+  /// default_preshapes (preshapes.hpp) with the default options and this request's seed (see
+  /// resolve_preshapes); Python's default is the same function.
   std::vector<VectorX> preshapes;
   /// If > 0 and the grid holds more candidates, a seeded random subset of this many is taken.
   std::size_t max_candidates = 0;
@@ -119,6 +121,10 @@ struct PlanRequest {
   /// -30, -15, 0, 15, 30 degrees in rad.
   static std::vector<double> default_pitches();
 };
+
+/// The preshapes a search on `hand` tries: the request's, or when it has none the hand's
+/// default_preshapes(hand, options) with default options and options.seed = request.seed.
+std::vector<VectorX> resolve_preshapes(const HandModel& hand, const PlanRequest& request);
 
 /// The scales of a search: k of Q and of the objective, and the Q-k curve's scales.
 struct PlanScales {
@@ -212,7 +218,8 @@ struct PlanResult {
 };
 
 /// The candidates of a request on an object (in a fixed order: region, site, direction, pitch,
-/// preshape), after the optional seeded subset.
+/// preshape), after the optional seeded subset. Without a hand, empty preshapes count as one:
+/// plan_grasps resolves the hand's default preshapes first (resolve_preshapes).
 std::vector<GraspCandidate> enumerate_candidates(const PlanningObject& object,
                                                  const PlanRequest& request);
 

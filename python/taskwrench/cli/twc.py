@@ -142,8 +142,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--pose",
         choices=["auto", "quaternion", "rpy", "none"],
         default="auto",
-        help="orientation columns: quaternion (x, y, z, w) or rpy (R = Rz(yaw) Ry(pitch) "
-        "Rx(roll)); auto takes the one set present",
+        help="orientation columns: quaternion (columns qx, qy, qz, qw, found by name) or rpy "
+        "(R = Rz(yaw) Ry(pitch) Rx(roll)); auto takes the one set present",
     )
     c.add_argument(
         "--pose-tolerance",
@@ -177,12 +177,16 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="R_OS, the sensor axes in the object frame, 9 numbers row by row",
     )
     c.add_argument(
-        "--sensor-quat",
+        "--sensor-quat-wxyz",
         type=float,
         nargs=4,
-        metavar=("X", "Y", "Z", "W"),
-        help="R_OS as a quaternion (scalar last)",
+        metavar=("W", "X", "Y", "Z"),
+        help="R_OS as a unit quaternion, scalar first (w, x, y, z)",
     )
+    # The old scalar-last option is refused by name (run_convert says what to use), never
+    # reinterpreted: registering it also stops argparse from taking it as an abbreviation of
+    # --sensor-quat-wxyz, which would silently read x y z w as w x y z.
+    c.add_argument("--sensor-quat", nargs="*", help=argparse.SUPPRESS)
     c.add_argument(
         "--sensor-translation",
         type=float,
@@ -449,18 +453,23 @@ def _summary_lines(log: dict[str, Any]) -> list[str]:
 
 
 def run_convert(args: argparse.Namespace) -> int:
+    if args.sensor_quat is not None:
+        raise ValueError(
+            "--sensor-quat: removed (it took x y z w, scalar last); give the same rotation as "
+            "--sensor-quat-wxyz W X Y Z, scalar first"
+        )
     out = _check_output(args.out, args.log, force=args.force)
-    if args.sensor_rotation is not None and args.sensor_quat is not None:
-        raise ValueError("--sensor-rotation, --sensor-quat: give one of them, not both")
+    if args.sensor_rotation is not None and args.sensor_quat_wxyz is not None:
+        raise ValueError("--sensor-rotation, --sensor-quat-wxyz: give one of them, not both")
     if args.bias_window is not None and args.bias_first is not None:
         raise ValueError("--bias-window, --bias-first: give one of them, not both")
     rotation = None
     if args.sensor_rotation is not None:
         rotation = np.asarray(args.sensor_rotation).reshape(3, 3)
-    elif args.sensor_quat is not None:
-        from taskwrench.twc.frames import as_rotation_matrices
+    elif args.sensor_quat_wxyz is not None:
+        from taskwrench._quaternion import to_rotation
 
-        rotation = as_rotation_matrices([args.sensor_quat], "--sensor-quat")[0]
+        rotation = to_rotation(args.sensor_quat_wxyz, "--sensor-quat-wxyz").as_matrix()
     translation = args.sensor_translation
     meta: dict[str, Any] = {}
     if is_bag(args.log):
@@ -484,7 +493,7 @@ def run_convert(args: argparse.Namespace) -> int:
             if rotation is not None or any(args.sensor_translation):
                 raise ValueError(
                     "--frames: the sensor pose comes from /tf_static; drop --sensor-rotation, "
-                    "--sensor-quat and --sensor-translation"
+                    "--sensor-quat-wxyz and --sensor-translation"
                 )
             # The named TF frame is the object frame of the cluster; planning expects "object".
             rotation, translation = log["sensor_rotation"], log["sensor_translation"]

@@ -434,8 +434,7 @@ def _bulb_env(tool: Tool) -> _core.Environment:
         a = 2 * math.pi * k / n
         half_t = r * math.tan(math.pi / n) + 0.002
         c = np.array([(r + 0.003) * math.cos(a), (r + 0.003) * math.sin(a), -0.0125])
-        q = Rotation.from_euler("z", a).as_quat()
-        wall = _core.ShapePart.box([0.003, half_t, 0.0125], c, [q[3], q[0], q[1], q[2]])
+        wall = _core.ShapePart.box([0.003, half_t, 0.0125], c, Rotation.from_euler("z", a))
         wall.friction = 0.6
         parts.append(wall)
     floor = _core.ShapePart.plane([0, 0, 1], [0, 0, -0.025])

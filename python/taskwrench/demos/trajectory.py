@@ -1,7 +1,7 @@
 """Operator trajectories: the pose series a demonstration's haptic proxy follows.
 
 A trajectory is the pose of the tool's OBJECT frame in the world over time: times (s), positions
-(m) and quaternions in scalar-first order (w, x, y, z), object-to-world. They come from the
+(m) and quaternions (w, x, y, z), scalar first (the project's one order), object-to-world. They come from the
 scripted task generators (:mod:`taskwrench.demos.tasks`) or from a user's own motion capture or
 haptic log, read by :func:`load_pose_csv` (columns ``t, x, y, z, qw, qx, qy, qz``).
 """
@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from taskwrench._quaternion import UNIT_TOLERANCE, as_wxyz, from_rotation, to_rotation
 from taskwrench.io import read_wrench_csv
 
 __all__ = ["POSE_COLUMNS", "Trajectory", "load_pose_csv", "smooth_noise"]
@@ -21,9 +22,9 @@ __all__ = ["POSE_COLUMNS", "Trajectory", "load_pose_csv", "smooth_noise"]
 #: Columns of an operator pose CSV: time (s), position (m) and orientation quaternion
 #: (scalar first), the tool frame in the world.
 POSE_COLUMNS = ("t", "x", "y", "z", "qw", "qx", "qy", "qz")
-# Measured quaternions are normalised when within this of unit norm (tracker round-off, 4 to 6
-# printed digits); further off they are refused: they are not rotations.
-QUATERNION_TOLERANCE = 1e-3
+#: Measured quaternions are normalised when within this of unit norm (tracker round-off, 4 to 6
+#: printed digits); further off they are refused: they are not rotations.
+QUATERNION_TOLERANCE = UNIT_TOLERANCE
 
 
 @dataclass(frozen=True)
@@ -34,7 +35,8 @@ class Trajectory:
     ----------
     times : (N,) float, s, strictly increasing, N >= 2
     positions : (N, 3) float, m: the object-frame origin in the world
-    orientations : (N, 4) float: unit quaternions (w, x, y, z), object-to-world
+    orientations : (N, 4) float: unit quaternions (w, x, y, z), object-to-world (a scipy
+        Rotation series is accepted and converted)
     """
 
     times: np.ndarray
@@ -44,7 +46,8 @@ class Trajectory:
     def __post_init__(self) -> None:
         t = np.ascontiguousarray(self.times, dtype=float)
         p = np.ascontiguousarray(self.positions, dtype=float)
-        q = np.ascontiguousarray(self.orientations, dtype=float)
+        q = self.orientations
+        q = from_rotation(q) if isinstance(q, Rotation) else np.ascontiguousarray(q, dtype=float)
         if t.ndim != 1 or t.size < 2:
             raise ValueError(f"times: expected (N,) times with N >= 2, got shape {t.shape}")
         n = t.size
@@ -63,29 +66,20 @@ class Trajectory:
                 f"times: expected strictly increasing times, got t[{i}] = {t[i]!r} "
                 f"after t[{i - 1}] = {t[i - 1]!r}"
             )
-        norm = np.linalg.norm(q, axis=1)
-        bad = np.flatnonzero(np.abs(norm - 1.0) > QUATERNION_TOLERANCE)
-        if bad.size:
-            i = int(bad[0])
-            raise ValueError(
-                f"orientations: expected unit quaternions (w, x, y, z), |q| within "
-                f"{QUATERNION_TOLERANCE} of 1, got |q| = {norm[i]:.6g} at row {i}"
-            )
-        q = q / norm[:, None]
+        q = np.ascontiguousarray(as_wxyz(q, "orientations", series=True))
         for name, a in (("times", t), ("positions", p), ("orientations", q)):
             a.setflags(write=False)
             object.__setattr__(self, name, a)
 
     @classmethod
     def from_rotations(cls, times, positions, rotations: Rotation) -> Trajectory:
-        """From a scipy Rotation series (scalar-last inside scipy; converted here)."""
-        xyzw = rotations.as_quat()
-        return cls(times, positions, xyzw[:, [3, 0, 1, 2]])
+        """From a scipy Rotation series."""
+        return cls(times, positions, from_rotation(rotations))
 
     @property
     def rotations(self) -> Rotation:
         """The orientations as a scipy Rotation series."""
-        return Rotation.from_quat(self.orientations[:, [1, 2, 3, 0]])
+        return to_rotation(self.orientations, "orientations")
 
     @property
     def duration(self) -> float:

@@ -28,6 +28,8 @@ from typing import Any
 
 import numpy as np
 
+from taskwrench._quaternion import to_rotation
+
 __all__ = ["MjcfHand", "default_root_body", "read_mjcf"]
 
 # mjtJoint, mjtGeom, mjtEq, mjtWrap and mjtTrn values (stable across MuJoCo releases).
@@ -79,16 +81,9 @@ def _load(path: str | Path) -> Any:
 
 
 def _pose(pos: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
-    w, x, y, z = np.asarray(quat_wxyz, dtype=float) / np.linalg.norm(quat_wxyz)
-    rot = np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    """4x4 pose of a MuJoCo position and (w, x, y, z) quaternion (MuJoCo's order is ours)."""
     T = np.eye(4)
-    T[:3, :3], T[:3, 3] = rot, pos
+    T[:3, :3], T[:3, 3] = to_rotation(quat_wxyz, "quat").as_matrix(), pos
     return T
 
 

@@ -3,7 +3,6 @@ default preshapes (the search's remaining DOFs, paper section 2.6)."""
 
 from __future__ import annotations
 
-import itertools
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
@@ -27,14 +26,15 @@ __all__ = [
 #: Names :func:`load_hand` resolves to the bundled URDFs (assets/hands/).
 BUNDLED_HANDS = {"barrett": "barrett_bh8_280.urdf", "shadow": "shadow_hand.urdf"}
 
-# Thumb flexion presets as fractions of each thumb DOF's range. The thumb is placed, not closed
-# (its pad sits on the site), so its flexion must come from the preshape; 0.2 to 0.55 of the
-# Barrett F3 range (0.49 to 1.34 rad) curls the thumb round a pencil-sized shaft.
-THUMB_FRACTIONS = (0.2, 0.55)
-
-# Preshapes the search uses when the full grid (3 values per free DOF) is larger: a seeded
-# low-discrepancy sample of this size. 27 = 3^3, the grid of a hand with three free DOFs.
-DEFAULT_PRESHAPES = 27
+# The native defaults of the preshape rule (preshapes.hpp), read once.
+_DEFAULTS = _core.PreshapeOptions()
+#: Thumb flexion presets as fractions of each thumb DOF's range: the thumb is placed, not closed
+#: (its pad sits on the site), so its flexion comes from the preshape; 0.2 to 0.55 of the
+#: Barrett F3 range (0.49 to 1.34 rad) curls the thumb round a pencil-sized shaft.
+THUMB_FRACTIONS = tuple(_DEFAULTS.thumb_fractions)
+#: Preshapes the search uses when the full grid (3 values per free DOF) is larger: a seeded
+#: low-discrepancy sample of this size. 27 = 3^3, the grid of a hand with three free DOFs.
+DEFAULT_PRESHAPES = int(_DEFAULTS.n_preshapes)
 # More preshapes than this multiply every thumb site, direction and pitch into a search that
 # takes hours on a hand with mesh links: warn, naming the count and the knob.
 PRESHAPE_WARNING = 200
@@ -233,82 +233,35 @@ def load_hand_kinematics(
     return _core.load_hand(str(path), kinematics_only=True), {}, None
 
 
-def _dofs_below_palm(hand: _core.HandModel) -> set[int]:
-    """DOFs that move a link below the palm (a wrist or arm above it only moves the palm, and
-    the wrist pose follows from the thumb anyway)."""
-    joints = list(hand.joints)
-    parent = {j["child_link"]: j for j in joints}
-    palm = list(hand.link_names).index(hand.palm_link)
-    dofs: set[int] = set()
-    for j in joints:
-        link = j["child_link"]
-        while link in parent and link != palm:
-            link = parent[link]["parent_link"]
-        if link != palm or j["child_link"] == palm:
-            continue
-        if j["dof"] >= 0:
-            dofs.add(j["dof"])
-        elif j["mimic"] is not None:
-            dofs.add(joints[[k["name"] for k in joints].index(j["mimic"])]["dof"])
-    return dofs
-
-
 def free_dofs(hand: _core.HandModel) -> list[int]:
     """DOFs below the palm that neither a non-thumb finger closes nor the thumb chain holds (e.g.
-    the Barrett spread): the search must choose them, since closing never moves them."""
-    thumb = set(hand.thumb_dofs)
-    closed: set[int] = set()
-    for finger in hand.fingers:
-        dofs = set(np.flatnonzero(np.asarray(finger["closing"]) != 0).tolist())
-        if dofs & thumb:
-            continue  # the thumb's own closing rule does not count: it is placed, not closed
-        closed |= dofs
-    below = _dofs_below_palm(hand)
-    return [i for i in range(hand.n_dofs) if i not in closed and i not in thumb and i in below]
+    the Barrett spread): the search must choose them, since closing never moves them.
+    (``_core.free_dofs``.)"""
+    return list(_core.free_dofs(hand))
 
 
-def _closing_rates(hand: _core.HandModel) -> np.ndarray:
-    """(n_dofs,) the closing rate of each DOF summed over the non-thumb fingers."""
-    rate = np.zeros(hand.n_dofs)
-    thumb = set(hand.thumb_dofs)
-    for finger in hand.fingers:
-        r = np.asarray(finger["closing"], dtype=float)
-        if set(np.flatnonzero(r).tolist()) & thumb:
-            continue
-        rate += r
-    return rate
+def _options(**fields: Any) -> _core.PreshapeOptions:
+    options = _core.PreshapeOptions()
+    for name, value in fields.items():
+        setattr(options, name, value)  # the native setters check the types, naming the field
+    return options
 
 
-def _preshape_axes(
-    hand: _core.HandModel, n_free: int, n_thumb: int, thumb_values: Sequence[float] | None
-) -> list[tuple[int, np.ndarray]]:
-    lo, hi = np.asarray(hand.lower_limits), np.asarray(hand.upper_limits)
-    axes: list[tuple[int, np.ndarray]] = []
-    for i in free_dofs(hand):
-        axes.append((i, np.linspace(lo[i], hi[i], int(n_free))))
-    for i in hand.thumb_dofs:
-        if thumb_values is not None:
-            vals = np.clip(np.asarray(thumb_values, dtype=float), lo[i], hi[i])
-        else:
-            vals = lo[i] + (hi[i] - lo[i]) * np.linspace(*THUMB_FRACTIONS, int(n_thumb))
-        axes.append((i, vals))
-    return axes
-
-
-def preshape_grid_size(hand: _core.HandModel, n_free: int = 3, n_thumb: int = 3) -> int:
+def preshape_grid_size(
+    hand: _core.HandModel, n_free: int = _DEFAULTS.n_free, n_thumb: int = _DEFAULTS.n_thumb
+) -> int:
     """Postures in the full preshape grid of a hand without synergies (``n_free`` values per
-    free DOF times ``n_thumb`` per thumb DOF); 9 for a hand with synergies (3 x 3)."""
-    if np.asarray(hand.synergy_basis).shape[0] > 0:
-        return 9
-    return int(np.prod([len(v) for _, v in _preshape_axes(hand, n_free, n_thumb, None)]))
+    free DOF times ``n_thumb`` per thumb DOF); 9 for a hand with synergies (3 x 3).
+    (``_core.preshape_grid_size``.)"""
+    return int(_core.preshape_grid_size(hand, _options(n_free=n_free, n_thumb=n_thumb)))
 
 
 def default_preshapes(
     hand: _core.HandModel,
-    n_free: int = 3,
-    n_thumb: int = 3,
-    n_synergy: int = 3,
-    synergy_range: tuple[float, float] = (-1.0, 1.0),
+    n_free: int = _DEFAULTS.n_free,
+    n_thumb: int = _DEFAULTS.n_thumb,
+    n_synergy: int = _DEFAULTS.n_synergy,
+    synergy_range: tuple[float, float] = _DEFAULTS.synergy_range,
     thumb_values: Sequence[float] | None = None,
     n_preshapes: int = DEFAULT_PRESHAPES,
     seed: int = 0,
@@ -316,22 +269,28 @@ def default_preshapes(
     """The postures over the hand DOFs the search must choose (paper 2.6: "the remaining hand
     DOFs"): a grid, or a seeded low-discrepancy sample when the grid would be larger.
 
-    Rule:
+    This is the native planner's own default (``_core.default_preshapes``, the rule in
+    ``preshapes.hpp``): a request without preshapes searches exactly these, with the request's
+    seed. Rule:
 
     * a hand with postural synergies (Shadow): the product grid of the first two synergy
-      coefficients, ``n_synergy`` values each over ``synergy_range``, turned into postures by
-      ``hand.synergy_posture`` (clamped to the limits);
+      coefficients, ``n_synergy`` values each over ``synergy_range`` (further coefficients 0),
+      turned into postures by ``hand.synergy_posture`` (clamped to the limits); duplicates
+      dropped, rows sorted;
     * otherwise: every *free* DOF (one no non-thumb finger closes, e.g. the Barrett spread) on
       ``n_free`` evenly spaced values over its range, times every thumb DOF on ``n_thumb`` values
       (the thumb is placed, not closed, so its flexion must be preset). Thumb values default to
-      ``linspace`` over 0.2 to 0.55 of the thumb DOF's range (Barrett F3: 0.49, 0.92, 1.34 rad).
-      DOFs the fingers close start open: at the lower limit when they close upwards, at the
-      upper when they close downwards; DOFs above the palm (a wrist) stay as near 0 as their
-      limits allow, since they only move the palm;
+      ``linspace`` over :data:`THUMB_FRACTIONS` (0.2 to 0.55) of the thumb DOF's range (Barrett
+      F3: 0.49, 0.92, 1.34 rad). DOFs the fingers close start open: at the lower limit when
+      they close upwards, at the upper when they close downwards; DOFs above the palm (a wrist)
+      stay as near 0 as their limits allow, since they only move the palm;
     * when that grid has more than ``n_preshapes`` postures (``n_free ** F * n_thumb ** T``
-      grows as 3^n: 6,561 for eight free DOFs), a scrambled Halton sample of ``n_preshapes``
-      points over the same box (each DOF between its grid's smallest and largest value), seeded
-      by ``seed``, instead. Halton points fill the box evenly at any count.
+      grows as 3^n: 6,561 for eight free DOFs), ``n_preshapes`` points of a scrambled Halton
+      sequence over the same box (each DOF between its grid's smallest and largest value),
+      seeded by ``seed``, instead. Halton points fill the box evenly at any count. The sequence
+      is the core's own (``_core.scrambled_halton``: prime bases, a seeded random permutation
+      of the digits per dimension and digit position); it is not scipy's ``qmc.Halton``, so
+      the sampled postures differ from those of versions that used scipy (the grids do not).
 
     Parameters
     ----------
@@ -357,58 +316,29 @@ def default_preshapes(
     UserWarning
         When more than 200 preshapes are returned (each multiplies the whole search), with the
         count and the argument that changes it.
-    """
-    for name, n in (
-        ("n_free", n_free),
-        ("n_thumb", n_thumb),
-        ("n_synergy", n_synergy),
-        ("n_preshapes", n_preshapes),
-    ):
-        if int(n) != n or n < 1:
-            raise ValueError(f"{name}: expected an integer >= 1, got {n!r}")
-    if int(seed) != seed or seed < 0:
-        raise ValueError(f"seed: expected an integer >= 0, got {seed!r}")
-    lo, hi = np.asarray(hand.lower_limits), np.asarray(hand.upper_limits)
-    basis = np.asarray(hand.synergy_basis)
-    if basis.shape[0] > 0:
-        a, b = (float(v) for v in synergy_range)
-        if not (np.isfinite(a) and np.isfinite(b) and a <= b):
-            raise ValueError(
-                f"synergy_range: expected finite (lo, hi) with lo <= hi, got {synergy_range!r}"
-            )
-        values = np.linspace(a, b, int(n_synergy))
-        dims = min(2, basis.shape[0])
-        rows = [hand.synergy_posture(np.array(c)) for c in itertools.product(values, repeat=dims)]
-        out = np.unique(np.array(rows), axis=0) if len(rows) > 1 else np.array(rows)
-        _warn_count(len(out), "n_synergy")
-        return out
-    axes = _preshape_axes(hand, n_free, n_thumb, thumb_values)
-    rate = _closing_rates(hand)
-    base = np.where(rate < 0, hi, lo)
-    # DOFs above the palm (a wrist, an arm) only move the palm: they stay as near 0 as their
-    # limits allow.
-    below = _dofs_below_palm(hand)
-    above = np.array([i not in below for i in range(hand.n_dofs)], dtype=bool)
-    base = np.where(above, np.clip(0.0, lo, hi), base)
-    base = np.where(np.isfinite(base), base, 0.0)
-    grid = int(np.prod([len(v) for _, v in axes]))
-    if grid <= n_preshapes:
-        rows = []
-        for combo in itertools.product(*(v for _, v in axes)):
-            q = base.copy()
-            for (i, _), value in zip(axes, combo, strict=True):
-                q[i] = value
-            rows.append(q)
-        out = np.array(rows).reshape(-1, hand.n_dofs)
-        _warn_count(len(out), "n_free and n_thumb")
-        return out
-    from scipy.stats import qmc
 
-    unit = qmc.Halton(d=len(axes), scramble=True, seed=int(seed)).random(int(n_preshapes))
-    out = np.tile(base, (int(n_preshapes), 1))
-    for k, (i, values) in enumerate(axes):
-        out[:, i] = values.min() + unit[:, k] * (values.max() - values.min())
-    _warn_count(len(out), "n_preshapes (--preshapes N)")
+    Raises
+    ------
+    ValueError
+        An argument of the wrong type or out of range, naming it.
+    """
+    options = _options(
+        n_free=n_free,
+        n_thumb=n_thumb,
+        n_synergy=n_synergy,
+        synergy_range=synergy_range,
+        thumb_values=thumb_values,
+        n_preshapes=n_preshapes,
+        seed=seed,
+    )
+    out = np.asarray(_core.default_preshapes(hand, options))
+    if np.asarray(hand.synergy_basis).shape[0] > 0:
+        knob = "n_synergy"
+    elif _core.preshape_grid_size(hand, options) <= n_preshapes:
+        knob = "n_free and n_thumb"
+    else:
+        knob = "n_preshapes (--preshapes N)"
+    _warn_count(len(out), knob)
     return out
 
 

@@ -302,11 +302,11 @@ def plot_grasp(
 def _check_postures(hand: _core.HandModel) -> tuple[np.ndarray, np.ndarray]:
     """Open and closed postures for the check picture: the fingers' closing DOFs at their open
     end and 60 % of the way to the other end; the thumb DOFs at the ends of the thumb presets."""
-    from taskwrench.planning.models import THUMB_FRACTIONS, _closing_rates
+    from taskwrench.planning.models import THUMB_FRACTIONS
 
     lo, hi = np.asarray(hand.lower_limits), np.asarray(hand.upper_limits)
     lo_f, hi_f = np.where(np.isfinite(lo), lo, -np.pi / 2), np.where(np.isfinite(hi), hi, np.pi / 2)
-    rate = _closing_rates(hand)
+    rate = _core.finger_closing_rates(hand)
     start = np.clip(np.zeros(hand.n_dofs), lo_f, hi_f)
     start = np.where(rate > 0, lo_f, np.where(rate < 0, hi_f, start))
     end = np.where(rate > 0, hi_f, np.where(rate < 0, lo_f, start))

@@ -79,8 +79,8 @@ class PlanRequest:
         Pitches of the hand about the thumb contact (at least one, finite).
     preshapes : (P, n_dofs) float, optional
         Remaining hand DOFs (Barrett spread and thumb flexion, Shadow synergy postures).
-        None (default): :func:`taskwrench.planning.default_preshapes` of the hand (the native
-        planner alone would try the grasp type's one preshape).
+        None (default): :func:`taskwrench.planning.default_preshapes` of the hand with this
+        request's ``seed``, the native planner's own default.
     max_candidates : int >= 0, default 0
         If > 0 and the grid is larger, a random subset of this many (seeded by ``seed``).
     seed : int >= 0, default 0

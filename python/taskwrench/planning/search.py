@@ -23,10 +23,12 @@ __all__ = ["REFERENCE_TOLERANCE", "optimize", "plan", "rank_order", "rerank", "r
 
 
 def _native_request(hand: _core.HandModel, request: PlanRequest) -> _core.PlanRequest:
-    """The native request, with the hand's default preshape grid when the request has none."""
+    """The native request, with the hand's default preshapes when the request has none: the
+    planner's own default (``_core.resolve_preshapes`` does the same with the request's seed),
+    filled in here so that the result records them and the count warning reaches the caller."""
     native = request.native()
     if native.preshapes is None:
-        native.preshapes = default_preshapes(hand)
+        native.preshapes = default_preshapes(hand, seed=native.seed)
     return native
 
 

@@ -7,8 +7,9 @@ Conventions
 
       f_B = R f_A,    tau_B = R tau_A + p x (R f_A)
 
-* Orientation series are object-to-world rotations R_WO, as (N, 3, 3) matrices or (N, 4)
-  quaternions in scalar-last order (x, y, z, w), scipy's convention.
+* Orientation series are object-to-world rotations R_WO, as (N, 3, 3) matrices, (N, 4) unit
+  quaternions (w, x, y, z), scalar first (the project's one order, :mod:`taskwrench._quaternion`),
+  or a scipy Rotation.
 * The non-contact wrench w_n of eq. 7 is the gravity plus the d'Alembert (inertial) wrench: the
   grasp has to supply m a - m g, so the *disturbance* is m g - m a, and about the COM
   -(I alpha + omega x I omega).
@@ -22,6 +23,8 @@ from typing import Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
+
+from taskwrench._quaternion import to_rotation
 
 __all__ = [
     "FORCE_UNITS",
@@ -138,10 +141,10 @@ def check_rotation(rotation: Any, name: str = "rotation", atol: float = 1e-6) ->
 def as_rotation_matrices(
     orientations: Any, name: str = "orientations", n: int | None = None
 ) -> np.ndarray:
-    """(N, 3, 3) rotation matrices from matrices, (x, y, z, w) quaternions or a scipy Rotation.
+    """(N, 3, 3) rotation matrices from matrices, (w, x, y, z) quaternions or a scipy Rotation.
 
     Quaternions are normalised when their norm is within 1e-3 of 1 (tracker round-off); further
-    off, they are refused.
+    off, they are refused (:func:`taskwrench._quaternion.as_wxyz`).
     """
     if isinstance(orientations, Rotation):
         R = orientations.as_matrix().reshape(-1, 3, 3)
@@ -154,22 +157,13 @@ def as_rotation_matrices(
                 f"{type(orientations).__name__}"
             ) from None
         if arr.ndim == 2 and arr.shape[1] == 4:
-            if not np.all(np.isfinite(arr)):
-                raise ValueError(f"{name}: expected finite quaternions, got NaN or inf")
-            norm = np.linalg.norm(arr, axis=1)
-            bad = np.flatnonzero(np.abs(norm - 1.0) > 1e-3)
-            if bad.size:
-                raise ValueError(
-                    f"{name}: expected unit quaternions (x, y, z, w), got norm "
-                    f"{norm[bad[0]]:.6g} at row {int(bad[0])}"
-                )
-            R = Rotation.from_quat(arr / norm[:, None]).as_matrix()
+            R = to_rotation(arr, name).as_matrix().reshape(-1, 3, 3)
         elif arr.ndim in (2, 3) and arr.shape[-2:] == (3, 3):
             R = check_rotation(arr, name).reshape(-1, 3, 3)
         else:
             raise ValueError(
                 f"{name}: expected (N, 3, 3) matrices or (N, 4) quaternions "
-                f"(x, y, z, w), got shape {arr.shape}"
+                f"(w, x, y, z), got shape {arr.shape}"
             )
     if n is not None and R.shape[0] not in (1, n):
         raise ValueError(f"{name}: expected {n} orientations (one per sample), got {R.shape[0]}")

@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from taskwrench._quaternion import as_wxyz, from_rotation, from_xyzw
 from taskwrench.twc._text import iter_csv_rows, parse_float
 from taskwrench.twc.cluster import TaskWrenchCluster, TWCMetadata, as_wrench_array
 from taskwrench.twc.columns import (
@@ -87,8 +88,9 @@ def read_ft_log(
     rate : float, Hz, optional
         Sample rate of a log without a time column: sample i is at i / rate seconds.
     pose : "auto", "quaternion", "rpy" or "none"
-        Which orientation columns to use: quaternion (qx, qy, qz, qw, scalar last) or fixed-axis
-        roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll)). "auto" takes the one set present.
+        Which orientation columns to use: quaternion (columns qx, qy, qz, qw, found by name) or
+        fixed-axis roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll)). "auto" takes the one set
+        present.
     pose_tolerance : float, s, optional
         A wrench row takes the orientation of the pose row nearest in time, if it is at most
         this far (default: the median interval between pose rows).
@@ -99,7 +101,8 @@ def read_ft_log(
     -------
     dict
         ``wrenches`` (N, 6) as read (no unit conversion), ``timestamps`` (N,) s or None,
-        ``orientations`` (N, 4) quaternions (x, y, z, w) or None, NaN rows where no pose row was
+        ``orientations`` (N, 4) quaternions (w, x, y, z), scalar first (converted from the
+        columns by name), or None, NaN rows where no pose row was
         near enough; ``unmatched_lines`` (lines of those wrench rows); ``force_unit`` and
         ``torque_unit`` (header or default, see ``unit_origin``); ``columns`` (a
         :class:`~taskwrench.twc.columns.ColumnMap`); ``skipped`` (rows without wrench cells) and
@@ -300,11 +303,9 @@ def _orientation(
         )
     values = np.asarray([parse_float(row[j], f"{at}: column {cmap.header[j]!r}") for j in cols])
     if convention == "rpy":
-        return Rotation.from_euler("xyz", values * angle).as_quat()
-    norm = float(np.linalg.norm(values))
-    if abs(norm - 1.0) > 1e-3:
-        raise ValueError(f"{at}: expected a unit quaternion (x, y, z, w), got norm {norm:.6g}")
-    return values / norm
+        return from_rotation(Rotation.from_euler("xyz", values * angle))
+    # The columns are qx, qy, qz, qw (QUATERNION's order): to (w, x, y, z) here, at the parser.
+    return as_wxyz(from_xyzw(values), at)
 
 
 def ft_to_twc(
@@ -358,7 +359,7 @@ def ft_to_twc(
     com : (3,) float, m, optional
         Its centre of mass in the object frame.
     orientations : (N, 3, 3) or (N, 4), optional
-        Object-to-world orientation per sample (quaternions x, y, z, w).
+        Object-to-world orientation per sample (quaternions (w, x, y, z), or a scipy Rotation).
     gravity : "kept" or "removed"
         Keep the weight in the disturbances (eq. 7) or compensate it.
     g, gravity_direction

@@ -19,7 +19,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy.spatial.transform import Rotation
+
+from taskwrench._quaternion import to_rotation
 
 __all__ = ["BAG_SUFFIXES", "WRENCH_TYPES", "is_bag", "read_wrench_bag", "wrench_topics"]
 
@@ -264,17 +265,13 @@ def _static_transform(
                 child = tf.child_frame_id.lstrip("/")
                 q = tf.transform.rotation
                 v = tf.transform.translation
-                quat = np.array([q.x, q.y, q.z, q.w], dtype=float)
+                where = f"--frames: {p}: /tf_static {parent} -> {child}"
                 trans = np.array([v.x, v.y, v.z], dtype=float)
-                norm = float(np.linalg.norm(quat))
-                if not (np.all(np.isfinite(quat)) and np.all(np.isfinite(trans))) or not (
-                    abs(norm - 1.0) < 1e-3
-                ):
-                    raise ValueError(
-                        f"--frames: {p}: /tf_static {parent} -> {child}: expected a finite "
-                        f"translation and a unit quaternion, got norm {norm:.6g}"
-                    )
-                R = Rotation.from_quat(quat / norm).as_matrix()
+                if not np.all(np.isfinite(trans)):
+                    raise ValueError(f"{where}: expected a finite translation, got {trans.tolist()}")
+                # geometry_msgs/Quaternion names its fields: read them by name, scalar first.
+                wxyz = np.array([q.w, q.x, q.y, q.z], dtype=float)
+                R = to_rotation(wxyz, f"{where}: rotation").as_matrix()
                 edges.setdefault(parent, []).append((child, R, trans))
                 edges.setdefault(child, []).append((parent, R.T, -R.T @ trans))
     if target == sensor:
