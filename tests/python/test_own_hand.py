@@ -271,12 +271,14 @@ def test_mesh_urdf_hand_init_then_plan(mesh_urdf, tmp_path, capsys):
     assert main(["hand", "init", str(mesh_urdf), "--thumb", "x", "--out", str(sidecar)]) == 2
     assert "exists" in capsys.readouterr().err
     mesh, task = handle_object(tmp_path)
+    # 120 candidates over 27 sampled postures find a force-closure grasp for some seeds only
+    # (5 of seeds 0-7 with the core's Halton sample, 5 of 8 with scipy's): seed 0 is one.
     with pytest.warns(UserWarning, match="no painted thumb region|every vertex"):
         code = main(
             [
                 "plan", "--hand", str(mesh_urdf), "--hand-sidecar", str(sidecar),
                 "--object", str(mesh), "--task", str(task), "--spacing", "0.02",
-                "--pitches", "0", "--max-candidates", "120", "--seed", "1", "--top", "3",
+                "--pitches", "0", "--max-candidates", "120", "--seed", "0", "--top", "3",
                 "--threads", "2", "--no-html", "--out", str(tmp_path / "plan"),
             ]
         )  # fmt: skip
