@@ -17,12 +17,29 @@ std::array<double, 2> pair_of(const py::handle& value, const char* name) {
   return {fields::real(s[0], name), fields::real(s[1], name)};
 }
 
-py::tuple tuple_of(const std::array<double, 2>& a) { return py::make_tuple(a[0], a[1]); }
+using Options = py::class_<PreshapeOptions>;
+
+/// An int field, set through the checked conversion (the range check is validate()'s).
+void integer_field(Options& c, const char* name, int PreshapeOptions::*field) {
+  c.def_property(
+      name, [field](const PreshapeOptions& o) { return o.*field; },
+      [field, name](PreshapeOptions& o, const py::object& v) {
+        o.*field = fields::integer(v, name);
+      });
+}
+
+/// A (lo, hi) field, read back as a tuple.
+void range_field(Options& c, const char* name, std::array<double, 2> PreshapeOptions::*field) {
+  c.def_property(
+      name,
+      [field](const PreshapeOptions& o) { return py::make_tuple((o.*field)[0], (o.*field)[1]); },
+      [field, name](PreshapeOptions& o, const py::object& v) { o.*field = pair_of(v, name); });
+}
 
 }  // namespace
 
 void bind_preshapes(py::module_& m) {
-  py::class_<PreshapeOptions>(m, "PreshapeOptions", R"doc(
+  Options options(m, "PreshapeOptions", R"doc(
 How default_preshapes builds a hand's preshapes (the defaults are the planner's).
 
 Attributes
@@ -39,38 +56,18 @@ n_preshapes : int >= 1
     Largest grid used as it is; above it, the size of the Halton sample (default 27).
 seed : int >= 0
     Seed of the sample (default 0).
-)doc")
-      .def(py::init<>())
-      .def(py::init<const PreshapeOptions&>(), py::arg("other"), "A copy.")
-      .def_property(
-          "n_free", [](const PreshapeOptions& o) { return o.n_free; },
-          [](PreshapeOptions& o, const py::object& v) { o.n_free = fields::integer(v, "n_free"); })
-      .def_property(
-          "n_thumb", [](const PreshapeOptions& o) { return o.n_thumb; },
-          [](PreshapeOptions& o, const py::object& v) { o.n_thumb = fields::integer(v, "n_thumb"); })
-      .def_property(
-          "n_synergy", [](const PreshapeOptions& o) { return o.n_synergy; },
-          [](PreshapeOptions& o, const py::object& v) {
-            o.n_synergy = fields::integer(v, "n_synergy");
-          })
-      .def_property(
-          "n_preshapes", [](const PreshapeOptions& o) { return o.n_preshapes; },
-          [](PreshapeOptions& o, const py::object& v) {
-            o.n_preshapes = fields::integer(v, "n_preshapes");
-          })
+)doc");
+  options.def(py::init<>()).def(py::init<const PreshapeOptions&>(), py::arg("other"), "A copy.");
+  integer_field(options, "n_free", &PreshapeOptions::n_free);
+  integer_field(options, "n_thumb", &PreshapeOptions::n_thumb);
+  integer_field(options, "n_synergy", &PreshapeOptions::n_synergy);
+  integer_field(options, "n_preshapes", &PreshapeOptions::n_preshapes);
+  range_field(options, "synergy_range", &PreshapeOptions::synergy_range);
+  range_field(options, "thumb_fractions", &PreshapeOptions::thumb_fractions);
+  options
       .def_property(
           "seed", [](const PreshapeOptions& o) { return o.seed; },
           [](PreshapeOptions& o, const py::object& v) { o.seed = fields::count(v, "seed"); })
-      .def_property(
-          "synergy_range", [](const PreshapeOptions& o) { return tuple_of(o.synergy_range); },
-          [](PreshapeOptions& o, const py::object& v) {
-            o.synergy_range = pair_of(v, "synergy_range");
-          })
-      .def_property(
-          "thumb_fractions", [](const PreshapeOptions& o) { return tuple_of(o.thumb_fractions); },
-          [](PreshapeOptions& o, const py::object& v) {
-            o.thumb_fractions = pair_of(v, "thumb_fractions");
-          })
       .def_property(
           "thumb_values",
           [](const PreshapeOptions& o) -> py::object {
@@ -120,7 +117,8 @@ without preshapes. The documented face with the rule is taskwrench.planning.defa
         for (std::size_t r = 0; r < rows.size(); ++r) {
           if (rows[r].size() != hand.n_dofs())
             throw py::value_error("preshapes[" + std::to_string(r) + "]: expected " +
-                                  std::to_string(hand.n_dofs()) + " values (the hand's DOFs), got " +
+                                  std::to_string(hand.n_dofs()) +
+                                  " values (the hand's DOFs), got " +
                                   std::to_string(rows[r].size()));
           out.row(static_cast<Eigen::Index>(r)) = rows[r].transpose();
         }

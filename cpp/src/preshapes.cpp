@@ -27,7 +27,8 @@ void PreshapeOptions::validate() const {
     if (!(std::isfinite(r[0]) && std::isfinite(r[1]) && r[0] <= r[1]))
       fail(name, ": expected finite (lo, hi) with lo <= hi, got (", r[0], ", ", r[1], ")");
   if (thumb_values) {
-    if (thumb_values->empty()) fail("thumb_values: expected at least one value (rad or m), got none");
+    if (thumb_values->empty())
+      fail("thumb_values: expected at least one value (rad or m), got none");
     for (std::size_t i = 0; i < thumb_values->size(); ++i)
       if (!std::isfinite((*thumb_values)[i]))
         fail("thumb_values[", i, "]: expected a finite value (rad or m), got ", (*thumb_values)[i]);
@@ -108,9 +109,9 @@ MatrixXr synergy_grid(const HandModel& hand, const PreshapeOptions& o) {
   while (true) {  // the product grid, the last coefficient fastest
     for (int d = 0; d < dims; ++d) c[d] = values[at[static_cast<std::size_t>(d)]];
     rows.push_back(synergy_posture(hand, c));
-    int d = dims - 1;
-    while (d >= 0 && ++at[static_cast<std::size_t>(d)] == values.size()) at[static_cast<std::size_t>(d--)] = 0;
-    if (d < 0) break;
+    std::size_t d = at.size();
+    while (d > 0 && ++at[d - 1] == values.size()) at[--d] = 0;
+    if (d == 0) break;
   }
   if (rows.size() > 1) {  // numpy.unique(rows, axis=0): sorted, duplicates dropped
     auto less = [](const VectorX& a, const VectorX& b) {
@@ -118,12 +119,12 @@ MatrixXr synergy_grid(const HandModel& hand, const PreshapeOptions& o) {
                                           b.data() + b.size());
     };
     std::sort(rows.begin(), rows.end(), less);
-    rows.erase(std::unique(rows.begin(), rows.end(),
-                           [](const VectorX& a, const VectorX& b) { return (a.array() == b.array()).all(); }),
-               rows.end());
+    auto same = [](const VectorX& a, const VectorX& b) { return (a.array() == b.array()).all(); };
+    rows.erase(std::unique(rows.begin(), rows.end(), same), rows.end());
   }
   MatrixXr out(static_cast<Eigen::Index>(rows.size()), hand.n_dofs());
-  for (std::size_t r = 0; r < rows.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = rows[r].transpose();
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    out.row(static_cast<Eigen::Index>(r)) = rows[r].transpose();
   return out;
 }
 
@@ -181,9 +182,9 @@ std::vector<int> dofs_below_palm(const HandModel& hand) {
   for (const Joint& j : hand.joints) {
     if (j.child_link == hand.palm_link) continue;
     int link = j.child_link;
-    while (link != hand.palm_link && hand.links[static_cast<std::size_t>(link)].parent_joint >= 0)
-      link = hand.joints[static_cast<std::size_t>(hand.links[static_cast<std::size_t>(link)].parent_joint)]
-                 .parent_link;
+    auto parent_joint = [&](int l) { return hand.links[static_cast<std::size_t>(l)].parent_joint; };
+    while (link != hand.palm_link && parent_joint(link) >= 0)
+      link = hand.joints[static_cast<std::size_t>(parent_joint(link))].parent_link;
     if (link != hand.palm_link) continue;
     const int dof = j.dof >= 0 ? j.dof
                     : j.mimic_joint >= 0 ? hand.joints[static_cast<std::size_t>(j.mimic_joint)].dof
@@ -221,8 +222,8 @@ VectorX finger_closing_rates(const HandModel& hand) {
 std::size_t preshape_grid_size(const HandModel& hand, const PreshapeOptions& options) {
   options.validate();
   if (hand.synergies.basis.rows() > 0)
-    return saturating_product(std::vector<std::size_t>(static_cast<std::size_t>(synergy_dims(hand)),
-                                                       static_cast<std::size_t>(options.n_synergy)));
+    return saturating_product(std::vector<std::size_t>(
+        static_cast<std::size_t>(synergy_dims(hand)), static_cast<std::size_t>(options.n_synergy)));
   std::vector<std::size_t> sizes;
   for (const Axis& a : grid_axes(hand, options)) sizes.push_back(a.second.size());
   return saturating_product(sizes);

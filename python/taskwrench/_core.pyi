@@ -1080,13 +1080,13 @@ class PreshapeOptions:
     def seed(self, arg1: typing.Any) -> None:
         ...
     @property
-    def synergy_range(self) -> tuple:
+    def synergy_range(self) -> tuple[float, float]:
         ...
     @synergy_range.setter
     def synergy_range(self, arg1: typing.Any) -> None:
         ...
     @property
-    def thumb_fractions(self) -> tuple:
+    def thumb_fractions(self) -> tuple[float, float]:
         ...
     @thumb_fractions.setter
     def thumb_fractions(self, arg1: typing.Any) -> None:

@@ -57,7 +57,8 @@ TEST(PlannerPreshapes, AnEmptyRequestSearchesTheDefaultGrid) {
     EXPECT_EQ(a.grasps[i].q, b.grasps[i].q);
     EXPECT_EQ(a.grasps[i].dofs, b.grasps[i].dofs);
   }
-  // The candidates span the nine preshapes, not one.
+  // The whole grid (no subset) spans the nine preshapes, not one.
+  given.max_candidates = 0;
   std::set<int> used;
   for (const GraspCandidate& c : enumerate_candidates(object, given)) used.insert(c.preshape);
   EXPECT_EQ(used.size(), 9u);

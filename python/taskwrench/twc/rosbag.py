@@ -268,7 +268,9 @@ def _static_transform(
                 where = f"--frames: {p}: /tf_static {parent} -> {child}"
                 trans = np.array([v.x, v.y, v.z], dtype=float)
                 if not np.all(np.isfinite(trans)):
-                    raise ValueError(f"{where}: expected a finite translation, got {trans.tolist()}")
+                    raise ValueError(
+                        f"{where}: expected a finite translation, got {trans.tolist()}"
+                    )
                 # geometry_msgs/Quaternion names its fields: read them by name, scalar first.
                 wxyz = np.array([q.w, q.x, q.y, q.z], dtype=float)
                 R = to_rotation(wxyz, f"{where}: rotation").as_matrix()
