@@ -13,7 +13,8 @@ Roles
 ``t``
     Time: ``t``, ``time``, ``timestamp``, ``%time`` (rostopic, ns), ``header.stamp`` (ns).
 ``qx qy qz qw``
-    Orientation as a unit quaternion, scalar last (``orientation.x``, ``quat w``, ``qw``...).
+    Orientation as a unit quaternion, each component found by its name (``orientation.x``,
+    ``quat w``, ``qw``...); the reader returns it as (w, x, y, z), the project's one order.
 ``roll pitch yaw``
     Orientation as fixed-axis roll (x), pitch (y), yaw (z): R = Rz(yaw) Ry(pitch) Rx(roll),
     the ROS/URDF convention; radians unless the header says ``(deg)``.
