@@ -109,7 +109,9 @@ struct GraspType {
   std::string name;
   bool palm_contact = false;     ///< power grasp: the palm must touch
   bool fingertips_only = false;  ///< precision grasp: only fingertip links may touch
-  VectorX preshape;              ///< (n_dofs,) starting posture; zeros unless given
+  /// (n_dofs,) the sidecar's posture for this type (zeros unless given). Recorded, not a planner
+  /// default: a request without preshapes searches default_preshapes (preshapes.hpp).
+  VectorX preshape;
 };
 
 /// A linear posture subspace: q = clamp(mean + basis^T c). Rows of `basis` are synergies.
