@@ -127,6 +127,20 @@ without preshapes. The documented face with the rule is taskwrench.planning.defa
       py::arg("hand"), py::arg("request"),
       "(P, n_dofs) float: the preshapes a search of `request` on `hand` tries (the request's, "
       "else the hand's default_preshapes with the request's seed).");
+  m.def(
+      "preshape_box",
+      [](const HandModel& hand, const PreshapeOptions& options) {
+        const PreshapeBox box = preshape_box(hand, options);
+        py::dict out;
+        out["dofs"] = box.dofs;
+        out["lower"] = box.lower;
+        out["upper"] = box.upper;
+        out["base"] = box.base;
+        return out;
+      },
+      py::arg("hand"), py::arg("options") = PreshapeOptions{},
+      "dict: dofs (the grid's axes: free DOFs, then thumb DOFs), lower and upper (per axis, rad "
+      "or m: the box the preshapes span) and base ((n_dofs,): the posture of the other DOFs).");
   m.def("free_dofs", &free_dofs, py::arg("hand"),
         "list of int: DOFs below the palm that no non-thumb finger closes and the thumb does not "
         "hold (the Barrett spread): the search must choose them.");

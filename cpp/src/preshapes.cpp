@@ -250,15 +250,32 @@ MatrixXr default_preshapes(const HandModel& hand, const PreshapeOptions& options
     return out;
   }
   const auto n = static_cast<std::size_t>(options.n_preshapes);
-  const MatrixXr unit = scrambled_halton(n, static_cast<int>(axes.size()), options.seed);
-  MatrixXr out = base.transpose().replicate(static_cast<Eigen::Index>(n), 1);
-  for (std::size_t k = 0; k < axes.size(); ++k) {
-    const auto [lo, hi] = range_of(axes[k].second);
+  const PreshapeBox box = preshape_box(hand, options);
+  const MatrixXr unit = scrambled_halton(n, static_cast<int>(box.dofs.size()), options.seed);
+  MatrixXr out = box.base.transpose().replicate(static_cast<Eigen::Index>(n), 1);
+  for (std::size_t k = 0; k < box.dofs.size(); ++k) {
+    const auto a = static_cast<Eigen::Index>(k);
     for (std::size_t r = 0; r < n; ++r)
-      out(static_cast<Eigen::Index>(r), axes[k].first) =
-          lo + unit(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k)) * (hi - lo);
+      out(static_cast<Eigen::Index>(r), box.dofs[k]) =
+          box.lower[a] + unit(static_cast<Eigen::Index>(r), a) * (box.upper[a] - box.lower[a]);
   }
   return out;
+}
+
+PreshapeBox preshape_box(const HandModel& hand, const PreshapeOptions& options) {
+  options.validate();
+  const std::vector<Axis> axes = grid_axes(hand, options);
+  PreshapeBox box;
+  box.lower.resize(static_cast<Eigen::Index>(axes.size()));
+  box.upper.resize(static_cast<Eigen::Index>(axes.size()));
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    box.dofs.push_back(axes[k].first);
+    const auto [lo, hi] = range_of(axes[k].second);
+    box.lower[static_cast<Eigen::Index>(k)] = lo;
+    box.upper[static_cast<Eigen::Index>(k)] = hi;
+  }
+  box.base = base_posture(hand);
+  return box;
 }
 
 MatrixXr scrambled_halton(std::size_t n, int dims, std::uint64_t seed) {

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'ShapeKind', 'ShapePart', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_grid_size', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
+__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'ShapeKind', 'ShapePart', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -1937,6 +1937,10 @@ def mass_properties(mesh: TriangleMesh, density: typing.SupportsFloat | typing.S
 def plan_scales(request: PlanRequest, disturbances: typing.Any) -> tuple[float, list[float]]:
     """
     (k, ks) of a request on a task: k0 by eq. 10 unless request.k is set, and the Q-k curve's scales (the default curve when request.ks is empty).
+    """
+def preshape_box(hand: HandModel, options: ... = ...) -> dict:
+    """
+    dict: dofs (the grid's axes: free DOFs, then thumb DOFs), lower and upper (per axis, rad or m: the box the preshapes span) and base ((n_dofs,): the posture of the other DOFs).
     """
 def preshape_grid_size(hand: HandModel, options: ... = ...) -> int:
     """

@@ -154,3 +154,20 @@ def test_plan_without_preshapes_is_the_native_default():
     assert [g.candidate_index for g in raw.grasps] == [g.candidate_index for g in face.grasps]
     assert [g.q for g in raw.grasps] == [g.q for g in face.grasps]
     assert len({g.candidate_index for g in raw.grasps}) == len(raw.grasps) > 0
+
+
+@pytest.mark.parametrize("grid", [(3, 3), (2, 4)])
+def test_the_preshape_box_is_the_grids(grid):
+    """The box the optimiser searches and the sample fills: each axis from its smallest to its
+    largest grid value, the other DOFs at the grid's starting posture."""
+    hand = load_hand("barrett")
+    options = _core.PreshapeOptions()
+    options.n_free, options.n_thumb = grid
+    box = _core.preshape_box(hand, options)
+    rows = _core.default_preshapes(hand, options)
+    dofs = list(box["dofs"])
+    assert dofs == _core.free_dofs(hand) + list(hand.thumb_dofs)
+    np.testing.assert_array_equal(box["lower"], rows[:, dofs].min(0))
+    np.testing.assert_array_equal(box["upper"], rows[:, dofs].max(0))
+    others = [i for i in range(hand.n_dofs) if i not in dofs]
+    np.testing.assert_array_equal(rows[:, others], np.tile(box["base"][others], (len(rows), 1)))

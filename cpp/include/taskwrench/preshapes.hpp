@@ -53,6 +53,17 @@ std::vector<int> free_dofs(const HandModel& hand);
 /// a thumb DOF is the thumb's own finger: the thumb is placed, not closed).
 VectorX finger_closing_rates(const HandModel& hand);
 
+/// The box the preshapes span, for a hand without synergies: the grid's axes (the free DOFs
+/// ascending, then the thumb DOFs), each between its smallest and largest grid value, and the
+/// posture of every other DOF (the grid's rows start from it). The sample branch of
+/// default_preshapes draws in this box; the optimiser searches it.
+struct PreshapeBox {
+  std::vector<int> dofs;  ///< the axes' DOFs
+  VectorX lower, upper;   ///< (axes,) rad or m
+  VectorX base;           ///< (n_dofs,) rad or m
+};
+PreshapeBox preshape_box(const HandModel& hand, const PreshapeOptions& options = {});
+
 /// Postures of the full grid before any sampling: n_synergy^min(2, k) for a hand with k
 /// synergies, else the product of the axis sizes (n_free per free DOF, n_thumb or the number
 /// of thumb_values per thumb DOF). Saturates at SIZE_MAX.

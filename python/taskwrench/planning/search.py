@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from taskwrench import _core
-from taskwrench.planning.models import THUMB_FRACTIONS, default_preshapes, free_dofs
+from taskwrench.planning.models import default_preshapes
 from taskwrench.planning.request import PlanRequest
 from taskwrench.planning.result import GraspResult, PlanResult
 from taskwrench.planning.task_frame import REFERENCE_TOLERANCE, resolve_task
@@ -354,7 +354,8 @@ def optimize(
     principal axis), the direction slot (integer; taken modulo the site's allowed directions),
     the pitch (continuous over ``[min, max]`` of ``request.pitches``) and the preshape: the first
     two synergy coefficients for a hand with synergies, else the free DOFs over their ranges and
-    the thumb DOFs over 0.2 to 0.55 of their ranges (as :func:`default_preshapes`). Every
+    the thumb DOFs over 0.2 to 0.55 of their ranges, the other DOFs at the grid's starting
+    posture (the box of :func:`default_preshapes`, ``_core.preshape_box``). Every
     generation is one threaded native call (``vectorized=True``). The cost is -score (k_m for
     "km"), an invalid candidate costs more than any valid one, and for "coverage" ties are broken
     by a small k_m term, as :func:`plan` breaks them.
@@ -391,7 +392,6 @@ def optimize(
     # Every generation uses these scales: no top cut, no screening (every grasp's score feeds
     # the optimiser).
     base.k, base.ks, base.top = k, list(ks), 0
-    lo, hi = np.asarray(hand.lower_limits), np.asarray(hand.upper_limits)
     basis = np.asarray(hand.synergy_basis)
     if basis.shape[0] > 0:
         dims = min(2, basis.shape[0])
@@ -400,15 +400,15 @@ def optimize(
         def posture(p: np.ndarray) -> np.ndarray:
             return np.asarray(hand.synergy_posture(p))
     else:
-        idx = free_dofs(hand) + list(hand.thumb_dofs)
-        pre_bounds = [(lo[i], hi[i]) for i in free_dofs(hand)]
-        a, b = THUMB_FRACTIONS
-        pre_bounds += [
-            (lo[i] + a * (hi[i] - lo[i]), lo[i] + b * (hi[i] - lo[i])) for i in hand.thumb_dofs
-        ]
+        # The box the default preshapes span (free DOFs over their ranges, thumb DOFs over
+        # THUMB_FRACTIONS of theirs) and the posture the other DOFs keep: the native rule's.
+        box = _core.preshape_box(hand)
+        idx = list(box["dofs"])
+        pre_bounds = list(zip(box["lower"].tolist(), box["upper"].tolist()))
+        base_posture = np.asarray(box["base"])
 
         def posture(p: np.ndarray) -> np.ndarray:
-            q = lo.copy()
+            q = base_posture.copy()
             q[idx] = p
             return q
 
