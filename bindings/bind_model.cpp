@@ -30,15 +30,13 @@ Eigen::Isometry3d pose_of(const py::object& obj, const char* name) {
   return pose;
 }
 
-const char* shape_name(ShapeType t) {
-  switch (t) {
-    case ShapeType::Box: return "box";
-    case ShapeType::Cylinder: return "cylinder";
-    case ShapeType::Sphere: return "sphere";
-    case ShapeType::Capsule: return "capsule";
-    case ShapeType::ConvexMesh: return "convex_mesh";
-  }
-  return "?";
+// A hand description's shape type, by the names of shape_type_name.
+ShapeType hand_shape_type(const std::string& type, const std::string& link) {
+  for (ShapeType t : {ShapeType::Box, ShapeType::Sphere, ShapeType::Cylinder, ShapeType::Capsule,
+                      ShapeType::ConvexHull})
+    if (type == shape_type_name(t)) return t;
+  throw py::value_error("description: link \"" + link + "\": expected shape type box, sphere, "
+                        "cylinder, capsule or convex_hull, got \"" + type + "\"");
 }
 
 }  // namespace
@@ -246,20 +244,21 @@ A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, syn
       .def_property_readonly("collision_shapes", [](const HandModel& h) {
         py::list out;
         for (std::size_t l = 0; l < h.links.size(); ++l)
-          for (const CollisionShape& s : h.links[l].collisions) {
+          for (const LinkCollision& c : h.links[l].collisions) {
             py::dict d;
             d["link"] = h.links[l].name;
             d["link_index"] = static_cast<int>(l);
-            d["type"] = shape_name(s.type);
-            d["size"] = Vec3(s.size);
-            d["origin"] = Eigen::Matrix4d(s.origin.matrix());
-            d["points"] = Points(s.points);
-            d["hull_deviation"] = s.hull_deviation;
+            d["type"] = shape_type_name(c.shape.type);
+            d["half_sizes"] = Vec3(c.shape.half_sizes);
+            d["origin"] = Eigen::Matrix4d(c.origin.matrix());
+            d["points"] = Points(c.shape.points);
+            d["hull_deviation"] = c.hull_deviation;
             out.append(d);
           }
         return out;
-      }, "every collision shape: link, type, size (box full sides; cylinder and capsule (r, length)), "
-         "origin 4x4, points, hull_deviation (m)")
+      }, "every collision shape: link, link_index, type (box, sphere, cylinder, capsule, convex_hull), "
+         "half_sizes (3,) m (box half extents; sphere (r, 0, 0); cylinder and capsule (r, half length, 0) "
+         "along z), origin 4x4, points (n, 3) m, hull_deviation (m)")
       .def("dof_index", &HandModel::dof_index, py::arg("joint"))
       .def("joint_positions", [](const HandModel& h, const py::object& q) {
         return joint_positions(h, vector_of(q, "q", h.n_dofs(), false));
@@ -337,23 +336,17 @@ ValueError
           Link link;
           link.name = str(l, "name");
           for (const py::handle& sh : l["shapes"].cast<py::list>()) {
-            CollisionShape shape;
-            const std::string type = str(sh, "type");
-            shape.origin = pose(sh, "shape origin");
-            if (type == "box") shape.type = ShapeType::Box;
-            else if (type == "sphere") shape.type = ShapeType::Sphere;
-            else if (type == "cylinder") shape.type = ShapeType::Cylinder;
-            else if (type == "capsule") shape.type = ShapeType::Capsule;
-            else if (type == "convex_mesh") shape.type = ShapeType::ConvexMesh;
-            else throw py::value_error("description: link \"" + link.name + "\": expected shape type box, sphere, "
-                                       "cylinder, capsule or convex_mesh, got \"" + type + "\"");
-            if (shape.type == ShapeType::ConvexMesh) {
+            LinkCollision collision;
+            collision.origin = pose(sh, "shape origin");
+            Shape& shape = collision.shape;
+            shape.type = hand_shape_type(str(sh, "type"), link.name);
+            if (shape.type == ShapeType::ConvexHull) {
               DoubleArray pts = as_array(sh["points"], "points");
               shape.points = rows_of<3>(pts, "points", "n");
             } else {
-              shape.size = vector_of(sh["size"], "size", 3, false);
+              shape.half_sizes = vector_of(sh["half_sizes"], "half_sizes", 3, false);
             }
-            link.collisions.push_back(std::move(shape));
+            link.collisions.push_back(std::move(collision));
           }
           desc.links.push_back(std::move(link));
         }
@@ -395,7 +388,7 @@ Parameters
 ----------
 description : dict
     ``name``, ``source``, ``links`` (root first; each ``name`` and ``shapes``: ``type`` box,
-    sphere, cylinder, capsule or convex_mesh, ``origin`` 4x4, ``size`` (3,) as in
+    sphere, cylinder, capsule or convex_hull, ``origin`` 4x4, ``half_sizes`` (3,) m as in
     ``collision_shapes`` or ``points`` (n, 3) m) and ``joints`` (``name``, ``type``, ``parent``
     and ``child`` link indices, ``origin`` 4x4, ``axis``, ``lower``, ``upper``, ``mimic``
     None or ``{"joint", "multiplier", "offset"}``).

@@ -385,8 +385,12 @@ epsilon, volume : float
         out["joints"] = g.joints;
         out["rejection"] = rejection_name(g.rejection);
         py::list contacts;
-        for (const LinkContacts& lc : g.contacts)
-          if (!lc.empty()) contacts.append(py::make_tuple(lc.link, Points(lc.points), Points(lc.normals), VectorX(lc.depths)));
+        for (std::size_t link = 0; link < g.contacts.size(); ++link) {
+          const ShapeContacts& lc = g.contacts[link];
+          if (!lc.empty())
+            contacts.append(py::make_tuple(static_cast<int>(link), Points(lc.points), Points(lc.normals),
+                                           VectorX(lc.depths)));
+        }
         out["contacts"] = contacts;
         return out;
       },

@@ -1,4 +1,5 @@
-// Demonstrations in Bullet (demonstration.hpp): shapes, tool, environment, coupling, recorder.
+// Demonstrations in Bullet (demonstration.hpp): shapes (shape.hpp), tool, environment, coupling,
+// recorder.
 // Inputs are checked by the core (InvalidArgument -> ValueError naming the argument); the run
 // itself goes off the GIL through run_watched (progress callback, Ctrl-C).
 #include <taskwrench/demonstration.hpp>
@@ -16,31 +17,43 @@ Eigen::Vector4d quat_arg(const py::handle& obj, const char* name) {
 }
 Vec3 vec3_arg(const py::handle& obj, const char* name) { return vector_of(obj, name, 3, false); }
 
-const char* kind_name(ShapeKind k) {
-  switch (k) {
-    case ShapeKind::Box: return "box";
-    case ShapeKind::Sphere: return "sphere";
-    case ShapeKind::Cylinder: return "cylinder";
-    case ShapeKind::ConvexHull: return "convex_hull";
-    case ShapeKind::Plane: return "plane";
-    case ShapeKind::TriangleMesh: return "triangle_mesh";
-  }
-  return "?";
-}
 }  // namespace
 
 void bind_sim(py::module_& m) {
-  py::enum_<ShapeKind>(m, "ShapeKind", "Geometry of a ShapePart.")
-      .value("Box", ShapeKind::Box)
-      .value("Sphere", ShapeKind::Sphere)
-      .value("Cylinder", ShapeKind::Cylinder)
-      .value("ConvexHull", ShapeKind::ConvexHull)
-      .value("Plane", ShapeKind::Plane)
-      .value("TriangleMesh", ShapeKind::TriangleMesh);
+  py::enum_<ShapeType>(m, "ShapeType", "The type of a Shape.")
+      .value("Box", ShapeType::Box)
+      .value("Sphere", ShapeType::Sphere)
+      .value("Cylinder", ShapeType::Cylinder)
+      .value("Capsule", ShapeType::Capsule)
+      .value("ConvexHull", ShapeType::ConvexHull)
+      .value("Plane", ShapeType::Plane)
+      .value("TriangleMesh", ShapeType::TriangleMesh);
+
+  py::class_<Shape>(m, "Shape", R"doc(
+One geometric shape in its own frame (read-only here; ShapePart's factories build them).
+
+Attributes
+----------
+type : ShapeType
+half_sizes : (3,) float, m
+    Every entry a half size: box (hx, hy, hz) half extents; sphere (r, 0, 0); cylinder (r, h, 0)
+    along z from -h to h; capsule (r, h, 0), cap centres at z = -h and h. Unused otherwise.
+points : (n, 3) float, m
+    Convex hull points, or a triangle mesh's vertices.
+triangles : (T, 3) int
+    A triangle mesh's vertex indices.)doc")
+      .def_readonly("type", &Shape::type)
+      .def_readonly("half_sizes", &Shape::half_sizes)
+      .def_readonly("points", &Shape::points)
+      .def_readonly("triangles", &Shape::triangles)
+      .def("__repr__", [](const Shape& s) {
+        return std::string("<Shape ") + shape_type_name(s.type) + ">";
+      });
 
   py::class_<ShapePart>(m, "ShapePart", R"doc(
-One convex part of a tool (object frame) or one static part of the environment (world frame).
-Build with the static factories; pose by ``position`` (m) and ``orientation`` (w, x, y, z).
+One convex part of a tool (object frame) or one static part of the environment (world frame):
+a ``shape`` (Shape) placed by ``position`` (m) and ``orientation`` (w, x, y, z). Build with the
+static factories.
 Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid) and
 ``contact_damping`` (N s/m). ``margin`` (m) is Bullet's collision margin (hulls grow by it).)doc")
       .def_static(
@@ -60,15 +73,15 @@ Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid
           py::arg("radius"), py::arg("position") = py::make_tuple(0.0, 0.0, 0.0))
       .def_static(
           "cylinder",
-          [](double radius, double half_height, const py::object& position,
+          [](double radius, double half_length, const py::object& position,
              const py::object& orientation) {
-            return ShapePart::cylinder(radius, half_height, vec3_arg(position, "position"),
+            return ShapePart::cylinder(radius, half_length, vec3_arg(position, "position"),
                                        quat_arg(orientation, "orientation"));
           },
-          py::arg("radius"), py::arg("half_height"),
+          py::arg("radius"), py::arg("half_length"),
           py::arg("position") = py::make_tuple(0.0, 0.0, 0.0),
           py::arg("orientation") = py::make_tuple(1.0, 0.0, 0.0, 0.0),
-          "A cylinder along the part's z axis.")
+          "A cylinder along the part's z axis, from -half_length to half_length (m).")
       .def_static(
           "convex_hull",
           [](const py::object& points) {
@@ -96,9 +109,7 @@ Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid
           },
           py::arg("vertices"), py::arg("triangles"),
           "A static triangle mesh (BVH). Environment only.")
-      .def_readonly("kind", &ShapePart::kind)
-      .def_readonly("size", &ShapePart::size)
-      .def_readonly("points", &ShapePart::points)
+      .def_readonly("shape", &ShapePart::shape)
       .def_readwrite("position", &ShapePart::position)
       .def_readwrite("orientation", &ShapePart::orientation)
       .def_readwrite("margin", &ShapePart::margin)
@@ -106,7 +117,7 @@ Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid
       .def_readwrite("contact_stiffness", &ShapePart::contact_stiffness)
       .def_readwrite("contact_damping", &ShapePart::contact_damping)
       .def("__repr__", [](const ShapePart& p) {
-        return std::string("<ShapePart ") + kind_name(p.kind) + ">";
+        return std::string("<ShapePart ") + shape_type_name(p.shape.type) + ">";
       });
 
   py::class_<ToolModel>(m, "ToolModel", R"doc(

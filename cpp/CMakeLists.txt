@@ -13,8 +13,10 @@ if(NOT TARGET taskwrench::bullet)
   endforeach()
 endif()
 
-# --- grasp analysis: contacts, wrench spaces, coverage, batch evaluation ----------------------
+# --- grasp analysis: contacts, wrench spaces, coverage, batch evaluation; and the one Shape type
+# (shape.hpp) that the hand model, the collision scene and the demonstrations share ----------
 add_library(taskwrench_core
+  src/shape.cpp
   src/contact.cpp
   src/qhull_backend.cpp
   src/grasp_wrench_space.cpp

@@ -1,8 +1,8 @@
-// The narrowphase is ours: the BVH finds the triangles near a link and Bullet's GJK/EPA pair
-// detector measures the link against each triangle. A btCollisionWorld would add nothing with one
+// The narrowphase is ours: the BVH finds the triangles near a shape and Bullet's GJK/EPA pair
+// detector measures the shape against each triangle. A btCollisionWorld would add nothing with one
 // static object (the BVH is the broadphase), and its contactPairTest reports only points within
 // the contact threshold, in an A/B order that can swap, with margins baked in. Measuring each pair
-// ourselves keeps the roles fixed (link = A, triangle = B), gives distances at any range, and lets
+// ourselves keeps the roles fixed (shape = A, triangle = B), gives distances at any range, and lets
 // us correct margins and ghost normals (see collision_scene.hpp).
 #include <BulletCollision/CollisionShapes/btTriangleShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
@@ -15,6 +15,7 @@
 #include <limits>
 
 #include "collision_detail.hpp"  // first: check.hpp expects Eigen already included
+#include "bullet_shape.hpp"
 #include "check.hpp"
 #include "tolerances.hpp"
 
@@ -32,13 +33,13 @@ using detail::tol::kHullBoundSlack;
 // never one GJK would have reported.
 constexpr double kBoxBoundSlack = 1e-5;
 
-struct LinkData {
+struct ShapeData {
   std::unique_ptr<btConvexShape> shape;
   double inner = 0.0;  // margin inside the true surface (boxes, cylinders, spheres, capsules)
   double outer = 0.0;  // margin outside the true surface (hulls): subtracted from distances
-  Vec3 centre = Vec3::Zero();  // link frame: the point used for the inside test
-  // The true shape's bounding box in the link frame: with a triangle's box in the same frame it
-  // bounds the link-triangle distance from below for a few flops, so GJK runs only on the
+  Vec3 centre = Vec3::Zero();  // shape frame: the point used for the inside test
+  // The true shape's bounding box in the shape frame: with a triangle's box in the same frame it
+  // bounds the shape-triangle distance from below for a few flops, so GJK runs only on the
   // triangles that can matter (the early-out every query below takes first).
   Vec3 box_centre = Vec3::Zero();
   Vec3 box_half = Vec3::Zero();
@@ -46,10 +47,10 @@ struct LinkData {
   btTransform transform = btTransform::getIdentity();
 };
 
-// One link-triangle measurement, in true geometry (margins removed).
+// One shape-triangle measurement, in true geometry (margins removed).
 struct Raw {
   Vec3 point;         // on the triangle
-  Vec3 outward;       // unit object normal pointing from the surface towards the link
+  Vec3 outward;       // unit object normal pointing from the surface towards the shape
   double signed_distance;
   int triangle;
 };
@@ -82,7 +83,7 @@ double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
 
 struct CollisionScene::Impl {
   std::shared_ptr<const CollisionMesh> mesh;
-  std::vector<LinkData> links;
+  std::vector<ShapeData> shapes;
   // Bullet's solvers keep state between calls: the reason a scene is not thread-safe.
   mutable btVoronoiSimplexSolver simplex;
   mutable btGjkEpaPenetrationDepthSolver epa;
@@ -91,14 +92,14 @@ struct CollisionScene::Impl {
 
   const CollisionMesh::Impl& m() const { return *mesh->impl_; }
 
-  const LinkData& link(int id) const {
-    if (id < 0 || id >= static_cast<int>(links.size()))
-      fail("link: expected an id in [0, ", links.size(), "), got ", id);
-    return links[static_cast<size_t>(id)];
+  const ShapeData& shape(int id) const {
+    if (id < 0 || id >= static_cast<int>(shapes.size()))
+      fail("shape: expected an id in [0, ", shapes.size(), "), got ", id);
+    return shapes[static_cast<size_t>(id)];
   }
 
-  // Triangles whose (conservative) BVH boxes meet the link's box grown by `grow`.
-  void gather(const LinkData& l, double grow) const {
+  // Triangles whose (conservative) BVH boxes meet the shape's box grown by `grow`.
+  void gather(const ShapeData& l, double grow) const {
     candidates.clear();
     btVector3 lo, hi;
     l.shape->getAabb(l.transform, lo, hi);
@@ -113,23 +114,23 @@ struct CollisionScene::Impl {
     mesh_impl.shape->processAllTriangles(&collector, lo, hi);
   }
 
-  bool covers_mesh(const LinkData& l, double grow) const {
+  bool covers_mesh(const ShapeData& l, double grow) const {
     btVector3 lo, hi;
     l.shape->getAabb(l.transform, lo, hi);
     return (from_bt(lo).array() - grow <= m().aabb_min.array()).all() &&
            (from_bt(hi).array() + grow >= m().aabb_max.array()).all();
   }
 
-  // The point of the true link surface furthest along direction (world frame).
-  Vec3 support(const LinkData& l, const Vec3& direction) const {
+  // The point of the true shape surface furthest along direction (world frame).
+  Vec3 support(const ShapeData& l, const Vec3& direction) const {
     const btVector3 local = l.transform.getBasis().transpose() * taskwrench::to_bt(direction);
     btVector3 s = l.shape->localGetSupportingVertexWithoutMargin(local);
     if (l.inner > 0.0 && local.length2() > 0.0) s += local.normalized() * l.inner;
     return from_bt(l.transform(s));
   }
 
-  // Signed distance from a point to the true link surface (< 0 inside).
-  double point_distance(const LinkData& l, const Vec3& p) const {
+  // Signed distance from a point to the true shape surface (< 0 inside).
+  double point_distance(const ShapeData& l, const Vec3& p) const {
     btSphereShape point(0.0);
     btGjkPairDetector gjk(&point, l.shape.get(), &simplex, &epa);
     btGjkPairDetector::ClosestPointInput input;
@@ -141,9 +142,9 @@ struct CollisionScene::Impl {
     return result.m_distance + l.outer;
   }
 
-  // How far the link must move along +direction to release p (0 if p is outside it): the exit
-  // distance of the ray p - s * direction from the link, by bisection on point containment.
-  double release_depth(const LinkData& l, const Vec3& p, const Vec3& direction) const {
+  // How far the shape must move along +direction to release p (0 if p is outside it): the exit
+  // distance of the ray p - s * direction from the shape, by bisection on point containment.
+  double release_depth(const ShapeData& l, const Vec3& p, const Vec3& direction) const {
     if (point_distance(l, p) >= 0.0) return 0.0;
     double a = 0.0;
     double b = (support(l, direction) - support(l, -direction)).dot(direction) + detail::tol::kQuerySlack;
@@ -154,9 +155,9 @@ struct CollisionScene::Impl {
     return 0.5 * (a + b);
   }
 
-  // A lower bound on the distance from the link's true shape to triangle t: the gap between the
-  // link's box and the triangle's box, both in the link frame (each contains its shape).
-  double box_bound(const LinkData& l, int t) const {
+  // A lower bound on the distance from the shape's true geometry to triangle t: the gap between the
+  // shape's box and the triangle's box, both in the shape frame (each contains its shape).
+  double box_bound(const ShapeData& l, int t) const {
     const CollisionMesh::Impl& mesh_impl = m();
     const Eigen::Matrix3d rt = l.pose.linear().transpose();
     const Vec3 offset = rt * l.pose.translation() + l.box_centre;
@@ -170,8 +171,8 @@ struct CollisionScene::Impl {
     return gap.norm() - kBoxBoundSlack;
   }
 
-  // Measures the link against one triangle. Returns false when Bullet gives no answer.
-  bool measure(const LinkData& l, int t, Raw& out) const {
+  // Measures the shape against one triangle. Returns false when Bullet gives no answer.
+  bool measure(const ShapeData& l, int t, Raw& out) const {
     const CollisionMesh::Impl& mesh_impl = m();
     btTriangleShape triangle(taskwrench::to_bt(mesh_impl.vertex(t, 0)),
                              taskwrench::to_bt(mesh_impl.vertex(t, 1)),
@@ -184,7 +185,7 @@ struct CollisionScene::Impl {
     btPointCollector result;
     gjk.getClosestPoints(input, result, nullptr);
     if (!result.m_hasResult) return false;
-    // Bullet: normalOnB points from B (the triangle) towards A (the link), pointInWorld lies on B
+    // Bullet: normalOnB points from B (the triangle) towards A (the shape), pointInWorld lies on B
     // inflated by its margin, and distance = |pA - pB| (< 0 when penetrating) between inflated
     // shapes.
     Vec3 n = from_bt(result.m_normalOnBInWorld);
@@ -202,7 +203,7 @@ struct CollisionScene::Impl {
   // lies on. Returns false for a non-penetrating point with a normal no face there can have (a
   // neighbour reports the true closest point); re-measures a penetrating one along the nearest
   // face normal.
-  bool admit(const LinkData& l, Raw& raw) const {
+  bool admit(const ShapeData& l, Raw& raw) const {
     const CollisionMesh::Impl& mesh_impl = m();
     if (!mesh_impl.closed) return true;
     const int t = raw.triangle;
@@ -265,7 +266,7 @@ struct CollisionScene::Impl {
   }
 
   // Every admitted triangle measurement within max_distance, into raws.
-  void measure_all(const LinkData& l, double max_distance) const {
+  void measure_all(const ShapeData& l, double max_distance) const {
     raws.clear();
     gather(l, std::max(max_distance, 0.0) + detail::tol::kQuerySlack);
     Raw raw;
@@ -276,19 +277,19 @@ struct CollisionScene::Impl {
         raws.push_back(raw);
   }
 
-  double triangle_penetration(const LinkData& l) const {
+  double triangle_penetration(const ShapeData& l) const {
     measure_all(l, 0.0);
     double depth = 0.0;
     for (const Raw& r : raws) depth = std::max(depth, -r.signed_distance);
     return depth;
   }
 
-  Vec3 world_centre(const LinkData& l) const { return l.pose * l.centre; }
+  Vec3 world_centre(const ShapeData& l) const { return l.pose * l.centre; }
 
-  // Smallest raw distance from the link to any triangle (margins removed, no normal checks): the
-  // exact separation of a link that touches nothing. Grows the search box until the best
+  // Smallest raw distance from the shape to any triangle (margins removed, no normal checks): the
+  // exact separation of a shape that touches nothing. Grows the search box until the best
   // distance found lies inside it (then no triangle outside can be closer).
-  Raw nearest(const LinkData& l) const {
+  Raw nearest(const ShapeData& l) const {
     Raw best{Vec3::Zero(), Vec3::UnitZ(), kInf, -1};
     for (double grow = 2e-3;; grow *= 4.0) {
       const bool all = covers_mesh(l, grow);
@@ -308,54 +309,7 @@ struct CollisionScene::Impl {
   }
 };
 
-double LinkContacts::max_depth() const { return depths.size() ? depths.maxCoeff() : -kInf; }
-
-LinkShape LinkShape::box(const Vec3& half_extents) {
-  detail::require_finite(half_extents, "half_extents");
-  if (!(half_extents.array() > 0.0).all())
-    fail("half_extents: expected three values > 0, got (", half_extents.x(), ", ", half_extents.y(),
-         ", ", half_extents.z(), ")");
-  LinkShape s;
-  s.type = Type::Box;
-  s.size = half_extents;
-  return s;
-}
-
-LinkShape LinkShape::sphere(double radius) {
-  detail::require_positive(radius, "radius");
-  LinkShape s;
-  s.type = Type::Sphere;
-  s.size = Vec3(radius, 0.0, 0.0);
-  return s;
-}
-
-LinkShape LinkShape::cylinder(double radius, double length) {
-  detail::require_positive(radius, "radius");
-  detail::require_positive(length, "length");
-  LinkShape s;
-  s.type = Type::Cylinder;
-  s.size = Vec3(radius, length, 0.0);
-  return s;
-}
-
-LinkShape LinkShape::capsule(double radius, double length) {
-  detail::require_positive(radius, "radius");
-  if (!(std::isfinite(length) && length >= 0.0))
-    fail("length: expected a finite value >= 0, got ", length);
-  LinkShape s;
-  s.type = Type::Capsule;
-  s.size = Vec3(radius, length, 0.0);
-  return s;
-}
-
-LinkShape LinkShape::convex_hull(const Eigen::Ref<const Points>& points) {
-  if (points.rows() < 1) fail("points: expected shape (n >= 1, 3), got (0, 3)");
-  detail::require_finite(points, "points");
-  LinkShape s;
-  s.type = Type::ConvexHull;
-  s.points = points;
-  return s;
-}
+double ShapeContacts::max_depth() const { return depths.size() ? depths.maxCoeff() : -kInf; }
 
 CollisionScene::CollisionScene(std::shared_ptr<const CollisionMesh> mesh)
     : impl_(std::make_unique<Impl>()) {
@@ -373,87 +327,70 @@ CollisionScene& CollisionScene::operator=(CollisionScene&&) noexcept = default;
 
 const CollisionMesh& CollisionScene::mesh() const { return *impl_->mesh; }
 std::shared_ptr<const CollisionMesh> CollisionScene::shared_mesh() const { return impl_->mesh; }
-int CollisionScene::num_links() const { return static_cast<int>(impl_->links.size()); }
+int CollisionScene::num_shapes() const { return static_cast<int>(impl_->shapes.size()); }
 
-int CollisionScene::add_link(const LinkShape& shape, const Eigen::Isometry3d& pose) {
+int CollisionScene::add_shape(const Shape& shape, const Eigen::Isometry3d& pose) {
   require_rigid(pose, "pose");
-  LinkData l;
-  const double margin = collision::kLinkMargin;
+  check_shape(shape, "shape");
+  if (!shape.convex())
+    fail("shape: expected a convex shape, got a ", shape_type_name(shape.type));
+  ShapeData l;
+  const double margin = collision::kShapeMargin;
+  const Vec3& h = shape.half_sizes;
   switch (shape.type) {
-    case LinkShape::Type::Box: {
-      if (!(shape.size.array() > 0.0).all()) fail("shape: expected box half extents > 0");
-      auto box = std::make_unique<btBoxShape>(taskwrench::to_bt(shape.size));
-      // btBoxShape keeps its margin inside the given extents; a margin larger than the smallest
-      // half extent would invert it.
-      box->setMargin(std::min(margin, 0.5 * shape.size.minCoeff()));
-      l.inner = box->getMargin();
-      l.shape = std::move(box);
-      l.box_half = shape.size;
+    case ShapeType::Box:
+      // Kept inside the box: a margin larger than the smallest half extent would invert it.
+      l.shape = detail::convex_bullet_shape(shape, std::min(margin, 0.5 * h.minCoeff()));
+      l.inner = l.shape->getMargin();
+      l.box_half = h;
       break;
-    }
-    case LinkShape::Type::Sphere: {
-      if (!(shape.size.x() > 0.0)) fail("shape: expected a sphere radius > 0");
-      l.shape = std::make_unique<btSphereShape>(shape.size.x());  // margin = radius: exact
-      l.inner = shape.size.x();
-      l.box_half = Vec3::Constant(shape.size.x());
+    case ShapeType::Sphere:
+      l.shape = detail::convex_bullet_shape(shape, margin);
+      l.inner = h.x();
+      l.box_half = Vec3::Constant(h.x());
       break;
-    }
-    case LinkShape::Type::Cylinder: {
-      if (!(shape.size.x() > 0.0 && shape.size.y() > 0.0))
-        fail("shape: expected a cylinder radius and length > 0");
-      auto cylinder = std::make_unique<btCylinderShapeZ>(
-          btVector3(shape.size.x(), shape.size.x(), 0.5 * shape.size.y()));
-      cylinder->setMargin(std::min({margin, 0.5 * shape.size.x(), 0.25 * shape.size.y()}));
-      l.inner = cylinder->getMargin();
-      l.shape = std::move(cylinder);
-      l.box_half = Vec3(shape.size.x(), shape.size.x(), 0.5 * shape.size.y());
+    case ShapeType::Cylinder:
+      l.shape = detail::convex_bullet_shape(shape, std::min({margin, 0.5 * h.x(), 0.5 * h.y()}));
+      l.inner = l.shape->getMargin();
+      l.box_half = Vec3(h.x(), h.x(), h.y());
       break;
-    }
-    case LinkShape::Type::Capsule: {
-      if (!(shape.size.x() > 0.0 && shape.size.y() >= 0.0))
-        fail("shape: expected a capsule radius > 0 and length >= 0");
-      l.shape = std::make_unique<btCapsuleShapeZ>(shape.size.x(), shape.size.y());  // margin = radius
-      l.inner = shape.size.x();
-      l.box_half = Vec3(shape.size.x(), shape.size.x(), 0.5 * shape.size.y() + shape.size.x());
+    case ShapeType::Capsule:
+      l.shape = detail::convex_bullet_shape(shape, margin);
+      l.inner = h.x();
+      l.box_half = Vec3(h.x(), h.x(), h.y() + h.x());
       break;
-    }
-    case LinkShape::Type::ConvexHull: {
-      if (shape.points.rows() < 1) fail("shape: expected convex hull points, got none");
-      auto hull = std::make_unique<btConvexHullShape>();
-      for (Eigen::Index i = 0; i < shape.points.rows(); ++i)
-        hull->addPoint(taskwrench::to_bt(Vec3(shape.points.row(i).transpose())), false);
-      hull->recalcLocalAabb();
-      hull->setMargin(margin);  // outside the hull: removed again from every distance
+    case ShapeType::ConvexHull: {
+      l.shape = detail::convex_bullet_shape(shape, margin);  // outside: removed from distances
       l.outer = margin;
       l.centre = shape.points.colwise().mean().transpose();
-      l.shape = std::move(hull);
-      {
-        const Vec3 lo = shape.points.colwise().minCoeff().transpose();
-        const Vec3 hi = shape.points.colwise().maxCoeff().transpose();
-        l.box_centre = 0.5 * (lo + hi);
-        l.box_half = 0.5 * (hi - lo);
-      }
+      const Vec3 lo = shape.points.colwise().minCoeff().transpose();
+      const Vec3 hi = shape.points.colwise().maxCoeff().transpose();
+      l.box_centre = 0.5 * (lo + hi);
+      l.box_half = 0.5 * (hi - lo);
       break;
     }
+    case ShapeType::Plane:
+    case ShapeType::TriangleMesh:
+      break;
   }
   l.pose = pose;
   l.transform = to_bt(pose);
-  impl_->links.push_back(std::move(l));
-  return num_links() - 1;
+  impl_->shapes.push_back(std::move(l));
+  return num_shapes() - 1;
 }
 
-void CollisionScene::set_link_pose(int link, const Eigen::Isometry3d& pose) {
-  impl_->link(link);
+void CollisionScene::set_pose(int shape, const Eigen::Isometry3d& pose) {
+  impl_->shape(shape);
   require_rigid(pose, "pose");
-  LinkData& l = impl_->links[static_cast<size_t>(link)];
+  ShapeData& l = impl_->shapes[static_cast<size_t>(shape)];
   l.pose = pose;
   l.transform = to_bt(pose);
 }
 
-const Eigen::Isometry3d& CollisionScene::link_pose(int link) const { return impl_->link(link).pose; }
+const Eigen::Isometry3d& CollisionScene::pose(int shape) const { return impl_->shape(shape).pose; }
 
-LinkContacts CollisionScene::contacts(int link, const ContactRequest& request) const {
-  const LinkData& l = impl_->link(link);
+ShapeContacts CollisionScene::contacts(int shape, const ContactRequest& request) const {
+  const ShapeData& l = impl_->shape(shape);
   if (!(std::isfinite(request.max_distance) && request.max_distance >= 0.0))
     fail("request.max_distance: expected a finite value >= 0, got ", request.max_distance);
   detail::require_positive(request.merge_radius, "request.merge_radius");
@@ -490,8 +427,7 @@ LinkContacts CollisionScene::contacts(int link, const ContactRequest& request) c
     home->normal_sum += r.outward;
     ++home->count;
   }
-  LinkContacts out;
-  out.link = link;
+  ShapeContacts out;
   const auto k = static_cast<Eigen::Index>(clusters.size());
   out.points.resize(k, 3);
   out.normals.resize(k, 3);
@@ -521,29 +457,29 @@ LinkContacts CollisionScene::contacts(int link, const ContactRequest& request) c
   return out;
 }
 
-std::vector<LinkContacts> CollisionScene::contacts(const ContactRequest& request) const {
-  std::vector<LinkContacts> all;
-  all.reserve(impl_->links.size());
-  for (int i = 0; i < num_links(); ++i) all.push_back(contacts(i, request));
+std::vector<ShapeContacts> CollisionScene::contacts(const ContactRequest& request) const {
+  std::vector<ShapeContacts> all;
+  all.reserve(impl_->shapes.size());
+  for (int i = 0; i < num_shapes(); ++i) all.push_back(contacts(i, request));
   return all;
 }
 
-double CollisionScene::penetration(int link) const {
-  const LinkData& l = impl_->link(link);
+double CollisionScene::penetration(int shape) const {
+  const ShapeData& l = impl_->shape(shape);
   const double depth = impl_->triangle_penetration(l);
   const CollisionMesh::Impl& mesh_impl = impl_->m();
   if (!mesh_impl.closed || !mesh_impl.contains(impl_->world_centre(l))) return depth;
-  if (impl_->raws.empty()) return std::max(depth, -closest(link).distance);
-  // The centre must leave the object before the link can: a lower bound on the depth.
-  LinkData point;
+  if (impl_->raws.empty()) return std::max(depth, -closest(shape).distance);
+  // The centre must leave the object before the shape can: a lower bound on the depth.
+  ShapeData point;
   point.shape = std::make_unique<btSphereShape>(0.0);
   point.pose = Eigen::Isometry3d(Eigen::Translation3d(impl_->world_centre(l)));
   point.transform = to_bt(point.pose);
   return std::max(depth, impl_->nearest(point).signed_distance);
 }
 
-double CollisionScene::hull_distance(int link) const {
-  const LinkData& l = impl_->link(link);
+double CollisionScene::hull_distance(int shape) const {
+  const ShapeData& l = impl_->shape(shape);
   btGjkPairDetector gjk(l.shape.get(), impl_->m().hull.get(), &impl_->simplex, &impl_->epa);
   btGjkPairDetector::ClosestPointInput input;
   input.m_transformA = l.transform;
@@ -558,12 +494,12 @@ double CollisionScene::hull_distance(int link) const {
 bool CollisionScene::any_penetration(double tolerance) const {
   if (!(std::isfinite(tolerance) && tolerance >= 0.0))
     fail("tolerance: expected a finite value >= 0, got ", tolerance);
-  for (int i = 0; i < num_links(); ++i) {
+  for (int i = 0; i < num_shapes(); ++i) {
     // Apart from the object's hull: apart from the object.
     if (hull_distance(i) > 0.0) continue;
     // The solid's penetration is at least the deepest raw triangle depth (separating from the
     // solid separates from each of its triangles), so a deep raw reading settles it cheaply.
-    const LinkData& l = impl_->link(i);
+    const ShapeData& l = impl_->shape(i);
     impl_->gather(l, detail::tol::kQuerySlack);
     Raw raw;
     for (const int t : impl_->candidates)
@@ -575,8 +511,8 @@ bool CollisionScene::any_penetration(double tolerance) const {
   return false;
 }
 
-ClosestPoints CollisionScene::closest(int link) const {
-  const LinkData& l = impl_->link(link);
+ClosestPoints CollisionScene::closest(int shape) const {
+  const ShapeData& l = impl_->shape(shape);
   ClosestPoints out;
   // The nearest raw triangle reading first: when it is positive no triangle penetrates, and the
   // penetration pass (which the closing fingers would pay at every advancement step) has nothing
@@ -590,7 +526,7 @@ ClosestPoints CollisionScene::closest(int link) const {
         if (r.signed_distance < deepest.signed_distance) deepest = r;
       out.object_point = deepest.point;
       out.normal = -deepest.outward;
-      out.distance = -penetration(link);  // reuses raws: read them first
+      out.distance = -penetration(shape);  // reuses raws: read them first
       return out;
     }
   }
@@ -599,8 +535,8 @@ ClosestPoints CollisionScene::closest(int link) const {
   out.normal = -best.outward;
   const CollisionMesh::Impl& mesh_impl = impl_->m();
   if (mesh_impl.closed && mesh_impl.contains(impl_->world_centre(l))) {
-    // Wholly inside: the way out is from the link towards the nearest surface point (-outward),
-    // and the whole link must pass that point.
+    // Wholly inside: the way out is from the shape towards the nearest surface point (-outward),
+    // and the whole shape must pass that point.
     const Vec3 out_direction = -best.outward;
     const double width =
         (impl_->support(l, out_direction) - impl_->support(l, -out_direction)).dot(out_direction);
@@ -610,6 +546,6 @@ ClosestPoints CollisionScene::closest(int link) const {
   return out;
 }
 
-double CollisionScene::distance(int link) const { return closest(link).distance; }
+double CollisionScene::distance(int shape) const { return closest(shape).distance; }
 
 }  // namespace taskwrench

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bullet_eigen.hpp"
+#include "bullet_shape.hpp"
 #include "check.hpp"
 #include "tolerances.hpp"
 
@@ -65,38 +66,12 @@ void check_part(const ShapePart& p, const std::string& name, bool tool) {
   if (!p.position.allFinite()) fail(name, ".position: expected finite values, got NaN or inf");
   check_unit(p.orientation, name + ".orientation");
   check_nonnegative(p.margin, (name + ".margin").c_str());
-  switch (p.kind) {
-    case ShapeKind::Box:
-      if (!(p.size.allFinite() && p.size.minCoeff() > 0))
-        fail(name, ".size: expected half extents > 0 (m), got ", p.size.transpose());
-      break;
-    case ShapeKind::Sphere:
-      detail::require_positive(p.size(0), (name + ".size[0] (radius)").c_str());
-      break;
-    case ShapeKind::Cylinder:
-      detail::require_positive(p.size(0), (name + ".size[0] (radius)").c_str());
-      detail::require_positive(p.size(1), (name + ".size[1] (half height)").c_str());
-      break;
-    case ShapeKind::ConvexHull:
-      if (p.points.rows() < 4)
-        fail(name, ".points: expected at least 4 hull vertices, got ", p.points.rows());
-      detail::require_finite(p.points, (name + ".points").c_str());
-      break;
-    case ShapeKind::Plane:
-    case ShapeKind::TriangleMesh:
-      if (tool)
-        fail(name, ".kind: expected Box, Sphere, Cylinder or ConvexHull for a tool part (a "
-                   "dynamic body must be convex), got ",
-             p.kind == ShapeKind::Plane ? "Plane" : "TriangleMesh");
-      if (p.kind == ShapeKind::TriangleMesh) {
-        if (p.triangles.rows() < 1) fail(name, ".triangles: expected at least 1 triangle, got 0");
-        detail::require_finite(p.points, (name + ".points").c_str());
-        if (p.triangles.minCoeff() < 0 || p.triangles.maxCoeff() >= p.points.rows())
-          fail(name, ".triangles: expected indices in [0, ", p.points.rows(), "), got ",
-               p.triangles.minCoeff(), "..", p.triangles.maxCoeff());
-      }
-      break;
-  }
+  check_shape(p.shape, name + ".shape");
+  if (tool && !p.shape.convex())
+    fail(name, ".shape: expected a convex shape for a tool part (a dynamic body must be convex), "
+               "got a ", shape_type_name(p.shape.type));
+  if (p.shape.type == ShapeType::ConvexHull && p.shape.points.rows() < 4)
+    fail(name, ".shape.points: expected at least 4 hull vertices, got ", p.shape.points.rows());
   if (!tool) {
     check_nonnegative(p.friction, (name + ".friction").c_str());
     check_nonnegative(p.contact_stiffness, (name + ".contact_stiffness").c_str());
@@ -164,46 +139,30 @@ struct Owned {
 
 btCollisionShape* make_shape(const ShapePart& p, Owned& owned) {
   std::unique_ptr<btCollisionShape> shape;
-  switch (p.kind) {
-    case ShapeKind::Box:
-      // btBoxShape keeps its margin INSIDE the half extents: the box is exactly its size.
-      shape = std::make_unique<btBoxShape>(to_bt(p.size));
-      break;
-    case ShapeKind::Sphere:
-      shape = std::make_unique<btSphereShape>(p.size(0));  // the margin is the radius itself
-      break;
-    case ShapeKind::Cylinder:
-      shape = std::make_unique<btCylinderShapeZ>(btVector3(p.size(0), p.size(0), p.size(1)));
-      break;
-    case ShapeKind::ConvexHull: {
-      auto hull = std::make_unique<btConvexHullShape>();
-      for (Eigen::Index i = 0; i < p.points.rows(); ++i)
-        hull->addPoint(to_bt(Vec3(p.points.row(i).transpose())), false);
-      hull->recalcLocalAabb();
-      shape = std::move(hull);
-      break;
-    }
-    case ShapeKind::Plane:
+  switch (p.shape.type) {
+    case ShapeType::Plane:
       shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0);
       break;
-    case ShapeKind::TriangleMesh: {
+    case ShapeType::TriangleMesh: {
+      const Shape& m = p.shape;
       auto mesh = std::make_unique<btTriangleMesh>(true, false);
-      for (Eigen::Index t = 0; t < p.triangles.rows(); ++t) {
-        Vec3 a = p.points.row(p.triangles(t, 0)).transpose();
-        Vec3 b = p.points.row(p.triangles(t, 1)).transpose();
-        Vec3 c = p.points.row(p.triangles(t, 2)).transpose();
+      for (Eigen::Index t = 0; t < m.triangles.rows(); ++t) {
+        Vec3 a = m.points.row(m.triangles(t, 0)).transpose();
+        Vec3 b = m.points.row(m.triangles(t, 1)).transpose();
+        Vec3 c = m.points.row(m.triangles(t, 2)).transpose();
         mesh->addTriangle(to_bt(a), to_bt(b), to_bt(c), false);
       }
       shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), true, true);
+      shape->setMargin(p.margin);
       owned.meshes.push_back(std::move(mesh));
       break;
     }
+    default:
+      // The margin pads hulls outward (keep it small against the tool's features), lies inside
+      // boxes and cylinders, and is the radius itself of spheres and capsules.
+      shape = detail::convex_bullet_shape(p.shape, p.margin);
+      break;
   }
-  // Hulls, spheres and planes: the margin pads the shape. A hull's margin grows it outward, so it
-  // must stay small against the tool's features; spheres ignore it (radius = margin).
-  if (p.kind == ShapeKind::ConvexHull || p.kind == ShapeKind::Box ||
-      p.kind == ShapeKind::Cylinder || p.kind == ShapeKind::TriangleMesh)
-    shape->setMargin(p.margin);
   owned.shapes.push_back(std::move(shape));
   return owned.shapes.back().get();
 }
@@ -251,8 +210,7 @@ class Interpolator {
 ShapePart ShapePart::box(const Vec3& half_extents, const Vec3& position,
                          const Eigen::Vector4d& orientation) {
   ShapePart p;
-  p.kind = ShapeKind::Box;
-  p.size = half_extents;
+  p.shape = Shape::box(half_extents);
   p.position = position;
   p.orientation = orientation;
   return p;
@@ -260,17 +218,15 @@ ShapePart ShapePart::box(const Vec3& half_extents, const Vec3& position,
 
 ShapePart ShapePart::sphere(double radius, const Vec3& position) {
   ShapePart p;
-  p.kind = ShapeKind::Sphere;
-  p.size = Vec3(radius, 0, 0);
+  p.shape = Shape::sphere(radius);
   p.position = position;
   return p;
 }
 
-ShapePart ShapePart::cylinder(double radius, double half_height, const Vec3& position,
+ShapePart ShapePart::cylinder(double radius, double half_length, const Vec3& position,
                               const Eigen::Vector4d& orientation) {
   ShapePart p;
-  p.kind = ShapeKind::Cylinder;
-  p.size = Vec3(radius, half_height, 0);
+  p.shape = Shape::cylinder(radius, half_length);
   p.position = position;
   p.orientation = orientation;
   return p;
@@ -278,8 +234,7 @@ ShapePart ShapePart::cylinder(double radius, double half_height, const Vec3& pos
 
 ShapePart ShapePart::convex_hull(const Eigen::Ref<const Points>& points) {
   ShapePart p;
-  p.kind = ShapeKind::ConvexHull;
-  p.points = points;
+  p.shape = Shape::convex_hull(points);
   return p;
 }
 
@@ -288,20 +243,17 @@ ShapePart ShapePart::plane(const Vec3& normal, const Vec3& point) {
   if (!(std::isfinite(n) && n > 0)) fail("normal: expected a finite non-zero vector, got ",
                                          normal.transpose());
   ShapePart p;
-  p.kind = ShapeKind::Plane;
+  p.shape = Shape::plane();
   p.position = point;
   const Quat q = Quat::FromTwoVectors(Vec3::UnitZ(), normal / n);
   p.orientation = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
   return p;
 }
 
-ShapePart ShapePart::triangle_mesh(
-    const Eigen::Ref<const Points>& vertices,
-    const Eigen::Ref<const Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>>& triangles) {
+ShapePart ShapePart::triangle_mesh(const Eigen::Ref<const Points>& vertices,
+                                   const Eigen::Ref<const TriangleIndices>& triangles) {
   ShapePart p;
-  p.kind = ShapeKind::TriangleMesh;
-  p.points = vertices;
-  p.triangles = triangles;
+  p.shape = Shape::triangle_mesh(vertices, triangles);
   return p;
 }
 

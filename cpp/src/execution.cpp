@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "bullet_eigen.hpp"
+#include "bullet_shape.hpp"
 #include "check.hpp"
 #include "parallel.hpp"
 #include "seeded_rng.hpp"
@@ -36,6 +37,7 @@ using Iso = Eigen::Isometry3d;
 
 using detail::from_bt;
 using detail::to_bt;
+using detail::convex_bullet_shape;
 using detail::to_bt_through_quaternion;
 
 Mat3 exp_map(const Vec3& w) {
@@ -128,10 +130,8 @@ std::vector<double> closing_rates(const HandModel& hand) {
 // A moving body of the multibody: one non-fixed joint's child link plus every link hanging off it
 // by fixed joints. Index -1 is the base (the root link and its fixed children).
 struct BodyShape {
-  ShapeType type;
+  const Shape* shape;
   Iso pose;  // in the body's LINK frame
-  Vec3 size;
-  const Points* points;
 };
 struct BodyPlan {
   int joint = -1;        // the hand joint this body moves on (-1 for the base)
@@ -180,9 +180,8 @@ HandPlan plan_hand(const HandModel& hand, double density) {
   }
   auto body = [&](int k) -> BodyPlan& { return k < 0 ? plan.base : plan.bodies[static_cast<std::size_t>(k)]; };
   for (std::size_t l = 0; l < n; ++l)
-    for (const CollisionShape& s : hand.links[l].collisions)
-      body(plan.body_of_link[l]).shapes.push_back(
-          {s.type, plan.link_in_body[l] * s.origin, s.size, &s.points});
+    for (const LinkCollision& c : hand.links[l].collisions)
+      body(plan.body_of_link[l]).shapes.push_back({&c.shape, plan.link_in_body[l] * c.origin});
 
   // Mass properties from the shapes: each a solid of its own volume, spread over its bounding box
   // in the link frame (a diagonal inertia is what Bullet's Featherstone links take).
@@ -192,40 +191,45 @@ HandPlan plan_hand(const HandModel& hand, double density) {
     for (const BodyShape& s : b.shapes) {
       Points local;
       double volume = 0.0;
-      switch (s.type) {
+      const ShapeType type = s.shape->type;
+      const Vec3& h = s.shape->half_sizes;
+      switch (type) {
         case ShapeType::Box:
-          volume = s.size.prod();
+          volume = (2.0 * h).prod();
           local = Points(2, 3);
-          local.row(0) = -0.5 * s.size.transpose();
-          local.row(1) = 0.5 * s.size.transpose();
+          local.row(0) = -h.transpose();
+          local.row(1) = h.transpose();
           break;
         case ShapeType::Cylinder:
-          volume = M_PI * s.size.x() * s.size.x() * s.size.y();
+          volume = M_PI * h.x() * h.x() * (2.0 * h.y());
           local = Points(2, 3);
-          local.row(0) << -s.size.x(), -s.size.x(), -0.5 * s.size.y();
-          local.row(1) << s.size.x(), s.size.x(), 0.5 * s.size.y();
+          local.row(0) << -h.x(), -h.x(), -h.y();
+          local.row(1) << h.x(), h.x(), h.y();
           break;
         case ShapeType::Sphere:
-          volume = 4.0 / 3.0 * M_PI * std::pow(s.size.x(), 3);
+          volume = 4.0 / 3.0 * M_PI * std::pow(h.x(), 3);
           local = Points(2, 3);
-          local.row(0) = -s.size.x() * Eigen::RowVector3d::Ones();
-          local.row(1) = s.size.x() * Eigen::RowVector3d::Ones();
+          local.row(0) = -h.x() * Eigen::RowVector3d::Ones();
+          local.row(1) = h.x() * Eigen::RowVector3d::Ones();
           break;
         case ShapeType::Capsule: {
-          const double r = s.size.x(), half = 0.5 * s.size.y();
-          volume = M_PI * r * r * s.size.y() + 4.0 / 3.0 * M_PI * r * r * r;
+          const double r = h.x(), half = h.y();
+          volume = M_PI * r * r * (2.0 * half) + 4.0 / 3.0 * M_PI * r * r * r;
           local = Points(2, 3);
           local.row(0) << -r, -r, -(half + r);
           local.row(1) << r, r, half + r;
           break;
         }
-        case ShapeType::ConvexMesh:
-          local = *s.points;
+        case ShapeType::ConvexHull:
+          local = s.shape->points;
           break;
+        case ShapeType::Plane:
+        case ShapeType::TriangleMesh:
+          break;  // refused by build_hand: a hand's shapes are convex
       }
       if (local.rows() == 0) continue;
       Vec3 lo = local.colwise().minCoeff().transpose(), hi = local.colwise().maxCoeff().transpose();
-      if (s.type == ShapeType::ConvexMesh) volume = 0.5 * (hi - lo).prod();  // hull ~ half its box
+      if (type == ShapeType::ConvexHull) volume = 0.5 * (hi - lo).prod();  // hull ~ half its box
       // The box's corners in the body's link frame.
       Vec3 blo = Vec3::Constant(1e30), bhi = Vec3::Constant(-1e30);
       for (int c = 0; c < 8; ++c) {
@@ -299,38 +303,14 @@ btCollisionShape* hand_shape(World& w, const BodyPlan& b) {
   // The collider's frame is the body's COM frame: the link frame shifted by com.
   const Iso com_from_link = Iso(Eigen::Translation3d(-b.com));
   for (const BodyShape& s : b.shapes) {
-    std::unique_ptr<btCollisionShape> child;
-    switch (s.type) {
-      case ShapeType::Box: {
-        auto box = std::make_unique<btBoxShape>(to_bt(Vec3(0.5 * s.size)));
-        // btBoxShape keeps its margin inside the extents: the box is exactly its size.
-        box->setMargin(std::min(1e-3, 0.25 * s.size.minCoeff()));
-        child = std::move(box);
-        break;
-      }
-      case ShapeType::Cylinder: {
-        auto cyl = std::make_unique<btCylinderShapeZ>(
-            btVector3(s.size.x(), s.size.x(), 0.5 * s.size.y()));
-        cyl->setMargin(std::min({1e-3, 0.25 * s.size.x(), 0.125 * s.size.y()}));
-        child = std::move(cyl);
-        break;
-      }
-      case ShapeType::Sphere:
-        child = std::make_unique<btSphereShape>(s.size.x());
-        break;
-      case ShapeType::Capsule:
-        child = std::make_unique<btCapsuleShapeZ>(s.size.x(), s.size.y());  // margin = radius
-        break;
-      case ShapeType::ConvexMesh: {
-        auto hull = std::make_unique<btConvexHullShape>();
-        for (Eigen::Index i = 0; i < s.points->rows(); ++i)
-          hull->addPoint(to_bt(Vec3(s.points->row(i).transpose())), false);
-        hull->recalcLocalAabb();
-        hull->setMargin(2e-4);  // hulls grow by their margin: keep it small
-        child = std::move(hull);
-        break;
-      }
-    }
+    const Vec3& h = s.shape->half_sizes;
+    // Boxes and cylinders keep the margin inside their size, so they are exactly their size;
+    // hulls grow by it: keep it small.
+    const double margin = s.shape->type == ShapeType::Box ? std::min(1e-3, 0.5 * h.minCoeff())
+                          : s.shape->type == ShapeType::Cylinder
+                              ? std::min({1e-3, 0.25 * h.x(), 0.25 * h.y()})
+                              : 2e-4;
+    std::unique_ptr<btCollisionShape> child = convex_bullet_shape(*s.shape, margin);
     compound->addChildShape(to_bt_through_quaternion(Iso(com_from_link * s.pose)), child.get());
     w.shapes.push_back(std::move(child));
   }

@@ -200,13 +200,15 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
       Eigen::Index n = 0;
       int links_touching = 0;
       bool thumb = false, palm = false, tips_only = true;
-      for (const LinkContacts& lc : g.contacts) {
+      for (std::size_t l = 0; l < g.contacts.size(); ++l) {
+        const ShapeContacts& lc = g.contacts[l];
         if (lc.empty()) continue;
+        const int link = static_cast<int>(l);
         n += lc.size();
         ++links_touching;
-        thumb = thumb || facts.thumb_links.count(lc.link) > 0;
-        palm = palm || lc.link == hand.palm_link;
-        tips_only = tips_only && facts.fingertip_links.count(lc.link) > 0;
+        thumb = thumb || facts.thumb_links.count(link) > 0;
+        palm = palm || link == hand.palm_link;
+        tips_only = tips_only && facts.fingertip_links.count(link) > 0;
       }
       if (!thumb) g.rejection = Rejection::ThumbNoContact;
       else if (links_touching < 2) g.rejection = Rejection::FewContacts;
@@ -217,13 +219,15 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
         Points p(n, 3), nrm(n, 3);
         r.contact_depths.resize(n);
         Eigen::Index k = 0;
-        for (const LinkContacts& lc : g.contacts)
+        for (std::size_t l = 0; l < g.contacts.size(); ++l) {
+          const ShapeContacts& lc = g.contacts[l];
           for (Eigen::Index i = 0; i < lc.size(); ++i, ++k) {
             p.row(k) = lc.points.row(i);
             nrm.row(k) = lc.normals.row(i);
             r.contact_depths[k] = lc.depths[i];
-            r.contact_links.push_back(lc.link);
+            r.contact_links.push_back(static_cast<int>(l));
           }
+        }
         r.contacts = ContactSet::make(p, nrm, VectorX::Constant(1, request.friction));
       }
     }

@@ -79,11 +79,16 @@ Grasper::Grasper(const HandModel& hand, const PlanningObject& object, const Plan
   for (std::size_t l = 0; l < hand.links.size(); ++l) {
     const std::vector<int>& ids = scene_.shapes_of_link(static_cast<int>(l));
     for (std::size_t k = 0; k < ids.size(); ++k) {
-      const CollisionShape& shape = hand.links[l].collisions[k];
+      const Shape& shape = hand.links[l].collisions[k].shape;
+      const Vec3& h = shape.half_sizes;
+      // Upper bounds on the distance from the shape's origin to its points: loose for boxes (the
+      // full diagonal) and cylinders, and kept so, since the advancement steps (and so the
+      // plans) depend on them.
       extent_[static_cast<std::size_t>(ids[k])] =
-          shape.type == ShapeType::ConvexMesh ? shape.points.rowwise().norm().maxCoeff()
-          : shape.type == ShapeType::Capsule  ? shape.size[0] + 0.5 * shape.size[1]
-                                              : shape.size.norm();
+          shape.type == ShapeType::ConvexHull ? shape.points.rowwise().norm().maxCoeff()
+          : shape.type == ShapeType::Capsule  ? h[0] + h[1]
+          : shape.type == ShapeType::Box      ? (2.0 * h).norm()
+                                              : Vec3(h[0], 2.0 * h[1], 0.0).norm();
     }
   }
   for (const Finger& finger : hand.fingers) finger_shapes_.push_back(shapes_of(finger.links));
@@ -131,13 +136,12 @@ AutoGrasp Grasper::run(const GraspCandidate& c) {
   // A small merge radius keeps the ends of each contact patch; patch_corners then reduces the
   // patch to its corners, which is exact for the UGWS (see there).
   cr.merge_radius = kPatchMergeRadius;
-  const std::vector<LinkContacts> per_shape = scene_.scene().contacts(cr);
-  out.contacts.assign(hand_.links.size(), LinkContacts());
+  const std::vector<ShapeContacts> per_shape = scene_.scene().contacts(cr);
+  out.contacts.assign(hand_.links.size(), ShapeContacts());
   for (std::size_t s = 0; s < per_shape.size(); ++s) {
     const int link = scene_.link_of_shape(static_cast<int>(s));
-    LinkContacts& into = out.contacts[static_cast<std::size_t>(link)];
-    into.link = link;
-    const LinkContacts& from = per_shape[s];
+    ShapeContacts& into = out.contacts[static_cast<std::size_t>(link)];
+    const ShapeContacts& from = per_shape[s];
     if (from.empty()) continue;
     const Eigen::Index n0 = into.size(), n = n0 + from.size();
     into.points.conservativeResize(n, 3);
@@ -149,7 +153,7 @@ AutoGrasp Grasper::run(const GraspCandidate& c) {
     into.depths.tail(from.size()) = from.depths;
     into.merged.tail(from.size()) = from.merged;
   }
-  for (LinkContacts& lc : out.contacts) lc = patch_corners(lc);
+  for (ShapeContacts& lc : out.contacts) lc = patch_corners(lc);
   return out;
 }
 
@@ -176,7 +180,7 @@ std::pair<double, int> Grasper::advance(const Path& path, double t_max,
       const auto i = static_cast<std::size_t>(s);
       const double travelled = bound_[i] - speed * (t - bound_t_[i]) - kBoundSlack;
       if (travelled > best) continue;
-      const double sphere = (scene_.scene().link_pose(s).translation() - object_centre_).norm() -
+      const double sphere = (scene_.scene().pose(s).translation() - object_centre_).norm() -
                             extent_[i] - object_radius_ - kBoundSlack;
       if (sphere > best) continue;
       // Far from the object's hull, the hull distance is a safe (lower-bound) step size; near
@@ -213,7 +217,7 @@ double Grasper::reach_from(int joint, const std::vector<int>& shapes,
   const Vec3 pivot = (poses[static_cast<std::size_t>(j.child_link)]).translation();
   double reach = 0.0;
   for (int s : shapes)
-    reach = std::max(reach, (scene_.scene().link_pose(s).translation() - pivot).norm() +
+    reach = std::max(reach, (scene_.scene().pose(s).translation() - pivot).norm() +
                                 extent_[static_cast<std::size_t>(s)]);
   return reach;
 }

@@ -60,13 +60,13 @@ void check_description(const HandDescription& d, const std::string& label) {
   for (std::size_t l = 1; l < d.links.size(); ++l)
     if (parent_of[l] < 0) fail(label, ": link \"", d.links[l].name, "\": expected a parent joint, got none");
   for (const Link& link : d.links)
-    for (const CollisionShape& shape : link.collisions) {
-      if (!shape.size.allFinite() || (shape.size.array() < 0).any() || !shape.points.allFinite() ||
-          !shape.origin.matrix().allFinite())
-        fail(label, ": link \"", link.name, "\": expected finite, non-negative shape sizes and "
-             "finite points, got size ", shape.size.transpose());
-      if (shape.type == ShapeType::ConvexMesh && shape.points.rows() == 0)
-        fail(label, ": link \"", link.name, "\": expected mesh points, got none");
+    for (const LinkCollision& c : link.collisions) {
+      const std::string name = label + ": link \"" + link.name + "\": shape";
+      check_shape(c.shape, name);
+      if (!c.shape.convex())
+        fail(name, ": expected a convex shape, got a ", shape_type_name(c.shape.type));
+      if (!c.origin.matrix().allFinite())
+        fail(name, " origin: expected finite values, got NaN or inf");
     }
 }
 
@@ -97,12 +97,12 @@ HandModel build_hand(const HandDescription& description, const std::string& side
     hand.links[static_cast<std::size_t>(joint.child_link)].parent_joint = static_cast<int>(j);
   }
   for (Link& link : hand.links)
-    for (CollisionShape& shape : link.collisions)
-      if (shape.type == ShapeType::ConvexMesh && shape.points.rows() > hulls.max_vertices) {
+    for (LinkCollision& c : link.collisions)
+      if (c.shape.type == ShapeType::ConvexHull && c.shape.points.rows() > hulls.max_vertices) {
         const detail::SimplifiedHull simple =
-            detail::simplify_hull(shape.points, hulls.max_vertices, hulls.tolerance);
-        shape.points = simple.points;
-        shape.hull_deviation = simple.deviation;
+            detail::simplify_hull(c.shape.points, hulls.max_vertices, hulls.tolerance);
+        c.shape.points = simple.points;
+        c.hull_deviation = simple.deviation;
       }
 
   // Couplings: the model's mimics, then the sidecar's couplings on joints that have none.

@@ -2,33 +2,13 @@
 
 namespace taskwrench::detail {
 
-namespace {
-
-LinkShape to_link_shape(const CollisionShape& shape) {
-  switch (shape.type) {
-    case ShapeType::Box:
-      return LinkShape::box(shape.size / 2.0);  // the URDF gives full sides
-    case ShapeType::Cylinder:
-      return LinkShape::cylinder(shape.size[0], shape.size[1]);
-    case ShapeType::Sphere:
-      return LinkShape::sphere(shape.size[0]);
-    case ShapeType::Capsule:
-      return LinkShape::capsule(shape.size[0], shape.size[1]);
-    case ShapeType::ConvexMesh:
-      return LinkShape::convex_hull(shape.points);
-  }
-  return LinkShape::sphere(shape.size[0]);
-}
-
-}  // namespace
-
 HandScene::HandScene(const HandModel& hand, std::shared_ptr<const CollisionMesh> mesh)
     : hand_(hand), scene_(std::move(mesh)), link_shapes_(hand.links.size()) {
   for (std::size_t l = 0; l < hand.links.size(); ++l)
-    for (const CollisionShape& shape : hand.links[l].collisions) {
-      const int id = scene_.add_link(to_link_shape(shape));
+    for (const LinkCollision& collision : hand.links[l].collisions) {
+      const int id = scene_.add_shape(collision.shape);
       shape_link_.push_back(static_cast<int>(l));
-      shape_origin_.push_back(shape.origin);
+      shape_origin_.push_back(collision.origin);
       link_shapes_[l].push_back(id);
     }
 }
@@ -37,8 +17,8 @@ void HandScene::set_joints(const Eigen::Isometry3d& root, const VectorX& joint_v
   const std::vector<Eigen::Isometry3d>& poses =
       link_poses_from_joints(hand_, joint_values, root, kinematics_);
   for (int s = 0; s < shape_count(); ++s)
-    scene_.set_link_pose(s, poses[static_cast<std::size_t>(shape_link_[s])] *
-                                shape_origin_[static_cast<std::size_t>(s)]);
+    scene_.set_pose(s, poses[static_cast<std::size_t>(shape_link_[s])] *
+                           shape_origin_[static_cast<std::size_t>(s)]);
 }
 
 }  // namespace taskwrench::detail

@@ -7,7 +7,7 @@
 
 namespace taskwrench::detail {
 
-/// Every collision shape of every hand link as a scene link. Not thread-safe (one per worker).
+/// Every collision shape of every hand link as a scene shape. Not thread-safe (one per worker).
 class HandScene {
  public:
   HandScene(const HandModel& hand, std::shared_ptr<const CollisionMesh> mesh);

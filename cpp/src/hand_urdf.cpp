@@ -83,38 +83,41 @@ std::string resolve_mesh_path(const std::string& uri, const fs::path& urdf_dir,
   return path.string();
 }
 
-CollisionShape convert_geometry(const urdf::Collision& collision, const fs::path& urdf_dir,
-                                const std::vector<std::string>& package_dirs,
-                                const std::string& urdf_path, const std::string& link) {
-  CollisionShape shape;
-  shape.origin = to_isometry(collision.origin);
+// URDF sizes are full: a box's sides and a cylinder's length. Halved here, the file boundary, to
+// the half sizes of shape.hpp (exact in binary).
+LinkCollision convert_geometry(const urdf::Collision& collision, const fs::path& urdf_dir,
+                               const std::vector<std::string>& package_dirs,
+                               const std::string& urdf_path, const std::string& link) {
+  LinkCollision out;
+  out.origin = to_isometry(collision.origin);
+  Shape& shape = out.shape;
   const urdf::GeometrySharedPtr& g = collision.geometry;
   if (!g) fail("hand URDF '", urdf_path, "': link \"", link, "\": expected a collision geometry, got none");
   switch (g->type) {
     case urdf::Geometry::BOX: {
       const auto& box = static_cast<const urdf::Box&>(*g);
       shape.type = ShapeType::Box;
-      shape.size = Vec3(box.dim.x, box.dim.y, box.dim.z);
+      shape.half_sizes = 0.5 * Vec3(box.dim.x, box.dim.y, box.dim.z);
       break;
     }
     case urdf::Geometry::CYLINDER: {
       const auto& cyl = static_cast<const urdf::Cylinder&>(*g);
       shape.type = ShapeType::Cylinder;
-      shape.size = Vec3(cyl.radius, cyl.length, 0.0);
+      shape.half_sizes = Vec3(cyl.radius, 0.5 * cyl.length, 0.0);
       break;
     }
     case urdf::Geometry::SPHERE: {
       shape.type = ShapeType::Sphere;
-      shape.size = Vec3(static_cast<const urdf::Sphere&>(*g).radius, 0.0, 0.0);
+      shape.half_sizes = Vec3(static_cast<const urdf::Sphere&>(*g).radius, 0.0, 0.0);
       break;
     }
     case urdf::Geometry::MESH: {
       const auto& m = static_cast<const urdf::Mesh&>(*g);
-      shape.type = ShapeType::ConvexMesh;
-      shape.mesh_file = resolve_mesh_path(m.filename, urdf_dir, package_dirs, urdf_path, link);
+      shape.type = ShapeType::ConvexHull;
+      out.mesh_file = resolve_mesh_path(m.filename, urdf_dir, package_dirs, urdf_path, link);
       TriangleMesh mesh;
       try {
-        mesh = load_mesh(shape.mesh_file);
+        mesh = load_mesh(out.mesh_file);
       } catch (const InvalidArgument& e) {
         fail("hand URDF '", urdf_path, "': link \"", link, "\": ", e.what());
       }
@@ -134,10 +137,7 @@ CollisionShape convert_geometry(const urdf::Collision& collision, const fs::path
       fail("hand URDF '", urdf_path, "': link \"", link,
            "\": expected box, cylinder, sphere or mesh geometry, got an unknown type");
   }
-  if (!shape.size.allFinite() || (shape.size.array() < 0).any())
-    fail("hand URDF '", urdf_path, "': link \"", link,
-         "\": expected finite, non-negative shape sizes, got ", shape.size.transpose());
-  return shape;
+  return out;
 }
 
 }  // namespace

@@ -34,7 +34,7 @@ constexpr int kMaxCorners = 6;
 constexpr double kPatchAngle = 10.0 * M_PI / 180.0;
 }  // namespace
 
-LinkContacts patch_corners(const LinkContacts& in) {
+ShapeContacts patch_corners(const ShapeContacts& in) {
   if (in.size() <= 2) return in;
   std::vector<int> cluster(static_cast<std::size_t>(in.size()), -1);
   std::vector<Vec3> seeds;
@@ -91,8 +91,7 @@ LinkContacts patch_corners(const LinkContacts& in) {
     for (std::size_t j = 0; j < take; ++j) keep.push_back(hull[j * count / take].second);
   }
   std::sort(keep.begin(), keep.end());
-  LinkContacts out;
-  out.link = in.link;
+  ShapeContacts out;
   const Eigen::Index m = static_cast<Eigen::Index>(keep.size());
   out.points.resize(m, 3);
   out.normals.resize(m, 3);

@@ -15,6 +15,6 @@ Points vertex_normals(const TriangleMesh& mesh);
 constexpr double kPatchMergeRadius = 1e-3;
 
 /// The corners of every rigid contact patch of `in` (exact for the UGWS; see the source).
-LinkContacts patch_corners(const LinkContacts& in);
+ShapeContacts patch_corners(const ShapeContacts& in);
 
 }  // namespace taskwrench::detail

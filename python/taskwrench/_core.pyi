@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'QhullError', 'ShapeKind', 'ShapePart', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_torque_scale', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_threads', 'save_mesh', 'select_k']
+__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_torque_scale', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_threads', 'save_mesh', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -398,7 +398,7 @@ class HandModel:
     @property
     def collision_shapes(self) -> list:
         """
-        every collision shape: link, type, size (box full sides; cylinder and capsule (r, length)), origin 4x4, points, hull_deviation (m)
+        every collision shape: link, link_index, type (box, sphere, cylinder, capsule, convex_hull), half_sizes (3,) m (box half extents; sphere (r, 0, 0); cylinder and capsule (r, half length, 0) along z), origin 4x4, points (n, 3) m, hull_deviation (m)
         """
     @property
     def dof_names(self) -> list[str]:
@@ -1015,9 +1015,9 @@ class PlanResult:
     @valid.setter
     def valid(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
-class ShapeKind:
+class ShapeType:
     """
-    Geometry of a ShapePart.
+    The type of a Shape.
     
     Members:
     
@@ -1027,21 +1027,24 @@ class ShapeKind:
     
       Cylinder
     
+      Capsule
+    
       ConvexHull
     
       Plane
     
       TriangleMesh
     """
-    Box: typing.ClassVar[ShapeKind]
-    ConvexHull: typing.ClassVar[ShapeKind]
-    Cylinder: typing.ClassVar[ShapeKind]
-    Plane: typing.ClassVar[ShapeKind]
-    Sphere: typing.ClassVar[ShapeKind]
-    TriangleMesh: typing.ClassVar[ShapeKind]
-    __members__: typing.ClassVar[dict[str, ShapeKind]]
+    Box: typing.ClassVar[ShapeType]
+    Capsule: typing.ClassVar[ShapeType]
+    ConvexHull: typing.ClassVar[ShapeType]
+    Cylinder: typing.ClassVar[ShapeType]
+    Plane: typing.ClassVar[ShapeType]
+    Sphere: typing.ClassVar[ShapeType]
+    TriangleMesh: typing.ClassVar[ShapeType]
+    __members__: typing.ClassVar[dict[str, ShapeType]]
     @typing.overload
-    def __eq__(self, other: ShapeKind) -> bool:
+    def __eq__(self, other: ShapeType) -> bool:
         ...
     @typing.overload
     def __eq__(self, other: typing.Any) -> bool:
@@ -1057,7 +1060,7 @@ class ShapeKind:
     def __int__(self) -> int:
         ...
     @typing.overload
-    def __ne__(self, other: ShapeKind) -> bool:
+    def __ne__(self, other: ShapeType) -> bool:
         ...
     @typing.overload
     def __ne__(self, other: typing.Any) -> bool:
@@ -1074,10 +1077,40 @@ class ShapeKind:
     @property
     def value(self) -> int:
         ...
+class Shape:
+    """
+    One geometric shape in its own frame (read-only here; ShapePart's factories build them).
+    
+    Attributes
+    ----------
+    type : ShapeType
+    half_sizes : (3,) float, m
+        Every entry a half size: box (hx, hy, hz) half extents; sphere (r, 0, 0); cylinder (r, h, 0)
+        along z from -h to h; capsule (r, h, 0), cap centres at z = -h and h. Unused otherwise.
+    points : (n, 3) float, m
+        Convex hull points, or a triangle mesh's vertices.
+    triangles : (T, 3) int
+        A triangle mesh's vertex indices.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def half_sizes(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        ...
+    @property
+    def triangles(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 3]"]:
+        ...
+    @property
+    def type(self) -> ShapeType:
+        ...
 class ShapePart:
     """
-    One convex part of a tool (object frame) or one static part of the environment (world frame).
-    Build with the static factories; pose by ``position`` (m) and ``orientation`` (w, x, y, z).
+    One convex part of a tool (object frame) or one static part of the environment (world frame):
+    a ``shape`` (Shape) placed by ``position`` (m) and ``orientation`` (w, x, y, z). Build with the
+    static factories.
     Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid) and
     ``contact_damping`` (N s/m). ``margin`` (m) is Bullet's collision margin (hulls grow by it).
     """
@@ -1092,9 +1125,9 @@ class ShapePart:
         The convex hull of (n >= 4, 3) points, m.
         """
     @staticmethod
-    def cylinder(radius: typing.SupportsFloat | typing.SupportsIndex, half_height: typing.SupportsFloat | typing.SupportsIndex, position: typing.Any = (0.0, 0.0, 0.0), orientation: typing.Any = (1.0, 0.0, 0.0, 0.0)) -> ShapePart:
+    def cylinder(radius: typing.SupportsFloat | typing.SupportsIndex, half_length: typing.SupportsFloat | typing.SupportsIndex, position: typing.Any = (0.0, 0.0, 0.0), orientation: typing.Any = (1.0, 0.0, 0.0, 0.0)) -> ShapePart:
         """
-        A cylinder along the part's z axis.
+        A cylinder along the part's z axis, from -half_length to half_length (m).
         """
     @staticmethod
     def plane(normal: typing.Any, point: typing.Any = (0.0, 0.0, 0.0)) -> ShapePart:
@@ -1130,9 +1163,6 @@ class ShapePart:
     def friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def kind(self) -> ShapeKind:
-        ...
-    @property
     def margin(self) -> float:
         ...
     @margin.setter
@@ -1145,16 +1175,13 @@ class ShapePart:
     def orientation(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"]) -> None:
         ...
     @property
-    def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
-        ...
-    @property
     def position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
     @position.setter
     def position(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
     @property
-    def size(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def shape(self) -> Shape:
         ...
 class ToolModel:
     """
@@ -1769,7 +1796,7 @@ def build_hand(description: dict, sidecar: typing.Any = None, max_hull_vertices:
     ----------
     description : dict
         ``name``, ``source``, ``links`` (root first; each ``name`` and ``shapes``: ``type`` box,
-        sphere, cylinder, capsule or convex_mesh, ``origin`` 4x4, ``size`` (3,) as in
+        sphere, cylinder, capsule or convex_hull, ``origin`` 4x4, ``half_sizes`` (3,) m as in
         ``collision_shapes`` or ``points`` (n, 3) m) and ``joints`` (``name``, ``type``, ``parent``
         and ``child`` link indices, ``origin`` 4x4, ``axis``, ``lower``, ``upper``, ``mimic``
         None or ``{"joint", "multiplier", "offset"}``).

@@ -1,5 +1,5 @@
 // Bullet contact layer against analytic answers: tessellated spheres, boxes and cylinders as the
-// object, small primitive and hull links pressed onto them.
+// object, small primitive and hull shapes pressed onto them.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -126,7 +126,7 @@ Eigen::Isometry3d at(const Vec3& p, const Eigen::Matrix3d& r = Eigen::Matrix3d::
   return pose;
 }
 
-// Rotation taking the link's +z to direction d (so the link's -z face looks along -d).
+// Rotation taking the shape's +z to direction d (so the shape's -z face looks along -d).
 Eigen::Matrix3d facing(const Vec3& d) {
   return Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d).toRotationMatrix();
 }
@@ -221,54 +221,61 @@ TEST(CollisionBadInput, MeshArgumentsAreNamed) {
 }
 
 TEST(CollisionBadInput, ShapesPosesAndRequestsAreNamed) {
-  EXPECT_INVALID(LinkShape::sphere(-1.0), "radius");
-  EXPECT_INVALID(LinkShape::sphere(0.0), "radius");
-  EXPECT_INVALID(LinkShape::box(Vec3(0.01, -0.01, 0.01)), "half_extents");
-  EXPECT_INVALID(LinkShape::box(Vec3(0.01, std::nan(""), 0.01)), "half_extents");
-  EXPECT_INVALID(LinkShape::cylinder(0.01, -0.02), "length");
-  EXPECT_INVALID(LinkShape::capsule(-0.01, 0.02), "radius");
-  EXPECT_INVALID(LinkShape::capsule(0.01, -0.02), "length");
-  EXPECT_INVALID(LinkShape::convex_hull(Points(0, 3)), "points");
+  EXPECT_INVALID(Shape::sphere(-1.0), "radius");
+  EXPECT_INVALID(Shape::sphere(0.0), "radius");
+  EXPECT_INVALID(Shape::box(Vec3(0.01, -0.01, 0.01)), "half_extents");
+  EXPECT_INVALID(Shape::box(Vec3(0.01, std::nan(""), 0.01)), "half_extents");
+  EXPECT_INVALID(Shape::cylinder(0.01, -0.02), "half_length");
+  EXPECT_INVALID(Shape::capsule(-0.01, 0.02), "radius");
+  EXPECT_INVALID(Shape::capsule(0.01, -0.02), "half_length");
+  EXPECT_INVALID(Shape::convex_hull(Points(0, 3)), "points");
   Points hull = Points::Zero(4, 3);
   hull(1, 0) = INFINITY;
-  EXPECT_INVALID(LinkShape::convex_hull(hull), "points");
+  EXPECT_INVALID(Shape::convex_hull(hull), "points");
 
   const Mesh b = box_mesh(Vec3(0.02, 0.02, 0.02));
   CollisionScene scene(b.v, b.f);
-  const int link = scene.add_link(LinkShape::sphere(0.01), at(Vec3(0, 0, 0.1)));
+  const int shape = scene.add_shape(Shape::sphere(0.01), at(Vec3(0, 0, 0.1)));
   Eigen::Isometry3d scaled = at(Vec3::Zero());
   scaled.linear() *= 2.0;
-  EXPECT_INVALID(scene.add_link(LinkShape::sphere(0.01), scaled), "pose");
-  EXPECT_INVALID(scene.set_link_pose(link, scaled), "pose");
+  EXPECT_INVALID(scene.add_shape(Shape::sphere(0.01), scaled), "pose");
+  EXPECT_INVALID(scene.set_pose(shape, scaled), "pose");
   Eigen::Isometry3d nan_pose = at(Vec3(std::nan(""), 0, 0));
-  EXPECT_INVALID(scene.set_link_pose(link, nan_pose), "pose");
-  EXPECT_INVALID(scene.set_link_pose(7, at(Vec3::Zero())), "link: expected an id in [0, 1), got 7");
-  EXPECT_INVALID(scene.contacts(-1), "link");
-  EXPECT_INVALID(scene.distance(1), "link");
+  EXPECT_INVALID(scene.set_pose(shape, nan_pose), "pose");
+  EXPECT_INVALID(scene.set_pose(7, at(Vec3::Zero())), "shape: expected an id in [0, 1), got 7");
+  EXPECT_INVALID(scene.contacts(-1), "shape");
+  EXPECT_INVALID(scene.distance(1), "shape");
+  // Shapes built field by field are checked when added; the scene holds convex shapes only.
+  Shape flat;
+  flat.type = ShapeType::Cylinder;
+  flat.half_sizes = Vec3(0.01, 0.0, 0.0);
+  EXPECT_INVALID(scene.add_shape(flat), "shape.half_sizes[1] (half length)");
+  EXPECT_INVALID(scene.add_shape(Shape::plane()), "shape: expected a convex shape, got a plane");
+  EXPECT_EQ(scene.num_shapes(), 1);
   ContactRequest request;
   request.max_distance = -1e-3;
-  EXPECT_INVALID(scene.contacts(link, request), "request.max_distance");
+  EXPECT_INVALID(scene.contacts(shape, request), "request.max_distance");
   request = {};
   request.merge_radius = 0.0;
-  EXPECT_INVALID(scene.contacts(link, request), "request.merge_radius");
+  EXPECT_INVALID(scene.contacts(shape, request), "request.merge_radius");
   request = {};
   request.merge_angle = 4.0;
-  EXPECT_INVALID(scene.contacts(link, request), "request.merge_angle");
+  EXPECT_INVALID(scene.contacts(shape, request), "request.merge_angle");
   EXPECT_INVALID(scene.any_penetration(-1.0), "tolerance");
 
 }
 
 // ---------------------------------------------------------------------------------------------
-TEST(CollisionSphere, SphereLinkReportsRadialInwardNormalsAndDepth) {
+TEST(CollisionSphere, SphereShapeReportsRadialInwardNormalsAndDepth) {
   const Mesh s = uv_sphere();
   CollisionScene scene(s.v, s.f);
   const double r = 0.01, depth = 0.5e-3;
-  const int link = scene.add_link(LinkShape::sphere(r));
+  const int shape = scene.add_shape(Shape::sphere(r));
   for (const Vec3& d : kDirections) {
-    scene.set_link_pose(link, at((kSphereR + r - depth) * d));
-    const LinkContacts c = scene.contacts(link);
+    scene.set_pose(shape, at((kSphereR + r - depth) * d));
+    const ShapeContacts c = scene.contacts(shape);
     ASSERT_FALSE(c.empty()) << d.transpose();
-    // The deepest contact faces the link: point at R d, normal -d, depth as the analytic overlap
+    // The deepest contact faces the shape: point at R d, normal -d, depth as the analytic overlap
     // (facets sit up to kSag inside the sphere, so they overlap less).
     const Vec3 p = c.points.row(0).transpose();
     EXPECT_LT(angle(p, d), kFacetAngle);
@@ -282,23 +289,23 @@ TEST(CollisionSphere, SphereLinkReportsRadialInwardNormalsAndDepth) {
       EXPECT_GT(c.depths(i), 0.0);
       EXPECT_LE(c.depths(i), c.depths(0));
     }
-    EXPECT_NEAR(scene.distance(link), -depth, kSag + kEpa);
-    EXPECT_NEAR(scene.penetration(link), depth, kSag + kEpa);
+    EXPECT_NEAR(scene.distance(shape), -depth, kSag + kEpa);
+    EXPECT_NEAR(scene.penetration(shape), depth, kSag + kEpa);
   }
 }
 
-TEST(CollisionSphere, BoxLinkFaceOnSphereReportsInwardNormals) {
+TEST(CollisionSphere, BoxShapeFaceOnSphereReportsInwardNormals) {
   const Mesh s = uv_sphere();
   CollisionScene scene(s.v, s.f);
   const Vec3 half(0.005, 0.004, 0.002);
   const double depth = 0.2e-3;
-  const int link = scene.add_link(LinkShape::box(half));
+  const int shape = scene.add_shape(Shape::box(half));
   // A flat face on a sphere touches where the sphere is deepest inside it: within the cap of
   // angular radius acos(1 - depth / R) around d.
   const double cap = std::acos(1.0 - depth / kSphereR);
   for (const Vec3& d : kDirections) {
-    scene.set_link_pose(link, at((kSphereR + half.z() - depth) * d, facing(d)));
-    const LinkContacts c = scene.contacts(link);
+    scene.set_pose(shape, at((kSphereR + half.z() - depth) * d, facing(d)));
+    const ShapeContacts c = scene.contacts(shape);
     ASSERT_FALSE(c.empty());
     EXPECT_NEAR(c.depths(0), depth - 0.5 * kSag, 0.5 * kSag + kEpa);
     for (Eigen::Index i = 0; i < c.size(); ++i) {
@@ -312,39 +319,39 @@ TEST(CollisionSphere, BoxLinkFaceOnSphereReportsInwardNormals) {
   }
 }
 
-TEST(CollisionSphere, FarLinksHaveNoContactsAndTheirDistance) {
+TEST(CollisionSphere, FarShapesHaveNoContactsAndTheirDistance) {
   const Mesh s = uv_sphere();
   CollisionScene scene(s.v, s.f);
   const double r = 0.01;
-  const int link = scene.add_link(LinkShape::sphere(r));
+  const int shape = scene.add_shape(Shape::sphere(r));
   for (const double gap : {1e-3, 0.02, 0.5, 3.0}) {
     const Vec3 d = Vec3(0.3, -0.5, 0.8).normalized();
-    scene.set_link_pose(link, at((kSphereR + r + gap) * d));
-    EXPECT_TRUE(scene.contacts(link).empty());
-    const ClosestPoints cp = scene.closest(link);
+    scene.set_pose(shape, at((kSphereR + r + gap) * d));
+    EXPECT_TRUE(scene.contacts(shape).empty());
+    const ClosestPoints cp = scene.closest(shape);
     EXPECT_NEAR(cp.distance, gap + 0.5 * kSag, 0.5 * kSag + kEpa) << gap;
     EXPECT_LT(angle(cp.normal, -d), kFacetAngle);
     EXPECT_NEAR(cp.object_point.norm(), kSphereR - 0.5 * kSag, 0.5 * kSag + kEpa);
-    EXPECT_EQ(scene.penetration(link), 0.0);
+    EXPECT_EQ(scene.penetration(shape), 0.0);
     EXPECT_FALSE(scene.any_penetration(0.0));
   }
   // A near contact shows up once the request's max_distance reaches the gap.
-  scene.set_link_pose(link, at(Vec3(kSphereR + r + 0.3e-3, 0, 0)));  // (R, 0, 0) is a vertex
+  scene.set_pose(shape, at(Vec3(kSphereR + r + 0.3e-3, 0, 0)));  // (R, 0, 0) is a vertex
   ContactRequest near;
   near.max_distance = 0.5e-3;
-  const LinkContacts c = scene.contacts(link, near);
+  const ShapeContacts c = scene.contacts(shape, near);
   ASSERT_EQ(c.size(), 1);
   EXPECT_NEAR(c.depths(0), -0.3e-3, kEpa);
   EXPECT_TRUE(c.points.row(0).isApprox(Points::Constant(1, 3, 0.0) + Eigen::RowVector3d(kSphereR, 0, 0).replicate(1, 1), 1e-9));
   EXPECT_TRUE(c.normals.row(0).isApprox(Eigen::RowVector3d(-1, 0, 0), 1e-6));
 }
 
-TEST(CollisionSphere, LinkInsideIsPenetrating) {
+TEST(CollisionSphere, ShapeInsideIsPenetrating) {
   const Mesh s = uv_sphere();
   for (const Mesh& m : {s, reversed(s)}) {
     CollisionScene scene(m.v, m.f);
     const double r = 0.01;
-    scene.add_link(LinkShape::sphere(r), at(Vec3(0.005, 0, 0)));
+    scene.add_shape(Shape::sphere(r), at(Vec3(0.005, 0, 0)));
     EXPECT_TRUE(scene.contacts(0).empty());  // it touches no triangle
     // To get out it must travel to the surface and then its own diameter: R - 5 mm + r.
     EXPECT_NEAR(scene.penetration(0), kSphereR - 0.005 + r, kSag + kEpa);
@@ -356,18 +363,18 @@ TEST(CollisionSphere, LinkInsideIsPenetrating) {
 // ---------------------------------------------------------------------------------------------
 TEST(CollisionBox, FlatFaceOnSubdividedFaceHasExactNormalsAndDepth) {
   const Vec3 half_object(0.05, 0.05, 0.03);
-  const Mesh b = box_mesh(half_object, 5);  // 2 cm squares: internal edges run under the link
+  const Mesh b = box_mesh(half_object, 5);  // 2 cm squares: internal edges run under the shape
   CollisionScene scene(b.v, b.f);
   const Vec3 half(0.007, 0.006, 0.005);
-  const int link = scene.add_link(LinkShape::box(half));
+  const int shape = scene.add_shape(Shape::box(half));
   // Shallow (the GJK path, within the margins) and deep (EPA) presses, rotated about z so that
-  // the link's edges cross the grid's at an angle; centred over a grid vertex and off it.
+  // the shape's edges cross the grid's at an angle; centred over a grid vertex and off it.
   for (const double depth : {0.2e-3, 2e-3})
     for (const double yaw : {0.0, 0.5})
       for (const Vec3& xy : {Vec3(0.01, 0.01, 0), Vec3(0.003, -0.0071, 0)}) {
         const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
-        scene.set_link_pose(link, at(xy + Vec3(0, 0, half_object.z() + half.z() - depth), r));
-        const LinkContacts c = scene.contacts(link);
+        scene.set_pose(shape, at(xy + Vec3(0, 0, half_object.z() + half.z() - depth), r));
+        const ShapeContacts c = scene.contacts(shape);
         ASSERT_FALSE(c.empty());
         EXPECT_LE(c.size(), 8);  // merged into a few
         EXPECT_NEAR(c.depths(0), depth, kEpa);
@@ -376,18 +383,18 @@ TEST(CollisionBox, FlatFaceOnSubdividedFaceHasExactNormalsAndDepth) {
           EXPECT_TRUE(c.normals.row(i).isApprox(Eigen::RowVector3d(0, 0, -1), kEpa))
               << "depth " << depth << " yaw " << yaw << ": " << c.normals.row(i);
           EXPECT_NEAR(c.points(i, 2), half_object.z(), kEpa);
-          // A contact seeded under the link's edge sees the edge rounded by the link margin.
+          // A contact seeded under the shape's edge sees the edge rounded by the shape margin.
           EXPECT_LE(c.depths(i), depth + kEpa);
-          EXPECT_GE(c.depths(i), depth - collision::kLinkMargin);
+          EXPECT_GE(c.depths(i), depth - collision::kShapeMargin);
           merged += c.merged(i);
         }
         EXPECT_GE(merged, c.size());
-        EXPECT_NEAR(scene.penetration(link), depth, kEpa);
-        EXPECT_NEAR(scene.distance(link), -depth, kEpa);
+        EXPECT_NEAR(scene.penetration(shape), depth, kEpa);
+        EXPECT_NEAR(scene.distance(shape), -depth, kEpa);
       }
 }
 
-TEST(CollisionBox, HullLinkMatchesBoxLinkDespiteItsOuterMargin) {
+TEST(CollisionBox, HullShapeMatchesBoxShapeDespiteItsOuterMargin) {
   const Vec3 half_object(0.03, 0.03, 0.03);
   const Mesh b = box_mesh(half_object, 2);
   CollisionScene scene(b.v, b.f);
@@ -395,12 +402,12 @@ TEST(CollisionBox, HullLinkMatchesBoxLinkDespiteItsOuterMargin) {
   Points corners(8, 3);
   for (int i = 0; i < 8; ++i)
     corners.row(i) << ((i & 1) ? 1 : -1) * half.x(), ((i & 2) ? 1 : -1) * half.y(), ((i & 4) ? 1 : -1) * half.z();
-  const int box = scene.add_link(LinkShape::box(half));
-  const int hull = scene.add_link(LinkShape::convex_hull(corners));
+  const int box = scene.add_shape(Shape::box(half));
+  const int hull = scene.add_shape(Shape::convex_hull(corners));
   for (const double gap : {-1.5e-3, -0.3e-3, 0.0, 0.4e-3, 0.02}) {
     const Eigen::Isometry3d pose = at(Vec3(0.005, 0.002, half_object.z() + half.z() + gap));
-    scene.set_link_pose(box, pose);
-    scene.set_link_pose(hull, pose);
+    scene.set_pose(box, pose);
+    scene.set_pose(hull, pose);
     EXPECT_NEAR(scene.distance(box), gap, kEpa) << gap;
     EXPECT_NEAR(scene.distance(hull), gap, kEpa) << gap;
     EXPECT_NEAR(scene.penetration(hull), std::max(0.0, -gap), kEpa);
@@ -415,24 +422,24 @@ TEST(CollisionBox, SphereOnConvexEdgeKeepsTheEdgeNormal) {
   // no single face has but the edge's cone does.
   const Vec3 bisector = Vec3(1, 0, 1).normalized();
   const Vec3 edge_point(h, 0.003, h);
-  scene.add_link(LinkShape::sphere(r), at(edge_point + (r - depth) * bisector));
-  const LinkContacts c = scene.contacts(0);
+  scene.add_shape(Shape::sphere(r), at(edge_point + (r - depth) * bisector));
+  const ShapeContacts c = scene.contacts(0);
   ASSERT_FALSE(c.empty());
   EXPECT_TRUE(c.normals.row(0).transpose().isApprox(-bisector, 1e-6)) << c.normals.row(0);
   EXPECT_TRUE(c.points.row(0).transpose().isApprox(edge_point, 1e-6)) << c.points.row(0);
   EXPECT_NEAR(c.depths(0), depth, kEpa);
 }
 
-TEST(CollisionBox, LinkPushedPastItsMiddleStillPushesOut) {
+TEST(CollisionBox, ShapePushedPastItsMiddleStillPushesOut) {
   const double h = 0.03;
   const Mesh b = box_mesh(Vec3(h, h, h), 3);
   CollisionScene scene(b.v, b.f);
   const Vec3 half(0.006, 0.006, 0.002);
   // Centre 1 mm below the top face: through the face is the shorter way out of each triangle,
-  // but out of the object the link must rise its whole bottom (3 mm) above the face.
-  scene.add_link(LinkShape::box(half), at(Vec3(0.001, 0.002, h - 0.001)));
+  // but out of the object the shape must rise its whole bottom (3 mm) above the face.
+  scene.add_shape(Shape::box(half), at(Vec3(0.001, 0.002, h - 0.001)));
   EXPECT_NEAR(scene.penetration(0), 0.003, kEpa);
-  const LinkContacts c = scene.contacts(0);
+  const ShapeContacts c = scene.contacts(0);
   ASSERT_FALSE(c.empty());
   for (Eigen::Index i = 0; i < c.size(); ++i)
     EXPECT_TRUE(c.normals.row(i).isApprox(Eigen::RowVector3d(0, 0, -1), kEpa)) << c.normals.row(i);
@@ -440,25 +447,25 @@ TEST(CollisionBox, LinkPushedPastItsMiddleStillPushesOut) {
   EXPECT_FALSE(scene.any_penetration(0.0035));
 }
 
-TEST(CollisionBox, LinkWhollyInsideAndPenetrationThresholds) {
+TEST(CollisionBox, ShapeWhollyInsideAndPenetrationThresholds) {
   const double h = 0.03, r = 0.004;
   for (const Mesh& m : {box_mesh(Vec3(h, h, h), 2), reversed(box_mesh(Vec3(h, h, h), 2))}) {
     CollisionScene scene(m.v, m.f);
-    scene.add_link(LinkShape::sphere(r), at(Vec3(0.0, 0.0, 0.02)));  // nearest face: top, 1 cm
+    scene.add_shape(Shape::sphere(r), at(Vec3(0.0, 0.0, 0.02)));  // nearest face: top, 1 cm
     EXPECT_NEAR(scene.distance(0), -(h - 0.02 + r), kEpa);
     EXPECT_TRUE(scene.closest(0).normal.isApprox(Vec3(0, 0, -1), 1e-9));
     EXPECT_TRUE(scene.any_penetration(0.0));
   }
   CollisionScene scene(box_mesh(Vec3(h, h, h), 2).v, box_mesh(Vec3(h, h, h), 2).f);
-  const int link = scene.add_link(LinkShape::sphere(r), at(Vec3(0, 0, h + r - 0.2e-3)));
+  const int shape = scene.add_shape(Shape::sphere(r), at(Vec3(0, 0, h + r - 0.2e-3)));
   EXPECT_FALSE(scene.any_penetration(0.5e-3));
   EXPECT_TRUE(scene.any_penetration(0.1e-3));
-  scene.set_link_pose(link, at(Vec3(0, 0, h + r + 0.2e-3)));
+  scene.set_pose(shape, at(Vec3(0, 0, h + r + 0.2e-3)));
   EXPECT_FALSE(scene.any_penetration(0.0));
-  // An open mesh has no inside: a link wholly within it is not seen (documented limitation).
+  // An open mesh has no inside: a shape wholly within it is not seen (documented limitation).
   const Mesh b = box_mesh(Vec3(h, h, h), 2);
   CollisionScene open(b.v, TriangleIndices(b.f.topRows(b.f.rows() - 1)));
-  open.add_link(LinkShape::sphere(r));
+  open.add_shape(Shape::sphere(r));
   EXPECT_EQ(open.penetration(0), 0.0);
 }
 
@@ -468,12 +475,12 @@ TEST(CollisionCylinder, SideAndCapNormalsPointInward) {
   const Mesh m = cylinder_mesh(radius, half_height, 64);
   CollisionScene scene(m.v, m.f);
   const Vec3 half(0.003, 0.004, 0.002);
-  const int link = scene.add_link(LinkShape::box(half));
+  const int shape = scene.add_shape(Shape::box(half));
   // Side: the box face tangent at angle phi (phi = 0 is a rim vertex line: exact depth).
   for (const double phi : {0.0, 0.7, 2.0}) {
     const Vec3 radial(std::cos(phi), std::sin(phi), 0.0);
-    scene.set_link_pose(link, at((radius + half.z() - depth) * radial + Vec3(0, 0, 0.01), facing(radial)));
-    const LinkContacts c = scene.contacts(link);
+    scene.set_pose(shape, at((radius + half.z() - depth) * radial + Vec3(0, 0, 0.01), facing(radial)));
+    const ShapeContacts c = scene.contacts(shape);
     ASSERT_FALSE(c.empty());
     // The box face meets the facets within the strip where the cylinder is deeper than zero:
     // half-width acos(1 - depth / radius) in angle. Each normal is the box face's (-radial) or,
@@ -489,9 +496,9 @@ TEST(CollisionCylinder, SideAndCapNormalsPointInward) {
     }
     if (phi == 0.0) EXPECT_NEAR(c.depths(0), depth, kEpa);
   }
-  // Cap: a fan of triangles meeting at the centre, straddled by the link.
-  scene.set_link_pose(link, at(Vec3(0.001, -0.002, half_height + half.z() - depth)));
-  const LinkContacts c = scene.contacts(link);
+  // Cap: a fan of triangles meeting at the centre, straddled by the shape.
+  scene.set_pose(shape, at(Vec3(0.001, -0.002, half_height + half.z() - depth)));
+  const ShapeContacts c = scene.contacts(shape);
   ASSERT_FALSE(c.empty());
   for (Eigen::Index i = 0; i < c.size(); ++i) {
     EXPECT_TRUE(c.normals.row(i).isApprox(Eigen::RowVector3d(0, 0, -1), kEpa)) << c.normals.row(i);
@@ -500,21 +507,21 @@ TEST(CollisionCylinder, SideAndCapNormalsPointInward) {
   }
 }
 
-TEST(CollisionCylinder, CapsuleAndCylinderLinksMeasureTheirTrueSurface) {
+TEST(CollisionCylinder, CapsuleAndCylinderShapesMeasureTheirTrueSurface) {
   const double h = 0.03;
   const Mesh b = box_mesh(Vec3(h, h, h), 2);
   CollisionScene scene(b.v, b.f);
   // A capsule lying along x (rotated about y) and an upright cylinder, each 0.25 mm into the top.
-  const int capsule = scene.add_link(LinkShape::capsule(0.004, 0.02),
+  const int capsule = scene.add_shape(Shape::capsule(0.004, 0.01),
                                      at(Vec3(0, 0, h + 0.004 - 0.25e-3), facing(Vec3::UnitX())));
-  const int cylinder = scene.add_link(LinkShape::cylinder(0.005, 0.03), at(Vec3(0.01, 0.0, h + 0.015 - 0.25e-3)));
+  const int cylinder = scene.add_shape(Shape::cylinder(0.005, 0.015), at(Vec3(0.01, 0.0, h + 0.015 - 0.25e-3)));
   EXPECT_NEAR(scene.penetration(capsule), 0.25e-3, kEpa);
   EXPECT_NEAR(scene.penetration(cylinder), 0.25e-3, kEpa);
-  const std::vector<LinkContacts> all = scene.contacts();
+  const std::vector<ShapeContacts> all = scene.contacts();
   ASSERT_EQ(all.size(), 2u);
-  EXPECT_EQ(all[0].link, capsule);
-  EXPECT_EQ(all[1].link, cylinder);
-  for (const LinkContacts& c : all) {
+  EXPECT_EQ(capsule, 0);  // ids in order of addition index contacts()
+  EXPECT_EQ(cylinder, 1);
+  for (const ShapeContacts& c : all) {
     ASSERT_FALSE(c.empty());
     EXPECT_NEAR(c.max_depth(), 0.25e-3, kEpa);
     for (Eigen::Index i = 0; i < c.size(); ++i)
@@ -528,12 +535,12 @@ TEST(CollisionThreads, ScenesSharingOneMeshAgreeWithASerialRun) {
   const std::shared_ptr<const CollisionMesh> mesh = CollisionMesh::make(s.v, s.f);
   auto run = [&](int offset, std::vector<double>& out) {
     CollisionScene scene(mesh);
-    const int box = scene.add_link(LinkShape::box(Vec3(0.004, 0.003, 0.002)));
+    const int box = scene.add_shape(Shape::box(Vec3(0.004, 0.003, 0.002)));
     for (int i = 0; i < 200; ++i) {
       const double a = 0.05 * (i + offset);
       const Vec3 d(std::cos(a) * std::sin(0.3 * a + 0.2), std::sin(a) * std::sin(0.3 * a + 0.2), std::cos(0.3 * a + 0.2));
-      scene.set_link_pose(box, at((kSphereR + 0.002 - 0.3e-3 + 1e-3 * std::sin(7.0 * a)) * d, facing(d)));
-      const LinkContacts c = scene.contacts(box);
+      scene.set_pose(box, at((kSphereR + 0.002 - 0.3e-3 + 1e-3 * std::sin(7.0 * a)) * d, facing(d)));
+      const ShapeContacts c = scene.contacts(box);
       out.push_back(scene.distance(box) + (c.empty() ? 0.0 : c.points.sum() + c.normals.sum()));
     }
   };

@@ -84,6 +84,25 @@ TEST(SimRecorder, RestingToolReadsItsWeightAndNoTorque) {
   }
 }
 
+TEST(SimRecorder, RestingCapsuleReadsItsWeight) {
+  // A capsule (any convex Shape makes a tool part) lying along x on the table, its axis a
+  // radius above it.
+  const double r = 0.01, half_length = 0.04, mass = 0.1;
+  ToolModel tool;
+  tool.parts.push_back(ShapePart{});
+  tool.parts[0].shape = Shape::capsule(r, half_length);
+  tool.mass = mass;
+  tool.inertia = Eigen::Matrix3d::Identity() * (0.1 * mass * half_length * half_length);
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()));
+  DemonstrationRecord rec =
+      record_demonstration(tool, table(), hold(Vec3(0, 0, r), q, 0.6), Coupling{});
+  const Vec3 up_in_object = q.toRotationMatrix().transpose() * Vec3::UnitZ();
+  const Vec3 f = rec.contact.row(rec.times.size() - 1).head<3>().transpose();
+  EXPECT_LT((f - mass * kG * up_in_object).norm(), kStaticForceRel * mass * kG);
+  // Still resting where it was put: the capsule's radius is its true size.
+  EXPECT_NEAR(rec.positions(rec.times.size() - 1, 2), r, 5e-4);
+}
+
 TEST(SimRecorder, RestingToolTiltedFrameReadsWeightInObjectFrame) {
   // The box rotated 90 degrees about x, so its +y axis points up: the support (world +z) must
   // appear in the object frame as R^T z = +y, and gravity as -y.
@@ -273,7 +292,23 @@ TEST(SimRecorder, BadInputIsRefusedByName) {
   expect_refused([&] { record_demonstration(bad, env, good, c); }, "tool.inertia");
   bad = tool;
   bad.parts[0] = ShapePart::plane(Vec3::UnitZ());
-  expect_refused([&] { record_demonstration(bad, env, good, c); }, "tool.parts[0].kind");
+  expect_refused([&] { record_demonstration(bad, env, good, c); },
+                 "tool.parts[0].shape: expected a convex shape");
+  bad = tool;
+  bad.parts[0].shape.half_sizes.y() = 0.0;
+  expect_refused([&] { record_demonstration(bad, env, good, c); },
+                 "tool.parts[0].shape.half_sizes[1] (box half extent)");
+  bad = tool;
+  bad.parts[0] = ShapePart::convex_hull(Points::Identity(3, 3));
+  expect_refused([&] { record_demonstration(bad, env, good, c); },
+                 "tool.parts[0].shape.points: expected at least 4 hull vertices");
+  Environment broken = env;
+  TriangleIndices triangle(1, 3);
+  triangle << 0, 1, 2;
+  broken.parts.push_back(ShapePart::triangle_mesh(Points::Identity(3, 3), triangle));
+  broken.parts.back().shape.triangles(0, 2) = 3;
+  expect_refused([&] { record_demonstration(tool, broken, good, c); },
+                 "environment.parts[1].shape.triangles: expected indices in [0, 3)");
 
   Coupling neg = c;
   neg.linear_stiffness = -1.0;

@@ -36,7 +36,7 @@ struct Fixture {
     const AutoGrasp g = auto_grasp(hand, object, request, c);
     EXPECT_EQ(g.rejection, Rejection::None);
     int touching = 0;
-    for (const LinkContacts& lc : g.contacts) touching += lc.empty() ? 0 : 1;
+    for (const ShapeContacts& lc : g.contacts) touching += lc.empty() ? 0 : 1;
     EXPECT_EQ(touching, links_touching);
     return {g.wrist, g.joints};
   }

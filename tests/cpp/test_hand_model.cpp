@@ -99,9 +99,10 @@ TEST(ModelBarrett, StructureLimitsAndSidecar) {
   // Palm from FACTS.md: 0.089 x 0.1095 m footprint.
   const Link& palm = h.links[h.palm_link];
   ASSERT_EQ(palm.collisions.size(), 1u);
-  EXPECT_EQ(palm.collisions[0].type, ShapeType::Box);
-  EXPECT_NEAR(palm.collisions[0].size.x(), 0.089, 1e-12);
-  EXPECT_NEAR(palm.collisions[0].size.y(), 0.1095, 1e-12);
+  // The URDF gives full sides; the model keeps half extents.
+  EXPECT_EQ(palm.collisions[0].shape.type, ShapeType::Box);
+  EXPECT_NEAR(palm.collisions[0].shape.half_sizes.x(), 0.089 / 2, 1e-12);
+  EXPECT_NEAR(palm.collisions[0].shape.half_sizes.y(), 0.1095 / 2, 1e-12);
 }
 
 TEST(ModelBarrett, FingertipsAtZeroMatchPublishedDimensions) {
@@ -348,18 +349,20 @@ TEST(ModelUrdf, PrismaticContinuousSphereCylinderAndMeshGeometry) {
   EXPECT_LT((poses[h.link_index("slider")].translation() - Vec3(0, 0, 0.13)).norm(), kFk);
   EXPECT_LT((poses[h.link_index("tip")].translation() - Vec3(0.1, 0, 0.13)).norm(), kFk);
   EXPECT_LT((poses[h.link_index("tip")].linear() * Vec3::UnitX() - Vec3::UnitY()).norm(), kFk);
-  const CollisionShape& sphere = h.links[h.link_index("base")].collisions.at(0);
+  const Shape& sphere = h.links[h.link_index("base")].collisions.at(0).shape;
   EXPECT_EQ(sphere.type, ShapeType::Sphere);
-  EXPECT_EQ(sphere.size.x(), 0.02);
-  const CollisionShape& cyl = h.links[h.link_index("slider")].collisions.at(0);
-  EXPECT_EQ(cyl.type, ShapeType::Cylinder);
-  EXPECT_EQ(cyl.size.head<2>(), Eigen::Vector2d(0.01, 0.05));
+  EXPECT_EQ(sphere.half_sizes.x(), 0.02);
+  // A URDF cylinder's length is full; the model keeps the half length.
+  const LinkCollision& cyl = h.links[h.link_index("slider")].collisions.at(0);
+  EXPECT_EQ(cyl.shape.type, ShapeType::Cylinder);
+  EXPECT_EQ(cyl.shape.half_sizes.head<2>(), Eigen::Vector2d(0.01, 0.025));
   EXPECT_NEAR(cyl.origin.translation().z(), 0.1, 1e-15);
-  const CollisionShape& mesh = h.links[h.link_index("tip")].collisions.at(0);
-  EXPECT_EQ(mesh.type, ShapeType::ConvexMesh);
-  ASSERT_EQ(mesh.points.rows(), 8);
+  const LinkCollision& mesh = h.links[h.link_index("tip")].collisions.at(0);
+  EXPECT_EQ(mesh.shape.type, ShapeType::ConvexHull);
+  EXPECT_EQ(mesh.mesh_file, dir.file("box.stl"));
+  ASSERT_EQ(mesh.shape.points.rows(), 8);
   for (Eigen::Index v = 0; v < 8; ++v)
-    EXPECT_LT((mesh.points.row(v).cwiseAbs() - Eigen::RowVector3d(0.01, 0.02, 0.03)).norm(), 1e-8);
+    EXPECT_LT((mesh.shape.points.row(v).cwiseAbs() - Eigen::RowVector3d(0.01, 0.02, 0.03)).norm(), 1e-8);
   // The default sidecar is <urdf stem>.hand.json beside the URDF.
   EXPECT_EQ(load_hand(path).sidecar_path, dir.file("hand.hand.json"));
 }

@@ -40,7 +40,7 @@ TEST(Planner, AutoGraspOnACentredCylinderIsSymmetric) {
   EXPECT_NEAR(g.dofs[b.hand.dof_index("f1_prox_joint")], g.dofs[b.hand.dof_index("f2_prox_joint")],
               1e-6);
   auto points_of = [&](const std::string& link) {
-    const LinkContacts& lc = g.contacts[static_cast<std::size_t>(b.hand.link_index(link))];
+    const ShapeContacts& lc = g.contacts[static_cast<std::size_t>(b.hand.link_index(link))];
     EXPECT_FALSE(lc.empty()) << link;
     for (Eigen::Index i = 0; i < lc.size(); ++i) {
       // On the surface, normals pointing in (radially, on the side of the cylinder).

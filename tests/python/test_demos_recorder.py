@@ -162,3 +162,24 @@ def test_native_recorder_refuses_bad_input_by_name():
         run(bad, env, good["times"], good["positions"], good["orientations"], _core.Coupling())
     with pytest.raises(ValueError, match=r"^positions"):
         run(tool, env, good["times"], [[0, 0]] * 2, good["orientations"], _core.Coupling())
+
+
+def test_parts_hold_one_shape_in_half_sizes():
+    box = _core.ShapePart.box([0.05, 0.025, 0.01], [0, 0, 0.1])
+    assert box.shape.type == _core.ShapeType.Box
+    np.testing.assert_array_equal(box.shape.half_sizes, [0.05, 0.025, 0.01])
+    np.testing.assert_array_equal(box.position, [0, 0, 0.1])
+    cyl = _core.ShapePart.cylinder(0.01, half_length=0.04)
+    assert cyl.shape.type == _core.ShapeType.Cylinder
+    np.testing.assert_array_equal(cyl.shape.half_sizes, [0.01, 0.04, 0.0])
+    mesh = _core.ShapePart.triangle_mesh(np.eye(3), [[0, 1, 2]])
+    assert mesh.shape.type == _core.ShapeType.TriangleMesh
+    np.testing.assert_array_equal(mesh.shape.triangles, [[0, 1, 2]])
+    assert repr(_core.ShapePart.plane([0, 0, 1])) == "<ShapePart plane>"
+    with pytest.raises(ValueError, match=r"^radius: expected a finite value > 0"):
+        _core.ShapePart.sphere(-0.01)
+    with pytest.raises(ValueError, match=r"^half_extents"):
+        _core.ShapePart.box([0.01, 0.0, 0.01])
+    with pytest.raises(ValueError, match=r"^triangles: expected indices in \[0, 3\)"):
+        _core.ShapePart.triangle_mesh(np.eye(3), [[0, 1, 3]])
+

@@ -99,7 +99,12 @@ def test_mjcf_reader_takes_the_hand_out_of_a_scene(scene_mjcf):
     kinds = {s["type"] for link in d["links"] for s in link["shapes"]}
     assert kinds == {"box", "capsule"}  # the visual-only box and the post stay out
     cap = next(s for link in d["links"] if link["name"] == "f1_prox" for s in link["shapes"])
-    assert cap["size"][0] == pytest.approx(0.009) and cap["size"][1] == pytest.approx(0.06)
+    # MJCF sizes are half sizes, kept as they are: radius and half the 0.06 m between the caps.
+    np.testing.assert_allclose(cap["half_sizes"][:2], [0.009, 0.03])
+    # The native hand reports exactly the sizes it was given (one convention on both sides).
+    native = _core.build_hand(d, None)
+    got = next(s for s in native.collision_shapes if s["link"] == "f1_prox")
+    np.testing.assert_array_equal(got["half_sizes"], cap["half_sizes"])
     # Tendons become proposed couplings, distal following proximal, equal shares of the length.
     assert read.couplings["f2_j2"]["follows"] == "f2_j1"
     assert read.couplings["f2_j2"]["ratio"] == pytest.approx(0.5)  # coefs 1 and 2
@@ -152,7 +157,7 @@ def test_mjcf_equality_constraint_is_a_mimic(tmp_path):
     assert list(hand.dof_names) == ["ja", "jc"]
     np.testing.assert_allclose(hand.joint_positions([1.0, 0.2])[hand.joint_names.index("jb")], 0.6)
     ell = next(s for s in hand.collision_shapes if s["link"] == "b")
-    assert ell["type"] == "convex_mesh"
+    assert ell["type"] == "convex_hull"
     np.testing.assert_allclose(np.abs(ell["points"]).max(axis=0), [0.01, 0.008, 0.02], rtol=0.05)
 
 
@@ -233,6 +238,14 @@ def test_drafted_thumb_pad_faces_the_palm_and_matches_the_bundled_sidecar(name):
         if f["name"] != "th":
             assert bundled_closing <= set(mine["closing"]), (f["name"], mine["closing"])
             assert all(mine["closing"][j] > 0 for j in bundled_closing)
+
+
+def test_a_urdf_box_becomes_half_extents():
+    # The bundled Barrett's palm is a 0.089 x 0.1095 m box in its URDF (full sides).
+    hand = load_hand("barrett")
+    palm = next(s for s in hand.collision_shapes if s["link"] == hand.palm_link)
+    assert palm["type"] == "box"
+    np.testing.assert_allclose(palm["half_sizes"][:2], [0.089 / 2, 0.1095 / 2], rtol=0, atol=1e-15)
 
 
 def test_drafted_barrett_clutch_matches_the_bundled_one():

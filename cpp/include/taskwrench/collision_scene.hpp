@@ -1,55 +1,54 @@
-// Contacts between hand links and one static object, computed with Bullet.
+// Contacts between convex shapes (a hand's link geometry) and one static object, computed with
+// Bullet.
 //
-// The object is a triangle mesh held in a Bullet BVH; hand links are convex shapes with poses the
+// The object is a triangle mesh held in a Bullet BVH; the shapes (shape.hpp) have poses the
 // planner moves freely. Everything is in the object frame (object frame = world frame), metres.
 // Bullet types stay behind the pimpl: this header speaks Eigen only.
 //
 // Conventions (shared with contact.hpp and DESIGN.md):
 // - A contact point lies ON THE OBJECT SURFACE; its normal is a unit vector pointing INTO the
-//   object (the way a finger pushes); depth > 0 means the link penetrates the object by that much,
-//   depth < 0 is a gap of -depth. The signed distance of a link is -depth: > 0 when apart.
+//   object (the way a finger pushes); depth > 0 means the shape penetrates the object by that
+//   much, depth < 0 is a gap of -depth. The signed distance of a shape is -depth: > 0 when apart.
 // - Margins. Bullet rounds shapes by a collision margin; we keep every margin small and correct
 //   for it, so reported points, distances and depths refer to the true geometry:
 //   * object triangles get kObjectMargin, added outside the triangle; it is subtracted again from
 //     each result (exact, because inflating a convex set by a ball of radius m lowers every signed
 //     distance by exactly m);
-//   * convex hull links get kLinkMargin outside the hull points, corrected the same way (exact);
-//   * box and cylinder links keep their margin inside the given size, so faces are exact and
-//     only edges and corners are rounded by kLinkMargin (at most 0.5 mm * (sqrt(3) - 1) at a box
+//   * convex hulls get kShapeMargin outside the hull points, corrected the same way (exact);
+//   * boxes and cylinders keep their margin inside the given size, so faces are exact and
+//     only edges and corners are rounded by kShapeMargin (at most 0.5 mm * (sqrt(3) - 1) at a box
 //     corner); sphere and capsule radii are their margins, so they are exact.
-// - Merge rule. Bullet yields one closest or deepest point per triangle the link touches. Points
+// - Merge rule. Bullet yields one closest or deepest point per triangle the shape touches. Points
 //   are merged greedily, deepest first: a point joins the first cluster whose seed (its deepest
 //   point) has a normal within ContactRequest::merge_angle and lies within merge_radius; a
 //   cluster reports the member point nearest the members' mean (so it stays on the surface),
 //   the normalised mean normal and the cluster's largest depth.
 // - Normals on a closed mesh. A per-triangle query can report a "ghost" normal, for example a
-//   sideways push out of a triangle that only slivers under the link. When the mesh is closed and
-//   consistently oriented (CollisionMesh::closed()), every normal is checked against the faces
+//   sideways push out of a triangle that only slivers under the shape. When the mesh is closed
+//   and consistently oriented (CollisionMesh::closed()), every normal is checked against the faces
 //   around the feature it touches (face, edge or vertex): a normal outside the cone of those face
 //   normals (plus 2 degrees) is replaced by the nearest face normal and the depth is measured
 //   again along it. Open meshes get Bullet's normals unchanged and no inside test.
 //
 // Threads: a CollisionMesh is immutable and may be shared between threads (shared_ptr); a
-// CollisionScene is NOT thread-safe (it owns Bullet solvers and mutable link poses): use one scene
-// per worker thread. Building a scene on a shared mesh costs little (no BVH is rebuilt).
+// CollisionScene is NOT thread-safe (it owns Bullet solvers and mutable shape poses): use one
+// scene per worker thread. Building a scene on a shared mesh costs little (no BVH is rebuilt).
 #pragma once
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <taskwrench/shape.hpp>
 #include <taskwrench/types.hpp>
 #include <vector>
 
 namespace taskwrench {
 
-/// (T, 3) vertex indices of a triangle mesh, row-major so int32 numpy arrays map without a copy.
-/// The same type as taskwrench::Triangles (mesh.hpp), so a loaded Mesh passes straight in.
-using TriangleIndices = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
-
 namespace collision {
 /// Collision margin of the object's triangles, metres (corrected out of every result).
 inline constexpr double kObjectMargin = 0.5e-3;
-/// Collision margin of hand links, metres (inside boxes and cylinders, outside hulls, corrected).
-inline constexpr double kLinkMargin = 0.5e-3;
+/// Collision margin of the convex shapes, metres (inside boxes and cylinders, outside hulls,
+/// corrected).
+inline constexpr double kShapeMargin = 0.5e-3;
 /// A contact normal may leave the cone of the face normals around its feature by this much.
 inline constexpr double kNormalConeSlack = 2.0 * 3.14159265358979323846 / 180.0;
 }  // namespace collision
@@ -92,26 +91,6 @@ class CollisionMesh {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Convex collision shape of one hand link, in the link's own frame.
-struct LinkShape {
-  enum class Type { Box, Sphere, Cylinder, Capsule, ConvexHull };
-  Type type = Type::Sphere;
-  Vec3 size = Vec3::Zero();  ///< box: half extents; sphere: (r, 0, 0); cylinder/capsule: (r, length, 0)
-  Points points;             ///< convex hull: (n, 3) points, link frame
-
-  /// Box centred at the origin. half_extents > 0 each.
-  static LinkShape box(const Vec3& half_extents);
-  /// Sphere centred at the origin. radius > 0.
-  static LinkShape sphere(double radius);
-  /// Cylinder along the local z axis, centred, of total length `length`. radius, length > 0.
-  static LinkShape cylinder(double radius, double length);
-  /// Capsule along the local z axis, centred: `length` between the two cap centres (>= 0, total
-  /// length length + 2 radius). radius > 0.
-  static LinkShape capsule(double radius, double length);
-  /// Convex hull of (n >= 1, 3) finite points.
-  static LinkShape convex_hull(const Eigen::Ref<const Points>& points);
-};
-
 /// Options of a contact query.
 struct ContactRequest {
   /// Report points whose signed distance is at most this (metres): 0 reports touching and
@@ -124,9 +103,9 @@ struct ContactRequest {
   double merge_angle = 10.0 * 3.14159265358979323846 / 180.0;
 };
 
-/// Merged contacts of one link, deepest first. Rows of points/normals/depths belong together.
-struct LinkContacts {
-  int link = -1;
+/// Merged contacts of one shape (or, in a planned grasp, of one hand link's shapes together),
+/// deepest first. Rows of points/normals/depths belong together.
+struct ShapeContacts {
   Points points;           ///< (k, 3) contact points on the object surface, object frame, metres
   Points normals;          ///< (k, 3) unit inward object normals
   VectorX depths;          ///< (k,) penetration depth, metres (> 0 penetrating, < 0 a gap)
@@ -137,17 +116,17 @@ struct LinkContacts {
   double max_depth() const;
 };
 
-/// The closest points between a link and the object.
+/// The closest points between a shape and the object.
 struct ClosestPoints {
-  /// Signed distance, metres: > 0 apart, < 0 penetrating by -distance (also when the link lies
-  /// wholly inside a closed mesh: then the depth is the distance to the surface plus the link's
+  /// Signed distance, metres: > 0 apart, < 0 penetrating by -distance (also when the shape lies
+  /// wholly inside a closed mesh: then the depth is the distance to the surface plus the shape's
   /// width along the way out).
   double distance = 0.0;
   Vec3 object_point = Vec3::Zero();  ///< on the object surface
   Vec3 normal = Vec3::Zero();        ///< unit inward object normal at object_point
 };
 
-/// One static object and any number of convex hand links, with contact and distance queries.
+/// One static object and any number of convex shapes, with contact and distance queries.
 /// Not thread-safe: one scene per thread (see the file comment). Move-only.
 class CollisionScene {
  public:
@@ -163,36 +142,37 @@ class CollisionScene {
   const CollisionMesh& mesh() const;
   std::shared_ptr<const CollisionMesh> shared_mesh() const;
 
-  /// Adds a link and returns its id (0, 1, 2, ... in order of addition).
-  int add_link(const LinkShape& shape, const Eigen::Isometry3d& pose = Eigen::Isometry3d::Identity());
-  int num_links() const;
-  /// Moves a link (cheap: no allocation). pose must be finite with an orthonormal rotation
-  /// (within 1e-6); throws InvalidArgument naming "link" or "pose" otherwise.
-  void set_link_pose(int link, const Eigen::Isometry3d& pose);
-  const Eigen::Isometry3d& link_pose(int link) const;
+  /// Adds a convex shape (see check_shape; a plane or mesh is refused) and returns its id (0, 1,
+  /// 2, ... in order of addition).
+  int add_shape(const Shape& shape, const Eigen::Isometry3d& pose = Eigen::Isometry3d::Identity());
+  int num_shapes() const;
+  /// Moves a shape (cheap: no allocation). pose must be finite with an orthonormal rotation
+  /// (within 1e-6); throws InvalidArgument naming "shape" or "pose" otherwise.
+  void set_pose(int shape, const Eigen::Isometry3d& pose);
+  const Eigen::Isometry3d& pose(int shape) const;
 
-  /// Merged contacts of one link (see the merge rule in the file comment).
-  LinkContacts contacts(int link, const ContactRequest& request = {}) const;
-  /// Merged contacts of every link, indexed by link id.
-  std::vector<LinkContacts> contacts(const ContactRequest& request = {}) const;
+  /// Merged contacts of one shape (see the merge rule in the file comment).
+  ShapeContacts contacts(int shape, const ContactRequest& request = {}) const;
+  /// Merged contacts of every shape, indexed by shape id.
+  std::vector<ShapeContacts> contacts(const ContactRequest& request = {}) const;
 
-  /// Closest points and signed distance between a link and the object (exact for links apart;
+  /// Closest points and signed distance between a shape and the object (exact for shapes apart;
   /// any distance, however far).
-  ClosestPoints closest(int link) const;
-  /// closest(link).distance.
-  double distance(int link) const;
+  ClosestPoints closest(int shape) const;
+  /// closest(shape).distance.
+  double distance(int shape) const;
 
-  /// Penetration depth of one link, metres, >= 0 (0 when apart or just touching): the largest
-  /// per-contact depth, or for a link whose centre lies inside a closed mesh at least the
+  /// Penetration depth of one shape, metres, >= 0 (0 when apart or just touching): the largest
+  /// per-contact depth, or for a shape whose centre lies inside a closed mesh at least the
   /// distance from that centre to the surface (the depth closest() reports if it touches no
-  /// triangle at all). Cheaper than closest() for a link that is apart.
-  double penetration(int link) const;
-  /// A lower bound on distance(link), metres, from one GJK query against the convex hull of the
+  /// triangle at all). Cheaper than closest() for a shape that is apart.
+  double penetration(int shape) const;
+  /// A lower bound on distance(shape), metres, from one GJK query against the convex hull of the
   /// object's vertices (which contains the object): exact for a convex object, cheap for any.
-  /// Values <= 0 say only that the link meets the hull.
-  double hull_distance(int link) const;
-  /// True if any link penetrates the object deeper than tolerance (metres, >= 0), including a
-  /// link wholly inside a closed mesh. For rejecting candidates in collision.
+  /// Values <= 0 say only that the shape meets the hull.
+  double hull_distance(int shape) const;
+  /// True if any shape penetrates the object deeper than tolerance (metres, >= 0), including a
+  /// shape wholly inside a closed mesh. For rejecting candidates in collision.
   bool any_penetration(double tolerance) const;
 
  private:

@@ -8,6 +8,7 @@
 
 #include <string>
 #include <taskwrench/batch.hpp>
+#include <taskwrench/shape.hpp>
 #include <taskwrench/types.hpp>
 #include <vector>
 
@@ -16,24 +17,11 @@ namespace taskwrench {
 /// (N, 4) quaternions, scalar FIRST: (w, x, y, z), row-major like Points.
 using Quaternions = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>;
 
-/// Geometry of one convex collision part (of the tool) or one static part (of the environment).
-enum class ShapeKind {
-  Box,           ///< size = half extents (m)
-  Sphere,        ///< size(0) = radius (m)
-  Cylinder,      ///< size(0) = radius, size(1) = half height (m); axis = the part's z axis
-  ConvexHull,    ///< points = vertices (m, in the part frame); the hull of them
-  Plane,         ///< environment only: the half-space z <= 0 of the part frame (normal = its +z)
-  TriangleMesh,  ///< environment only: points + triangles, a static BVH mesh (m, part frame)
-};
-
-/// One shape placed in its owner's frame (the object frame for a tool part, the world for the
-/// environment). Build with the factories; they leave the other fields at their defaults.
+/// One shape (shape.hpp) placed in its owner's frame (the object frame for a tool part, the world
+/// for the environment), with its collision margin and, for the environment, its surface. Build
+/// with the factories; they leave the other fields at their defaults.
 struct ShapePart {
-  ShapeKind kind = ShapeKind::Box;
-  Vec3 size = Vec3::Zero();
-  Points points = Points(0, 3);
-  Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> triangles =
-      Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>(0, 3);
+  Shape shape;  ///< a tool part is convex; the environment may also use Plane and TriangleMesh
   Vec3 position = Vec3::Zero();                     ///< m, part origin in the owner's frame
   Eigen::Vector4d orientation{1.0, 0.0, 0.0, 0.0};  ///< (w, x, y, z), unit
   /// Bullet's collision margin (m). Convex shapes are rounded by it (hulls grow by it), so keep it
@@ -51,22 +39,22 @@ struct ShapePart {
   static ShapePart box(const Vec3& half_extents, const Vec3& position = Vec3::Zero(),
                        const Eigen::Vector4d& orientation = Eigen::Vector4d(1, 0, 0, 0));
   static ShapePart sphere(double radius, const Vec3& position = Vec3::Zero());
-  static ShapePart cylinder(double radius, double half_height,
+  /// Along the part's z axis, from -half_length to +half_length.
+  static ShapePart cylinder(double radius, double half_length,
                             const Vec3& position = Vec3::Zero(),
                             const Eigen::Vector4d& orientation = Eigen::Vector4d(1, 0, 0, 0));
   static ShapePart convex_hull(const Eigen::Ref<const Points>& points);
   /// The plane through `point` with outward unit `normal` (solid below it).
   static ShapePart plane(const Vec3& normal, const Vec3& point = Vec3::Zero());
   static ShapePart triangle_mesh(const Eigen::Ref<const Points>& vertices,
-                                 const Eigen::Ref<const Eigen::Matrix<int, Eigen::Dynamic, 3,
-                                                                      Eigen::RowMajor>>& triangles);
+                                 const Eigen::Ref<const TriangleIndices>& triangles);
 };
 
 /// The tool: compound convex parts plus mass properties, all in the OBJECT frame (the frame the
 /// TWC is expressed in). Mass properties are given by the caller (e.g. mass_properties() of the
 /// tool's mesh), not derived from the collision parts, so the dynamics match the real tool.
 struct ToolModel {
-  std::vector<ShapePart> parts;                       ///< Box, Sphere, Cylinder or ConvexHull
+  std::vector<ShapePart> parts;                       ///< convex shapes (a hull of >= 4 points)
   double mass = 0.0;                                  ///< kg, > 0
   Vec3 center_of_mass = Vec3::Zero();                 ///< m, object frame
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< kg m^2 about the COM, object axes; SPD
@@ -75,7 +63,7 @@ struct ToolModel {
 
 /// The static world the tool touches.
 struct Environment {
-  std::vector<ShapePart> parts;  ///< any kind; may be empty (free motion)
+  std::vector<ShapePart> parts;  ///< any shape type; may be empty (free motion)
   Vec3 gravity{0.0, 0.0, -9.80665};  ///< m/s^2, world frame
 };
 

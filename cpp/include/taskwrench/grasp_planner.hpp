@@ -235,7 +235,8 @@ PlanResult plan_grasps(const HandModel& hand, const PlanningObject& object,
 struct AutoGrasp {
   Eigen::Isometry3d wrist = Eigen::Isometry3d::Identity();
   VectorX dofs, joints;
-  std::vector<LinkContacts> contacts;  ///< per hand link (empty entries for links not touching)
+  /// Indexed by hand link: the contacts of all its shapes (empty for links not touching).
+  std::vector<ShapeContacts> contacts;
   Rejection rejection = Rejection::None;
 };
 AutoGrasp auto_grasp(const HandModel& hand, const PlanningObject& object,

@@ -31,6 +31,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <taskwrench/shape.hpp>
 #include <taskwrench/types.hpp>
 #include <vector>
 
@@ -57,20 +58,16 @@ struct Joint {
   double offset = 0.0;
 };
 
-enum class ShapeType { Box, Cylinder, Sphere, Capsule, ConvexMesh };
-
-/// A convex collision shape attached to a link.
-struct CollisionShape {
-  ShapeType type = ShapeType::Box;
+/// One collision shape of a link: the shape (box, sphere, cylinder, capsule or convex hull, sizes
+/// as in shape.hpp), where it sits on the link and, for a mesh, where it came from.
+struct LinkCollision {
+  /// A mesh becomes a ConvexHull of its (simplified) hull vertices, mesh scale applied; see
+  /// HullOptions.
+  Shape shape;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< shape frame in the link frame
-  /// Box: full side lengths. Cylinder: (radius, length, 0), axis z. Sphere: (radius, 0, 0).
-  /// Capsule: (radius, length between the cap centres, 0), axis z.
-  Vec3 size = Vec3::Zero();
-  /// ConvexMesh: vertices of the (simplified) convex hull in the shape frame (mesh scale
-  /// applied), metres. See HullOptions.
-  Points points = Points(0, 3);
-  std::string mesh_file;  ///< ConvexMesh: the resolved file
-  /// ConvexMesh: how far (m) the mesh's full hull reaches outside `points`' hull (0 if whole).
+  std::string mesh_file;  ///< a mesh's resolved file (empty for primitives)
+  /// A mesh's hull: how far (m) the mesh's full hull reaches outside `shape.points`' hull (0 if
+  /// whole).
   double hull_deviation = 0.0;
 };
 
@@ -86,7 +83,7 @@ struct HullOptions {
 struct Link {
   std::string name;
   int parent_joint = -1;  ///< index into HandModel::joints; -1 for the root
-  std::vector<CollisionShape> collisions;
+  std::vector<LinkCollision> collisions;
 };
 
 /// The thumb as the planner uses it (paper section 2.6): the tip is placed on an object vertex.
@@ -200,8 +197,8 @@ HandDescription parse_urdf(const std::string& urdf_path,
 /// `sidecar_path` empty: a kinematics-only model (no palm, thumb or fingers: palm_link and
 /// thumb.tip_link are -1), for drafting a sidecar. Mesh shapes with more than
 /// hulls.max_vertices points are simplified (HullOptions).
-/// Throws InvalidArgument naming the source or sidecar on: a malformed tree (indices, order,
-/// non-finite or negative sizes), the mimic errors of load_hand, a coupling naming an unknown or
+/// Throws InvalidArgument naming the source or sidecar on: a malformed tree (indices, order), a
+/// shape check_shape refuses or that is not convex, a non-finite shape origin, the mimic errors of load_hand, a coupling naming an unknown or
 /// fixed joint, a coupling on a joint that already mimics another in the model, a coupling
 /// cycle, and every sidecar error of load_hand. A clutch pair whose distal joint is not coupled
 /// to its proximal one is refused with both fixes: a mimic in the model or a coupling in the

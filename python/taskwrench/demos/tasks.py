@@ -76,7 +76,7 @@ class Task:
 
 # ------------------------------------------------------------------------------ helpers
 def _bounds(tool: Tool) -> tuple[np.ndarray, np.ndarray]:
-    pts = np.concatenate([np.asarray(p.points) for p in tool.model.parts])
+    pts = np.concatenate([np.asarray(p.shape.points) for p in tool.model.parts])
     return pts.min(0), pts.max(0)
 
 

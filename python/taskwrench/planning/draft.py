@@ -66,18 +66,17 @@ def shape_points(shape: dict[str, Any]) -> np.ndarray:
     -------
     (n, 3) float, metres, in the shape's frame.
     """
-    kind, size = shape["type"], np.asarray(shape["size"], dtype=float)
+    kind, h = shape["type"], np.asarray(shape["half_sizes"], dtype=float)
     if kind == "box":
-        h = size / 2
         return np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * h
     a = np.linspace(0, 2 * np.pi, 16, endpoint=False)
     ring = np.column_stack([np.cos(a), np.sin(a), np.zeros_like(a)])
     if kind == "cylinder":
-        r, length = size[0], size[1]
-        return np.vstack([ring * r + [0, 0, -length / 2], ring * r + [0, 0, length / 2]])
+        r, half = h[0], h[1]
+        return np.vstack([ring * r + [0, 0, -half], ring * r + [0, 0, half]])
     if kind in ("sphere", "capsule"):
-        r = size[0]
-        half = size[1] / 2 if kind == "capsule" else 0.0
+        r = h[0]
+        half = h[1] if kind == "capsule" else 0.0
         i = np.arange(48) + 0.5
         phi, theta = np.arccos(1 - 2 * i / 48), np.pi * (1 + 5**0.5) * i
         unit = np.column_stack(

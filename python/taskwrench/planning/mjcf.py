@@ -143,14 +143,15 @@ def default_root_body(model: Any) -> int:
 def _shape(model: Any, g: int, offset: np.ndarray, notes: list[str], body: str) -> dict | None:
     kind, size = int(model.geom_type[g]), np.asarray(model.geom_size[g], dtype=float)
     origin = offset @ _pose(model.geom_pos[g], model.geom_quat[g])
+    # MJCF geom sizes are half sizes, as the hand description's are: passed on unchanged.
     if kind == _BOX:
-        return {"type": "box", "origin": origin, "size": 2 * size}
+        return {"type": "box", "origin": origin, "half_sizes": size}
     if kind == _SPHERE:
-        return {"type": "sphere", "origin": origin, "size": [size[0], 0.0, 0.0]}
+        return {"type": "sphere", "origin": origin, "half_sizes": [size[0], 0.0, 0.0]}
     if kind == _CAPSULE:
-        return {"type": "capsule", "origin": origin, "size": [size[0], 2 * size[1], 0.0]}
+        return {"type": "capsule", "origin": origin, "half_sizes": [size[0], size[1], 0.0]}
     if kind == _CYLINDER:
-        return {"type": "cylinder", "origin": origin, "size": [size[0], 2 * size[1], 0.0]}
+        return {"type": "cylinder", "origin": origin, "half_sizes": [size[0], size[1], 0.0]}
     if kind == _ELLIPSOID:
         # A Fibonacci sphere scaled to the semi-axes: evenly spread, deterministic points.
         i = np.arange(ELLIPSOID_POINTS) + 0.5
@@ -159,12 +160,12 @@ def _shape(model: Any, g: int, offset: np.ndarray, notes: list[str], body: str) 
         unit = np.column_stack(
             [np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)]
         )
-        return {"type": "convex_mesh", "origin": origin, "points": unit * size}
+        return {"type": "convex_hull", "origin": origin, "points": unit * size}
     if kind == _MESH:
         m = int(model.geom_dataid[g])
         start, count = int(model.mesh_vertadr[m]), int(model.mesh_vertnum[m])
         points = np.asarray(model.mesh_vert[start : start + count], dtype=float)
-        return {"type": "convex_mesh", "origin": origin, "points": points}
+        return {"type": "convex_hull", "origin": origin, "points": points}
     notes.append(f"body {body!r}: geom {g} of type {kind} skipped (not a convex hand shape)")
     return None
 

@@ -35,17 +35,17 @@ def _as_grasp(item: GraspResult | PlanResult) -> GraspResult:
     raise ValueError(f"grasp: expected a GraspResult or PlanResult, got {type(item).__name__}")
 
 
-def _box_faces(size: np.ndarray) -> list[np.ndarray]:
-    h = np.asarray(size[:3]) / 2
+def _box_faces(half_sizes: np.ndarray) -> list[np.ndarray]:
+    h = np.asarray(half_sizes[:3])
     corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * h
     quads = [(0, 1, 3, 2), (4, 5, 7, 6), (0, 1, 5, 4), (2, 3, 7, 6), (0, 2, 6, 4), (1, 3, 7, 5)]
     return [corners[list(q)] for q in quads]
 
 
-def _cylinder_faces(radius: float, length: float, segments: int = 16) -> list[np.ndarray]:
+def _cylinder_faces(radius: float, half_length: float, segments: int = 16) -> list[np.ndarray]:
     a = np.linspace(0, 2 * np.pi, segments + 1)
     ring = np.column_stack([radius * np.cos(a), radius * np.sin(a)])
-    z0, z1 = -length / 2, length / 2
+    z0, z1 = -half_length, half_length
     faces = []
     for i in range(segments):
         (x0, y0), (x1, y1) = ring[i], ring[i + 1]
@@ -71,7 +71,7 @@ def _sphere_faces(radius: float, segments: int = 8) -> list[np.ndarray]:
     ]
 
 
-def _capsule_faces(radius: float, length: float, segments: int = 12) -> list[np.ndarray]:
+def _capsule_faces(radius: float, half_length: float, segments: int = 12) -> list[np.ndarray]:
     # A cylinder side and two hemispheres of latitude rings: the rings share their points, so
     # the picture shows one smooth surface.
     a = np.linspace(0, 2 * np.pi, segments + 1)
@@ -80,8 +80,8 @@ def _capsule_faces(radius: float, length: float, segments: int = 12) -> list[np.
     for sign in (-1.0, 1.0):
         for i in range(len(lat) - 1):
             r0, r1 = radius * np.cos(lat[i]), radius * np.cos(lat[i + 1])
-            z0 = sign * (length / 2 + radius * np.sin(lat[i]))
-            z1 = sign * (length / 2 + radius * np.sin(lat[i + 1]))
+            z0 = sign * (half_length + radius * np.sin(lat[i]))
+            z1 = sign * (half_length + radius * np.sin(lat[i + 1]))
             for j in range(segments):
                 faces.append(
                     np.array(
@@ -93,7 +93,7 @@ def _capsule_faces(radius: float, length: float, segments: int = 12) -> list[np.
                         ]
                     )
                 )
-    side = _cylinder_faces(radius, length, segments)[:segments]
+    side = _cylinder_faces(radius, half_length, segments)[:segments]
     return side + faces
 
 
@@ -107,15 +107,15 @@ def _hull_faces(points: np.ndarray) -> list[np.ndarray]:
 
 
 def _shape_faces(shape: dict[str, Any]) -> list[np.ndarray]:
-    kind, size = shape["type"], np.asarray(shape["size"], dtype=float)
+    kind, h = shape["type"], np.asarray(shape["half_sizes"], dtype=float)
     if kind == "box":
-        return _box_faces(size)
+        return _box_faces(h)
     if kind == "cylinder":
-        return _cylinder_faces(size[0], size[1])
+        return _cylinder_faces(h[0], h[1])
     if kind == "sphere":
-        return _sphere_faces(size[0])
+        return _sphere_faces(h[0])
     if kind == "capsule":
-        return _capsule_faces(size[0], size[1])
+        return _capsule_faces(h[0], h[1])
     return _hull_faces(np.asarray(shape["points"], dtype=float))
 
 
@@ -153,7 +153,7 @@ def hand_polygons(hand: _core.HandModel, grasp: GraspResult) -> list[tuple[str, 
     -------
     list of (link name, (k, 3) float, m)
         One planar polygon per face (box faces, cylinder side quads and caps, capsule and sphere
-        patches, convex-mesh hull triangles).
+        patches, convex hull triangles).
     """
     return [
         (link, poly)
@@ -166,8 +166,8 @@ def _draw_hand(ax: Any, polys: list[tuple[str, np.ndarray, str]], alpha: float =
     (their many small triangles would otherwise hide everything behind a dense wireframe)."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    prim = [p * MM for _, p, kind in polys if kind != "convex_mesh"]
-    mesh = [p * MM for _, p, kind in polys if kind == "convex_mesh"]
+    prim = [p * MM for _, p, kind in polys if kind != "convex_hull"]
+    mesh = [p * MM for _, p, kind in polys if kind == "convex_hull"]
     if prim:
         ax.add_collection3d(
             Poly3DCollection(

@@ -30,14 +30,14 @@ class ShapeInfo:
 
     Attributes
     ----------
-    type : {"box", "capsule", "cylinder", "sphere", "convex_mesh"}
+    type : {"box", "capsule", "cylinder", "sphere", "convex_hull"}
     pose : (4, 4) float, m
         Shape frame in the link frame (cylinders and capsules along the shape's z).
     half_sizes : (3,) float, m
         Box: half sides. Cylinder and capsule: (radius, half length of the axis or of the
-        capsule's cylinder part, 0). Sphere: (radius, 0, 0). Convex mesh: unused (zeros).
+        capsule's cylinder part, 0). Sphere: (radius, 0, 0). Convex hull: unused (zeros).
     points : (P, 3) float, m
-        Convex mesh vertices in the shape frame (empty otherwise).
+        Convex hull vertices in the shape frame (empty otherwise).
     """
 
     type: str
@@ -159,24 +159,13 @@ def joint_transform(j: JointInfo, value: float) -> np.ndarray:
 
 
 def _shape(d: dict) -> ShapeInfo:
-    """Translate one native collision shape (the binding's size convention) into ShapeInfo."""
+    """One native collision shape (half sizes already, as everywhere) as ShapeInfo."""
     kind = str(d["type"])
-    size = np.asarray(d["size"], dtype=float)
     pose = np.asarray(d["origin"], dtype=float)
     points = np.asarray(d.get("points", np.zeros((0, 3))), dtype=float).reshape(-1, 3)
-    if kind == "box":  # full sides
-        half = 0.5 * size
-    elif kind == "cylinder":  # (radius, full length)
-        half = np.array([size[0], 0.5 * size[1], 0.0])
-    elif kind == "capsule":  # (radius, full length of the cylinder part)
-        half = np.array([size[0], 0.5 * size[1], 0.0])
-    elif kind == "sphere":
-        half = np.array([size[0], 0.0, 0.0])
-    elif kind == "convex_mesh":
-        half = np.zeros(3)
-    else:
+    if kind not in ("box", "cylinder", "capsule", "sphere", "convex_hull"):
         raise ValueError(f"hand: collision shape type {kind!r} is not one the simulators build")
-    return ShapeInfo(kind, pose, half, points)
+    return ShapeInfo(kind, pose, np.asarray(d["half_sizes"], dtype=float), points)
 
 
 def hand_description(hand) -> HandDescription:
