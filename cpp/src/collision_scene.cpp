@@ -155,8 +155,8 @@ struct CollisionScene::Impl {
     return 0.5 * (a + b);
   }
 
-  // A lower bound on the distance from the shape's true geometry to triangle t: the gap between the
-  // shape's box and the triangle's box, both in the shape frame (each contains its shape).
+  // A lower bound on the distance from the true shape to triangle t: the gap between the
+  // shape's box and the triangle's box, both in the shape frame (each contains its geometry).
   double box_bound(const ShapeData& l, int t) const {
     const CollisionMesh::Impl& mesh_impl = m();
     const Eigen::Matrix3d rt = l.pose.linear().transpose();

@@ -75,7 +75,7 @@ Grasper::Grasper(const HandModel& hand, const PlanningObject& object, const Plan
                  const HandFacts& facts, const std::vector<VectorX>& preshapes)
     : hand_(hand), object_(object), request_(request), facts_(facts), preshapes_(preshapes),
       scene_(hand, object.collision) {
-  extent_.assign(static_cast<std::size_t>(scene_.shape_count()), 0.0);
+  extent_.assign(static_cast<std::size_t>(scene_.num_shapes()), 0.0);
   for (std::size_t l = 0; l < hand.links.size(); ++l) {
     const std::vector<int>& ids = scene_.shapes_of_link(static_cast<int>(l));
     for (std::size_t k = 0; k < ids.size(); ++k) {

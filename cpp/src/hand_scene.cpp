@@ -16,7 +16,7 @@ HandScene::HandScene(const HandModel& hand, std::shared_ptr<const CollisionMesh>
 void HandScene::set_joints(const Eigen::Isometry3d& root, const VectorX& joint_values) {
   const std::vector<Eigen::Isometry3d>& poses =
       link_poses_from_joints(hand_, joint_values, root, kinematics_);
-  for (int s = 0; s < shape_count(); ++s)
+  for (int s = 0; s < num_shapes(); ++s)
     scene_.set_pose(s, poses[static_cast<std::size_t>(shape_link_[s])] *
                            shape_origin_[static_cast<std::size_t>(s)]);
 }

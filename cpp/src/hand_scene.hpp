@@ -17,7 +17,7 @@ class HandScene {
 
   CollisionScene& scene() { return scene_; }
   const CollisionScene& scene() const { return scene_; }
-  int shape_count() const { return static_cast<int>(shape_link_.size()); }
+  int num_shapes() const { return static_cast<int>(shape_link_.size()); }
   int link_of_shape(int shape) const { return shape_link_[static_cast<std::size_t>(shape)]; }
   const std::vector<int>& shapes_of_link(int link) const {
     return link_shapes_[static_cast<std::size_t>(link)];
