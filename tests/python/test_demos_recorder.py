@@ -182,4 +182,3 @@ def test_parts_hold_one_shape_in_half_sizes():
         _core.ShapePart.box([0.01, 0.0, 0.01])
     with pytest.raises(ValueError, match=r"^triangles: expected indices in \[0, 3\)"):
         _core.ShapePart.triangle_mesh(np.eye(3), [[0, 1, 3]])
-
