@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_torque_scale', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_threads', 'save_mesh', 'select_k']
+__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -469,7 +469,7 @@ class HandModel:
     @property
     def thumb_dofs(self) -> list[int]:
         """
-        indices of the actuated DOFs on the thumb chain
+        indices of the actuated DOFs on the thumb chain, palm first
         """
     @property
     def thumb_pointing(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
@@ -658,7 +658,7 @@ class PlanRequest:
     @property
     def preshapes(self) -> typing.Any:
         """
-        (P, n_dofs) float or None, rad or m: the remaining hand DOFs tried at every site, direction and pitch; None (default): one preshape, the grasp type's (else zeros).
+        (P, n_dofs) float or None, rad or m: the remaining hand DOFs tried at every site, direction and pitch; None (default): the hand's default_preshapes with the request's seed (resolve_preshapes).
         """
     @preshapes.setter
     def preshapes(self, arg1: typing.Any) -> None:
@@ -1015,6 +1015,82 @@ class PlanResult:
     @valid.setter
     def valid(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
+class PreshapeOptions:
+    """
+    How default_preshapes builds a hand's preshapes (the defaults are the planner's).
+    
+    Attributes
+    ----------
+    n_free, n_thumb, n_synergy : int >= 1
+        Values per free DOF, per thumb DOF, per synergy coefficient (default 3 each).
+    synergy_range : (lo, hi) float
+        Range of each synergy coefficient (default (-1, 1)).
+    thumb_fractions : (lo, hi) float
+        Thumb values span these fractions of each thumb DOF's range (default (0.2, 0.55)).
+    thumb_values : list of float (rad or m) or None
+        Explicit thumb values for every thumb DOF instead of the fractions.
+    n_preshapes : int >= 1
+        Largest grid used as it is; above it, the size of the Halton sample (default 27).
+    seed : int >= 0
+        Seed of the sample (default 0).
+    """
+    thumb_values: typing.Any
+    @typing.overload
+    def __init__(self) -> None:
+        ...
+    @typing.overload
+    def __init__(self, other: PreshapeOptions) -> None:
+        """
+        A copy.
+        """
+    def __repr__(self) -> str:
+        ...
+    def validate(self) -> None:
+        """
+        Raise ValueError naming the first bad field.
+        """
+    @property
+    def n_free(self) -> int:
+        ...
+    @n_free.setter
+    def n_free(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def n_preshapes(self) -> int:
+        ...
+    @n_preshapes.setter
+    def n_preshapes(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def n_synergy(self) -> int:
+        ...
+    @n_synergy.setter
+    def n_synergy(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def n_thumb(self) -> int:
+        ...
+    @n_thumb.setter
+    def n_thumb(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+    @seed.setter
+    def seed(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def synergy_range(self) -> tuple[float, float]:
+        ...
+    @synergy_range.setter
+    def synergy_range(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def thumb_fractions(self) -> tuple[float, float]:
+        ...
+    @thumb_fractions.setter
+    def thumb_fractions(self, arg1: typing.Any) -> None:
+        ...
 class ShapeType:
     """
     The type of a Shape.
@@ -1109,15 +1185,16 @@ class Shape:
 class ShapePart:
     """
     One convex part of a tool (object frame) or one static part of the environment (world frame):
-    a ``shape`` (Shape) placed by ``position`` (m) and ``orientation`` (w, x, y, z). Build with the
-    static factories.
+    a ``shape`` (Shape) placed by ``position`` (m) and ``orientation``, a unit quaternion (w, x, y, z)
+    given as a (4,) array or a scipy Rotation (read back as the (4,) (w, x, y, z) array). Build with
+    the static factories.
     Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid) and
     ``contact_damping`` (N s/m). ``margin`` (m) is Bullet's collision margin (hulls grow by it).
     """
     @staticmethod
     def box(half_extents: typing.Any, position: typing.Any = (0.0, 0.0, 0.0), orientation: typing.Any = (1.0, 0.0, 0.0, 0.0)) -> ShapePart:
         """
-        A box of half extents (3,) m.
+        A box of half extents (3,) m; orientation (4,) (w, x, y, z) or a scipy Rotation.
         """
     @staticmethod
     def convex_hull(points: typing.Any) -> ShapePart:
@@ -1127,7 +1204,7 @@ class ShapePart:
     @staticmethod
     def cylinder(radius: typing.SupportsFloat | typing.SupportsIndex, half_length: typing.SupportsFloat | typing.SupportsIndex, position: typing.Any = (0.0, 0.0, 0.0), orientation: typing.Any = (1.0, 0.0, 0.0, 0.0)) -> ShapePart:
         """
-        A cylinder along the part's z axis, from -half_length to half_length (m).
+        A cylinder along the part's z axis, from -half_length to half_length (m); orientation (4,) (w, x, y, z) or a scipy Rotation.
         """
     @staticmethod
     def plane(normal: typing.Any, point: typing.Any = (0.0, 0.0, 0.0)) -> ShapePart:
@@ -1169,10 +1246,12 @@ class ShapePart:
     def margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def orientation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
-        ...
+    def orientation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (4,) float: unit quaternion (w, x, y, z), the part's axes in its owner's frame; set from a (4,) (w, x, y, z) array or a scipy Rotation
+        """
     @orientation.setter
-    def orientation(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"]) -> None:
+    def orientation(self, arg1: typing.Any) -> None:
         ...
     @property
     def position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
@@ -1810,9 +1889,26 @@ def build_hand(description: dict, sidecar: typing.Any = None, max_hull_vertices:
     ValueError
         A malformed description (the entry named), and every error of :func:`load_hand`.
     """
+def default_preshapes(hand: HandModel, options: ... = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    """
+    The hand's default preshapes, (P, n_dofs) float (rad or m): the planner's own default for a request
+    without preshapes. The documented face with the rule is taskwrench.planning.default_preshapes.
+    """
 def default_torque_scale(contacts: Contacts, center: typing.Any = (0.0, 0.0, 0.0)) -> float:
     """
     Largest distance from center to a contact, metres (1 if all sit at the center).
+    """
+def dofs_below_palm(hand: HandModel) -> list[int]:
+    """
+    list of int: DOFs that move a link below the palm (a mimic counts for its leader).
+    """
+def finger_closing_rates(hand: HandModel) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    (n_dofs,) float: the closing rate of each DOF summed over the non-thumb fingers.
+    """
+def free_dofs(hand: HandModel) -> list[int]:
+    """
+    list of int: DOFs below the palm that no non-thumb finger closes and the thumb does not hold (the Barrett spread): the search must choose them.
     """
 def gauge_kernel_variant() -> str:
     """
@@ -1869,6 +1965,14 @@ def plan_scales(request: PlanRequest, disturbances: typing.Any) -> tuple[float, 
     """
     (k, ks) of a request on a task: k0 by eq. 10 unless request.k is set, and the Q-k curve's scales (the default curve when request.ks is empty).
     """
+def preshape_box(hand: HandModel, options: ... = ...) -> dict:
+    """
+    dict: dofs (the grid's axes: free DOFs, then thumb DOFs), lower and upper (per axis, rad or m: the box the preshapes span) and base ((n_dofs,): the posture of the other DOFs).
+    """
+def preshape_grid_size(hand: HandModel, options: ... = ...) -> int:
+    """
+    int: postures in the full preshape grid (before any sampling).
+    """
 def primitive_wrenches(contacts: Contacts, center: typing.Any, torque_scale: typing.Any, cone_edges: typing.Any = 8) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]"]:
     """
     Primitive wrenches [f_ij, ((p_i - c) x f_ij) / rho] in the scaled space.
@@ -1918,6 +2022,10 @@ def record_demonstration(tool: ToolModel, environment: Environment, times: typin
         about the COM, averaged over each sample window. ``positions`` (K, 3) m and ``orientations``
         (K, 4) (w, x, y, z) of the object frame at the window ends; ``contact_points`` (K,).
     """
+def resolve_preshapes(hand: HandModel, request: PlanRequest) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    """
+    (P, n_dofs) float: the preshapes a search of `request` on `hand` tries (the request's, else the hand's default_preshapes with the request's seed).
+    """
 def resolve_threads(threads: typing.Any = 0) -> int:
     """
     Workers a request for `threads` gets (0 = one per hardware thread).
@@ -1925,6 +2033,11 @@ def resolve_threads(threads: typing.Any = 0) -> int:
 def save_mesh(mesh: TriangleMesh, path: str) -> None:
     """
     Write a mesh (PLY keeps vertex colours; OBJ/STL/DAE/glTF through assimp).
+    """
+def scrambled_halton(n: typing.Any, dims: typing.Any, seed: typing.Any = 0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    """
+    (n, dims) float in [0, 1): a scrambled Halton sequence (prime bases, a seeded random permutation
+    of the digits per dimension and digit position). Deterministic per seed; not scipy's bits.
     """
 def select_k(disturbances: typing.Any, f_max: typing.Any) -> float:
     """
