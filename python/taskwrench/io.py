@@ -5,10 +5,11 @@ Readers refuse bad files with a ValueError that names the file, the line and the
 never modify the file they read.
 
 Outputs are written atomically: to a temporary file in the target's folder, flushed to disk, then
-renamed into place (:func:`atomic_write`, :func:`atomic_output`), so a reader sees the old file or
-the new one, never a truncated one, and a failed write leaves the old file as it was. A data file
-and its sidecar are written by :func:`write_with_sidecar`: the sidecar records the data's SHA-256,
-so a pair that a crash left half-replaced is detected (:func:`sidecar_matches`) instead of read
+renamed into place and the folder synced (:func:`atomic_write`, :func:`atomic_output`), so a
+reader sees the old file or the new one, never a truncated one, and a failed write leaves the old
+file as it was. A data file and its JSON sidecar are written by :func:`write_with_sidecar`: the
+sidecar records the data's name, size and SHA-256 and is renamed into place first, so a pair that
+a crash left half-replaced is refused on load (:func:`check_sidecar_data`) instead of read
 wrongly. :func:`check_output` and :func:`check_output_dir` refuse, before any work starts, an
 existing output without ``force`` and, always, an output that is one of the inputs (same device
 and inode, so hard links and symlinks count too).
@@ -17,11 +18,8 @@ and inode, so hard links and symlinks count too).
 from __future__ import annotations
 
 import contextlib
-import csv
 import hashlib
-import io
 import json
-import math
 import os
 import tempfile
 from collections.abc import Iterable, Iterator, Sequence
@@ -31,6 +29,7 @@ from typing import IO, Any
 import numpy as np
 
 from taskwrench import _core
+from taskwrench._text import check_file, load_json, read_csv_columns
 
 __all__ = [
     "WRENCH_COLUMNS",
@@ -38,11 +37,11 @@ __all__ = [
     "atomic_write",
     "check_output",
     "check_output_dir",
+    "check_sidecar_data",
     "load_contacts",
     "read_wrench_csv",
     "same_file",
     "save_contacts",
-    "sidecar_matches",
     "write_with_sidecar",
 ]
 
@@ -64,11 +63,25 @@ def same_file(a: str | Path, b: str | Path) -> bool:
     return (sa.st_dev, sa.st_ino) == (sb.st_dev, sb.st_ino)
 
 
+def _refuse_inputs(target: Path, inputs: Iterable[str | Path], what: str, expected: str) -> None:
+    for source in inputs:
+        if same_file(target, source):
+            raise ValueError(
+                f"{what}: {target} is the input {source} (same device and inode); "
+                f"expected a different {expected} (inputs are never modified)"
+            )
+
+
+def _folder(path: Path) -> Path:
+    return path.parent if str(path.parent) else Path(".")
+
+
 def check_output(
     path: str | Path,
+    inputs: Iterable[str | Path] = (),
     *,
     force: bool = False,
-    inputs: Iterable[str | Path] = (),
+    companions: Iterable[str | Path] = (),
     what: str = "output",
 ) -> Path:
     """Refuse an output path before any work is done.
@@ -77,37 +90,46 @@ def check_output(
     ----------
     path : path
         The file to be written.
-    force : bool
-        Allow replacing an existing file.
     inputs : iterable of paths
-        Files the command reads; the output may never be one of them, even with ``force``.
+        Files the command reads; neither the output nor its companions may be one of them, even
+        with ``force`` (compared by device and inode, so a hard link or a symlink counts).
+    force : bool
+        Allow replacing existing files (never an input).
+    companions : iterable of paths
+        Files written along with ``path`` (its sidecar, the other files of one run), checked
+        the same way.
     what : str
         How messages name the output (e.g. ``"--out"``).
 
     Returns
     -------
     Path
+        ``path``.
 
     Raises
     ------
     ValueError
-        The output is one of the inputs, is a directory, its folder does not exist, or it exists
-        and ``force`` is false.
+        The output or a companion is one of the inputs, is a directory, or exists and ``force``
+        is false; or the output's folder does not exist or cannot be written in.
     """
     p = Path(path)
-    for source in inputs:
-        if same_file(p, source):
-            raise ValueError(
-                f"{what}: {p} is the input file {source} (same device and inode); "
-                "expected a different output file"
-            )
-    if p.is_dir():
-        raise ValueError(f"{what}: expected a file, got the directory {p}")
-    parent = p.parent if str(p.parent) else Path(".")
+    inputs = list(inputs)
+    targets = [p, *(Path(c) for c in companions)]
+    for target in targets:
+        _refuse_inputs(target, inputs, what, "output file")
+        if target.is_dir():
+            raise ValueError(f"{what}: expected a file, got the directory {target}")
+    if not force:
+        for target in targets:
+            if target.exists() or target.is_symlink():
+                raise ValueError(
+                    f"{what}: {target} exists; pass --force to replace it, or choose another name"
+                )
+    parent = _folder(p)
     if not parent.is_dir():
-        raise ValueError(f"{what}: expected an existing folder for {p}, got no folder {parent}")
-    if (p.exists() or p.is_symlink()) and not force:
-        raise ValueError(f"{what}: {p} exists; pass --force to replace it")
+        raise ValueError(f"{what}: the folder {parent} does not exist (no folder for {p.name})")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ValueError(f"{what}: expected a folder to write {p.name} in, got {parent} read-only")
     return p
 
 
@@ -126,14 +148,38 @@ def check_output_dir(
         The path is a file, is an input, or is a non-empty folder and ``force`` is false.
     """
     p = Path(path)
-    for source in inputs:
-        if same_file(p, source):
-            raise ValueError(f"{what}: {p} is the input {source}; expected a different folder")
+    _refuse_inputs(p, inputs, what, "folder")
     if p.exists() and not p.is_dir():
         raise ValueError(f"{what}: expected a folder, got the existing file {p}")
     if p.is_dir() and any(p.iterdir()) and not force:
         raise ValueError(f"{what}: folder {p} is not empty; pass --force to write into it")
     return p
+
+
+def _temporary_beside(target: Path) -> tuple[int, str]:
+    """An open temporary file in ``target``'s folder (same file system: the rename is atomic),
+    with the permissions a plain ``open`` would give ``target``."""
+    fd, temp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=_folder(target))
+    try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.fchmod(fd, 0o666 & ~umask)
+    except BaseException:
+        os.close(fd)
+        with contextlib.suppress(OSError):
+            os.unlink(temp)
+        raise
+    return fd, temp
+
+
+def _sync_folder(folder: Path) -> None:
+    # Makes the renames themselves durable; not every platform lets a folder be opened.
+    with contextlib.suppress(OSError):
+        fd = os.open(folder, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
 
 
 @contextlib.contextmanager
@@ -155,12 +201,8 @@ def atomic_output(path: str | Path, mode: str = "w", **open_args: Any) -> Iterat
     if mode not in ("w", "wb"):
         raise ValueError(f"mode: expected 'w' or 'wb', got {mode!r}")
     target = Path(path)
-    folder = target.parent if str(target.parent) else Path(".")
-    fd, temp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    fd, temp = _temporary_beside(target)
     try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.fchmod(fd, 0o666 & ~umask)
         if "b" not in mode:
             open_args.setdefault("encoding", "utf-8")
         with os.fdopen(fd, mode, **open_args) as handle:
@@ -175,6 +217,7 @@ def atomic_output(path: str | Path, mode: str = "w", **open_args: Any) -> Iterat
         with contextlib.suppress(OSError):
             os.unlink(temp)
         raise
+    _sync_folder(_folder(target))
 
 
 def atomic_write(path: str | Path, data: str | bytes) -> Path:
@@ -184,40 +227,39 @@ def atomic_write(path: str | Path, data: str | bytes) -> Path:
     return Path(path)
 
 
-def _sha256(data: bytes) -> str:
-    return hashlib.sha256(data).hexdigest()
-
-
-def _write_temporary(target: Path, raw: bytes) -> str:
+def _stage(target: Path, raw: bytes) -> str:
     """A synced temporary copy of ``raw`` beside ``target``; the caller renames or removes it."""
-    folder = target.parent if str(target.parent) else Path(".")
-    fd, temp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    fd, temp = _temporary_beside(target)
     try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.fchmod(fd, 0o666 & ~umask)
-        view = memoryview(raw)
-        while view:
-            view = view[os.write(fd, view) :]
-        os.fsync(fd)
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(raw)
+            handle.flush()
+            os.fsync(handle.fileno())
     except BaseException:
-        os.close(fd)
         with contextlib.suppress(OSError):
             os.unlink(temp)
         raise
-    os.close(fd)
     return temp
 
 
 def write_with_sidecar(
     data_path: str | Path, data: str | bytes, sidecar_path: str | Path, sidecar: dict[str, Any]
 ) -> tuple[Path, Path]:
-    """Write a data file and its JSON sidecar so that they can never silently disagree.
+    """Write a data file and its JSON sidecar so that a reader never takes one for the other's.
 
-    The sidecar gets a ``data_sha256`` member (the data's SHA-256). Both are written in full to
-    temporary files first; only then are the data and then the sidecar renamed into place. A
-    crash between the two renames leaves a new data file beside an old sidecar whose hash no
-    longer matches, which :func:`sidecar_matches` reports; a crash before leaves both old files.
+    The sidecar gets a ``data`` member, ``{"file": name, "bytes": size, "sha256": hex}``,
+    replacing any the document had. Both files are written in full to temporary files first;
+    then the sidecar is renamed into place, then the data. Killed in between, the folder holds
+    the new sidecar beside the old data (or none), which :func:`check_sidecar_data` refuses; killed
+    before, both old files.
+
+    Parameters
+    ----------
+    data_path, sidecar_path : path
+    data : str or bytes
+        The data file's content (text as UTF-8).
+    sidecar : dict
+        The sidecar's JSON document (finite numbers only).
 
     Returns
     -------
@@ -225,58 +267,66 @@ def write_with_sidecar(
         The data file and the sidecar.
     """
     raw = data.encode("utf-8") if isinstance(data, str) else data
-    doc = dict(sidecar)
-    doc["data_sha256"] = _sha256(raw)
-    text = (json.dumps(doc, indent=1, allow_nan=False) + "\n").encode("utf-8")
     data_target, side_target = Path(data_path), Path(sidecar_path)
-    temps: list[str] = []
+    doc = dict(sidecar)
+    doc["data"] = {
+        "file": data_target.name,
+        "bytes": len(raw),
+        "sha256": hashlib.sha256(raw).hexdigest(),
+    }
+    text = (json.dumps(doc, indent=1, allow_nan=False) + "\n").encode("utf-8")
+    staged = [_stage(data_target, raw)]
     try:
-        temps.append(_write_temporary(data_target, raw))
-        temps.append(_write_temporary(side_target, text))
-        os.replace(temps[0], data_target)
-        os.replace(temps[1], side_target)
+        staged.append(_stage(side_target, text))
+        os.replace(staged[1], side_target)
+        os.replace(staged[0], data_target)
     except BaseException:
-        for t in temps:
+        for temp in staged:
             with contextlib.suppress(OSError):
-                os.unlink(t)
+                os.unlink(temp)
         raise
+    _sync_folder(_folder(data_target))
     return data_target, side_target
 
 
-def sidecar_matches(data_path: str | Path, sidecar: dict[str, Any]) -> bool:
-    """Whether a sidecar describes this data file (True when it records no hash)."""
-    digest = sidecar.get("data_sha256")
-    if digest is None:
-        return True
-    return _sha256(Path(data_path).read_bytes()) == digest
+def check_sidecar_data(record: Any, data_path: str | Path, sidecar_path: str | Path) -> None:
+    """Refuse a data file that is not the one its sidecar's ``data`` record describes.
+
+    Parameters
+    ----------
+    record : object
+        The sidecar's ``data`` member, as :func:`write_with_sidecar` writes it.
+    data_path, sidecar_path : path
+        The data file (read in chunks) and the sidecar (for messages).
+
+    Raises
+    ------
+    ValueError
+        The record is malformed, or the data's size or SHA-256 differ from it: the pair was not
+        written together.
+    """
+    p, side = Path(data_path), Path(sidecar_path)
+    if not isinstance(record, dict) or not isinstance(record.get("sha256"), str):
+        raise ValueError(
+            f"metadata sidecar: {side}: field data: expected {{'file', 'bytes', 'sha256'}}, "
+            f"got {record!r:.80}"
+        )
+    sha = hashlib.sha256()
+    size = 0
+    with p.open("rb") as handle:
+        for chunk in iter(lambda: handle.read(1 << 20), b""):
+            sha.update(chunk)
+            size += len(chunk)
+    if record.get("bytes") != size or sha.hexdigest() != record["sha256"]:
+        raise ValueError(
+            f"metadata sidecar: {side} describes {record.get('bytes')} bytes of data with "
+            f"another SHA-256 than {p} ({size} bytes): the pair was not written together "
+            "(an interrupted write, or one of them edited); rewrite both, or delete the "
+            "sidecar's 'data' field to accept the pair"
+        )
 
 
 # --- inputs -----------------------------------------------------------------------------------
-
-
-def _check_file(path: str | Path, what: str) -> Path:
-    p = Path(path)
-    if not p.is_file():
-        raise ValueError(f"{what}: no such file: {p}")
-    if p.stat().st_size == 0:
-        raise ValueError(f"{what}: {p} is empty")
-    return p
-
-
-def _read_text(p: Path, what: str) -> str:
-    """The file's text as UTF-8 (a BOM is dropped), or ValueError naming the file and line."""
-    try:
-        raw = p.read_bytes()
-    except OSError as error:
-        raise ValueError(f"{what}: {p}: cannot be read: {error.strerror}") from None
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError as error:
-        line = raw[: error.start].count(b"\n") + 1
-        raise ValueError(
-            f"{what}: {p} line {line}: expected UTF-8 text, got the byte "
-            f"0x{raw[error.start]:02x} that is not"
-        ) from None
 
 
 def read_wrench_csv(
@@ -304,55 +354,10 @@ def read_wrench_csv(
     Raises
     ------
     ValueError
-        Missing file, empty file, missing column, a non-numeric cell or a non-finite value,
-        naming the file and the line.
+        Missing file, empty file, missing or repeated column, a non-numeric cell or a non-finite
+        value, naming the file and the line.
     """
-    p = _check_file(path, what)
-    text = _read_text(p, what)
-    rows = []
-    reader = csv.reader(io.StringIO(text, newline=""))
-    try:
-        for row in reader:
-            if row and not row[0].lstrip().startswith("#"):
-                rows.append((reader.line_num, row))
-    except csv.Error as error:
-        raise ValueError(
-            f"{what}: {p} line {reader.line_num + 1}: not valid CSV: {error}"
-        ) from None
-    if not rows:
-        raise ValueError(f"{what}: {p} has no header line")
-    header_line, header = rows[0]
-    names = [h.strip().lower() for h in header]
-    missing = [c for c in required if c not in names]
-    if missing:
-        raise ValueError(
-            f"{what}: {p} line {header_line}: missing column(s) {', '.join(missing)}; "
-            f"expected a header with {', '.join(required)}, got {', '.join(names)}"
-        )
-    wanted = [c for c in list(required) + list(optional) if c in names]
-    index = {c: names.index(c) for c in wanted}
-    data = {c: [] for c in wanted}
-    for line, row in rows[1:]:
-        if len(row) != len(names):
-            raise ValueError(
-                f"{what}: {p} line {line}: expected {len(names)} cells, got {len(row)}"
-            )
-        for c in wanted:
-            cell = row[index[c]].strip()
-            try:
-                value = float(cell)
-            except ValueError:
-                raise ValueError(
-                    f"{what}: {p} line {line}: column {c}: expected a number, got {cell!r}"
-                ) from None
-            if not math.isfinite(value):
-                raise ValueError(
-                    f"{what}: {p} line {line}: column {c}: expected a finite number, got {cell}"
-                )
-            data[c].append(value)
-    if not rows[1:]:
-        raise ValueError(f"{what}: {p} has a header but no data rows")
-    return {c: np.asarray(v, dtype=float) for c, v in data.items()}
+    return read_csv_columns(path, required, optional, what)
 
 
 def load_contacts(path: str | Path) -> _core.Contacts:
@@ -365,17 +370,9 @@ def load_contacts(path: str | Path) -> _core.Contacts:
     -------
     Contacts
     """
-    p = _check_file(path, "contacts file")
+    p = check_file(path, "contacts file")
     if p.suffix.lower() == ".json":
-        try:
-            doc = json.loads(_read_text(p, "contacts file"))
-        except json.JSONDecodeError as error:
-            raise ValueError(f"contacts file: {p} is not valid JSON: {error}") from None
-        except RecursionError:
-            raise ValueError(
-                f"contacts file: {p}: expected JSON nested a few levels deep, got "
-                "deeper than Python can parse"
-            ) from None
+        doc = load_json(p, "contacts file")
         if not isinstance(doc, dict) or "points" not in doc or "normals" not in doc:
             raise ValueError(f"contacts file: {p}: expected an object with 'points' and 'normals'")
         try:

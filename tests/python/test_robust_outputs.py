@@ -3,6 +3,7 @@ exit codes 0/2/130 with one-line errors."""
 
 from __future__ import annotations
 
+import hashlib
 import os
 import signal
 import subprocess
@@ -18,8 +19,8 @@ from taskwrench.io import (
     atomic_write,
     check_output,
     check_output_dir,
+    check_sidecar_data,
     same_file,
-    sidecar_matches,
     write_with_sidecar,
 )
 
@@ -43,10 +44,18 @@ def test_data_and_sidecar_never_silently_disagree(tmp_path: Path) -> None:
 
     doc = json.loads(side.read_text())
     assert doc["format"] == "x/1"
-    assert sidecar_matches(data, doc)
+    assert doc["data"] == {
+        "file": "t.csv",
+        "bytes": 5,
+        "sha256": hashlib.sha256(b"fx\n1\n").hexdigest(),
+    }
+    check_sidecar_data(doc["data"], data, side)
     # A data file replaced without its sidecar (a crash between the two renames) is detected.
     atomic_write(data, "fx\n2\n")
-    assert not sidecar_matches(data, doc)
+    with pytest.raises(ValueError, match="not written together"):
+        check_sidecar_data(doc["data"], data, side)
+    with pytest.raises(ValueError, match="field data"):
+        check_sidecar_data({"bytes": 5}, data, side)
 
 
 def test_existing_outputs_need_force_and_inputs_are_refused_through_links(tmp_path: Path) -> None:

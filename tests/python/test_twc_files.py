@@ -11,9 +11,9 @@ import pytest
 
 from taskwrench.cli import main
 from taskwrench.examples import pencil_writing_disturbances
+from taskwrench.io import check_output, write_with_sidecar
 from taskwrench.twc import TaskWrenchCluster, load_twc, save_twc, sidecar_path
 from taskwrench.twc import files as twc_files
-from taskwrench.twc._atomic import check_output, write_pair_atomic
 
 
 @pytest.fixture
@@ -63,7 +63,7 @@ def test_a_failed_write_keeps_the_old_file(tmp_path, cluster, monkeypatch):
     def fail(*args):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(twc_files, "write_pair_atomic", lambda *a: fail())
+    monkeypatch.setattr(twc_files, "write_with_sidecar", lambda *a: fail())
     with pytest.raises(OSError):
         cluster.subset(slice(0, 10)).save(path)
     assert (_sha(path), _sha(sidecar_path(path))) == before
@@ -285,8 +285,9 @@ def test_check_output_compares_files_not_names(tmp_path):
 
 def test_pair_write_stages_both_before_renaming(tmp_path, monkeypatch):
     data, side = tmp_path / "d.csv", tmp_path / "d.csv.json"
-    write_pair_atomic(data, b"new", side, b"{}")
-    assert data.read_bytes() == b"new" and side.read_bytes() == b"{}"
+    write_with_sidecar(data, b"new", side, {})
+    assert data.read_bytes() == b"new"
+    assert json.loads(side.read_bytes())["data"]["bytes"] == 3
 
 
 def test_cli_refuses_existing_outputs_and_inputs_by_inode(tmp_path, cluster, capsys):

@@ -35,9 +35,8 @@ def run(args: argparse.Namespace) -> int:
     task = demos.resolve_task(args.task)  # ValueError lists the known tasks
     out = Path(args.out)
     # Refused before the demonstrations run: the file, and the sidecar a CSV gets.
-    check_output(out, force=args.force, what="--out")
-    if out.suffix.lower() == ".csv":
-        check_output(out.with_name(out.name + ".json"), force=args.force, what="--out sidecar")
+    sidecar = [out.with_name(out.name + ".json")] if out.suffix.lower() == ".csv" else []
+    check_output(out, force=args.force, companions=sidecar, what="--out")
     twc = demos.record(task, demos=args.demos, seed=args.seed, progress=not args.no_progress)
     path = twc.save(args.out)
     f = np.linalg.norm(twc.forces, axis=1)

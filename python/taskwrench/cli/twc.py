@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from taskwrench.io import atomic_write, check_output
 from taskwrench.twc import (
     TaskWrenchCluster,
     distribution_table,
@@ -26,7 +27,6 @@ from taskwrench.twc import (
     sidecar_path,
     subsample_noise,
 )
-from taskwrench.twc._atomic import check_output, write_atomic
 from taskwrench.twc.rosbag import is_bag
 
 CLUSTER_HELP = "task wrench cluster: .csv (fx,fy,fz,tx,ty,tz[,t,weight,label]; N, N*m) or .npz"
@@ -244,7 +244,7 @@ def _check_output(out: str, *inputs: str, force: bool = False) -> Path:
     companions = [sidecar_path(p)] if p.suffix.lower() == ".csv" else []
     sources = [Path(i) for i in inputs]
     sources += [sidecar_path(i) for i in sources if i.suffix.lower() == ".csv"]
-    return check_output(p, sources, force=force, companions=companions)
+    return check_output(p, sources, force=force, companions=companions, what="--out")
 
 
 def run_summary(args: argparse.Namespace) -> int:
@@ -287,13 +287,13 @@ def _write_table(rows: list[dict[str, Any]], path: Path) -> None:
     writer = csv.DictWriter(buffer, fieldnames=keys)
     writer.writeheader()
     writer.writerows(rows)
-    write_atomic(path.with_suffix(".csv"), buffer.getvalue().encode())
+    atomic_write(path.with_suffix(".csv"), buffer.getvalue())
 
     def clean(v: Any) -> Any:
         return None if isinstance(v, float) and not math.isfinite(v) else v
 
     text = json.dumps([{k: clean(v) for k, v in r.items()} for r in rows], indent=1) + "\n"
-    write_atomic(path.with_suffix(".json"), text.encode())
+    atomic_write(path.with_suffix(".json"), text)
 
 
 def run_qq(args: argparse.Namespace) -> int:
@@ -318,7 +318,11 @@ def run_qq(args: argparse.Namespace) -> int:
     if out.is_dir():
         # Checked before any work: every file this run writes, against the inputs and --force.
         check_output(
-            out / names[0], inputs, force=args.force, companions=[out / n for n in names[1:]]
+            out / names[0],
+            inputs,
+            force=args.force,
+            companions=[out / n for n in names[1:]],
+            what="--out",
         )
     out.mkdir(parents=True, exist_ok=True)
     kwargs = {"seed": args.seed} if not isinstance(against, str) else {}

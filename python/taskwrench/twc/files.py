@@ -5,28 +5,26 @@
 * NPZ: the same arrays plus the metadata as a JSON string; no sidecar.
 
 Values are written with ``repr`` (shortest exact form), so a save/load round trip is bit-exact.
-Writes are atomic (a temporary file in the same folder, then a rename). The sidecar written with
-a CSV records the CSV's size and SHA-256 (``data``), and is renamed into place first; on load a
-sidecar whose ``data`` do not match the CSV is refused, so an interrupted write can never pass
-an old sidecar off as the new data's (or the reverse). Sidecars without ``data`` (hand-written
-ones) are read as they are.
+Writes are atomic (:func:`taskwrench.io.atomic_write`). A CSV and its sidecar are written by
+:func:`taskwrench.io.write_with_sidecar`: the sidecar records the CSV's size and SHA-256
+(``data``); on load a sidecar whose ``data`` do not match the CSV is refused, so an interrupted
+write can never pass an old sidecar off as the new data's (or the reverse). Sidecars without
+``data`` (hand-written ones) are read as they are.
 """
 
 from __future__ import annotations
 
-import hashlib
 import io
 import json
 import math
 import zipfile
-from array import array
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from taskwrench.twc._atomic import digest, write_atomic, write_pair_atomic
-from taskwrench.twc._text import check_file, iter_csv_rows, load_json, parse_float
+from taskwrench._text import check_file, load_json, read_csv_columns
+from taskwrench.io import atomic_write, check_sidecar_data, write_with_sidecar
 from taskwrench.twc.frames import convert_units
 
 if TYPE_CHECKING:
@@ -83,10 +81,7 @@ def save_twc(twc: TaskWrenchCluster, path: str | Path) -> Path:
     suffix = p.suffix.lower()
     doc = twc.metadata.to_dict()
     if suffix == ".csv":
-        data = _csv_bytes(twc)
-        doc["data"] = {"file": p.name, **digest(data)}
-        side = (json.dumps(doc, indent=1) + "\n").encode()
-        write_pair_atomic(p, data, sidecar_path(p), side)
+        write_with_sidecar(p, _csv_bytes(twc), sidecar_path(p), doc)
         return p
     if suffix == ".npz":
         arrays = {"wrenches": twc.wrenches, "metadata": np.array(json.dumps(doc))}
@@ -96,7 +91,7 @@ def save_twc(twc: TaskWrenchCluster, path: str | Path) -> Path:
                 arrays[name] = value
         buffer = io.BytesIO()
         np.savez(buffer, **arrays)
-        return write_atomic(p, buffer.getvalue())
+        return atomic_write(p, buffer.getvalue())
     raise ValueError(f"path: expected a .csv or .npz file name, got {p.name!r}")
 
 
@@ -124,58 +119,8 @@ def read_twc_csv(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any
             )
         record = doc.pop("data", None)
         if record is not None:
-            _check_digest(record, p, side)
-    rows = iter_csv_rows(p, _WHAT)
-    first = next(rows, None)
-    if first is None:
-        raise ValueError(f"{_WHAT}: {p} has no header line")
-    header_line, header = first
-    names = [h.lower() for h in header]
-    missing = [c for c in _COMPONENTS if c not in names]
-    if missing:
-        raise ValueError(
-            f"{_WHAT}: {p} line {header_line}: missing column(s) {', '.join(missing)}; "
-            f"expected a header with {', '.join(_COMPONENTS)}, got {', '.join(names)}"
-        )
-    dup = sorted({n for n in names if n and names.count(n) > 1})
-    if dup:
-        raise ValueError(f"{_WHAT}: {p} line {header_line}: column(s) {', '.join(dup)} twice")
-    wanted = [c for c in (*_COMPONENTS, *_OPTIONAL) if c in names]
-    index = [names.index(c) for c in wanted]
-    values = array("d")  # row-major, len(wanted) per row: packed, whatever the file's size
-    width = len(names)
-    for line, row in rows:
-        if len(row) != width:
-            raise ValueError(f"{_WHAT}: {p} line {line}: expected {width} cells, got {len(row)}")
-        values.extend(
-            parse_float(row[j], f"{_WHAT}: {p} line {line}: column {c}")
-            for c, j in zip(wanted, index)
-        )
-    if not values:
-        raise ValueError(f"{_WHAT}: {p} has a header but no data rows")
-    table = np.frombuffer(values, dtype=float).reshape(-1, len(wanted))
-    return {c: table[:, k].copy() for k, c in enumerate(wanted)}, doc, side
-
-
-def _check_digest(record: Any, p: Path, side: Path) -> None:
-    if not isinstance(record, dict) or not isinstance(record.get("sha256"), str):
-        raise ValueError(
-            f"metadata sidecar: {side}: field data: expected {{'file', 'bytes', 'sha256'}}, "
-            f"got {record!r:.80}"
-        )
-    sha = hashlib.sha256()
-    size = 0
-    with p.open("rb") as handle:
-        for chunk in iter(lambda: handle.read(1 << 20), b""):
-            sha.update(chunk)
-            size += len(chunk)
-    if record.get("bytes") != size or sha.hexdigest() != record["sha256"]:
-        raise ValueError(
-            f"metadata sidecar: {side} describes {record.get('bytes')} bytes of data with "
-            f"another SHA-256 than {p} ({size} bytes): the pair was not written together "
-            "(an interrupted write, or one of them edited); rewrite both, or delete the "
-            "sidecar's 'data' field to accept the pair"
-        )
+            check_sidecar_data(record, p, side)
+    return read_csv_columns(p, _COMPONENTS, _OPTIONAL, _WHAT), doc, side
 
 
 def _check_member(archive: zipfile.ZipFile, name: str) -> None:
@@ -202,14 +147,7 @@ def _check_member(archive: zipfile.ZipFile, name: str) -> None:
 
 def read_twc_npz(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any] | None]:
     """Arrays of an NPZ cluster and its metadata document (None when it has none)."""
-    p = Path(path)
-    if not p.is_file():
-        raise ValueError(f"{_WHAT}: no such file: {p}")
-    size = p.stat().st_size
-    if size == 0:
-        raise ValueError(f"{_WHAT}: {p} is empty")
-    if size > _MAX_NPZ_BYTES:
-        raise ValueError(f"{_WHAT}: {p} is {size} bytes; expected at most {_MAX_NPZ_BYTES}")
+    p = check_file(path, _WHAT, _MAX_NPZ_BYTES)
     try:
         with p.open("rb") as handle, np.load(handle, allow_pickle=False) as npz:
             for name in npz.files:

@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from taskwrench.twc._text import iter_csv_rows, parse_float
+from taskwrench._text import iter_csv_rows, parse_float
 from taskwrench.twc.cluster import TaskWrenchCluster, TWCMetadata, as_wrench_array
 from taskwrench.twc.columns import (
     ORIENTATION_SETS,

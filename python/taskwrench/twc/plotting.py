@@ -24,7 +24,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from taskwrench import _core
-from taskwrench.twc._atomic import write_atomic
+from taskwrench.io import atomic_write
 from taskwrench.twc.analysis import qq, qq_two_sample
 from taskwrench.twc.cluster import COMPONENT_UNITS, COMPONENTS, TaskWrenchCluster, as_wrench_array
 
@@ -57,7 +57,7 @@ def _save(fig: Figure, path: str | Path | None, dpi: int) -> Figure:
         # Rendered in memory, then written atomically: a killed run leaves no half PNG.
         buffer = io.BytesIO()
         fig.savefig(buffer, dpi=dpi, format="png")
-        write_atomic(Path(path), buffer.getvalue())
+        atomic_write(path, buffer.getvalue())
     return fig
 
 

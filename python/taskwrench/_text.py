@@ -1,4 +1,5 @@
-"""Defensive readers for the text files a task wrench cluster comes in: CSV tables and JSON.
+"""Defensive readers for the package's text inputs (task wrench clusters, F/T logs, wrench
+tables, contact sets): CSV tables and JSON.
 
 Untrusted files must end in a ValueError that names the file and the line, never in a
 ``_csv.Error``, a ``UnicodeDecodeError`` without a position, a ``RecursionError`` or an
@@ -12,9 +13,12 @@ import csv
 import json
 import math
 import re
-from collections.abc import Iterator
+from array import array
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 __all__ = [
     "MAX_FILE_BYTES",
@@ -23,6 +27,7 @@ __all__ = [
     "iter_csv_rows",
     "load_json",
     "parse_float",
+    "read_csv_columns",
     "read_text",
 ]
 
@@ -137,6 +142,67 @@ def parse_float(cell: str, where: str) -> float:
     if not math.isfinite(value):
         raise ValueError(f"{where}: expected a finite number, got {cell!r}")
     return value
+
+
+def read_csv_columns(
+    path: str | Path, required: Sequence[str], optional: Sequence[str], what: str
+) -> dict[str, np.ndarray]:
+    """Float columns of a CSV table with a header line, streamed into packed doubles.
+
+    Parameters
+    ----------
+    path : path
+        CSV with a header naming the columns (any order, any case; ``#`` lines are comments).
+    required : sequence of str
+        Lower-case column names that must be present.
+    optional : sequence of str
+        Lower-case column names read when present.
+    what : str
+        How messages name the file (e.g. ``"wrench file"``).
+
+    Returns
+    -------
+    dict of str to (N,) float
+        One entry per column read, in the order required then optional.
+
+    Raises
+    ------
+    ValueError
+        Naming the file and the line: the errors of :func:`iter_csv_rows`, no header, a missing
+        or repeated column, a row with another cell count, a non-numeric or non-finite cell, no
+        data rows.
+    """
+    p = check_file(path, what)
+    rows = iter_csv_rows(p, what)
+    first = next(rows, None)
+    if first is None:
+        raise ValueError(f"{what}: {p} has no header line")
+    header_line, header = first
+    names = [h.lower() for h in header]
+    missing = [c for c in required if c not in names]
+    if missing:
+        raise ValueError(
+            f"{what}: {p} line {header_line}: missing column(s) {', '.join(missing)}; "
+            f"expected a header with {', '.join(required)}, got {', '.join(names)}"
+        )
+    dup = sorted({n for n in names if n and names.count(n) > 1})
+    if dup:
+        raise ValueError(f"{what}: {p} line {header_line}: column(s) {', '.join(dup)} twice")
+    wanted = [c for c in (*required, *optional) if c in names]
+    index = [names.index(c) for c in wanted]
+    values = array("d")  # row-major, len(wanted) per row: packed, whatever the file's size
+    width = len(names)
+    for line, row in rows:
+        if len(row) != width:
+            raise ValueError(f"{what}: {p} line {line}: expected {width} cells, got {len(row)}")
+        values.extend(
+            parse_float(row[j], f"{what}: {p} line {line}: column {c}")
+            for c, j in zip(wanted, index)
+        )
+    if not values:
+        raise ValueError(f"{what}: {p} has a header but no data rows")
+    table = np.frombuffer(values, dtype=float).reshape(-1, len(wanted))
+    return {c: table[:, k].copy() for k, c in enumerate(wanted)}
 
 
 def _depth_check(text: str, p: Path, what: str) -> None:
