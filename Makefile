@@ -4,7 +4,7 @@ PY        := $(VENV)/bin/python
 CPP_BUILD ?= build/cpp
 JOBS      ?= $(shell nproc)
 
-.PHONY: setup demo test test-cpp test-python docs bench stubs lint clean fuzz sanitize
+.PHONY: setup demo test test-cpp test-python docs bench stubs lint clean fuzz sanitize assets
 
 setup:
 	@bash scripts/setup.sh
@@ -61,6 +61,11 @@ bench: setup
 # Regenerate the typing stub of the native module (checked by tests/python/test_stubs.py).
 stubs: setup
 	$(PY) -m taskwrench._stubs python/taskwrench
+
+# Regenerate the bundled hands and objects in assets/ (checked by tests/python/test_asset_meshes.py).
+assets: setup
+	$(PY) scripts/make_assets.py
+	$(PY) scripts/make_task_assets.py
 
 lint: setup
 	$(VENV)/bin/ruff check python tests benchmarks scripts

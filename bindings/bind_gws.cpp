@@ -154,15 +154,18 @@ ValueError
       .def_property_readonly(
           "contacts", [](const GraspWrenchSpace& g) { return g.contacts(); },
           "Contacts: a copy of the contact set.")
-      .def_property_readonly("norm",
-                             [](const GraspWrenchSpace& g) {
-                               return g.norm() == Norm::L1 ? "L1" : "Linf";
-                             })
+      .def_property_readonly(
+          "norm", [](const GraspWrenchSpace& g) { return g.norm() == Norm::L1 ? "L1" : "Linf"; },
+          "str, \"L1\" or \"Linf\": the unit GWS's bound on the normal contact forces, their sum "
+          "at most 1 (L1, eq. 4: the convex hull of the primitive wrenches) or each at most 1 "
+          "(Linf: the Minkowski sum of the per-contact hulls).")
       .def_property_readonly("center", [](const GraspWrenchSpace& g) { return Vec3(g.center()); },
                              "(3,) float, metres: the torque reference point.")
       .def_property_readonly("torque_scale", &GraspWrenchSpace::torque_scale,
                              "rho in metres: hulls live in [f, tau / rho].")
-      .def_property_readonly("cone_edges", &GraspWrenchSpace::cone_edges)
+      .def_property_readonly("cone_edges", &GraspWrenchSpace::cone_edges,
+                             "int: m, the edges of each contact's friction pyramid, so the space "
+                             "has contacts x m primitive wrenches (each with unit normal force).")
       .def_property_readonly(
           "primitive_wrenches",
           [](py::object self) {

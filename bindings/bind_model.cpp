@@ -110,8 +110,45 @@ Raises
 ValueError
     The file is missing, does not parse, or holds no triangle (the message names it).
 )doc");
-  m.def("save_mesh", &save_mesh, py::arg("mesh"), py::arg("path"),
-        "Write a mesh (PLY keeps vertex colours; OBJ/STL/DAE/glTF through assimp).");
+  m.def(
+      "save_mesh",
+      [](const TriangleMesh& mesh, const std::string& path, bool ascii, bool single_precision,
+         int significant_digits, const std::vector<std::string>& comments) {
+        MeshSaveOptions options;
+        options.ascii = ascii;
+        options.single_precision = single_precision;
+        options.significant_digits = significant_digits;
+        options.comments = comments;
+        save_mesh(mesh, path, options);
+      },
+      py::arg("mesh"), py::arg("path"), py::kw_only(), py::arg("ascii") = false,
+      py::arg("single_precision") = false, py::arg("significant_digits") = 0,
+      py::arg("comments") = std::vector<std::string>(),
+      R"doc(Write a mesh, atomically (a temporary file in the same folder, then a rename).
+
+The format follows the extension: PLY by our own writer (vertex colours kept), OBJ, STL, DAE,
+glTF and GLB through assimp (geometry only). Coordinates are in metres.
+
+Parameters
+----------
+mesh : TriangleMesh
+path : str
+ascii : bool, default False
+    PLY only: ASCII text instead of binary little-endian doubles.
+single_precision : bool, default False
+    ASCII PLY only: declare the coordinates ``float`` (readers take them as float32).
+significant_digits : int, default 0
+    ASCII PLY only: significant digits per coordinate (C's ``%.*g``), 1 to 17; 0 writes enough
+    to read the declared type back exactly (17 for double, 9 for float).
+comments : list of str, default []
+    PLY only: extra header comment lines (one line each).
+
+Raises
+------
+ValueError
+    An unknown extension, an option the format does not take, or a write failure (the message
+    names the file or the option).
+)doc");
 
   py::class_<MassProperties>(m, "MassProperties", "Mass properties of the solid a mesh bounds.")
       .def_readonly("volume", &MassProperties::volume, "m^3")

@@ -98,8 +98,6 @@ numpydoc_validation_exclude = {
     # pybind11 generates these for every bound class: documented by Python itself.
     r"\.__init__$",
     r"\._pybind11_conduit_v1_$",
-    # Bound in bindings/ without a docstring (the reference shows them, undocumented).
-    r"^taskwrench\.GraspWrenchSpace\.(cone_edges|norm)$",
 }
 
 # --- notebooks and executable pages (myst-nb) -------------------------------------------------

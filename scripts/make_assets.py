@@ -23,21 +23,21 @@ from asset_meshes import (
     BLUE,
     GREEN,
     GREY,
-    HANDS,
-    OBJECTS,
     WOOD,
-    centre_of_mass,
+    centred,
     hexcolor,
     loft,
     rectangle,
     section_angles,
-    signed_volume,
-    write_ply,
-    write_regions,
+    mass_properties,
+    output_folders,
+    write_object,
 )
 
+SCRIPT = Path(__file__).name
 
-def make_pencil():
+
+def make_pencil(objects: Path):
     """Hexagonal pencil, 7 mm across flats, 175 mm long, axis z, sharpened (a hexagonal pyramid
     stands in for the cone) with its point at z = -0.0875 m, as python/taskwrench/examples.py
     assumes. Painted: the hexagonal body is green, the thumb pointing across the pencil (+-x,
@@ -63,24 +63,22 @@ def make_pencil():
     )
     colors[body] = GREEN
     colors[v[:, 2] < z0 + 1e-9] = WOOD
-    write_ply(
-        OBJECTS / "pencil.ply",
+    write_object(
+        objects,
+        "pencil",
         v,
         t,
         colors,
         "taskwrench pencil: hexagonal, 7 mm across flats, 175 mm, axis z, tip at z = -0.0875",
-    )
-    write_regions(
-        OBJECTS / "pencil.regions.json",
-        "pencil.ply",
         [{"name": "body", "color": hexcolor(GREEN), "directions": ["+x", "-x", "+y", "-y"]}],
         "Thumb on the hexagonal body, pointing around the shaft so the hand wraps the pencil "
         "(paper Fig. 10(d-e)).",
+        script=SCRIPT,
     )
     return v, t
 
 
-def make_knife():
+def make_knife(objects: Path):
     """Table knife, 0.22 m along x: handle 0.10 m (15 mm thick in y, 20 mm tall in z), blade
     0.12 m (20 mm wide in z, 1.8 mm thick in y), edge at -z, spine at +z, so that cutting means
     pressing along -z and stroking along +x (paper Fig. 11) and butter spreading pushes on the
@@ -101,7 +99,7 @@ def make_knife():
         [(x, handle) for x in xs_h] + [(x, blade) for x in xs_b] + [(handle_len + blade_len, tip)]
     )
     v, t, _ = loft(stations, angles, axis=0)
-    v -= centre_of_mass(v, t)
+    v = centred(v, t)
     colors = np.tile(GREY, (len(v), 1))
     x_end = v[:, 0].min() + handle_len
     on_handle = (v[:, 0] > v[:, 0].min() + 0.005 - 1e-9) & (v[:, 0] < x_end - 0.005 + 1e-9)
@@ -109,26 +107,24 @@ def make_knife():
     top = on_handle & (np.abs(v[:, 2] - 0.010) < 1e-7)
     colors[side] = GREEN
     colors[top] = BLUE
-    write_ply(
-        OBJECTS / "knife.ply",
+    write_object(
+        objects,
+        "knife",
         v,
         t,
         colors,
         "taskwrench table knife: 0.22 m along x, blade 20 x 1.8 mm, handle 15 mm thick, edge at -z",
-    )
-    write_regions(
-        OBJECTS / "knife.regions.json",
-        "knife.ply",
         [
             {"name": "handle side", "color": hexcolor(GREEN), "directions": ["+z", "-z"]},
             {"name": "handle top", "color": hexcolor(BLUE), "directions": ["+y", "-y", "+x"]},
         ],
         "Thumb on the handle only (paper sec. 3.1, knife tasks).",
+        script=SCRIPT,
     )
     return v, t
 
 
-def make_hammer():
+def make_hammer(objects: Path):
     """Hammer: handle 0.28 m along x (30 mm tall in z, 22 mm thick in y), head at +x, 0.11 m
     along z, 25 mm thick in y, 30 mm along x; the striking face is the head's -z end, so the
     task's pressure is along +z (paper Fig. 12). Translated so the uniform-density COM is the
@@ -141,7 +137,7 @@ def make_hammer():
     xs = np.linspace(0.0, handle_len, 29)  # a section every 10 mm
     stations = [(x, handle) for x in xs] + [(handle_len, head), (handle_len + head_x, head)]
     v, t, _ = loft(stations, angles, axis=0)
-    v -= centre_of_mass(v, t)
+    v = centred(v, t)
     colors = np.tile(GREY, (len(v), 1))
     x0 = v[:, 0].min()
     on_handle = (v[:, 0] > x0 + 0.005) & (v[:, 0] < x0 + handle_len - 0.02)
@@ -149,21 +145,19 @@ def make_hammer():
     top = on_handle & (np.abs(np.abs(v[:, 2]) - 0.015) < 1e-7)
     colors[side] = GREEN
     colors[top] = BLUE
-    write_ply(
-        OBJECTS / "hammer.ply",
+    write_object(
+        objects,
+        "hammer",
         v,
         t,
         colors,
         "taskwrench hammer: handle 0.28 m along x, head 0.11 m along z at +x, striking face at -z",
-    )
-    write_regions(
-        OBJECTS / "hammer.regions.json",
-        "hammer.ply",
         [
             {"name": "handle side", "color": hexcolor(GREEN), "directions": ["+z", "-z"]},
             {"name": "handle top and bottom", "color": hexcolor(BLUE), "directions": ["+y", "-y"]},
         ],
         "Like the paper's Fig. 8: green sides, thumb up/down; blue top, thumb front/back.",
+        script=SCRIPT,
     )
     return v, t
 
@@ -259,7 +253,7 @@ BARRETT = {
 }
 
 
-def make_barrett():
+def make_barrett(hands: Path):
     b = BARRETT
     u = Urdf(
         "barrett_bh8_280",
@@ -322,7 +316,7 @@ def make_barrett():
         u.joint(
             f"{name}_tip_joint", "fixed", f"{name}_dist_link", f"{name}_tip", (0, 0, b["distal"])
         )
-    u.write(HANDS / "barrett_bh8_280.urdf")
+    u.write(hands / "barrett_bh8_280.urdf")
     sidecar = {
         "format": "taskwrench.hand/1",
         "name": "Barrett BH8-280",
@@ -355,7 +349,7 @@ def make_barrett():
             "distal_limit": b["dist_limit"][1],
         },
     }
-    (HANDS / "barrett_bh8_280.hand.json").write_text(json.dumps(sidecar, indent=2) + "\n")
+    (hands / "barrett_bh8_280.hand.json").write_text(json.dumps(sidecar, indent=2) + "\n")
 
 
 # Shadow Dexterous Hand, E series (FACTS.md). Palm frame: z along the fingers, the palm's front
@@ -502,7 +496,7 @@ def shadow_synergies():
     return [mean.get(j, 0.0) for j in SHADOW_SYNERGY_JOINTS], b.round(6).tolist()
 
 
-def make_shadow():
+def make_shadow(hands: Path):
     s = SHADOW
     u = Urdf(
         "shadow_hand",
@@ -595,7 +589,7 @@ def make_shadow():
         limits=(deg(-15), deg(90)),
     )
     u.joint("THtip", "fixed", "thdistal", "thtip", (0, 0, s["th_distal"]))
-    u.write(HANDS / "shadow_hand.urdf")
+    u.write(hands / "shadow_hand.urdf")
 
     mean, basis = shadow_synergies()
     sidecar = {
@@ -635,20 +629,20 @@ def make_shadow():
             "basis": basis,
         },
     }
-    (HANDS / "shadow_hand.hand.json").write_text(json.dumps(sidecar, indent=2) + "\n")
+    (hands / "shadow_hand.hand.json").write_text(json.dumps(sidecar, indent=2) + "\n")
 
 
-def main() -> None:
-    HANDS.mkdir(parents=True, exist_ok=True)
-    OBJECTS.mkdir(parents=True, exist_ok=True)
-    make_barrett()
-    make_shadow()
+def main(argv: list[str] | None = None) -> None:
+    hands, objects = output_folders(argv, __doc__)
+    make_barrett(hands)
+    make_shadow(hands)
     for make in (make_pencil, make_knife, make_hammer):
-        v, t = make()
+        v, t = make(objects)
+        props = mass_properties(v, t)
         print(
             f"{make.__name__[5:]:>7}: {len(v)} vertices, {len(t)} triangles, "
-            f"volume {signed_volume(v, t) * 1e6:.2f} cm^3, "
-            f"COM {np.array2string(centre_of_mass(v, t), precision=4)}"
+            f"volume {props.volume * 1e6:.2f} cm^3, "
+            f"COM {np.array2string(np.asarray(props.center_of_mass), precision=4)}"
         )
 
 

@@ -13,12 +13,13 @@ closed pieces (the plug's body and blades) is one PLY holding each closed piece.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
 import asset_meshes as ma
 
-OBJECTS = ma.OBJECTS
+SCRIPT = Path(__file__).name
 GREY, GREEN, BLUE = ma.GREY, ma.GREEN, ma.BLUE
 STEEL = (170, 170, 190)
 
@@ -52,17 +53,12 @@ def box_piece(lo, hi):
     return v, t
 
 
-def centred(v, t):
-    v = v - ma.centre_of_mass(v, t)
-    return v
-
-
 def check_pieces(pieces):
     for v, t in pieces:
         ma.check_closed(v, t)
 
 
-def make_screwdriver():
+def make_screwdriver(objects: Path):
     """Flat-blade screwdriver, 0.24 m along z, tip (6 x 1 mm blade) at -z: handle 100 mm long,
     30 mm across (16-gon), shaft 6 mm across, 125 mm, tapering to the blade over the last 15 mm.
     Driving a screw = pushing along -z (the environment pushes back along +z) while twisting about
@@ -82,28 +78,26 @@ def make_screwdriver():
         (0.24, handle * 0.8),
     ]
     v, t, _ = ma.loft(stations, angles, axis=2)
-    v = centred(v, t)
+    v = ma.centred(v, t)
     colors = np.tile(GREY, (len(v), 1))
     z0 = v[:, 2].min()
     on_handle = (v[:, 2] > z0 + 0.15 - 1e-9) & (v[:, 2] < z0 + 0.23 + 1e-9)
     colors[on_handle & (np.hypot(v[:, 0], v[:, 1]) > 0.0149 * math.cos(math.pi / 16))] = GREEN
-    ma.write_ply(
-        OBJECTS / "screwdriver.ply",
+    ma.write_object(
+        objects,
+        "screwdriver",
         v,
         t,
         colors,
         "taskwrench screwdriver: 0.24 m along z, 6 x 1 mm blade tip at -z, 30 mm handle",
-    )
-    ma.write_regions(
-        OBJECTS / "screwdriver.regions.json",
-        "screwdriver.ply",
         [{"name": "handle", "color": ma.hexcolor(GREEN), "directions": ["+z", "-z"]}],
         "Thumb on the handle, along the axis (power grasp around the handle).",
+        script=SCRIPT,
     )
     return v, t
 
 
-def make_mouse():
+def make_mouse(objects: Path):
     """Computer mouse, 0.117 (x, forward) x 0.063 (y) x 0.039 (z) m, flat base at -z: a loft of
     dome sections (flat bottom, elliptic top) whose width and height follow an egg-shaped plan,
     highest behind the middle like a palm rest. Painted: the two sides (+-y) green, thumb along
@@ -133,7 +127,7 @@ def make_mouse():
         ),
         axis=0,
     )
-    v = centred(v, t)
+    v = ma.centred(v, t)
     colors = np.tile(GREY, (len(v), 1))
     zmin, zmax = v[:, 2].min(), v[:, 2].max()
     interior = np.abs(v[:, 0]) < length / 2 - 0.01
@@ -142,26 +136,24 @@ def make_mouse():
     topm = interior & (v[:, 2] > zmin + 0.75 * (zmax - zmin))
     colors[side] = GREEN
     colors[topm] = BLUE
-    ma.write_ply(
-        OBJECTS / "mouse.ply",
+    ma.write_object(
+        objects,
+        "mouse",
         v,
         t,
         colors,
         "taskwrench computer mouse: 0.117 x 0.063 x 0.039 m, x forward, base at -z",
-    )
-    ma.write_regions(
-        OBJECTS / "mouse.regions.json",
-        "mouse.ply",
         [
             {"name": "sides", "color": ma.hexcolor(GREEN), "directions": ["+x", "-x"]},
             {"name": "top", "color": ma.hexcolor(BLUE), "directions": ["+y", "-y"]},
         ],
         "Thumb on a side face (paper Fig. 15) or on the top.",
+        script=SCRIPT,
     )
     return v, t
 
 
-def make_plug():
+def make_plug(objects: Path):
     """Wall power adapter (NEMA 1-15): body 40 (x) x 30 (y) x 50 (z) mm, two blades 15.9 mm long
     (along -z), 6.3 mm wide (x), 1.5 mm thick (y), 12.7 mm apart, on the body's -z face.
     Inserting = pushing along -z. Three closed pieces in one PLY (the blades touch the body face).
@@ -175,28 +167,26 @@ def make_plug():
     pieces = [body] + blades
     check_pieces(pieces)
     v, t = merge(pieces)
-    v = centred(v, t)
+    v = ma.centred(v, t)
     colors = np.tile(GREY, (len(v), 1))
     zb = v[:, 2].min() + 0.0159
     on_body = v[:, 2] > zb + 0.005
     colors[on_body & (np.abs(np.abs(v[:, 1]) - 0.015) < 1e-7)] = GREEN
     colors[on_body & (np.abs(np.abs(v[:, 0]) - 0.020) < 1e-7)] = BLUE
     colors[v[:, 2] < zb + 1e-9] = STEEL
-    ma.write_ply(
-        OBJECTS / "plug.ply",
+    ma.write_object(
+        objects,
+        "plug",
         v,
         t,
         colors,
         "taskwrench power adapter (NEMA 1-15): body 40 x 30 x 50 mm, blades along -z",
-    )
-    ma.write_regions(
-        OBJECTS / "plug.regions.json",
-        "plug.ply",
         [
             {"name": "large faces", "color": ma.hexcolor(GREEN), "directions": ["+x", "-x"]},
             {"name": "narrow faces", "color": ma.hexcolor(BLUE), "directions": ["+y", "-y"]},
         ],
         "Thumb on the body, never on the blades.",
+        script=SCRIPT,
     )
     return v, t
 
@@ -215,7 +205,7 @@ def bulb_profile(z: np.ndarray) -> np.ndarray:
     return r
 
 
-def make_bulb():
+def make_bulb(objects: Path):
     """A19 light bulb, 110 mm along z, E26 screw base (26 mm across, 25 mm long) at -z, 60 mm glass.
     Screwing = twisting about z while pushing along -z. Painted: the glass's widest band green,
     thumb along +-z (fingertips around the equator, as in the paper's bulb task); the base is not a
@@ -225,36 +215,34 @@ def make_bulb():
     stations = [(z, regular(n, r / math.cos(math.pi / n))) for z, r in zip(zs, bulb_profile(zs))]
     angles = ma.section_angles([stations[0][1]], per_side=1)
     v, t, _ = ma.loft(stations, angles, axis=2, end_points=(None, (0.0, 0.0, 0.110)))
-    v = centred(v, t)
+    v = ma.centred(v, t)
     colors = np.tile(GREY, (len(v), 1))
     z_base = v[:, 2].min()
     band = np.abs(v[:, 2] - (z_base + 0.080)) < 0.0151
     colors[band] = GREEN
-    ma.write_ply(
-        OBJECTS / "bulb.ply",
+    ma.write_object(
+        objects,
+        "bulb",
         v,
         t,
         colors,
         "taskwrench A19 light bulb: 110 mm along z, E26 base (26 mm) at -z, 60 mm glass",
-    )
-    ma.write_regions(
-        OBJECTS / "bulb.regions.json",
-        "bulb.ply",
         [
             {"name": "glass equator", "color": ma.hexcolor(GREEN), "directions": ["+z", "-z"]},
         ],
         "Thumb on the glass near its equator; never on the screw base.",
+        script=SCRIPT,
     )
     return v, t
 
 
-def main() -> None:
-    OBJECTS.mkdir(parents=True, exist_ok=True)
+def main(argv: list[str] | None = None) -> None:
+    _, objects = ma.output_folders(argv, __doc__)
     for make in (make_screwdriver, make_mouse, make_plug, make_bulb):
-        v, t = make()
+        v, t = make(objects)
         print(
             f"{make.__name__[5:]:>11}: {len(v)} vertices, {len(t)} triangles, "
-            f"volume {ma.signed_volume(v, t) * 1e6:.2f} cm^3, "
+            f"volume {ma.mass_properties(v, t).volume * 1e6:.2f} cm^3, "
             f"extent {np.array2string(v.max(0) - v.min(0), precision=4)} m"
         )
 

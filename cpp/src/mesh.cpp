@@ -16,6 +16,7 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <unordered_map>
@@ -458,35 +459,69 @@ TriangleMesh load_mesh(const std::string& path, LengthUnit unit, const MeshLoadO
 
 namespace {
 
-// Binary little-endian PLY written by hand: assimp 5.2's binary PLY exporter declares uchar
-// colours but writes floats, which makes the file unreadable.
-void write_ply(const TriangleMesh& mesh, const std::string& path) {
+// PLY written by hand: assimp 5.2's binary PLY exporter declares uchar colours but writes
+// floats, which makes the file unreadable. Binary is little-endian doubles; ASCII writes each
+// coordinate with C's %.*g, so a value reads back as the same double as the text says.
+void write_ply(const TriangleMesh& mesh, const std::string& path, const MeshSaveOptions& options) {
   std::ofstream out(path, std::ios::binary);
   if (!out) detail::fail("mesh file '", path, "': expected to write it, got a file that cannot be opened");
-  out << "ply\nformat binary_little_endian 1.0\ncomment written by taskwrench, metres\n"
-      << "element vertex " << mesh.vertices.rows() << "\n"
-      << "property double x\nproperty double y\nproperty double z\n";
+  const char* type = options.ascii && options.single_precision ? "float" : "double";
+  out << "ply\nformat " << (options.ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
+      << "comment written by taskwrench, metres\n";
+  for (const std::string& c : options.comments) out << "comment " << c << "\n";
+  out << "element vertex " << mesh.vertices.rows() << "\n"
+      << "property " << type << " x\nproperty " << type << " y\nproperty " << type << " z\n";
   if (mesh.has_colors()) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   out << "element face " << mesh.triangles.rows() << "\n"
       << "property list uchar int vertex_indices\nend_header\n";
-  static_assert(sizeof(double) == 8 && sizeof(int) == 4, "PLY needs 8-byte double, 4-byte int");
-  for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v) {
-    for (int k = 0; k < 3; ++k) {
-      const double x = mesh.vertices(v, k);
-      out.write(reinterpret_cast<const char*>(&x), sizeof x);  // x86 and ARM: little-endian
+  if (options.ascii) {
+    const int digits = options.significant_digits > 0 ? options.significant_digits
+                       : options.single_precision      ? 9
+                                                       : 17;
+    char cell[40];
+    for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v) {
+      for (int k = 0; k < 3; ++k) {
+        std::snprintf(cell, sizeof cell, "%.*g", digits, mesh.vertices(v, k));
+        out << (k ? " " : "") << cell;
+      }
+      if (mesh.has_colors())
+        for (int k = 0; k < 3; ++k) out << ' ' << static_cast<int>(mesh.colors(v, k));
+      out << '\n';
     }
-    if (mesh.has_colors())
-      for (int k = 0; k < 3; ++k) out.put(static_cast<char>(mesh.colors(v, k)));
-  }
-  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
-    out.put(3);
-    for (int k = 0; k < 3; ++k) {
-      const std::int32_t i = mesh.triangles(t, k);
-      out.write(reinterpret_cast<const char*>(&i), sizeof i);
+    for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
+      out << "3 " << mesh.triangles(t, 0) << ' ' << mesh.triangles(t, 1) << ' '
+          << mesh.triangles(t, 2) << '\n';
+  } else {
+    static_assert(sizeof(double) == 8 && sizeof(int) == 4, "PLY needs 8-byte double, 4-byte int");
+    for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v) {
+      for (int k = 0; k < 3; ++k) {
+        const double x = mesh.vertices(v, k);
+        out.write(reinterpret_cast<const char*>(&x), sizeof x);  // x86 and ARM: little-endian
+      }
+      if (mesh.has_colors())
+        for (int k = 0; k < 3; ++k) out.put(static_cast<char>(mesh.colors(v, k)));
+    }
+    for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+      out.put(3);
+      for (int k = 0; k < 3; ++k) {
+        const std::int32_t i = mesh.triangles(t, k);
+        out.write(reinterpret_cast<const char*>(&i), sizeof i);
+      }
     }
   }
   out.close();
   if (!out) detail::fail("mesh file '", path, "': expected to write it, got a write error");
+}
+
+void check_save_options(const MeshSaveOptions& options) {
+  if (options.significant_digits < 0 || options.significant_digits > 17)
+    detail::fail("significant_digits: expected 0 (exact) to 17, got ", options.significant_digits);
+  if (!options.ascii && (options.single_precision || options.significant_digits != 0))
+    detail::fail("single_precision, significant_digits: expected them only with ascii, got a "
+                 "binary PLY (always exact doubles)");
+  for (const std::string& c : options.comments)
+    if (c.find_first_of("\r\n") != std::string::npos)
+      detail::fail("comments: expected one line each, got a line break in '", c, "'");
 }
 
 // A temporary name in the target's folder: renaming it into place is atomic, so a reader never
@@ -510,14 +545,17 @@ void commit_temporary(const std::string& temp, const std::string& path) {
 
 }  // namespace
 
-void save_mesh(const TriangleMesh& mesh, const std::string& path) {
+void save_mesh(const TriangleMesh& mesh, const std::string& path, const MeshSaveOptions& options) {
   const std::string ext = lower_extension(path);
   std::string format;
+  check_save_options(options);
+  if (ext != "ply" && (options.ascii || !options.comments.empty()))
+    detail::fail("mesh file '", path, "': ascii and comments: expected a .ply file, got '.", ext, "'");
   if (ext == "ply") {
     TriangleMesh::make(mesh.vertices, mesh.triangles, mesh.colors, path);  // validates
     const std::string temp = temporary_beside(path);
     try {
-      write_ply(mesh, temp);
+      write_ply(mesh, temp, options);
     } catch (...) {
       std::remove(temp.c_str());
       throw;

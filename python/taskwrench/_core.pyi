@@ -207,7 +207,9 @@ class GraspWrenchSpace:
         """
     @property
     def cone_edges(self) -> int:
-        ...
+        """
+        int: m, the edges of each contact's friction pyramid, so the space has contacts x m primitive wrenches (each with unit normal force).
+        """
     @property
     def contacts(self) -> Contacts:
         """
@@ -235,7 +237,9 @@ class GraspWrenchSpace:
         """
     @property
     def norm(self) -> str:
-        ...
+        """
+        str, "L1" or "Linf": the unit GWS's bound on the normal contact forces, their sum at most 1 (L1, eq. 4: the convex hull of the primitive wrenches) or each at most 1 (Linf: the Minkowski sum of the per-contact hulls).
+        """
     @property
     def primitive_wrenches(self) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -1895,9 +1899,32 @@ def resolve_threads(threads: typing.Any = 0) -> int:
     """
     Workers a request for `threads` gets (0 = one per hardware thread).
     """
-def save_mesh(mesh: TriangleMesh, path: str) -> None:
+def save_mesh(mesh: TriangleMesh, path: str, *, ascii: bool = False, single_precision: bool = False, significant_digits: typing.SupportsInt | typing.SupportsIndex = 0, comments: collections.abc.Sequence[str] = []) -> None:
     """
-    Write a mesh (PLY keeps vertex colours; OBJ/STL/DAE/glTF through assimp).
+    Write a mesh, atomically (a temporary file in the same folder, then a rename).
+    
+    The format follows the extension: PLY by our own writer (vertex colours kept), OBJ, STL, DAE,
+    glTF and GLB through assimp (geometry only). Coordinates are in metres.
+    
+    Parameters
+    ----------
+    mesh : TriangleMesh
+    path : str
+    ascii : bool, default False
+        PLY only: ASCII text instead of binary little-endian doubles.
+    single_precision : bool, default False
+        ASCII PLY only: declare the coordinates ``float`` (readers take them as float32).
+    significant_digits : int, default 0
+        ASCII PLY only: significant digits per coordinate (C's ``%.*g``), 1 to 17; 0 writes enough
+        to read the declared type back exactly (17 for double, 9 for float).
+    comments : list of str, default []
+        PLY only: extra header comment lines (one line each).
+    
+    Raises
+    ------
+    ValueError
+        An unknown extension, an option the format does not take, or a write failure (the message
+        names the file or the option).
     """
 def select_k(disturbances: typing.Any, f_max: typing.Any) -> float:
     """

@@ -3,6 +3,10 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <taskwrench/mass_properties.hpp>
 #include <taskwrench/mesh.hpp>
@@ -19,6 +23,11 @@ using model_testing::expect_invalid;
 using model_testing::kExact;
 using model_testing::kFloatFile;
 using model_testing::TempDir;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
 
 Eigen::Matrix3d box_inertia(double m, const Vec3& s) {
   return (m / 12.0 * Vec3(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(),
@@ -301,6 +310,55 @@ TEST(ModelMesh, PlyRoundTripKeepsColours) {
     ASSERT_GE(original, 0);
     EXPECT_EQ(back.colors.row(v), box.colors.row(original));
   }
+}
+
+TEST(ModelMesh, AsciiPlyReadsBackWhatItSays) {
+  // Thirds and sevenths have no short decimal: the digits decide what comes back.
+  TriangleMesh box = box_mesh(Vec3(1.0 / 3.0, 2.0 / 7.0, 0.1), Vec3(1e-17, -0.0, 1.0 / 9.0));
+  box.colors = Colors::Constant(box.vertices.rows(), 3, 9);
+  TempDir dir;
+  MeshSaveOptions exact;
+  exact.ascii = true;
+  exact.comments = {"a box", "second line"};
+  save_mesh(box, dir.file("exact.ply"), exact);
+  const std::string text = read_file(dir.file("exact.ply"));
+  EXPECT_NE(text.find("format ascii 1.0\ncomment written by taskwrench, metres\ncomment a box\n"
+                      "comment second line\n"),
+            std::string::npos);
+  EXPECT_NE(text.find("property double x"), std::string::npos);
+  const TriangleMesh back = load_mesh(dir.file("exact.ply"));
+  ASSERT_EQ(back.vertices.rows(), box.vertices.rows());
+  for (Eigen::Index v = 0; v < back.vertices.rows(); ++v) {
+    bool found = false;  // 17 digits: every double comes back bit for bit
+    for (Eigen::Index w = 0; w < box.vertices.rows(); ++w)
+      found = found || back.vertices.row(v) == box.vertices.row(w);
+    EXPECT_TRUE(found) << back.vertices.row(v);
+  }
+  MeshSaveOptions short_float = exact;
+  short_float.single_precision = true;
+  short_float.significant_digits = 7;
+  save_mesh(box, dir.file("short.ply"), short_float);
+  EXPECT_NE(read_file(dir.file("short.ply")).find("property float x"), std::string::npos);
+  const TriangleMesh rounded = load_mesh(dir.file("short.ply"));
+  for (Eigen::Index v = 0; v < rounded.vertices.rows(); ++v)
+    for (int k = 0; k < 3; ++k) {
+      const double x = rounded.vertices(v, k);
+      char cell[40];
+      std::snprintf(cell, sizeof cell, "%.7g", x);
+      // Declared float: read as the float32 nearest to a 7-digit decimal.
+      EXPECT_EQ(x, static_cast<double>(static_cast<float>(std::strtod(cell, nullptr)))) << cell;
+    }
+  MeshSaveOptions bad;
+  bad.significant_digits = 18;
+  bad.ascii = true;
+  expect_invalid([&] { save_mesh(box, dir.file("bad.ply"), bad); }, {"significant_digits", "18"});
+  bad = MeshSaveOptions();
+  bad.single_precision = true;
+  expect_invalid([&] { save_mesh(box, dir.file("bad.ply"), bad); }, {"ascii"});
+  bad = exact;
+  bad.comments = {"two\nlines"};
+  expect_invalid([&] { save_mesh(box, dir.file("bad.ply"), bad); }, {"comments"});
+  expect_invalid([&] { save_mesh(box, dir.file("box.stl"), exact); }, {"box.stl", ".ply"});
 }
 
 TEST(ModelMesh, BadFilesNameTheFile) {

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <vector>
 #include <taskwrench/types.hpp>
 
 namespace taskwrench {
@@ -69,11 +70,26 @@ TriangleMesh load_mesh(const std::string& path, LengthUnit unit, const MeshLoadO
 /// abandon the import (the Python bindings raise KeyboardInterrupt there). nullptr: none.
 void set_mesh_interrupt_check(void (*check)());
 
-/// Writes a mesh; the format follows the extension: .ply (binary, doubles, with colours; our own
-/// writer), and through assimp .obj, .stl, .dae, .gltf, .glb (geometry only). Coordinates are
-/// written in metres. The file is written under a temporary name in the same folder and renamed
-/// into place (except .gltf, whose buffers are named after it). Throws InvalidArgument
-/// naming the file on an unknown extension or a write failure.
-void save_mesh(const TriangleMesh& mesh, const std::string& path);
+/// How save_mesh writes a PLY file (the other formats take only the defaults).
+struct MeshSaveOptions {
+  /// Binary little-endian doubles (the default: exact), or ASCII text (readable, diffable).
+  bool ascii = false;
+  /// ASCII only: coordinates declared `float` (read back as float32) instead of `double`.
+  bool single_precision = false;
+  /// ASCII only: significant digits per coordinate (C's %.*g); 0 means enough to read back
+  /// the declared type exactly (17 for double, 9 for float). At most 17.
+  int significant_digits = 0;
+  /// Extra `comment` lines for the header, after the one saying the units (each one line).
+  std::vector<std::string> comments;
+};
+
+/// Writes a mesh; the format follows the extension: .ply (our own writer, with colours: binary
+/// doubles by default, or ASCII, see MeshSaveOptions), and through assimp .obj, .stl, .dae,
+/// .gltf, .glb (geometry only). Coordinates are written in metres. The file is written under a
+/// temporary name in the same folder and renamed into place (except .gltf, whose buffers are
+/// named after it). Throws InvalidArgument naming the file on an unknown extension or a write
+/// failure, or naming the option on a bad option.
+void save_mesh(const TriangleMesh& mesh, const std::string& path,
+               const MeshSaveOptions& options = {});
 
 }  // namespace taskwrench
