@@ -5,7 +5,8 @@ Readers refuse bad files with a ValueError that names the file, the line and the
 never modify the file they read.
 
 Outputs are written atomically: to a temporary file in the target's folder, flushed to disk, then
-renamed into place and the folder synced (:func:`atomic_write`, :func:`atomic_output`), so a
+renamed into place and the folder synced (:func:`atomic_write`, :func:`atomic_output`,
+:func:`save_figure`), so a
 reader sees the old file or the new one, never a truncated one, and a failed write leaves the old
 file as it was. A data file and its JSON sidecar are written by :func:`write_with_sidecar`: the
 sidecar records the data's name, size and SHA-256 and is renamed into place first, so a pair that
@@ -42,6 +43,7 @@ __all__ = [
     "read_wrench_csv",
     "same_file",
     "save_contacts",
+    "save_figure",
     "write_with_sidecar",
 ]
 
@@ -225,6 +227,28 @@ def atomic_write(path: str | Path, data: str | bytes) -> Path:
     with atomic_output(path, "wb" if isinstance(data, bytes) else "w") as handle:
         handle.write(data)
     return Path(path)
+
+
+def save_figure(fig: Any, path: str | Path, *, dpi: float | None = None) -> Path:
+    """Save a matplotlib figure atomically (see :func:`atomic_output`), so an interrupted save
+    never leaves a truncated picture.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path : path
+        The picture; its suffix gives the format (``.png`` when it has none).
+    dpi : float, optional
+        Dots per inch (default: matplotlib's ``savefig.dpi``).
+
+    Returns
+    -------
+    Path
+    """
+    out = Path(path)
+    with atomic_output(out, "wb") as handle:
+        fig.savefig(handle, format=out.suffix.lstrip(".").lower() or "png", dpi=dpi)
+    return out
 
 
 def _stage(target: Path, raw: bytes) -> str:

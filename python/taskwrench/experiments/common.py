@@ -14,7 +14,7 @@ import math
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -37,6 +37,7 @@ __all__ = [
     "plan_task",
     "settings_for",
     "split_demonstrations",
+    "start_run",
     "write_json",
 ]
 
@@ -100,14 +101,12 @@ QUICK = Settings(
     pool_per_objective=3,
 )
 # Full: the paper's protocol (10 trials, the whole held-out demonstration) on a seeded 3,000
-# candidate subset of the default grid (about 15 s of search per task on 2 cores).
-FULL = Settings(
+# candidate subset of the default grid (about 15 s of search per task on 2 cores); the same
+# pitches and preshape grid as quick.
+FULL = replace(
+    QUICK,
     site_spacing=0.01,
     max_candidates=3000,
-    pitches_deg=(-30.0, -15.0, 0.0, 15.0, 30.0),
-    n_free=3,
-    n_thumb=3,
-    n_synergy=3,
     trials=10,
     max_sequence=None,
     pool_per_objective=8,
@@ -341,6 +340,27 @@ def document(name: str, quick: bool, seed: int, settings: Settings) -> dict[str,
         "tables": [],
         "timing": {},
     }
+
+
+def start_run(
+    name: str, out_dir: Any, quick: Any, seed: Any, advance: Advance | None
+) -> tuple[Path, Advance, Settings, dict[str, Any]]:
+    """What every experiment's ``run`` starts with.
+
+    Returns
+    -------
+    out : Path
+        ``out_dir``, checked and created (:func:`check_args`).
+    advance : callable(str)
+        ``advance``, or a no-op.
+    settings : Settings
+        The quick or full sizes.
+    doc : dict
+        The JSON skeleton (:func:`document`); ``doc["timing"]`` collects the wall times.
+    """
+    out = check_args(out_dir, quick, seed)
+    settings = settings_for(quick)
+    return out, advance or noop, settings, document(name, quick, seed, settings)
 
 
 def figure(doc: dict[str, Any], path: Path, caption: str) -> None:

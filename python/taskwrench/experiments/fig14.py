@@ -15,15 +15,12 @@ from typing import Any
 from taskwrench.experiments.common import (
     Advance,
     HeldOutPlan,
-    check_args,
-    document,
     figure,
     fmt,
     grasp_numbers,
-    noop,
     plan_held_out,
     search_numbers,
-    settings_for,
+    start_run,
     table,
     timed,
     write_json,
@@ -70,10 +67,7 @@ def run(
         The JSON document (``results`` per task: k0, both grasps' metrics, their coverage of the
         held-out demonstration at k0, the search counts).
     """
-    out = check_args(out_dir, quick, seed)
-    advance = advance or noop
-    settings = settings_for(quick)
-    doc = document("fig14", quick, seed, settings)
+    out, advance, settings, doc = start_run("fig14", out_dir, quick, seed, advance)
     timing = doc["timing"]
     hand = load_hand("barrett")
     results: dict[str, Any] = {}

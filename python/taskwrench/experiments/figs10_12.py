@@ -22,17 +22,14 @@ import numpy as np
 
 from taskwrench.experiments.common import (
     Advance,
-    check_args,
-    document,
     figure,
     fmt,
     grasp_numbers,
     load_task,
-    noop,
     plan_task,
     search_numbers,
     search_timing,
-    settings_for,
+    start_run,
     table,
     timed,
     write_json,
@@ -107,10 +104,7 @@ def run(
         The JSON document: ``results["<task>/<hand>"]`` with k0, the shown grasps' Q(k0),
         epsilon, k_m and placement, the search counts and the Q-versus-distance correlation.
     """
-    out = check_args(out_dir, quick, seed)
-    advance = advance or noop
-    settings = settings_for(quick)
-    doc = document("figs10_12", quick, seed, settings)
+    out, advance, settings, doc = start_run("figs10_12", out_dir, quick, seed, advance)
     timing = doc["timing"]
     hands: dict[str, Any] = {}
     results: dict[str, Any] = {}

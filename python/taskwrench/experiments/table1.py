@@ -32,20 +32,18 @@ from scipy import stats
 from taskwrench.experiments.common import (
     Advance,
     HeldOutPlan,
-    check_args,
-    document,
     figure,
     fmt,
     grasp_numbers,
-    noop,
     plan_held_out,
     search_numbers,
     search_timing,
-    settings_for,
+    start_run,
     table,
     timed,
     write_json,
 )
+from taskwrench.io import save_figure
 from taskwrench.planning import load_hand, rerank
 from taskwrench.simulators import SIMULATORS, check_simulator
 from taskwrench.simulators.agreement import compare
@@ -390,7 +388,7 @@ def _plot_rates(res: dict[str, Any], path: Path) -> Path:
     )
     ax.legend(fontsize=6, loc="upper left", ncol=3)
     ax.grid(axis="y", alpha=0.3)
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     return path
 
 
@@ -455,7 +453,7 @@ def _plot_correlation(res: dict[str, Any], path: Path) -> Path:
         ax.set_xlabel(f"Spearman rho with 95 % bootstrap interval ({sim})")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6, loc="lower right")
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     return path
 
 
@@ -479,7 +477,7 @@ def _plot_consistency(res: dict[str, Any], path: Path) -> Path:
     ax.set_ylim(0, 110)
     ax.set_title("Planner-execution consistency: top-5 force-closure grasps", fontsize=9)
     ax.legend(fontsize=7, loc="lower left")
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     return path
 
 
@@ -552,12 +550,9 @@ def run(
         seconds, the only part that is not reproducible).
     """
     sim_arg = check_simulator(simulator, allow_both=True)
-    out = check_args(out_dir, quick, seed)
+    out, advance, settings, doc = start_run("table1", out_dir, quick, seed, advance)
     sims = list(SIMULATORS) if sim_arg == "both" else [sim_arg]
-    advance = advance or noop
-    settings = settings_for(quick)
     sizes = SIZES[bool(quick)]
-    doc = document("table1", quick, seed, settings)
     doc["sizes"] = sizes.to_dict()
     timing = doc["timing"]
     hand = load_hand("barrett")

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from taskwrench import _core
-from taskwrench.io import atomic_output, atomic_write
+from taskwrench.io import atomic_write, save_figure
 from taskwrench.planning.result import GraspResult, PlanResult
 
 __all__ = ["grasp_html", "hand_polygons", "plot_grasp", "plot_hand_check", "plot_q_k"]
@@ -200,14 +200,6 @@ def _new_figure(path: Any, figsize: tuple[float, float], dpi: int) -> Any:
     return plt.figure(figsize=figsize, dpi=dpi)
 
 
-def _save_figure(fig: Any, out: Path) -> Path:
-    """Save a matplotlib figure to a temporary file beside ``out`` and rename it into place, so
-    an interrupted save never leaves a truncated picture (the format follows the suffix)."""
-    with atomic_output(out, "wb") as handle:
-        fig.savefig(handle, format=out.suffix.lstrip(".").lower() or "png")
-    return out
-
-
 def _set_equal(ax: Any, points: np.ndarray) -> None:
     points = points[np.all(np.isfinite(points), axis=1)]
     if len(points) == 0:
@@ -296,7 +288,7 @@ def plot_grasp(
         return fig
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    return _save_figure(fig, out)
+    return save_figure(fig, out)
 
 
 def _check_postures(hand: _core.HandModel) -> tuple[np.ndarray, np.ndarray]:
@@ -388,7 +380,7 @@ def plot_hand_check(hand: _core.HandModel, path: str | Path | None = None, dpi: 
         return fig
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    return _save_figure(fig, out)
+    return save_figure(fig, out)
 
 
 def grasp_html(
@@ -546,4 +538,4 @@ def plot_q_k(
         return fig
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    return _save_figure(fig, out)
+    return save_figure(fig, out)

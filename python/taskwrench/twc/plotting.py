@@ -14,7 +14,6 @@ is given.
 
 from __future__ import annotations
 
-import io
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -24,7 +23,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from taskwrench import _core
-from taskwrench.io import atomic_write
+from taskwrench.io import save_figure
 from taskwrench.twc.analysis import qq, qq_two_sample
 from taskwrench.twc.cluster import COMPONENT_UNITS, COMPONENTS, TaskWrenchCluster, as_wrench_array
 
@@ -54,10 +53,7 @@ def _figure(panels: int, cols: int, size: float = 3.0) -> tuple[Figure, np.ndarr
 
 def _save(fig: Figure, path: str | Path | None, dpi: int) -> Figure:
     if path is not None:
-        # Rendered in memory, then written atomically: a killed run leaves no half PNG.
-        buffer = io.BytesIO()
-        fig.savefig(buffer, dpi=dpi, format="png")
-        atomic_write(path, buffer.getvalue())
+        save_figure(fig, path, dpi=dpi)
     return fig
 
 
