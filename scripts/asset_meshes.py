@@ -175,8 +175,14 @@ def write_object(
     (folder / f"{name}.regions.json").write_text(json.dumps(doc, indent=2) + "\n")
 
 
-def hexcolor(c) -> str:
-    return "#{:02x}{:02x}{:02x}".format(*c)
+def region(name: str, color: tuple[int, int, int], *directions: str) -> dict:
+    """One thumb region of a sidecar: the vertices painted ``color`` (RGB bytes), the thumb
+    pointing along any of ``directions`` (``"+x"`` ...)."""
+    return {
+        "name": name,
+        "color": "#{:02x}{:02x}{:02x}".format(*color),
+        "directions": list(directions),
+    }
 
 
 def output_folders(argv: list[str] | None, doc: str) -> tuple[Path, Path]:

@@ -25,12 +25,12 @@ from asset_meshes import (
     GREY,
     WOOD,
     centred,
-    hexcolor,
     loft,
-    rectangle,
-    section_angles,
     mass_properties,
     output_folders,
+    rectangle,
+    region,
+    section_angles,
     write_object,
 )
 
@@ -70,7 +70,7 @@ def make_pencil(objects: Path):
         t,
         colors,
         "taskwrench pencil: hexagonal, 7 mm across flats, 175 mm, axis z, tip at z = -0.0875",
-        [{"name": "body", "color": hexcolor(GREEN), "directions": ["+x", "-x", "+y", "-y"]}],
+        [region("body", GREEN, "+x", "-x", "+y", "-y")],
         "Thumb on the hexagonal body, pointing around the shaft so the hand wraps the pencil "
         "(paper Fig. 10(d-e)).",
         script=SCRIPT,
@@ -115,8 +115,8 @@ def make_knife(objects: Path):
         colors,
         "taskwrench table knife: 0.22 m along x, blade 20 x 1.8 mm, handle 15 mm thick, edge at -z",
         [
-            {"name": "handle side", "color": hexcolor(GREEN), "directions": ["+z", "-z"]},
-            {"name": "handle top", "color": hexcolor(BLUE), "directions": ["+y", "-y", "+x"]},
+            region("handle side", GREEN, "+z", "-z"),
+            region("handle top", BLUE, "+y", "-y", "+x"),
         ],
         "Thumb on the handle only (paper sec. 3.1, knife tasks).",
         script=SCRIPT,
@@ -153,8 +153,8 @@ def make_hammer(objects: Path):
         colors,
         "taskwrench hammer: handle 0.28 m along x, head 0.11 m along z at +x, striking face at -z",
         [
-            {"name": "handle side", "color": hexcolor(GREEN), "directions": ["+z", "-z"]},
-            {"name": "handle top and bottom", "color": hexcolor(BLUE), "directions": ["+y", "-y"]},
+            region("handle side", GREEN, "+z", "-z"),
+            region("handle top and bottom", BLUE, "+y", "-y"),
         ],
         "Like the paper's Fig. 8: green sides, thumb up/down; blue top, thumb front/back.",
         script=SCRIPT,

@@ -90,7 +90,7 @@ def make_screwdriver(objects: Path):
         t,
         colors,
         "taskwrench screwdriver: 0.24 m along z, 6 x 1 mm blade tip at -z, 30 mm handle",
-        [{"name": "handle", "color": ma.hexcolor(GREEN), "directions": ["+z", "-z"]}],
+        [ma.region("handle", GREEN, "+z", "-z")],
         "Thumb on the handle, along the axis (power grasp around the handle).",
         script=SCRIPT,
     )
@@ -144,8 +144,8 @@ def make_mouse(objects: Path):
         colors,
         "taskwrench computer mouse: 0.117 x 0.063 x 0.039 m, x forward, base at -z",
         [
-            {"name": "sides", "color": ma.hexcolor(GREEN), "directions": ["+x", "-x"]},
-            {"name": "top", "color": ma.hexcolor(BLUE), "directions": ["+y", "-y"]},
+            ma.region("sides", GREEN, "+x", "-x"),
+            ma.region("top", BLUE, "+y", "-y"),
         ],
         "Thumb on a side face (paper Fig. 15) or on the top.",
         script=SCRIPT,
@@ -182,8 +182,8 @@ def make_plug(objects: Path):
         colors,
         "taskwrench power adapter (NEMA 1-15): body 40 x 30 x 50 mm, blades along -z",
         [
-            {"name": "large faces", "color": ma.hexcolor(GREEN), "directions": ["+x", "-x"]},
-            {"name": "narrow faces", "color": ma.hexcolor(BLUE), "directions": ["+y", "-y"]},
+            ma.region("large faces", GREEN, "+x", "-x"),
+            ma.region("narrow faces", BLUE, "+y", "-y"),
         ],
         "Thumb on the body, never on the blades.",
         script=SCRIPT,
@@ -228,7 +228,7 @@ def make_bulb(objects: Path):
         colors,
         "taskwrench A19 light bulb: 110 mm along z, E26 base (26 mm) at -z, 60 mm glass",
         [
-            {"name": "glass equator", "color": ma.hexcolor(GREEN), "directions": ["+z", "-z"]},
+            ma.region("glass equator", GREEN, "+z", "-z"),
         ],
         "Thumb on the glass near its equator; never on the screw base.",
         script=SCRIPT,

@@ -8,19 +8,15 @@ import json
 import numpy as np
 
 from taskwrench._core import Disturbances, GraspWrenchSpace, select_k
+from taskwrench.cli._options import add_point_option
 from taskwrench.coverage import format_report, grasp_report
 from taskwrench.io import load_contacts, read_wrench_csv
 
 
 def add_gws_options(parser: argparse.ArgumentParser) -> None:
     """Options of a grasp wrench space, shared by the subcommands that build one."""
-    parser.add_argument(
-        "--center",
-        type=float,
-        nargs=3,
-        default=(0.0, 0.0, 0.0),
-        metavar=("X", "Y", "Z"),
-        help="torque reference point, m (default 0 0 0)",
+    add_point_option(
+        parser, "--center", "torque reference point, m (default 0 0 0)", (0.0, 0.0, 0.0)
     )
     parser.add_argument(
         "--torque-scale",

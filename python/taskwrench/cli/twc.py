@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from taskwrench.cli._options import add_point_option
 from taskwrench.io import atomic_write, check_output
 from taskwrench.twc import (
     TaskWrenchCluster,
@@ -183,13 +184,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar=("X", "Y", "Z", "W"),
         help="R_OS as a quaternion (scalar last)",
     )
-    c.add_argument(
-        "--sensor-translation",
-        type=float,
-        nargs=3,
-        default=(0.0, 0.0, 0.0),
-        metavar=("X", "Y", "Z"),
-        help="sensor origin in the object frame, m",
+    add_point_option(
+        c, "--sensor-translation", "sensor origin in the object frame, m", (0.0, 0.0, 0.0)
     )
     c.add_argument(
         "--sensor-sign",
@@ -198,12 +194,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=1,
         help="+1: log holds the load on the sensor (default); -1: the opposite",
     )
-    c.add_argument(
-        "--reference-point",
-        type=float,
-        nargs=3,
-        metavar=("X", "Y", "Z"),
-        help="torque reference point, m (default the COM, else the origin)",
+    add_point_option(
+        c, "--reference-point", "torque reference point, m (default the COM, else the origin)"
     )
     c.add_argument(
         "--bias-window",
@@ -219,13 +211,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="tare on the first S seconds (the log starts at rest)",
     )
     c.add_argument("--mass", type=float, help="mass the sensor carries, kg")
-    c.add_argument(
-        "--com",
-        type=float,
-        nargs=3,
-        metavar=("X", "Y", "Z"),
-        help="its centre of mass in the object frame, m",
-    )
+    add_point_option(c, "--com", "its centre of mass in the object frame, m")
     c.add_argument(
         "--gravity",
         choices=["kept", "removed"],

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
@@ -69,6 +69,32 @@ def as_wrench_array(data: Any, name: str = "wrenches") -> np.ndarray:
         row = int(np.flatnonzero(~np.all(np.isfinite(arr), axis=1))[0])
         raise ValueError(f"{name}: expected finite values, got NaN or inf in row {row}")
     return arr
+
+
+def time_order(
+    times: np.ndarray, allow_unsorted: bool, step_back: Callable[[int], str]
+) -> np.ndarray | None:
+    """The permutation that puts recorded samples in time order, or None when they already are.
+
+    Parameters
+    ----------
+    times : (N,) float, s
+    allow_unsorted : bool
+        Sort (stably: equal times keep their order) instead of refusing a step back in time.
+    step_back : callable(int) -> str
+        The error message for sample ``i``, the first one earlier than its predecessor.
+
+    Raises
+    ------
+    ValueError
+        ``step_back(i)``, when time steps back and ``allow_unsorted`` is false.
+    """
+    back = np.flatnonzero(np.diff(times) < 0)
+    if not back.size:
+        return None
+    if not allow_unsorted:
+        raise ValueError(step_back(int(back[0]) + 1))
+    return np.argsort(times, kind="stable")
 
 
 @dataclass

@@ -174,12 +174,41 @@ def read_twc_npz(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any
     return arrays, doc
 
 
+def _cluster(
+    cls: type,
+    p: Path,
+    wrenches: np.ndarray,
+    columns: dict[str, np.ndarray],
+    names: tuple[str, str, str],
+    doc: dict[str, Any] | None,
+    what: str,
+    meta: dict[str, Any],
+):
+    """The cluster of one file's arrays; ``names`` are the keys of the timestamps, weights and
+    labels in ``columns``; without a metadata document the file is recorded as the source."""
+    from taskwrench.twc.cluster import TWCMetadata
+
+    metadata = (
+        TWCMetadata.from_dict(doc, what=what) if doc is not None else TWCMetadata(source=str(p))
+    )
+    timestamps, weights, labels = (columns.get(n) for n in names)
+    try:
+        return cls(
+            wrenches,
+            timestamps=timestamps,
+            weights=weights,
+            labels=labels,
+            metadata=metadata,
+            **meta,
+        )
+    except ValueError as error:
+        raise ValueError(f"{_WHAT}: {p}: {error}") from None
+
+
 def load_csv(
     cls: type, path: str | Path, force_unit: str | None, torque_unit: str | None, **meta: Any
 ):
     """A cluster from a CSV file and its sidecar (see :meth:`TaskWrenchCluster.from_csv`)."""
-    from taskwrench.twc.cluster import TWCMetadata
-
     p = Path(path)
     cols, doc, side = read_twc_csv(p)
     f_unit = force_unit or doc.get("force_unit", "N")
@@ -187,46 +216,16 @@ def load_csv(
     w = np.column_stack([cols[c] for c in _COMPONENTS])
     if (f_unit, t_unit) != ("N", "N*m"):
         w = convert_units(w, f_unit, t_unit)
-    metadata = (
-        TWCMetadata.from_dict(doc, what=f"metadata sidecar {side}")
-        if doc
-        else TWCMetadata(source=str(p))
-    )
-    try:
-        return cls(
-            w,
-            timestamps=cols.get("t"),
-            weights=cols.get("weight"),
-            labels=cols.get("label"),
-            metadata=metadata,
-            **meta,
-        )
-    except ValueError as error:
-        raise ValueError(f"{_WHAT}: {p}: {error}") from None
+    names = ("t", "weight", "label")
+    return _cluster(cls, p, w, cols, names, doc or None, f"metadata sidecar {side}", meta)
 
 
 def load_npz(cls: type, path: str | Path, **meta: Any):
     """A cluster from an NPZ file (see :meth:`TaskWrenchCluster.from_npz`)."""
-    from taskwrench.twc.cluster import TWCMetadata
-
     p = Path(path)
     arrays, doc = read_twc_npz(p)
-    metadata = (
-        TWCMetadata.from_dict(doc, what=f"metadata in {p}")
-        if doc is not None
-        else TWCMetadata(source=str(p))
-    )
-    try:
-        return cls(
-            arrays["wrenches"],
-            timestamps=arrays.get("timestamps"),
-            weights=arrays.get("weights"),
-            labels=arrays.get("labels"),
-            metadata=metadata,
-            **meta,
-        )
-    except ValueError as error:
-        raise ValueError(f"{_WHAT}: {p}: {error}") from None
+    names = ("timestamps", "weights", "labels")
+    return _cluster(cls, p, arrays["wrenches"], arrays, names, doc, f"metadata in {p}", meta)
 
 
 def load_twc(path: str | Path, **kwargs: Any) -> TaskWrenchCluster:

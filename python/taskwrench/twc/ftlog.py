@@ -35,7 +35,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from taskwrench._text import iter_csv_rows, parse_float
-from taskwrench.twc.cluster import TaskWrenchCluster, TWCMetadata, as_wrench_array
+from taskwrench.twc.cluster import TaskWrenchCluster, TWCMetadata, as_wrench_array, time_order
 from taskwrench.twc.columns import (
     ORIENTATION_SETS,
     QUATERNION,
@@ -224,16 +224,16 @@ def read_ft_log(
     if t_j is not None:
         times = np.frombuffer(w_times, dtype=float).copy()
         time_source = f"column {cmap.header[t_j]!r} ({t_unit})"
-        back = np.flatnonzero(np.diff(times) < 0)
-        if back.size:
-            if not allow_unsorted:
-                i = int(back[0]) + 1
-                raise ValueError(
-                    f"{what}: {p} line {lines[i]}: time {float(times[i])!r} s is before the "
-                    f"previous row's {float(times[i - 1])!r} s; expected non-decreasing time (pass "
-                    "--allow-unsorted to sort the rows)"
-                )
-            order = np.argsort(times, kind="stable")
+        order = time_order(
+            times,
+            allow_unsorted,
+            lambda i: (
+                f"{what}: {p} line {lines[i]}: time {float(times[i])!r} s is before the "
+                f"previous row's {float(times[i - 1])!r} s; expected non-decreasing time (pass "
+                "--allow-unsorted to sort the rows)"
+            ),
+        )
+        if order is not None:
             times, wrenches, lines = times[order], wrenches[order], lines[order]
             if quats is not None:
                 quats = quats[order]

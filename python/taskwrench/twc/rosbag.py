@@ -21,6 +21,8 @@ from typing import Any
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from taskwrench.twc.cluster import time_order
+
 __all__ = ["BAG_SUFFIXES", "WRENCH_TYPES", "is_bag", "read_wrench_bag", "wrench_topics"]
 
 WRENCH_TYPES = ("geometry_msgs/msg/WrenchStamped", "geometry_msgs/msg/Wrench")
@@ -212,15 +214,16 @@ def read_wrench_bag(
         )
     source = "header" if stamped and any(header_t) else "receive"
     times = np.frombuffer(header_t if source == "header" else receive_t, dtype=float).copy()
-    back = np.flatnonzero(np.diff(times) < 0)
-    if back.size:
-        if not allow_unsorted:
-            i = int(back[0]) + 1
-            raise ValueError(
-                f"{_WHAT}: {p}: {name} message {i}: {source} stamp {float(times[i])!r} s is before "
-                f"the previous message's {float(times[i - 1])!r} s; pass --allow-unsorted to sort by stamp"
-            )
-        order = np.argsort(times, kind="stable")
+    order = time_order(
+        times,
+        allow_unsorted,
+        lambda i: (
+            f"{_WHAT}: {p}: {name} message {i}: {source} stamp {float(times[i])!r} s is "
+            f"before the previous message's {float(times[i - 1])!r} s; pass --allow-unsorted to sort "
+            "by stamp"
+        ),
+    )
+    if order is not None:
         times, wrenches = times[order], wrenches[order]
     if len(frame_ids) > 1:
         raise ValueError(
