@@ -80,10 +80,15 @@ source : str, the file it came from
            py::arg("vertices"), py::arg("triangles"), py::arg("colors") = py::none())
       .def_property_readonly("vertices", [](py::object self) {
         return view_of(self.cast<TriangleMesh&>().vertices, self);
-      })
-      .def_property_readonly("triangles", [](const TriangleMesh& t) { return Triangles(t.triangles); })
-      .def_property_readonly("colors", [](const TriangleMesh& t) { return Colors(t.colors); })
-      .def_readonly("source", &TriangleMesh::source)
+      }, "(V, 3) float, metres: the vertices (a view on the mesh's own array, no copy).")
+      .def_property_readonly(
+          "triangles", [](const TriangleMesh& t) { return Triangles(t.triangles); },
+          "(T, 3) int: vertex indices of each triangle, counter-clockwise seen from outside (a copy).")
+      .def_property_readonly(
+          "colors", [](const TriangleMesh& t) { return Colors(t.colors); },
+          "(V, 3) uint8: RGB per vertex, or (0, 3) when the file has none (a copy).")
+      .def_readonly("source", &TriangleMesh::source,
+                    "str: the file the mesh was loaded from ('' when built in memory).")
       .def("__repr__", [](const TriangleMesh& t) {
         return "<taskwrench.TriangleMesh V=" + std::to_string(t.vertices.rows()) +
                " T=" + std::to_string(t.triangles.rows()) + ">";
@@ -160,24 +165,29 @@ ValueError
                              "(3, 3) kg m^2 about the COM")
       .def_readonly("max_radius", &MassProperties::max_radius,
                     "largest COM-to-surface distance, m (the default torque scale)")
-      .def_readonly("watertight", &MassProperties::watertight)
+      .def_readonly("watertight", &MassProperties::watertight,
+                    "bool: every edge shared by exactly two consistently wound triangles.")
       .def_readonly("warning", &MassProperties::warning,
                     "empty for a closed solid; otherwise why and which fallback was used");
   m.def("mass_properties", &mass_properties, py::arg("mesh"), py::arg("density") = 1000.0,
         "Volume, mass, COM, inertia and largest radius of a mesh's solid at `density` kg/m^3.");
 
   py::class_<ThumbRegion>(m, "ThumbRegion", "Painted vertices where the thumb may go, and its directions.")
-      .def_readonly("name", &ThumbRegion::name)
-      .def_property_readonly("color", [](const ThumbRegion& r) {
-        return py::make_tuple(r.color[0], r.color[1], r.color[2]);
-      })
+      .def_readonly("name", &ThumbRegion::name, "str: the region's name in the sidecar.")
+      .def_property_readonly(
+          "color",
+          [](const ThumbRegion& r) { return py::make_tuple(r.color[0], r.color[1], r.color[2]); },
+          "(r, g, b) ints 0-255: the vertex colour that marks the region.")
       .def_property_readonly("directions", [](const ThumbRegion& r) { return Points(r.directions); },
                              "(k, 3) unit thumb directions, object frame")
       .def_readonly("vertices", &ThumbRegion::vertices, "indices of the region's vertices");
   py::class_<ThumbRegions>(m, "ThumbRegions", "Thumb regions of an object (paper Fig. 8).")
-      .def_readonly("regions", &ThumbRegions::regions)
-      .def_readonly("painted", &ThumbRegions::painted)
-      .def_readonly("warning", &ThumbRegions::warning);
+      .def_readonly("regions", &ThumbRegions::regions, "list of ThumbRegion.")
+      .def_readonly("painted", &ThumbRegions::painted,
+                    "bool: False when nothing was painted or matched: then ``regions`` is one "
+                    "region 'all' with every vertex and the six axis directions.")
+      .def_readonly("warning", &ThumbRegions::warning,
+                    "str: empty when the regions were painted and matched, else why not.");
   m.def(
       "load_thumb_regions",
       [](const TriangleMesh& mesh, const py::object& sidecar) {
@@ -191,10 +201,12 @@ No sidecar: every vertex allowed along the six axes, with a warning in ``.warnin
   py::class_<HandModel, std::shared_ptr<HandModel>>(m, "HandModel", R"doc(
 A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, synergies, clutch).
 )doc")
-      .def_readonly("name", &HandModel::name)
-      .def_readonly("urdf_path", &HandModel::urdf_path)
-      .def_readonly("sidecar_path", &HandModel::sidecar_path)
-      .def_property_readonly("n_dofs", &HandModel::n_dofs)
+      .def_readonly("name", &HandModel::name, "str: the hand's name (the URDF's robot name).")
+      .def_readonly("urdf_path", &HandModel::urdf_path, "str: the URDF it was loaded from.")
+      .def_readonly("sidecar_path", &HandModel::sidecar_path,
+                    "str: the sidecar it was loaded from ('' when none).")
+      .def_property_readonly("n_dofs", &HandModel::n_dofs,
+                             "int: actuated joints, the length of a joint vector q.")
       .def_property_readonly("dof_names", [](const HandModel& h) {
         std::vector<std::string> names;
         for (int j : h.dof_joints) names.push_back(h.joints[static_cast<std::size_t>(j)].name);
@@ -204,12 +216,12 @@ A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, syn
         std::vector<std::string> names;
         for (const Joint& j : h.joints) names.push_back(j.name);
         return names;
-      })
+      }, "list of str: every joint of the URDF (fixed and mimic ones too), in model order")
       .def_property_readonly("link_names", [](const HandModel& h) {
         std::vector<std::string> names;
         for (const Link& l : h.links) names.push_back(l.name);
         return names;
-      })
+      }, "list of str: every link, in model order (contact_links index into it)")
       .def_property_readonly("lower_limits", &HandModel::lower_limits, "(n_dofs,) rad or m")
       .def_property_readonly("upper_limits", &HandModel::upper_limits, "(n_dofs,) rad or m")
       .def_property_readonly("palm_link", [](const HandModel& h) -> py::object {
@@ -276,10 +288,12 @@ A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, syn
         std::vector<std::string> names;
         for (const GraspType& g : h.grasp_types) names.push_back(g.name);
         return names;
-      })
+      }, "list of str: the grasp types of the sidecar (preshape families)")
       .def_property_readonly("synergy_basis", [](const HandModel& h) { return MatrixXr(h.synergies.basis); },
                              "(k, n_dofs) synergy rows (0 rows without synergies)")
-      .def_property_readonly("synergy_mean", [](const HandModel& h) { return VectorX(h.synergies.mean); })
+      .def_property_readonly(
+          "synergy_mean", [](const HandModel& h) { return VectorX(h.synergies.mean); },
+          "(n_dofs,) rad or m: the synergy origin, q = mean + basis^T c (empty without synergies)")
       .def_property_readonly("collision_shapes", [](const HandModel& h) {
         py::list out;
         for (std::size_t l = 0; l < h.links.size(); ++l)

@@ -65,10 +65,13 @@ density : float, kg/m^3, default 1000
              return std::make_shared<PlanningObject>(make_planning_object(mesh, regions, density));
            }),
            py::arg("mesh"), py::arg("regions"), py::arg("density") = 1000.0)
-      .def_readonly("mesh", &PlanningObject::mesh)
-      .def_readonly("mass", &PlanningObject::mass)
-      .def_readonly("regions", &PlanningObject::regions)
-      .def_property_readonly("vertex_normals", [](const PlanningObject& o) { return Points(o.vertex_normals); })
+      .def_readonly("mesh", &PlanningObject::mesh, "TriangleMesh: the object's surface, metres.")
+      .def_readonly("mass", &PlanningObject::mass,
+                    "MassProperties: volume, mass, COM, inertia at the object's density.")
+      .def_readonly("regions", &PlanningObject::regions, "ThumbRegions: where the thumb may go.")
+      .def_property_readonly(
+          "vertex_normals", [](const PlanningObject& o) { return Points(o.vertex_normals); },
+          "(V, 3) float: unit outward normals per vertex (area-weighted face normals).")
       .def_property_readonly("center", [](const PlanningObject& o) { return o.center(); },
                              "(3,) m: the COM, the torque reference point")
       .def_property_readonly("torque_scale", &PlanningObject::torque_scale, "rho, m");

@@ -96,15 +96,25 @@ Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid
           },
           py::arg("vertices"), py::arg("triangles"),
           "A static triangle mesh (BVH). Environment only.")
-      .def_readonly("kind", &ShapePart::kind)
-      .def_readonly("size", &ShapePart::size)
-      .def_readonly("points", &ShapePart::points)
-      .def_readwrite("position", &ShapePart::position)
-      .def_readwrite("orientation", &ShapePart::orientation)
-      .def_readwrite("margin", &ShapePart::margin)
-      .def_readwrite("friction", &ShapePart::friction)
-      .def_readwrite("contact_stiffness", &ShapePart::contact_stiffness)
-      .def_readwrite("contact_damping", &ShapePart::contact_damping)
+      .def_readonly("kind", &ShapePart::kind, "ShapeKind: the geometry.")
+      .def_readonly("size", &ShapePart::size,
+                    "(3,) float, m: box half extents; sphere (radius, 0, 0); cylinder (radius, "
+                    "half height, 0); unused by the other kinds.")
+      .def_readonly("points", &ShapePart::points,
+                    "(n, 3) float, m: the hull's or the mesh's points, part frame ((0, 3) else).")
+      .def_readwrite("position", &ShapePart::position,
+                     "(3,) float, m: the part's origin in its owner's frame.")
+      .def_readwrite("orientation", &ShapePart::orientation,
+                     "(4,) float: unit quaternion (w, x, y, z) of the part in its owner's frame.")
+      .def_readwrite("margin", &ShapePart::margin,
+                     "float, m: Bullet's collision margin (convex shapes grow by it).")
+      .def_readwrite("friction", &ShapePart::friction,
+                     "float: Coulomb coefficient of an environment part (Bullet multiplies the "
+                     "two bodies' values).")
+      .def_readwrite("contact_stiffness", &ShapePart::contact_stiffness,
+                     "float, N/m: stiffness of a soft environment surface (0: rigid).")
+      .def_readwrite("contact_damping", &ShapePart::contact_damping,
+                     "float, N s/m: damping of a soft environment surface.")
       .def("__repr__", [](const ShapePart& p) {
         return std::string("<ShapePart ") + kind_name(p.kind) + ">";
       });
@@ -131,11 +141,12 @@ friction : float, Coulomb coefficient (Bullet multiplies it with the surface's))
            }),
            py::arg("parts"), py::arg("mass"), py::arg("center_of_mass"), py::arg("inertia"),
            py::arg("friction") = 0.5)
-      .def_readwrite("parts", &ToolModel::parts)
-      .def_readwrite("mass", &ToolModel::mass)
-      .def_readwrite("center_of_mass", &ToolModel::center_of_mass)
-      .def_readwrite("inertia", &ToolModel::inertia)
-      .def_readwrite("friction", &ToolModel::friction);
+      .def_readwrite("parts", &ToolModel::parts, "list of ShapePart: convex parts, object frame.")
+      .def_readwrite("mass", &ToolModel::mass, "float, kg.")
+      .def_readwrite("center_of_mass", &ToolModel::center_of_mass, "(3,) float, m, object frame.")
+      .def_readwrite("inertia", &ToolModel::inertia,
+                     "(3, 3) float, kg m^2: about the COM, object axes.")
+      .def_readwrite("friction", &ToolModel::friction, "float: the tool's Coulomb coefficient.");
 
   py::class_<Environment>(m, "Environment", "The static world: parts (world frame) and gravity.")
       .def(py::init([](std::vector<ShapePart> parts, const py::object& gravity) {
@@ -146,8 +157,8 @@ friction : float, Coulomb coefficient (Bullet multiplies it with the surface's))
            }),
            py::arg("parts") = std::vector<ShapePart>{},
            py::arg("gravity") = py::make_tuple(0.0, 0.0, -9.80665))
-      .def_readwrite("parts", &Environment::parts)
-      .def_readwrite("gravity", &Environment::gravity);
+      .def_readwrite("parts", &Environment::parts, "list of ShapePart: static parts, world frame.")
+      .def_readwrite("gravity", &Environment::gravity, "(3,) float, m/s^2, world frame.");
 
   py::class_<Coupling>(m, "Coupling", R"doc(
 The 6-DOF virtual spring-damper between the operator's pose and the tool:
@@ -168,10 +179,12 @@ object-frame 3x3 gains and e the rotation vector of R_op R^T (in object axes).)d
                   py::arg("angular_frequency") = 60.0, py::arg("damping_ratio") = 1.0,
                   "Kd = 2 zeta sqrt(Kp m), Kr = omega^2 I, Dr = 2 zeta omega I (inertia-scaled, "
                   "so every axis has the same natural frequency).")
-      .def_readwrite("linear_stiffness", &Coupling::linear_stiffness)
-      .def_readwrite("linear_damping", &Coupling::linear_damping)
-      .def_readwrite("angular_stiffness", &Coupling::angular_stiffness)
-      .def_readwrite("angular_damping", &Coupling::angular_damping);
+      .def_readwrite("linear_stiffness", &Coupling::linear_stiffness, "float, N/m: Kp.")
+      .def_readwrite("linear_damping", &Coupling::linear_damping, "float, N s/m: Kd.")
+      .def_readwrite("angular_stiffness", &Coupling::angular_stiffness,
+                     "(3, 3) float, N m/rad: Kr, object axes.")
+      .def_readwrite("angular_damping", &Coupling::angular_damping,
+                     "(3, 3) float, N m s/rad: Dr, object axes.");
 
   m.def(
       "record_demonstration",

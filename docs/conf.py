@@ -98,6 +98,8 @@ numpydoc_validation_exclude = {
     # pybind11 generates these for every bound class: documented by Python itself.
     r"\.__init__$",
     r"\._pybind11_conduit_v1_$",
+    # pybind11 generates ``value`` (the enumerator's integer) for every bound enum.
+    r"^taskwrench\._core\.\w+\.value$",
 }
 
 # --- notebooks and executable pages (myst-nb) -------------------------------------------------

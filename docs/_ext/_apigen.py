@@ -47,6 +47,58 @@ def public_names(module_name: str) -> list[str]:
     return list(names)
 
 
+def _api_text(obj: object) -> str:
+    """The signature and docstring of a public object and, for a class, of its public members:
+    where the native types it takes and returns are named."""
+    parts = [inspect.getdoc(obj) or ""]
+    try:
+        parts.append(str(inspect.signature(obj)))
+    except (TypeError, ValueError):
+        pass
+    if inspect.isclass(obj):
+        for key, member in vars(obj).items():
+            if not key.startswith("_"):
+                parts.append(_api_text(getattr(member, "fget", member)))
+    return "\n".join(parts)
+
+
+def native_types(modules: Sequence[str]) -> dict[str, list[str]]:
+    """Native classes (``taskwrench._core``) that the public API takes or returns but no
+    ``__all__`` lists (``load_hand`` returns a ``HandModel``): per module, the ones its names
+    are the first to mention, found in the signatures and docstrings of its ``__all__`` and then
+    of those classes' own members (``PlanningObject.mesh`` is a ``TriangleMesh``). A native class
+    whose name a public name already has is left out: the text means that one."""
+    from taskwrench import _core
+
+    exported = {
+        getattr(importlib.import_module(m), a).__name__
+        for m in modules
+        for a in public_names(m)
+        if hasattr(getattr(importlib.import_module(m), a), "__name__")
+    }
+    native = {
+        n: c
+        for n, c in vars(_core).items()
+        if inspect.isclass(c) and not n.startswith("_") and n not in exported
+    }
+    found: dict[str, list[str]] = {}
+    seen: set[str] = set()
+    for m in modules:
+        module = importlib.import_module(m)
+        queue = [_api_text(getattr(module, a)) for a in public_names(m)]
+        mine: list[str] = []
+        while queue:
+            text = queue.pop()
+            for name, cls in native.items():
+                if name not in seen and re.search(rf"\b{name}\b", text):
+                    seen.add(name)
+                    mine.append(name)
+                    queue.append(_api_text(cls))
+        if mine:
+            found[m] = sorted(mine)
+    return found
+
+
 def write_api_pages(api_dir: Path, modules: Sequence[str]) -> list[str]:
     """One page per importable module of ``modules``: its docstring, then an autosummary table of
     the names it defines (each with a generated page) and one of the names it re-exports from
@@ -63,6 +115,7 @@ def write_api_pages(api_dir: Path, modules: Sequence[str]) -> list[str]:
             continue
         present.append(name)
     wanted: set[str] = set()
+    natives = native_types(present)
     for name in present:
         module = importlib.import_module(name)
         own, reexported = [], []
@@ -96,8 +149,21 @@ def write_api_pages(api_dir: Path, modules: Sequence[str]) -> list[str]:
             # relative to the current module where possible (autosummary refuses its own prefix)
             lines += [f"   ~{a.removeprefix(name + '.')}" for a in reexported]
             lines.append("")
+        if natives.get(name):
+            lines += [
+                ".. rubric:: Native types it takes or returns",
+                "",
+                ".. currentmodule:: taskwrench._core",
+                "",
+                ".. autosummary::",
+                "   :toctree: generated",
+                "",
+            ]
+            lines += [f"   {a}" for a in natives[name]]
+            lines.append("")
         _write(api_dir / f"{name}.rst", "\n".join(lines))
         wanted.update(f"{name}.{a}.rst" for a in own)
+        wanted.update(f"taskwrench._core.{a}.rst" for a in natives.get(name, []))
     # autosummary never deletes a page: one for a name no longer public would still be read.
     for stale in (api_dir / "generated").glob("*.rst"):
         if stale.name not in wanted:

@@ -286,16 +286,24 @@ class TriangleMesh:
         ...
     @property
     def colors(self) -> typing.Annotated[numpy.typing.NDArray[numpy.uint8], "[m, 3]"]:
-        ...
+        """
+        (V, 3) uint8: RGB per vertex, or (0, 3) when the file has none (a copy).
+        """
     @property
     def source(self) -> str:
-        ...
+        """
+        str: the file the mesh was loaded from ('' when built in memory).
+        """
     @property
     def triangles(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 3]"]:
-        ...
+        """
+        (T, 3) int: vertex indices of each triangle, counter-clockwise seen from outside (a copy).
+        """
     @property
     def vertices(self) -> numpy.typing.NDArray[numpy.float64]:
-        ...
+        """
+        (V, 3) float, metres: the vertices (a view on the mesh's own array, no copy).
+        """
 class MassProperties:
     """
     Mass properties of the solid a mesh bounds.
@@ -337,14 +345,18 @@ class MassProperties:
         """
     @property
     def watertight(self) -> bool:
-        ...
+        """
+        bool: every edge shared by exactly two consistently wound triangles.
+        """
 class ThumbRegion:
     """
     Painted vertices where the thumb may go, and its directions.
     """
     @property
     def color(self) -> tuple[int, int, int]:
-        ...
+        """
+        (r, g, b) ints 0-255: the vertex colour that marks the region.
+        """
     @property
     def directions(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
         """
@@ -352,7 +364,9 @@ class ThumbRegion:
         """
     @property
     def name(self) -> str:
-        ...
+        """
+        str: the region's name in the sidecar.
+        """
     @property
     def vertices(self) -> list[int]:
         """
@@ -364,13 +378,19 @@ class ThumbRegions:
     """
     @property
     def painted(self) -> bool:
-        ...
+        """
+        bool: False when nothing was painted or matched: then ``regions`` is one region 'all' with every vertex and the six axis directions.
+        """
     @property
     def regions(self) -> list[ThumbRegion]:
-        ...
+        """
+        list of ThumbRegion.
+        """
     @property
     def warning(self) -> str:
-        ...
+        """
+        str: empty when the regions were painted and matched, else why not.
+        """
 class HandModel:
     """
     A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, synergies, clutch).
@@ -416,10 +436,14 @@ class HandModel:
         """
     @property
     def grasp_types(self) -> list[str]:
-        ...
+        """
+        list of str: the grasp types of the sidecar (preshape families)
+        """
     @property
     def joint_names(self) -> list[str]:
-        ...
+        """
+        list of str: every joint of the URDF (fixed and mimic ones too), in model order
+        """
     @property
     def joints(self) -> list:
         """
@@ -427,7 +451,9 @@ class HandModel:
         """
     @property
     def link_names(self) -> list[str]:
-        ...
+        """
+        list of str: every link, in model order (contact_links index into it)
+        """
     @property
     def lower_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
@@ -435,10 +461,14 @@ class HandModel:
         """
     @property
     def n_dofs(self) -> int:
-        ...
+        """
+        int: actuated joints, the length of a joint vector q.
+        """
     @property
     def name(self) -> str:
-        ...
+        """
+        str: the hand's name (the URDF's robot name).
+        """
     @property
     def palm_link(self) -> typing.Any:
         """
@@ -446,7 +476,9 @@ class HandModel:
         """
     @property
     def sidecar_path(self) -> str:
-        ...
+        """
+        str: the sidecar it was loaded from ('' when none).
+        """
     @property
     def synergy_basis(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
@@ -454,7 +486,9 @@ class HandModel:
         """
     @property
     def synergy_mean(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
+        """
+        (n_dofs,) rad or m: the synergy origin, q = mean + basis^T c (empty without synergies)
+        """
     @property
     def thumb_contact_frame(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         """
@@ -492,7 +526,9 @@ class HandModel:
         """
     @property
     def urdf_path(self) -> str:
-        ...
+        """
+        str: the URDF it was loaded from.
+        """
 class PlanningObject:
     """
     An object ready for planning: mesh, mass properties (COM, torque scale), thumb regions,
@@ -513,13 +549,19 @@ class PlanningObject:
         """
     @property
     def mass(self) -> MassProperties:
-        ...
+        """
+        MassProperties: volume, mass, COM, inertia at the object's density.
+        """
     @property
     def mesh(self) -> TriangleMesh:
-        ...
+        """
+        TriangleMesh: the object's surface, metres.
+        """
     @property
     def regions(self) -> ThumbRegions:
-        ...
+        """
+        ThumbRegions: where the thumb may go.
+        """
     @property
     def torque_scale(self) -> float:
         """
@@ -527,7 +569,9 @@ class PlanningObject:
         """
     @property
     def vertex_normals(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
-        ...
+        """
+        (V, 3) float: unit outward normals per vertex (area-weighted face normals).
+        """
 class PlanRequest:
     """
     What the planner searches and how it ranks the grasps (the C++ ``taskwrench::PlanRequest``).
@@ -1117,49 +1161,67 @@ class ShapePart:
         ...
     @property
     def contact_damping(self) -> float:
-        ...
+        """
+        float, N s/m: damping of a soft environment surface.
+        """
     @contact_damping.setter
     def contact_damping(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def contact_stiffness(self) -> float:
-        ...
+        """
+        float, N/m: stiffness of a soft environment surface (0: rigid).
+        """
     @contact_stiffness.setter
     def contact_stiffness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def friction(self) -> float:
-        ...
+        """
+        float: Coulomb coefficient of an environment part (Bullet multiplies the two bodies' values).
+        """
     @friction.setter
     def friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def kind(self) -> ShapeKind:
-        ...
+        """
+        ShapeKind: the geometry.
+        """
     @property
     def margin(self) -> float:
-        ...
+        """
+        float, m: Bullet's collision margin (convex shapes grow by it).
+        """
     @margin.setter
     def margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def orientation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
-        ...
+        """
+        (4,) float: unit quaternion (w, x, y, z) of the part in its owner's frame.
+        """
     @orientation.setter
     def orientation(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"]) -> None:
         ...
     @property
     def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
-        ...
+        """
+        (n, 3) float, m: the hull's or the mesh's points, part frame ((0, 3) else).
+        """
     @property
     def position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+        """
+        (3,) float, m: the part's origin in its owner's frame.
+        """
     @position.setter
     def position(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
     @property
     def size(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+        """
+        (3,) float, m: box half extents; sphere (radius, 0, 0); cylinder (radius, half height, 0); unused by the other kinds.
+        """
 class ToolModel:
     """
     The tool: convex parts and mass properties in the OBJECT frame (the TWC's frame).
@@ -1176,31 +1238,41 @@ class ToolModel:
         ...
     @property
     def center_of_mass(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+        """
+        (3,) float, m, object frame.
+        """
     @center_of_mass.setter
     def center_of_mass(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
     @property
     def friction(self) -> float:
-        ...
+        """
+        float: the tool's Coulomb coefficient.
+        """
     @friction.setter
     def friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def inertia(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
-        ...
+        """
+        (3, 3) float, kg m^2: about the COM, object axes.
+        """
     @inertia.setter
     def inertia(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
         ...
     @property
     def mass(self) -> float:
-        ...
+        """
+        float, kg.
+        """
     @mass.setter
     def mass(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def parts(self) -> list[ShapePart]:
-        ...
+        """
+        list of ShapePart: convex parts, object frame.
+        """
     @parts.setter
     def parts(self, arg0: collections.abc.Sequence[ShapePart]) -> None:
         ...
@@ -1212,13 +1284,17 @@ class Environment:
         ...
     @property
     def gravity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+        """
+        (3,) float, m/s^2, world frame.
+        """
     @gravity.setter
     def gravity(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
     @property
     def parts(self) -> list[ShapePart]:
-        ...
+        """
+        list of ShapePart: static parts, world frame.
+        """
     @parts.setter
     def parts(self, arg0: collections.abc.Sequence[ShapePart]) -> None:
         ...
@@ -1237,25 +1313,33 @@ class Coupling:
         ...
     @property
     def angular_damping(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
-        ...
+        """
+        (3, 3) float, N m s/rad: Dr, object axes.
+        """
     @angular_damping.setter
     def angular_damping(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
         ...
     @property
     def angular_stiffness(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
-        ...
+        """
+        (3, 3) float, N m/rad: Kr, object axes.
+        """
     @angular_stiffness.setter
     def angular_stiffness(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
         ...
     @property
     def linear_damping(self) -> float:
-        ...
+        """
+        float, N s/m: Kd.
+        """
     @linear_damping.setter
     def linear_damping(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def linear_stiffness(self) -> float:
-        ...
+        """
+        float, N/m: Kp.
+        """
     @linear_stiffness.setter
     def linear_stiffness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
