@@ -213,6 +213,8 @@ def test_bundled_spec_covers_the_eight_tasks():
         ({"seeds": [-1]}, "seeds[0]: expected an integer >= 0"),
         ({"frictions": [0.0]}, "frictions[0]: expected a number > 0"),
         ({"pairs": [{"object": "nowhere.ply", "task": "x.csv"}]}, "pairs[0].object: no such file"),
+        # A name longer than the system takes is no file, not an OSError.
+        ({"pairs": [{"object": "x" * 5000, "task": "x.csv"}]}, "pairs[0].object: no such file"),
         ({"pairs": [{"object": "PENCIL"}]}, "pairs[0].task: missing"),
         ({"pairs": [{"object": "PENCIL", "task": "WRITING", "grip": 1}]}, "pairs[0].grip: unknown"),
         ({"validate": {"simulator": "mujoco"}}, "validate.simulator: expected one of bullet"),
@@ -243,6 +245,10 @@ def test_bad_toml_names_the_file_and_line(tmp_path):
         load_spec(spec)
     with pytest.raises(ValueError, match="spec: no such file"):
         load_spec(tmp_path / "missing.toml")
+    # Nesting deeper than the parser's recursion is invalid TOML too, not a RecursionError.
+    spec.write_text("a = " + "[" * 100_000 + "\n")
+    with pytest.raises(ValueError, match=r"bad\.toml: invalid TOML: .*nested"):
+        load_spec(spec)
 
 
 def test_two_workers_equal_one_worker(inputs, reference, tmp_path):

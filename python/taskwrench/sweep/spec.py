@@ -279,15 +279,26 @@ def _integer(where: _Where, key: str, value: Any, minimum: int = 0) -> int:
     return int(value)
 
 
+def _is_file(path: Path) -> bool:
+    """Whether ``path`` is a file; a name the system refuses (too long, ...) is none."""
+    try:
+        return path.is_file()
+    except OSError:
+        return False
+
+
 def _file(where: _Where, key: str, value: Any, base: Path) -> Path:
     if not isinstance(value, str) or not value:
         raise where.error(key, f"expected a file path, got {value!r}")
-    path = Path(value).expanduser()
-    if not path.is_absolute():
-        path = base / path
-    path = path.resolve()
-    if not path.is_file():
-        raise where.error(key, f"no such file: {path}")
+    try:
+        path = Path(value).expanduser()
+        if not path.is_absolute():
+            path = base / path
+        path = path.resolve()
+    except (OSError, RuntimeError) as error:  # RuntimeError: "~nobody/x", an unknown user
+        raise where.error(key, f"expected a file path, got {value[:200]!r}: {error}") from None
+    if not _is_file(path):
+        raise where.error(key, f"no such file: {str(path)[:300]}")
     return path
 
 
@@ -408,7 +419,7 @@ def _parse(doc: Mapping, source: str, base: Path) -> SweepSpec:
             regions: Path | None = _file(where, f"{key}.regions", p["regions"], base)
         else:
             beside = obj.with_name(obj.stem + ".regions.json")
-            regions = beside if beside.is_file() else None
+            regions = beside if _is_file(beside) else None
         sidecar = (
             _file(where, f"{key}.hand_sidecar", p["hand_sidecar"], base)
             if "hand_sidecar" in p
@@ -422,7 +433,7 @@ def _parse(doc: Mapping, source: str, base: Path) -> SweepSpec:
             raise where.error(f"{key}.name", f"expected a string, got {pair_name!r}")
         files = {"object": file_digest(obj), "task": file_digest(task)}
         task_sidecar = task.with_name(task.name + ".json")
-        if task_sidecar.is_file():
+        if _is_file(task_sidecar):
             files["task_sidecar"] = file_digest(task_sidecar)
         if regions is not None:
             files["regions"] = file_digest(regions)
@@ -435,7 +446,7 @@ def _parse(doc: Mapping, source: str, base: Path) -> SweepSpec:
     for index, ((pi, pair), (hand, hand_files), objective, seed, mu, f_max) in enumerate(combos):
         obj, task, regions, sidecar, shift, pair_name, files = pair
         files = dict(files)
-        files["hand"] = "+".join(file_digest(f) for f in hand_files if f.is_file())
+        files["hand"] = "+".join(file_digest(f) for f in hand_files if _is_file(f))
         draft = Unit(
             uid="",
             index=index,
@@ -505,4 +516,10 @@ def load_spec(spec: str | Path | Mapping[str, Any] | SweepSpec) -> SweepSpec:
         raise ValueError(f"{path}: not UTF-8 text: {error}") from None
     except tomllib.TOMLDecodeError as error:
         raise ValueError(f"{path}: invalid TOML: {error}") from None
+    except RecursionError:
+        # tomllib parses nested arrays and inline tables recursively.
+        raise ValueError(
+            f"{path}: invalid TOML: expected arrays and tables nested a few levels deep, got "
+            "deeper than the parser can follow"
+        ) from None
     return _parse(doc, str(path), path.resolve().parent)

@@ -34,6 +34,10 @@ TARGET_NAMES = [
     "mjcf_hand",
     "ft_log",
     "contacts_file",
+    "ros1_bag",
+    "ros2_mcap",
+    "sweep_spec",
+    "ft_columns",
     "core_api",
 ]
 MEMORY = 4 << 30  # bytes of address space per worker

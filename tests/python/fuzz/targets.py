@@ -118,6 +118,43 @@ def contacts_json() -> bytes:
     return json.dumps(doc).encode()
 
 
+def ft_header() -> bytes:
+    """A logger's header line (units in the names, a counter, a quaternion) and, on the second
+    line, an explicit role mapping for the column mapper."""
+    header = (
+        "Sample,Time [ms],Force X (N),Force Y (N),Force Z (N),Torque X (N*mm),Torque Y (N*mm),"
+        "Torque Z (N*mm),qx,qy,qz,qw"
+    )
+    return (header + "\nt=Time [ms],fz=5\n").encode()
+
+
+def sweep_toml() -> bytes:
+    """A one-pair sweep spec on bundled files (absolute paths: the case runs in a temp folder)."""
+    objects, tasks = ASSETS / "objects", ASSETS / "tasks"
+    lines = [
+        'name = "fuzz"',
+        'hands = ["barrett"]',
+        'objectives = ["coverage", "epsilon"]',
+        "seeds = [0, 1]",
+        "",
+        "[plan]",
+        "site_spacing = 0.02",
+        "max_candidates = 30",
+        "top = 2",
+        "",
+        "[[pairs]]",
+        'name = "pencil_writing"',
+        f'object = "{objects / "pencil.ply"}"',
+        f'task = "{tasks / "pencil_writing.csv"}"',
+        f'regions = "{objects / "pencil.regions.json"}"',
+        "shift_to_com = true",
+        "",
+        "[validate]",
+        "trials = 2",
+    ]
+    return ("\n".join(lines) + "\n").encode()
+
+
 # --- the mutator ------------------------------------------------------------------------------
 
 TOKENS = [
@@ -194,7 +231,40 @@ TOKENS = [
     b'"-z"',
     b"\xef\xbb\xbf",
 ]
-DEEP = {"xml": b"<a>" * 100_000, "json": b"[" * 100_000}
+DEEP = {"xml": b"<a>" * 100_000, "json": b"[" * 100_000, "toml": b"a = " + b"[" * 100_000}
+# Tokens of one kind only, drawn with the shared ones (the other kinds' cases stay as they were).
+KIND_TOKENS = {
+    "toml": [
+        b"=",
+        b" = ",
+        b"[[pairs]]\n",
+        b"[plan]\n",
+        b"[validate]\n",
+        b'"""',
+        b"'" * 3,
+        b"\\u0000",
+        b"hands = []\n",
+        b"seeds = [-1]\n",
+        b"seeds = [1e400]\n",
+        b"top = 99999999999999999999\n",
+        b'objectives = ["nope"]\n',
+        b"unknown = 1\n",
+        b"1979-05-27T07:32:00Z",
+        b"{ a = 1 }",
+        b'"../../../../etc/passwd"',
+    ],
+    "header": [
+        b"Force X (N)",
+        b"Torque Z [N*mm]",
+        b"time_ns",
+        b"fx=",
+        b"t=0",
+        b"fz=99",
+        b"qw",
+        b"roll (deg)",
+        b"(lbf)",
+    ],
+}
 
 
 def mutate(seed: bytes, rng: random.Random, kind: str) -> bytes:
@@ -212,7 +282,7 @@ def mutate(seed: bytes, rng: random.Random, kind: str) -> bytes:
         elif op == 1 and n:  # set a byte
             data[rng.randrange(n)] = rng.choice((0, 0x0A, 0x0D, 0x20, 0xFF, rng.randrange(256)))
         elif op == 2:  # insert a token
-            data[at:at] = rng.choice(TOKENS)
+            data[at:at] = rng.choice(TOKENS + KIND_TOKENS.get(kind, []))
         elif op == 3 and n:  # delete a range
             data[at : at + rng.randrange(1, 64)] = b""
         elif op == 4 and n:  # duplicate a range
@@ -363,6 +433,103 @@ def _contacts(folder: Path, data: bytes, ctx: dict) -> Any:
     return load_contacts(_write(folder, "contacts.json", data))
 
 
+def _bag_header(T: Any, ros: int, i: int, frame: str) -> Any:
+    stamp = T["builtin_interfaces/msg/Time"](sec=1, nanosec=10_000_000 * i)
+    extra = {"seq": i} if ros == 1 else {}
+    return T["std_msgs/msg/Header"](**extra, stamp=stamp, frame_id=frame)
+
+
+def _prepare_bags(folder: Path) -> dict:
+    """A ROS 1 bag and a ROS 2 MCAP file of stamped wrenches with a static transform, written by
+    rosbags' own writers."""
+    from rosbags.rosbag1 import Writer as Writer1
+    from rosbags.rosbag2 import StoragePlugin
+    from rosbags.rosbag2 import Writer as Writer2
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    out = {}
+    for ros, name in ((1, "seed.bag"), (2, "seed_mcap")):
+        ts = get_typestore(Stores.ROS1_NOETIC if ros == 1 else Stores.ROS2_HUMBLE)
+        if "tf2_msgs/msg/TFMessage" not in ts.types:  # not in every store's built-in set
+            msgdef = "geometry_msgs/TransformStamped[] transforms"
+            ts.register(get_types_from_msg(msgdef, "tf2_msgs/msg/TFMessage"))
+        T = ts.types
+        vec, stamped, tf_type = (
+            T["geometry_msgs/msg/Vector3"],
+            "geometry_msgs/msg/WrenchStamped",
+            "tf2_msgs/msg/TFMessage",
+        )
+
+        path = folder / name
+        if ros == 1:
+            writer, serialize = Writer1(path), ts.serialize_ros1
+        else:
+            writer = Writer2(path, version=9, storage_plugin=StoragePlugin.MCAP)
+            serialize = ts.serialize_cdr
+        with writer:
+            conn = writer.add_connection("/ft", stamped, typestore=ts)
+            tf = writer.add_connection("/tf_static", tf_type, typestore=ts)
+            for i in range(8):
+                wrench = T["geometry_msgs/msg/Wrench"](
+                    force=vec(0.5 * i, -1.0, 2.0), torque=vec(0.01, 0.0, -0.02)
+                )
+                msg = T[stamped](header=_bag_header(T, ros, i, "ft"), wrench=wrench)
+                writer.write(conn, 1_000_000_000 + 10_000_000 * i, serialize(msg, stamped))
+            transform = T["geometry_msgs/msg/TransformStamped"](
+                header=_bag_header(T, ros, 0, "tool"),
+                child_frame_id="ft",
+                transform=T["geometry_msgs/msg/Transform"](
+                    translation=vec(0.0, 0.0, 0.05),
+                    rotation=T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0),
+                ),
+            )
+            tf_msg = T[tf_type](transforms=[transform])
+            writer.write(tf, 1_000_000_000, serialize(tf_msg, tf_type))
+        files = [path] if ros == 1 else sorted(path.glob("*.mcap"))
+        out["ros1" if ros == 1 else "ros2"] = files[0].read_bytes()
+    return out
+
+
+def _bag(which: str) -> Callable[[Path, bytes, dict], Any]:
+    def run(folder: Path, data: bytes, ctx: dict) -> Any:
+        from taskwrench.twc.rosbag import read_wrench_bag
+
+        path = _write(folder, "case.bag" if which == "ros1" else "case.mcap", data)
+        return read_wrench_bag(path, frames="tool")
+
+    return run
+
+
+def _sweep_spec(folder: Path, data: bytes, ctx: dict) -> Any:
+    from taskwrench.sweep.spec import load_spec
+
+    return load_spec(_write(folder, "spec.toml", data))
+
+
+def _columns(folder: Path, data: bytes, ctx: dict) -> Any:
+    from taskwrench._text import iter_csv_rows
+    from taskwrench.twc.columns import (
+        angle_unit,
+        detect_columns,
+        parse_column_map,
+        time_unit,
+        wrench_units,
+    )
+
+    # The header row as the log reader splits it; the second line, if any, is the mapping.
+    first, _, mapping = data.partition(b"\n")
+    row = next(iter_csv_rows(_write(folder, "header.csv", first + b"\n"), "log"), None)
+    if row is None:
+        raise ValueError("log: no header line")
+    line, header = row
+    where = f"log line {line}"
+    text = mapping.decode("utf-8").strip() or None  # UnicodeDecodeError is a ValueError
+    cmap = detect_columns(header, parse_column_map(text), where)
+    units = wrench_units(cmap, None, None, where)
+    times = time_unit(cmap, where) if "t" in cmap.index else None
+    return cmap.describe(), units, times, angle_unit(cmap, where)
+
+
 TARGETS: dict[str, Target] = {
     "ply_ascii": Target("ply_ascii", "text", lambda r: ply_ascii(), _mesh("ply")),
     "ply_binary": Target(
@@ -387,6 +554,10 @@ TARGETS: dict[str, Target] = {
     "mjcf_hand": Target("mjcf_hand", "xml", None, _mjcf, _prepare_mjcf),
     "ft_log": Target("ft_log", "text", lambda r: ft_log(), _ftlog),
     "contacts_file": Target("contacts_file", "json", lambda r: contacts_json(), _contacts),
+    "ros1_bag": Target("ros1_bag", "binary", None, _bag("ros1"), _prepare_bags),
+    "ros2_mcap": Target("ros2_mcap", "binary", None, _bag("ros2"), _prepare_bags),
+    "sweep_spec": Target("sweep_spec", "toml", lambda r: sweep_toml(), _sweep_spec),
+    "ft_columns": Target("ft_columns", "header", lambda r: ft_header(), _columns),
 }
 # Seeds that come from a prepared context (files written by the package itself).
 CONTEXT_SEED = {
@@ -396,6 +567,8 @@ CONTEXT_SEED = {
     "twc_sidecar": "sidecar",
     "twc_npz": "npz",
     "mjcf_hand": "mjcf",
+    "ros1_bag": "ros1",
+    "ros2_mcap": "ros2",
 }
 
 
