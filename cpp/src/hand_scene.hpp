@@ -7,7 +7,7 @@
 
 namespace taskwrench::detail {
 
-/// Every collision shape of every hand link as a scene link. Not thread-safe (one per worker).
+/// Every collision shape of every hand link as a scene shape. Not thread-safe (one per worker).
 class HandScene {
  public:
   HandScene(const HandModel& hand, std::shared_ptr<const CollisionMesh> mesh);
@@ -17,7 +17,7 @@ class HandScene {
 
   CollisionScene& scene() { return scene_; }
   const CollisionScene& scene() const { return scene_; }
-  int shape_count() const { return static_cast<int>(shape_link_.size()); }
+  int num_shapes() const { return static_cast<int>(shape_link_.size()); }
   int link_of_shape(int shape) const { return shape_link_[static_cast<std::size_t>(shape)]; }
   const std::vector<int>& shapes_of_link(int link) const {
     return link_shapes_[static_cast<std::size_t>(link)];
