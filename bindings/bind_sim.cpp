@@ -53,10 +53,14 @@ points : (n, 3) float, m
     Convex hull points, or a triangle mesh's vertices.
 triangles : (T, 3) int
     A triangle mesh's vertex indices.)doc")
-      .def_readonly("type", &Shape::type)
-      .def_readonly("half_sizes", &Shape::half_sizes)
-      .def_readonly("points", &Shape::points)
-      .def_readonly("triangles", &Shape::triangles)
+      .def_readonly("type", &Shape::type, "ShapeType: the geometry.")
+      .def_readonly("half_sizes", &Shape::half_sizes,
+                    "(3,) float, m: half sizes (see the class); unused by hulls, planes and "
+                    "meshes.")
+      .def_readonly("points", &Shape::points,
+                    "(n, 3) float, m: convex hull points or mesh vertices ((0, 3) otherwise).")
+      .def_readonly("triangles", &Shape::triangles,
+                    "(T, 3) int: a triangle mesh's vertex indices ((0, 3) otherwise).")
       .def("__repr__", [](const Shape& s) {
         return std::string("<Shape ") + shape_type_name(s.type) + ">";
       });
@@ -122,17 +126,23 @@ Environment parts also carry ``friction``, ``contact_stiffness`` (N/m, 0 = rigid
           },
           py::arg("vertices"), py::arg("triangles"),
           "A static triangle mesh (BVH). Environment only.")
-      .def_readonly("shape", &ShapePart::shape)
-      .def_readwrite("position", &ShapePart::position)
+      .def_readonly("shape", &ShapePart::shape, "Shape: the geometry, in the part's frame.")
+      .def_readwrite("position", &ShapePart::position,
+                     "(3,) float, m: the part's origin in its owner's frame.")
       .def_property(
           "orientation", [](const ShapePart& p) { return wxyz_of(p.orientation); },
           [](ShapePart& p, const py::object& q) { p.orientation = quat_arg(q, "orientation"); },
           "(4,) float: unit quaternion (w, x, y, z), the part's axes in its owner's frame; set "
           "from a (4,) (w, x, y, z) array or a scipy Rotation")
-      .def_readwrite("margin", &ShapePart::margin)
-      .def_readwrite("friction", &ShapePart::friction)
-      .def_readwrite("contact_stiffness", &ShapePart::contact_stiffness)
-      .def_readwrite("contact_damping", &ShapePart::contact_damping)
+      .def_readwrite("margin", &ShapePart::margin,
+                     "float, m: Bullet's collision margin (convex shapes grow by it).")
+      .def_readwrite("friction", &ShapePart::friction,
+                     "float: Coulomb coefficient of an environment part (Bullet multiplies the "
+                     "two bodies' values).")
+      .def_readwrite("contact_stiffness", &ShapePart::contact_stiffness,
+                     "float, N/m: stiffness of a soft environment surface (0: rigid).")
+      .def_readwrite("contact_damping", &ShapePart::contact_damping,
+                     "float, N s/m: damping of a soft environment surface.")
       .def("__repr__", [](const ShapePart& p) {
         return std::string("<ShapePart ") + shape_type_name(p.shape.type) + ">";
       });
@@ -159,11 +169,12 @@ friction : float, Coulomb coefficient (Bullet multiplies it with the surface's))
            }),
            py::arg("parts"), py::arg("mass"), py::arg("center_of_mass"), py::arg("inertia"),
            py::arg("friction") = 0.5)
-      .def_readwrite("parts", &ToolModel::parts)
-      .def_readwrite("mass", &ToolModel::mass)
-      .def_readwrite("center_of_mass", &ToolModel::center_of_mass)
-      .def_readwrite("inertia", &ToolModel::inertia)
-      .def_readwrite("friction", &ToolModel::friction);
+      .def_readwrite("parts", &ToolModel::parts, "list of ShapePart: convex parts, object frame.")
+      .def_readwrite("mass", &ToolModel::mass, "float, kg.")
+      .def_readwrite("center_of_mass", &ToolModel::center_of_mass, "(3,) float, m, object frame.")
+      .def_readwrite("inertia", &ToolModel::inertia,
+                     "(3, 3) float, kg m^2: about the COM, object axes.")
+      .def_readwrite("friction", &ToolModel::friction, "float: the tool's Coulomb coefficient.");
 
   py::class_<Environment>(m, "Environment", "The static world: parts (world frame) and gravity.")
       .def(py::init([](std::vector<ShapePart> parts, const py::object& gravity) {
@@ -174,8 +185,8 @@ friction : float, Coulomb coefficient (Bullet multiplies it with the surface's))
            }),
            py::arg("parts") = std::vector<ShapePart>{},
            py::arg("gravity") = py::make_tuple(0.0, 0.0, -9.80665))
-      .def_readwrite("parts", &Environment::parts)
-      .def_readwrite("gravity", &Environment::gravity);
+      .def_readwrite("parts", &Environment::parts, "list of ShapePart: static parts, world frame.")
+      .def_readwrite("gravity", &Environment::gravity, "(3,) float, m/s^2, world frame.");
 
   py::class_<Coupling>(m, "Coupling", R"doc(
 The 6-DOF virtual spring-damper between the operator's pose and the tool:
@@ -196,10 +207,12 @@ object-frame 3x3 gains and e the rotation vector of R_op R^T (in object axes).)d
                   py::arg("angular_frequency") = 60.0, py::arg("damping_ratio") = 1.0,
                   "Kd = 2 zeta sqrt(Kp m), Kr = omega^2 I, Dr = 2 zeta omega I (inertia-scaled, "
                   "so every axis has the same natural frequency).")
-      .def_readwrite("linear_stiffness", &Coupling::linear_stiffness)
-      .def_readwrite("linear_damping", &Coupling::linear_damping)
-      .def_readwrite("angular_stiffness", &Coupling::angular_stiffness)
-      .def_readwrite("angular_damping", &Coupling::angular_damping);
+      .def_readwrite("linear_stiffness", &Coupling::linear_stiffness, "float, N/m: Kp.")
+      .def_readwrite("linear_damping", &Coupling::linear_damping, "float, N s/m: Kd.")
+      .def_readwrite("angular_stiffness", &Coupling::angular_stiffness,
+                     "(3, 3) float, N m/rad: Kr, object axes.")
+      .def_readwrite("angular_damping", &Coupling::angular_damping,
+                     "(3, 3) float, N m s/rad: Dr, object axes.");
 
   m.def(
       "record_demonstration",

@@ -207,7 +207,9 @@ class GraspWrenchSpace:
         """
     @property
     def cone_edges(self) -> int:
-        ...
+        """
+        int: m, the edges of each contact's friction pyramid, so the space has contacts x m primitive wrenches (each with unit normal force).
+        """
     @property
     def contacts(self) -> Contacts:
         """
@@ -235,7 +237,9 @@ class GraspWrenchSpace:
         """
     @property
     def norm(self) -> str:
-        ...
+        """
+        str, "L1" or "Linf": the unit GWS's bound on the normal contact forces, their sum at most 1 (L1, eq. 4: the convex hull of the primitive wrenches) or each at most 1 (Linf: the Minkowski sum of the per-contact hulls).
+        """
     @property
     def primitive_wrenches(self) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -282,16 +286,24 @@ class TriangleMesh:
         ...
     @property
     def colors(self) -> typing.Annotated[numpy.typing.NDArray[numpy.uint8], "[m, 3]"]:
-        ...
+        """
+        (V, 3) uint8: RGB per vertex, or (0, 3) when the file has none (a copy).
+        """
     @property
     def source(self) -> str:
-        ...
+        """
+        str: the file the mesh was loaded from ('' when built in memory).
+        """
     @property
     def triangles(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 3]"]:
-        ...
+        """
+        (T, 3) int: vertex indices of each triangle, counter-clockwise seen from outside (a copy).
+        """
     @property
     def vertices(self) -> numpy.typing.NDArray[numpy.float64]:
-        ...
+        """
+        (V, 3) float, metres: the vertices (a view on the mesh's own array, no copy).
+        """
 class MassProperties:
     """
     Mass properties of the solid a mesh bounds.
@@ -333,14 +345,18 @@ class MassProperties:
         """
     @property
     def watertight(self) -> bool:
-        ...
+        """
+        bool: every edge shared by exactly two consistently wound triangles.
+        """
 class ThumbRegion:
     """
     Painted vertices where the thumb may go, and its directions.
     """
     @property
     def color(self) -> tuple[int, int, int]:
-        ...
+        """
+        (r, g, b) ints 0-255: the vertex colour that marks the region.
+        """
     @property
     def directions(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
         """
@@ -348,7 +364,9 @@ class ThumbRegion:
         """
     @property
     def name(self) -> str:
-        ...
+        """
+        str: the region's name in the sidecar.
+        """
     @property
     def vertices(self) -> list[int]:
         """
@@ -360,13 +378,19 @@ class ThumbRegions:
     """
     @property
     def painted(self) -> bool:
-        ...
+        """
+        bool: False when nothing was painted or matched: then ``regions`` is one region 'all' with every vertex and the six axis directions.
+        """
     @property
     def regions(self) -> list[ThumbRegion]:
-        ...
+        """
+        list of ThumbRegion.
+        """
     @property
     def warning(self) -> str:
-        ...
+        """
+        str: empty when the regions were painted and matched, else why not.
+        """
 class HandModel:
     """
     A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, synergies, clutch).
@@ -412,10 +436,14 @@ class HandModel:
         """
     @property
     def grasp_types(self) -> list[str]:
-        ...
+        """
+        list of str: the grasp types of the sidecar (preshape families)
+        """
     @property
     def joint_names(self) -> list[str]:
-        ...
+        """
+        list of str: every joint of the URDF (fixed and mimic ones too), in model order
+        """
     @property
     def joints(self) -> list:
         """
@@ -423,7 +451,9 @@ class HandModel:
         """
     @property
     def link_names(self) -> list[str]:
-        ...
+        """
+        list of str: every link, in model order (contact_links index into it)
+        """
     @property
     def lower_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
@@ -431,10 +461,14 @@ class HandModel:
         """
     @property
     def n_dofs(self) -> int:
-        ...
+        """
+        int: actuated joints, the length of a joint vector q.
+        """
     @property
     def name(self) -> str:
-        ...
+        """
+        str: the hand's name (the URDF's robot name).
+        """
     @property
     def palm_link(self) -> typing.Any:
         """
@@ -442,7 +476,9 @@ class HandModel:
         """
     @property
     def sidecar_path(self) -> str:
-        ...
+        """
+        str: the sidecar it was loaded from ('' when none).
+        """
     @property
     def synergy_basis(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
@@ -450,7 +486,9 @@ class HandModel:
         """
     @property
     def synergy_mean(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
+        """
+        (n_dofs,) rad or m: the synergy origin, q = mean + basis^T c (empty without synergies)
+        """
     @property
     def thumb_contact_frame(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         """
@@ -488,7 +526,9 @@ class HandModel:
         """
     @property
     def urdf_path(self) -> str:
-        ...
+        """
+        str: the URDF it was loaded from.
+        """
 class PlanningObject:
     """
     An object ready for planning: mesh, mass properties (COM, torque scale), thumb regions,
@@ -509,13 +549,19 @@ class PlanningObject:
         """
     @property
     def mass(self) -> MassProperties:
-        ...
+        """
+        MassProperties: volume, mass, COM, inertia at the object's density.
+        """
     @property
     def mesh(self) -> TriangleMesh:
-        ...
+        """
+        TriangleMesh: the object's surface, metres.
+        """
     @property
     def regions(self) -> ThumbRegions:
-        ...
+        """
+        ThumbRegions: where the thumb may go.
+        """
     @property
     def torque_scale(self) -> float:
         """
@@ -523,7 +569,9 @@ class PlanningObject:
         """
     @property
     def vertex_normals(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
-        ...
+        """
+        (V, 3) float: unit outward normals per vertex (area-weighted face normals).
+        """
 class PlanRequest:
     """
     What the planner searches and how it ranks the grasps (the C++ ``taskwrench::PlanRequest``).
@@ -1172,16 +1220,24 @@ class Shape:
         ...
     @property
     def half_sizes(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+        """
+        (3,) float, m: half sizes (see the class); unused by hulls, planes and meshes.
+        """
     @property
     def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
-        ...
+        """
+        (n, 3) float, m: convex hull points or mesh vertices ((0, 3) otherwise).
+        """
     @property
     def triangles(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 3]"]:
-        ...
+        """
+        (T, 3) int: a triangle mesh's vertex indices ((0, 3) otherwise).
+        """
     @property
     def type(self) -> ShapeType:
-        ...
+        """
+        ShapeType: the geometry.
+        """
 class ShapePart:
     """
     One convex part of a tool (object frame) or one static part of the environment (world frame):
@@ -1223,25 +1279,33 @@ class ShapePart:
         ...
     @property
     def contact_damping(self) -> float:
-        ...
+        """
+        float, N s/m: damping of a soft environment surface.
+        """
     @contact_damping.setter
     def contact_damping(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def contact_stiffness(self) -> float:
-        ...
+        """
+        float, N/m: stiffness of a soft environment surface (0: rigid).
+        """
     @contact_stiffness.setter
     def contact_stiffness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def friction(self) -> float:
-        ...
+        """
+        float: Coulomb coefficient of an environment part (Bullet multiplies the two bodies' values).
+        """
     @friction.setter
     def friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def margin(self) -> float:
-        ...
+        """
+        float, m: Bullet's collision margin (convex shapes grow by it).
+        """
     @margin.setter
     def margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
@@ -1255,13 +1319,17 @@ class ShapePart:
         ...
     @property
     def position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+        """
+        (3,) float, m: the part's origin in its owner's frame.
+        """
     @position.setter
     def position(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
     @property
     def shape(self) -> Shape:
-        ...
+        """
+        Shape: the geometry, in the part's frame.
+        """
 class ToolModel:
     """
     The tool: convex parts and mass properties in the OBJECT frame (the TWC's frame).
@@ -1278,31 +1346,41 @@ class ToolModel:
         ...
     @property
     def center_of_mass(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+        """
+        (3,) float, m, object frame.
+        """
     @center_of_mass.setter
     def center_of_mass(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
     @property
     def friction(self) -> float:
-        ...
+        """
+        float: the tool's Coulomb coefficient.
+        """
     @friction.setter
     def friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def inertia(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
-        ...
+        """
+        (3, 3) float, kg m^2: about the COM, object axes.
+        """
     @inertia.setter
     def inertia(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
         ...
     @property
     def mass(self) -> float:
-        ...
+        """
+        float, kg.
+        """
     @mass.setter
     def mass(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def parts(self) -> list[ShapePart]:
-        ...
+        """
+        list of ShapePart: convex parts, object frame.
+        """
     @parts.setter
     def parts(self, arg0: collections.abc.Sequence[ShapePart]) -> None:
         ...
@@ -1314,13 +1392,17 @@ class Environment:
         ...
     @property
     def gravity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+        """
+        (3,) float, m/s^2, world frame.
+        """
     @gravity.setter
     def gravity(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
     @property
     def parts(self) -> list[ShapePart]:
-        ...
+        """
+        list of ShapePart: static parts, world frame.
+        """
     @parts.setter
     def parts(self, arg0: collections.abc.Sequence[ShapePart]) -> None:
         ...
@@ -1339,25 +1421,33 @@ class Coupling:
         ...
     @property
     def angular_damping(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
-        ...
+        """
+        (3, 3) float, N m s/rad: Dr, object axes.
+        """
     @angular_damping.setter
     def angular_damping(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
         ...
     @property
     def angular_stiffness(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
-        ...
+        """
+        (3, 3) float, N m/rad: Kr, object axes.
+        """
     @angular_stiffness.setter
     def angular_stiffness(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
         ...
     @property
     def linear_damping(self) -> float:
-        ...
+        """
+        float, N s/m: Kd.
+        """
     @linear_damping.setter
     def linear_damping(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def linear_stiffness(self) -> float:
-        ...
+        """
+        float, N/m: Kp.
+        """
     @linear_stiffness.setter
     def linear_stiffness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
@@ -2030,9 +2120,32 @@ def resolve_threads(threads: typing.Any = 0) -> int:
     """
     Workers a request for `threads` gets (0 = one per hardware thread).
     """
-def save_mesh(mesh: TriangleMesh, path: str) -> None:
+def save_mesh(mesh: TriangleMesh, path: str, *, ascii: bool = False, single_precision: bool = False, significant_digits: typing.SupportsInt | typing.SupportsIndex = 0, comments: collections.abc.Sequence[str] = []) -> None:
     """
-    Write a mesh (PLY keeps vertex colours; OBJ/STL/DAE/glTF through assimp).
+    Write a mesh, atomically (a temporary file in the same folder, then a rename).
+    
+    The format follows the extension: PLY by our own writer (vertex colours kept), OBJ, STL, DAE,
+    glTF and GLB through assimp (geometry only). Coordinates are in metres.
+    
+    Parameters
+    ----------
+    mesh : TriangleMesh
+    path : str
+    ascii : bool, default False
+        PLY only: ASCII text instead of binary little-endian doubles.
+    single_precision : bool, default False
+        ASCII PLY only: declare the coordinates ``float`` (readers take them as float32).
+    significant_digits : int, default 0
+        ASCII PLY only: significant digits per coordinate (C's ``%.*g``), 1 to 17; 0 writes enough
+        to read the declared type back exactly (17 for double, 9 for float).
+    comments : list of str, default []
+        PLY only: extra header comment lines (one line each).
+    
+    Raises
+    ------
+    ValueError
+        An unknown extension, an option the format does not take, or a write failure (the message
+        names the file or the option).
     """
 def scrambled_halton(n: typing.Any, dims: typing.Any, seed: typing.Any = 0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """

@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from taskwrench.cli._options import add_point_option
+from taskwrench.io import atomic_write, check_output
 from taskwrench.twc import (
     TaskWrenchCluster,
     distribution_table,
@@ -26,7 +28,6 @@ from taskwrench.twc import (
     sidecar_path,
     subsample_noise,
 )
-from taskwrench.twc._atomic import check_output, write_atomic
 from taskwrench.twc.rosbag import is_bag
 
 CLUSTER_HELP = "task wrench cluster: .csv (fx,fy,fz,tx,ty,tz[,t,weight,label]; N, N*m) or .npz"
@@ -187,13 +188,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     # reinterpreted: registering it also stops argparse from taking it as an abbreviation of
     # --sensor-quat-wxyz, which would silently read x y z w as w x y z.
     c.add_argument("--sensor-quat", nargs="*", help=argparse.SUPPRESS)
-    c.add_argument(
-        "--sensor-translation",
-        type=float,
-        nargs=3,
-        default=(0.0, 0.0, 0.0),
-        metavar=("X", "Y", "Z"),
-        help="sensor origin in the object frame, m",
+    add_point_option(
+        c, "--sensor-translation", "sensor origin in the object frame, m", (0.0, 0.0, 0.0)
     )
     c.add_argument(
         "--sensor-sign",
@@ -202,12 +198,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=1,
         help="+1: log holds the load on the sensor (default); -1: the opposite",
     )
-    c.add_argument(
-        "--reference-point",
-        type=float,
-        nargs=3,
-        metavar=("X", "Y", "Z"),
-        help="torque reference point, m (default the COM, else the origin)",
+    add_point_option(
+        c, "--reference-point", "torque reference point, m (default the COM, else the origin)"
     )
     c.add_argument(
         "--bias-window",
@@ -223,13 +215,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="tare on the first S seconds (the log starts at rest)",
     )
     c.add_argument("--mass", type=float, help="mass the sensor carries, kg")
-    c.add_argument(
-        "--com",
-        type=float,
-        nargs=3,
-        metavar=("X", "Y", "Z"),
-        help="its centre of mass in the object frame, m",
-    )
+    add_point_option(c, "--com", "its centre of mass in the object frame, m")
     c.add_argument(
         "--gravity",
         choices=["kept", "removed"],
@@ -248,7 +234,7 @@ def _check_output(out: str, *inputs: str, force: bool = False) -> Path:
     companions = [sidecar_path(p)] if p.suffix.lower() == ".csv" else []
     sources = [Path(i) for i in inputs]
     sources += [sidecar_path(i) for i in sources if i.suffix.lower() == ".csv"]
-    return check_output(p, sources, force=force, companions=companions)
+    return check_output(p, sources, force=force, companions=companions, what="--out")
 
 
 def run_summary(args: argparse.Namespace) -> int:
@@ -291,13 +277,13 @@ def _write_table(rows: list[dict[str, Any]], path: Path) -> None:
     writer = csv.DictWriter(buffer, fieldnames=keys)
     writer.writeheader()
     writer.writerows(rows)
-    write_atomic(path.with_suffix(".csv"), buffer.getvalue().encode())
+    atomic_write(path.with_suffix(".csv"), buffer.getvalue())
 
     def clean(v: Any) -> Any:
         return None if isinstance(v, float) and not math.isfinite(v) else v
 
     text = json.dumps([{k: clean(v) for k, v in r.items()} for r in rows], indent=1) + "\n"
-    write_atomic(path.with_suffix(".json"), text.encode())
+    atomic_write(path.with_suffix(".json"), text)
 
 
 def run_qq(args: argparse.Namespace) -> int:
@@ -322,7 +308,11 @@ def run_qq(args: argparse.Namespace) -> int:
     if out.is_dir():
         # Checked before any work: every file this run writes, against the inputs and --force.
         check_output(
-            out / names[0], inputs, force=args.force, companions=[out / n for n in names[1:]]
+            out / names[0],
+            inputs,
+            force=args.force,
+            companions=[out / n for n in names[1:]],
+            what="--out",
         )
     out.mkdir(parents=True, exist_ok=True)
     kwargs = {"seed": args.seed} if not isinstance(against, str) else {}
