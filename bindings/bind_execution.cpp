@@ -65,7 +65,11 @@ the C++ default; :meth:`validate` is the one check (ValueError naming the field)
   fields::property(req, "preopen", &ExecutionRequest::preopen, real,
                    "float >= 0, rad, default 0.05: the closing joints start this much more open.");
   fields::property(req, "close_time", &ExecutionRequest::close_time, real,
-                   "float >= 0, s, default 0.25: phase 1 (closing).");
+                   "float >= 0, s, default 0.25: phase 1 (closing) lasts at least this long.");
+  fields::property(req, "max_close_time", &ExecutionRequest::max_close_time, real,
+                   "float >= close_time, s, default 1: phase 1 goes on after close_time while a "
+                   "closing joint still moves (faster than 2 % of its free closing speed within "
+                   "the last 20 ms), but not beyond this.");
   fields::property(req, "hold_object_while_closing", &ExecutionRequest::hold_object_while_closing, flag,
                    "bool, default False: hold the object static while the fingers close (the "
                    "earlier protocol) instead of free, without gravity and damped.");
@@ -134,6 +138,8 @@ Where the object actually sits relative to the planned pose, and how far frictio
                      "float, m: drift of the free object while the fingers closed")
       .def_readwrite("close_slip_angle", &ExecutionResult::close_slip_angle,
                      "float, rad: drift of the free object while the fingers closed")
+      .def_readwrite("close_duration", &ExecutionResult::close_duration,
+                     "float, s: how long the closing lasted (until the fingers stalled)")
       .def_readwrite("slip_distance_threshold", &ExecutionResult::slip_distance_threshold, "float, m, as used")
       .def_readwrite("slip_angle_threshold", &ExecutionResult::slip_angle_threshold, "float, rad, as used")
       .def_readwrite("slip_trace", &ExecutionResult::slip_trace,

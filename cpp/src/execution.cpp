@@ -62,6 +62,9 @@ void check_request(const ExecutionRequest& r) {
   };
   nonneg(r.preopen, "request.preopen");
   nonneg(r.close_time, "request.close_time");
+  if (!(std::isfinite(r.max_close_time) && r.max_close_time >= r.close_time))
+    fail("request.max_close_time: expected a finite value >= close_time (", r.close_time, " s), got ",
+         r.max_close_time);
   detail::require_positive(r.settle_time, "request.settle_time");
   detail::require_positive(r.slip_distance, "request.slip_distance");
   detail::require_positive(r.slip_angle, "request.slip_angle");
@@ -579,6 +582,11 @@ void clear_of_palm(World& w, btRigidBody& body) {
 }
 
 // --------------------------------------------------------------------------- the run
+// A closing joint has stalled when it moved less than this fraction of its free closing speed
+// times kStallTime over the last kStallTime (s); the fingers have, when every closing joint has.
+constexpr double kStallFraction = 0.02;
+constexpr double kStallTime = 0.02;
+
 // One execution in a built world: the drive of the fingers, the stepping and the object's pose.
 class Run {
  public:
@@ -602,6 +610,30 @@ class Run {
 
   btRigidBody& body() { return body_; }
   double h() const { return h_; }
+
+  // Every closing joint's value (0 for the others), to tell whether the fingers still move.
+  std::vector<double> closing_values() const {
+    const btMultiBody& mb = *hand_.mb;
+    std::vector<double> q(static_cast<std::size_t>(hand_.n_bodies), 0.0);
+    for (int k = 0; k < hand_.n_bodies; ++k) {
+      const double r = hand_.rate[static_cast<std::size_t>(hand_.plan.bodies[static_cast<std::size_t>(k)].joint)];
+      if (r != 0.0) q[static_cast<std::size_t>(k)] = mb.getJointPos(k);
+    }
+    return q;
+  }
+
+  // Whether every closing joint moved less than kStallFraction of its free closing speed times
+  // `dt` since it had the values `before` (closing_values() `dt` seconds ago).
+  bool fingers_stalled(const std::vector<double>& before, double dt) const {
+    const std::vector<double> now = closing_values();
+    for (int k = 0; k < hand_.n_bodies; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      const double r = hand_.rate[static_cast<std::size_t>(hand_.plan.bodies[kk].joint)];
+      if (std::abs(now[kk] - before[kk]) > kStallFraction * std::abs(r) * request_.closing_speed * dt)
+        return false;
+    }
+    return true;
+  }
 
   // The object's COM and axes in the world.
   void pose(Vec3& p, Mat3& R) const {
@@ -683,8 +715,23 @@ void close_phase(Run& run, const ExecutionRequest& request, ExecutionResult& res
   Vec3 p_ref;
   Mat3 R_ref;
   run.pose(p_ref, R_ref);  // where the object sits when the fingers start closing
-  const long close_steps = std::lround(request.close_time / run.h());
-  for (long i = 0; i < close_steps; ++i) run.step();
+  // close_time, then until every closing joint has stalled (checked every kStallTime: moved
+  // less than kStallFraction of its free closing speed times kStallTime), at most max_close_time.
+  // Positions, not velocities: a stalled finger's velocity jitters in the solver.
+  const long min_steps = std::lround(request.close_time / run.h());
+  const long max_steps = std::max(min_steps, std::lround(request.max_close_time / run.h()));
+  const long window = std::max(1L, std::lround(kStallTime / run.h()));
+  std::vector<double> mark = run.closing_values();
+  long steps = 0;
+  while (steps < max_steps) {
+    run.step();
+    ++steps;
+    if (steps % window != 0) continue;
+    const bool stalled = run.fingers_stalled(mark, static_cast<double>(window) * run.h());
+    mark = run.closing_values();
+    if (steps >= min_steps && stalled) break;
+  }
+  res.close_duration = static_cast<double>(steps) * run.h();
   Vec3 p;
   Mat3 R;
   run.pose(p, R);

@@ -87,6 +87,9 @@ class ExecutionOutcome:
         Drift while held against gravity before the sequence.
     close_slip_distance, close_slip_angle : float, m and rad
         How far the free object moved while the fingers closed on it (recorded, not judged).
+    close_duration : float, s
+        How long the closing lasted: until every closing joint had stalled, at most
+        ``close_time``.
     slip_distance_threshold, slip_angle_threshold : float, m and rad
     slip_trace : (K, 2) float
         Slip distance (m) and angle (rad) at the end of each disturbance sample.
@@ -114,6 +117,7 @@ class ExecutionOutcome:
     settle_slip_angle: float
     close_slip_distance: float
     close_slip_angle: float
+    close_duration: float
     slip_distance_threshold: float
     slip_angle_threshold: float
     slip_trace: np.ndarray
@@ -216,7 +220,10 @@ class ValidationResult:
     n_disturbances : int
         Samples in the sequence.
     options : dict
-        The remaining execution options (gravity vector, fingertip force, times, step...).
+        The execution options the caller set (gravity vector, fingertip force, times, step...;
+        the rest are the simulator's defaults) and every parameter of the protocol, defaults
+        included (``task``: ``demonstration``, ``shift_to_com``; ``directions``:
+        ``directions_factor``, ``direction_seconds``, ``direction_force_n``).
     hand, object : str
         Hand name and object source, when known.
     simulator : {"bullet", "mujoco"}
@@ -632,7 +639,7 @@ def validate(
     if not grasps:
         raise ValueError("grasps: expected at least one grasp, got none")
     pairs = [as_grasp(hand, g, f"grasps[{i}]") for i, g in enumerate(grasps)]
-    w, rate, gravity, options = protocol_sequence(
+    w, rate, gravity, options, protocol_params = protocol_sequence(
         protocol, task, obj, sample_rate, task_gravity, demonstration, options, shift_to_com
     )
 
@@ -676,13 +683,15 @@ def validate(
     finally:
         if bar is not None:
             bar.close()
-    # The options the caller gave (the rest are the simulator's defaults), as used.
+    # The options the caller gave (the rest are the simulator's defaults), as used, and every
+    # parameter of the protocol (defaults included), so the result says how to re-run it.
     kept = {
         k: (v.tolist() if isinstance(v, np.ndarray) else v)
         for k in options
         if options[k] is not None
         for v in [req[k] if isinstance(req, dict) else getattr(req, k)]
     }
+    kept.update(protocol_params)
     return ValidationResult(
         grasps=out,
         success_rates=np.array([g.success_rate for g in out]),

@@ -39,9 +39,17 @@
 //   for grasps on convex regions, which is where the thumb regions put them; documented limit.
 //
 // The protocol, at a fixed internal step h (default 0.5 ms):
-// 1. Closing (close_time): the object starts at the grasp pose composed with the trial's
-//    perturbation (moved out of the palm if the planner left it overlapping); the fingers start
-//    `preopen` rad more open than the grasp and close onto it until they stall. The object is
+// 1. Closing (close_time, then until the fingers stall, at most max_close_time): the object
+//    starts at the grasp pose composed with the trial's perturbation (moved out of the palm if
+//    the planner left it overlapping); the fingers start `preopen` rad more open than the grasp
+//    and close onto it until they stall: after close_time the phase goes on while any closing
+//    joint still moves faster than 2 % of its free closing speed (it ends once all have been
+//    slower for 20 ms), as a real hand's close command runs until its fingers stop. Why not a
+//    fixed time alone: after 0.25 s a finger whose planned contact only grazed a corner (the
+//    planner counts links within 0.4 mm as touching) was still wrapping round the object when
+//    its weight came on, and the pinch of the other two dropped it (every top-5 force-closure
+//    plug drop in MuJoCo, 11 of 75 trials).
+//    The phase's length is recorded (close_duration). The object is
 //    FREE while they close: dynamic, with its own mass and inertia, but without gravity (the
 //    support it stands on is not modelled) and with its velocity damped (closing_damping, this
 //    phase only), so the fingers push it to where their squeezes balance and it comes to rest
@@ -116,7 +124,10 @@ struct ExecutionRequest {
   double fingertip_force = 20.0; ///< N: sets every joint's torque limit (see the header), > 0
   double closing_speed = 1.0;    ///< rad/s (m/s for prismatic) of the closing motors, > 0
   double preopen = 0.05;         ///< rad the closing joints start more open than the grasp, >= 0
-  double close_time = 0.25;      ///< s of phase 1, >= 0
+  double close_time = 0.25;      ///< s, >= 0: phase 1 lasts at least this long
+  /// s, >= close_time: phase 1 goes on after close_time while a closing joint still moves (faster
+  /// than 2 % of its free closing speed within the last 20 ms), but not beyond this.
+  double max_close_time = 1.0;
   /// False (default): the object is free (dynamic, no gravity, damped) while the fingers close.
   /// True: it is held static during phase 1 and released at phase 2 (the earlier protocol, kept
   /// to measure against; see the header comment for why it dropped grasps that hold).
@@ -172,6 +183,7 @@ struct ExecutionResult {
   /// Drift of the free object while the fingers closed (m, rad): from where it started (after
   /// any move out of the palm) to where the squeeze left it; 0 with hold_object_while_closing.
   double close_slip_distance = 0.0, close_slip_angle = 0.0;
+  double close_duration = 0.0;  ///< s that phase 1 lasted (until the fingers stalled)
   double slip_distance_threshold = 0.0, slip_angle_threshold = 0.0;  ///< m, rad, as used
   /// (K, 2) slip distance (m) and angle (rad) at the end of each disturbance sample (rows up to
   /// the failure when stop_at_failure).

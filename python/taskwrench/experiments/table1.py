@@ -238,10 +238,11 @@ def _spread(grasps: list[Any], n: int) -> list[Any]:
 
 
 def _why_dropped(hand: Any, obj: Any, grasps: list[Any], result: Any) -> dict[Any, Any]:
-    """For every MuJoCo settle drop: the planned contact links that did not form while the
-    fingers closed (the squeeze pushed the free object off them), replayed through the closing
-    phase with the trial's perturbation."""
-    from taskwrench.simulators.mujoco_exec import contacts_after_closing
+    """For every MuJoCo settle drop, replayed through the closing phase with the trial's
+    perturbation: the planned contact links that did not form, the normal force and contact
+    points of every link touching the object, the net force of the squeeze and how long the
+    closing lasted."""
+    from taskwrench.simulators.mujoco_exec import closing_diagnosis
 
     req = {
         "slip_distance": SLIP_MM / 1000.0,
@@ -255,12 +256,19 @@ def _why_dropped(hand: Any, obj: Any, grasps: list[Any], result: Any) -> dict[An
         for i, t in enumerate(gv.trials):
             if t.failure != "settle":
                 continue
-            c = contacts_after_closing(hand, obj, g.wrist, g.joints, req, t.perturbation)
+            c = closing_diagnosis(hand, obj, g.wrist, g.joints, req, t.perturbation)
             planned = sorted(set(g.contact_link_names))
             out[(gv.index, i)] = {
                 "planned_links": planned,
-                "links_after_closing": sorted(c["contacts"]),
-                "planned_links_missing": sorted(set(planned) - set(c["contacts"])),
+                "links_after_closing": sorted(c["links"]),
+                "planned_links_missing": sorted(set(planned) - set(c["links"])),
+                # Per link: normal force (N) and contact points; the squeeze's net force.
+                "contacts_after_closing": {
+                    k: {"force_n": round(v["force"], 3), "points": int(v["points"])}
+                    for k, v in sorted(c["links"].items())
+                },
+                "net_hand_force_n": float(np.linalg.norm(c["net_force"])),
+                "close_duration_s": float(c["close_duration"]),
             }
     return out
 

@@ -8,6 +8,8 @@ disturbance sequence; ``directions`` is the benchmark test of DexGraspBench / BO
 
 from __future__ import annotations
 
+import numpy as np
+
 __all__ = ["PROTOCOLS", "SIMULATORS", "check_protocol", "check_simulator"]
 
 SIMULATORS = ("bullet", "mujoco")
@@ -33,7 +35,7 @@ def protocol_sequence(
     protocol, task, obj, sample_rate, task_gravity, demonstration, options, shift_to_com=False
 ):
     """The disturbance sequence of a protocol: (wrenches (K, 6), rate Hz, task gravity, the
-    options left for the simulator).
+    options left for the simulator, the protocol's parameters as used).
 
     ``task``: the task's sequence (see :func:`taskwrench.validation.task_sequence`).
     ``directions``: :func:`taskwrench.simulators.protocols.directions_sequence` for the object's
@@ -60,13 +62,16 @@ def protocol_sequence(
         return (
             *task_sequence(task, obj, sample_rate, task_gravity, demonstration, shift_to_com),
             options,
+            {"demonstration": demonstration, "shift_to_com": bool(shift_to_com)},
         )
     density = options.get("object_density") or 0.0
     mass = density * float(obj.mass.volume) if density > 0 else float(obj.mass.mass)
-    w, rate, gravity = directions_sequence(
-        mass,
-        options.get("gravity"),
-        DIRECTIONS_FACTOR if factor is None else factor,
-        DIRECTION_SECONDS if seconds is None else seconds,
-    )
-    return w, rate, gravity, options
+    factor = DIRECTIONS_FACTOR if factor is None else factor
+    seconds = DIRECTION_SECONDS if seconds is None else seconds
+    w, rate, gravity = directions_sequence(mass, options.get("gravity"), factor, seconds)
+    params = {
+        "directions_factor": float(factor),
+        "direction_seconds": float(seconds),
+        "direction_force_n": float(np.abs(w).max()),
+    }
+    return w, rate, gravity, options, params

@@ -1,21 +1,19 @@
 """The one place that reads a :class:`~taskwrench.HandModel`'s kinematic tree and shapes.
 
-The native ``HandModel`` exposes its collision shapes (``collision_shapes``), joint names, DOF
-limits and forward kinematics to Python, but not its joint records (type, axis, origin, parent and
-child link, range, mimic coupling). Until it does, :func:`hand_description` reads those from the
-URDF the hand was loaded from (``hand.urdf_path``) and checks them against the model: every joint
-name in ``hand.joint_names`` order, and the forward kinematics of the tree rebuilt here against
-``hand.link_poses_from_joints`` at a non-trivial posture, so a URDF that does not describe this
-hand is refused instead of simulated. Shape types and size conventions are translated here only,
-so a change of the native shape types touches this file alone.
+Everything comes from the loaded model, whatever file it was loaded from (URDF, or MJCF through
+:func:`taskwrench.planning.load_hand`): the joint records from ``hand.joints`` (type, parent and
+child link, origin, axis, range, mimic coupling), the link names and the collision shapes from
+``hand.link_names`` and ``hand.collision_shapes``. The tree rebuilt here is checked against the
+model's own forward kinematics (``hand.link_poses_from_joints``) at a non-trivial posture, so the
+simulators never build a hand that differs from the one the planner used. Shape types and size
+conventions are translated in :func:`_shape` only, so a change of the native shape records touches
+that one function.
 """
 
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -110,42 +108,6 @@ class HandDescription:
     root: int
 
 
-def _floats(text: str | None, n: int, what: str, default: tuple[float, ...]) -> np.ndarray:
-    if text is None:
-        return np.array(default, dtype=float)
-    try:
-        v = np.array([float(t) for t in text.split()], dtype=float)
-    except ValueError:
-        raise ValueError(f"{what}: expected {n} numbers, got {text!r}") from None
-    if v.size != n or not np.all(np.isfinite(v)):
-        raise ValueError(f"{what}: expected {n} finite numbers, got {text!r}")
-    return v
-
-
-def _rpy(r: float, p: float, y: float) -> np.ndarray:
-    cr, sr, cp, sp, cy, sy = (
-        math.cos(r),
-        math.sin(r),
-        math.cos(p),
-        math.sin(p),
-        math.cos(y),
-        math.sin(y),
-    )
-    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
-    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
-    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
-    return rz @ ry @ rx
-
-
-def _origin(el: ET.Element | None, what: str) -> np.ndarray:
-    T = np.eye(4)
-    if el is None:
-        return T
-    T[:3, 3] = _floats(el.get("xyz"), 3, f"{what} origin xyz", (0.0, 0.0, 0.0))
-    T[:3, :3] = _rpy(*_floats(el.get("rpy"), 3, f"{what} origin rpy", (0.0, 0.0, 0.0)))
-    return T
-
-
 def joint_transform(j: JointInfo, value: float) -> np.ndarray:
     """Child link frame in the parent link frame at this joint value, (4, 4)."""
     M = np.eye(4)
@@ -179,85 +141,58 @@ def _shape(d: dict) -> ShapeInfo:
     return ShapeInfo(kind, pose, half, points)
 
 
+def _matrix(value, shape: tuple[int, ...], what: str) -> np.ndarray:
+    m = np.asarray(value, dtype=float)
+    if m.shape != shape or not np.all(np.isfinite(m)):
+        raise ValueError(f"hand: {what}: expected finite values of shape {shape}, got {m.shape}")
+    return m
+
+
 def hand_description(hand) -> HandDescription:
     """The tree of ``hand`` (see the module docstring for where each part comes from).
 
     Raises
     ------
     ValueError
-        The URDF is missing or does not describe this hand (joint names, structure or forward
-        kinematics differ); the message names the file.
+        A joint record the simulators cannot build (unknown type, zero axis, a link index out of
+        range, not one root), or a tree whose forward kinematics differ from the model's.
     """
-    path = Path(str(getattr(hand, "urdf_path", "")))
-    if not path.is_file():
-        raise ValueError(
-            f"hand: the MuJoCo scene reads the joint tree from the hand's URDF, and "
-            f"{str(path)!r} is not a file"
-        )
-    try:
-        root_el = ET.parse(path).getroot()
-    except ET.ParseError as error:
-        raise ValueError(f"hand: {path} is not valid XML: {error}") from None
     link_names = list(hand.link_names)
-    link_index = {n: i for i, n in enumerate(link_names)}
-    by_name = {}
-    for el in root_el.findall("joint"):
-        by_name[el.get("name")] = el
+    records = list(hand.joints)
+    names = [str(r["name"]) for r in records]
     joints: list[JointInfo] = []
-    names = list(hand.joint_names)
-    for name in names:
-        el = by_name.get(name)
-        if el is None:
-            raise ValueError(f"hand: joint {name!r} of the model is not in {path}")
-        kind = el.get("type", "")
+    for r in records:
+        name, kind = str(r["name"]), str(r["type"])
         if kind not in _JOINT_TYPES:
             raise ValueError(
-                f"hand: {path}: joint {name!r} has type {kind!r}, expected one of {_JOINT_TYPES}"
+                f"hand: joint {name!r} has type {kind!r}, expected one of {_JOINT_TYPES}"
             )
-        parent = el.find("parent")
-        child = el.find("child")
-        p = link_index.get(parent.get("link") if parent is not None else None)
-        c = link_index.get(child.get("link") if child is not None else None)
-        if p is None or c is None:
-            raise ValueError(f"hand: {path}: joint {name!r} names a link the model does not have")
-        axis = _floats(
-            el.find("axis").get("xyz") if el.find("axis") is not None else None,
-            3,
-            f"{path}: joint {name!r} axis",
-            (1.0, 0.0, 0.0),
-        )
+        p, c = int(r["parent_link"]), int(r["child_link"])
+        if not (0 <= p < len(link_names) and 0 <= c < len(link_names)):
+            raise ValueError(f"hand: joint {name!r} names a link index the model does not have")
+        axis = _matrix(r["axis"], (3,), f"joint {name!r} axis")
         if kind != "fixed":
             n = float(np.linalg.norm(axis))
             if n < 1e-12:
-                raise ValueError(f"hand: {path}: joint {name!r} has a zero axis")
+                raise ValueError(f"hand: joint {name!r} has a zero axis")
             axis = axis / n
         lower, upper = -math.inf, math.inf
-        lim = el.find("limit")
-        if kind in ("revolute", "prismatic") and lim is not None:
-            lower = float(lim.get("lower", 0.0))
-            upper = float(lim.get("upper", 0.0))
-        mimic, mult, off = -1, 1.0, 0.0
-        mim = el.find("mimic")
-        if mim is not None:
-            leader = mim.get("joint")
-            if leader not in names:
-                raise ValueError(f"hand: {path}: joint {name!r} mimics unknown joint {leader!r}")
-            mimic = names.index(leader)
-            mult = float(mim.get("multiplier", 1.0))
-            off = float(mim.get("offset", 0.0))
+        if kind in ("revolute", "prismatic"):
+            lower, upper = float(r["lower"]), float(r["upper"])
+        mimic = -1 if r["mimic"] is None else names.index(str(r["mimic"]))
         joints.append(
             JointInfo(
                 name,
                 kind,
                 p,
                 c,
-                _origin(el.find("origin"), f"{path}: joint {name!r}"),
+                _matrix(r["origin"], (4, 4), f"joint {name!r} origin"),
                 axis,
                 lower,
                 upper,
                 mimic,
-                mult,
-                off,
+                float(r["multiplier"]),
+                float(r["offset"]),
             )
         )
     parent_joint = [-1] * len(link_names)
@@ -265,15 +200,13 @@ def hand_description(hand) -> HandDescription:
         parent_joint[info.child] = j
     roots = [i for i, pj in enumerate(parent_joint) if pj < 0]
     if len(roots) != 1:
-        raise ValueError(
-            f"hand: {path}: expected one root link, got {[link_names[i] for i in roots]}"
-        )
+        raise ValueError(f"hand: expected one root link, got {[link_names[i] for i in roots]}")
     shapes: list[list[ShapeInfo]] = [[] for _ in link_names]
     for d in hand.collision_shapes:
         shapes[int(d["link_index"])].append(_shape(d))
     links = [LinkInfo(n, parent_joint[i], shapes[i]) for i, n in enumerate(link_names)]
     desc = HandDescription(str(hand.name), links, joints, roots[0])
-    _check_kinematics(hand, desc, path)
+    _check_kinematics(hand, desc)
     return desc
 
 
@@ -298,7 +231,7 @@ def link_poses(
     return np.array(poses)
 
 
-def _check_kinematics(hand, desc: HandDescription, path: Path) -> None:
+def _check_kinematics(hand, desc: HandDescription) -> None:
     # A posture away from 0 and from the limits exercises every axis and origin.
     n = len(desc.joints)
     values = np.array([0.3 + 0.05 * (j % 5) for j in range(n)])
@@ -307,6 +240,6 @@ def _check_kinematics(hand, desc: HandDescription, path: Path) -> None:
     err = float(np.abs(mine - theirs).max())
     if err > 1e-6:
         raise ValueError(
-            f"hand: {path} does not describe the loaded hand {hand.name!r}: its forward "
-            f"kinematics differ by {err:.3g}"
+            f"hand: the joint records of {hand.name!r} do not reproduce its forward "
+            f"kinematics (they differ by {err:.3g})"
         )

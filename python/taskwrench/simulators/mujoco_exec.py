@@ -2,10 +2,15 @@
 
 The protocol is the one ``cpp/include/taskwrench/execution.hpp`` documents, step for step:
 
-1. **Closing** (``close_time``, default 0.25 s): the object starts at the grasp pose composed with
-   the trial's perturbation, moved out of the palm if it overlaps it; the closing joints start
+1. **Closing** (``close_time``, default 0.25 s, then until the fingers stall, at most
+   ``max_close_time``, default 1 s): the object starts at the grasp pose composed with the
+   trial's perturbation, moved out of the palm if it overlaps it; the closing joints start
    ``preopen`` rad more open than the grasp and close at ``closing_speed`` until contact stalls
-   them. The object is free but weightless (``gravcomp`` 1) and its velocity is damped by
+   them. After ``close_time`` the phase goes on while any closing joint still moves (it ends at
+   the first check, every :data:`STALL_TIME`, where each moved less than
+   :data:`STALL_FRACTION` of its free closing speed times that time): a finger whose planned contact only grazed a corner is otherwise still
+   wrapping round the object when its weight comes on. The length is recorded
+   (``close_duration``). The object is free but weightless (``gravcomp`` 1) and its velocity is damped by
    ``closing_damping`` (the fraction lost per second), so the squeezes push it to where they
    balance. Its drift is recorded (``close_slip_*``), not judged. With
    ``hold_object_while_closing`` the object is pinned where it was placed instead (the earlier
@@ -42,10 +47,18 @@ import mujoco
 import numpy as np
 
 from taskwrench import _core
+from taskwrench.simulators.decomposition import COACD_DEFAULTS, OBJECT_COLLISIONS, convex_pieces
 from taskwrench.simulators.hand_adapter import hand_description
 from taskwrench.simulators.mujoco_scene import SCENE_DEFAULTS, build_scene
 
-__all__ = ["EXECUTION_DEFAULTS", "check_options", "execute", "run_trials", "trial_perturbation"]
+__all__ = [
+    "EXECUTION_DEFAULTS",
+    "check_options",
+    "closing_diagnosis",
+    "execute",
+    "run_trials",
+    "trial_perturbation",
+]
 
 # The protocol's defaults, the Bullet harness's (ExecutionRequest).
 EXECUTION_DEFAULTS = {
@@ -54,6 +67,7 @@ EXECUTION_DEFAULTS = {
     "closing_speed": 1.0,
     "preopen": 0.05,
     "close_time": 0.25,
+    "max_close_time": 1.0,
     "closing_damping": 0.99,
     "settle_time": 0.5,
     "object_density": 0.0,
@@ -72,6 +86,15 @@ _REQUEST_KEYS = (
     "disturbances_include_gravity",
 )
 _MASK = (1 << 64) - 1
+# A closing joint has stalled when it moved less than this fraction of its free closing speed
+# times STALL_TIME over the last STALL_TIME (s); the fingers have, when every closing joint has.
+STALL_FRACTION = 0.02
+STALL_TIME = 0.02
+# The outcome fields each judged phase records its largest drift in (distance, angle).
+_SLIP_KEYS = {
+    "settle": ("settle_slip_distance", "settle_slip_angle"),
+    "disturbance": ("max_slip_distance", "max_slip_angle"),
+}
 
 
 def check_options(options: dict[str, Any]) -> dict[str, Any]:
@@ -111,14 +134,27 @@ def check_options(options: dict[str, Any]) -> dict[str, Any]:
         v = out[key]
         if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise ValueError(f"{key}: expected a number > 0, got {v!r}")
-    for key in ("preopen", "close_time", "object_density"):
+    for key in ("preopen", "close_time", "max_close_time", "object_density"):
         v = out[key]
         if isinstance(v, bool) or not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
             raise ValueError(f"{key}: expected a number >= 0, got {v!r}")
+    if float(out["max_close_time"]) < float(out["close_time"]):
+        raise ValueError(
+            f"max_close_time: expected a value >= close_time ({out['close_time']} s), got "
+            f"{out['max_close_time']!r}"
+        )
     if not (0.0 <= float(out["closing_damping"]) <= 1.0):
         raise ValueError(
             f"closing_damping: expected a value in [0, 1], got {out['closing_damping']!r}"
         )
+    if out["object_collision"] not in OBJECT_COLLISIONS:
+        raise ValueError(
+            f"object_collision: expected one of {', '.join(OBJECT_COLLISIONS)}, got "
+            f"{out['object_collision']!r}"
+        )
+    v = out["coacd_threshold"]
+    if isinstance(v, bool) or not (isinstance(v, (int, float)) and 0 < v <= 1):
+        raise ValueError(f"coacd_threshold: expected a number in (0, 1], got {v!r}")
     if out["condim"] not in (3, 4):
         raise ValueError(
             f"condim: expected 3 (sliding friction) or 4 (and torsional), got {out['condim']!r}"
@@ -226,6 +262,15 @@ class _Context:
         d = float(options["object_density"])
         self.mass = d * float(m.volume) if d > 0 else float(m.mass)
         self.com = np.asarray(m.center_of_mass, dtype=float)
+        # The decomposition is the same for every run: made (or taken from the cache) once.
+        self.pieces = None
+        if options["object_collision"] == "coacd":
+            self.pieces = convex_pieces(
+                np.asarray(obj.mesh.vertices, dtype=float),
+                np.asarray(obj.mesh.triangles),
+                threshold=float(options["coacd_threshold"]),
+                seed=COACD_DEFAULTS["seed"],
+            )
 
 
 def _push_out_of_palm(model, data, scene, com_world: np.ndarray) -> None:
@@ -238,33 +283,49 @@ def _push_out_of_palm(model, data, scene, com_world: np.ndarray) -> None:
         for i in range(data.ncon):
             c = data.contact[i]
             pair = {int(c.geom1), int(c.geom2)}
-            if scene.object_geom not in pair or not (pair & scene.base_geoms):
+            if not (pair & scene.object_geoms) or not (pair & scene.base_geoms):
                 continue
             if -c.dist > deepest:
                 deepest = -float(c.dist)
                 n = np.array(c.frame[:3])  # from geom1 to geom2
-                normal = n if int(c.geom2) == scene.object_geom else -n
+                normal = n if int(c.geom2) in scene.object_geoms else -n
         if normal is None or deepest < 1e-6:
             return
         data.qpos[scene.object_qpos : scene.object_qpos + 3] += deepest * normal
 
 
-def _link_forces(model, data, scene) -> dict[str, float]:
-    """Normal force (N) of every hand body touching the object, summed over its contacts."""
-    out: dict[str, float] = {}
+def _link_contacts(model, data, scene) -> dict[str, dict[str, float]]:
+    """Every hand body touching the object: ``{"force": summed normal force N, "points": contact
+    points}`` (bodies pressing less than 0.05 N are left out)."""
+    out: dict[str, dict[str, float]] = {}
     f = np.zeros(6)
     for i in range(data.ncon):
         c = data.contact[i]
-        if scene.object_geom not in (int(c.geom1), int(c.geom2)):
+        if int(c.geom1) in scene.object_geoms:
+            other = int(c.geom2)
+        elif int(c.geom2) in scene.object_geoms:
+            other = int(c.geom1)
+        else:
             continue
-        other = int(c.geom2) if int(c.geom1) == scene.object_geom else int(c.geom1)
         mujoco.mj_contactForce(model, data, i, f)
         name = model.body(int(model.geom_bodyid[other])).name
-        out[name] = out.get(name, 0.0) + float(f[0])
-    return {k: v for k, v in out.items() if v > 0.05}
+        entry = out.setdefault(name, {"force": 0.0, "points": 0})
+        entry["force"] += float(f[0])
+        entry["points"] += 1
+    return {k: v for k, v in out.items() if v["force"] > 0.05}
 
 
-def contacts_after_closing(
+def _hand_force(model, data, scene) -> np.ndarray:
+    """Net force (3,) N, world frame, that the hand's contacts apply to the object: what the
+    squeezes leave unbalanced (zero for a balanced grasp of a weightless object at rest)."""
+    total = np.zeros(6)
+    mujoco.mj_rnePostConstraint(model, data)
+    total[:] = data.cfrc_ext[scene.object_body]
+    # cfrc_ext holds (torque, force) about the subtree COM; the force part is frame-free.
+    return total[3:].copy()
+
+
+def closing_diagnosis(
     hand,
     obj,
     wrist: np.ndarray,
@@ -272,13 +333,17 @@ def contacts_after_closing(
     request: dict[str, Any],
     perturbation: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """The hand links that touch the object when the fingers have closed (phase 1 only), with
-    their normal forces: which planned contacts formed, to say why a grasp dropped.
+    """The state when the fingers have closed (phase 1 only): which hand links touch the object,
+    how hard and at how many contact points, and how balanced the squeeze is -- to say why a
+    grasp dropped.
 
     Returns
     -------
     dict
-        ``contacts`` {link name: N}, ``close_slip_distance`` m.
+        ``links`` {link name: {"force": normal force N, "points": contact points}},
+        ``net_force`` (3,) N (the hand's net force on the object, world frame), ``weight`` N,
+        ``close_slip_distance`` m and ``close_slip_angle`` rad (the object's drift while closing),
+        ``close_duration`` s.
     """
     ctx = _Context(hand, obj, check_options(request))
     return execute(
@@ -301,8 +366,7 @@ def execute(
     close_only: bool = False,
 ) -> dict[str, Any]:
     """One run of the protocol; returns the fields of :class:`~taskwrench.validation.ExecutionOutcome`
-    (``close_only``: stop after closing and return ``{"contacts": {link: normal force N},
-    "close_slip_distance": m}`` instead, for diagnosing drops)."""
+    (``close_only``: stop after closing and return what :func:`closing_diagnosis` describes)."""
     o = ctx.options
     p = perturbation or {}
     t_off = np.asarray(p.get("translation", np.zeros(3)), dtype=float)
@@ -337,6 +401,7 @@ def execute(
         backdrivable=bool(o["backdrivable"]),
         mass=ctx.mass,
         settings=o,
+        object_pieces=ctx.pieces,
     )
     model = scene.model
     data = mujoco.MjData(model)
@@ -364,7 +429,6 @@ def execute(
     most_closed = data.qpos[qadr].copy()
     range_lo, range_hi = jrange[jid, 0].copy(), jrange[jid, 1].copy()
     speed = float(o["closing_speed"])
-
     def drive() -> None:
         q = data.qpos[qadr]
         # Held joints (backdrivable hands only): a velocity target of 50 rad/s per rad of error,
@@ -398,6 +462,7 @@ def execute(
         "settle_slip_angle": 0.0,
         "close_slip_distance": 0.0,
         "close_slip_angle": 0.0,
+        "close_duration": 0.0,
         "slip_distance_threshold": float(o["slip_distance"]),
         "slip_angle_threshold": float(o["slip_angle"]),
         "perturbation": {"translation": t_off, "rotation": r_off, "friction_scale": f_scale},
@@ -412,6 +477,22 @@ def execute(
     d_lim, a_lim = float(o["slip_distance"]), float(o["slip_angle"])
     stop = bool(o["stop_at_failure"])
 
+    def step_and_check(p_ref, R_ref, phase: str, i: int) -> tuple[float, float, bool]:
+        """One step of a judged phase: drive, step, record the drift from the reference in that
+        phase's maxima, and fail the run at the first crossing of a threshold. Returns the drift
+        (m, rad) and whether the run stops here."""
+        drive()
+        mujoco.mj_step(model, data)
+        p, R = pose()
+        d, a = slip(p, R, p_ref, R_ref)
+        keys = _SLIP_KEYS[phase]
+        res[keys[0]] = max(res[keys[0]], d)
+        res[keys[1]] = max(res[keys[1]], a)
+        if not res["failure"] and (d > d_lim or a > a_lim):
+            res["failure"], res["failure_time"] = phase, (i + 1) * h
+            return d, a, stop
+        return d, a, False
+
     # ---- phase 1: closing, weightless and damped
     mujoco.mj_forward(model, data)
     p_ref, R_ref = pose()
@@ -419,22 +500,45 @@ def execute(
     dof = slice(scene.object_dof, scene.object_dof + 6)
     held = bool(o["hold_object_while_closing"])
     pinned = data.qpos[scene.object_qpos : scene.object_qpos + 7].copy()
-    for _ in range(int(round(float(o["close_time"]) / h))):
+    # close_time, then until every closing joint has stalled (checked every STALL_TIME: moved
+    # less than STALL_FRACTION of its free closing speed times STALL_TIME), at most
+    # max_close_time: the Bullet harness's rule. Positions, not velocities, as in Bullet, whose
+    # stalled fingers' velocities jitter in its solver.
+    min_steps = int(round(float(o["close_time"]) / h))
+    max_steps = max(min_steps, int(round(float(o["max_close_time"]) / h)))
+    window = max(1, int(round(STALL_TIME / h)))
+    closing_q = qadr[closing]
+    stall_travel = STALL_FRACTION * np.abs(scene.rates[closing]) * speed * window * h
+    mark = data.qpos[closing_q].copy()
+    steps = 0
+    while steps < max_steps:
         drive()
         mujoco.mj_step(model, data)
+        steps += 1
         if held:  # the object stays where it was placed while the fingers close on it
             data.qpos[scene.object_qpos : scene.object_qpos + 7] = pinned
             data.qvel[dof] = 0.0
         else:
             data.qvel[dof] *= keep
+        if steps % window:
+            continue
+        stalled = bool(np.all(np.abs(data.qpos[closing_q] - mark) <= stall_travel))
+        mark = data.qpos[closing_q].copy()
+        if steps >= min_steps and stalled:
+            break
     if held:
         mujoco.mj_forward(model, data)
     p, R = pose()
     res["close_slip_distance"], res["close_slip_angle"] = slip(p, R, p_ref, R_ref)
+    res["close_duration"] = steps * h
     if close_only:
         return {
-            "contacts": _link_forces(model, data, scene),
+            "links": _link_contacts(model, data, scene),
+            "net_force": _hand_force(model, data, scene),
+            "weight": ctx.mass * float(np.linalg.norm(o["gravity"])),
             "close_slip_distance": res["close_slip_distance"],
+            "close_slip_angle": res["close_slip_angle"],
+            "close_duration": res["close_duration"],
         }
 
     # ---- phase 2: the weight acts, undamped
@@ -442,16 +546,8 @@ def execute(
     mujoco.mj_forward(model, data)
     p_ref, R_ref = pose()
     for i in range(max(1, int(round(float(o["settle_time"]) / h)))):
-        drive()
-        mujoco.mj_step(model, data)
-        p, R = pose()
-        d, a = slip(p, R, p_ref, R_ref)
-        res["settle_slip_distance"] = max(res["settle_slip_distance"], d)
-        res["settle_slip_angle"] = max(res["settle_slip_angle"], a)
-        if not res["failure"] and (d > d_lim or a > a_lim):
-            res["failure"], res["failure_time"] = "settle", (i + 1) * h
-            if stop:
-                break
+        if step_and_check(p_ref, R_ref, "settle", i)[2]:
+            break
 
     # ---- phase 3: the disturbance sequence
     trace: list[tuple[float, float]] = []
@@ -473,16 +569,9 @@ def execute(
             R = data.xmat[body].reshape(3, 3)
             xfrc[:3] = R @ disturbances[k, :3]
             xfrc[3:] = R @ disturbances[k, 3:]
-            drive()
-            mujoco.mj_step(model, data)
-            p, R = pose()
-            sd, sa = slip(p, R, p_ref, R_ref)
-            res["max_slip_distance"] = max(res["max_slip_distance"], sd)
-            res["max_slip_angle"] = max(res["max_slip_angle"], sa)
-            if not res["failure"] and (sd > d_lim or sa > a_lim):
-                res["failure"], res["failure_time"] = "disturbance", (i + 1) * h
-                if stop:
-                    break
+            sd, sa, halt = step_and_check(p_ref, R_ref, "disturbance", i)
+            if halt:
+                break
         trace.append((sd, sa))
     res["slip_trace"] = np.array(trace, dtype=float).reshape(-1, 2)
     res["success"] = not res["failure"]

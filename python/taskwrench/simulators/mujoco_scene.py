@@ -84,6 +84,8 @@ SCENE_DEFAULTS = {
     "link_density": 2700.0,
     "armature": 1e-3,
     "noslip_iterations": 10,
+    "object_collision": "hull",
+    "coacd_threshold": 0.05,
 }
 
 
@@ -162,7 +164,8 @@ class Scene:
     object_body : int
     object_qpos, object_dof : int
         Addresses of the free joint (7 qpos, 6 dof).
-    object_geom : int
+    object_geoms : set of int
+        The object's geoms (one per convex piece).
     base_geoms : set of int
         Geoms of the fixed root body (the palm).
     mass : float, kg
@@ -177,7 +180,7 @@ class Scene:
     object_body: int
     object_qpos: int
     object_dof: int
-    object_geom: int
+    object_geoms: set[int]
     base_geoms: set[int]
     mass: float
 
@@ -231,6 +234,7 @@ def build_scene(
     backdrivable: bool,
     mass: float,
     settings: dict,
+    object_pieces: list[np.ndarray] | None = None,
 ) -> Scene:
     """Compile the scene of one execution.
 
@@ -256,6 +260,9 @@ def build_scene(
     settings : dict
         ``internal_step``, ``condim``, ``torsional``, ``impratio``, ``solref_time``,
         ``solver_iterations``, ``link_density`` (see :data:`SCENE_DEFAULTS`).
+    object_pieces : list of (P_i, 3) float, m, optional
+        The object's convex pieces in its frame (:func:`taskwrench.simulators.decomposition.
+        convex_pieces`); None: one piece, the hull of the mesh's vertices.
     """
     rates = closing_rates(hand, desc)
     spec = mujoco.MjSpec()
@@ -367,19 +374,26 @@ def build_scene(
     ob.iquat = mat_to_quat(V)
     ob.inertia = np.maximum(evals, 1e-12)
     ob.gravcomp = 1.0
-    mesh = spec.add_mesh()
-    mesh.name = "object_mesh"
-    mesh.uservert = np.asarray(obj.mesh.vertices, dtype=float).ravel().tolist()
-    mesh.inertia = mujoco.mjtMeshInertia.mjMESH_INERTIA_CONVEX
-    og = ob.add_geom()
-    og.name = "object_geom"
-    og.type = mujoco.mjtGeom.mjGEOM_MESH
-    og.meshname = "object_mesh"
-    og.contype, og.conaffinity = 0, 1
-    og.friction = fr
-    og.condim = condim
-    og.solref = [contact["solref_time"], 1.0]
-    og.density = 1.0  # unused: the body's inertial is explicit
+    # One convex geom per piece: the mesh's hull, or the pieces of its decomposition.
+    pieces = (
+        [np.asarray(obj.mesh.vertices, dtype=float)] if object_pieces is None else object_pieces
+    )
+    object_names = []
+    for k, points in enumerate(pieces):
+        mesh = spec.add_mesh()
+        mesh.name = f"object_mesh{k}"
+        mesh.uservert = np.asarray(points, dtype=float).ravel().tolist()
+        mesh.inertia = mujoco.mjtMeshInertia.mjMESH_INERTIA_CONVEX
+        og = ob.add_geom()
+        og.name = f"object_geom{k}"
+        og.type = mujoco.mjtGeom.mjGEOM_MESH
+        og.meshname = mesh.name
+        og.contype, og.conaffinity = 0, 1
+        og.friction = fr
+        og.condim = condim
+        og.solref = [contact["solref_time"], 1.0]
+        og.density = 1.0  # unused: the body's inertial is explicit
+        object_names.append(og.name)
     try:
         model = spec.compile()
     except Exception as error:  # MuJoCo raises its own error type; make it a ValueError
@@ -401,7 +415,7 @@ def build_scene(
         object_body=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "object"),
         object_qpos=int(model.jnt_qposadr[free]),
         object_dof=int(model.jnt_dofadr[free]),
-        object_geom=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "object_geom"),
+        object_geoms={mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) for n in object_names},
         base_geoms={mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) for n in base_names},
         mass=float(mass),
     )

@@ -1,0 +1,151 @@
+"""Planner-execution consistency: the share of trials of the planner's top force-closure grasps
+that survive settling under gravity, per task and simulator, and why each drop dropped.
+
+    .venv/bin/python benchmarks/bench_settle.py [--quick] [--trials N] [--grasps G]
+        [--simulator both|bullet|mujoco] [--seed S] [--set KEY=VALUE ...] [--mujoco-set KEY=VALUE ...]
+
+On the three Table 1 tasks (mouse sliding, plug insertion, bulb screwing) the Barrett is planned
+as ``taskwrench reproduce`` plans it (the full search by default, ``--quick`` for the small one),
+the top G force-closure grasps by Q are taken (default 5) and each is executed for N seeded trials
+(default 10) through closing and settling (one disturbance sample; settling does not depend on the
+sequence) with the Table 1 thresholds (10 mm, 10 degrees). This is the figure of the consistency
+table in ``table1.json``, at more trials. ``--set`` passes execution options to both simulators
+(e.g. ``--set max_close_time=0.25``, the fixed-time closing of before), ``--mujoco-set`` to MuJoCo
+only (e.g. ``--mujoco-set condim=4``, ``--mujoco-set object_collision=coacd``).
+
+For every MuJoCo drop the closing phase is replayed with the trial's perturbation and the script
+prints the links touching the object after closing (normal force N and contact points each), the
+planned contact links that did not form, the object's drift while closing and the net hand force
+on it at the end of closing (the squeeze balance: a balanced grasp pushes the object nowhere).
+
+The script prints the figures and never fails on them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import math
+import time
+
+import numpy as np
+
+from taskwrench.experiments.common import FULL, QUICK, plan_held_out
+from taskwrench.experiments.table1 import SLIP_DEG, SLIP_MM
+from taskwrench.planning import load_hand, rerank
+from taskwrench.simulators.mujoco_exec import closing_diagnosis
+from taskwrench.validation import validate
+
+TASKS = ("mouse_sliding", "plug_insertion", "bulb_screwing")
+
+
+def _value(text: str):
+    try:
+        return ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        return text
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true", help="the quick search (default: the full)")
+    ap.add_argument("--trials", type=int, default=10)
+    ap.add_argument("--grasps", type=int, default=5)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--simulator", choices=("both", "bullet", "mujoco"), default="both")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--mujoco-set", action="append", default=[], metavar="KEY=VALUE")
+    args = ap.parse_args()
+    both = {}
+    for item in args.set:
+        key, _, text = item.partition("=")
+        both[key] = _value(text)
+    extra = dict(both)
+    for item in args.mujoco_set:
+        key, _, text = item.partition("=")
+        extra[key] = _value(text)
+    sims = ("bullet", "mujoco") if args.simulator == "both" else (args.simulator,)
+    hand = load_hand("barrett")
+    settings = QUICK if args.quick else FULL
+    totals = {s: [0, 0] for s in sims}
+    walls = {s: 0.0 for s in sims}
+    lines = []
+    for task in TASKS:
+        p = plan_held_out(hand, task, settings, args.seed)
+        fc = [g for g in rerank(p.result, "coverage").grasps if g.force_closure][: args.grasps]
+        seq = p.held.subset(slice(0, 1))
+        for sim in sims:
+            kw = extra if sim == "mujoco" else both
+            t0 = time.perf_counter()
+            v = validate(
+                hand,
+                p.obj,
+                fc,
+                seq,
+                trials=args.trials,
+                seed=args.seed,
+                slip_mm=SLIP_MM,
+                slip_deg=SLIP_DEG,
+                progress=False,
+                simulator=sim,
+                **kw,
+            )
+            walls[sim] += time.perf_counter() - t0
+            trials = [(g, i, t) for g, gv in zip(fc, v.grasps) for i, t in enumerate(gv.trials)]
+            ok = sum(t.failure != "settle" for _, _, t in trials)
+            totals[sim][0] += ok
+            totals[sim][1] += len(trials)
+            close = np.array([t.close_duration for _, _, t in trials])
+            lines.append(
+                f"{task:<16} {sim:<7} {ok:>4}/{len(trials):<4} {100 * ok / len(trials):6.1f} %"
+                f"   closing lasted {1000 * np.median(close):.0f} ms median, "
+                f"{1000 * close.max():.0f} ms max"
+            )
+            for rank, (g, gv) in enumerate(zip(fc, v.grasps)):
+                drops = [i for i, t in enumerate(gv.trials) if t.failure == "settle"]
+                if not drops:
+                    continue
+                lines.append(
+                    f"    grasp {rank} (candidate {g.candidate_index}, Q {g.q:.3f}, eps "
+                    f"{g.epsilon:.4f}, planned links {sorted(set(g.contact_link_names))}): "
+                    f"{len(drops)} drops"
+                )
+                if sim != "mujoco":
+                    continue
+                req = {
+                    "slip_distance": SLIP_MM / 1000.0,
+                    "slip_angle": math.radians(SLIP_DEG),
+                    "friction": v.friction,
+                    "sample_rate": v.sample_rate,
+                    "disturbances_include_gravity": v.task_gravity == "included",
+                    **extra,
+                }
+                for i in drops:
+                    t = gv.trials[i]
+                    d = closing_diagnosis(hand, p.obj, g.wrist, g.joints, req, t.perturbation)
+                    links = ", ".join(
+                        f"{k} {c['force']:.1f} N/{c['points']} pt" for k, c in d["links"].items()
+                    )
+                    missing = sorted(set(g.contact_link_names) - set(d["links"]))
+                    lines.append(
+                        f"      trial {i}: closed in {1000 * d['close_duration']:.0f} ms, dropped "
+                        f"at {1000 * t.failure_time:.0f} ms; after closing"
+                        f" [{links}]; missing {missing or 'none'}; close drift "
+                        f"{1000 * d['close_slip_distance']:.1f} mm "
+                        f"{math.degrees(d['close_slip_angle']):.1f} deg; net hand force "
+                        f"{np.linalg.norm(d['net_force']):.2f} N (weight "
+                        f"{d['weight']:.2f} N)"
+                    )
+    print("\n".join(lines))
+    for sim in sims:
+        ok, n = totals[sim]
+        print(
+            f"ALL {sim:<7} {ok}/{n} = {100 * ok / n:.1f} % survive settling "
+            f"({walls[sim]:.1f} s wall)"
+        )
+    if extra:
+        print(f"options: {both} (both simulators), {extra} (MuJoCo)")
+
+
+if __name__ == "__main__":
+    main()
