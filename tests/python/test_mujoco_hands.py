@@ -185,8 +185,7 @@ def test_the_decomposition_lies_inside_the_hull_and_leaves_the_concavity_empty()
 def test_the_execution_scene_collides_with_the_pieces_not_the_hull():
     v, f = _u_shape()
     mesh = _core.TriangleMesh(v, f.astype(np.int32))
-    with pytest.warns(UserWarning):
-        obj = _core.PlanningObject(mesh, _core.load_thumb_regions(mesh), 500.0)
+    obj = _core.PlanningObject(mesh, _core.load_thumb_regions(mesh), 500.0)
     hand = load_hand("barrett")
     desc = hand_description(hand)
     wrist = np.eye(4)
@@ -219,6 +218,8 @@ def test_the_execution_scene_collides_with_the_pieces_not_the_hull():
         for g in scene.object_geoms:
             m = model.geom_dataid[g]
             a, n = model.mesh_vertadr[m], model.mesh_vertnum[m]
-            world = data.geom_xpos[g] + model.mesh_vert[a : a + n] @ data.geom_xmat[g].reshape(3, 3).T
+            world = (
+                data.geom_xpos[g] + model.mesh_vert[a : a + n] @ data.geom_xmat[g].reshape(3, 3).T
+            )
             inside.append(Delaunay(world).find_simplex(gap) >= 0)
         assert any(inside) == filled

@@ -71,7 +71,9 @@ def convex_pieces(
     if f.ndim != 2 or f.shape[1] != 3 or f.shape[0] < 4 or not np.issubdtype(f.dtype, np.integer):
         raise ValueError(f"faces: expected (F >= 4, 3) integers, got {f.dtype} {f.shape}")
     if f.min() < 0 or f.max() >= v.shape[0]:
-        raise ValueError(f"faces: expected indices in [0, {v.shape[0]}), got [{f.min()}, {f.max()}]")
+        raise ValueError(
+            f"faces: expected indices in [0, {v.shape[0]}), got [{f.min()}, {f.max()}]"
+        )
     if isinstance(threshold, bool) or not (0.0 < float(threshold) <= 1.0):
         raise ValueError(f"coacd_threshold: expected a number in (0, 1], got {threshold!r}")
     if isinstance(seed, bool) or int(seed) != seed or seed < 0:

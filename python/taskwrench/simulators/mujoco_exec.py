@@ -429,6 +429,7 @@ def execute(
     most_closed = data.qpos[qadr].copy()
     range_lo, range_hi = jrange[jid, 0].copy(), jrange[jid, 1].copy()
     speed = float(o["closing_speed"])
+
     def drive() -> None:
         q = data.qpos[qadr]
         # Held joints (backdrivable hands only): a velocity target of 50 rad/s per rad of error,
