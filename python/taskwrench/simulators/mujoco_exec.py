@@ -430,28 +430,38 @@ def execute(
     range_lo, range_hi = jrange[jid, 0].copy(), jrange[jid, 1].copy()
     speed = float(o["closing_speed"])
 
+    # The drive's per-step work is in Python beside mj_step, so it is kept to a few array
+    # operations: constant motor commands are set once, and the ratchet touches only the closing
+    # joints of each sign.
+    ratchet = not backdrivable
+    up, down = closing & (sign > 0), closing & (sign < 0)
+    up_q, down_q, up_j, down_j = qadr[up], qadr[down], jid[up], jid[down]
+    up_hi, down_lo = range_hi[up], range_lo[down]
+    up_mc, down_mc = most_closed[up].copy(), most_closed[down].copy()
+    servo = backdrivable and bool((~closing).any())
+    data.ctrl[scene.actuator_of] = np.where(closing, ctrl_closing, 0.0)
+
     def drive() -> None:
-        q = data.qpos[qadr]
-        # Held joints (backdrivable hands only): a velocity target of 50 rad/s per rad of error,
-        # capped at closing_speed, through the same motor and damping.
-        held = damping * np.clip(50.0 * (held_target - q), -speed, speed)
-        ctrl = np.where(closing, ctrl_closing, held)
-        data.ctrl[scene.actuator_of] = ctrl
-        if not backdrivable and closing.any():
-            np.copyto(
-                most_closed,
-                np.where(sign > 0, np.maximum(most_closed, q), np.minimum(most_closed, q)),
-            )
-            lo = np.where(closing & (sign > 0), np.minimum(most_closed, range_hi), range_lo)
-            hi = np.where(closing & (sign < 0), np.maximum(most_closed, range_lo), range_hi)
-            jrange[jid, 0] = lo
-            jrange[jid, 1] = hi
+        if servo:
+            # Held joints (backdrivable hands only): a velocity target of 50 rad/s per rad of
+            # error, capped at closing_speed, through the same motor and damping.
+            q = data.qpos[qadr]
+            held = damping * np.clip(50.0 * (held_target - q), -speed, speed)
+            data.ctrl[scene.actuator_of] = np.where(closing, ctrl_closing, held)
+        if ratchet:
+            if up_q.size:
+                np.maximum(up_mc, data.qpos[up_q], out=up_mc)
+                jrange[up_j, 0] = np.minimum(up_mc, up_hi)
+            if down_q.size:
+                np.minimum(down_mc, data.qpos[down_q], out=down_mc)
+                jrange[down_j, 1] = np.maximum(down_mc, down_lo)
+
+    def slip(p, R, p_ref, R_ref) -> tuple[float, float]:
+        d = p - p_ref
+        return math.sqrt(float(d.dot(d))), _angle(R @ R_ref.T)
 
     def pose() -> tuple[np.ndarray, np.ndarray]:
         return data.xipos[body].copy(), data.xmat[body].reshape(3, 3).copy()
-
-    def slip(p, R, p_ref, R_ref) -> tuple[float, float]:
-        return float(np.linalg.norm(p - p_ref)), _angle(R @ R_ref.T)
 
     res: dict[str, Any] = {
         "success": False,
