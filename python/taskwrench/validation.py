@@ -223,7 +223,8 @@ class ValidationResult:
         The execution options the caller set (gravity vector, fingertip force, times, step...;
         the rest are the simulator's defaults) and every parameter of the protocol, defaults
         included (``task``: ``demonstration``, ``shift_to_com``; ``directions``:
-        ``directions_factor``, ``direction_seconds``, ``direction_force_n``).
+        ``directions_factor``, ``direction_seconds``): ``validate(..., **options)`` repeats the
+        run.
     hand, object : str
         Hand name and object source, when known.
     simulator : {"bullet", "mujoco"}

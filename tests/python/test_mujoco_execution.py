@@ -166,6 +166,21 @@ def test_the_directions_protocol_applies_six_forces_of_the_weight_times_the_fact
         **MJ,
     )
     assert bad.grasps[0].trials[0].failure == "disturbance"
+    # Every protocol parameter is recorded, defaults too, and the options repeat the run.
+    assert ok.options["directions_factor"] == 1.0 and ok.options["direction_seconds"] == 0.5
+    assert bad.options["directions_factor"] == 80.0
+    again = validate(
+        barrett,
+        rod,
+        [g],
+        None,
+        trials=1,
+        progress=False,
+        protocol="directions",
+        simulator=bad.simulator,
+        **bad.options,
+    )
+    assert again.to_dict() == bad.to_dict()
 
 
 def test_halving_the_timestep_leaves_the_outcomes_unchanged(barrett, rod):

@@ -8,8 +8,6 @@ disturbance sequence; ``directions`` is the benchmark test of DexGraspBench / BO
 
 from __future__ import annotations
 
-import numpy as np
-
 __all__ = ["PROTOCOLS", "SIMULATORS", "check_protocol", "check_simulator"]
 
 SIMULATORS = ("bullet", "mujoco")
@@ -69,9 +67,5 @@ def protocol_sequence(
     factor = DIRECTIONS_FACTOR if factor is None else factor
     seconds = DIRECTION_SECONDS if seconds is None else seconds
     w, rate, gravity = directions_sequence(mass, options.get("gravity"), factor, seconds)
-    params = {
-        "directions_factor": float(factor),
-        "direction_seconds": float(seconds),
-        "direction_force_n": float(np.abs(w).max()),
-    }
+    params = {"directions_factor": float(factor), "direction_seconds": float(seconds)}
     return w, rate, gravity, options, params
