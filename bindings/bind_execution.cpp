@@ -68,8 +68,8 @@ the C++ default; :meth:`validate` is the one check (ValueError naming the field)
                    "float >= 0, s, default 0.25: phase 1 (closing) lasts at least this long.");
   fields::property(req, "max_close_time", &ExecutionRequest::max_close_time, real,
                    "float >= close_time, s, default 1: phase 1 goes on after close_time while a "
-                   "closing joint still moves (faster than 2 % of its free closing speed within "
-                   "the last 20 ms), but not beyond this.");
+                   "closing joint still moves (more than 2 % of its free closing speed times "
+                   "20 ms within the last 20 ms), but not beyond this.");
   fields::property(req, "hold_object_while_closing", &ExecutionRequest::hold_object_while_closing, flag,
                    "bool, default False: hold the object static while the fingers close (the "
                    "earlier protocol) instead of free, without gravity and damped.");

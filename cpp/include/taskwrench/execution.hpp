@@ -43,8 +43,9 @@
 //    starts at the grasp pose composed with the trial's perturbation (moved out of the palm if
 //    the planner left it overlapping); the fingers start `preopen` rad more open than the grasp
 //    and close onto it until they stall: after close_time the phase goes on while any closing
-//    joint still moves faster than 2 % of its free closing speed (it ends once all have been
-//    slower for 20 ms), as a real hand's close command runs until its fingers stop. Why not a
+//    joint still moves (it ends at the first check, every 20 ms, where each moved less than 2 %
+//    of its free closing speed times 20 ms), as a real hand's close command runs until its
+//    fingers stop. Why not a
 //    fixed time alone: after 0.25 s a finger whose planned contact only grazed a corner (the
 //    planner counts links within 0.4 mm as touching) was still wrapping round the object when
 //    its weight came on, and the pinch of the other two dropped it (every top-5 force-closure
@@ -125,8 +126,8 @@ struct ExecutionRequest {
   double closing_speed = 1.0;    ///< rad/s (m/s for prismatic) of the closing motors, > 0
   double preopen = 0.05;         ///< rad the closing joints start more open than the grasp, >= 0
   double close_time = 0.25;      ///< s, >= 0: phase 1 lasts at least this long
-  /// s, >= close_time: phase 1 goes on after close_time while a closing joint still moves (faster
-  /// than 2 % of its free closing speed within the last 20 ms), but not beyond this.
+  /// s, >= close_time: phase 1 goes on after close_time while a closing joint still moves (more
+  /// than 2 % of its free closing speed times 20 ms within the last 20 ms), but not beyond this.
   double max_close_time = 1.0;
   /// False (default): the object is free (dynamic, no gravity, damped) while the fingers close.
   /// True: it is held static during phase 1 and released at phase 2 (the earlier protocol, kept

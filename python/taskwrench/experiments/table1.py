@@ -314,9 +314,10 @@ def _interpretation(res: dict[str, Any]) -> str:
         if sim == "mujoco" and dropped:
             parts.append(
                 f"In {cs['drops_with_a_planned_contact_missing']} of those {dropped} drops a "
-                "planned contact had not formed when the fingers had closed: the first fingers' "
-                "squeeze pushed the free object off it (the squeeze balance while closing), "
-                "leaving a pinch that gravity turns."
+                "planned contact had not formed when the fingers had stalled, and "
+                f"{cs['drops_as_a_two_link_pinch']} ended as a pinch between two links, which "
+                "the weight turns about the line through them (per drop: the links touching "
+                "after closing with their contact points and forces, in the JSON)."
             )
         corr = res["correlation"][sim]["pooled"]
         sq, se, sp = corr["q"], corr["epsilon"], corr["partial_q_given_epsilon"]
@@ -340,6 +341,11 @@ def _interpretation(res: dict[str, Any]) -> str:
             if sp["rho"] is not None and sp["ci"] is not None:
                 if sp["ci"][0] > 0:
                     parts.append("Q predicts success beyond what epsilon predicts.")
+                elif sp["ci"][1] < 0:
+                    parts.append(
+                        "The partial correlation's interval lies below 0: given epsilon, "
+                        "grasps of higher Q succeeded LESS often in these trials."
+                    )
                 else:
                     parts.append(
                         "The partial correlation's interval includes 0: these trials do not "
@@ -709,6 +715,9 @@ def run(
         if sim == "mujoco":
             res["consistency"][sim]["drops_with_a_planned_contact_missing"] = sum(
                 bool(d.get("planned_links_missing")) for d in drops
+            )
+            res["consistency"][sim]["drops_as_a_two_link_pinch"] = sum(
+                len(d.get("links_after_closing", ())) <= 2 for d in drops
             )
         pooled = [r for t in TASKS for r in tasks[t]["correlation_grasps"]]
         res["correlation"][sim] = {

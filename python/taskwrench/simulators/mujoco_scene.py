@@ -26,7 +26,14 @@ written in), as in the Bullet harness.
   most closed value it reached) is applied by the executor each step by moving the joint's range
   (:mod:`taskwrench.simulators.mujoco_exec`).
 * **Object.** A free body whose frame is the object frame, with the PlanningObject's mass, COM
-  and inertia (explicit inertial: COM and principal axes), and its mesh as one convex-hull geom.
+  and inertia (explicit inertial: COM and principal axes). Its collision geometry is one
+  convex-hull geom of the mesh (``object_collision="hull"``, the default) or one geom per piece
+  of its CoACD convex decomposition (``"coacd"``, :mod:`taskwrench.simulators.decomposition`),
+  which leaves concavities empty (the gap between the plug's blades, a hammer's head-handle
+  corner). The hull stays the default: on the top-5 force-closure grasps of the three Table 1
+  tasks (10 trials each) the decomposition changed no settle outcome (140 of 150 survive with
+  either) while the plug's decomposition alone took 14 s, and the Bullet harness collides with
+  the hull too, so the two simulators meet the same object.
   ``gravcomp`` is compiled in (1: weightless while the fingers close), so the executor can switch
   the object's weight on and off without rebuilding.
 * **Contacts.** Elliptic friction cones, ``condim`` 3 (sliding friction) by default or 4 (plus
