@@ -523,7 +523,9 @@ def execute_grasp(
     **options
         Further execution options of the C++ ``ExecutionRequest``: ``gravity`` (3,) m/s^2 in the
         object frame, ``fingertip_force`` (N, default 20), ``backdrivable`` (default False),
-        ``close_time``, ``settle_time``, ``internal_step`` (s), ``preopen`` (rad),
+        ``close_time`` (s, default 0.25: the closing lasts at least this), ``max_close_time``
+        (s, default 1: and goes on while a finger still moves, at most this), ``settle_time``,
+        ``internal_step`` (s), ``preopen`` (rad),
         ``hold_object_while_closing`` (default False: the object is free, without gravity,
         while the fingers close), ``closing_damping`` (default 0.99, phase 1 only),
         ``closing_speed`` (rad/s), ``object_density``, ``link_density`` (kg/m^3),
