@@ -1288,7 +1288,7 @@ class ExecutionRequest:
     @property
     def close_time(self) -> float:
         """
-        float >= 0, s, default 0.25: phase 1 (closing).
+        float >= 0, s, default 0.25: phase 1 (closing) lasts at least this long.
         """
     @close_time.setter
     def close_time(self, arg1: typing.Any) -> None:
@@ -1364,6 +1364,14 @@ class ExecutionRequest:
         """
     @link_density.setter
     def link_density(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def max_close_time(self) -> float:
+        """
+        float >= close_time, s, default 1: phase 1 goes on after close_time while a closing joint still moves (more than 2 % of its free closing speed times 20 ms within the last 20 ms), but not beyond this.
+        """
+    @max_close_time.setter
+    def max_close_time(self, arg1: typing.Any) -> None:
         ...
     @property
     def object_density(self) -> float:
@@ -1540,6 +1548,14 @@ class ExecutionResult:
     """
     The outcome of one execution (C++ taskwrench::ExecutionResult).
     """
+    @property
+    def close_duration(self) -> float:
+        """
+        float, s: how long the closing lasted (until the fingers stalled)
+        """
+    @close_duration.setter
+    def close_duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
     @property
     def close_slip_angle(self) -> float:
         """
