@@ -38,7 +38,11 @@ written in), as in the Bullet harness.
   the object's weight on and off without rebuilding.
 * **Contacts.** Elliptic friction cones, ``condim`` 3 (sliding friction) by default or 4 (plus
   torsional friction, coefficient ``torsional`` in metres: the radius of the contact patch the
-  spin resistance corresponds to). MuJoCo's multi-point convex collision (MultiCCD, on by
+  spin resistance corresponds to). 3 stays the default because the planner scores grasps with
+  hard-finger contacts (no spin resistance), so execution should not grant what the planner
+  did not count; with 4, the top-5 force-closure plug grasps that end as a two-fingertip pinch
+  mostly hold (settle survival on the three Table 1 tasks, 10 trials per grasp: 98.0 % against
+  93.3 %). MuJoCo's multi-point convex collision (MultiCCD, on by
   default) gives a flat link on a face several contact points, the patch the planner models by
   its corners; Bullet's GJK/EPA gives one.
 
