@@ -631,6 +631,7 @@ def run(
                                 "trial": i,
                                 "failure_time_s": float(t.failure_time),
                                 "close_slip_mm": 1000 * float(t.close_slip_distance),
+                                "close_slip_deg": math.degrees(t.close_slip_angle),
                                 "settle_slip_mm": 1000 * float(t.settle_slip_distance),
                                 "settle_slip_deg": math.degrees(t.settle_slip_angle),
                                 **why.get((g.index, i), {}),
@@ -835,6 +836,46 @@ def run(
             ]
         ],
     )
+
+    if "mujoco" in sims:
+        why = [
+            (t, d)
+            for t in TASKS
+            for d in tasks[t]["consistency"].get("mujoco", {}).get("drops", [])
+        ]
+        if why:
+            table(
+                doc,
+                "Why each MuJoCo settle drop of the consistency trials dropped: the closing "
+                "replayed with the trial's perturbation (links touching the object when the "
+                "fingers had stalled, with normal force and contact points; planned contact "
+                "links that did not form; the object's drift while closing)",
+                [
+                    "task",
+                    "grasp",
+                    "trial",
+                    "dropped after (ms)",
+                    "links after closing (N / points)",
+                    "planned links missing",
+                    "drift while closing (mm / deg)",
+                ],
+                [
+                    [
+                        t.replace("_", " "),
+                        str(d["grasp"]),
+                        str(d["trial"]),
+                        f"{1000 * d['failure_time_s']:.0f}",
+                        ", ".join(
+                            f"{k} {c['force_n']:.1f} / {c['points']}"
+                            for k, c in d.get("contacts_after_closing", {}).items()
+                        )
+                        or "none",
+                        ", ".join(d.get("planned_links_missing", [])) or "none",
+                        f"{d['close_slip_mm']:.1f} / {d.get('close_slip_deg', 0.0):.1f}",
+                    ]
+                    for t, d in why
+                ],
+            )
 
     def corr_cell(c: dict[str, Any]) -> str:
         if c["rho"] is None:
