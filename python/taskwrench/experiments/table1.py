@@ -236,10 +236,11 @@ def _spread(grasps: list[Any], n: int) -> list[Any]:
 
 
 def _why_dropped(hand: Any, obj: Any, grasps: list[Any], result: Any) -> dict[Any, Any]:
-    """For every MuJoCo settle drop: the planned contact links that did not form while the
-    fingers closed (the squeeze pushed the free object off them), replayed through the closing
-    phase with the trial's perturbation."""
-    from taskwrench.simulators.mujoco_exec import contacts_after_closing
+    """For every MuJoCo settle drop, replayed through the closing phase with the trial's
+    perturbation: the planned contact links that did not form, the normal force and contact
+    points of every link touching the object, the net force of the squeeze and how long the
+    closing lasted."""
+    from taskwrench.simulators.mujoco_exec import closing_diagnosis
 
     req = {
         "slip_distance": SLIP_MM / 1000.0,
@@ -253,12 +254,19 @@ def _why_dropped(hand: Any, obj: Any, grasps: list[Any], result: Any) -> dict[An
         for i, t in enumerate(gv.trials):
             if t.failure != "settle":
                 continue
-            c = contacts_after_closing(hand, obj, g.wrist, g.joints, req, t.perturbation)
+            c = closing_diagnosis(hand, obj, g.wrist, g.joints, req, t.perturbation)
             planned = sorted(set(g.contact_link_names))
             out[(gv.index, i)] = {
                 "planned_links": planned,
-                "links_after_closing": sorted(c["contacts"]),
-                "planned_links_missing": sorted(set(planned) - set(c["contacts"])),
+                "links_after_closing": sorted(c["links"]),
+                "planned_links_missing": sorted(set(planned) - set(c["links"])),
+                # Per link: normal force (N) and contact points; the squeeze's net force.
+                "contacts_after_closing": {
+                    k: {"force_n": round(v["force"], 3), "points": int(v["points"])}
+                    for k, v in sorted(c["links"].items())
+                },
+                "net_hand_force_n": float(np.linalg.norm(c["net_force"])),
+                "close_duration_s": float(c["close_duration"]),
             }
     return out
 
@@ -304,9 +312,10 @@ def _interpretation(res: dict[str, Any]) -> str:
         if sim == "mujoco" and dropped:
             parts.append(
                 f"In {cs['drops_with_a_planned_contact_missing']} of those {dropped} drops a "
-                "planned contact had not formed when the fingers had closed: the first fingers' "
-                "squeeze pushed the free object off it (the squeeze balance while closing), "
-                "leaving a pinch that gravity turns."
+                "planned contact had not formed when the fingers had stalled, and "
+                f"{cs['drops_as_a_two_link_pinch']} ended as a pinch between two links, which "
+                "the weight turns about the line through them (per drop: the links touching "
+                "after closing with their contact points and forces, in the JSON)."
             )
         corr = res["correlation"][sim]["pooled"]
         sq, se, sp = corr["q"], corr["epsilon"], corr["partial_q_given_epsilon"]
@@ -330,6 +339,11 @@ def _interpretation(res: dict[str, Any]) -> str:
             if sp["rho"] is not None and sp["ci"] is not None:
                 if sp["ci"][0] > 0:
                     parts.append("Q predicts success beyond what epsilon predicts.")
+                elif sp["ci"][1] < 0:
+                    parts.append(
+                        "The partial correlation's interval lies below 0: given epsilon, "
+                        "grasps of higher Q succeeded LESS often in these trials."
+                    )
                 else:
                     parts.append(
                         "The partial correlation's interval includes 0: these trials do not "
@@ -612,6 +626,7 @@ def run(
                                 "trial": i,
                                 "failure_time_s": float(t.failure_time),
                                 "close_slip_mm": 1000 * float(t.close_slip_distance),
+                                "close_slip_deg": math.degrees(t.close_slip_angle),
                                 "settle_slip_mm": 1000 * float(t.settle_slip_distance),
                                 "settle_slip_deg": math.degrees(t.settle_slip_angle),
                                 **why.get((g.index, i), {}),
@@ -696,6 +711,9 @@ def run(
         if sim == "mujoco":
             res["consistency"][sim]["drops_with_a_planned_contact_missing"] = sum(
                 bool(d.get("planned_links_missing")) for d in drops
+            )
+            res["consistency"][sim]["drops_as_a_two_link_pinch"] = sum(
+                len(d.get("links_after_closing", ())) <= 2 for d in drops
             )
         pooled = [r for t in TASKS for r in tasks[t]["correlation_grasps"]]
         res["correlation"][sim] = {
@@ -813,6 +831,46 @@ def run(
             ]
         ],
     )
+
+    if "mujoco" in sims:
+        why = [
+            (t, d)
+            for t in TASKS
+            for d in tasks[t]["consistency"].get("mujoco", {}).get("drops", [])
+        ]
+        if why:
+            table(
+                doc,
+                "Why each MuJoCo settle drop of the consistency trials dropped: the closing "
+                "replayed with the trial's perturbation (links touching the object when the "
+                "fingers had stalled, with normal force and contact points; planned contact "
+                "links that did not form; the object's drift while closing)",
+                [
+                    "task",
+                    "grasp",
+                    "trial",
+                    "dropped after (ms)",
+                    "links after closing (N / points)",
+                    "planned links missing",
+                    "drift while closing (mm / deg)",
+                ],
+                [
+                    [
+                        t.replace("_", " "),
+                        str(d["grasp"]),
+                        str(d["trial"]),
+                        f"{1000 * d['failure_time_s']:.0f}",
+                        ", ".join(
+                            f"{k} {c['force_n']:.1f} / {c['points']}"
+                            for k, c in d.get("contacts_after_closing", {}).items()
+                        )
+                        or "none",
+                        ", ".join(d.get("planned_links_missing", [])) or "none",
+                        f"{d['close_slip_mm']:.1f} / {d.get('close_slip_deg', 0.0):.1f}",
+                    ]
+                    for t, d in why
+                ],
+            )
 
     def corr_cell(c: dict[str, Any]) -> str:
         if c["rho"] is None:
