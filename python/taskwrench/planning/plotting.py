@@ -247,6 +247,9 @@ def plot_grasp(
     fig = _new_figure(path, (5.5, 5.5), dpi)
     # Drawing order, not depth, decides what is on top: contacts and the thumb site always show.
     ax = fig.add_subplot(projection="3d", computed_zorder=False)
+    # The limits are set once from the drawn points (_set_equal); matplotlib's 3-D autoscaling on
+    # every added collection is not needed and can overflow on its empty initial bounds.
+    ax.set_autoscale_on(False)
     v = np.asarray(obj.mesh.vertices) * MM
     tri = np.asarray(obj.mesh.triangles)
     ax.add_collection3d(
@@ -331,6 +334,7 @@ def plot_hand_check(hand: _core.HandModel, path: str | Path | None = None, dpi: 
     frame = np.asarray(hand.thumb_contact_frame)
     for k, (label, q) in enumerate(zip(("open", "closed"), _check_postures(hand), strict=True)):
         ax = fig.add_subplot(1, 2, k + 1, projection="3d", computed_zorder=False)
+        ax.set_autoscale_on(False)  # limits from _set_equal, as in plot_grasp
         poses = np.asarray(hand.link_poses(q))
         to_palm = np.linalg.inv(poses[palm])
         root = to_palm  # draw in the palm frame
