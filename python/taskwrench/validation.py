@@ -88,8 +88,8 @@ class ExecutionOutcome:
     close_slip_distance, close_slip_angle : float, m and rad
         How far the free object moved while the fingers closed on it (recorded, not judged).
     close_duration : float, s
-        How long the closing lasted: until every closing joint had stalled, at most
-        ``close_time``.
+        How long the closing lasted: at least ``close_time``, then until every closing joint had
+        stalled, at most ``max_close_time``.
     slip_distance_threshold, slip_angle_threshold : float, m and rad
     slip_trace : (K, 2) float
         Slip distance (m) and angle (rad) at the end of each disturbance sample.

@@ -60,20 +60,25 @@ __all__ = [
     "trial_perturbation",
 ]
 
-# The protocol's defaults, the Bullet harness's (ExecutionRequest).
+# The protocol's defaults are the Bullet harness's, read from the native ExecutionRequest (defined
+# once, in C++); the scene's own settings (SCENE_DEFAULTS) are MuJoCo's.
+_NATIVE_REQUEST = _core.ExecutionRequest()
+_PROTOCOL_KEYS = (
+    "fingertip_force",
+    "closing_speed",
+    "preopen",
+    "close_time",
+    "max_close_time",
+    "closing_damping",
+    "settle_time",
+    "object_density",
+    "backdrivable",
+    "stop_at_failure",
+    "hold_object_while_closing",
+)
 EXECUTION_DEFAULTS = {
-    "gravity": (0.0, 0.0, -9.80665),
-    "fingertip_force": 20.0,
-    "closing_speed": 1.0,
-    "preopen": 0.05,
-    "close_time": 0.25,
-    "max_close_time": 1.0,
-    "closing_damping": 0.99,
-    "settle_time": 0.5,
-    "object_density": 0.0,
-    "backdrivable": False,
-    "stop_at_failure": True,
-    "hold_object_while_closing": False,
+    "gravity": tuple(float(v) for v in _NATIVE_REQUEST.gravity),
+    **{key: getattr(_NATIVE_REQUEST, key) for key in _PROTOCOL_KEYS},
     **SCENE_DEFAULTS,
 }
 # Bullet-only knobs: refused with a message, not silently ignored.
@@ -99,7 +104,7 @@ _SLIP_KEYS = {
 
 def check_options(options: dict[str, Any]) -> dict[str, Any]:
     """The MuJoCo execution options with defaults filled in (ValueError naming a bad one)."""
-    out = dict(EXECUTION_DEFAULTS)
+    out = {**{key: getattr(_NATIVE_REQUEST, key) for key in _REQUEST_KEYS}, **EXECUTION_DEFAULTS}
     for key, value in options.items():
         if key in _REQUEST_KEYS:
             out[key] = value
