@@ -21,7 +21,6 @@ from typing import Any
 import numpy as np
 
 from taskwrench._quaternion import to_rotation
-
 from taskwrench.twc.cluster import time_order
 
 __all__ = ["BAG_SUFFIXES", "WRENCH_TYPES", "is_bag", "read_wrench_bag", "wrench_topics"]
