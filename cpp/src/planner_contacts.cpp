@@ -1,6 +1,8 @@
 #include "planner_contacts.hpp"
 #include "tolerances.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -28,10 +30,69 @@ Points vertex_normals(const TriangleMesh& mesh) {
 // points with one normal. With the L1 budget the wrenches of forces spread over the patch are
 // exactly the hull of those at the patch's corners (the wrench of a fixed force is affine in its
 // point), so only the corners matter: per normal cluster we keep the two ends of a segment, or
-// the vertices of the points' hull in the contact plane (at most kMaxCorners).
+// every vertex of the points' hull in the contact plane. Keeping a superset of the corners is
+// harmless; dropping one shrinks the patch's wrench space, so every decision below is made on
+// coordinates snapped to the tol::kPatchGrid grid, where rounding noise and the input order
+// cannot flip it.
 namespace {
-constexpr int kMaxCorners = 6;
 constexpr double kPatchAngle = 10.0 * M_PI / 180.0;
+
+// Indices (into `points`) of the vertices of the hull of `members` projected on the plane of
+// unit normal `n`.
+std::vector<Eigen::Index> plane_hull(const Points& points, const std::vector<Eigen::Index>& members,
+                                     const Vec3& n) {
+  Eigen::Index axis;
+  n.cwiseAbs().minCoeff(&axis);
+  const Vec3 t1 = n.cross(Vec3::Unit(axis)).normalized(), t2 = n.cross(t1);
+  Vec3 centroid = Vec3::Zero();
+  for (Eigen::Index i : members) centroid += points.row(i).transpose();
+  centroid /= static_cast<double>(members.size());
+  // The sort axis is the major axis of the points' spread, not a fixed tangent: a line contact
+  // (a link flush along an edge) then lies along the sort axis at v ~ 0, far from any grid
+  // boundary, instead of across it with every u equal up to rounding.
+  Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
+  for (Eigen::Index i : members) {
+    const Vec3 d = points.row(i).transpose() - centroid;
+    const Eigen::Vector2d q(d.dot(t1), d.dot(t2));
+    spread += q * q.transpose();
+  }
+  const Eigen::Vector2d major = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(spread).eigenvectors().col(1);
+  const Vec3 u = (major.x() * t1 + major.y() * t2).normalized(), v = n.cross(u);
+  // Whole numbers of grid steps, held exactly in doubles: the sort has exact ties (an edge
+  // perpendicular to the sort axis is ordered by v, as the monotone chain requires) and equal
+  // point sets give equal decisions whatever their order.
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Index>> pts;
+  for (Eigen::Index i : members) {
+    const Vec3 d = points.row(i).transpose() - centroid;
+    pts.push_back({Eigen::Vector2d(std::round(d.dot(u) / tol::kPatchGrid),
+                                   std::round(d.dot(v) / tol::kPatchGrid)),
+                   i});
+  }
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) {
+    return a.first.x() < b.first.x() || (a.first.x() == b.first.x() && a.first.y() < b.first.y());
+  });
+  // Andrew's monotone chain. The middle point a of o, a, b drops out when it lies inside the
+  // chord ob or within one grid step of it (cross / |ob| is its distance from the chord, in grid
+  // steps): collinear points of a segment go, its ends (the first and last in the sort) stay.
+  auto flat = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const double cross = (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+    return cross <= (b - o).norm();
+  };
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Index>> hull(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && flat(hull[k - 2].first, hull[k - 1].first, pts[i].first)) --k;
+    hull[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && flat(hull[k - 2].first, hull[k - 1].first, pts[i].first)) --k;
+    hull[k++] = pts[i];
+  }
+  hull.resize(k > 1 ? k - 1 : k);
+  std::vector<Eigen::Index> out;
+  for (const auto& h : hull) out.push_back(h.second);
+  return out;
+}
 }  // namespace
 
 ShapeContacts patch_corners(const ShapeContacts& in) {
@@ -56,39 +117,8 @@ ShapeContacts patch_corners(const ShapeContacts& in) {
       keep.insert(keep.end(), members.begin(), members.end());
       continue;
     }
-    // Coordinates in the contact plane (tangent basis of the seed normal).
-    const Vec3 n = seeds[c];
-    Eigen::Index axis;
-    n.cwiseAbs().minCoeff(&axis);
-    const Vec3 u = n.cross(Vec3::Unit(axis)).normalized(), v = n.cross(u);
-    std::vector<std::pair<Eigen::Vector2d, Eigen::Index>> pts;
-    for (Eigen::Index i : members) {
-      const Vec3 p = in.points.row(i).transpose();
-      pts.push_back({Eigen::Vector2d(p.dot(u), p.dot(v)), i});
-    }
-    std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) {
-      return a.first.x() < b.first.x() || (a.first.x() == b.first.x() && a.first.y() < b.first.y());
-    });
-    // Andrew's monotone chain; collinear points drop out, so a segment keeps its two ends.
-    auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-      return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-    };
-    std::vector<std::pair<Eigen::Vector2d, Eigen::Index>> hull(2 * pts.size());
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      while (k >= 2 && cross(hull[k - 2].first, hull[k - 1].first, pts[i].first) <= tol::kCollinear) --k;
-      hull[k++] = pts[i];
-    }
-    for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
-      while (k >= t && cross(hull[k - 2].first, hull[k - 1].first, pts[i].first) <= tol::kCollinear)
-        --k;
-      hull[k++] = pts[i];
-    }
-    hull.resize(k > 1 ? k - 1 : k);
-    // Too many corners: keep an evenly spaced subset (the patch is then slightly under-covered).
-    const std::size_t count = hull.size();
-    const std::size_t take = std::min<std::size_t>(count, kMaxCorners);
-    for (std::size_t j = 0; j < take; ++j) keep.push_back(hull[j * count / take].second);
+    const std::vector<Eigen::Index> corners = plane_hull(in.points, members, seeds[c]);
+    keep.insert(keep.end(), corners.begin(), corners.end());
   }
   std::sort(keep.begin(), keep.end());
   ShapeContacts out;

@@ -50,9 +50,11 @@ inline constexpr double kFeatureAbsolute = 1e-9;
 /// Extra reach (m) of the broadphase query and of the release bisection, so that a point exactly
 /// at the query distance is not lost to rounding.
 inline constexpr double kQuerySlack = 1e-9;
-/// 2-D cross products at or below this are collinear in the patch hull (coordinates in metres:
-/// the areas of real patches are >= 1e-8 m^2).
-inline constexpr double kCollinear = 1e-12;
+/// Grid (m) of the in-plane coordinates on which a contact patch's corners are decided: points
+/// within it of the chord of their neighbours are not corners. Far above rounding of
+/// coordinates (~1e-17 m: a flush line contact has all its points at one u up to 1 ulp), far
+/// below the millimetre size of a patch. Changes results: it decides which contacts stay.
+inline constexpr double kPatchGrid = 1e-9;
 
 // --- planner ----------------------------------------------------------------------------------
 /// A thumb direction within this (unit vectors) of the vertex normal gives no tangent frame:

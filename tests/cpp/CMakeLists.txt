@@ -33,8 +33,10 @@ target_link_libraries(taskwrench_sim_tests PRIVATE taskwrench::sim GTest::gtest_
 gtest_discover_tests(taskwrench_sim_tests DISCOVERY_TIMEOUT 60)
 
 # --- planner tests (auto-grasp, search): suites named Planner* ----------------------------------
-add_executable(taskwrench_planner_tests test_planner.cpp test_preshapes.cpp)
+add_executable(taskwrench_planner_tests test_planner.cpp test_preshapes.cpp test_patch_corners.cpp)
 target_link_libraries(taskwrench_planner_tests PRIVATE taskwrench::planner GTest::gtest_main)
+# The patch reduction is private to the planner: its tests include its header from the sources.
+target_include_directories(taskwrench_planner_tests PRIVATE "${PROJECT_SOURCE_DIR}/cpp/src")
 target_compile_definitions(taskwrench_planner_tests PRIVATE
   TASKWRENCH_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(taskwrench_planner_tests DISCOVERY_TIMEOUT 60)
