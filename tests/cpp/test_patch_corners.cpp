@@ -107,7 +107,8 @@ TEST(PlannerPatchCorners, LineContactKeepsBothEndsInAnyOrderAndUnderNoise) {
       std::vector<int> order;
       const std::vector<Vec3> moved = shuffled(points, 1e-15, rng, order);
       const std::set<int> kept = original_ids(kept_ids(patch_corners(patch(moved, normal)), moved), order);
-      EXPECT_EQ(kept, (std::set<int>{0, 3})) << "trial " << trial << ", direction "
+      // The ends are -20 mm and +7.1 mm.
+      EXPECT_EQ(kept, (std::set<int>{0, 5})) << "trial " << trial << ", direction "
                                               << direction.transpose();
     }
   }
