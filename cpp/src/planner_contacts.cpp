@@ -56,7 +56,8 @@ std::vector<Eigen::Index> plane_hull(const Points& points, const std::vector<Eig
     const Eigen::Vector2d q(d.dot(t1), d.dot(t2));
     spread += q * q.transpose();
   }
-  const Eigen::Vector2d major = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(spread).eigenvectors().col(1);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> axes(spread);
+  const Eigen::Vector2d major = axes.eigenvectors().col(1);  // eigenvalues ascend
   const Vec3 u = (major.x() * t1 + major.y() * t2).normalized(), v = n.cross(u);
   // Whole numbers of grid steps, held exactly in doubles: the sort has exact ties (an edge
   // perpendicular to the sort axis is ordered by v, as the monotone chain requires) and equal

@@ -106,7 +106,8 @@ TEST(PlannerPatchCorners, LineContactKeepsBothEndsInAnyOrderAndUnderNoise) {
     for (int trial = 0; trial < 20; ++trial) {
       std::vector<int> order;
       const std::vector<Vec3> moved = shuffled(points, 1e-15, rng, order);
-      const std::set<int> kept = original_ids(kept_ids(patch_corners(patch(moved, normal)), moved), order);
+      const std::set<int> kept =
+          original_ids(kept_ids(patch_corners(patch(moved, normal)), moved), order);
       // The ends are -20 mm and +7.1 mm.
       EXPECT_EQ(kept, (std::set<int>{0, 5})) << "trial " << trial << ", direction "
                                               << direction.transpose();
@@ -137,7 +138,8 @@ TEST(PlannerPatchCorners, RandomPatchesKeepEveryHullVertex) {
     for (int trial = 0; trial < 5; ++trial) {
       std::vector<int> order;
       const std::vector<Vec3> moved = shuffled(points, 1e-15, rng, order);
-      EXPECT_EQ(original_ids(kept_ids(patch_corners(patch(moved, normal)), moved), order), reference)
+      const ShapeContacts out = patch_corners(patch(moved, normal));
+      EXPECT_EQ(original_ids(kept_ids(out, moved), order), reference)
           << "patch " << patch_index << ", trial " << trial;
     }
   }
@@ -152,7 +154,8 @@ TEST(PlannerPatchCorners, LatticeKeepsCornersOfEdgesAcrossTheSortAxis) {
     std::set<int> corners;
     for (int i = 0; i < 5; ++i)
       for (int j = 0; j < 3; ++j) {
-        if ((i == 0 || i == 4) && (j == 0 || j == 2)) corners.insert(static_cast<int>(points.size()));
+        if ((i == 0 || i == 4) && (j == 0 || j == 2))
+          corners.insert(static_cast<int>(points.size()));
         points.push_back(Vec3(0.05, 0.02, -0.03) + 0.004 * i * a + 0.004 * j * b);
       }
     std::mt19937 rng(3);
