@@ -4,8 +4,6 @@ outcome, and a force-closure grasp's fingers close onto the object (not past it)
 
 from __future__ import annotations
 
-import math
-
 import pytest
 
 from taskwrench import planning
@@ -56,7 +54,6 @@ def test_a_planned_grasp_of_every_bundled_object_runs_in_mujoco(hand, tool):
     if grasp.force_closure:
         # Under the trial's own placement error, the fingers stop on the object: a frame or size
         # error between the planner and the scene leaves fewer than two links touching it.
-        req = {"slip_distance": 0.01, "slip_angle": math.radians(10.0), "friction": 1.0}
-        state = closing_diagnosis(hand, obj, grasp.wrist, grasp.joints, req, trial.perturbation)
+        state = closing_diagnosis(hand, obj, grasp.wrist, grasp.joints, {}, trial.perturbation)
         assert len(state["links"]) >= 2, (tool, sorted(state["links"]))
         assert all(v["force"] > 0 and v["points"] >= 1 for v in state["links"].values())

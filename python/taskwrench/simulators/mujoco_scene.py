@@ -71,6 +71,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from taskwrench import _core
 from taskwrench.simulators.hand_adapter import HandDescription, joint_transform
 
 __all__ = [
@@ -92,7 +93,8 @@ SCENE_DEFAULTS = {
     "impratio": 10.0,
     "solref_time": 0.004,
     "solver_iterations": 100,
-    "link_density": 2700.0,
+    # The hand links' density is the Bullet harness's (native ExecutionRequest), kg/m^3.
+    "link_density": _core.ExecutionRequest().link_density,
     "armature": 1e-3,
     "noslip_iterations": 10,
     "object_collision": "hull",
