@@ -216,6 +216,14 @@ def test_bad_input_is_refused_with_a_clear_message(barrett, rod):
         validate(barrett, rod, [g], task, timestep=1e-3, progress=False, simulator="mujoco")
     with pytest.raises(ValueError, match="directions_factor"):
         validate(barrett, rod, [g], task, directions_factor=2.0, progress=False)
+    # The closing limit and the object's collision model, new options, are checked by name.
+    for sim in ("bullet", "mujoco"):
+        with pytest.raises(ValueError, match="max_close_time: expected"):
+            validate(barrett, rod, [g], task, max_close_time=0.1, progress=False, simulator=sim)
+    with pytest.raises(ValueError, match="object_collision: expected one of"):
+        validate(
+            barrett, rod, [g], task, object_collision="vhacd", progress=False, simulator="mujoco"
+        )
     with pytest.raises(ValueError, match="task: protocol='task' needs"):
         validate(barrett, rod, [g], None, progress=False)
     wrist, q = as_grasp(barrett, g)
