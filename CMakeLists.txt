@@ -1,6 +1,14 @@
 cmake_minimum_required(VERSION 3.18)
 project(taskwrench VERSION 0.1.0 LANGUAGES CXX)
 
+# A compiler cache where one is installed (debian-packages.txt lists ccache): the Python module,
+# the ctest tree, the wheel and a second checkout compile the same sources, so each after the first
+# is mostly cache hits. base_dir makes the cache keys independent of the checkout's path.
+find_program(TASKWRENCH_CCACHE ccache)
+if(TASKWRENCH_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CMAKE_COMMAND};-E;env;CCACHE_BASEDIR=${CMAKE_SOURCE_DIR};CCACHE_NOHASHDIR=1;${TASKWRENCH_CCACHE}")
+endif()
+
 option(TASKWRENCH_BUILD_PYTHON "Build the pybind11 module taskwrench._core" ON)
 option(TASKWRENCH_BUILD_TESTS "Build the GoogleTest suite (run with ctest)" ON)
 
