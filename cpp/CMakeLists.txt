@@ -104,9 +104,14 @@ target_link_libraries(taskwrench_sim PUBLIC taskwrench::core PRIVATE taskwrench:
 target_compile_options(taskwrench_sim PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 
-# --- execution: the planned grasp executed in Bullet dynamics under a disturbance sequence -----
-# (the Table 1 analogue). Bullet stays PRIVATE: execution.hpp speaks Eigen only.
-add_library(taskwrench_execution src/execution.cpp)
+# --- execution: the planned grasp executed under a disturbance sequence (the Table 1 analogue):
+# the protocol once (execution_protocol), its Bullet backend, and the trials. Bullet stays
+# PRIVATE: execution.hpp and execution_protocol.hpp speak Eigen only.
+add_library(taskwrench_execution
+  src/execution_protocol.cpp
+  src/bullet_backend.cpp
+  src/execution.cpp
+)
 add_library(taskwrench::execution ALIAS taskwrench_execution)
 target_include_directories(taskwrench_execution
   PUBLIC  "${CMAKE_CURRENT_SOURCE_DIR}/include"

@@ -424,6 +424,17 @@ def _perturbation(doc: dict[str, Any] | None) -> _core.Perturbation:
     return p
 
 
+def _fields(native: Any) -> list[str]:
+    """The settable fields of a bound native request."""
+    return [n for n in dir(native) if not n.startswith("_") and n != "validate"]
+
+
+# The ExecutionRequest fields the MuJoCo scene has its own version of (MujocoSettings), and the
+# Bullet-only ones.
+_MUJOCO_OWN = tuple(_fields(_core.MujocoSettings()))
+_BULLET_ONLY = ("object_margin",)
+
+
 def _request(
     slip_mm: float,
     slip_deg: float,
@@ -434,7 +445,7 @@ def _request(
 ) -> _core.ExecutionRequest:
     """The native request: C++ defaults, the options, the keyword arguments; validated in C++."""
     req = _core.ExecutionRequest()
-    known = [n for n in dir(req) if not n.startswith("_") and n != "validate"]
+    known = _fields(req)
     for name, value in options.items():
         if name not in known or name in _FACE_FIELDS or name == "disturbances_include_gravity":
             raise ValueError(
@@ -463,25 +474,24 @@ def _mujoco_request(
     rate: float,
     gravity: str,
     options: dict[str, Any],
-) -> dict[str, Any]:
-    """MuJoCo's request: the execution options (checked, with their defaults, by
-    :func:`taskwrench.simulators.mujoco_exec.check_options`) plus the fields the native request
-    takes from the keyword arguments, in the native units."""
-    for name, value in (("slip_mm", slip_mm), ("slip_deg", slip_deg)):
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
-            raise ValueError(f"{name}: expected a number, got {value!r}")
-    from taskwrench.simulators.mujoco_exec import check_options
-
-    return check_options(
-        {
-            **options,
-            "slip_distance": slip_mm / 1000.0,
-            "slip_angle": math.radians(slip_deg),
-            "friction": friction,
-            "sample_rate": rate,
-            "disturbances_include_gravity": gravity == "included",
-        }
-    )
+) -> tuple[_core.ExecutionRequest, _core.MujocoSettings]:
+    """MuJoCo's requests: the protocol's native ExecutionRequest (as :func:`_request` makes it)
+    and the scene's native MujocoSettings, each option to the one that has it (``internal_step``
+    and ``solver_iterations`` are MuJoCo's own there); Bullet-only options are refused."""
+    settings = _core.MujocoSettings()
+    rest = {}
+    for name, value in options.items():
+        if name in _BULLET_ONLY:
+            raise ValueError(
+                f"{name}: a Bullet-only execution option; simulator='mujoco' does not take it"
+            )
+        if name in _MUJOCO_OWN:
+            if value is not None:
+                setattr(settings, name, value)
+        else:
+            rest[name] = value
+    settings.validate()
+    return _request(slip_mm, slip_deg, friction, rate, gravity, rest), settings
 
 
 # --------------------------------------------------------------------------- entry points
@@ -547,9 +557,9 @@ def execute_grasp(
     if simulator == "mujoco":
         from taskwrench.simulators.mujoco_exec import execute_one
 
-        req = _mujoco_request(slip_mm, slip_deg, friction, rate, gravity, options)
-        return ExecutionOutcome._from_dict(
-            execute_one(hand, obj, wrist, joints, w, req, perturbation)
+        req, settings = _mujoco_request(slip_mm, slip_deg, friction, rate, gravity, options)
+        return ExecutionOutcome._from_native(
+            execute_one(hand, obj, wrist, joints, w, req, settings, _perturbation(perturbation))
         )
     req = _request(slip_mm, slip_deg, friction, rate, gravity, options)
     return ExecutionOutcome._from_native(
@@ -662,16 +672,10 @@ def validate(
         if simulator == "mujoco":
             from taskwrench.simulators.mujoco_exec import run_trials
 
-            req = _mujoco_request(slip_mm, slip_deg, friction, rate, gravity, options)
-            trials_doc = {
-                name: getattr(trial_req, name)
-                for name in ("trials", "seed", "pose_jitter", "angle_jitter", "friction_jitter")
-            }
-            trials_doc["threads"] = trial_req.threads
-            for i, g in enumerate(
-                run_trials(hand, obj, wrists, joints, w, req, trials_doc, on_progress)
-            ):
-                runs = [ExecutionOutcome._from_dict(t) for t in g["trials"]]
+            req, settings = _mujoco_request(slip_mm, slip_deg, friction, rate, gravity, options)
+            native = run_trials(hand, obj, wrists, joints, w, req, settings, trial_req, on_progress)
+            for i, g in enumerate(native):
+                runs = [ExecutionOutcome._from_native(t) for t in g["trials"]]
                 out.append(
                     GraspValidation(i, float(g["success_rate"]), sum(r.success for r in runs), runs)
                 )
@@ -688,11 +692,12 @@ def validate(
             bar.close()
     # The options the caller gave (the rest are the simulator's defaults), as used, and every
     # parameter of the protocol (defaults included), so the result says how to re-run it.
+    used = settings if simulator == "mujoco" else None
     kept = {
         k: (v.tolist() if isinstance(v, np.ndarray) else v)
         for k in options
         if options[k] is not None
-        for v in [req[k] if isinstance(req, dict) else getattr(req, k)]
+        for v in [getattr(used if used is not None and k in _MUJOCO_OWN else req, k)]
     }
     kept.update(protocol_params)
     return ValidationResult(

@@ -81,25 +81,31 @@ __all__ = [
     "closing_rates",
     "contact_friction",
     "mat_to_quat",
+    "scene_settings",
     "set_contact",
     "set_solver",
 ]
 
-# The solver and contact settings (see the module docstring for why).
-SCENE_DEFAULTS = {
-    "internal_step": 1e-3,
-    "condim": 3,
-    "torsional": 0.005,
-    "impratio": 10.0,
-    "solref_time": 0.004,
-    "solver_iterations": 100,
-    # The hand links' density is the Bullet harness's (native ExecutionRequest), kg/m^3.
-    "link_density": _core.ExecutionRequest().link_density,
-    "armature": 1e-3,
-    "noslip_iterations": 10,
-    "object_collision": "hull",
-    "coacd_threshold": 0.05,
-}
+def scene_settings(settings: _core.MujocoSettings, link_density: float) -> dict:
+    """The scene's settings as the builders read them: the native MujocoSettings (one definition
+    of their defaults) and the hand links' density of the protocol's ExecutionRequest, kg/m^3."""
+    names = (
+        "internal_step",
+        "condim",
+        "torsional",
+        "impratio",
+        "solref_time",
+        "solver_iterations",
+        "armature",
+        "noslip_iterations",
+        "object_collision",
+        "coacd_threshold",
+    )
+    return {**{n: getattr(settings, n) for n in names}, "link_density": float(link_density)}
+
+
+#: The default scene settings (see the module docstring for why each value).
+SCENE_DEFAULTS = scene_settings(_core.MujocoSettings(), _core.ExecutionRequest().link_density)
 
 
 def mat_to_quat(R: np.ndarray) -> np.ndarray:
@@ -137,25 +143,10 @@ def set_contact(geom, mu: float, settings: dict) -> None:
     geom.solref = [float(settings["solref_time"]), 1.0]
 
 
-def closing_rates(hand, desc: HandDescription) -> np.ndarray:
-    """Closing rate of every joint (``hand.joint_names`` order), as the Bullet harness defines it:
-    the fingers' closing rates for actuated joints, multiplier x the leader's for mimic joints,
-    0 for joints that only hold and for fixed joints."""
-    dof_names = list(hand.dof_names)
-    rate_dof = np.zeros(len(dof_names))
-    for f in hand.fingers:
-        c = np.asarray(f["closing"], dtype=float)
-        if c.size == rate_dof.size:
-            rate_dof += c
-    out = np.zeros(len(desc.joints))
-    for j, info in enumerate(desc.joints):
-        if info.type == "fixed":
-            continue
-        if info.name in dof_names:
-            out[j] = rate_dof[dof_names.index(info.name)]
-        elif info.mimic >= 0 and desc.joints[info.mimic].name in dof_names:
-            out[j] = info.multiplier * rate_dof[dof_names.index(desc.joints[info.mimic].name)]
-    return out
+def closing_rates(hand, desc: HandDescription | None = None) -> np.ndarray:
+    """Closing rate of every joint (``hand.joint_names`` order): the protocol's rule
+    (``_core._closing_rates``), 0 for joints that only hold and for fixed joints."""
+    return np.asarray(_core._closing_rates(hand), dtype=float)
 
 
 @dataclass
@@ -244,7 +235,7 @@ def build_scene(
     *,
     friction: float,
     closing_speed: float,
-    backdrivable: bool,
+    locked: list[bool],
     mass: float,
     settings: dict,
     object_pieces: list[np.ndarray] | None = None,
@@ -267,7 +258,9 @@ def build_scene(
     friction : float
         Coulomb mu of every hand-object contact.
     closing_speed : float, rad/s
-    backdrivable : bool
+    locked : (n_joints,) bool
+        Joints locked at their planned value for the whole run (welded here): the protocol's
+        ``ExecutionSetup.locked``.
     mass : float, kg
         Object mass (inertia scaled with it).
     settings : dict
@@ -277,7 +270,7 @@ def build_scene(
         The object's convex pieces in its frame (:func:`taskwrench.simulators.decomposition.
         convex_pieces`); None: one piece, the hull of the mesh's vertices.
     """
-    rates = closing_rates(hand, desc)
+    rates = closing_rates(hand)
     spec = mujoco.MjSpec()
     spec.modelname = "taskwrench_execution"
     spec.compiler.degree = False  # joint ranges in radians, as the HandModel gives them
@@ -311,7 +304,7 @@ def build_scene(
             if parent is None:
                 rest.append(j)
                 continue
-            held = rates[j] == 0.0 and not backdrivable
+            held = bool(locked[j])
             b = parent.add_body()
             b.name = desc.links[info.child].name
             T = joint_transform(info, q_grasp[j]) if (info.type == "fixed" or held) else info.origin
@@ -365,8 +358,8 @@ def build_scene(
             if info.type != "fixed" and not held and not desc.links[info.child].shapes:
                 # A moving link without geometry still needs a mass (Bullet's floor, too).
                 b.explicitinertial = True
-                b.mass = 0.005
-                b.inertia = [1e-7, 1e-7, 1e-7]
+                b.mass = _core.protocol.MIN_LINK_MASS
+                b.inertia = [_core.protocol.MIN_LINK_INERTIA] * 3
             bodies[info.child] = b
         if len(rest) == len(pending):
             raise ValueError("hand: the joint tree has a link that no chain reaches")

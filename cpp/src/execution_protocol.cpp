@@ -1,0 +1,557 @@
+// The execution protocol, independent of the physics engine (execution_protocol.hpp): checks,
+// the run's setup, the phases, the drive policy, the disturbance schedule, the slip judgement and
+// the seeded perturbations. The engines are behind ExecutionBackend (Bullet: bullet_backend.cpp;
+// MuJoCo: taskwrench.simulators.mujoco_backend).
+#include <taskwrench/execution_protocol.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <taskwrench/errors.hpp>
+#include <utility>
+#include <vector>
+
+#include "check.hpp"
+#include "execution_checks.hpp"
+#include "seeded_rng.hpp"
+#include "tolerances.hpp"
+
+namespace taskwrench {
+namespace {
+
+using detail::fail;
+using Mat3 = Eigen::Matrix3d;
+
+Mat3 exp_map(const Vec3& w) {
+  const double a = w.norm();
+  if (a < detail::tol::kSmallAngle) return Mat3::Identity();
+  return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
+}
+
+}  // namespace
+
+namespace detail {
+// --------------------------------------------------------------------------- checks
+void check_execution_request(const ExecutionRequest& r) {
+  if (!r.gravity.allFinite()) fail("request.gravity: expected finite values, got NaN or inf");
+  detail::require_positive(r.sample_rate, "request.sample_rate");
+  detail::require_positive(r.internal_step, "request.internal_step");
+  if (r.internal_step * r.sample_rate > 1.0 + detail::tol::kRateProductSlack)
+    fail("request.internal_step: expected at most one sample period (", 1.0 / r.sample_rate,
+         " s), got ", r.internal_step);
+  if (r.solver_iterations < 1)
+    fail("request.solver_iterations: expected >= 1, got ", r.solver_iterations);
+  detail::require_positive(r.friction, "request.friction");
+  detail::require_positive(r.fingertip_force, "request.fingertip_force");
+  detail::require_positive(r.closing_speed, "request.closing_speed");
+  auto nonneg = [](double v, const char* name) {
+    if (!(std::isfinite(v) && v >= 0.0)) fail(name, ": expected a finite value >= 0, got ", v);
+  };
+  nonneg(r.preopen, "request.preopen");
+  nonneg(r.close_time, "request.close_time");
+  if (!(std::isfinite(r.max_close_time) && r.max_close_time >= r.close_time))
+    fail("request.max_close_time: expected a finite value >= close_time (", r.close_time, " s), got ",
+         r.max_close_time);
+  detail::require_positive(r.settle_time, "request.settle_time");
+  detail::require_positive(r.slip_distance, "request.slip_distance");
+  detail::require_positive(r.slip_angle, "request.slip_angle");
+  nonneg(r.object_density, "request.object_density");
+  detail::require_positive(r.link_density, "request.link_density");
+  nonneg(r.object_margin, "request.object_margin");
+  if (!(std::isfinite(r.closing_damping) && r.closing_damping >= 0.0 && r.closing_damping <= 1.0))
+    fail("request.closing_damping: expected a value in [0, 1], got ", r.closing_damping);
+}
+
+void check_disturbances(const Eigen::Ref<const Wrenches>& w) {
+  if (w.rows() < 1) fail("disturbances: expected at least one (6,) wrench sample, got 0 rows");
+  require_finite(w, "disturbances");
+}
+
+void check_execution_grasp(const HandModel& hand, const ExecutionGrasp& g, const std::string& name) {
+  const auto n = static_cast<Eigen::Index>(hand.joints.size());
+  if (g.joints.size() != n)
+    fail(name, ".joints: expected ", n, " values (every joint of hand '", hand.name,
+         "', in HandModel::joints order), got ", g.joints.size());
+  require_finite(g.joints, (name + ".joints").c_str());
+  const Eigen::Matrix4d m = g.wrist.matrix();
+  if (!m.allFinite()) fail(name, ".wrist: expected a finite 4x4 pose, got NaN or inf");
+  const Mat3 R = g.wrist.rotation();
+  const double err = (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff();
+  if (err > tol::kRigidRotation || R.determinant() < 0)
+    fail(name, ".wrist: expected a rigid transform (orthonormal rotation, det +1), got "
+               "|R^T R - I| = ", err, ", det = ", R.determinant());
+  if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > tol::kHomogeneousRow)
+    fail(name, ".wrist: expected a last row of (0, 0, 0, 1), got ", m.row(3));
+}
+
+}  // namespace detail
+
+namespace {
+using detail::check_disturbances;
+void check_request(const ExecutionRequest& r) { detail::check_execution_request(r); }
+
+void check_perturbation(const Perturbation& p) {
+  if (!p.translation.allFinite())
+    fail("perturbation.translation: expected finite values, got NaN or inf");
+  if (!p.rotation.allFinite())
+    fail("perturbation.rotation: expected finite values, got NaN or inf");
+  detail::require_positive(p.friction_scale, "perturbation.friction_scale");
+}
+
+double lever_of(const HandModel& hand, int joint, const std::vector<Eigen::Isometry3d>& poses0) {
+  const Joint& jt = hand.joints[static_cast<std::size_t>(joint)];
+  const Eigen::Isometry3d& child = poses0[static_cast<std::size_t>(jt.child_link)];
+  const Vec3 p = child.translation(), a = (child.linear() * jt.axis).normalized();
+  double lever = 0.0;
+  for (const Finger& f : hand.fingers) {
+    if (std::find(f.links.begin(), f.links.end(), jt.child_link) == f.links.end()) continue;
+    const Vec3 d = poses0[static_cast<std::size_t>(f.tip_link)].translation() - p;
+    lever = std::max(lever, (d - d.dot(a) * a).norm());
+  }
+  return lever;
+}
+
+// --------------------------------------------------------------------------- perturbation draws
+// A point uniform in the unit ball (rejection sampling from the cube). The three coordinates are
+// drawn in a fixed order, z, y, x (the order GCC happened to evaluate Vec3(x(), y(), z())'s
+// arguments in, kept so that every recorded perturbation stays what it was): a constructor's
+// arguments are evaluated in an unspecified order, which differs between compilers.
+Vec3 in_unit_ball(detail::SplitMix64& rng) {
+  for (;;) {
+    const double z = 2 * rng.uniform() - 1;
+    const double y = 2 * rng.uniform() - 1;
+    const double x = 2 * rng.uniform() - 1;
+    const Vec3 v(x, y, z);
+    if (v.squaredNorm() <= 1.0) return v;
+  }
+}
+
+// A direction uniform on the unit sphere: a ball point pushed out, rejecting points so near the
+// centre that their direction would be rounding.
+Vec3 on_unit_sphere(detail::SplitMix64& rng) {
+  constexpr double kMinRadius = 1e-3;
+  for (;;) {
+    const Vec3 v = in_unit_ball(rng);
+    const double n = v.norm();
+    if (n > kMinRadius) return v / n;
+  }
+}
+
+// Distance (m) and angle (rad) of a pose from a reference pose.
+std::pair<double, double> slip(const ObjectPose& now, const ObjectPose& ref) {
+  return {(now.com - ref.com).norm(),
+          Eigen::AngleAxisd(Mat3(now.rotation * ref.rotation.transpose())).angle()};
+}
+
+// --------------------------------------------------------------------------- the run
+// The drive and the stepping of one run: the policy of the joints (closing motors, the worm-gear
+// ratchet or the backdrivable servo) and the per-step cancellation check.
+class Driver {
+ public:
+  Driver(ExecutionBackend& backend, const ExecutionSetup& setup, const ExecutionRequest& request,
+         Progress* progress)
+      : backend_(backend), setup_(setup), request_(request), progress_(progress),
+        h_(backend.step_size()), most_closed_(setup.start_joints),
+        velocity_(VectorX::Zero(setup.start_joints.size())),
+        lower_(setup.range_lower), upper_(setup.range_upper) {
+    if (!(std::isfinite(h_) && h_ > 0.0))
+      fail("backend.step_size: expected a finite step > 0 s, got ", h_);
+    if (h_ * request.sample_rate > 1.0 + detail::tol::kRateProductSlack)
+      fail("internal_step: expected at most one sample period (", 1.0 / request.sample_rate,
+           " s), got ", h_);
+  }
+
+  double h() const { return h_; }
+  ExecutionBackend& backend() { return backend_; }
+
+  // One step of length h, the drive first; throws Cancelled when asked to stop.
+  void step() {
+    if (progress_ && progress_->cancel.load(std::memory_order_relaxed))
+      throw Cancelled("execute_grasp: cancelled");
+    drive();
+    backend_.step();
+  }
+
+  // Every closing joint's value now (the others 0), to tell whether the fingers still move.
+  VectorX closing_values() {
+    const VectorX q = joint_positions();
+    VectorX out = VectorX::Zero(q.size());
+    for (Eigen::Index j = 0; j < q.size(); ++j)
+      if (setup_.closing_rates[j] != 0.0) out[j] = q[j];
+    return out;
+  }
+
+  // Whether every closing joint moved less than kStallFraction of its free closing speed times
+  // `dt` since it had the values `before`.
+  bool fingers_stalled(const VectorX& before, const VectorX& now, double dt) const {
+    for (Eigen::Index j = 0; j < now.size(); ++j) {
+      const double r = setup_.closing_rates[j];
+      if (r == 0.0) continue;
+      if (std::abs(now[j] - before[j]) > protocol::kStallFraction * std::abs(r) * request_.closing_speed * dt)
+        return false;
+    }
+    return true;
+  }
+
+ private:
+  VectorX joint_positions() {
+    VectorX q = backend_.joint_positions();
+    if (q.size() != setup_.start_joints.size())
+      fail("backend.joint_positions: expected ", setup_.start_joints.size(), " values, got ", q.size());
+    return q;
+  }
+
+  // Closing joints: a velocity target toward "closed further" (the backend caps its motor at the
+  // joint's torque limit, so a stalled finger squeezes with exactly that limit).
+  // Non-backdrivable (default, the Barrett's worm gears): a ratchet keeps every closing joint from
+  // reopening past the most closed value it reached (the range's open side follows it), and
+  // holding joints (the spread) are locked at the grasp value. Backdrivable: the motors also
+  // resist opening with at most the torque limit, and holding joints are held by a proportional
+  // velocity servo under the same cap.
+  void drive() {
+    const VectorX q = joint_positions();
+    for (Eigen::Index j = 0; j < q.size(); ++j) {
+      const double r = setup_.closing_rates[j];
+      if (r != 0.0) {
+        velocity_[j] = r * request_.closing_speed;
+        if (!request_.backdrivable) {
+          most_closed_[j] = r > 0 ? std::max(most_closed_[j], q[j]) : std::min(most_closed_[j], q[j]);
+          if (r > 0)
+            lower_[j] = std::min(most_closed_[j], setup_.range_upper[j]);
+          else
+            upper_[j] = std::max(most_closed_[j], setup_.range_lower[j]);
+        }
+      } else if (setup_.locked[static_cast<std::size_t>(j)]) {
+        velocity_[j] = 0.0;
+        lower_[j] = setup_.grasp.joints[j];
+        upper_[j] = setup_.grasp.joints[j];
+      } else {
+        velocity_[j] = std::clamp(protocol::kHoldServoGain * (setup_.grasp.joints[j] - q[j]),
+                                  -request_.closing_speed, request_.closing_speed);
+      }
+    }
+    backend_.command_joints(velocity_, lower_, upper_);
+  }
+
+  ExecutionBackend& backend_;
+  const ExecutionSetup& setup_;
+  const ExecutionRequest& request_;
+  Progress* progress_;
+  double h_;
+  VectorX most_closed_, velocity_, lower_, upper_;
+};
+
+// The planner accepts contacts a little inside the surfaces and the engines' margins add to
+// that; the fingers close and push themselves clear, but the palm is fixed, and an overlap left
+// there is removed by the solver in one step at a high velocity (the object is kicked into the
+// ratcheted fingers). The object is rigid and cannot sit inside the palm: start it where it
+// touches the palm instead.
+void clear_of_palm(ExecutionBackend& backend) {
+  for (int pass = 0; pass < protocol::kPalmClearPasses; ++pass) {
+    const PalmOverlap o = backend.palm_overlap();
+    if (!(o.depth >= protocol::kPalmClearDepth)) break;
+    backend.translate_object(Vec3(o.depth * o.direction));
+  }
+}
+
+ObjectRegime closing_regime(const ExecutionRequest& r) {
+  // Free, weightless and damped (the header of execution.hpp says why not held), or held.
+  return r.hold_object_while_closing ? ObjectRegime{true, false, 0.0}
+                                     : ObjectRegime{false, false, r.closing_damping};
+}
+
+// Phase 1: the fingers close until they stall (at least close_time, at most max_close_time).
+void close_phase(Driver& run, const ExecutionRequest& request, ExecutionResult& res) {
+  ExecutionBackend& b = run.backend();
+  b.set_object_regime(closing_regime(request));
+  const ObjectPose ref = b.object_pose();  // where the object sits when the fingers start
+  // Positions, not velocities: a stalled finger's velocity jitters in the solver.
+  const long min_steps = std::lround(request.close_time / run.h());
+  const long max_steps = std::max(min_steps, std::lround(request.max_close_time / run.h()));
+  const long window = std::max(1L, std::lround(protocol::kStallTime / run.h()));
+  VectorX mark = run.closing_values();
+  long steps = 0;
+  while (steps < max_steps) {
+    run.step();
+    ++steps;
+    if (steps % window != 0) continue;
+    const VectorX now = run.closing_values();
+    const bool stalled = run.fingers_stalled(mark, now, static_cast<double>(window) * run.h());
+    mark = now;
+    if (steps >= min_steps && stalled) break;
+  }
+  res.close_duration = static_cast<double>(steps) * run.h();
+  std::tie(res.close_slip_distance, res.close_slip_angle) = slip(b.object_pose(), ref);
+}
+
+// Phase 2: lifted, holding against gravity (undamped from here on); judged.
+void settle_phase(Driver& run, const ExecutionRequest& request, ExecutionResult& res) {
+  ExecutionBackend& b = run.backend();
+  b.set_object_regime(ObjectRegime{false, true, 0.0});
+  const ObjectPose ref = b.object_pose();
+  const long settle_steps = std::max(1L, std::lround(request.settle_time / run.h()));
+  for (long i = 0; i < settle_steps; ++i) {
+    run.step();
+    const auto [d, a] = slip(b.object_pose(), ref);
+    res.settle_slip_distance = std::max(res.settle_slip_distance, d);
+    res.settle_slip_angle = std::max(res.settle_slip_angle, a);
+    if (res.failure.empty() && (d > request.slip_distance || a > request.slip_angle)) {
+      res.failure = "settle";
+      res.failure_time = static_cast<double>(i + 1) * run.h();
+      if (request.stop_at_failure) break;
+    }
+  }
+}
+
+// Phase 3: the disturbance sequence, sample k during [k/rate, (k+1)/rate) (zero-order hold), as a
+// force at the COM and a torque rotated into the world with the object's current orientation;
+// records the slip of every sample in res.slip_trace.
+void disturb_phase(Driver& run, const Eigen::Ref<const Wrenches>& disturbances,
+                   const ExecutionRequest& request, ExecutionResult& res) {
+  ExecutionBackend& b = run.backend();
+  const double h = run.h();
+  const Eigen::Index K = disturbances.rows();
+  const ObjectPose ref = b.object_pose();
+  // A sequence that holds the weight (a recorded TWC) applies it once, as recorded.
+  b.set_object_regime(ObjectRegime{false, !request.disturbances_include_gravity, 0.0});
+  const long total = std::lround(static_cast<double>(K) / (request.sample_rate * h));
+  std::vector<Eigen::RowVector2d> trace;
+  trace.reserve(static_cast<std::size_t>(K));
+  Eigen::Index last_sample = 0;
+  double sample_d = 0.0, sample_a = 0.0;
+  for (long i = 0; i < total; ++i) {
+    const double t = static_cast<double>(i) * h;
+    const Eigen::Index k = std::min<Eigen::Index>(
+        K - 1, static_cast<Eigen::Index>(
+                   std::floor(t * request.sample_rate + protocol::kSampleIndexSlack)));
+    if (k != last_sample) {
+      trace.emplace_back(sample_d, sample_a);
+      last_sample = k;
+    }
+    const ObjectPose now = b.object_pose();
+    const Wrench wr = disturbances.row(k).transpose();
+    b.apply_object_wrench(Vec3(now.rotation * wr.head<3>()), Vec3(now.rotation * wr.tail<3>()));
+    run.step();
+    const auto [d, a] = slip(b.object_pose(), ref);
+    sample_d = d;
+    sample_a = a;
+    res.max_slip_distance = std::max(res.max_slip_distance, d);
+    res.max_slip_angle = std::max(res.max_slip_angle, a);
+    if (res.failure.empty() && (d > request.slip_distance || a > request.slip_angle)) {
+      res.failure = "disturbance";
+      res.failure_time = static_cast<double>(i + 1) * h;
+      if (request.stop_at_failure) break;
+    }
+  }
+  trace.emplace_back(sample_d, sample_a);
+  res.slip_trace.resize(static_cast<Eigen::Index>(trace.size()), 2);
+  for (std::size_t r = 0; r < trace.size(); ++r) res.slip_trace.row(static_cast<Eigen::Index>(r)) = trace[r];
+}
+
+void check_setup(const HandModel& hand, const ExecutionSetup& s) {
+  const auto n = static_cast<Eigen::Index>(hand.joints.size());
+  if (s.start_joints.size() != n || s.closing_rates.size() != n || s.torque_limits.size() != n ||
+      s.range_lower.size() != n || s.range_upper.size() != n || s.grasp.joints.size() != n ||
+      s.locked.size() != hand.joints.size())
+    fail("setup: expected per-joint vectors of ", n, " values (hand '", hand.name,
+         "'), as execution_setup makes them");
+}
+
+}  // namespace
+
+// --------------------------------------------------------------------------- public
+VectorX joint_torque_limits(const HandModel& hand, double fingertip_force) {
+  detail::require_positive(fingertip_force, "fingertip_force");
+  const std::vector<Eigen::Isometry3d> poses0 = link_poses(hand, VectorX::Zero(hand.n_dofs()));
+  // The floor: the Barrett's distal lever, so a joint outside every finger still holds.
+  constexpr double kMinLever = 0.05;
+  VectorX out = VectorX::Zero(static_cast<Eigen::Index>(hand.joints.size()));
+  for (std::size_t j = 0; j < hand.joints.size(); ++j) {
+    const Joint& jt = hand.joints[j];
+    if (jt.type == JointType::Fixed) continue;
+    if (jt.type == JointType::Prismatic) {
+      out[static_cast<Eigen::Index>(j)] = fingertip_force;  // a slide pushes the tip directly
+      continue;
+    }
+    out[static_cast<Eigen::Index>(j)] =
+        fingertip_force * std::max(kMinLever, lever_of(hand, static_cast<int>(j), poses0));
+  }
+  return out;
+}
+
+VectorX closing_rates(const HandModel& hand) {
+  VectorX rate = VectorX::Zero(hand.n_dofs());
+  for (const Finger& f : hand.fingers)
+    if (f.closing.size() == rate.size()) rate += f.closing;
+  VectorX out = VectorX::Zero(static_cast<Eigen::Index>(hand.joints.size()));
+  for (std::size_t j = 0; j < hand.joints.size(); ++j) {
+    const Joint& jt = hand.joints[j];
+    if (jt.type == JointType::Fixed) continue;
+    const auto jj = static_cast<Eigen::Index>(j);
+    if (jt.dof >= 0) {
+      out[jj] = rate[jt.dof];
+    } else if (jt.mimic_joint >= 0) {
+      const Joint& leader = hand.joints[static_cast<std::size_t>(jt.mimic_joint)];
+      if (leader.dof >= 0) out[jj] = jt.multiplier * rate[leader.dof];
+    }
+  }
+  return out;
+}
+
+ExecutionSetup execution_setup(const HandModel& hand, const PlanningObject& object,
+                               const ExecutionGrasp& grasp, const ExecutionRequest& request,
+                               const Perturbation& perturbation) {
+  check_request(request);
+  detail::check_execution_grasp(hand, grasp, "grasp");
+  check_perturbation(perturbation);
+  if (!(object.mass.volume > 0.0 && object.mass.mass > 0.0))
+    fail("object: expected a solid with positive volume and mass, got volume ",
+         object.mass.volume, " m^3, mass ", object.mass.mass, " kg");
+  ExecutionSetup s;
+  s.grasp = grasp;
+  s.closing_rates = closing_rates(hand);
+  s.torque_limits = joint_torque_limits(hand, request.fingertip_force);
+  const auto n = static_cast<Eigen::Index>(hand.joints.size());
+  s.start_joints = grasp.joints;
+  s.range_lower = VectorX::Zero(n);
+  s.range_upper = VectorX::Zero(n);
+  s.locked.assign(hand.joints.size(), false);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Joint& jt = hand.joints[static_cast<std::size_t>(j)];
+    const double q = grasp.joints[j];
+    if (jt.type == JointType::Fixed) {
+      s.range_lower[j] = s.range_upper[j] = q;
+      continue;
+    }
+    double start = q - request.preopen * s.closing_rates[j];
+    if (std::isfinite(jt.lower) && std::isfinite(jt.upper))
+      start = std::clamp(start, std::min(jt.lower, q), std::max(jt.upper, q));
+    s.start_joints[j] = start;
+    const bool bounded = jt.type != JointType::Continuous && std::isfinite(jt.lower) &&
+                         std::isfinite(jt.upper);
+    s.range_lower[j] = bounded ? std::min(jt.lower, start) : -1e6;
+    s.range_upper[j] = bounded ? std::max(jt.upper, start) : 1e6;
+    s.locked[static_cast<std::size_t>(j)] = s.closing_rates[j] == 0.0 && !request.backdrivable;
+  }
+  s.friction = request.friction * perturbation.friction_scale;
+  s.object_mass = request.object_density > 0 ? request.object_density * object.mass.volume
+                                             : object.mass.mass;
+  s.object_rotation = exp_map(perturbation.rotation);
+  s.object_com = object.mass.center_of_mass + perturbation.translation;
+  s.perturbation = perturbation;
+  return s;
+}
+
+ExecutionResult run_protocol(ExecutionBackend& backend, const HandModel& hand,
+                             const ExecutionSetup& setup,
+                             const Eigen::Ref<const Wrenches>& disturbances,
+                             const ExecutionRequest& request, Progress* progress) {
+  check_request(request);
+  check_disturbances(disturbances);
+  check_setup(hand, setup);
+  ExecutionResult res;
+  res.slip_distance_threshold = request.slip_distance;
+  res.slip_angle_threshold = request.slip_angle;
+  res.perturbation = setup.perturbation;
+  res.friction = setup.friction;
+  res.fingertip_force = request.fingertip_force;
+  res.torque_limits = setup.torque_limits;
+  res.sequence_duration = static_cast<double>(disturbances.rows()) / request.sample_rate;
+  res.failure_time = std::numeric_limits<double>::quiet_NaN();
+  res.object_mass = setup.object_mass;
+
+  clear_of_palm(backend);
+  Driver run(backend, setup, request, progress);
+  res.internal_step = run.h();
+  close_phase(run, request, res);
+  settle_phase(run, request, res);
+  res.slip_trace.setZero(0, 2);
+  if (res.failure.empty() || !request.stop_at_failure) disturb_phase(run, disturbances, request, res);
+  res.success = res.failure.empty();
+  return res;
+}
+
+ClosingState run_closing(ExecutionBackend& backend, const HandModel& hand,
+                         const ExecutionSetup& setup, const ExecutionRequest& request,
+                         Progress* progress) {
+  check_request(request);
+  check_setup(hand, setup);
+  clear_of_palm(backend);
+  Driver run(backend, setup, request, progress);
+  ExecutionResult res;
+  close_phase(run, request, res);
+  ClosingState out;
+  for (LinkContact& c : backend.link_contacts())
+    if (c.force > protocol::kMinLinkContactForce) out.links.push_back(std::move(c));
+  out.close_slip_distance = res.close_slip_distance;
+  out.close_slip_angle = res.close_slip_angle;
+  out.close_duration = res.close_duration;
+  out.weight = setup.object_mass * request.gravity.norm();
+  return out;
+}
+
+void MujocoSettings::validate() const {
+  detail::require_positive(internal_step, "settings.internal_step");
+  if (condim != 3 && condim != 4)
+    fail("settings.condim: expected 3 (sliding friction) or 4 (and torsional), got ", condim);
+  detail::require_positive(torsional, "settings.torsional");
+  detail::require_positive(impratio, "settings.impratio");
+  detail::require_positive(solref_time, "settings.solref_time");
+  if (solver_iterations < 1)
+    fail("settings.solver_iterations: expected >= 1, got ", solver_iterations);
+  if (noslip_iterations < 0)
+    fail("settings.noslip_iterations: expected >= 0, got ", noslip_iterations);
+  detail::require_positive(armature, "settings.armature");
+  if (object_collision != "hull" && object_collision != "coacd")
+    fail("settings.object_collision: expected 'hull' or 'coacd', got '", object_collision, "'");
+  if (!(std::isfinite(coacd_threshold) && coacd_threshold > 0.0 && coacd_threshold <= 1.0))
+    fail("settings.coacd_threshold: expected a value in (0, 1], got ", coacd_threshold);
+}
+
+void ExecutionRequest::validate() const { check_request(*this); }
+
+void Perturbation::validate() const { check_perturbation(*this); }
+
+void TrialRequest::validate() const {
+  if (trials < 1) fail("trials.trials: expected >= 1, got ", trials);
+  auto nonneg = [](double v, const char* name) {
+    if (!(std::isfinite(v) && v >= 0.0)) fail(name, ": expected a finite value >= 0, got ", v);
+  };
+  nonneg(pose_jitter, "trials.pose_jitter");
+  nonneg(angle_jitter, "trials.angle_jitter");
+  if (!(std::isfinite(friction_jitter) && friction_jitter >= 0.0 && friction_jitter < 1.0))
+    fail("trials.friction_jitter: expected a value in [0, 1), got ", friction_jitter);
+  if (threads < 0) fail("trials.threads: expected >= 0 (0: every core), got ", threads);
+}
+
+Perturbation trial_perturbation(const TrialRequest& request, int trial,
+                                std::uint64_t* trial_seed) {
+  // Each trial's stream starts from its own mixed seed, so trial t does not depend on how many
+  // trials run or in which order. Every draw below is a statement of its own: the sequence is
+  // defined, whatever the compiler (test: the golden draws of tests/cpp/test_execution.cpp).
+  detail::SplitMix64 mix(request.seed ^
+                         (0xD1B54A32D192ED03ull * (static_cast<std::uint64_t>(trial) + 1)));
+  const std::uint64_t s = mix.next();
+  if (trial_seed) *trial_seed = s;
+  detail::SplitMix64 rng(s);
+  Perturbation p;
+  p.translation = request.pose_jitter * in_unit_ball(rng);
+  const Vec3 axis = on_unit_sphere(rng);
+  const double angle = request.angle_jitter * rng.uniform();
+  p.rotation = angle * axis;
+  const double spread = 2.0 * rng.uniform() - 1.0;
+  p.friction_scale = 1.0 + request.friction_jitter * spread;
+  return p;
+}
+
+std::vector<std::pair<Perturbation, std::uint64_t>> trial_perturbations(const TrialRequest& request) {
+  request.validate();
+  std::vector<std::pair<Perturbation, std::uint64_t>> out(static_cast<std::size_t>(request.trials));
+  for (int t = 0; t < request.trials; ++t) {
+    auto& [p, s] = out[static_cast<std::size_t>(t)];
+    p = trial_perturbation(request, t, &s);
+  }
+  return out;
+}
+
+}  // namespace taskwrench
