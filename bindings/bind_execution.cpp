@@ -3,6 +3,10 @@
 // keyword face on them.
 #include <taskwrench/execution.hpp>
 
+#include <cmath>
+#include <limits>
+#include <string>
+
 #include "common.hpp"
 #include "request_fields.hpp"
 #include "watch.hpp"
@@ -24,6 +28,108 @@ ExecutionGrasp grasp_of(const HandModel& hand, const py::object& wrist, const py
   g.wrist = pose_from_python(wrist, name);
   g.joints = vector_of(joints, "joints", static_cast<py::ssize_t>(hand.joints.size()), false);
   return g;
+}
+
+py::list list_of(const VectorX& v) {
+  py::list out;
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.append(v[i]);
+  return out;
+}
+
+// The one serializer of an execution's outcome: the JSON-ready dict every writer uses (the
+// validation documents, the sweeps' unit files) and the reader of those documents.
+py::dict perturbation_to_dict(const Perturbation& p) {
+  py::dict d;
+  d["translation"] = list_of(p.translation);
+  d["rotation"] = list_of(p.rotation);
+  d["friction_scale"] = p.friction_scale;
+  return d;
+}
+
+Perturbation perturbation_from_dict(const py::dict& d, const char* name) {
+  Perturbation p;
+  for (const auto& item : d) {
+    const std::string key = py::str(item.first);
+    const std::string field = std::string(name) + "." + key;
+    if (key == "translation") p.translation = vector_of(item.second, field.c_str(), 3, false);
+    else if (key == "rotation") p.rotation = vector_of(item.second, field.c_str(), 3, false);
+    else if (key == "friction_scale") p.friction_scale = fields::real(item.second, field.c_str());
+    else
+      throw py::value_error(std::string(name) + ": unknown field '" + key +
+                            "' (translation, rotation, friction_scale)");
+  }
+  p.validate();
+  return p;
+}
+
+py::dict result_to_dict(const ExecutionResult& r, bool trace) {
+  py::dict d;
+  d["success"] = r.success;
+  d["failure"] = r.failure;
+  d["failure_time"] = std::isfinite(r.failure_time) ? py::object(py::float_(r.failure_time)) : py::none();
+  d["max_slip_distance"] = r.max_slip_distance;
+  d["max_slip_angle"] = r.max_slip_angle;
+  d["settle_slip_distance"] = r.settle_slip_distance;
+  d["settle_slip_angle"] = r.settle_slip_angle;
+  d["close_slip_distance"] = r.close_slip_distance;
+  d["close_slip_angle"] = r.close_slip_angle;
+  d["close_duration"] = r.close_duration;
+  d["slip_distance_threshold"] = r.slip_distance_threshold;
+  d["slip_angle_threshold"] = r.slip_angle_threshold;
+  if (trace) {
+    py::list rows;
+    for (Eigen::Index i = 0; i < r.slip_trace.rows(); ++i)
+      rows.append(py::make_tuple(r.slip_trace(i, 0), r.slip_trace(i, 1)));
+    d["slip_trace"] = rows;
+  }
+  d["perturbation"] = perturbation_to_dict(r.perturbation);
+  d["friction"] = r.friction;
+  d["seed"] = r.seed;
+  d["torque_limits"] = list_of(r.torque_limits);
+  d["fingertip_force"] = r.fingertip_force;
+  d["object_mass"] = r.object_mass;
+  d["internal_step"] = r.internal_step;
+  d["sequence_duration"] = r.sequence_duration;
+  return d;
+}
+
+ExecutionResult result_from_dict(const py::dict& d) {
+  ExecutionResult r;
+  auto need = [&](const char* key) -> py::handle {
+    if (!d.contains(key))
+      throw py::value_error(std::string("execution result: expected a field '") + key + "', got none");
+    return d[key];
+  };
+  auto real = [&](const char* key) { return fields::real(need(key), key); };
+  r.success = fields::flag(need("success"), "success");
+  r.failure = fields::text(need("failure"), "failure");
+  const py::handle ft = need("failure_time");
+  r.failure_time = ft.is_none() ? std::numeric_limits<double>::quiet_NaN() : fields::real(ft, "failure_time");
+  r.max_slip_distance = real("max_slip_distance");
+  r.max_slip_angle = real("max_slip_angle");
+  r.settle_slip_distance = real("settle_slip_distance");
+  r.settle_slip_angle = real("settle_slip_angle");
+  r.close_slip_distance = real("close_slip_distance");
+  r.close_slip_angle = real("close_slip_angle");
+  r.close_duration = real("close_duration");
+  r.slip_distance_threshold = real("slip_distance_threshold");
+  r.slip_angle_threshold = real("slip_angle_threshold");
+  r.slip_trace.setZero(0, 2);
+  if (d.contains("slip_trace")) {
+    DoubleArray a = as_array(d["slip_trace"], "slip_trace");
+    if (a.size() > 0) r.slip_trace = rows_of<2>(a, "slip_trace", "K");
+  }
+  const py::handle p = need("perturbation");
+  if (!py::isinstance<py::dict>(p)) throw py::value_error("perturbation: expected a dict");
+  r.perturbation = perturbation_from_dict(p.cast<py::dict>(), "perturbation");
+  r.friction = real("friction");
+  r.seed = fields::count(need("seed"), "seed");
+  r.torque_limits = vector_of(need("torque_limits"), "torque_limits", -1, false);
+  r.fingertip_force = real("fingertip_force");
+  r.object_mass = real("object_mass");
+  r.internal_step = real("internal_step");
+  r.sequence_duration = real("sequence_duration");
+  return r;
 }
 
 }  // namespace
@@ -114,7 +220,14 @@ object-placement and friction perturbation for every grasp.
   py::class_<Perturbation> pert(m, "Perturbation", R"doc(
 Where the object actually sits relative to the planned pose, and how far friction differs.
 )doc");
-  pert.def(py::init<>()).def("validate", &Perturbation::validate, "ValueError naming the first bad field.");
+  pert.def(py::init<>())
+      .def("validate", &Perturbation::validate, "ValueError naming the first bad field.")
+      .def("to_dict", &perturbation_to_dict, "JSON-ready dict: translation, rotation, friction_scale.")
+      .def_static(
+          "from_dict", [](const py::dict& d) { return perturbation_from_dict(d, "perturbation"); },
+          py::arg("doc"), "From :meth:`to_dict`'s dict (ValueError naming a bad field).")
+      .def(py::pickle([](const Perturbation& p) { return perturbation_to_dict(p); },
+                      [](const py::dict& d) { return perturbation_from_dict(d, "perturbation"); }));
   fields::property(pert, "translation", &Perturbation::translation, vec3,
                    "(3,) float, m: COM offset, object nominal frame.");
   fields::property(pert, "rotation", &Perturbation::rotation, vec3,
@@ -152,7 +265,18 @@ Where the object actually sits relative to the planned pose, and how far frictio
       .def_readwrite("fingertip_force", &ExecutionResult::fingertip_force, "float, N")
       .def_readwrite("object_mass", &ExecutionResult::object_mass, "float, kg, as simulated")
       .def_readwrite("internal_step", &ExecutionResult::internal_step, "float, s")
-      .def_readwrite("sequence_duration", &ExecutionResult::sequence_duration, "float, s of disturbances");
+      .def_readwrite("sequence_duration", &ExecutionResult::sequence_duration, "float, s of disturbances")
+      .def("to_dict", &result_to_dict, py::arg("trace") = false,
+           "JSON-ready dict of every field (a NaN failure time as None; the slip trace only if "
+           "``trace``): the one serializer of an execution outcome.")
+      .def_static("from_dict", &result_from_dict, py::arg("doc"),
+                  "From :meth:`to_dict`'s dict (ValueError naming a missing or bad field).")
+      .def(py::pickle([](const ExecutionResult& r) { return result_to_dict(r, true); },
+                      [](const py::dict& d) { return result_from_dict(d); }))
+      .def("__repr__", [](const ExecutionResult& r) {
+        return std::string("ExecutionResult(success=") + (r.success ? "True" : "False") +
+               ", failure='" + r.failure + "', seed=" + std::to_string(r.seed) + ")";
+      });
 
   py::class_<TrialsResult>(m, "TrialsResult", "The trials of one grasp (C++ taskwrench::TrialsResult).")
       .def_readwrite("trials", &TrialsResult::trials, "list of ExecutionResult")

@@ -100,8 +100,8 @@ def test_seeded_trials_discriminate_a_centred_from_an_end_grasp(barrett, rod):
     assert res.grasps[1].success_rate == 0.0
     assert res.slip_mm == 10.0 and res.slip_deg == 10.0 and res.seed == 3
     for t in res.grasps[0].trials:
-        assert np.linalg.norm(t.perturbation["translation"]) <= 0.003
-        assert abs(t.perturbation["friction_scale"] - 1.0) <= 0.2
+        assert np.linalg.norm(t.perturbation.translation) <= 0.003
+        assert abs(t.perturbation.friction_scale - 1.0) <= 0.2
 
 
 def test_seeded_validation_repeats_and_ignores_thread_count(barrett, rod):
@@ -116,8 +116,8 @@ def test_seeded_validation_repeats_and_ignores_thread_count(barrett, rod):
         np.testing.assert_array_equal(ta.slip_trace, tb.slip_trace)
     assert a.grasps[0].trials[0].seed != c.grasps[0].trials[0].seed
     assert not np.array_equal(
-        a.grasps[0].trials[0].perturbation["translation"],
-        c.grasps[0].trials[0].perturbation["translation"],
+        a.grasps[0].trials[0].perturbation.translation,
+        c.grasps[0].trials[0].perturbation.translation,
     )
 
 

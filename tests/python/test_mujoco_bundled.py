@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import pytest
 
-from taskwrench import planning
+from taskwrench import _core, planning
 from taskwrench.experiments.common import TASKS, load_task, split_demonstrations
-from taskwrench.simulators.mujoco_exec import EXECUTION_DEFAULTS, closing_diagnosis
+from taskwrench.simulators.mujoco_exec import closing_diagnosis
 from taskwrench.validation import validate
 
 # One recorded task per bundled object (butter spreading shares the knife).
@@ -49,8 +49,9 @@ def test_a_planned_grasp_of_every_bundled_object_runs_in_mujoco(hand, tool):
     assert trial.object_mass == pytest.approx(obj.mass.mass, rel=1e-12)
     assert trial.failure in ("", "settle", "disturbance")
     assert trial.success == (trial.failure == "")
-    close_time = EXECUTION_DEFAULTS["close_time"]
-    assert close_time - 1e-9 <= trial.close_duration <= EXECUTION_DEFAULTS["max_close_time"] + 1e-9
+    defaults = _core.ExecutionRequest()
+    close_time = defaults.close_time
+    assert close_time - 1e-9 <= trial.close_duration <= defaults.max_close_time + 1e-9
     if grasp.force_closure:
         # Under the trial's own placement error, the fingers stop on the object: a frame or size
         # error between the planner and the scene leaves fewer than two links touching it.

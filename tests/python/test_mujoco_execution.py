@@ -15,8 +15,7 @@ from taskwrench.assets import asset_path
 from taskwrench.cli import main
 from taskwrench.simulators.agreement import compare
 from taskwrench.simulators.hand_adapter import hand_description
-from taskwrench.simulators.mujoco_exec import EXECUTION_DEFAULTS, trial_perturbation
-from taskwrench.simulators.mujoco_scene import build_scene, closing_rates
+from taskwrench.simulators.mujoco_scene import SCENE_DEFAULTS, build_scene, closing_rates
 from taskwrench.validation import as_grasp, execute_grasp, validate
 
 QUICK = {"settle_time": 0.3}
@@ -58,9 +57,9 @@ def test_the_scene_puts_every_link_where_the_hand_model_does(urdf, rod):
         limits,
         friction=1.0,
         closing_speed=1.0,
-        backdrivable=True,
+        locked=[False] * q.size,
         mass=0.25,
-        settings=EXECUTION_DEFAULTS,
+        settings=SCENE_DEFAULTS,
     )
     data = mujoco.MjData(scene.model)
     data.qpos[scene.qpos_adr] = q[scene.joints]
@@ -130,12 +129,15 @@ def test_both_simulators_meet_the_same_perturbations_and_agreement_is_reported(b
     for tb, tm in zip(runs["bullet"].grasps[0].trials, runs["mujoco"].grasps[0].trials):
         assert tb.seed == tm.seed
         np.testing.assert_array_equal(
-            tb.perturbation["translation"], tm.perturbation["translation"]
+            tb.perturbation.translation, tm.perturbation.translation
         )
-        np.testing.assert_array_equal(tb.perturbation["rotation"], tm.perturbation["rotation"])
-        assert tb.perturbation["friction_scale"] == tm.perturbation["friction_scale"]
-    p, s = trial_perturbation(11, 0, 0.003, np.radians(3.0), 0.2)
+        np.testing.assert_array_equal(tb.perturbation.rotation, tm.perturbation.rotation)
+        assert tb.perturbation.friction_scale == tm.perturbation.friction_scale
+    req = _core.TrialRequest()
+    req.seed = 11
+    p, s = _core._trial_perturbations(req)[0]
     assert s == runs["mujoco"].grasps[0].trials[0].seed
+    np.testing.assert_array_equal(p.translation, runs["mujoco"].grasps[0].trials[0].perturbation.translation)
     doc = compare(runs)
     agree = sum(
         tb.success == tm.success
@@ -212,7 +214,7 @@ def test_bad_input_is_refused_with_a_clear_message(barrett, rod):
         validate(barrett, rod, [g], task, object_margin=1e-3, progress=False, simulator="mujoco")
     with pytest.raises(ValueError, match="condim: expected 3"):
         validate(barrett, rod, [g], task, condim=6, progress=False, simulator="mujoco")
-    with pytest.raises(ValueError, match="unknown execution option"):
+    with pytest.raises(ValueError, match="unknown field 'timestep'"):
         validate(barrett, rod, [g], task, timestep=1e-3, progress=False, simulator="mujoco")
     with pytest.raises(ValueError, match="directions_factor"):
         validate(barrett, rod, [g], task, directions_factor=2.0, progress=False)
@@ -220,7 +222,7 @@ def test_bad_input_is_refused_with_a_clear_message(barrett, rod):
     for sim in ("bullet", "mujoco"):
         with pytest.raises(ValueError, match="max_close_time: expected"):
             validate(barrett, rod, [g], task, max_close_time=0.1, progress=False, simulator=sim)
-    with pytest.raises(ValueError, match="object_collision: expected one of"):
+    with pytest.raises(ValueError, match="object_collision: expected 'hull' or 'coacd'"):
         validate(
             barrett, rod, [g], task, object_collision="vhacd", progress=False, simulator="mujoco"
         )

@@ -17,7 +17,8 @@ from taskwrench.planning import PlanRequest, load_object, plan
 from taskwrench.planning.models import load_hand
 from taskwrench.simulators.decomposition import convex_pieces
 from taskwrench.simulators.hand_adapter import hand_description
-from taskwrench.simulators.mujoco_exec import EXECUTION_DEFAULTS, closing_diagnosis
+from taskwrench.simulators.mujoco_exec import closing_diagnosis
+from taskwrench.simulators.mujoco_scene import SCENE_DEFAULTS
 from taskwrench.simulators.mujoco_scene import build_scene
 from taskwrench.validation import validate
 
@@ -65,9 +66,9 @@ def test_an_mjcf_hand_is_built_from_its_model_not_a_urdf(mjcf_setup):
         limits,
         friction=1.0,
         closing_speed=1.0,
-        backdrivable=True,
+        locked=[False] * q.size,
         mass=0.1,
-        settings=EXECUTION_DEFAULTS,
+        settings=SCENE_DEFAULTS,
     )
     data = mujoco.MjData(scene.model)
     data.qpos[scene.qpos_adr] = q[scene.joints]
@@ -205,9 +206,9 @@ def test_the_execution_scene_collides_with_the_pieces_not_the_hull():
             limits,
             friction=1.0,
             closing_speed=1.0,
-            backdrivable=False,
+            locked=[r == 0.0 for r in _core._closing_rates(hand)],
             mass=0.1,
-            settings=EXECUTION_DEFAULTS,
+            settings=SCENE_DEFAULTS,
             object_pieces=given,
         )
         model = scene.model

@@ -27,6 +27,7 @@ from taskwrench.simulators.decomposition import convex_pieces
 from taskwrench.simulators.hand_adapter import hand_description
 from taskwrench.simulators.mujoco_backend import MujocoBackend
 from taskwrench.simulators.mujoco_scene import build_scene, scene_settings
+from taskwrench.simulators.requests import as_perturbation, mujoco_requests
 
 __all__ = ["closing_diagnosis", "execute_one", "run_trials"]
 
@@ -150,13 +151,21 @@ def closing_diagnosis(
     obj,
     wrist: np.ndarray,
     joints: np.ndarray,
-    request: _core.ExecutionRequest | None = None,
-    perturbation: _core.Perturbation | None = None,
-    settings: _core.MujocoSettings | None = None,
+    options: dict[str, Any] | None = None,
+    perturbation: _core.Perturbation | dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """The state when the fingers have closed (phase 1 only): which hand links touch the object,
     how hard and at how many contact points, and how balanced the squeeze is -- to say why a
     grasp dropped.
+
+    Parameters
+    ----------
+    options : dict, optional
+        Execution options by name: the protocol's (``_core.ExecutionRequest`` fields, e.g.
+        ``slip_distance``, ``friction``, ``sample_rate``) and the scene's (``_core.MujocoSettings``
+        fields), as :func:`taskwrench.simulators.requests.mujoco_requests` routes them.
+    perturbation : Perturbation or dict, optional
+        The trial's (an ``ExecutionOutcome.perturbation`` works).
 
     Returns
     -------
@@ -166,12 +175,11 @@ def closing_diagnosis(
         ``close_slip_distance`` m and ``close_slip_angle`` rad (the object's drift while closing),
         ``close_duration`` s.
     """
-    request = _core.ExecutionRequest() if request is None else request
-    ctx = _Context(hand, obj, request, settings or _core.MujocoSettings())
+    request, settings = mujoco_requests(dict(options or {}))
+    request.validate()
+    ctx = _Context(hand, obj, request, settings)
     setup, backend = ctx.backend(
-        np.asarray(wrist, dtype=float),
-        np.asarray(joints, dtype=float),
-        perturbation or _core.Perturbation(),
+        np.asarray(wrist, dtype=float), np.asarray(joints, dtype=float), as_perturbation(perturbation)
     )
     state = _core._run_closing(backend, hand, setup, request)
     return {
