@@ -51,8 +51,10 @@ void bind_protocol(py::module_& m) {
   using fields::real;
   using fields::text;
 
-  py::module_ consts = m.def_submodule(
-      "protocol", "The execution protocol's fixed numbers (C++ taskwrench::protocol), read-only.");
+  // A class of constants rather than a submodule, so that the typing stub stays one file.
+  struct ProtocolConstants {};
+  py::class_<ProtocolConstants> consts(
+      m, "protocol", "The execution protocol's fixed numbers (C++ taskwrench::protocol).");
   consts.attr("STALL_FRACTION") = protocol::kStallFraction;
   consts.attr("STALL_TIME") = protocol::kStallTime;
   consts.attr("HOLD_SERVO_GAIN") = protocol::kHoldServoGain;

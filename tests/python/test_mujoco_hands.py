@@ -18,8 +18,7 @@ from taskwrench.planning.models import load_hand
 from taskwrench.simulators.decomposition import convex_pieces
 from taskwrench.simulators.hand_adapter import hand_description
 from taskwrench.simulators.mujoco_exec import closing_diagnosis
-from taskwrench.simulators.mujoco_scene import SCENE_DEFAULTS
-from taskwrench.simulators.mujoco_scene import build_scene
+from taskwrench.simulators.mujoco_scene import SCENE_DEFAULTS, build_scene
 from taskwrench.validation import validate
 
 pytest.importorskip("coacd")

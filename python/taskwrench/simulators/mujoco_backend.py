@@ -168,4 +168,3 @@ class MujocoBackend(_core.ExecutionBackend):
         mujoco.mj_rnePostConstraint(self.model, self.data)
         # cfrc_ext holds (torque, force) about the subtree COM; the force part is frame-free.
         return self.data.cfrc_ext[self._body][3:].copy()
-

@@ -179,7 +179,9 @@ def closing_diagnosis(
     request.validate()
     ctx = _Context(hand, obj, request, settings)
     setup, backend = ctx.backend(
-        np.asarray(wrist, dtype=float), np.asarray(joints, dtype=float), as_perturbation(perturbation)
+        np.asarray(wrist, dtype=float),
+        np.asarray(joints, dtype=float),
+        as_perturbation(perturbation),
     )
     state = _core._run_closing(backend, hand, setup, request)
     return {

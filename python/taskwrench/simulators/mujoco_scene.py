@@ -86,6 +86,7 @@ __all__ = [
     "set_solver",
 ]
 
+
 def scene_settings(settings: _core.MujocoSettings, link_density: float) -> dict:
     """The scene's settings as the builders read them: the native MujocoSettings (one definition
     of their defaults) and the hand links' density of the protocol's ExecutionRequest, kg/m^3."""

@@ -26,7 +26,9 @@ BULLET_ONLY = ("object_margin",)
 _PERTURBATION = ("translation", "rotation", "friction_scale")
 
 
-def execution_request(options: dict[str, Any], reserved: tuple[str, ...] = ()) -> _core.ExecutionRequest:
+def execution_request(
+    options: dict[str, Any], reserved: tuple[str, ...] = ()
+) -> _core.ExecutionRequest:
     """The native ExecutionRequest: its C++ defaults with ``options`` set by name (None keeps the
     default). ``reserved`` fields are refused here (the caller sets them from its own arguments).
     Not validated yet: the caller sets the rest, then calls ``validate()``."""
@@ -74,9 +76,7 @@ def as_perturbation(doc: Any) -> _core.Perturbation:
     p = _core.Perturbation()
     for name, value in (doc or {}).items():
         if name not in _PERTURBATION:
-            raise ValueError(
-                f"perturbation: unknown field {name!r} ({', '.join(_PERTURBATION)})"
-            )
+            raise ValueError(f"perturbation: unknown field {name!r} ({', '.join(_PERTURBATION)})")
         setattr(p, name, value)
     p.validate()
     return p

@@ -152,6 +152,7 @@ def protocol_sequence(
         DIRECTIONS_FACTOR,
         directions_sequence,
     )
+
     options = dict(options)
     factor = options.pop("directions_factor", None)
     seconds = options.pop("direction_seconds", None)

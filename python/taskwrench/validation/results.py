@@ -142,5 +142,3 @@ class ValidationResult:
                 f"{g.index:>5} {g.successes:>4}/{self.trials:<3} {100 * g.success_rate:5.1f}%"
             )
         return "\n".join(rows)
-
-

@@ -119,7 +119,9 @@ def execute_grasp(
         from taskwrench.simulators.mujoco_exec import execute_one
 
         req, settings = _request(slip_mm, slip_deg, friction, rate, gravity, options, simulator)
-        return execute_one(hand, obj, wrist, joints, w, req, settings, as_perturbation(perturbation))
+        return execute_one(
+            hand, obj, wrist, joints, w, req, settings, as_perturbation(perturbation)
+        )
     req, _ = _request(slip_mm, slip_deg, friction, rate, gravity, options)
     return _core._execute_grasp(hand, obj, wrist, joints, w, req, as_perturbation(perturbation))
 
