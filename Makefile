@@ -4,7 +4,7 @@ PY        := $(VENV)/bin/python
 CPP_BUILD ?= build/cpp
 JOBS      ?= $(shell nproc)
 
-.PHONY: setup demo test test-cpp test-python docs bench stubs lint clean fuzz sanitize assets
+.PHONY: setup demo test test-cpp test-python test-clang docs bench stubs lint clean fuzz sanitize assets
 
 setup:
 	@bash scripts/setup.sh
@@ -52,6 +52,15 @@ sanitize:
 	ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=1 \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	ctest --test-dir $(SAN_BUILD) --output-on-failure -j $(JOBS)
+
+# The execution tests built with clang in their own tree: the golden perturbation draws and the
+# protocol must give the same numbers whichever compiler CMake picks (CI runs it).
+CLANG_BUILD ?= build/clang
+test-clang:
+	CXX=clang++ cmake -S . -B $(CLANG_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release \
+	      -DTASKWRENCH_BUILD_PYTHON=OFF -DTASKWRENCH_BUILD_TESTS=ON
+	cmake --build $(CLANG_BUILD) -j $(JOBS) --target taskwrench_execution_tests
+	ctest --test-dir $(CLANG_BUILD) --output-on-failure -j $(JOBS) -R '^Exec'
 
 bench: setup
 	$(PY) benchmarks/bench_core.py

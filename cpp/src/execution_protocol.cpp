@@ -143,6 +143,18 @@ std::pair<double, double> slip(const ObjectPose& now, const ObjectPose& ref) {
           Eigen::AngleAxisd(Mat3(now.rotation * ref.rotation.transpose())).angle()};
 }
 
+// The success test, once: a judged phase fails at the first step where the object is farther
+// than slip_distance or turned more than slip_angle from the phase's reference pose. Records the
+// first failure (its phase and the time since the phase began) and says whether the run stops.
+bool judge(ExecutionResult& res, const char* phase, double distance, double angle, double t,
+           const ExecutionRequest& request) {
+  if (!res.failure.empty() || !(distance > request.slip_distance || angle > request.slip_angle))
+    return false;
+  res.failure = phase;
+  res.failure_time = t;
+  return request.stop_at_failure;
+}
+
 // --------------------------------------------------------------------------- the run
 // The drive and the stepping of one run: the policy of the joints (closing motors, the worm-gear
 // ratchet or the backdrivable servo) and the per-step cancellation check.
@@ -295,11 +307,7 @@ void settle_phase(Driver& run, const ExecutionRequest& request, ExecutionResult&
     const auto [d, a] = slip(b.object_pose(), ref);
     res.settle_slip_distance = std::max(res.settle_slip_distance, d);
     res.settle_slip_angle = std::max(res.settle_slip_angle, a);
-    if (res.failure.empty() && (d > request.slip_distance || a > request.slip_angle)) {
-      res.failure = "settle";
-      res.failure_time = static_cast<double>(i + 1) * run.h();
-      if (request.stop_at_failure) break;
-    }
+    if (judge(res, "settle", d, a, static_cast<double>(i + 1) * run.h(), request)) break;
   }
 }
 
@@ -337,11 +345,7 @@ void disturb_phase(Driver& run, const Eigen::Ref<const Wrenches>& disturbances,
     sample_a = a;
     res.max_slip_distance = std::max(res.max_slip_distance, d);
     res.max_slip_angle = std::max(res.max_slip_angle, a);
-    if (res.failure.empty() && (d > request.slip_distance || a > request.slip_angle)) {
-      res.failure = "disturbance";
-      res.failure_time = static_cast<double>(i + 1) * h;
-      if (request.stop_at_failure) break;
-    }
+    if (judge(res, "disturbance", d, a, static_cast<double>(i + 1) * h, request)) break;
   }
   trace.emplace_back(sample_d, sample_a);
   res.slip_trace.resize(static_cast<Eigen::Index>(trace.size()), 2);

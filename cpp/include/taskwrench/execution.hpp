@@ -1,5 +1,8 @@
 // Simulated task execution (the Table 1 analogue of paper sec. 3.2): the hand
 // executes a planned grasp in Bullet dynamics and a disturbance sequence is applied to the object.
+// The protocol below is defined once, engine-independent, in execution_protocol.hpp (Bullet and
+// MuJoCo are its backends); this header keeps its requests and results and the Bullet entry
+// points, and tells the protocol's story with its reasons.
 //
 // The scene, per run (one fresh Bullet world per call, so runs are deterministic and independent):
 // - World frame = the object's NOMINAL frame (the frame its mesh, the grasp and the disturbances
