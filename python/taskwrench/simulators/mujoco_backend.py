@@ -78,20 +78,24 @@ class MujocoBackend(_core.ExecutionBackend):
 
     # ------------------------------------------------------------------ the interface
     def step_size(self) -> float:
+        """MuJoCo's fixed step (s)."""
         return self._h
 
     def joint_positions(self) -> np.ndarray:
+        """(n_joints,) joint values now (welded joints report their planned value)."""
         q = self._planned.copy()
         q[self._listed] = self.data.qpos[self._qadr]
         return q
 
     def command_joints(self, velocity: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Velocity targets (n_joints,) as motor controls, ranges (n_joints,) into jnt_range."""
         self.data.ctrl[self.scene.actuator_of] = self._damping * velocity[self._listed]
         jrange = self.model.jnt_range
         jrange[self._jid, 0] = lower[self._listed]
         jrange[self._jid, 1] = upper[self._listed]
 
     def set_object_regime(self, regime) -> None:
+        """The object's weight (gravcomp), pinning and velocity damping from now on."""
         self.model.body_gravcomp[self._body] = 0.0 if regime.weight else 1.0
         self._held = bool(regime.held)
         self._pinned = self.data.qpos[self._obj_q].copy() if self._held else None
@@ -99,12 +103,14 @@ class MujocoBackend(_core.ExecutionBackend):
         self._keep = (1.0 - d) ** self._h if d > 0 else 1.0
 
     def apply_object_wrench(self, force: np.ndarray, torque: np.ndarray) -> None:
+        """(3,) N at the COM and (3,) N m, world frame, for the next step (xfrc_applied)."""
         xfrc = self.data.xfrc_applied[self._body]
         xfrc[:3] = force
         xfrc[3:] = torque
         self._wrench_set = True
 
     def step(self) -> None:
+        """One mj_step, then the regime's pinning or damping of the object."""
         data = self.data
         mujoco.mj_step(self.model, data)
         if self._held:  # the object stays where it was while the fingers close on it
@@ -117,6 +123,7 @@ class MujocoBackend(_core.ExecutionBackend):
             self._wrench_set = False
 
     def object_pose(self):
+        """The object's COM and axes (``_core.ObjectPose``) from its free joint's state."""
         q = self.data.qpos[self._obj_q]
         R = np.empty(9)
         mujoco.mju_quat2Mat(R, q[3:7])
@@ -124,6 +131,7 @@ class MujocoBackend(_core.ExecutionBackend):
         return _core.ObjectPose(q[:3] + R @ self._ipos, R)
 
     def palm_overlap(self):
+        """The deepest object-palm contact (``_core.PalmOverlap``): depth m, way out."""
         model, data, scene = self.model, self.data, self.scene
         mujoco.mj_forward(model, data)
         deepest, normal = 0.0, np.zeros(3)
@@ -139,6 +147,7 @@ class MujocoBackend(_core.ExecutionBackend):
         return _core.PalmOverlap(deepest, normal)
 
     def translate_object(self, shift: np.ndarray) -> None:
+        """Move the object rigidly by (3,) m, world frame."""
         self.data.qpos[self.scene.object_qpos : self.scene.object_qpos + 3] += shift
 
     def link_contacts(self) -> list:
