@@ -545,3 +545,296 @@ def test_validated_unit(inputs, client, tmp_path):
     assert outcome.success_rates[0] == row["success_rate"]
     doc = json.loads((tmp_path / "units" / row["unit_id"] / "validation.json").read_text())
     assert doc["format"] == "taskwrench.validation/1" and doc["trials"] == 1
+
+
+# ------------------------------------------------------------------ the user's own hands (issue 21)
+def _one_pair(inputs, hands):
+    return {
+        "hands": hands,
+        "objectives": ["coverage"],
+        "seeds": [0, 1],
+        "plan": dict(PLAN),
+        "pairs": [{"object": inputs["pencil"], "task": inputs["writing"]}],
+    }
+
+
+def _touch(path: Path) -> None:
+    """Change a file's contents (one byte more at the end), keeping it what it was."""
+    with path.open("ab") as f:
+        f.write(b"\n")
+
+
+def test_every_file_a_urdf_hand_loads_is_in_its_unit_ids(inputs, tmp_path):
+    from taskwrench.example_hands import write_barrett_urdf
+
+    urdf = write_barrett_urdf(tmp_path / "bh", points=60)
+    sidecar = shutil.copy(asset_path("hands", "barrett.hand.json"), tmp_path / "bh" / "mine.json")
+    entry = {"file": str(urdf), "sidecar": str(sidecar)}
+    spec = load_spec(_one_pair(inputs, ["barrett", entry]))
+    mine = [u for u in spec.units if u.hand == str(urdf)]
+    assert len(mine) == 2
+    meshes = sorted(r for r in mine[0].files if r.startswith("hand_file:"))
+    assert meshes and all(r.startswith("hand_file:meshes/") for r in meshes)
+    assert mine[0].files["hand_sidecar"] and mine[0].hand_sidecar == str(sidecar)
+
+    def ids():
+        return [u.uid for u in load_spec(_one_pair(inputs, ["barrett", entry])).units]
+
+    before = ids()
+    for edited in (sidecar, tmp_path / "bh" / meshes[0].split(":", 1)[1], urdf):
+        _touch(Path(edited))
+        after = ids()
+        # The two units of this hand change; the bundled hand's two do not.
+        assert [a != b for a, b in zip(before, after)] == [False, False, True, True]
+        before = after
+    (tmp_path / "bh" / "notes.txt").write_text("not loaded")
+    assert ids() == before
+    # The same files elsewhere: the same ids.
+    shutil.copytree(tmp_path / "bh", tmp_path / "moved")
+    moved = {
+        "file": str(tmp_path / "moved" / urdf.name),
+        "sidecar": str(tmp_path / "moved" / "mine.json"),
+    }
+    assert [u.uid for u in load_spec(_one_pair(inputs, ["barrett", moved])).units] == before
+
+
+def test_every_file_an_mjcf_hand_loads_is_in_its_unit_ids(inputs, tmp_path):
+    hand = tmp_path / "hand"
+    (hand / "meshes").mkdir(parents=True)
+    (hand / "parts").mkdir()
+    (hand / "meshes" / "palm.stl").write_text("solid palm\nendsolid palm\n")
+    (hand / "parts" / "fingers.xml").write_text('<mujoco><include file="parts/tips.xml"/></mujoco>')
+    (hand / "parts" / "tips.xml").write_text("<mujoco><worldbody/></mujoco>")
+    (hand / "right_hand.xml").write_text(
+        '<mujoco><compiler meshdir="meshes"/><asset><mesh name="palm" file="palm.stl"/></asset>'
+        '<include file="parts/fingers.xml"/><worldbody/></mujoco>'
+    )
+    (hand / "right_hand.hand.json").write_text("{}")
+    entry = {"file": str(hand / "right_hand.xml"), "body": "palm"}
+    units = load_spec(_one_pair(inputs, [entry])).units
+    assert sorted(units[0].files) == [
+        "hand",
+        "hand_file:meshes/palm.stl",
+        "hand_file:parts/fingers.xml",
+        "hand_file:parts/tips.xml",
+        "hand_sidecar",
+        "object",
+        "regions",
+        "task",
+        "task_sidecar",
+    ]
+    assert units[0].hand_body == "palm"
+    before = [u.uid for u in units]
+    for name in ("parts/tips.xml", "meshes/palm.stl", "right_hand.hand.json"):
+        _touch(hand / name)
+        after = [u.uid for u in load_spec(_one_pair(inputs, [entry])).units]
+        assert all(a != b for a, b in zip(before, after)), name
+        before = after
+    # Another body is another hand.
+    other = [u.uid for u in load_spec(_one_pair(inputs, [dict(entry, body="base")])).units]
+    assert all(a != b for a, b in zip(before, other))
+
+
+@pytest.mark.parametrize(
+    ("hand", "needle"),
+    [
+        ({"sidecar": "x.json"}, "hands[0].file: missing"),
+        ({"file": "FILE", "grip": 1}, "hands[0].grip: unknown key"),
+        ({"file": "barrett"}, "a bundled name needs no table"),
+        ({"file": "FILE", "body": "palm"}, "only MJCF (.xml) hands have bodies"),
+        ({"file": "FILE", "sidecar": "nowhere.json"}, "hands[0].sidecar: no such file"),
+        ("hand.step", "expected a bundled hand"),
+    ],
+)
+def test_bad_hand_entries_are_refused_by_key(inputs, tmp_path, hand, needle):
+    urdf = tmp_path / "h.urdf"
+    urdf.write_text("<robot name='h'/>")
+    if isinstance(hand, dict):
+        hand = {k: str(urdf) if v == "FILE" else v for k, v in hand.items()}
+    with pytest.raises(ValueError, match=re.escape(needle)):
+        load_spec(_one_pair(inputs, [hand]))
+
+
+def _readme_block(start: str, fence: str) -> str:
+    text = (ROOT / "README.md").read_text()
+    after = text[text.index(start) :]
+    body = after[after.index(fence) + len(fence) :]
+    return body[: body.index("```")].strip("\n")
+
+
+def test_the_readme_mjcf_hand_sweep_runs_as_written(inputs, tmp_path, capsys):
+    pytest.importorskip("mujoco")
+    from taskwrench.example_hands import write_capsule_hand_mjcf
+
+    spec_text = _readme_block("Your own MJCF hand against the Barrett hand", "```toml\n")
+    command = _readme_block("Your own MJCF hand against the Barrett hand", "```\n")
+    import tomllib
+
+    doc = tomllib.loads(spec_text)
+    mine = doc["hands"][1]
+    written = write_capsule_hand_mjcf(tmp_path)
+    written.rename(tmp_path / mine["file"])
+    assert (
+        main(
+            [
+                "hand",
+                "init",
+                str(tmp_path / mine["file"]),
+                "--thumb",
+                "f3_tip",
+                "--out",
+                str(tmp_path / mine["sidecar"]),
+            ]
+        )
+        == 0
+    )
+    pair = doc["pairs"][0]
+    shutil.copy(inputs["pencil"], tmp_path / pair["object"])
+    regions = Path(inputs["pencil"]).with_name("pencil.regions.json")
+    shutil.copy(regions, tmp_path / (Path(pair["object"]).stem + ".regions.json"))
+    shutil.copy(inputs["writing"], tmp_path / pair["task"])
+    shutil.copy(inputs["writing"] + ".json", tmp_path / (pair["task"] + ".json"))
+    (tmp_path / command.split()[2]).write_text(spec_text + "\n")
+    capsys.readouterr()
+    argv = command.split()[1:]
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(tmp_path)
+        assert main(argv) == 0, capsys.readouterr()
+    out = tmp_path / argv[argv.index("--out") + 1]
+    frame = pq.read_table(out / "results.parquet").to_pandas()
+    assert list(frame["hand"]) == ["barrett", Path(mine["file"]).stem]
+    assert (frame["status"] == "done").all() and (frame["q"] > 0).all()
+    record = json.loads((out / "units" / frame["unit_id"].iloc[1] / "unit.json").read_text())
+    assert record["unit"]["hand_body"] == "palm"
+    assert record["unit"]["hand_sidecar"] == str(tmp_path / mine["sidecar"])
+
+
+# ------------------------------------------------------------------ outputs, progress, refusals
+def test_results_are_written_with_the_umask_mode(inputs, reference, client, tmp_path):
+    out = tmp_path / "copy"
+    shutil.copytree(reference[0], out)
+    (out / "results.parquet").unlink()
+    (out / "report.html").unlink()
+    old = os.umask(0o022)
+    try:
+        run(_spec(inputs), out, client=client, echo=None)
+    finally:
+        os.umask(old)
+    for name in ("results.parquet", "report.html", "sweep.json"):
+        assert (out / name).stat().st_mode & 0o777 == 0o644, name
+    unit_file = next((out / "units").glob("*/unit.json"))
+    assert unit_file.stat().st_mode & 0o777 == 0o644
+
+
+def test_progress_lines_and_a_lost_worker_outside_a_terminal(inputs, client, tmp_path):
+    spec = _spec(inputs, pairs=(("pencil", "writing"),), seeds=[2])
+    lines: list[str] = []
+    sweep = threading.Thread(
+        target=lambda: run(
+            spec,
+            tmp_path,
+            client=client,
+            echo=lines.append,
+            report=False,
+            progress=False,
+            progress_every=1,
+        )
+    )
+    pids = client.run(os.getpid)
+    sweep.start()
+    victim = None
+    deadline = time.monotonic() + 60
+    while victim is None and sweep.is_alive() and time.monotonic() < deadline:
+        busy = client.run(lambda dask_worker: [str(t.key) for t in dask_worker.state.executing])
+        for address, keys in busy.items():
+            if any(k.startswith("taskwrench-unit-") for k in keys):
+                time.sleep(1.0)  # long enough for the progress watcher to see it there
+                victim = pids[address]
+                os.kill(victim, signal.SIGKILL)
+                break
+        time.sleep(0.02)
+    sweep.join(120)
+    assert victim is not None and not sweep.is_alive()
+    assert lines[0] == "0 of 4 units done, 4 to run"
+    assert lines[1].startswith("dashboard: ")
+    lost = [line for line in lines if " lost; " in line]
+    assert len(lost) == 1
+    assert re.fullmatch(r"sweep: worker tcp://\S+ lost; [12] units? resubmitted", lost[0])
+    progress = [line for line in lines if re.match(r"sweep: \d/4 units done", line)]
+    assert [p.split()[1] for p in progress] == ["1/4", "2/4", "3/4", "4/4"]
+    assert all(re.search(r", 0 failed, \d workers alive, \d+ s elapsed$", p) for p in progress)
+
+
+def test_a_refused_scheduler_fails_at_once_and_says_so_in_sweep_json(inputs, tmp_path, capsys):
+    with socket.socket() as s:  # a port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    address = f"tcp://127.0.0.1:{port}"
+    out = tmp_path / "out"
+    start = time.monotonic()
+    with pytest.raises(ValueError, match=re.escape(f"scheduler {address}: connection refused")):
+        run(_spec(inputs), out, scheduler=address, echo=None)
+    assert time.monotonic() - start < 2.0  # not the 10 s connect timeout
+    manifest = json.loads((out / "sweep.json").read_text())
+    assert manifest["status"] == "failed" and "connection refused" in manifest["reason"]
+    # The same through a scheduler file, from the command line.
+    sched = tmp_path / "scheduler.json"
+    sched.write_text(json.dumps({"address": address}))
+    path = tmp_path / "spec.toml"
+    path.write_text(_toml(_spec(inputs)))
+    code = main(["sweep", str(path), "--out", str(tmp_path / "o2"), "--scheduler-file", str(sched)])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "connection refused" in err[0]
+
+
+def test_a_refusal_says_what_changed(inputs, tmp_path):
+    task = tmp_path / "w.csv"
+    shutil.copy(inputs["writing"], task)
+    shutil.copy(inputs["writing"] + ".json", tmp_path / "w.csv.json")
+    spec = tmp_path / "spec.toml"
+    doc = _spec(dict(inputs, writing=str(task)), pairs=(("pencil", "writing"),))
+    spec.write_text(_toml(doc))
+    out = tmp_path / "out"
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        address = f"tcp://127.0.0.1:{s.getsockname()[1]}"
+    with pytest.raises(ValueError, match="connection refused"):
+        run(spec, out, scheduler=address, echo=None)  # leaves this spec's sweep.json
+    lines = task.read_text().splitlines()
+    lines[1] = lines[1].replace(lines[1].split(",")[1], "0.125", 1)
+    task.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ValueError) as info:
+        run(spec, out, scheduler=address, echo=None)
+    message = str(info.value)
+    assert f"holds the results of this spec before the input file {task} changed" in message
+    assert "another spec" not in message
+    spec.write_text(_toml(dict(doc, seeds=[5])))
+    with pytest.raises(ValueError, match="before the spec's contents"):
+        run(spec, out, scheduler=address, echo=None)
+
+
+def test_prune_removes_unit_folders_the_spec_no_longer_names(inputs, reference, client, tmp_path):
+    out = tmp_path / "copy"
+    shutil.copytree(reference[0], out)
+    (out / "units" / "0123456789abcdef").mkdir()
+    (out / "units" / "0123456789abcdef" / "unit.json").write_text("{}")
+    lines: list[str] = []
+    run(_spec(inputs), out, client=client, echo=lines.append, report=False, prune=True)
+    assert lines[0] == "pruned 1 unit folders the spec no longer names"
+    assert sorted(p.name for p in (out / "units").iterdir()) == sorted(reference[1]["unit_id"])
+
+
+def test_upload_inputs_ships_the_files_to_the_workers(inputs, reference, client, tmp_path):
+    import tempfile
+
+    spec = _spec(inputs, pairs=(("pencil", "writing"),))
+    spec["hands"], spec["objectives"] = ["barrett"], ["coverage"]
+    frame = run(spec, tmp_path, client=client, echo=None, report=False, upload_inputs=True)
+    assert list(frame["status"]) == ["done"]
+    expected = reference[1][reference[1]["unit_id"] == frame["unit_id"].iloc[0]]
+    assert _results(frame).equals(_results(expected))
+    # The worker read its own copies: content-addressed, beside one another as on the client.
+    unit = load_spec(spec).units[0]
+    root = Path(tempfile.gettempdir()) / f"taskwrench-inputs-{os.getuid()}"
+    copies = {p.name for p in root.rglob("*") if p.is_file()}
+    assert {Path(unit.paths[r]).name for r in ("object", "task", "task_sidecar", "hand")} <= copies

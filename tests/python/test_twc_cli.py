@@ -234,7 +234,7 @@ def test_cli_errors_are_one_line_and_leave_inputs_alone(tmp_path, cluster_file, 
     )
     assert "sensor_rotation: expected a rotation" in capsys.readouterr().err
     assert (
-        main(["twc", "convert", str(log), "--out", str(tmp_path / "o.csv"), "--force-unit", "kN"])
+        main(["twc", "convert", str(log), "--out", str(tmp_path / "o.csv"), "--force-unit", "MN"])
         == 2
     )
-    assert "force_unit" in capsys.readouterr().err
+    assert "force_unit: expected one of N, mN, kN, lbf, kgf" in capsys.readouterr().err

@@ -181,8 +181,10 @@ def test_bad_csv_is_refused_and_left_untouched(tmp_path, text, message):
 def test_bad_units_sidecar_and_npz(tmp_path):
     path = tmp_path / "ok.csv"
     path.write_text("fx,fy,fz,tx,ty,tz\n1,2,3,4,5,6\n")
-    with pytest.raises(ValueError, match="force_unit: expected one of N, mN, lbf, got 'kN'"):
-        TaskWrenchCluster.from_csv(path, force_unit="kN")
+    with pytest.raises(
+        ValueError, match="force_unit: expected one of N, mN, kN, lbf, kgf, got 'MN'"
+    ):
+        TaskWrenchCluster.from_csv(path, force_unit="MN")
     with pytest.raises(ValueError, match="torque_unit"):
         TaskWrenchCluster.from_csv(path, torque_unit="kg")
     sidecar_path(path).write_text("{not json")

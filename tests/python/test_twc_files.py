@@ -35,7 +35,7 @@ def test_public_names_still_work_and_round_trip(tmp_path, cluster):
         assert np.array_equal(back.timestamps, cluster.timestamps)
         assert TaskWrenchCluster.load(path).metadata.task == "writing"
     assert save_twc(cluster, tmp_path / "d.csv") == tmp_path / "d.csv"
-    assert twc_files.load_twc is load_twc
+    assert not hasattr(twc_files, "load_twc")  # the reader of arrays knows no cluster class
     doc = json.loads(sidecar_path(tmp_path / "c.csv").read_text())
     assert doc["data"] == {
         "file": "c.csv",

@@ -91,7 +91,9 @@ def test_units_convert_to_si():
     )
     np.testing.assert_allclose(convert_units(w, "mN", "N*mm"), [[1e-3] * 6], rtol=1e-15)
     np.testing.assert_allclose(convert_units(w, "N", "Nm"), w)
-    with pytest.raises(ValueError, match="force_unit: expected one of N, mN, lbf, got 'MN'"):
+    with pytest.raises(
+        ValueError, match="force_unit: expected one of N, mN, kN, lbf, kgf, got 'MN'"
+    ):
         convert_units(w, "MN")
     with pytest.raises(ValueError, match="torque_unit"):
         convert_units(w, "N", "N*cm")

@@ -144,6 +144,6 @@ def test_ft_bad_arguments():
     with pytest.raises(ValueError, match="needs timestamps"):
         ft_to_twc(raw, bias_window=(0.0, 1.0))
     with pytest.raises(ValueError, match="force_unit"):
-        ft_to_twc(raw, force_unit="kgf")
+        ft_to_twc(raw, force_unit="kp*s")
     with pytest.raises(ValueError, match="gravity: expected 'kept' or 'removed'"):
         ft_to_twc(raw, gravity="half")

@@ -189,7 +189,8 @@ def test_pose_join_tolerance_names_the_row(tmp_path, capsys):
     argv += ["--com", "0", "0", "0.05", "--pose-tolerance", "0.001"]
     assert main(argv) == 2
     err = capsys.readouterr().err
-    assert "no pose row within the pose tolerance" in err and "line 4:" in err
+    assert err.startswith("taskwrench: error: --pose-tolerance: ") and "line 4:" in err
+    assert "no pose row within 0.001 s (--pose-tolerance)" in err
     log = read_ft_log(path, pose_tolerance=0.001)
     assert np.isnan(log["orientations"][1]).all() and np.isfinite(log["orientations"][0]).all()
 
@@ -278,9 +279,9 @@ def test_bad_logs_name_the_line_or_field(tmp_path, capsys):
     good = "t,fx,fy,fz,tx,ty,tz\n0,1,2,3,4,5,6\n"
     cases = [
         (
-            "t,Fx (kgf),fy,fz,tx,ty,tz\n0,1,2,3,4,5,6\n",
+            "t,Fx (kip),fy,fz,tx,ty,tz\n0,1,2,3,4,5,6\n",
             {},
-            r"line 1: column 'Fx \(kgf\)': unknown force unit 'kgf'",
+            r"line 1: column 'Fx \(kip\)': unknown force unit 'kip'.* --force-unit",
         ),
         ("t,fx (N),fy (mN),fz,tx,ty,tz\n0,1,2,3,4,5,6\n", {}, "force columns disagree"),
         (
@@ -311,6 +312,11 @@ def test_bad_logs_name_the_line_or_field(tmp_path, capsys):
             "t,fx,fy,fz,tx,ty,tz,roll,pitch,yaw,qx,qy,qz,qw\n0,1,2,3,4,5,6,0,0,0,0,0,0,1\n",
             {},
             "both quaternion and roll-pitch-yaw",
+        ),
+        (
+            "t,Fx (counts),fy,fz,tx,ty,tz\n0,1,2,3,4,5,6\n",
+            {},
+            r"'counts' is raw sensor output, not a unit: convert it with --calibration",
         ),
     ]
     for i, (text, kwargs, match) in enumerate(cases):

@@ -135,6 +135,7 @@ def test_convert_with_static_frames_in_one_command(tmp_path, capsys, ros, storag
         "frame_id": "ft_sensor",
         "messages": N,
         "stamps": "header",
+        "reordered_messages": 0,
         "object_frame": "tool",
     }
     assert meta.sample_rate == pytest.approx(100.0)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from taskwrench.sweep.runner import DEFAULT_CONNECT_TIMEOUT  # Dask itself is imported on use
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -25,12 +27,27 @@ def register(sub: argparse._SubParsersAction) -> None:
     where.add_argument(
         "--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://host:8786"
     )
+    where.add_argument(
+        "--scheduler-file",
+        metavar="FILE",
+        help="Dask scheduler file (dask scheduler --scheduler-file FILE; e.g. under SLURM)",
+    )
     p.add_argument(
         "--connect-timeout",
         type=float,
-        default=10.0,
+        default=DEFAULT_CONNECT_TIMEOUT,
         metavar="S",
-        help="seconds the scheduler may take to answer (default 10)",
+        help=f"seconds the scheduler may take to answer (default {DEFAULT_CONNECT_TIMEOUT:g}; a "
+        "refused connection fails at once)",
+    )
+    p.add_argument(
+        "--upload-inputs",
+        action="store_true",
+        help="ship the spec's input files to the workers (Dask scatter) instead of reading "
+        "them at the same paths there",
+    )
+    p.add_argument(
+        "--prune", action="store_true", help="remove unit folders the spec no longer names"
     )
     p.add_argument(
         "--retries", type=int, default=2, help="Dask retries of a unit that raised (default 2)"
@@ -56,7 +73,10 @@ def run(args: argparse.Namespace) -> int:
             args.out,
             workers=args.workers,
             scheduler=args.scheduler,
+            scheduler_file=args.scheduler_file,
             connect_timeout=args.connect_timeout,
+            upload_inputs=args.upload_inputs,
+            prune=args.prune,
             force=args.force,
             retries=args.retries,
             progress=False if args.no_progress else None,

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from taskwrench import _core
 from taskwrench.cli._options import add_point_option
 from taskwrench.io import atomic_write, check_output
 from taskwrench.twc import (
@@ -28,6 +29,10 @@ from taskwrench.twc import (
     sidecar_path,
     subsample_noise,
 )
+from taskwrench.twc.calibration import read_calibration, scale_calibration
+from taskwrench.twc.columns import ORIENTATION_SETS
+from taskwrench.twc.frames import FORCE_UNITS, TORQUE_UNITS
+from taskwrench.twc.ftlog import POSE_TOLERANCE_FACTOR, raw_count_warning
 from taskwrench.twc.rosbag import is_bag
 
 CLUSTER_HELP = "task wrench cluster: .csv (fx,fy,fz,tx,ty,tz[,t,weight,label]; N, N*m) or .npz"
@@ -48,11 +53,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Counts, ranges, moments and k0 = min(max|f|, f_max) (eq. 10).",
     )
     s.add_argument("file", help=CLUSTER_HELP)
+    f_max = _core.PlanRequest().f_max
     s.add_argument(
         "--f-max",
         type=float,
-        default=20.0,
-        help="hand force limit for k0 (default 20 N, the Barrett hand)",
+        default=f_max,
+        help=f"hand force limit for k0 (default {f_max:g} N, the planner's)",
     )
     s.add_argument("--json", action="store_true", help="emit JSON")
     s.set_defaults(run=run_summary)
@@ -150,11 +156,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--pose-tolerance",
         type=float,
         metavar="S",
-        help="largest time between a wrench row and the pose row joined to it "
-        "(default: the pose rows' median interval)",
+        help="largest time between a wrench row and the pose row joined to it (default: "
+        f"{POSE_TOLERANCE_FACTOR:g} x the pose rows' median interval)",
     )
     c.add_argument(
-        "--allow-unsorted", action="store_true", help="sort rows by time instead of refusing"
+        "--allow-unsorted",
+        action="store_true",
+        help="sort rows by time instead of refusing (reports and records how many moved)",
     )
     c.add_argument("--topic", help="bag topic to read (default: the bag's one wrench topic)")
     c.add_argument(
@@ -163,13 +171,29 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="bag only: take the sensor pose in this frame from /tf_static",
     )
     c.add_argument(
-        "--force-unit", default=None, help="N, mN or lbf (default: the header's, else N)"
+        "--force-unit",
+        default=None,
+        help=f"{', '.join(FORCE_UNITS)}: the unit the values are in (overrides the header's; "
+        "default: the header's, else N)",
     )
     c.add_argument(
         "--torque-unit",
         default=None,
-        help="N*m, N*mm or lbf*in (default: the header's, else N*m)",
+        help=f"{', '.join(TORQUE_UNITS)} (overrides the header's; default: the header's, else N*m)",
     )
+    c.add_argument(
+        "--calibration",
+        metavar="FILE",
+        help="the sensor's calibration, for raw counts or gauge readings: a 6x6 matrix, or "
+        "6x7 with an offset column (CSV or text), or ATI's calibration XML (.cal); w = C r + o",
+    )
+    c.add_argument(
+        "--force-scale",
+        type=float,
+        metavar="S",
+        help="raw counts per N (with --torque-scale): for sensors that report counts",
+    )
+    c.add_argument("--torque-scale", type=float, metavar="S", help="raw counts per N*m")
     c.add_argument(
         "--sensor-rotation",
         type=float,
@@ -410,12 +434,21 @@ def run_resample(args: argparse.Namespace) -> int:
     return 0
 
 
+def _unused_pose_roles(log: dict[str, Any]) -> set[str]:
+    """Orientation roles of the header that the conversion does not use (``--pose none``, or the
+    other convention)."""
+    used = set(ORIENTATION_SETS.get(log.get("orientation_convention") or "", ()))
+    every = {r for roles in ORIENTATION_SETS.values() for r in roles}
+    return every - used
+
+
 def _summary_lines(log: dict[str, Any]) -> list[str]:
     lines = []
     cmap = log.get("columns")
     if cmap is not None:
+        unused = _unused_pose_roles(log)
         lines.append("columns:")
-        lines.extend("  " + text for text in cmap.describe())
+        lines.extend("  " + text for text in cmap.describe() if text.split(" ", 1)[0] not in unused)
         if cmap.ignored:
             lines.append("  ignored: " + ", ".join(repr(c) for c in cmap.ignored))
         if log["skipped"]:
@@ -429,6 +462,12 @@ def _summary_lines(log: dict[str, Any]) -> list[str]:
                 f"{len(log['wrenches']) - len(log['unmatched_lines'])} of "
                 f"{len(log['wrenches'])} wrench rows have one"
             )
+            if log.get("pose_tolerance") is not None:
+                lines.append(
+                    f"pose tolerance: {log['pose_tolerance']:.4g} s "
+                    f"({log['pose_tolerance_source']}); largest pose gap "
+                    f"{log['pose_gap_max'] or 0:.4g} s"
+                )
     else:
         lines.append(
             f"topic {log['topic']} ({log['msgtype']}, {log['messages']} messages, frame_id "
@@ -439,7 +478,62 @@ def _summary_lines(log: dict[str, Any]) -> list[str]:
                 f"sensor pose from /tf_static: translation {log['sensor_translation'].tolist()} m"
             )
     lines.append(f"time: {log['time_source'] or 'none'}")
+    if log.get("reordered"):
+        rows = "rows" if cmap is not None else "messages"
+        lines.append(f"--allow-unsorted: sorted by time, {log['reordered']} {rows} moved")
     return lines
+
+
+def _calibration(args: argparse.Namespace) -> Any:
+    """The calibration the options give, or None; refuses options that contradict it."""
+    scales = (args.force_scale, args.torque_scale)
+    if args.calibration is not None and any(v is not None for v in scales):
+        raise ValueError(
+            "--calibration, --force-scale: give the calibration file or the two scales, not both"
+        )
+    if any(v is not None for v in scales) and None in scales:
+        missing = "--torque-scale" if args.torque_scale is None else "--force-scale"
+        raise ValueError(
+            f"{missing}: counts need both scales, --force-scale (counts per N) and "
+            "--torque-scale (counts per N*m); got only one"
+        )
+    if args.calibration is None and args.force_scale is None:
+        return None
+    for option, value in (("--force-unit", args.force_unit), ("--torque-unit", args.torque_unit)):
+        if value is not None:
+            raise ValueError(
+                f"{option}: raw counts get their units from the calibration (or the scales, per "
+                f"N and per N*m); drop {option}"
+            )
+    if args.calibration is not None:
+        try:
+            return read_calibration(args.calibration)
+        except ValueError as error:
+            raise ValueError(f"--calibration: {error}") from None
+    try:
+        return scale_calibration(args.force_scale, args.torque_scale)
+    except ValueError as error:
+        name = str(error).split(":", 1)[0].replace("_", "-")
+        raise ValueError(f"--{name}: {str(error).split(': ', 1)[1]}") from None
+
+
+def _pose_refusal(args: argparse.Namespace, log: dict[str, Any]) -> ValueError:
+    lines = log["unmatched_lines"]
+    needed = log["pose_tolerance_needed"]
+    works = ""
+    if needed is not None:
+        # Rounded up to two significant digits: a value a user types, that joins every row.
+        digits = 1 - math.floor(math.log10(needed)) if needed > 0 else 3
+        value = math.ceil(needed * 10**digits) / 10**digits
+        works = f"; --pose-tolerance {value:g} joins every row"
+    gap = log["pose_gap_max"]
+    return ValueError(
+        f"--pose-tolerance: {args.log} line {lines[0]}: no pose row within "
+        f"{log['pose_tolerance']:.4g} s ({log['pose_tolerance_source']}) of this wrench row, "
+        f"and {len(lines)} rows like it; the pose stream's largest gap is "
+        f"{gap if gap is None else f'{gap:.4g} s'}{works} (a gravity model needs the "
+        "orientation of every row)"
+    )
 
 
 def run_convert(args: argparse.Namespace) -> int:
@@ -453,6 +547,7 @@ def run_convert(args: argparse.Namespace) -> int:
         raise ValueError("--sensor-rotation, --sensor-quat-wxyz: give one of them, not both")
     if args.bias_window is not None and args.bias_first is not None:
         raise ValueError("--bias-window, --bias-first: give one of them, not both")
+    calibration = _calibration(args)
     rotation = None
     if args.sensor_rotation is not None:
         rotation = np.asarray(args.sensor_rotation).reshape(3, 3)
@@ -462,6 +557,7 @@ def run_convert(args: argparse.Namespace) -> int:
         rotation = to_rotation(args.sensor_quat_wxyz, "--sensor-quat-wxyz").as_matrix()
     translation = args.sensor_translation
     meta: dict[str, Any] = {}
+    notices: list[str] = []
     if is_bag(args.log):
         for option, value in (
             ("--columns", args.columns),
@@ -489,6 +585,15 @@ def run_convert(args: argparse.Namespace) -> int:
             rotation, translation = log["sensor_rotation"], log["sensor_translation"]
         force_unit = args.force_unit or "N"
         torque_unit = args.torque_unit or "N*m"
+        no_field = "geometry_msgs has no unit field"
+        origin = {
+            kind: "option" if given else f"assumed: {unit} ({no_field})"
+            for kind, given, unit in (
+                ("force", args.force_unit, force_unit),
+                ("torque", args.torque_unit, torque_unit),
+            )
+        }
+        assumed = args.force_unit is None and args.torque_unit is None
         meta["extra"] = {
             "ros": {
                 "topic": log["topic"],
@@ -496,6 +601,7 @@ def run_convert(args: argparse.Namespace) -> int:
                 "frame_id": log["frame_id"],
                 "messages": log["messages"],
                 "stamps": log["stamp_source"],
+                "reordered_messages": log["reordered"],
                 **({"object_frame": args.frames} if args.frames else {}),
             }
         }
@@ -511,21 +617,34 @@ def run_convert(args: argparse.Namespace) -> int:
             pose=args.pose,
             pose_tolerance=args.pose_tolerance,
             allow_unsorted=args.allow_unsorted,
+            force_unit=args.force_unit,
+            torque_unit=args.torque_unit,
+            raw=calibration is not None,
         )
-        force_unit = args.force_unit or log["force_unit"]
-        torque_unit = args.torque_unit or log["torque_unit"]
+        force_unit, torque_unit = log["force_unit"], log["torque_unit"]
+        origin = dict(log["unit_origin"])
+        assumed = "header" not in origin.values() and "option" not in origin.values()
+        notices.extend(log["unit_notes"])
         orientations = log["orientations"]
         cmap = log["columns"]
+        unused = _unused_pose_roles(log)
         meta["extra"] = {
             "log": {
-                "columns": {role: cmap.header[j] for role, j in cmap.index.items()},
+                "columns": {
+                    role: cmap.header[j] for role, j in cmap.index.items() if role not in unused
+                },
                 "ignored": list(cmap.ignored),
                 "skipped_rows": log["skipped"],
                 "pose_rows": log["pose_rows"],
                 "time": log["time_source"],
                 "orientation": log["orientation_convention"],
+                "reordered_rows": log["reordered"],
+                "pose_tolerance": log["pose_tolerance"],
+                "pose_tolerance_source": log["pose_tolerance_source"],
             }
         }
+        if args.rate is not None:
+            meta["sample_rate"] = args.rate
         if args.mass is not None:
             if orientations is None:
                 raise ValueError(
@@ -533,12 +652,14 @@ def run_convert(args: argparse.Namespace) -> int:
                     f"{args.log} has no quaternion or roll-pitch-yaw columns"
                 )
             if log["unmatched_lines"]:
-                raise ValueError(
-                    f"--mass: {args.log} line {log['unmatched_lines'][0]}: no pose row within "
-                    f"the pose tolerance of this wrench row "
-                    f"({len(log['unmatched_lines'])} rows without an orientation); widen "
-                    "--pose-tolerance"
-                )
+                raise _pose_refusal(args, log)
+    if calibration is not None:
+        force_unit, torque_unit = "N", "N*m"
+        origin = {"force": calibration.source, "torque": calibration.source}
+    elif assumed:
+        suspicion = raw_count_warning(log["wrenches"])
+        if suspicion is not None:
+            print(f"taskwrench: warning: {args.log}: {suspicion}", file=sys.stderr)
     if log["timestamps"] is None:
         for option, value in (
             ("--bias-window", args.bias_window),
@@ -554,6 +675,7 @@ def run_convert(args: argparse.Namespace) -> int:
         timestamps=log["timestamps"],
         force_unit=force_unit,
         torque_unit=torque_unit,
+        calibration=calibration,
         sensor_rotation=rotation,
         sensor_translation=translation,
         sensor_sign=args.sensor_sign,
@@ -572,11 +694,16 @@ def run_convert(args: argparse.Namespace) -> int:
     twc.save(out)
     for line in _summary_lines(log):
         print(line)
-    units = f"{force_unit}, {torque_unit}"
-    if "unit_origin" in log:
-        origin = log["unit_origin"]
-        units += f" (force: {'option' if args.force_unit else origin['force']}, torque: " + (
-            f"{'option' if args.torque_unit else origin['torque']})"
+    for notice in notices:
+        print(f"taskwrench: notice: {notice}", file=sys.stderr)
+    if calibration is not None:
+        units = (
+            f"raw counts, calibrated by {calibration.source} to {calibration.force_unit}, "
+            f"{calibration.torque_unit}"
+        )
+    else:
+        units = (
+            f"{force_unit}, {torque_unit} (force: {origin['force']}, torque: {origin['torque']})"
         )
     print(f"units: {units}")
     print(

@@ -12,10 +12,10 @@ import base64
 import html
 import io
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
+
+from taskwrench.io import atomic_write
 
 __all__ = ["write_report"]
 
@@ -173,7 +173,7 @@ def write_report(
     frame : pandas.DataFrame
         The results table (``results.parquet``).
     path : Path
-        The HTML file, written atomically.
+        The HTML file, written atomically (:func:`taskwrench.io.atomic_write`).
     title : str
         The spec's name.
     note : str
@@ -218,13 +218,4 @@ def write_report(
         cells = "".join(f"<td>{_cell(row[c])}</td>" for c in TABLE_COLUMNS)
         parts.append(f"<tr{cls}>{cells}</tr>")
     parts.append("</table></body></html>\n")
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write("".join(parts))
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    return atomic_write(path, "".join(parts))

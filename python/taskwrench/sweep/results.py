@@ -1,18 +1,17 @@
 """The results table: one row per finished unit, rebuilt from the unit files.
 
-``results.parquet`` is written to a temporary file and renamed, from the ``unit.json`` records of
+``results.parquet`` is written to a temporary file and renamed (with the umask's permissions), from the ``unit.json`` records of
 the spec's units only: units of an earlier spec in the same folder never leak in, and an
 interrupted sweep leaves a table of the units that did finish.
 """
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from taskwrench import __version__
+from taskwrench.io import atomic_output
 from taskwrench.sweep.unit import read_record
 
 __all__ = ["COLUMNS", "collect_records", "results_table", "write_parquet"]
@@ -97,16 +96,10 @@ def results_table(records: list[dict[str, Any]], metadata: dict[str, str] | None
 
 
 def write_parquet(table: Any, path: Path) -> Path:
-    """Write ``table`` to ``path`` atomically (temporary file in the same folder, renamed)."""
+    """Write ``table`` to ``path`` atomically (:func:`taskwrench.io.atomic_output`: a temporary
+    file in the same folder, renamed; the umask's permissions, like every other output)."""
     import pyarrow.parquet as pq
 
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        pq.write_table(table, tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with atomic_output(path, "wb") as handle:
+        pq.write_table(table, handle)
     return path

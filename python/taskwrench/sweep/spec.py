@@ -6,7 +6,8 @@ every unit, ``[[pairs]]`` of an object mesh and a task wrench cluster, and optio
 ``[validate]`` table for simulated execution of each unit's top grasps::
 
     name = "pencil study"
-    hands = ["barrett", "shadow"]
+    hands = ["barrett", { file = "bh280.urdf", sidecar = "bh280.hand.json" },
+             { file = "right_hand.xml", sidecar = "allegro.hand.json", body = "palm" }]
     objectives = ["coverage", "epsilon"]
     seeds = [0, 1]
     frictions = [0.5, 1.0]          # optional: PlanRequest.friction
@@ -26,9 +27,14 @@ every unit, ``[[pairs]]`` of an object mesh and a task wrench cluster, and optio
     task = "tasks/pencil_writing.csv"
     shift_to_com = true
 
+An entry of ``hands`` is a bundled name, a ``.urdf`` or MJCF ``.xml`` path (its sidecar the
+``<stem>.hand.json`` beside it), or a table ``{ file, sidecar, body }`` (``body``: MJCF only, the
+body the hand hangs from).
+
 A unit's id is a hash of everything its result depends on: its parameters and the contents of its
-input files (mesh, thumb regions, TWC and its sidecar, hand URDF and sidecar), not where the files
-are. Editing a spec or an input therefore gives new ids, and moving the project keeps them.
+input files (mesh, thumb regions, TWC and its sidecar, and every file the hand loads: URDF or
+MJCF, sidecar, meshes, included MJCF files; see :mod:`taskwrench.sweep.hands`), not where the
+files are. Editing a spec or an input therefore gives new ids, and moving the project keeps them.
 """
 
 from __future__ import annotations
@@ -43,9 +49,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from taskwrench import __version__
+from taskwrench import __version__, _core
 from taskwrench.planning import BUNDLED_HANDS, OBJECTIVES, PlanRequest
 from taskwrench.planning.request import NATIVE_FIELDS
+from taskwrench.sweep.hands import hand_files
 
 try:
     import tomllib
@@ -69,6 +76,8 @@ TOP_KEYS = (
     "validate",
 )
 PAIR_KEYS = ("object", "task", "regions", "hand_sidecar", "shift_to_com", "name")
+HAND_KEYS = ("file", "sidecar", "body")
+HAND_SUFFIXES = (".urdf", ".xml")
 VALIDATE_KEYS = ("simulator", "trials", "top", "seed", "max_samples", "hold_out")
 SIMULATORS = ("bullet",)
 # PlanRequest fields the sweep's own axes set, and those that only change how a unit runs.
@@ -122,7 +131,7 @@ class Unit:
     shift_to_com : bool
         Move the TWC's torques to the object's centre of mass before planning.
     hand : str
-        A bundled hand name or a URDF path (absolute).
+        A bundled hand name or a URDF or MJCF path (absolute).
     objective : str
     seed : int
     friction : float
@@ -133,7 +142,12 @@ class Unit:
         The ``[validate]`` table with its defaults filled in, or None.
     files : dict
         SHA-256 of every input file, by role (``object``, ``regions``, ``task``,
-        ``task_sidecar``, ``hand``, ``hand_sidecar``).
+        ``task_sidecar``, ``hand``, ``hand_sidecar``, and ``hand_file:NAME`` for each mesh or
+        included file, NAME relative to the hand file's folder).
+    hand_body : str or None
+        MJCF only: the body the hand hangs from (None: the sidecar's, else the reader's).
+    paths : dict
+        The absolute path of each role of ``files`` (where the worker re-hashes it).
     """
 
     uid: str
@@ -153,10 +167,12 @@ class Unit:
     plan: dict[str, Any]
     validate: dict[str, Any] | None
     files: dict[str, str] = field(default_factory=dict)
+    hand_body: str | None = None
+    paths: dict[str, str] = field(default_factory=dict)
 
     @property
     def hand_label(self) -> str:
-        """The bundled hand name, or the URDF file's stem."""
+        """The bundled hand name, or the hand file's stem."""
         return self.hand if self.hand in BUNDLED_HANDS else Path(self.hand).stem
 
     def identity(self) -> dict[str, Any]:
@@ -169,6 +185,7 @@ class Unit:
                 "hand_sidecar": None if self.hand_sidecar is None else Path(self.hand_sidecar).name,
                 "shift_to_com": self.shift_to_com,
                 "hand": self.hand_label,
+                "hand_body": self.hand_body,
                 "objective": self.objective,
                 "seed": self.seed,
                 "friction": self.friction,
@@ -302,22 +319,75 @@ def _file(where: _Where, key: str, value: Any, base: Path) -> Path:
     return path
 
 
-def _hand(where: _Where, key: str, value: Any, base: Path) -> tuple[str, list[Path]]:
-    """A bundled name (lower case) or an absolute URDF path, and the files defining it."""
+@dataclass(frozen=True)
+class _HandEntry:
+    hand: str  # a bundled name or an absolute path
+    file: Path
+    sidecar: Path | None
+    body: str | None
+
+
+def _hand(where: _Where, key: str, value: Any, base: Path) -> _HandEntry:
+    """A ``hands`` entry: a bundled name, a URDF or MJCF path, or a table {file, sidecar, body}."""
     from taskwrench.assets import asset_path
 
+    expected = (
+        f"a bundled hand ({', '.join(BUNDLED_HANDS)}), a .urdf or MJCF .xml file, or a table "
+        "{ file, sidecar, body }"
+    )
+    if isinstance(value, Mapping):
+        _check_keys(where, value, HAND_KEYS, f"{key}.")
+        if "file" not in value:
+            raise where.error(f"{key}.file", "missing: expected the hand's .urdf or .xml file")
+        entry = _hand(where, f"{key}.file", value["file"], base)
+        if entry.hand in BUNDLED_HANDS:
+            raise where.error(f"{key}.file", "expected a hand file; a bundled name needs no table")
+        sidecar = (
+            _file(where, f"{key}.sidecar", value["sidecar"], base) if "sidecar" in value else None
+        )
+        body = value.get("body")
+        if body is not None:
+            if not isinstance(body, str) or not body:
+                raise where.error(f"{key}.body", f"expected a body name, got {body!r}")
+            if entry.file.suffix.lower() != ".xml":
+                raise where.error(f"{key}.body", "only MJCF (.xml) hands have bodies to choose")
+        return dataclasses.replace(entry, sidecar=sidecar, body=body)
     if not isinstance(value, str) or not value:
-        raise where.error(key, f"expected a bundled hand ({', '.join(BUNDLED_HANDS)}) or a URDF")
+        raise where.error(key, f"expected {expected}, got {value!r}")
     if value.lower() in BUNDLED_HANDS:
         urdf = asset_path("hands", BUNDLED_HANDS[value.lower()])
-        return value.lower(), [urdf, urdf.with_name(urdf.stem + ".hand.json")]
-    if not value.lower().endswith(".urdf"):
-        raise where.error(
-            key,
-            f"expected a bundled hand ({', '.join(BUNDLED_HANDS)}) or a .urdf file, got {value!r}",
-        )
-    urdf = _file(where, key, value, base)
-    return str(urdf), [urdf]
+        return _HandEntry(value.lower(), urdf, None, None)
+    if not value.lower().endswith(HAND_SUFFIXES):
+        raise where.error(key, f"expected {expected}, got {value!r}")
+    path = _file(where, key, value, base)
+    return _HandEntry(str(path), path, None, None)
+
+
+def _hand_digests(
+    where: _Where, key: str, entry: _HandEntry, sidecar: Path | None, digest: Any
+) -> tuple[dict[str, str], dict[str, str]]:
+    """Digests and paths of every file the hand loads, by role."""
+    side = sidecar or entry.sidecar
+    try:
+        found = hand_files(entry.file, side)
+    except ValueError as error:
+        raise where.error(key, str(error)) from None
+    default_side = entry.file.with_name(entry.file.stem + ".hand.json").resolve()
+    files, paths = {}, {}
+    for path in found:
+        if path == entry.file.resolve():
+            role = "hand"
+        elif path == (side.resolve() if side is not None else default_side):
+            role = "hand_sidecar"
+        else:
+            try:
+                name = path.relative_to(entry.file.resolve().parent).as_posix()
+            except ValueError:
+                name = path.name
+            role = f"hand_file:{name}"
+        files[role] = digest(path)
+        paths[role] = str(path)
+    return files, paths
 
 
 def _plan_table(where: _Where, doc: Mapping) -> dict[str, Any]:
@@ -357,7 +427,9 @@ def _validate_table(where: _Where, doc: Mapping) -> dict[str, Any] | None:
         raise where.error("validate.hold_out", f"expected true or false, got {hold_out!r}")
     out = {
         "simulator": simulator,
-        "trials": _integer(where, "validate.trials", table.get("trials", 10), minimum=1),
+        "trials": _integer(
+            where, "validate.trials", table.get("trials", _core.TrialRequest().trials), minimum=1
+        ),
         "top": _integer(where, "validate.top", table.get("top", 1), minimum=1),
         "seed": _integer(where, "validate.seed", table.get("seed", 0)),
         "max_samples": None,
@@ -380,6 +452,13 @@ def _parse(doc: Mapping, source: str, base: Path) -> SweepSpec:
         _hand(where, f"hands[{i}]", h, base)
         for i, h in enumerate(_list(where, doc, "hands", "hands"))
     ]
+    cache: dict[Path, str] = {}
+
+    def digest(path: Path) -> str:
+        if path not in cache:
+            cache[path] = file_digest(path)
+        return cache[path]
+
     objectives = _list(where, doc, "objectives", "objectives")
     for i, o in enumerate(objectives):
         if o not in OBJECTIVES:
@@ -431,22 +510,30 @@ def _parse(doc: Mapping, source: str, base: Path) -> SweepSpec:
         pair_name = p.get("name", f"{obj.stem}/{task.stem}")
         if not isinstance(pair_name, str):
             raise where.error(f"{key}.name", f"expected a string, got {pair_name!r}")
-        files = {"object": file_digest(obj), "task": file_digest(task)}
+        paths = {"object": obj, "task": task}
         task_sidecar = task.with_name(task.name + ".json")
         if _is_file(task_sidecar):
-            files["task_sidecar"] = file_digest(task_sidecar)
+            paths["task_sidecar"] = task_sidecar
         if regions is not None:
-            files["regions"] = file_digest(regions)
-        if sidecar is not None:
-            files["hand_sidecar"] = file_digest(sidecar)
-        pairs.append((obj, task, regions, sidecar, shift, pair_name, files))
+            paths["regions"] = regions
+        files = {role: digest(path) for role, path in paths.items()}
+        paths = {role: str(path) for role, path in paths.items()}
+        pairs.append((obj, task, regions, sidecar, shift, pair_name, files, paths))
 
+    hand_inputs = {}
+    for pi, pair in enumerate(pairs):
+        for hi, entry in enumerate(hands):
+            hand_inputs[pi, hi] = _hand_digests(where, f"hands[{hi}]", entry, pair[3], digest)
     units = []
-    combos = itertools.product(enumerate(pairs), hands, objectives, seeds, frictions, forces)
-    for index, ((pi, pair), (hand, hand_files), objective, seed, mu, f_max) in enumerate(combos):
-        obj, task, regions, sidecar, shift, pair_name, files = pair
-        files = dict(files)
-        files["hand"] = "+".join(file_digest(f) for f in hand_files if _is_file(f))
+    combos = itertools.product(
+        enumerate(pairs), enumerate(hands), objectives, seeds, frictions, forces
+    )
+    for index, ((pi, pair), (hi, entry), objective, seed, mu, f_max) in enumerate(combos):
+        obj, task, regions, sidecar, shift, pair_name, files, paths = pair
+        hand_digests, hand_paths = hand_inputs[pi, hi]
+        files = {**files, **hand_digests}
+        paths = {**paths, **hand_paths}
+        side = sidecar or entry.sidecar
         draft = Unit(
             uid="",
             index=index,
@@ -455,9 +542,9 @@ def _parse(doc: Mapping, source: str, base: Path) -> SweepSpec:
             object=str(obj),
             task=str(task),
             regions=None if regions is None else str(regions),
-            hand_sidecar=None if sidecar is None else str(sidecar),
+            hand_sidecar=None if side is None else str(side),
             shift_to_com=shift,
-            hand=hand,
+            hand=entry.hand,
             objective=objective,
             seed=seed,
             friction=mu,
@@ -465,6 +552,8 @@ def _parse(doc: Mapping, source: str, base: Path) -> SweepSpec:
             plan=plan,
             validate=validate,
             files=files,
+            hand_body=entry.body,
+            paths=paths,
         )
         try:
             identity = _canonical(draft.identity())

@@ -22,7 +22,14 @@ from taskwrench.io import atomic_write
 from taskwrench.planning import PlanRequest, load_hand, load_object, plan
 from taskwrench.sweep.spec import file_digest
 
-__all__ = ["RECORD_FORMAT", "execute_unit", "failed_record", "read_record", "write_unit"]
+__all__ = [
+    "RECORD_FORMAT",
+    "execute_unit",
+    "failed_record",
+    "input_layout",
+    "read_record",
+    "write_unit",
+]
 
 RECORD_FORMAT = "taskwrench.sweep.record/1"
 # Errors that say the unit's inputs are bad: retrying cannot help, so they are recorded at once.
@@ -32,21 +39,56 @@ INPUT_ERRORS = (ValueError, TaskwrenchError, FileNotFoundError)
 
 def _check_inputs(unit: Any) -> None:
     """The worker sees the files the unit's id was computed from (same contents)."""
-    paths = {"object": unit.object, "task": unit.task}
-    if unit.regions is not None:
-        paths["regions"] = unit.regions
-    if unit.hand_sidecar is not None:
-        paths["hand_sidecar"] = unit.hand_sidecar
-    if "task_sidecar" in unit.files:
-        paths["task_sidecar"] = unit.task + ".json"
-    for role, path in paths.items():
+    for role, path in unit.paths.items():
         if not os.path.isfile(path):
-            raise FileNotFoundError(f"{role} file {path}: not found on worker {platform.node()}")
+            raise FileNotFoundError(
+                f"{role} file {path}: not found on worker {platform.node()} (inputs must be at "
+                "the same paths on every worker, or pass --upload-inputs)"
+            )
         if file_digest(path) != unit.files[role]:
             raise ValueError(
                 f"{role} file {path}: its contents changed since the sweep started "
                 "(rerun the sweep: the unit gets a new id)"
             )
+
+
+def input_layout(unit: Any) -> dict[str, str]:
+    """Where each input of ``unit`` goes below a worker's own folder, by role.
+
+    Files keep their places relative to one another (a URDF finds its meshes, an MJCF file its
+    includes, a cluster its sidecar), below a folder named by their digests.
+    """
+    paths = {role: Path(p) for role, p in unit.paths.items()}
+    root = Path(os.path.commonpath([str(p.parent) for p in paths.values()]))
+    return {role: p.relative_to(root).as_posix() for role, p in paths.items()}
+
+
+def _materialise(unit: Any, inputs: dict[str, bytes]) -> Any:
+    """``unit`` with its inputs written below this worker's temporary folder (content-addressed:
+    two units with the same files share them) and its paths pointing there."""
+    import dataclasses
+    import hashlib
+    import tempfile
+
+    layout = input_layout(unit)
+    tag = hashlib.sha256(
+        json.dumps(sorted((layout[r], unit.files[r]) for r in layout)).encode()
+    ).hexdigest()[:16]
+    root = Path(tempfile.gettempdir()) / f"taskwrench-inputs-{os.getuid()}" / tag
+    moved = {}
+    for role, rel in layout.items():
+        target = root / rel
+        if not target.is_file() or file_digest(target) != unit.files[role]:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            atomic_write(target, inputs[unit.files[role]])
+        moved[role] = str(target)
+    changes = {"paths": moved, "object": moved["object"], "task": moved["task"]}
+    changes["regions"] = moved.get("regions")
+    if unit.hand == unit.paths.get("hand"):
+        changes["hand"] = moved["hand"]
+    if unit.hand_sidecar is not None:
+        changes["hand_sidecar"] = moved.get("hand_sidecar", unit.hand_sidecar)
+    return dataclasses.replace(unit, **changes)
 
 
 def _finite(value: float) -> float | None:
@@ -102,12 +144,15 @@ def _validate(unit: Any, hand: Any, obj: Any, grasps: list, held: Any) -> dict[s
     return outcome.to_dict()
 
 
-def execute_unit(unit: Any) -> dict[str, Any]:
+def execute_unit(unit: Any, inputs: dict[str, bytes] | None = None) -> dict[str, Any]:
     """Plan one unit (and validate it if the spec asks); runs on a Dask worker.
 
     Parameters
     ----------
     unit : taskwrench.sweep.spec.Unit
+    inputs : dict, optional
+        The contents of the unit's input files by SHA-256 (``--upload-inputs``): written below
+        the worker's temporary folder, keeping their relative places, and used from there.
 
     Returns
     -------
@@ -132,9 +177,11 @@ def execute_unit(unit: Any) -> dict[str, Any]:
     }
     plan_doc = validation_doc = None
     try:
+        if inputs is not None:
+            unit = _materialise(unit, inputs)
         _check_inputs(unit)
         obj = load_object(unit.object, regions=unit.regions)
-        hand = load_hand(unit.hand, sidecar=unit.hand_sidecar)
+        hand = load_hand(unit.hand, sidecar=unit.hand_sidecar, body=unit.hand_body)
         task = load_twc(unit.task)
         if unit.shift_to_com:
             task = task.shifted(obj.center)

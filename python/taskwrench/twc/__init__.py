@@ -30,8 +30,9 @@ from taskwrench.twc.cluster import (
     TaskWrenchCluster,
     TWCMetadata,
     concatenate,
+    load_twc,
 )
-from taskwrench.twc.files import load_twc, save_twc, sidecar_path
+from taskwrench.twc.files import save_twc, sidecar_path
 from taskwrench.twc.frames import (
     FORCE_UNITS,
     STANDARD_GRAVITY,

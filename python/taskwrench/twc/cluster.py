@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
@@ -23,7 +23,8 @@ import numpy as np
 from taskwrench import _core
 from taskwrench.io import WRENCH_COLUMNS
 from taskwrench.twc import files
-from taskwrench.twc.files import load_twc, sidecar_path
+from taskwrench.twc.arrays import as_wrench_array, optional_column, readonly
+from taskwrench.twc.files import sidecar_path
 from taskwrench.twc.frames import (
     check_rotation,
     shift_reference,
@@ -49,52 +50,6 @@ FORMAT = "taskwrench.twc/1"
 COMPONENT_UNITS = {"fx": "N", "fy": "N", "fz": "N", "tx": "N*m", "ty": "N*m", "tz": "N*m"}
 _SUBSPACES = {"force": (0, 1, 2), "torque": (3, 4, 5), "all": (0, 1, 2, 3, 4, 5)}
 GRAVITY_STATES = ("unknown", "included", "removed", "tared")
-
-
-def as_wrench_array(data: Any, name: str = "wrenches") -> np.ndarray:
-    """A finite (N >= 1, 6) float array from a TWC, a Disturbances or an array-like."""
-    if isinstance(data, TaskWrenchCluster):
-        return data.wrenches
-    if isinstance(data, _core.Disturbances):
-        data = data.wrenches
-    try:
-        arr = np.asarray(data, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"{name}: expected an (N, 6) array of numbers, got {type(data).__name__}"
-        ) from None
-    if arr.ndim != 2 or arr.shape[1] != 6 or arr.shape[0] < 1:
-        raise ValueError(f"{name}: expected shape (N >= 1, 6), got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        row = int(np.flatnonzero(~np.all(np.isfinite(arr), axis=1))[0])
-        raise ValueError(f"{name}: expected finite values, got NaN or inf in row {row}")
-    return arr
-
-
-def time_order(
-    times: np.ndarray, allow_unsorted: bool, step_back: Callable[[int], str]
-) -> np.ndarray | None:
-    """The permutation that puts recorded samples in time order, or None when they already are.
-
-    Parameters
-    ----------
-    times : (N,) float, s
-    allow_unsorted : bool
-        Sort (stably: equal times keep their order) instead of refusing a step back in time.
-    step_back : callable(int) -> str
-        The error message for sample ``i``, the first one earlier than its predecessor.
-
-    Raises
-    ------
-    ValueError
-        ``step_back(i)``, when time steps back and ``allow_unsorted`` is false.
-    """
-    back = np.flatnonzero(np.diff(times) < 0)
-    if not back.size:
-        return None
-    if not allow_unsorted:
-        raise ValueError(step_back(int(back[0]) + 1))
-    return np.argsort(times, kind="stable")
 
 
 @dataclass
@@ -253,12 +208,12 @@ class TaskWrenchCluster:
                 f"metadata: expected a TWCMetadata, a dict or None, got {type(metadata).__name__}"
             )
         self._metadata = metadata.copy(**meta)
-        self._wrenches = _readonly(w)
-        self._timestamps = _optional_column(timestamps, n, "timestamps")
+        self._wrenches = readonly(w)
+        self._timestamps = optional_column(timestamps, n, "timestamps")
         if self._timestamps is not None and np.any(np.diff(self._timestamps) < 0):
             i = int(np.flatnonzero(np.diff(self._timestamps) < 0)[0]) + 1
             raise ValueError(f"timestamps: expected non-decreasing times, got a step back at {i}")
-        self._weights = _optional_column(weights, n, "weights")
+        self._weights = optional_column(weights, n, "weights")
         if self._weights is not None:
             if np.any(self._weights < 0):
                 raise ValueError("weights: expected values >= 0, got a negative weight")
@@ -266,7 +221,7 @@ class TaskWrenchCluster:
                 raise ValueError("weights: expected a positive total, got all zero")
         self._labels = None
         if labels is not None:
-            lab = _optional_column(labels, n, "labels")
+            lab = optional_column(labels, n, "labels")
             if np.any(lab != np.round(lab)) or np.any(lab < 0):
                 raise ValueError("labels: expected integers >= 0 (demonstration indices)")
             lab = lab.astype(np.int64)
@@ -276,7 +231,7 @@ class TaskWrenchCluster:
                     f"labels: expected indices below {len(names)} (metadata.demonstrations), "
                     f"got {int(lab.max())}"
                 )
-            self._labels = _readonly(lab)
+            self._labels = readonly(lab)
         self._disturbances: _core.Disturbances | None = None
 
     # ------------------------------------------------------------------ contents
@@ -553,8 +508,8 @@ class TaskWrenchCluster:
 
     @classmethod
     def load(cls, path: str | Path, **kwargs: Any) -> TaskWrenchCluster:
-        """Read a ``.csv`` or ``.npz`` cluster file (see :func:`taskwrench.twc.files.load_twc`)."""
-        return files.load_twc(path, **kwargs)
+        """Read a ``.csv`` or ``.npz`` cluster file (see :func:`load_twc`)."""
+        return load_twc(path, **kwargs)
 
     @classmethod
     def from_csv(
@@ -581,12 +536,20 @@ class TaskWrenchCluster:
             Missing file, empty file, missing column, non-numeric cell, NaN (with the line),
             unknown units, a malformed sidecar or one that does not match the data.
         """
-        return files.load_csv(cls, path, force_unit, torque_unit, **meta)
+        p = Path(path)
+        wrenches, cols, doc, side = files.read_twc_csv_si(p, force_unit, torque_unit)
+        names = ("t", "weight", "label")
+        return _from_file(
+            cls, p, wrenches, cols, names, doc or None, f"metadata sidecar {side}", meta
+        )
 
     @classmethod
     def from_npz(cls, path: str | Path, **meta: Any) -> TaskWrenchCluster:
         """Read an NPZ cluster written by :meth:`to_npz`."""
-        return files.load_npz(cls, path, **meta)
+        p = Path(path)
+        arrays, doc = files.read_twc_npz(p)
+        names = ("timestamps", "weights", "labels")
+        return _from_file(cls, p, arrays["wrenches"], arrays, names, doc, f"metadata in {p}", meta)
 
 
 def concatenate(
@@ -687,23 +650,60 @@ def _component_index(name: str, arg: str) -> int:
     return COMPONENTS.index(key)
 
 
-def _optional_column(values: Any, n: int, name: str) -> np.ndarray | None:
-    if values is None:
-        return None
+def _from_file(
+    cls: type,
+    p: Path,
+    wrenches: np.ndarray,
+    columns: dict[str, np.ndarray],
+    names: tuple[str, str, str],
+    doc: dict[str, Any] | None,
+    what: str,
+    meta: dict[str, Any],
+) -> TaskWrenchCluster:
+    """The cluster of one file's arrays; ``names`` are the keys of the timestamps, weights and
+    labels in ``columns``; without a metadata document the file is recorded as the source."""
+    metadata = (
+        TWCMetadata.from_dict(doc, what=what) if doc is not None else TWCMetadata(source=str(p))
+    )
+    timestamps, weights, labels = (columns.get(n) for n in names)
     try:
-        arr = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected ({n},) numbers, got {type(values).__name__}") from None
-    if arr.shape != (n,):
-        raise ValueError(f"{name}: expected shape ({n},), got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(
-            f"{name}: expected finite values, got NaN or inf at index "
-            f"{int(np.flatnonzero(~np.isfinite(arr))[0])}"
+        return cls(
+            wrenches,
+            timestamps=timestamps,
+            weights=weights,
+            labels=labels,
+            metadata=metadata,
+            **meta,
         )
-    return _readonly(arr.copy())
+    except ValueError as error:
+        raise ValueError(f"{files.WHAT}: {p}: {error}") from None
 
 
-def _readonly(arr: np.ndarray) -> np.ndarray:
-    arr.setflags(write=False)
-    return arr
+def load_twc(path: str | Path, **kwargs: Any) -> TaskWrenchCluster:
+    """Read a task wrench cluster from ``.csv`` (or ``.txt``) with its sidecar, or ``.npz``.
+
+    Parameters
+    ----------
+    path : path
+    **kwargs
+        ``force_unit``, ``torque_unit`` (CSV only: units of the file's values, default the
+        sidecar's, else N and N*m) and metadata fields that override the file's.
+
+    Returns
+    -------
+    TaskWrenchCluster
+
+    Raises
+    ------
+    ValueError
+        Naming the file and the line or field: missing or empty file, missing column, a
+        non-numeric or non-finite cell, undecodable text, a sidecar that is not a JSON object
+        or does not match its data, unknown units.
+    """
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if suffix == ".npz":
+        return TaskWrenchCluster.from_npz(p, **kwargs)
+    if suffix in (".csv", ".txt"):
+        return TaskWrenchCluster.from_csv(p, **kwargs)
+    raise ValueError(f"path: expected a .csv or .npz task wrench cluster, got {p.name!r}")

@@ -30,7 +30,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from taskwrench.twc.frames import unit_factor
+from taskwrench.twc.frames import FORCE_UNITS, RAW_UNIT_WORDS, TORQUE_UNITS, unit_factor
 
 __all__ = [
     "ORIENTATION_SETS",
@@ -311,16 +311,27 @@ def _normal_unit(text: str) -> str:
 
 
 def wrench_units(
-    cmap: ColumnMap, force_unit: str | None, torque_unit: str | None, where: str
+    cmap: ColumnMap,
+    force_unit: str | None,
+    torque_unit: str | None,
+    where: str,
+    notes: list[str] | None = None,
+    raw: bool = False,
 ) -> tuple[str, str, dict[str, str]]:
     """Force and torque units: the options when given, else the header's, else N and N*m.
 
     Returns the two units and, per kind, where each came from ("option", "header", "default").
+    An option overrides the header; when the header names a unit of another size, a line
+    saying so is appended to ``notes`` (the header is not read when an option is given, so an
+    option also rescues a header unit that is unknown). With ``raw`` (the values are sensor
+    counts that a calibration or scale converts) the header's units are not read: the result is
+    N and N*m, from "calibration".
 
     Raises
     ------
     ValueError
-        An unknown unit in a header (naming the column), or columns of one kind that disagree.
+        An unknown unit in a header (naming the column) without the option of its kind, or
+        columns of one kind that disagree.
     """
     out = []
     origin = {}
@@ -328,10 +339,26 @@ def wrench_units(
         ("force", WRENCH[:3], force_unit, "N"),
         ("torque", WRENCH[3:], torque_unit, "N*m"),
     ):
+        if raw:
+            out.append(given or default)
+            origin[kind] = "calibration"
+            continue
         if given is not None:
-            unit_factor(given, kind)
+            factor = unit_factor(given, kind)
             out.append(given)
             origin[kind] = "option"
+            written = {cmap.header[cmap.index[r]]: cmap.units[r] for r in roles if r in cmap.units}
+            for column, unit in written.items():
+                try:
+                    same = unit_factor(_normal_unit(unit), kind) == factor
+                except ValueError:
+                    same = False
+                if not same and notes is not None:
+                    notes.append(
+                        f"--{kind}-unit {given} overrides the header's unit {unit!r} "
+                        f"(column {column!r}): the values are read as {given}"
+                    )
+                    break
             continue
         seen: dict[str, str] = {}
         for role in roles:
@@ -341,10 +368,17 @@ def wrench_units(
             try:
                 unit_factor(unit, kind)
             except ValueError:
-                table = "N, mN, lbf" if kind == "force" else "N*m (Nm, N.m), N*mm, lbf*in (lbf-in)"
+                table = FORCE_UNITS if kind == "force" else TORQUE_UNITS
+                if unit.strip().lower() in RAW_UNIT_WORDS:
+                    raise ValueError(
+                        f"{where}: column {cmap.header[cmap.index[role]]!r}: {cmap.units[role]!r} "
+                        "is raw sensor output, not a unit: convert it with --calibration FILE, "
+                        "or --force-scale and --torque-scale (counts per N and per N*m)"
+                    ) from None
                 raise ValueError(
                     f"{where}: column {cmap.header[cmap.index[role]]!r}: unknown {kind} unit "
-                    f"{cmap.units[role]!r}; expected {table}, or give --{kind}-unit"
+                    f"{cmap.units[role]!r}; expected {', '.join(table)}, or give the unit the "
+                    f"values are in with --{kind}-unit (which overrides the header)"
                 ) from None
             seen[role] = unit
         factors = {unit_factor(u, kind) for u in seen.values()}

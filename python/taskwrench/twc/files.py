@@ -19,7 +19,7 @@ import json
 import math
 import zipfile
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -27,14 +27,11 @@ from taskwrench._text import check_file, load_json, read_csv_columns
 from taskwrench.io import atomic_write, check_sidecar_data, write_with_sidecar
 from taskwrench.twc.frames import convert_units
 
-if TYPE_CHECKING:
-    from taskwrench.twc.cluster import TaskWrenchCluster
-
-__all__ = ["load_twc", "read_twc_csv", "read_twc_npz", "save_twc", "sidecar_path"]
+__all__ = ["read_twc_csv", "read_twc_csv_si", "read_twc_npz", "save_twc", "sidecar_path"]
 
 _COMPONENTS = ("fx", "fy", "fz", "tx", "ty", "tz")
 _OPTIONAL = ("t", "weight", "label")
-_WHAT = "task wrench cluster file"
+WHAT = "task wrench cluster file"
 _MAX_NPZ_BYTES = 2**30
 
 
@@ -45,7 +42,7 @@ def sidecar_path(path: str | Path) -> Path:
 
 
 # ---------------------------------------------------------------------------------- writing
-def _csv_bytes(twc: TaskWrenchCluster) -> bytes:
+def _csv_bytes(twc: Any) -> bytes:
     columns = list(_COMPONENTS)
     data = [twc.wrenches[:, j] for j in range(6)]
     if twc.timestamps is not None:
@@ -69,8 +66,11 @@ def _csv_bytes(twc: TaskWrenchCluster) -> bytes:
     return ("\n".join(lines) + "\n").encode()
 
 
-def save_twc(twc: TaskWrenchCluster, path: str | Path) -> Path:
+def save_twc(twc: Any, path: str | Path) -> Path:
     """Write ``twc`` to ``.csv`` (plus the sidecar) or ``.npz``, chosen by the suffix, atomically.
+
+    ``twc`` is a :class:`~taskwrench.twc.cluster.TaskWrenchCluster` (not imported here: this
+    module sits below the cluster module).
 
     Returns
     -------
@@ -108,7 +108,7 @@ def read_twc_csv(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any
     side : Path
         The sidecar's path.
     """
-    p = check_file(path, _WHAT)
+    p = check_file(path, WHAT)
     side = sidecar_path(p)
     doc: dict[str, Any] = {}
     if side.is_file():
@@ -120,7 +120,7 @@ def read_twc_csv(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any
         record = doc.pop("data", None)
         if record is not None:
             check_sidecar_data(record, p, side)
-    return read_csv_columns(p, _COMPONENTS, _OPTIONAL, _WHAT), doc, side
+    return read_csv_columns(p, _COMPONENTS, _OPTIONAL, WHAT), doc, side
 
 
 def _check_member(archive: zipfile.ZipFile, name: str) -> None:
@@ -147,68 +147,50 @@ def _check_member(archive: zipfile.ZipFile, name: str) -> None:
 
 def read_twc_npz(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, Any] | None]:
     """Arrays of an NPZ cluster and its metadata document (None when it has none)."""
-    p = check_file(path, _WHAT, _MAX_NPZ_BYTES)
+    p = check_file(path, WHAT, _MAX_NPZ_BYTES)
     try:
         with p.open("rb") as handle, np.load(handle, allow_pickle=False) as npz:
             for name in npz.files:
                 _check_member(npz.zip, name)
             arrays = {k: npz[k] for k in npz.files}
     except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as error:
-        raise ValueError(f"{_WHAT}: {p} is not a readable NPZ: {error}") from None
+        raise ValueError(f"{WHAT}: {p} is not a readable NPZ: {error}") from None
     if "wrenches" not in arrays:
         raise ValueError(
-            f"{_WHAT}: {p}: expected an array 'wrenches', got {', '.join(sorted(arrays)) or 'none'}"
+            f"{WHAT}: {p}: expected an array 'wrenches', got {', '.join(sorted(arrays)) or 'none'}"
         )
     doc = None
     if "metadata" in arrays:
         meta = arrays.pop("metadata")
         if meta.dtype.kind != "U" or meta.ndim != 0:
-            raise ValueError(f"{_WHAT}: {p}: metadata: expected a JSON string, got {meta.dtype}")
-        doc = load_json(p, f"metadata in {_WHAT}", text=str(meta))
+            raise ValueError(f"{WHAT}: {p}: metadata: expected a JSON string, got {meta.dtype}")
+        doc = load_json(p, f"metadata in {WHAT}", text=str(meta))
         if not isinstance(doc, dict):
-            raise ValueError(f"{_WHAT}: {p}: metadata: expected a JSON object")
+            raise ValueError(f"{WHAT}: {p}: metadata: expected a JSON object")
         doc.pop("data", None)
     for name, arr in arrays.items():
         if arr.dtype.kind not in "iuf":
-            raise ValueError(f"{_WHAT}: {p}: array {name}: expected numbers, got dtype {arr.dtype}")
+            raise ValueError(f"{WHAT}: {p}: array {name}: expected numbers, got dtype {arr.dtype}")
     return arrays, doc
 
 
-def _cluster(
-    cls: type,
-    p: Path,
-    wrenches: np.ndarray,
-    columns: dict[str, np.ndarray],
-    names: tuple[str, str, str],
-    doc: dict[str, Any] | None,
-    what: str,
-    meta: dict[str, Any],
-):
-    """The cluster of one file's arrays; ``names`` are the keys of the timestamps, weights and
-    labels in ``columns``; without a metadata document the file is recorded as the source."""
-    from taskwrench.twc.cluster import TWCMetadata
+def read_twc_csv_si(
+    path: str | Path, force_unit: str | None = None, torque_unit: str | None = None
+) -> tuple[np.ndarray, dict[str, np.ndarray], dict[str, Any], Path]:
+    """The wrenches of a CSV cluster file in SI units, its columns, sidecar document and path.
 
-    metadata = (
-        TWCMetadata.from_dict(doc, what=what) if doc is not None else TWCMetadata(source=str(p))
-    )
-    timestamps, weights, labels = (columns.get(n) for n in names)
-    try:
-        return cls(
-            wrenches,
-            timestamps=timestamps,
-            weights=weights,
-            labels=labels,
-            metadata=metadata,
-            **meta,
-        )
-    except ValueError as error:
-        raise ValueError(f"{_WHAT}: {p}: {error}") from None
+    Parameters
+    ----------
+    path : path
+    force_unit, torque_unit : str, optional
+        Units of the file's values (default: the sidecar's, else N and N*m).
 
-
-def load_csv(
-    cls: type, path: str | Path, force_unit: str | None, torque_unit: str | None, **meta: Any
-):
-    """A cluster from a CSV file and its sidecar (see :meth:`TaskWrenchCluster.from_csv`)."""
+    Returns
+    -------
+    wrenches : (N, 6) float, N and N*m
+    columns, sidecar, side
+        As :func:`read_twc_csv` returns them.
+    """
     p = Path(path)
     cols, doc, side = read_twc_csv(p)
     f_unit = force_unit or doc.get("force_unit", "N")
@@ -216,41 +198,4 @@ def load_csv(
     w = np.column_stack([cols[c] for c in _COMPONENTS])
     if (f_unit, t_unit) != ("N", "N*m"):
         w = convert_units(w, f_unit, t_unit)
-    names = ("t", "weight", "label")
-    return _cluster(cls, p, w, cols, names, doc or None, f"metadata sidecar {side}", meta)
-
-
-def load_npz(cls: type, path: str | Path, **meta: Any):
-    """A cluster from an NPZ file (see :meth:`TaskWrenchCluster.from_npz`)."""
-    p = Path(path)
-    arrays, doc = read_twc_npz(p)
-    names = ("timestamps", "weights", "labels")
-    return _cluster(cls, p, arrays["wrenches"], arrays, names, doc, f"metadata in {p}", meta)
-
-
-def load_twc(path: str | Path, **kwargs: Any) -> TaskWrenchCluster:
-    """Read a task wrench cluster from ``.csv`` (or ``.txt``) with its sidecar, or ``.npz``.
-
-    Parameters
-    ----------
-    path : path
-    **kwargs
-        ``force_unit``, ``torque_unit`` (CSV only: units of the file's values, default the
-        sidecar's, else N and N*m) and metadata fields that override the file's.
-
-    Raises
-    ------
-    ValueError
-        Naming the file and the line or field: missing or empty file, missing column, a
-        non-numeric or non-finite cell, undecodable text, a sidecar that is not a JSON object
-        or does not match its data, unknown units.
-    """
-    from taskwrench.twc.cluster import TaskWrenchCluster
-
-    p = Path(path)
-    suffix = p.suffix.lower()
-    if suffix == ".npz":
-        return TaskWrenchCluster.from_npz(p, **kwargs)
-    if suffix in (".csv", ".txt"):
-        return TaskWrenchCluster.from_csv(p, **kwargs)
-    raise ValueError(f"path: expected a .csv or .npz task wrench cluster, got {p.name!r}")
+    return w, cols, doc, side

@@ -25,9 +25,11 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from taskwrench._quaternion import to_rotation
+from taskwrench.twc.arrays import as_wrench_array
 
 __all__ = [
     "FORCE_UNITS",
+    "RAW_UNIT_WORDS",
     "STANDARD_GRAVITY",
     "TORQUE_UNITS",
     "angular_velocity_from_orientations",
@@ -49,9 +51,17 @@ _LBF = 4.4482216152605  # N per pound-force (exact by definition of the internat
 _INCH = 0.0254  # m
 
 #: Force unit -> factor to N. Keys are case-sensitive on purpose: mN is not MN.
-FORCE_UNITS = {"N": 1.0, "mN": 1e-3, "lbf": _LBF}
+#: kgf is the kilogram-force, standard gravity times 1 kg (exact).
+FORCE_UNITS = {"N": 1.0, "mN": 1e-3, "kN": 1e3, "lbf": _LBF, "kgf": STANDARD_GRAVITY}
 #: Torque unit -> factor to N*m.
-TORQUE_UNITS = {"N*m": 1.0, "N*mm": 1e-3, "lbf*in": _LBF * _INCH}
+TORQUE_UNITS = {
+    "N*m": 1.0,
+    "N*mm": 1e-3,
+    "kN*m": 1e3,
+    "lbf*in": _LBF * _INCH,
+    "kgf*m": STANDARD_GRAVITY,
+    "kgf*cm": STANDARD_GRAVITY * 1e-2,
+}
 _ALIASES = {
     "Nm": "N*m",
     "N.m": "N*m",
@@ -68,7 +78,20 @@ _ALIASES = {
     "in-lbf": "lbf*in",
     "lbfin": "lbf*in",
     "lbf in": "lbf*in",
+    "kNm": "kN*m",
+    "kN.m": "kN*m",
+    "kN-m": "kN*m",
+    "kN m": "kN*m",
+    "kp": "kgf",
+    "kgf.m": "kgf*m",
+    "kgf-m": "kgf*m",
+    "kgfm": "kgf*m",
+    "kgf.cm": "kgf*cm",
+    "kgf-cm": "kgf*cm",
+    "kgfcm": "kgf*cm",
 }
+#: Words that mean raw sensor output rather than a unit.
+RAW_UNIT_WORDS = {"counts", "count", "raw", "adc", "gauge", "gauges", "v", "volts", "mv"}
 
 
 def unit_factor(unit: str, kind: str) -> float:
@@ -77,7 +100,8 @@ def unit_factor(unit: str, kind: str) -> float:
     Parameters
     ----------
     unit : str
-        Force: N, mN, lbf. Torque: N*m, N*mm, lbf*in (and spellings such as Nm, N.mm, in-lbf).
+        Force: N, mN, kN, lbf, kgf. Torque: N*m, N*mm, kN*m, lbf*in, kgf*m, kgf*cm (and spellings
+        such as Nm, N.mm, in-lbf).
     kind : "force" or "torque"
     """
     table = {"force": FORCE_UNITS, "torque": TORQUE_UNITS}.get(kind)
@@ -85,7 +109,14 @@ def unit_factor(unit: str, kind: str) -> float:
         raise ValueError(f"kind: expected 'force' or 'torque', got {kind!r}")
     key = _ALIASES.get(str(unit).strip(), str(unit).strip())
     if key not in table:
-        raise ValueError(f"{kind}_unit: expected one of {', '.join(table)}, got {unit!r}")
+        raw = ""
+        if key.lower() in RAW_UNIT_WORDS:
+            raw = (
+                "; raw sensor output is converted by its calibration, not a unit: give "
+                "--calibration FILE, or --force-scale and --torque-scale (counts per N and "
+                "per N*m)"
+            )
+        raise ValueError(f"{kind}_unit: expected one of {', '.join(table)}, got {unit!r}{raw}")
     return table[key]
 
 
@@ -407,8 +438,6 @@ def noncontact_wrench(
 
 # ---------------------------------------------------------------------- checks
 def _wrenches(wrenches: Any) -> np.ndarray:
-    from taskwrench.twc.cluster import as_wrench_array
-
     return as_wrench_array(wrenches)
 
 

@@ -36,7 +36,9 @@ from scipy.spatial.transform import Rotation
 
 from taskwrench._quaternion import as_wxyz, from_rotation, from_xyzw
 from taskwrench._text import iter_csv_rows, parse_float
-from taskwrench.twc.cluster import TaskWrenchCluster, TWCMetadata, as_wrench_array, time_order
+from taskwrench.twc.arrays import as_wrench_array, moved_rows, time_order
+from taskwrench.twc.calibration import Calibration
+from taskwrench.twc.cluster import TaskWrenchCluster, TWCMetadata
 from taskwrench.twc.columns import (
     ORIENTATION_SETS,
     QUATERNION,
@@ -59,10 +61,20 @@ from taskwrench.twc.frames import (
     unit_factor,
 )
 
-__all__ = ["QUATERNION_COLUMNS", "ft_to_twc", "read_ft_log"]
+__all__ = [
+    "POSE_TOLERANCE_FACTOR",
+    "QUATERNION_COLUMNS",
+    "ft_to_twc",
+    "RAW_FORCE_SUSPECT",
+    "raw_count_warning",
+    "read_ft_log",
+]
 
 QUATERNION_COLUMNS = QUATERNION
 DEFAULT_POSE_TOLERANCE = 0.05  # s, when the pose stream has fewer than two rows to measure
+#: The default pose tolerance is this many median intervals of the pose stream: a tracker that
+#: drops out for up to twice that long (0.4 s at 100 Hz) still gives every wrench row a pose.
+POSE_TOLERANCE_FACTOR = 20.0
 
 
 def read_ft_log(
@@ -73,6 +85,9 @@ def read_ft_log(
     pose: str = "auto",
     pose_tolerance: float | None = None,
     allow_unsorted: bool = False,
+    force_unit: str | None = None,
+    torque_unit: str | None = None,
+    raw: bool = False,
 ) -> dict[str, Any]:
     """Read an F/T log CSV as it comes from a logger.
 
@@ -93,9 +108,17 @@ def read_ft_log(
         present.
     pose_tolerance : float, s, optional
         A wrench row takes the orientation of the pose row nearest in time, if it is at most
-        this far (default: the median interval between pose rows).
+        this far (default: :data:`POSE_TOLERANCE_FACTOR` times the median interval between
+        pose rows).
     allow_unsorted : bool
-        Sort rows by time instead of refusing a step back in time.
+        Sort rows by time instead of refusing a step back in time (``reordered`` says how many
+        rows moved).
+    force_unit, torque_unit : str, optional
+        The units the values are in, overriding the header's (a header unit of another size
+        gives a line in ``unit_notes``).
+    raw : bool
+        The values are raw sensor counts (a calibration or scale converts them): header units
+        are not read.
 
     Returns
     -------
@@ -106,7 +129,11 @@ def read_ft_log(
         near enough; ``unmatched_lines`` (lines of those wrench rows); ``force_unit`` and
         ``torque_unit`` (header or default, see ``unit_origin``); ``columns`` (a
         :class:`~taskwrench.twc.columns.ColumnMap`); ``skipped`` (rows without wrench cells) and
-        ``pose_rows``; ``time_source``; ``lines`` (the file line of each wrench row).
+        ``pose_rows``; ``time_source``; ``lines`` (the file line of each wrench row);
+        ``reordered`` (rows moved by ``allow_unsorted``); ``unit_notes``; and for the pose join
+        ``pose_tolerance`` (s, the one used), ``pose_tolerance_source`` (how it was chosen),
+        ``pose_gap_max`` (s, the pose stream's largest interval) and ``pose_tolerance_needed``
+        (s, the smallest tolerance that joins every wrench row), None without pose rows.
 
     Raises
     ------
@@ -170,7 +197,10 @@ def read_ft_log(
             )
     t_unit, t_factor = time_unit(cmap, where) if has_time else ("s", 1.0)
     a_unit, a_factor = angle_unit(cmap, where)
-    force_unit, torque_unit, origin = wrench_units(cmap, None, None, where)
+    unit_notes: list[str] = []
+    force_unit, torque_unit, origin = wrench_units(
+        cmap, force_unit, torque_unit, where, unit_notes, raw=raw
+    )
 
     wrench_j = [cmap.index[c] for c in WRENCH]
     orient_j = [cmap.index[c] for c in orient_roles]
@@ -224,6 +254,7 @@ def read_ft_log(
     quats = np.frombuffer(w_quat, dtype=float).reshape(-1, 4).copy() if orient_j else None
     times = None
     time_source = None
+    reordered = 0
     if t_j is not None:
         times = np.frombuffer(w_times, dtype=float).copy()
         time_source = f"column {cmap.header[t_j]!r} ({t_unit})"
@@ -236,6 +267,7 @@ def read_ft_log(
                 "--allow-unsorted to sort the rows)"
             ),
         )
+        reordered = moved_rows(order)
         if order is not None:
             times, wrenches, lines = times[order], wrenches[order], lines[order]
             if quats is not None:
@@ -245,6 +277,12 @@ def read_ft_log(
         time_source = f"--rate {rate:g} Hz"
     orientations = quats
     unmatched: list[int] = []
+    join: dict[str, Any] = {
+        "pose_tolerance": None,
+        "pose_tolerance_source": None,
+        "pose_gap_max": None,
+        "pose_tolerance_needed": None,
+    }
     if orientations is not None:
         need = ~np.isfinite(orientations[:, 0])
         if need.any() and len(p_times):
@@ -252,17 +290,35 @@ def read_ft_log(
             po = np.frombuffer(p_quat, dtype=float).reshape(-1, 4)
             order = np.argsort(pt, kind="stable")
             pt, po = pt[order], po[order]
+            gaps = np.diff(pt)
             tol = pose_tolerance
-            if tol is None:
-                tol = float(np.median(np.diff(pt))) if pt.size > 1 else DEFAULT_POSE_TOLERANCE
+            if tol is not None:
+                source = "--pose-tolerance"
+            elif pt.size > 1:
+                median = float(np.median(gaps))
+                tol = POSE_TOLERANCE_FACTOR * median
+                source = (
+                    f"{POSE_TOLERANCE_FACTOR:g} x the pose rows' median interval "
+                    f"{median * 1e3:.4g} ms"
+                )
+            else:
+                tol = DEFAULT_POSE_TOLERANCE
+                source = "default (a single pose row has no interval to measure)"
             tq = times[need]
             k = np.clip(np.searchsorted(pt, tq), 1, max(pt.size - 1, 1))
             lo = np.clip(k - 1, 0, pt.size - 1)
             hi = np.clip(k, 0, pt.size - 1)
             pick = np.where(np.abs(pt[hi] - tq) < np.abs(tq - pt[lo]), hi, lo)
-            ok = np.abs(pt[pick] - tq) <= tol
+            distance = np.abs(pt[pick] - tq)
+            ok = distance <= tol
             rows_need = np.flatnonzero(need)
             orientations[rows_need[ok]] = po[pick[ok]]
+            join = {
+                "pose_tolerance": float(tol),
+                "pose_tolerance_source": source,
+                "pose_gap_max": float(gaps.max()) if gaps.size else None,
+                "pose_tolerance_needed": float(distance.max()),
+            }
         unmatched = [int(lines[i]) for i in np.flatnonzero(~np.isfinite(orientations[:, 0]))]
     return {
         "wrenches": wrenches,
@@ -278,6 +334,9 @@ def read_ft_log(
         "pose_rows": len(p_times),
         "time_source": time_source,
         "lines": lines,
+        "reordered": reordered,
+        "unit_notes": unit_notes,
+        **join,
     }
 
 
@@ -326,6 +385,7 @@ def ft_to_twc(
     gravity: str = "kept",
     g: float = STANDARD_GRAVITY,
     gravity_direction: Sequence[float] = (0.0, 0.0, -1.0),
+    calibration: Calibration | None = None,
     metadata: TWCMetadata | dict[str, Any] | None = None,
     **meta: Any,
 ) -> TaskWrenchCluster:
@@ -334,11 +394,14 @@ def ft_to_twc(
     Parameters
     ----------
     wrenches : (N, 6) float
-        Readings [fx..tz] in the sensor frame, about the sensor origin, in the given units.
+        Readings [fx..tz] in the sensor frame, about the sensor origin, in the given units (or
+        raw sensor output, with ``calibration``).
     timestamps : (N,) float, s, optional
-        Needed for a ``bias_window`` given in seconds; sets the sample rate.
+        Needed for a ``bias_window`` given in seconds; sets the sample rate (the median
+        interval's, to 6 significant digits, unless ``sample_rate`` is given).
     force_unit, torque_unit : str
-        N, mN, lbf; N*m, N*mm, lbf*in.
+        N, mN, kN, lbf, kgf; N*m, N*mm, kN*m, lbf*in, kgf*m, kgf*cm. With a ``calibration``,
+        its own units are used and these must be left at N and N*m.
     sensor_rotation : (3, 3) float, optional
         R_OS, the sensor's axes in the object frame (default identity). Must be a rotation.
     sensor_translation : (3,) float, m
@@ -364,6 +427,9 @@ def ft_to_twc(
         Keep the weight in the disturbances (eq. 7) or compensate it.
     g, gravity_direction
         Gravity magnitude (m/s^2) and world direction.
+    calibration : Calibration, optional
+        Step 0: raw readings r become ``calibration.apply(r)`` (``w = C r + o``, see
+        :mod:`taskwrench.twc.calibration`), in the calibration's units; recorded in the history.
     metadata, **meta
         Metadata of the result (task, object, source...).
 
@@ -382,6 +448,19 @@ def ft_to_twc(
         raise ValueError(f"sensor_sign: expected +1 or -1, got {sensor_sign!r}")
     unit_factor(force_unit, "force")
     unit_factor(torque_unit, "torque")
+    if calibration is not None:
+        if not isinstance(calibration, Calibration):
+            raise ValueError(
+                f"calibration: expected a Calibration, got {type(calibration).__name__}"
+            )
+        if (force_unit, torque_unit) != ("N", "N*m"):
+            raise ValueError(
+                f"force_unit, torque_unit: a calibration gives its own units "
+                f"({calibration.force_unit}, {calibration.torque_unit}); got {force_unit}, "
+                f"{torque_unit}"
+            )
+        raw = calibration.apply(raw)
+        force_unit, torque_unit = calibration.force_unit, calibration.torque_unit
     R_os = (
         np.eye(3) if sensor_rotation is None else check_rotation(sensor_rotation, "sensor_rotation")
     )
@@ -473,13 +552,16 @@ def ft_to_twc(
             "com": None if com is None else list(map(float, com)),
             "gravity": gravity,
             "g": g,
+            "calibration": None if calibration is None else calibration.to_dict(),
         }
     )
     fields = {"reference_point": tuple(c), "gravity": state}
     if t is not None and n > 1 and "sample_rate" not in meta and metadata.sample_rate is None:
         dt = np.median(np.diff(t))
         if dt > 0:
-            fields["sample_rate"] = float(1.0 / dt)
+            # As measured, to the precision a clock's median interval carries: 100 Hz from
+            # times i / 100 is 100, not 100.00000000000213.
+            fields["sample_rate"] = float(f"{1.0 / dt:.6g}")
     fields.update(meta)
     return TaskWrenchCluster(w, timestamps=t, metadata=metadata, **fields)
 
@@ -523,3 +605,39 @@ def _describe_window(window: Any) -> Any:
     if arr.dtype == bool:
         return {"mask_samples": int(arr.sum())}
     return {"seconds": [float(v) for v in arr.ravel()]}
+
+
+#: Forces above this (N) are rarely measured by a wrist or tool F/T sensor: larger values with
+#: an assumed unit are more likely raw counts.
+RAW_FORCE_SUSPECT = 2000.0
+
+
+def raw_count_warning(wrenches: Any) -> str | None:
+    """Why ``wrenches`` (read with an assumed unit) look like raw sensor counts, or None.
+
+    Parameters
+    ----------
+    wrenches : (N, 6) float
+        Values as read, before any unit conversion.
+
+    Returns
+    -------
+    str or None
+        A sentence with the numbers (every value an integer, or the largest force above
+        :data:`RAW_FORCE_SUSPECT`), naming ``--calibration`` and ``--force-scale``; None when
+        the values look like newtons.
+    """
+    w = as_wrench_array(wrenches)
+    force = float(np.linalg.norm(w[:, :3], axis=1).max())
+    reasons = []
+    if np.any(w != 0) and np.all(w == np.round(w)):
+        reasons.append(f"all {w.size} values are integers")
+    if force > RAW_FORCE_SUSPECT:
+        reasons.append(f"the largest |f| is {force:.6g}, above {RAW_FORCE_SUSPECT:g} N")
+    if not reasons:
+        return None
+    return (
+        f"the values look like raw sensor counts, not N and N*m ({'; '.join(reasons)}; largest "
+        f"|f| {force:.6g}); if they are counts, convert them with --calibration FILE or "
+        "--force-scale S --torque-scale S (counts per N and per N*m)"
+    )

@@ -351,12 +351,22 @@ def resample(
     )
     meta = meta.copy(
         seed=int(seed),
-        sample_rate=None,
+        **_not_a_series(meta),
         source=f"kde resample ({kde.bandwidth}, h={kde.factor:.4g}) of "
         f"{meta.source or 'a cluster'}",
     )
     labels = None if twc.labels is None else twc.labels[centres]
     return TaskWrenchCluster(w, labels=labels, metadata=meta)
+
+
+def _not_a_series(meta: Any) -> dict[str, Any]:
+    """Metadata changes of a resample: its samples are no longer a time series at the source's
+    rate, so ``sample_rate`` is None; the source's rate stays in ``extra["source_sample_rate"]``.
+    """
+    extra = dict(meta.extra)
+    if meta.sample_rate is not None:
+        extra.setdefault("source_sample_rate", meta.sample_rate)
+    return {"sample_rate": None, "extra": extra}
 
 
 def _whitened(w: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -455,6 +465,7 @@ def stratified_subsample(cluster: Any, size: int, seed: int = 0) -> TaskWrenchCl
     result = out.with_metadata(
         seed=int(seed),
         history=meta.history,
+        **_not_a_series(meta),
         source=f"stratified subsample of {meta.source or 'a cluster'}",
     )
     if weights is not None:
@@ -481,6 +492,7 @@ def subsample(cluster: Any, size: int, seed: int = 0) -> TaskWrenchCluster:
     return out.with_metadata(
         seed=int(seed),
         history=meta.history,
+        **_not_a_series(meta),
         source=f"random subsample of {meta.source or 'a cluster'}",
     )
 

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from taskwrench._quaternion import to_rotation
-from taskwrench.twc.cluster import time_order
+from taskwrench.twc.arrays import moved_rows, time_order
 
 __all__ = ["BAG_SUFFIXES", "WRENCH_TYPES", "is_bag", "read_wrench_bag", "wrench_topics"]
 
@@ -165,7 +165,8 @@ def read_wrench_bag(
         (N,) s (header stamps, or the bag's receive times for bare Wrench messages or stamps
         that are all zero), ``topic``, ``msgtype``, ``frame_id`` (str or None),
         ``stamp_source`` ("header" or "receive"), and with ``frames``: ``sensor_rotation``
-        (3, 3), the sensor axes in the object frame, and ``sensor_translation`` (3,) m.
+        (3, 3), the sensor axes in the object frame, and ``sensor_translation`` (3,) m;
+        ``reordered``: messages moved by ``allow_unsorted``.
 
     Raises
     ------
@@ -223,6 +224,7 @@ def read_wrench_bag(
             "by stamp"
         ),
     )
+    reordered = moved_rows(order)
     if order is not None:
         times, wrenches = times[order], wrenches[order]
     if len(frame_ids) > 1:
@@ -238,6 +240,7 @@ def read_wrench_bag(
         "frame_id": next(iter(frame_ids)) if frame_ids else None,
         "stamp_source": source,
         "messages": len(wrenches),
+        "reordered": reordered,
     }
     if transform is not None:
         out["sensor_rotation"], out["sensor_translation"] = transform
