@@ -256,7 +256,8 @@ def test_two_workers_equal_one_worker(inputs, reference, tmp_path):
     before = _spawned_children()
     lines = []
     frame1 = run(_spec(inputs), tmp_path, workers=1, echo=lines.append, report=False)
-    assert lines == ["0 of 8 units done, 8 to run"]
+    assert lines[0] == "0 of 8 units done, 8 to run"
+    assert lines[1].startswith("dashboard: ") and lines[-1].startswith("sweep: 8/8 units done")
     assert _spawned_children() == before  # the embedded cluster's workers are gone
     assert (frame2["status"] == "done").all() and len(frame2) == 8
     assert _results(frame1).equals(_results(frame2))
@@ -306,7 +307,8 @@ def test_resume_skips_finished_units(inputs, reference, client):
     shutil.rmtree(out / "units" / gone)
     lines.clear()
     rerun = run(_spec(inputs), out, client=client, echo=lines.append, report=False)
-    assert lines == ["7 of 8 units done, 1 to run"]
+    assert lines[0] == "7 of 8 units done, 1 to run"
+    assert lines[-1].startswith("sweep: 8/8 units done, 0 failed, ")
     assert _results(rerun).equals(_results(frame))
 
 
@@ -462,7 +464,7 @@ def test_scheduler_that_does_not_answer(inputs, tmp_path, capsys):
         err = capsys.readouterr().err.strip().splitlines()
         assert code == 2
         assert len(err) == 1
-        assert err[0].startswith(f"taskwrench: error: scheduler {address}: no answer within 1 s")
+        assert err[0].startswith(f"taskwrench: error: scheduler {address}: connection refused")
 
 
 def test_ctrl_c_stops_cleanly_and_resumes(inputs, reference, client, tmp_path):
@@ -513,7 +515,7 @@ def test_ctrl_c_stops_cleanly_and_resumes(inputs, reference, client, tmp_path):
     assert 1 <= len(kept) < 8 and (kept["status"] == "done").all()
     lines = []
     frame = run(path, out, client=client, echo=lines.append, report=False)
-    assert lines == [f"{len(kept)} of 8 units done, {8 - len(kept)} to run"]
+    assert lines[0] == f"{len(kept)} of 8 units done, {8 - len(kept)} to run"
     # Interrupted and resumed, the sweep has the results of an undisturbed run.
     assert _results(frame).equals(_results(reference[1]))
 
@@ -568,7 +570,9 @@ def test_every_file_a_urdf_hand_loads_is_in_its_unit_ids(inputs, tmp_path):
     from taskwrench.example_hands import write_barrett_urdf
 
     urdf = write_barrett_urdf(tmp_path / "bh", points=60)
-    sidecar = shutil.copy(asset_path("hands", "barrett.hand.json"), tmp_path / "bh" / "mine.json")
+    sidecar = shutil.copy(
+        asset_path("hands", "barrett_bh8_280.hand.json"), tmp_path / "bh" / "mine.json"
+    )
     entry = {"file": str(urdf), "sidecar": str(sidecar)}
     spec = load_spec(_one_pair(inputs, ["barrett", entry]))
     mine = [u for u in spec.units if u.hand == str(urdf)]
@@ -655,19 +659,23 @@ def test_bad_hand_entries_are_refused_by_key(inputs, tmp_path, hand, needle):
         load_spec(_one_pair(inputs, [hand]))
 
 
-def _readme_block(start: str, fence: str) -> str:
+def _readme_blocks(start: str) -> tuple[str, str]:
+    """The TOML block and the command block after the line ``start`` of the README."""
     text = (ROOT / "README.md").read_text()
     after = text[text.index(start) :]
-    body = after[after.index(fence) + len(fence) :]
-    return body[: body.index("```")].strip("\n")
+    toml_start = after.index("```toml\n") + len("```toml\n")
+    toml_end = after.index("```", toml_start)
+    rest = after[toml_end + 3 :]
+    command_start = rest.index("```\n") + len("```\n")
+    command = rest[command_start : rest.index("```", command_start)]
+    return after[toml_start:toml_end], command.strip()
 
 
 def test_the_readme_mjcf_hand_sweep_runs_as_written(inputs, tmp_path, capsys):
     pytest.importorskip("mujoco")
     from taskwrench.example_hands import write_capsule_hand_mjcf
 
-    spec_text = _readme_block("Your own MJCF hand against the Barrett hand", "```toml\n")
-    command = _readme_block("Your own MJCF hand against the Barrett hand", "```\n")
+    spec_text, command = _readme_blocks("Your own MJCF hand against the Barrett hand")
     import tomllib
 
     doc = tomllib.loads(spec_text)
@@ -809,7 +817,7 @@ def test_a_refusal_says_what_changed(inputs, tmp_path):
     assert f"holds the results of this spec before the input file {task} changed" in message
     assert "another spec" not in message
     spec.write_text(_toml(dict(doc, seeds=[5])))
-    with pytest.raises(ValueError, match="before the spec's contents"):
+    with pytest.raises(ValueError, match=r"an earlier version of this spec \(its contents changed"):
         run(spec, out, scheduler=address, echo=None)
 
 

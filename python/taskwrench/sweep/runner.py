@@ -70,24 +70,27 @@ def _inputs(sweep: SweepSpec) -> dict[str, str]:
 
 def _what_changed(doc: Mapping[str, Any], sweep: SweepSpec) -> str:
     """What makes the sweep in ``out`` (its manifest ``doc``) another one than ``sweep``."""
-    if doc.get("spec") != sweep.source:
+    edited_spec = doc.get("spec_sha256") not in (None, _spec_digest(sweep))
+    if doc.get("spec") != sweep.source or (sweep.source == "<dict>" and edited_spec):
         return f"another spec ({doc.get('spec')!r})"
     changes = []
-    if doc.get("spec_sha256") not in (None, _spec_digest(sweep)):
-        changes.append("the spec's contents")
     old, new = doc.get("inputs"), _inputs(sweep)
     if isinstance(old, dict):
         files = [p for p in sorted(set(old) | set(new)) if old.get(p) != new.get(p)]
-        gone = [p for p in files if p not in new]
         edited = [p for p in files if p in new]
+        gone = [p for p in files if p not in new]
         if edited:
             more = f" and {len(edited) - 1} more" if len(edited) > 1 else ""
-            verb = "changed" if edited[0] in old else "is new"
+            verb = "changed" if edited[0] in old else "came in"
             changes.append(f"the input file {edited[0]} {verb}{more}")
         if gone:
-            changes.append(f"{len(gone)} input file{'s' if len(gone) > 1 else ''} no longer used")
+            changes.append(f"{len(gone)} input file{'s' if len(gone) > 1 else ''} left the spec")
+    if edited_spec:
+        return "an earlier version of this spec (its contents changed" + (
+            f"; {', '.join(changes)})" if changes else ")"
+        )
     if not changes:
-        return "this spec with other units (another taskwrench version, or edited inputs)"
+        return "this spec with other units (another taskwrench version)"
     return f"this spec before {' and '.join(changes)}"
 
 

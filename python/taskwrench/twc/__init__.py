@@ -3,7 +3,8 @@
 * :class:`TaskWrenchCluster` holds disturbance wrenches (N and N*m, object frame, torques about
   the COM) with times, weights, demonstration labels and metadata; CSV/NPZ/JSON files.
 * :mod:`~taskwrench.twc.frames`: wrench adjoint, units, gravity and the non-contact wrench w_n.
-* :func:`ft_to_twc`: a 6-axis F/T sensor log to a TWC (frame, tare, units, gravity).
+* :func:`ft_to_twc`: a 6-axis F/T sensor log to a TWC (frame, tare, units, gravity); raw counts
+  through a :class:`Calibration` (:func:`read_calibration`, :func:`scale_calibration`).
 * :mod:`~taskwrench.twc.analysis`: Q-Q against uniform / normal / another cluster and the
   statistics beside it (section 2.3).
 * :mod:`~taskwrench.twc.files`: CSV (+ JSON sidecar) and NPZ files, written atomically.
@@ -25,6 +26,7 @@ from taskwrench.twc.analysis import (
     qq,
     qq_two_sample,
 )
+from taskwrench.twc.calibration import Calibration, read_calibration, scale_calibration
 from taskwrench.twc.cluster import (
     COMPONENTS,
     TaskWrenchCluster,
@@ -62,6 +64,7 @@ from taskwrench.twc.rosbag import read_wrench_bag
 
 __all__ = [
     "COMPONENTS",
+    "Calibration",
     "FORCE_UNITS",
     "QQ",
     "STANDARD_GRAVITY",
@@ -88,11 +91,13 @@ __all__ = [
     "noncontact_wrench",
     "qq",
     "qq_two_sample",
+    "read_calibration",
     "read_ft_log",
     "read_wrench_bag",
     "reference_grasps",
     "resample",
     "save_twc",
+    "scale_calibration",
     "shift_reference",
     "sidecar_path",
     "stratified_subsample",

@@ -38,6 +38,8 @@ TARGET_NAMES = [
     "ros2_mcap",
     "sweep_spec",
     "ft_columns",
+    "calibration_table",
+    "calibration_xml",
     "core_api",
 ]
 MEMORY = 4 << 30  # bytes of address space per worker

@@ -128,6 +128,29 @@ def ft_header() -> bytes:
     return (header + "\nt=Time [ms],fz=5\n").encode()
 
 
+def calibration_table() -> bytes:
+    """A vendor's 6 x 7 calibration: a comment, a header, the matrix and its offset column."""
+    rows = ["# FT00001, counts to N and N*m", "c1,c2,c3,c4,c5,c6,offset"]
+    for i in range(6):
+        rows.append(
+            ",".join(f"{(3.0 if j == i else 0.01 * (i - j)):.3f}" for j in range(6)) + ",0.5"
+        )
+    return ("\n".join(rows) + "\n").encode()
+
+
+def calibration_xml() -> bytes:
+    """ATI's calibration XML: one Axis per output, six gauge coefficients each."""
+    axes = "".join(
+        f'<Axis Name="{n}" values="{" ".join("2.5" if j == i else "-0.125" for j in range(6))}" '
+        'max="100" scale="1"/>'
+        for i, n in enumerate(("Fx", "Fy", "Fz", "Tx", "Ty", "Tz"))
+    )
+    return (
+        '<?xml version="1.0" encoding="utf-8"?><FTSensor Serial="FT1"><Calibration '
+        f'ForceUnits="N" TorqueUnits="N-mm">{axes}</Calibration></FTSensor>'
+    ).encode()
+
+
 def sweep_toml() -> bytes:
     """A one-pair sweep spec on bundled files (absolute paths: the case runs in a temp folder)."""
     objects, tasks = ASSETS / "objects", ASSETS / "tasks"
@@ -506,6 +529,16 @@ def _sweep_spec(folder: Path, data: bytes, ctx: dict) -> Any:
     return load_spec(_write(folder, "spec.toml", data))
 
 
+def _calibration(name: str) -> Callable[[Path, bytes, dict], Any]:
+    def run(folder: Path, data: bytes, ctx: dict) -> Any:
+        from taskwrench.twc.calibration import read_calibration
+
+        cal = read_calibration(_write(folder, name, data))
+        return cal.apply([[float(i == j) for j in range(6)] for i in range(6)])
+
+    return run
+
+
 def _columns(folder: Path, data: bytes, ctx: dict) -> Any:
     from taskwrench._text import iter_csv_rows
     from taskwrench.twc.columns import (
@@ -558,6 +591,12 @@ TARGETS: dict[str, Target] = {
     "ros2_mcap": Target("ros2_mcap", "binary", None, _bag("ros2"), _prepare_bags),
     "sweep_spec": Target("sweep_spec", "toml", lambda r: sweep_toml(), _sweep_spec),
     "ft_columns": Target("ft_columns", "header", lambda r: ft_header(), _columns),
+    "calibration_table": Target(
+        "calibration_table", "text", lambda r: calibration_table(), _calibration("cal.csv")
+    ),
+    "calibration_xml": Target(
+        "calibration_xml", "xml", lambda r: calibration_xml(), _calibration("FT1.cal")
+    ),
 }
 # Seeds that come from a prepared context (files written by the package itself).
 CONTEXT_SEED = {
