@@ -648,13 +648,18 @@ def test_every_file_an_mjcf_hand_loads_is_in_its_unit_ids(inputs, tmp_path):
         ({"file": "FILE", "body": "palm"}, "only MJCF (.xml) hands have bodies"),
         ({"file": "FILE", "sidecar": "nowhere.json"}, "hands[0].sidecar: no such file"),
         ("hand.step", "expected a bundled hand"),
+        ({"file": "BROKEN"}, "hands[0]: hand MJCF"),
+        ({"file": "BROKEN"}, "not well-formed XML"),
     ],
 )
 def test_bad_hand_entries_are_refused_by_key(inputs, tmp_path, hand, needle):
     urdf = tmp_path / "h.urdf"
     urdf.write_text("<robot name='h'/>")
+    broken = tmp_path / "b.xml"
+    broken.write_text("<mujoco><worldbody>")
     if isinstance(hand, dict):
-        hand = {k: str(urdf) if v == "FILE" else v for k, v in hand.items()}
+        files = {"FILE": str(urdf), "BROKEN": str(broken)}
+        hand = {k: files.get(v, v) for k, v in hand.items()}
     with pytest.raises(ValueError, match=re.escape(needle)):
         load_spec(_one_pair(inputs, [hand]))
 

@@ -8,7 +8,8 @@ relative to the main file's folder, as MuJoCo does) and its assets (``mesh``, ``
 their sidecar. Files that do not exist are left out: the hand loader reports them when the unit
 runs.
 
-The XML is read defensively: bounded size, no DTD, bounded include depth and count.
+The XML is read defensively: bounded size, no DTD, bounded include depth and count; a file that
+is not well-formed XML is refused when the spec is read, naming the hand.
 """
 
 from __future__ import annotations
@@ -26,7 +27,13 @@ _TEXTURE_FILES = ("file", "fileright", "fileleft", "fileup", "filedown", "filefr
 
 
 def _parse(path: Path, what: str) -> ET.Element | None:
-    """The root element of an XML file, or None when it cannot be read (the loader says why)."""
+    """The root element of an XML file, or None when it cannot be read (the loader says why).
+
+    Raises
+    ------
+    ValueError
+        XML that is too large, has a DTD, or is not well-formed (the spec names the hand).
+    """
     try:
         if path.stat().st_size > _MAX_XML_BYTES:
             raise ValueError(f"{what} {path}: larger than {_MAX_XML_BYTES} bytes")
@@ -37,8 +44,8 @@ def _parse(path: Path, what: str) -> ET.Element | None:
         raise ValueError(f"{what} {path}: expected XML without a DTD or entities")
     try:
         return ET.fromstring(text)
-    except ET.ParseError:
-        return None
+    except ET.ParseError as error:
+        raise ValueError(f"{what} {path}: not well-formed XML: {error}") from None
 
 
 def _urdf_mesh(uri: str, folder: Path) -> Path | None:
@@ -134,7 +141,8 @@ def hand_files(hand: Path, sidecar: Path | None) -> list[Path]:
     Raises
     ------
     ValueError
-        XML with a DTD, larger than 16 MiB, or MJCF includes nested too deep or too many.
+        XML that is not well-formed, has a DTD, is larger than 16 MiB, or MJCF includes
+        nested too deep or too many.
     """
     side = sidecar if sidecar is not None else hand.with_name(hand.stem + ".hand.json")
     found = [hand, side]

@@ -40,6 +40,7 @@ TARGET_NAMES = [
     "ft_columns",
     "calibration_table",
     "calibration_xml",
+    "sweep_hand_files",
     "core_api",
 ]
 MEMORY = 4 << 30  # bytes of address space per worker

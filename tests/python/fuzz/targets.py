@@ -444,6 +444,15 @@ def _mjcf(folder: Path, data: bytes, ctx: dict) -> Any:
     return load_hand_kinematics(_write(folder, "hand.xml", data))
 
 
+def _sweep_hand_files(folder: Path, data: bytes, ctx: dict) -> Any:
+    from taskwrench.sweep.hands import hand_files
+
+    # The same bytes as an MJCF hand (includes, assets) and as a URDF (collision meshes).
+    return hand_files(_write(folder, "hand.xml", data), None), hand_files(
+        _write(folder, "hand.urdf", data), None
+    )
+
+
 def _ftlog(folder: Path, data: bytes, ctx: dict) -> Any:
     from taskwrench.twc.ftlog import read_ft_log
 
@@ -594,6 +603,7 @@ TARGETS: dict[str, Target] = {
     "calibration_table": Target(
         "calibration_table", "text", lambda r: calibration_table(), _calibration("cal.csv")
     ),
+    "sweep_hand_files": Target("sweep_hand_files", "xml", None, _sweep_hand_files, _prepare_mjcf),
     "calibration_xml": Target(
         "calibration_xml", "xml", lambda r: calibration_xml(), _calibration("FT1.cal")
     ),
@@ -606,6 +616,7 @@ CONTEXT_SEED = {
     "twc_sidecar": "sidecar",
     "twc_npz": "npz",
     "mjcf_hand": "mjcf",
+    "sweep_hand_files": "mjcf",
     "ros1_bag": "ros1",
     "ros2_mcap": "ros2",
 }
