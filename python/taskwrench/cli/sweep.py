@@ -5,7 +5,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from taskwrench.sweep.runner import DEFAULT_CONNECT_TIMEOUT  # Dask itself is imported on use
+
+def _default_timeout() -> str:
+    """The runner's connect timeout for the help text (the runner needs the sweep extra)."""
+    try:
+        from taskwrench.sweep.runner import DEFAULT_CONNECT_TIMEOUT
+    except ImportError:  # the sweep extra is missing: running says so
+        return "the runner's"
+    return f"{DEFAULT_CONNECT_TIMEOUT:g}"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -35,9 +42,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--connect-timeout",
         type=float,
-        default=DEFAULT_CONNECT_TIMEOUT,
+        default=None,
         metavar="S",
-        help=f"seconds the scheduler may take to answer (default {DEFAULT_CONNECT_TIMEOUT:g}; a "
+        help=f"seconds the scheduler may take to answer (default {_default_timeout()}; a "
         "refused connection fails at once)",
     )
     p.add_argument(
@@ -74,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
             workers=args.workers,
             scheduler=args.scheduler,
             scheduler_file=args.scheduler_file,
-            connect_timeout=args.connect_timeout,
+            **({} if args.connect_timeout is None else {"connect_timeout": args.connect_timeout}),
             upload_inputs=args.upload_inputs,
             prune=args.prune,
             force=args.force,

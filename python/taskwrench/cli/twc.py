@@ -622,8 +622,11 @@ def run_convert(args: argparse.Namespace) -> int:
             raw=calibration is not None,
         )
         force_unit, torque_unit = log["force_unit"], log["torque_unit"]
-        origin = dict(log["unit_origin"])
-        assumed = "header" not in origin.values() and "option" not in origin.values()
+        origin = {
+            kind: "assumed, no unit in the header" if how == "default" else how
+            for kind, how in log["unit_origin"].items()
+        }
+        assumed = set(log["unit_origin"].values()) == {"default"}
         notices.extend(log["unit_notes"])
         orientations = log["orientations"]
         cmap = log["columns"]
