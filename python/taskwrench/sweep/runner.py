@@ -240,14 +240,17 @@ def _connect(
     scheduler_file: str | None = None,
 ) -> Iterator[Any]:
     """The Client to submit to; closes what it opened (and no worker outlives it)."""
-    from distributed import Client, LocalCluster
-
     if client is not None:
         yield client
         return
+    address = None
     if scheduler is not None or scheduler_file is not None:
+        # Before importing Dask (seconds on a loaded machine): a refused connection fails now.
         address = scheduler if scheduler is not None else _scheduler_file_address(scheduler_file)
         _check_reachable(address, connect_timeout)
+    from distributed import Client, LocalCluster
+
+    if address is not None:
         try:
             remote = Client(
                 scheduler,
