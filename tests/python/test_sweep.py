@@ -826,7 +826,9 @@ def test_a_refusal_says_what_changed(inputs, tmp_path):
         run(spec, out, scheduler=address, echo=None)
 
 
-def test_prune_removes_unit_folders_the_spec_no_longer_names(inputs, reference, client, tmp_path):
+def test_prune_removes_unit_folders_the_spec_no_longer_names(
+    inputs, reference, client, tmp_path, capsys
+):
     out = tmp_path / "copy"
     shutil.copytree(reference[0], out)
     (out / "units" / "0123456789abcdef").mkdir()
@@ -835,6 +837,14 @@ def test_prune_removes_unit_folders_the_spec_no_longer_names(inputs, reference, 
     run(_spec(inputs), out, client=client, echo=lines.append, report=False, prune=True)
     assert lines[0] == "pruned 1 unit folders the spec no longer names"
     assert sorted(p.name for p in (out / "units").iterdir()) == sorted(reference[1]["unit_id"])
+    # From the command line (every unit is done: no scheduler is needed).
+    (out / "units" / "fedcba9876543210").mkdir()
+    path = tmp_path / "spec.toml"
+    path.write_text(_toml(_spec(inputs)))
+    code = main(["sweep", str(path), "--out", str(out), "--prune", "--no-progress"])
+    printed = capsys.readouterr().out.splitlines()
+    assert code == 0 and printed[0] == "pruned 1 unit folders the spec no longer names"
+    assert not (out / "units" / "fedcba9876543210").exists()
 
 
 def test_upload_inputs_ships_the_files_to_the_workers(inputs, reference, client, tmp_path):

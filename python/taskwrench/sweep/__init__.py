@@ -9,7 +9,11 @@ the caller's ``dask.distributed.Client``, and returns the results as a pandas Da
     frame = sweep.run("assets/sweeps/bundled.toml", "build/sweep")
     frame.groupby(["hand", "objective"])["q"].mean()
 
-Needs the ``sweep`` extra (``dask[distributed]``, ``pyarrow``, ``pandas``).
+A hand of the spec is a bundled name, a URDF or MJCF file, or a table ``{file, sidecar, body}``;
+units are identified by the contents of every file they read (:mod:`taskwrench.sweep.hands`).
+Outside a terminal the run prints a progress line every few units or 30 s, and a line for each
+worker lost. Needs the ``sweep`` extra (``dask[distributed]``, ``pyarrow``, ``pandas``; ``bokeh``
+for the dashboard).
 """
 
 from taskwrench.sweep.results import COLUMNS, TIMING_COLUMNS
