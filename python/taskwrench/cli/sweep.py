@@ -6,6 +6,15 @@ import argparse
 from pathlib import Path
 
 
+def _default_timeout() -> str:
+    """The runner's connect timeout for the help text (the runner needs the sweep extra)."""
+    try:
+        from taskwrench.sweep.runner import DEFAULT_CONNECT_TIMEOUT
+    except ImportError:  # the sweep extra is missing: running says so
+        return "the runner's"
+    return f"{DEFAULT_CONNECT_TIMEOUT:g}"
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "sweep",
@@ -25,12 +34,27 @@ def register(sub: argparse._SubParsersAction) -> None:
     where.add_argument(
         "--scheduler", metavar="ADDRESS", help="Dask scheduler, e.g. tcp://host:8786"
     )
+    where.add_argument(
+        "--scheduler-file",
+        metavar="FILE",
+        help="Dask scheduler file (dask scheduler --scheduler-file FILE; e.g. under SLURM)",
+    )
     p.add_argument(
         "--connect-timeout",
         type=float,
-        default=10.0,
+        default=None,
         metavar="S",
-        help="seconds the scheduler may take to answer (default 10)",
+        help=f"seconds the scheduler may take to answer (default {_default_timeout()}; a "
+        "refused connection fails at once)",
+    )
+    p.add_argument(
+        "--upload-inputs",
+        action="store_true",
+        help="ship the spec's input files to the workers (Dask scatter) instead of reading "
+        "them at the same paths there",
+    )
+    p.add_argument(
+        "--prune", action="store_true", help="remove unit folders the spec no longer names"
     )
     p.add_argument(
         "--retries", type=int, default=2, help="Dask retries of a unit that raised (default 2)"
@@ -56,7 +80,10 @@ def run(args: argparse.Namespace) -> int:
             args.out,
             workers=args.workers,
             scheduler=args.scheduler,
-            connect_timeout=args.connect_timeout,
+            scheduler_file=args.scheduler_file,
+            **({} if args.connect_timeout is None else {"connect_timeout": args.connect_timeout}),
+            upload_inputs=args.upload_inputs,
+            prune=args.prune,
             force=args.force,
             retries=args.retries,
             progress=False if args.no_progress else None,

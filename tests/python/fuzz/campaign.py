@@ -38,6 +38,9 @@ TARGET_NAMES = [
     "ros2_mcap",
     "sweep_spec",
     "ft_columns",
+    "calibration_table",
+    "calibration_xml",
+    "sweep_hand_files",
     "core_api",
 ]
 MEMORY = 4 << 30  # bytes of address space per worker
