@@ -108,6 +108,7 @@ AutoGrasp Grasper::run(const GraspCandidate& c) {
   Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
   target.linear() = frame * Eigen::AngleAxisd(c.pitch, Vec3::UnitY()).toRotationMatrix();
   target.translation() = site;
+  target_ = target;
 
   const VectorX q0 = clamp_to_limits(hand_, preshapes_[static_cast<std::size_t>(c.preshape)]);
   out.wrist = root_pose_for_thumb(hand_, q0, target);
@@ -148,14 +149,14 @@ AutoGrasp Grasper::run(const GraspCandidate& c) {
   return out;
 }
 
-// Moves the finger along `path` (t in [0, t_max] -> every joint value) until one of `shapes`
-// is within the closing tolerance. Conservative advancement: no point of the moving links
+// Moves the finger along `path` (t in [0, t_max] -> every joint value), the root at
+// `wrist_of(t)`, until one of `shapes` is within the closing tolerance. Conservative advancement: no point of the moving links
 // travels faster than reach * spin per unit t, so a step of distance / (reach * spin) cannot
 // pass through the object. Returns the stop parameter and the shape that stopped it (-1: none).
-template <typename Path>
-std::pair<double, int> Grasper::advance(const Path& path, double t_max,
-                                        const std::vector<int>& shapes, double reach, double spin,
-                                        const Eigen::Isometry3d& wrist) {
+template <typename Path, typename Wrist>
+std::pair<double, int> Grasper::advance(const Path& path, const Wrist& wrist_of, double t_max,
+                                        const std::vector<int>& shapes, double reach,
+                                        double spin) {
   const double speed = std::max(reach * spin, tol::kMinAdvanceSpeed);
   for (int s : shapes) bound_[static_cast<std::size_t>(s)] = -kInf;
   // Early-outs, in the order of their cost: a shape whose lower bound exceeds the nearest
@@ -165,7 +166,7 @@ std::pair<double, int> Grasper::advance(const Path& path, double t_max,
   // Shapes are visited in their fixed order and skipped only on a strict inequality, so the
   // nearest shape, its distance and the stop are exactly those without the early-outs.
   auto nearest = [&](double t, int* which) {
-    scene_.set_joints(wrist, path(t));
+    scene_.set_joints(wrist_of(t), path(t));
     double best = kInf;
     for (int s : shapes) {
       const auto i = static_cast<std::size_t>(s);
@@ -244,12 +245,43 @@ void Grasper::close_finger(const Finger& finger, AutoGrasp& g) {
       spin += speeds[static_cast<Eigen::Index>(j)];
     }
   if (first_moving < 0) return;
-  const double reach = reach_from(first_moving, shapes, g.wrist, g.joints);
+  double reach = reach_from(first_moving, shapes, g.wrist, g.joints);
   const VectorX q0 = g.dofs;
   auto path = [&](double t) { return joint_positions(hand_, VectorX(q0 + t * rate)); };
-  const auto [t_stop, stopper] = advance(path, t_max, shapes, reach, spin, g.wrist);
+  // A finger whose closing also moves the thumb (a parallel gripper's jaws on one motor): the
+  // wrist follows so that the thumb's pad stays on its site, as an arm centring the gripper
+  // does.
+  bool moves_thumb = false;
+  for (int j : hand_.thumb.joints) moves_thumb = moves_thumb || speeds[j] > 0;
+  const Eigen::Isometry3d wrist0 = g.wrist;
+  auto fixed_wrist = [&](double) { return wrist0; };
+  auto following = [&](double t) {
+    return root_pose_for_thumb(hand_, VectorX(q0 + t * rate), target_);
+  };
+  std::pair<double, int> stop;
+  if (moves_thumb) {
+    // Relative to the thumb's pad (fixed on the object), a finger point moves by the joints
+    // between the pad and it: the thumb chain's and the finger's own. Their summed speeds times
+    // the largest lever from any of them bound its speed.
+    double chain_spin = 0.0;
+    std::vector<int> chain_joints(hand_.thumb.joints.begin(), hand_.thumb.joints.end());
+    for (int l : finger.links) chain_joints.push_back(hand_.links[static_cast<std::size_t>(l)].parent_joint);
+    std::sort(chain_joints.begin(), chain_joints.end());
+    chain_joints.erase(std::unique(chain_joints.begin(), chain_joints.end()), chain_joints.end());
+    reach = 0.0;
+    for (int j : chain_joints) {
+      if (j < 0 || !(speeds[j] > 0)) continue;
+      chain_spin += speeds[j];
+      reach = std::max(reach, reach_from(j, shapes, g.wrist, g.joints));
+    }
+    stop = advance(path, following, t_max, shapes, reach, chain_spin);
+  } else {
+    stop = advance(path, fixed_wrist, t_max, shapes, reach, spin);
+  }
+  const auto [t_stop, stopper] = stop;
   g.dofs = q0 + t_stop * rate;
   g.joints = joint_positions(hand_, g.dofs);
+  if (moves_thumb) g.wrist = following(t_stop);
 
   // The Barrett clutch: a proximal link stopped by contact lets its distal joint close alone.
   if (stopper < 0) return;
@@ -272,8 +304,10 @@ void Grasper::close_finger(const Finger& finger, AutoGrasp& g) {
       return j;
     };
     const double distal_reach = reach_from(pair.distal_joint, distal_shapes, g.wrist, base);
-    const auto [t2, unused] =
-        advance(distal_path, limit - start, distal_shapes, distal_reach, 1.0, g.wrist);
+    const Eigen::Isometry3d wrist = g.wrist;
+    const auto [t2, unused] = advance(
+        distal_path, [&](double) { return wrist; }, limit - start, distal_shapes, distal_reach,
+        1.0);
     (void)unused;
     g.joints[pair.distal_joint] = start + t2;
   }

@@ -35,9 +35,9 @@ class Grasper {
   AutoGrasp run(const GraspCandidate& c);
 
  private:
-  template <typename Path>
-  std::pair<double, int> advance(const Path& path, double t_max, const std::vector<int>& shapes,
-                                 double reach, double spin, const Eigen::Isometry3d& wrist);
+  template <typename Path, typename Wrist>
+  std::pair<double, int> advance(const Path& path, const Wrist& wrist_of, double t_max,
+                                 const std::vector<int>& shapes, double reach, double spin);
   double reach_from(int joint, const std::vector<int>& shapes, const Eigen::Isometry3d& wrist,
                     const VectorX& joints);
   std::vector<int> shapes_of(const std::vector<int>& links);
@@ -49,6 +49,7 @@ class Grasper {
   const HandFacts& facts_;
   const std::vector<VectorX>& preshapes_;
   HandScene scene_;
+  Eigen::Isometry3d target_ = Eigen::Isometry3d::Identity();  // the thumb pad's frame (run)
   KinematicsWorkspace kinematics_;  // reach_from's forward kinematics, reused per finger
   // Per-worker caches, fixed for the hand and object: each scene shape's bounding radius about
   // its frame origin (the lever-arm bound of conservative advancement, and with the object's

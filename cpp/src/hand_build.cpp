@@ -3,6 +3,7 @@
 // numbered, mesh hulls reduced to their vertex budget, then the rest of the sidecar.
 #include <taskwrench/hand_model.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -135,6 +136,31 @@ HandModel build_hand(const HandDescription& description, const std::string& side
       fail(where(leader_of[i]), ": joint \"", hand.joints[i].name,
            "\": expected its mimic to name a joint of the hand, got unknown joint \"",
            leader_of[i].name, "\" (broken mimic)");
+  // A closed linkage written both ways in the model (a parallel gripper whose jaws mimic each
+  // other, as some Robotiq 2F-85 URDFs do): a cycle of the model's own mimics whose composed
+  // coupling is the identity is one DOF. Its first joint in file order becomes the actuated one.
+  // A cycle the sidecar closes, or one that is not the identity, stays a broken mimic.
+  for (std::size_t i = 0; i < hand.joints.size(); ++i) {
+    if (leader_of[i].from != "model") continue;
+    std::vector<std::size_t> cycle{i};
+    double multiplier = 1.0, offset = 0.0;
+    std::size_t cur = i;
+    bool closed = false;
+    while (leader_of[cur].from == "model" && cycle.size() <= hand.joints.size()) {
+      offset = multiplier * leader_of[cur].offset + offset;
+      multiplier *= leader_of[cur].multiplier;
+      cur = static_cast<std::size_t>(hand.joint_index(leader_of[cur].name));
+      if (cur == i) {
+        closed = true;
+        break;
+      }
+      if (std::find(cycle.begin(), cycle.end(), cur) != cycle.end()) break;
+      cycle.push_back(cur);
+    }
+    if (!closed || std::abs(multiplier - 1.0) > 1e-9 || std::abs(offset) > 1e-9) continue;
+    if (*std::min_element(cycle.begin(), cycle.end()) != i) continue;
+    leader_of[i] = Leader();
+  }
   for (std::size_t i = 0; i < hand.joints.size(); ++i) {
     if (leader_of[i].name.empty() || hand.joints[i].type == JointType::Fixed) continue;
     double multiplier = leader_of[i].multiplier, offset = leader_of[i].offset;

@@ -137,7 +137,7 @@ std::vector<SidecarCoupling> read_couplings(const HandModel& hand, const Value& 
 void read_sidecar(HandModel& hand, const Value& doc, const std::string& path) {
   const Sidecar s{path, &hand};
   s.only(doc, "top level",
-         {"format", "name", "urdf", "mjcf_body", "palm_link", "thumb", "fingers", "grasp_types",
+         {"format", "name", "urdf", "mjcf", "mjcf_body", "palm_link", "thumb", "fingers", "grasp_types",
           "synergies", "clutch", "couplings"});
   if (const Value* format = doc.find("format");
       format && !(format->is_string() && format->string.rfind("taskwrench.hand/", 0) == 0))

@@ -66,6 +66,15 @@ bool closes_thumb(const Finger& f, const std::set<int>& thumb) {
   return false;
 }
 
+/// Closing rates of the fingers other than the thumb's own, thumb DOFs included: a parallel
+/// gripper's jaw closes the DOF that also carries the thumb's pad.
+VectorX jaw_rates(const HandModel& hand) {
+  VectorX rate = VectorX::Zero(hand.n_dofs());
+  for (const Finger& f : hand.fingers)
+    if (f.tip_link != hand.thumb.tip_link && f.closing.size() == hand.n_dofs()) rate += f.closing;
+  return rate;
+}
+
 /// One axis of the grid: a DOF and its values.
 using Axis = std::pair<int, std::vector<double>>;
 
@@ -75,7 +84,11 @@ std::vector<Axis> grid_axes(const HandModel& hand, const PreshapeOptions& o) {
   for (int i : free_dofs(hand)) axes.emplace_back(i, linspace(lo[i], hi[i], o.n_free));
   const std::vector<double> fractions =
       linspace(o.thumb_fractions[0], o.thumb_fractions[1], o.n_thumb);
+  const VectorX jaws = jaw_rates(hand);
   for (int i : thumb_dofs(hand)) {
+    // A thumb DOF another finger closes (the gripper's one motor) is no preset: the jaw
+    // closes it from open, the wrist following the thumb's pad.
+    if (jaws[i] != 0) continue;
     std::vector<double> values;
     if (o.thumb_values)
       for (double v : *o.thumb_values) values.push_back(clip(v, lo[i], hi[i]));
@@ -132,10 +145,12 @@ MatrixXr synergy_grid(const HandModel& hand, const PreshapeOptions& o) {
 VectorX base_posture(const HandModel& hand) {
   const VectorX lo = hand.lower_limits(), hi = hand.upper_limits();
   const VectorX rate = finger_closing_rates(hand);
+  const VectorX jaws = jaw_rates(hand);
   const std::vector<int> below = dofs_below_palm(hand);
   VectorX base(hand.n_dofs());
   for (int i = 0; i < hand.n_dofs(); ++i) {
-    double v = rate[i] < 0 ? hi[i] : lo[i];  // open: against the closing direction
+    const double r = rate[i] != 0 ? rate[i] : jaws[i];
+    double v = r < 0 ? hi[i] : lo[i];  // open: against the closing direction
     // DOFs above the palm (a wrist, an arm) only move the palm: as near 0 as the limits allow.
     if (!std::binary_search(below.begin(), below.end(), i)) v = clip(0.0, lo[i], hi[i]);
     base[i] = std::isfinite(v) ? v : 0.0;

@@ -15,7 +15,12 @@ from scipy.spatial import ConvexHull
 
 from taskwrench import _core
 
-__all__ = ["rounded_box_mesh", "write_barrett_urdf", "write_capsule_hand_mjcf"]
+__all__ = [
+    "rounded_box_mesh",
+    "write_barrett_urdf",
+    "write_capsule_hand_mjcf",
+    "write_parallel_gripper",
+]
 
 # Barrett BH8-280 links (FACTS.md; the same numbers as assets/hands/barrett_bh8_280.urdf).
 PALM_BOX = ((0.089, 0.1095, 0.066), (0.0, 0.0, 0.033))  # full size, centre in the palm frame
@@ -261,4 +266,166 @@ def write_capsule_hand_mjcf(
         xml = xml.replace("    </body>\n  </worldbody>", "    </body></body>\n  </worldbody>")
     path = folder / f"{name}.xml"
     path.write_text(xml.replace("{mount}", ""))
+    return path
+
+
+# A generated parallel gripper: a four-bar (parallelogram) linkage per jaw, the jaws on one motor.
+GRIPPER_BASE = (0.07, 0.03, 0.04)  # full size, centred at (0, 0, 0.02) in the base frame
+GRIPPER_BAR = 0.05  # m, driver and spring-link length (pivot to pivot)
+GRIPPER_DRIVER_X = 0.02  # m, driver pivots at (+-x, 0, 0.04)
+GRIPPER_SPRING_X = 0.008  # m, spring-link pivots, inside the drivers
+GRIPPER_RANGE = (-0.5, 0.38)  # rad, open (the bars tilted outwards) to closed
+GRIPPER_PAD = (0.008, 0.022, 0.04)  # full size of a pad, above its carrier's pivot
+
+
+def write_parallel_gripper(folder: str | Path, *, kind: str = "urdf", name: str = "") -> Path:
+    """A two-jaw parallel gripper whose jaws each ride on a four-bar (parallelogram) linkage, both
+    on one motor: the structure of the Robotiq 2F-85, with its own dimensions.
+
+    Per jaw: a *driver* bar turns on the base; the *follower* (the pad's carrier) turns at the
+    driver's top; a *spring link* from the base closes the parallelogram, so the pad keeps its
+    orientation while it moves in an arc (the follower turns back by the driver's angle, the
+    spring link turns with it). The files state this the way third-party files do:
+
+    * ``kind="urdf"``: the loop is cut (the spring link dangles) and written with ``<mimic>``
+      tags: follower = -1 x driver, spring link = driver, and the two drivers mimic *each other*
+      (a mimic cycle, as in a public 2F-85 URDF);
+    * ``kind="mjcf"``: the loops are closed by ``connect`` equalities between each follower and
+      its spring link, the drivers coupled by a joint equality, one position actuator on the
+      right driver; the followers and spring links are passive joints.
+
+    Parameters
+    ----------
+    folder : path
+        Created if missing.
+    kind : {"urdf", "mjcf"}
+    name : str, optional
+        Model name; default ``fourbar_gripper`` (URDF) or ``fourbar_gripper_mjcf``.
+
+    Returns
+    -------
+    Path of the ``.urdf`` or ``.xml`` file. The thumb is ``left_pad``.
+    """
+    if kind not in ("urdf", "mjcf"):
+        raise ValueError(f"kind: expected 'urdf' or 'mjcf', got {kind!r}")
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    lo, hi = GRIPPER_RANGE
+    bar, dx, sx = GRIPPER_BAR, GRIPPER_DRIVER_X, GRIPPER_SPRING_X
+    link = dx - sx  # the coupler: follower pivot to the spring link's top
+    pad = np.asarray(GRIPPER_PAD)
+    if kind == "urdf":
+        name = name or "fourbar_gripper"
+
+        def box(size, xyz) -> str:
+            return (
+                f'    <collision>\n      <origin xyz="{_xyz(xyz)}"/>\n'
+                f'      <geometry><box size="{_xyz(size)}"/></geometry>\n    </collision>\n'
+            )
+
+        def joint(jname, parent, child, xyz, axis, lo_, hi_, mimic=None, r=1.0) -> str:
+            s = f'  <joint name="{jname}" type="revolute">\n    <parent link="{parent}"/>\n'
+            s += f'    <child link="{child}"/>\n    <origin xyz="{_xyz(xyz)}"/>\n'
+            s += f'    <axis xyz="{_xyz(axis)}"/>\n'
+            s += f'    <limit lower="{lo_}" upper="{hi_}" effort="20" velocity="1"/>\n'
+            if mimic:
+                s += f'    <mimic joint="{mimic}" multiplier="{r}" offset="0"/>\n'
+            return s + "  </joint>\n"
+
+        body = (
+            '  <link name="gripper_base">\n'
+            + box(GRIPPER_BASE, (0, 0, GRIPPER_BASE[2] / 2))
+            + "  </link>\n"
+        )
+        for side, sgn in (("right", 1.0), ("left", -1.0)):
+            axis = (0, -sgn, 0)  # positive turns the bar's top towards the centre
+            other = "left" if side == "right" else "right"
+            body += f'  <link name="{side}_driver">\n'
+            body += box((0.01, 0.02, bar), (0, 0, bar / 2)) + "  </link>\n"
+            body += f'  <link name="{side}_spring_link">\n'
+            body += box((0.006, 0.012, bar * 0.8), (0, 0, bar / 2)) + "  </link>\n"
+            body += f'  <link name="{side}_follower">\n'
+            body += box((link, 0.012, 0.006), (-sgn * link / 2, 0, 0)) + "  </link>\n"
+            body += f'  <link name="{side}_pad">\n'
+            body += box(pad, (0, 0, pad[2] / 2)) + "  </link>\n"
+            body += joint(
+                f"{side}_driver_joint",
+                "gripper_base",
+                f"{side}_driver",
+                (sgn * dx, 0, GRIPPER_BASE[2]),
+                axis,
+                lo,
+                hi,
+                mimic=f"{other}_driver_joint",
+            )
+            body += joint(
+                f"{side}_spring_link_joint",
+                "gripper_base",
+                f"{side}_spring_link",
+                (sgn * sx, 0, GRIPPER_BASE[2]),
+                axis,
+                lo,
+                hi,
+                mimic=f"{side}_driver_joint",
+            )
+            body += joint(
+                f"{side}_follower_joint",
+                f"{side}_driver",
+                f"{side}_follower",
+                (0, 0, bar),
+                axis,
+                -hi,
+                -lo,
+                mimic=f"{side}_driver_joint",
+                r=-1.0,
+            )
+            body += (
+                f'  <joint name="{side}_pad_joint" type="fixed">\n'
+                f'    <parent link="{side}_follower"/>\n    <child link="{side}_pad"/>\n'
+                f'    <origin xyz="{_xyz((-sgn * (pad[0] / 2 + 0.001), 0, 0.003))}"/>\n'
+                "  </joint>\n"
+            )
+        path = folder / f"{name}.urdf"
+        path.write_text(f'<?xml version="1.0"?>\n<robot name="{name}">\n{body}</robot>\n')
+        return path
+    name = name or "fourbar_gripper_mjcf"
+    bodies, eqs = "", ""
+    for side, sgn in (("right", 1.0), ("left", -1.0)):
+        axis = f"0 {-sgn:g} 0"
+        px = -sgn * (pad[0] / 2 + 0.001)
+        bodies += f"""
+      <body name="{side}_driver" pos="{sgn * dx:g} 0 {GRIPPER_BASE[2]:g}">
+        <joint name="{side}_driver_joint" axis="{axis}" range="{lo} {hi}"/>
+        <geom type="box" size="0.005 0.01 {bar / 2:g}" pos="0 0 {bar / 2:g}"/>
+        <body name="{side}_follower" pos="0 0 {bar:g}">
+          <joint name="{side}_follower_joint" axis="{axis}" range="{-hi} {-lo}"/>
+          <geom type="box" size="{link / 2:g} 0.006 0.003" pos="{-sgn * link / 2:g} 0 0"/>
+          <body name="{side}_pad" pos="{px:g} 0 0.003">
+            <geom type="box" size="{pad[0] / 2:g} {pad[1] / 2:g} {pad[2] / 2:g}" pos="0 0 {pad[2] / 2:g}"/>
+          </body>
+        </body>
+      </body>
+      <body name="{side}_spring_link" pos="{sgn * sx:g} 0 {GRIPPER_BASE[2]:g}">
+        <joint name="{side}_spring_link_joint" axis="{axis}" range="{lo} {hi}"/>
+        <geom type="box" size="0.003 0.006 {bar * 0.4:g}" pos="0 0 {bar / 2:g}"/>
+      </body>"""
+        eqs += f"""
+    <connect body1="{side}_follower" body2="{side}_spring_link" anchor="{-sgn * link:g} 0 0"/>"""
+    xml = f"""<mujoco model="{name}">
+  <compiler angle="radian"/>
+  <worldbody>
+    <body name="gripper_base" pos="0 0 0.3">
+      <geom type="box" size="{GRIPPER_BASE[0] / 2:g} {GRIPPER_BASE[1] / 2:g} {GRIPPER_BASE[2] / 2:g}" pos="0 0 {GRIPPER_BASE[2] / 2:g}"/>{bodies}
+    </body>
+  </worldbody>
+  <equality>{eqs}
+    <joint joint1="left_driver_joint" joint2="right_driver_joint" polycoef="0 1 0 0 0"/>
+  </equality>
+  <actuator>
+    <position name="jaws" joint="right_driver_joint" kp="10" ctrlrange="{lo} {hi}"/>
+  </actuator>
+</mujoco>
+"""
+    path = folder / f"{name}.xml"
+    path.write_text(xml)
     return path

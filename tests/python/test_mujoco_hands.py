@@ -112,6 +112,54 @@ def test_an_mjcf_hand_runs_in_mujoco_validation(mjcf_setup):
     assert json.dumps(v.to_dict()) == json.dumps(again.to_dict())
 
 
+def test_a_urdf_hand_whose_root_is_world_runs_in_mujoco(tmp_path):
+    """A ROS-style URDF: the hand hangs from a link named ``world`` (MuJoCo's own body 0) and one
+    link is called ``object`` (the scene's own body): both are renamed in the scene only."""
+    from taskwrench.example_hands import write_barrett_urdf
+
+    urdf = write_barrett_urdf(tmp_path, shapes="box", mimic=True, name="bh_world")
+    text = urdf.read_text().replace("bh_finger_3_tip_link", "object")
+    mount = (
+        '  <link name="world"/>\n  <joint name="world_joint" type="fixed">\n'
+        '    <parent link="world"/>\n    <child link="bh_base_link"/>\n  </joint>\n'
+    )
+    urdf.write_text(text.replace("</robot>", mount + "</robot>"))
+    sidecar = tmp_path / "bh.hand.json"
+    assert main(["hand", "init", str(urdf), "--thumb", "object", "--out", str(sidecar),
+                 "--no-picture"]) == 0  # fmt: skip
+    hand = load_hand(urdf, sidecar=sidecar)
+    assert hand.link_names[0] == "world"
+    mesh, task = handle_object(tmp_path)
+    with pytest.warns(UserWarning, match="no painted thumb region|every vertex"):
+        obj = load_object(mesh)
+    result = plan(
+        hand,
+        obj,
+        str(task),
+        PlanRequest(site_spacing=0.02, pitches=(0.0,), max_candidates=150, seed=0, top=1,
+                    progress=False),
+    )  # fmt: skip
+    best = result.best
+    desc = hand_description(hand)
+    limits = np.asarray(_core._joint_torque_limits(hand, 20.0))
+    scene = build_scene(
+        hand, desc, obj, best.wrist, np.asarray(best.joints), np.asarray(best.joints), limits,
+        friction=1.0, closing_speed=1.0, backdrivable=False, mass=0.1,
+        settings=EXECUTION_DEFAULTS,
+    )  # fmt: skip
+    names = {scene.model.body(b).name for b in range(scene.model.nbody)}
+    assert len(names) == scene.model.nbody  # no name twice
+    assert scene.model.body(scene.object_body).name == "object"
+    assert set(scene.link_bodies) == set(hand.link_names)
+    assert scene.model.body(scene.link_bodies["world"]).name == "world_1"
+    assert scene.model.body(scene.link_bodies["object"]).name == "object_1"
+    assert scene.link_bodies["world"] != 0  # not MuJoCo's world body
+    v = validate(
+        hand, obj, [best], np.zeros((5, 6)), trials=2, seed=0, progress=False, simulator="mujoco"
+    )
+    assert v.simulator == "mujoco" and len(v.grasps[0].trials) == 2
+
+
 # ----------------------------------------------------------------------------- decomposition
 def _u_shape() -> tuple[np.ndarray, np.ndarray]:
     """A closed U (a 60 x 20 x 20 mm base with two 20 x 20 x 40 mm prongs), outward triangles:

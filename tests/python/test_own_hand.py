@@ -277,10 +277,13 @@ def test_mesh_urdf_hand_init_then_plan(mesh_urdf, tmp_path, capsys):
     assert code == 0, out
     doc = json.loads(sidecar.read_text())
     assert doc["palm_link"] == "bh_base_link" and len(doc["fingers"]) == 3
-    assert "clutch" not in doc  # no mimic tags: nothing couples the distal joints
+    assert "clutch" not in doc  # no mimic tags: the model has no clutch to propose
     assert sidecar.with_suffix(".png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    # Without couplings the grid is 3^4 = 81 (two spreads, two thumb joints): check says so.
-    assert "81 postures" in out and "--preshapes" in out
+    # No mimic tags: couplings are assumed (three distal, one spread), each printed with the line
+    # to delete; the grid is then 3 x 3 (the spread, the thumb), used whole.
+    assert set(doc["couplings"]) == {"bh_j13_joint", "bh_j23_joint", "bh_j33_joint", "bh_j21_joint"}
+    assert out.count("if the real hand differs, delete line") == 4
+    assert "postures" not in out
     assert main(["hand", "init", str(mesh_urdf), "--thumb", "x", "--out", str(sidecar)]) == 2
     assert "exists" in capsys.readouterr().err
     mesh, task = handle_object(tmp_path)
@@ -299,7 +302,7 @@ def test_mesh_urdf_hand_init_then_plan(mesh_urdf, tmp_path, capsys):
     assert code == 0, text
     result = json.loads((tmp_path / "plan" / "plan.json").read_text())
     assert result["grasps"] and result["grasps"][0]["epsilon"] > 0  # force closure
-    assert len(result["request"]["preshapes"]) == DEFAULT_PRESHAPES
+    assert len(result["request"]["preshapes"]) == 9
 
 
 def test_mjcf_scene_hand_init_then_plan(scene_mjcf, tmp_path, capsys):
@@ -311,7 +314,10 @@ def test_mjcf_scene_hand_init_then_plan(scene_mjcf, tmp_path, capsys):
     doc = json.loads(sidecar.read_text())
     assert doc["mjcf_body"] == "palm" and doc["palm_link"] == "palm"
     assert set(doc["couplings"]) == {"f1_j2", "f2_j2", "f3_j2"}
-    assert {p["distal"] for p in doc["clutch"]["pairs"]} == {"f1_j2", "f2_j2", "f3_j2"}
+    # Tendon proposals are no clutch: the model has none, only the bundled Barrett's mimics.
+    assert "clutch" not in doc
+    assert doc["mjcf"].endswith(scene_mjcf.name) and "urdf" not in doc
+    assert doc["name"] == "capsule_hand"  # the model's own name
     hand = load_hand(scene_mjcf, sidecar=sidecar)
     assert hand.n_dofs == 3  # the tendon couplings hold
     assert {s["type"] for s in hand.collision_shapes} == {"box", "capsule"}
@@ -346,7 +352,7 @@ def test_hand_check_names_what_to_change(tmp_path, capsys):
     )  # fmt: skip
     out = capsys.readouterr().out
     assert code == 1
-    assert "fingers[0] (f1_tip): closing f1_prox_joint moves the tip away" in out
+    assert "problem: fingers[0] (f1_tip): closing f1_prox_joint moves the tip away" in out
     assert "change its rate to 1" in out
     assert "thumb.contact_normal" in out and "drafted value" in out
     assert main(["hand", "check", "barrett"]) == 0
@@ -489,24 +495,41 @@ def test_grasp_picture_of_a_mesh_hand_shows_the_contacts(mesh_urdf, tmp_path):
     )  # fmt: skip
     g = result.best
     fig = plot_grasp(g, hand, obj)
-    ax = fig.axes[0]
-    # Drawing order decides visibility, and the markers come after every surface.
-    assert ax.computed_zorder is False
-    surfaces = [c for c in ax.collections if isinstance(c, Poly3DCollection)]
-    markers = [c for c in ax.collections if isinstance(c, PathCollection)]
-    assert len(markers) == 2  # contacts and the thumb site
-    assert min(m.get_zorder() for m in markers) > max(s.get_zorder() for s in surfaces)
-    # Mesh hulls: translucent, no edges (no dense wireframe).
-    hand_mesh = [s for s in surfaces if len(s.get_facecolor()) and s.get_alpha() == 0.25]
-    assert hand_mesh and all(len(s.get_edgecolor()) == 0 or s.get_edgecolor()[:, 3].max() == 0
-                             for s in hand_mesh)  # fmt: skip
-    # The default view is at the contacts: every contact and the site inside it, and narrower
-    # than the whole object (110 mm long).
+    # Three views: front, side, along the approach (from the wrist towards the thumb site).
+    assert [ax.get_title() for ax in fig.axes if ax.name == "3d"] == [
+        "front",
+        "side",
+        "along the approach",
+    ]
+    from taskwrench.planning.plotting import grasp_views
+
+    (_, _, _), (_, _, _), (_, elev, azim) = grasp_views(g)
+    d = g.thumb_site - np.asarray(g.wrist)[:3, 3]
+    d /= np.linalg.norm(d)
+    camera = np.array(
+        [np.cos(np.radians(elev)) * np.cos(np.radians(azim)),
+         np.cos(np.radians(elev)) * np.sin(np.radians(azim)), np.sin(np.radians(elev))]
+    )  # fmt: skip
+    np.testing.assert_allclose(camera, -d, atol=1e-9)  # the camera behind the hand
+    v = np.asarray(obj.mesh.vertices) * 1000
     p = np.vstack([g.contact_points, g.thumb_site[None, :]]) * 1000
-    for axis, (lo, hi) in enumerate([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()]):
-        assert np.all(p[:, axis] >= lo) and np.all(p[:, axis] <= hi)
-    span = ax.get_xlim()[1] - ax.get_xlim()[0]
-    assert span <= (np.ptp(p, axis=0).max() + 2 * 30.0) + 1e-6
+    for ax in fig.axes:
+        # Drawing order decides visibility, and the markers come after every surface.
+        assert ax.computed_zorder is False
+        surfaces = [c for c in ax.collections if isinstance(c, Poly3DCollection)]
+        markers = [c for c in ax.collections if isinstance(c, PathCollection)]
+        assert len(markers) == 2  # contacts and the thumb site
+        assert min(m.get_zorder() for m in markers) > max(s.get_zorder() for s in surfaces)
+        # Mesh hulls: translucent, no edges (no dense wireframe).
+        hand_mesh = [s for s in surfaces if len(s.get_facecolor()) and s.get_alpha() == 0.25]
+        assert hand_mesh and all(len(s.get_edgecolor()) == 0 or s.get_edgecolor()[:, 3].max() == 0
+                                 for s in hand_mesh)  # fmt: skip
+        # Framed on the whole object (110 mm long) and the contacts, one scale in every view.
+        for axis, (lo, hi) in enumerate([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()]):
+            assert np.all(v[:, axis] >= lo) and np.all(v[:, axis] <= hi)
+            assert np.all(p[:, axis] >= lo) and np.all(p[:, axis] <= hi)
+            assert hi - lo <= np.ptp(v, axis=0).max() + 2 * 30.0
+    assert len({ax.get_xlim()[1] - ax.get_xlim()[0] for ax in fig.axes}) == 1
 
 
 def test_hand_init_reads_an_arm_mounted_mjcf_hand_from_its_palm(tmp_path, capsys):
@@ -533,3 +556,108 @@ def test_hand_init_reads_an_arm_mounted_mjcf_hand_from_its_palm(tmp_path, capsys
     assert preshape_grid_size(from_post) == preshape_grid_size(hand)
     wrist = from_post.dof_index("wrist_pitch")
     assert np.all(default_preshapes(from_post)[:, wrist] == 0.0)
+
+
+# ----------------------------------------------------------------------------- drafted couplings
+def test_drafted_couplings_of_an_uncoupled_three_finger_urdf(tmp_path, capsys):
+    from taskwrench.example_hands import DIST_BOX
+
+    urdf = write_barrett_urdf(tmp_path / "free", shapes="box", mimic=False)
+    coupled = write_barrett_urdf(tmp_path / "coupled", shapes="box", mimic=True)
+    sidecar = tmp_path / "bh.hand.json"
+    code = main(["hand", "init", str(urdf), "--thumb", "bh_finger_3_tip_link", "--out",
+                 str(sidecar), "--no-picture"])  # fmt: skip
+    out = capsys.readouterr().out
+    assert code == 0, out
+    doc = json.loads(sidecar.read_text())
+    c = doc["couplings"]
+    # The values the generator used: its link lengths and ranges, and the couplings its
+    # mimic=True model writes (distal 1/3 of proximal, F2 spread = F1 spread).
+    gen = {j["name"]: j for j in _core.load_hand(str(coupled), kinematics_only=True).joints}
+    free = {j["name"]: j for j in _core.load_hand(str(urdf), kinematics_only=True).joints}
+    for f in (1, 2, 3):
+        distal, proximal = free[f"bh_j{f}3_joint"], free[f"bh_j{f}2_joint"]
+        prox_len = float(np.asarray(distal["origin"])[2, 3])  # 0.07 m, pivot to pivot
+        dist_len = DIST_BOX[0][2]  # 0.05 m, pivot to the far end of the distal link
+        ranges = (distal["upper"] - distal["lower"]) / (proximal["upper"] - proximal["lower"])
+        expected = min(dist_len / (prox_len + dist_len), ranges)
+        assert c[f"bh_j{f}3_joint"]["follows"] == f"bh_j{f}2_joint"
+        assert c[f"bh_j{f}3_joint"]["ratio"] == pytest.approx(expected, abs=1e-4)
+        assert c[f"bh_j{f}3_joint"]["note"].startswith("assumed")
+        # Within 0.01 of the generator's own 1/3 (the cap: the ratio of the joint ranges).
+        assert c[f"bh_j{f}3_joint"]["ratio"] == pytest.approx(
+            gen[f"bh_j{f}3_joint"]["multiplier"], abs=0.01
+        )
+    assert c["bh_j21_joint"]["follows"] == "bh_j11_joint"
+    assert c["bh_j21_joint"]["ratio"] == gen["bh_j21_joint"]["multiplier"] == 1.0
+    assert "clutch" not in doc
+    # Each proposal is printed with the line that holds it.
+    lines = sidecar.read_text().splitlines()
+    for joint in c:
+        (said,) = [x for x in out.splitlines() if x.strip().startswith(f"coupling {joint} =")]
+        number = int(said.split("delete line ")[1].split()[0])
+        assert lines[number - 1].strip().startswith(f'"{joint}":')
+    # hand check: only notices (the assumptions), exit 0.
+    assert main(["hand", "check", str(urdf), "--hand-sidecar", str(sidecar)]) == 0
+    out = capsys.readouterr().out
+    assert out.count("notice: couplings.") == 4 and "problem:" not in out
+    # The bar: force-closure grasps with every finger pressing.
+    hand = load_hand(urdf, sidecar=sidecar)
+    assert hand.n_dofs == 4  # spread, three proximal joints
+    mesh, task = handle_object(tmp_path)
+    with pytest.warns(UserWarning, match="no painted thumb region|every vertex"):
+        obj = load_object(mesh)
+    result = plan(
+        hand,
+        obj,
+        str(task),
+        PlanRequest(site_spacing=0.02, pitches=(0.0,), max_candidates=200, seed=0, top=5,
+                    progress=False),
+    )  # fmt: skip
+    assert result.grasps
+    pressing = 0
+    for g in result.grasps:
+        assert g.epsilon > 0
+        touched = set(g.contact_link_names)
+        fingers = {
+            f for f in (1, 2, 3) if touched & {f"bh_finger_{f}2_link", f"bh_finger_{f}3_link"}
+        }
+        pressing += fingers == {1, 2, 3}
+    assert pressing >= 1, [g.contact_link_names for g in result.grasps]
+
+
+def test_hand_check_exit_codes(tmp_path, capsys):
+    urdf = _uncoupled_barrett(tmp_path)
+    doc = json.loads(_sidecar_without_clutch(tmp_path, {}).read_text())
+    doc.pop("couplings")
+    side = tmp_path / "notices.json"
+    side.write_text(json.dumps(doc))
+    # A sampled preshape grid is a notice: exit 0, said as a notice.
+    assert main(["hand", "check", str(urdf), "--hand-sidecar", str(side)]) == 0
+    out = capsys.readouterr().out
+    assert "notice: the preshape grid has 729 postures" in out and "problem" not in out
+    assert "ok" in out and "1 notice(s)" in out
+    # A problem: exit 1, said as a problem.
+    doc["thumb"]["contact_normal"] = [0.0, -1.0, 0.0]
+    side.write_text(json.dumps(doc))
+    assert main(["hand", "check", str(urdf), "--hand-sidecar", str(side)]) == 1
+    out = capsys.readouterr().out
+    assert "problem: thumb.contact_normal" in out and "1 problem(s), 1 notice(s)" in out
+    # The bundled hands: nothing at all.
+    assert main(["hand", "check", "barrett"]) == 0
+    assert "notice" not in capsys.readouterr().out
+
+
+def test_mjcf_hand_named_from_its_folder(tmp_path):
+    from taskwrench.planning.mjcf import hand_name
+
+    folder = tmp_path / "my_gripper_hand"
+    xml = write_capsule_hand_mjcf(folder, name="right_hand")
+    text = xml.read_text().replace('<mujoco model="right_hand">', "<mujoco>")
+    xml.write_text(text)
+    import mujoco
+
+    assert hand_name(mujoco.MjModel.from_xml_path(str(xml)), xml) == "my_gripper_hand"
+    assert read_mjcf(xml).description["name"] == "my_gripper_hand"
+    named = write_capsule_hand_mjcf(tmp_path / "x", name="right_hand")  # model="right_hand"
+    assert read_mjcf(named).description["name"] == "right_hand"

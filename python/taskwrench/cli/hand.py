@@ -9,7 +9,14 @@ import os
 from pathlib import Path
 
 from taskwrench.io import atomic_write
-from taskwrench.planning.draft import check_sidecar, default_palm, draft_sidecar, joints_above
+from taskwrench.planning.draft import (
+    check_sidecar,
+    default_palm,
+    draft_sidecar,
+    joints_above,
+    sidecar_notices,
+    sidecar_text,
+)
 from taskwrench.planning.models import load_hand, load_hand_kinematics
 
 
@@ -38,7 +45,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     init.add_argument("--no-picture", action="store_true", help="skip the check picture")
     init.add_argument("--force", action="store_true", help="overwrite an existing sidecar")
     init.set_defaults(run=run_init)
-    check = hs.add_parser("check", help="validate a hand and its sidecar")
+    check = hs.add_parser(
+        "check",
+        help="validate a hand and its sidecar",
+        description="Checks a hand and its sidecar. Prints problems (something to change: exit "
+        "1) and notices (worth knowing, nothing wrong: exit 0).",
+    )
     check.add_argument("hand_file", metavar="HAND_FILE")
     check.add_argument(
         "--hand-sidecar",
@@ -80,7 +92,8 @@ def run_init(args: argparse.Namespace) -> int:
         mjcf_body=root_body,
     )
     out.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write(out, json.dumps(doc, indent=2) + "\n")
+    text = sidecar_text(doc)
+    atomic_write(out, text)
     # The draft must load: the native loader checks every name and member again.
     full = load_hand(hand_file, sidecar=out)
     print(
@@ -92,6 +105,25 @@ def run_init(args: argparse.Namespace) -> int:
     for finger in doc["fingers"]:
         closing = ", ".join(f"{j} {'+' if r > 0 else '-'}" for j, r in finger["closing"].items())
         print(f"  finger {finger['name']}: closes {closing}")
+    lines = text.splitlines()
+    for joint, c in (doc.get("couplings") or {}).items():
+        if not str(c.get("note", "")).startswith("assumed"):
+            continue
+        number = next(
+            i for i, line in enumerate(lines, 1) if line.startswith(f"    {json.dumps(joint)}:")
+        )
+        print(
+            f"  coupling {joint} = {c['ratio']:g} x {c['follows']} (assumed: "
+            f"{c['note'].split(': ', 1)[1].split(';')[0]}); if the real hand differs, delete "
+            f"line {number} of {out}"
+        )
+    if doc.get("clutch"):
+        print(
+            "  clutch on "
+            + ", ".join(p["distal"] for p in doc["clutch"]["pairs"])
+            + f' (from the model\'s couplings); delete the "clutch" block of {out} if the hand '
+            "has none"
+        )
     t = doc["thumb"]
     print(
         f"  thumb pad at {t['contact_point']} m, normal {t['contact_normal']}, pointing "
@@ -102,9 +134,10 @@ def run_init(args: argparse.Namespace) -> int:
 
         picture = plot_hand_check(full, out.with_suffix(".png"))
         print(f"wrote {picture}: open and closed preshapes, pad frame and closing directions")
-    problems = check_sidecar(full)
-    for line in problems:
-        print(f"check: {line}")
+    for line in check_sidecar(full):
+        print(f"check: problem: {line}")
+    for line in sidecar_notices(full):
+        print(f"check: notice: {line}")
     print(f"next: taskwrench plan --hand {hand_file} --hand-sidecar {out} --object ... --task ...")
     return 0
 
@@ -112,10 +145,14 @@ def run_init(args: argparse.Namespace) -> int:
 def run_check(args: argparse.Namespace) -> int:
     hand = load_hand(args.hand_file, sidecar=args.hand_sidecar)
     problems = check_sidecar(hand)
+    notices = sidecar_notices(hand)
     for line in problems:
-        print(line)
+        print(f"problem: {line}")
+    for line in notices:
+        print(f"notice: {line}")
+    tail = f", {len(notices)} notice(s)" if notices else ""
     if problems:
-        print(f"{len(problems)} problem(s) in {hand.sidecar_path}")
+        print(f"{len(problems)} problem(s){tail} in {hand.sidecar_path}")
         return 1
-    print(f"{hand.sidecar_path}: ok ({hand.n_dofs} DOFs, {len(hand.fingers)} fingers)")
+    print(f"{hand.sidecar_path}: ok ({hand.n_dofs} DOFs, {len(hand.fingers)} fingers{tail})")
     return 0

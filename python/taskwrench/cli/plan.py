@@ -16,6 +16,7 @@ from taskwrench.planning.plotting import grasp_html, plot_grasp, plot_q_k
 from taskwrench.planning.request import OBJECTIVES, PlanRequest
 from taskwrench.planning.result import PlanResult
 from taskwrench.planning.search import plan
+from taskwrench.planning.task_frame import frame_report, parse_rotation, rotate_task
 from taskwrench.twc import load_twc
 
 
@@ -53,6 +54,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--shift-to-com",
         action="store_true",
         help="move the TWC's torques from its reference point to the object's COM",
+    )
+    p.add_argument(
+        "--task-rotation",
+        metavar="R",
+        help="the task was recorded on another instance of the object: its axes in this "
+        "object's frame, as a quaternion 'w,x,y,z' or a rotation vector 'x,y,z' (rad); the "
+        "task turns about its reference point (before --shift-to-com)",
     )
     p.add_argument("--objective", default=default.objective, choices=list(OBJECTIVES))
     group = p.add_mutually_exclusive_group()
@@ -122,6 +130,11 @@ def run(args: argparse.Namespace) -> int:
     if args.preshapes < 1:
         raise ValueError(f"--preshapes: expected an integer >= 1, got {args.preshapes}")
     task = load_twc(args.task)
+    if args.task_rotation is not None:
+        task = rotate_task(task, parse_rotation(args.task_rotation, "--task-rotation"))
+        print(f"task re-expressed in the object's frame (--task-rotation {args.task_rotation})")
+    for line in frame_report(task, obj):
+        print(line)
     if args.shift_to_com:
         task = task.shifted(obj.center)
     given = {

@@ -23,14 +23,32 @@ Rules (the README's "Your own hand" section states them for users):
   ``pointing``; the contact point is where the ray from the shapes' centre along that normal
   leaves their convex hull.
 * **Couplings**: mimic joints and MJCF equality constraints are in the model already; actuated
-  MJCF tendons are proposed as ``couplings``. A coupled pair on one finger whose follower lies
-  below its leader, all with one ratio, is proposed as a clutch (Barrett TorqueSwitch).
-* **Grasp types**: ``power`` (the palm must touch) and ``precision`` (fingertips only).
+  MJCF tendons are proposed as ``couplings``. A model with no coupling at all (a URDF without
+  ``<mimic>`` tags, as public Barrett models come) gets two kinds of *assumed* couplings, each
+  with a ``note`` saying so:
+
+  - along every finger (the thumb too), each flexion joint follows the one before it at the
+    ratio ``r = L_f / (L_l + L_f)`` of the two links' lengths (``L_l`` pivot to pivot, ``L_f``
+    the follower's pivot to the far end of the shapes it carries), capped at the ratio of their
+    ranges so that both reach their limits together. For the BH8-280 (70 and 50 mm; 48 and 140
+    degrees) the cap gives 0.343, the published 1/3 to 0.344 breakaway coupling;
+  - the spread joints of two fingers that are mirror images of each other (the tips mirror
+    across the plane between the spread pivots within ``MIRROR_TOL``, over the spread's range)
+    follow each other, with the sign that keeps them mirrored.
+* **Clutch**: proposed only from the model's own exact couplings (mimic tags, equality
+  constraints): a coupled pair on one finger whose follower lies below its leader, all with one
+  ratio strictly between 0 and 1 (a breakaway distal joint turns slower than its proximal one,
+  as the Barrett TorqueSwitch does). Tendon proposals and assumed couplings never make one.
+* **Grasp types**: ``power`` (the palm must touch) and ``precision`` (fingertips only); a
+  two-finger gripper (one finger besides the thumb, whose pads face each other) gets ``pinch``
+  instead (fingertips only: the thumb's pad and the one opposing it).
 """
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -45,6 +63,9 @@ __all__ = [
     "default_palm",
     "draft_sidecar",
     "joints_above",
+    "propose_couplings",
+    "sidecar_notices",
+    "sidecar_text",
 ]
 
 CLOSING_SCORE = 0.05  # (distance gained towards the palm) / (tip path length) for a closing DOF
@@ -52,6 +73,7 @@ FLEX_AXIS_DEG = 45.0  # a flexion joint's axis is within this of the distal join
 SWEEP_SAMPLES = 9  # postures per DOF sweep
 CONTINUOUS_SWEEP = np.pi / 2  # a continuous joint is swept over +- this, rad
 CHECK_ANGLE_DEG = 45.0  # hand check: a pad normal or pointing further than this from the draft
+MIRROR_TOL = 1e-3  # m: two fingers are mirror images when their links mirror within this
 
 
 def shape_points(shape: dict[str, Any]) -> np.ndarray:
@@ -313,6 +335,181 @@ def thumb_pad(
     }
 
 
+def _pivot(geo: HandGeometry, joint: dict[str, Any], poses: np.ndarray) -> np.ndarray:
+    return poses[joint["child_link"]][:3, 3]  # the child frame sits on its joint (URDF)
+
+
+def _across(v: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    return v - (v @ axis) * axis
+
+
+def _carried_points(geo: HandGeometry, chain: list[int], k: int, poses: np.ndarray) -> np.ndarray:
+    """World points of the shapes on chain links ``k`` onwards, (n, 3) m."""
+    pts = [geo.points[link] @ poses[link][:3, :3].T + poses[link][:3, 3] for link in chain[k:]]
+    pts = [p for p in pts if len(p)]
+    return np.vstack(pts) if pts else np.zeros((0, 3))
+
+
+def _range(joint: dict[str, Any]) -> float:
+    lo, hi = float(joint["lower"]), float(joint["upper"])
+    return hi - lo if np.isfinite(lo) and np.isfinite(hi) else np.inf
+
+
+def _flexion_couplings(
+    geo: HandGeometry, chain: list[int], closing: dict[int, float], poses: np.ndarray, q0
+) -> dict[str, dict[str, Any]]:
+    """Each flexion joint of a chain follows the one before it (module docstring, rule 1)."""
+    flex = [
+        (k, geo.joints[geo.parent_joint[link]])
+        for k, link in enumerate(chain)
+        if geo.joints[geo.parent_joint[link]]["dof"] in closing
+    ]
+    out: dict[str, dict[str, Any]] = {}
+    for (_, lead), (k, follow) in zip(flex, flex[1:]):
+        axis = _unit(geo.axis_world(lead, q0))
+        pivot_l, pivot_f = _pivot(geo, lead, poses), _pivot(geo, follow, poses)
+        length_l = float(np.linalg.norm(_across(pivot_f - pivot_l, axis)))
+        nxt = next((j for kk, j in flex if kk > k), None)
+        if nxt is not None:
+            length_f = float(np.linalg.norm(_across(_pivot(geo, nxt, poses) - pivot_f, axis)))
+        else:
+            pts = _carried_points(geo, chain, k, poses)
+            if not len(pts):
+                continue
+            rel = np.array([_across(p - pivot_f, axis) for p in pts])
+            u = _unit(rel.mean(axis=0))
+            length_f = float(max((rel @ u).max(), 0.0))
+        if length_l <= 1e-6 or length_f <= 1e-6:
+            continue
+        ratio = length_f / (length_l + length_f)
+        cap = _range(follow) / _range(lead) if np.isfinite(_range(lead)) else np.inf
+        capped = cap < ratio
+        ratio = min(ratio, cap)
+        sign = closing[follow["dof"]] / closing[lead["dof"]]
+        out[follow["name"]] = {
+            "follows": lead["name"],
+            "ratio": round(float(sign * ratio), 4),
+            "offset": 0.0,
+            "note": "assumed by hand init: the distal joint follows its proximal one at "
+            f"{length_f * 1000:.0f} / ({length_l * 1000:.0f} + {length_f * 1000:.0f}) mm of "
+            "link length"
+            + (" capped at the ratio of their ranges" if capped else "")
+            + "; delete this entry if the real joints move independently",
+        }
+    return out
+
+
+def _mirror_error(
+    geo: HandGeometry,
+    chains: tuple[list[int], list[int]],
+    dofs: tuple[int, int],
+    sign: float,
+    q0: np.ndarray,
+) -> float:
+    """Largest distance (m) between one finger's links mirrored and the other's, over the first
+    spread's range, the second at ``sign`` times the first (inf: outside its range)."""
+    (ca, cb), (a, b) = chains, dofs
+    lo_b, hi_b = geo.hand.lower_limits[b], geo.hand.upper_limits[b]
+    worst = 0.0
+    for v in geo.sweep(a)[:: max(1, SWEEP_SAMPLES // 4)]:
+        q = q0.copy()
+        q[a], q[b] = v, sign * v
+        if not lo_b - 1e-9 <= q[b] <= hi_b + 1e-9:
+            return np.inf
+        poses = np.asarray(geo.hand.link_poses(q))
+        pa = poses[ca[0]][:3, 3]
+        pb = poses[cb[0]][:3, 3]
+        n = _unit(pa - pb)
+        m = (pa + pb) / 2
+        for la, lb in zip(ca, cb):
+            xa = poses[la][:3, :3] @ geo.centre(la) + poses[la][:3, 3]
+            xb = poses[lb][:3, :3] @ geo.centre(lb) + poses[lb][:3, 3]
+            mirrored = xa - 2 * ((xa - m) @ n) * n
+            worst = max(worst, float(np.linalg.norm(mirrored - xb)))
+    return worst
+
+
+def propose_couplings(hand: _core.HandModel, palm: str | None = None) -> dict[str, dict[str, Any]]:
+    """Couplings assumed for a hand whose model has none (the module docstring's rule): each
+    distal joint follows its proximal one at a ratio from the links' lengths, the spreads of
+    mirror-image fingers follow each other.
+
+    Parameters
+    ----------
+    hand : HandModel
+        Kinematics only (``load_hand(..., kinematics_only=True)``).
+    palm : str, optional
+        The palm link; default :func:`default_palm`.
+
+    Returns
+    -------
+    dict
+        ``{follower joint: {"follows", "ratio", "offset", "note"}}``, empty when the model
+        couples any joint itself (its couplings are then taken as complete).
+    """
+    geo = HandGeometry.of(hand)
+    if any(j.get("mimic") for j in geo.joints):
+        return {}
+    leaves = [i for i in range(len(hand.link_names)) if not geo.children[i]]
+    palm_i = geo.link(palm, "palm") if palm is not None else _lca(geo, leaves)
+    q0 = geo.reference()
+    poses = np.asarray(hand.link_poses(q0))
+    out: dict[str, dict[str, Any]] = {}
+    spreads: list[tuple[list[int], int]] = []
+    owners: dict[int, int] = {}
+    chains = []
+    for leaf in geo.leaves_below(palm_i):
+        chain = geo.chain(palm_i, leaf)
+        if not chain or not geo.chain_dofs(chain):
+            continue
+        closing = geo.closing(chain, palm_i, q0)
+        if not closing:
+            continue
+        chains.append((chain, closing))
+        for d in geo.chain_dofs(chain):
+            owners[d] = owners.get(d, 0) + 1
+    for chain, closing in chains:
+        out.update(_flexion_couplings(geo, chain, closing, poses, q0))
+        own = [d for d in geo.chain_dofs(chain) if d not in closing and owners[d] == 1]
+        if len(own) == 1:
+            spreads.append((chain, own[0]))
+    used: set[int] = set()
+    names = list(hand.dof_names)
+    for i, (ca, a) in enumerate(spreads):
+        for cb, b in spreads[i + 1 :]:
+            if a in used or b in used or len(ca) != len(cb):
+                continue
+            if abs(hand.lower_limits[a] - hand.lower_limits[b]) > 1e-9:
+                continue
+            if abs(hand.upper_limits[a] - hand.upper_limits[b]) > 1e-9:
+                continue
+            for sign in (1.0, -1.0):
+                if _mirror_error(geo, (ca, cb), (a, b), sign, q0) < MIRROR_TOL:
+                    used |= {a, b}
+                    out[names[b]] = {
+                        "follows": names[a],
+                        "ratio": sign,
+                        "offset": 0.0,
+                        "note": "assumed by hand init: the two fingers are mirror images, so "
+                        "their spreads move together (one motor, as on the Barrett); delete "
+                        "this entry if they spread independently",
+                    }
+                    break
+    return out
+
+
+def sidecar_text(doc: dict[str, Any]) -> str:
+    """The sidecar as JSON (indent 2), each coupling on one line, so that a proposal is deleted
+    by deleting its line (and a trailing comma before it, if it was the last)."""
+    couplings = doc.get("couplings")
+    if not couplings:
+        return json.dumps(doc, indent=2) + "\n"
+    marker = "__couplings__"
+    text = json.dumps({**doc, "couplings": marker}, indent=2)
+    lines = ",\n".join(f"    {json.dumps(j)}: {json.dumps(c)}" for j, c in couplings.items())
+    return text.replace(json.dumps(marker), "{\n" + lines + "\n  }") + "\n"
+
+
 def draft_sidecar(
     hand: _core.HandModel,
     thumb: str,
@@ -366,6 +563,7 @@ def draft_sidecar(
         )
     thumb_tip = thumb_leaves[0]
     q0 = geo.reference()
+    proposed = {} if couplings else propose_couplings(hand, names[palm_i])
     fingers, thumb_finger = [], None
     for leaf in geo.leaves_below(palm_i):
         chain = geo.chain(palm_i, leaf)
@@ -374,13 +572,18 @@ def draft_sidecar(
         dofs = geo.chain_dofs(chain)
         if not dofs:
             continue
-        closing = {dof_names[d]: sign for d, sign in geo.closing(chain, palm_i, q0).items()}
+        closing = {
+            dof_names[d]: sign
+            for d, sign in geo.closing(chain, palm_i, q0).items()
+            if dof_names[d] not in proposed
+        }
         if not closing:
             continue
         finger = {"name": names[leaf], "tip_link": names[leaf], "closing": closing}
         fingers.append(finger)
         if leaf == thumb_tip:
             thumb_finger = finger
+    fingers = _gripper_fingers(geo, palm_i, fingers, thumb_finger, q0)
     if not [f for f in fingers if f is not thumb_finger]:
         raise ValueError(
             f"hand {hand.name!r}: expected a finger besides the thumb with a joint that closes "
@@ -390,7 +593,7 @@ def draft_sidecar(
     assert thumb_chain is not None
     doc: dict[str, Any] = {"format": "taskwrench.hand/1", "name": hand.name}
     if model_file:
-        doc["urdf"] = model_file
+        doc["mjcf" if mjcf_body else "urdf"] = model_file
     if mjcf_body:
         doc["mjcf_body"] = mjcf_body
     doc["palm_link"] = names[palm_i]
@@ -400,19 +603,56 @@ def draft_sidecar(
         **thumb_pad(geo, thumb_chain, thumb_tip, palm_i, q0),
     }
     doc["fingers"] = fingers
-    doc["grasp_types"] = {"power": {"palm_contact": True}, "precision": {"fingertips_only": True}}
-    if couplings:
+    if len(fingers) == 2:
+        doc["grasp_types"] = {"pinch": {"fingertips_only": True}}
+    else:
+        doc["grasp_types"] = {
+            "power": {"palm_contact": True},
+            "precision": {"fingertips_only": True},
+        }
+    every = {**(couplings or {}), **proposed}
+    if every:
         doc["couplings"] = {
             j: {k: v for k, v in c.items() if k in ("follows", "ratio", "offset", "note")}
-            for j, c in couplings.items()
+            for j, c in every.items()
         }
-    clutch = _clutch(geo, palm_i, fingers)
+    clutch = _clutch(geo, palm_i, fingers, skip=set(couplings or {}))
     if clutch:
         doc["clutch"] = clutch
     return doc
 
 
-def _clutch(geo: HandGeometry, palm: int, fingers: list[dict[str, Any]]) -> dict[str, Any] | None:
+def _gripper_fingers(
+    geo: HandGeometry,
+    palm: int,
+    fingers: list[dict[str, Any]],
+    thumb: dict[str, Any] | None,
+    q0: np.ndarray,
+) -> list[dict[str, Any]]:
+    """A gripper (every finger closed by one and the same actuated DOF) keeps two fingers: the
+    thumb and the one whose tip lies farthest from the palm centre, the opposing jaw. The other
+    leaves are the bars of its linkages (a four-bar's spring link dangles where its loop is cut),
+    which carry no pad."""
+    dofs = {d for f in fingers for d in f["closing"]}
+    if len(dofs) != 1 or len(fingers) <= 2 or thumb is None:
+        return fingers
+    names = list(geo.hand.link_names)
+    poses = np.asarray(geo.hand.link_poses(q0))
+    centre = poses[palm][:3, :3] @ geo.centre(palm) + poses[palm][:3, 3]
+
+    def reach(finger: dict[str, Any]) -> float:
+        chain = geo.chain(palm, names.index(finger["tip_link"])) or []
+        link = geo.geometry_link(chain)
+        tip = poses[link][:3, :3] @ geo.centre(link) + poses[link][:3, 3]
+        return float(np.linalg.norm(tip - centre))
+
+    jaw = max((f for f in fingers if f is not thumb), key=reach)
+    return [f for f in fingers if f is thumb or f is jaw]
+
+
+def _clutch(
+    geo: HandGeometry, palm: int, fingers: list[dict[str, Any]], skip: set[str]
+) -> dict[str, Any] | None:
     names = list(geo.hand.link_names)
     pairs, ratios, limits = [], set(), []
     for finger in fingers:
@@ -420,7 +660,7 @@ def _clutch(geo: HandGeometry, palm: int, fingers: list[dict[str, Any]]) -> dict
         chain_joints = [geo.joints[geo.parent_joint[link]] for link in chain]
         for k, follower in enumerate(chain_joints):
             leader = follower.get("mimic")
-            if not leader or not 0 < follower["multiplier"] <= 1:
+            if not leader or follower["name"] in skip or not 0 < follower["multiplier"] < 1:
                 continue
             above = [j["name"] for j in chain_joints[:k]]
             if leader in above:
@@ -443,10 +683,18 @@ def check_sidecar(hand: _core.HandModel) -> list[str]:
 
     The native loader already refused unknown names, a missing thumb chain and malformed
     members; this checks what only the geometry shows: closing signs, the thumb pad's side and
-    direction, fingers without closing joints, and the preshape count.
-    """
-    from taskwrench.planning.models import DEFAULT_PRESHAPES, preshape_grid_size
+    direction, fingers without closing joints, grasp types. What is worth knowing but wrong in
+    no way (a sampled preshape grid, assumed couplings) is in :func:`sidecar_notices`.
 
+    Parameters
+    ----------
+    hand : HandModel
+        Loaded with its sidecar.
+
+    Returns
+    -------
+    list of str
+    """
     geo = HandGeometry.of(hand)
     names, dof_names = list(hand.link_names), list(hand.dof_names)
     palm = names.index(hand.palm_link)
@@ -511,13 +759,43 @@ def check_sidecar(hand: _core.HandModel) -> list[str]:
                 f"link {names[leaf]!r}: its chain has moving joints but no finger closes it: "
                 "add a finger for it (taskwrench hand init drafts one)"
             )
+    if not list(hand.grasp_types):
+        problems.append('grasp_types: none: add "power" and "precision" (see hand init)')
+    return problems
+
+
+def sidecar_notices(hand: _core.HandModel) -> list[str]:
+    """What a user should know about a loaded hand's sidecar that is no problem: the preshape
+    grid is sampled, couplings are assumptions of ``hand init``.
+
+    Parameters
+    ----------
+    hand : HandModel
+        Loaded with its sidecar.
+
+    Returns
+    -------
+    list of str
+        One line each.
+    """
+    from taskwrench.planning.models import DEFAULT_PRESHAPES, preshape_grid_size
+
+    notices = []
     grid = preshape_grid_size(hand)
     if grid > DEFAULT_PRESHAPES:
-        problems.append(
+        notices.append(
             f"the preshape grid has {grid:,} postures, so the search samples "
             f'{DEFAULT_PRESHAPES} of them: couple joints that move together ("couplings" in '
             "the sidecar) or choose the sample size with --preshapes N"
         )
-    if not list(hand.grasp_types):
-        problems.append('grasp_types: none: add "power" and "precision" (see hand init)')
-    return problems
+    try:
+        doc = json.loads(Path(hand.sidecar_path).read_text())
+    except (OSError, ValueError):
+        doc = {}
+    for joint, c in (doc.get("couplings") or {}).items():
+        if isinstance(c, dict) and str(c.get("note", "")).startswith("assumed"):
+            notices.append(
+                f"couplings.{joint}: assumed by hand init ({joint} = {c.get('ratio')} x "
+                f"{c.get('follows')}); delete its line if the real hand differs"
+            )
+    return notices

@@ -17,7 +17,14 @@ What is taken:
 * joint equality constraints (``y = a0 + a1 x``, active at load) as mimic couplings, and tendon
   equality constraints on a two-joint fixed tendon the same way, since both are exact;
 * actuated two-joint fixed tendons as *proposed* couplings (equal shares of the tendon length),
-  which :func:`taskwrench.planning.draft.draft_sidecar` writes into the sidecar.
+  which :func:`taskwrench.planning.draft.draft_sidecar` writes into the sidecar;
+* closed linkages (``connect`` equalities between two hand bodies, as a parallel gripper's
+  four-bars): the *passive* joints (no actuator drives them, directly or through a tendon, and
+  no equality couples them) are solved for, with MuJoCo's kinematics, at ``LOOP_SAMPLES``
+  postures of each driving joint, and each becomes a mimic of the driving joint that moves it
+  most, on the fitted line (exact for a parallelogram; the largest departure from the line is
+  in the notes, and a fit worse than ``LOOP_FIT_TOL`` is refused). Passive joints no loop holds
+  stay DOFs (a model without actuators says nothing about which joints are driven).
 """
 
 from __future__ import annotations
@@ -30,14 +37,17 @@ import numpy as np
 
 from taskwrench._quaternion import to_rotation
 
-__all__ = ["MjcfHand", "default_root_body", "read_mjcf"]
+__all__ = ["MjcfHand", "default_root_body", "hand_name", "read_mjcf"]
 
 # mjtJoint, mjtGeom, mjtEq, mjtWrap and mjtTrn values (stable across MuJoCo releases).
 _FREE, _BALL, _SLIDE, _HINGE = 0, 1, 2, 3
 _SPHERE, _CAPSULE, _ELLIPSOID, _CYLINDER, _BOX, _MESH = 2, 3, 4, 5, 6, 7
-_EQ_JOINT, _EQ_TENDON = 2, 3
+_EQ_CONNECT, _EQ_JOINT, _EQ_TENDON = 0, 2, 3
 _WRAP_JOINT = 1
-_TRN_TENDON = 3
+_TRN_JOINT, _TRN_TENDON = 0, 3
+_OBJ_BODY = 1
+LOOP_SAMPLES = 9  # postures of the driving joint a closed linkage is solved at
+LOOP_FIT_TOL = 0.02  # rad or m: a passive joint's largest departure from its fitted line
 ELLIPSOID_POINTS = 64  # surface points standing for an ellipsoid's convex hull
 
 
@@ -96,6 +106,23 @@ def _translation(v: np.ndarray) -> np.ndarray:
 def _name(model: Any, kind: str, i: int, fallback: str) -> str:
     name = getattr(model, kind)(i).name
     return name or f"{fallback}{i}"
+
+
+GENERIC_STEMS = ("right_hand", "left_hand", "hand", "scene", "model", "robot")
+
+
+def hand_name(model: Any, path: str | Path) -> str:
+    """The hand's name: the model's own (``<mujoco model="...">``) when it has one, else the
+    file's stem, or its folder's name when the stem says nothing (Menagerie keeps
+    ``shadow_hand/right_hand.xml``, ``leap_hand/right_hand.xml``)."""
+    names = bytes(model.names)
+    own = names[: names.index(b"\0")].decode("utf-8", "replace") if b"\0" in names else ""
+    if own and own != "MuJoCo Model":
+        return own
+    p = Path(path)
+    if p.stem.lower() in GENERIC_STEMS and p.resolve().parent.name:
+        return p.resolve().parent.name
+    return p.stem
 
 
 def _children(model: Any) -> dict[int, list[int]]:
@@ -165,6 +192,137 @@ def _shape(model: Any, g: int, offset: np.ndarray, notes: list[str], body: str) 
     return None
 
 
+def _close_loops(
+    model: Any,
+    path: str | Path,
+    joint_of: dict[int, str],
+    by_name: dict[str, dict[str, Any]],
+    hand_bodies: set[int],
+    tendon_joints: Any,
+    notes: list[str],
+) -> None:
+    """Passive joints of closed linkages become mimics of their driving joint (see the module
+    docstring)."""
+    import mujoco
+    from scipy.optimize import least_squares
+
+    if model.nu == 0:
+        return  # a kinematic file: nothing says which joints are driven
+    driven = set()
+    for i in range(model.nu):
+        kind, target = int(model.actuator_trntype[i]), int(model.actuator_trnid[i][0])
+        if kind == _TRN_JOINT and target in joint_of:
+            driven.add(joint_of[target])
+        elif kind == _TRN_TENDON:
+            driven |= {j for j, _ in tendon_joints(target) or []}
+    passive = [
+        j for j, name in joint_of.items() if name not in driven and by_name[name]["mimic"] is None
+    ]
+    if not passive:
+        return
+    loops = [
+        e
+        for e in range(model.neq)
+        if model.eq_active0[e]
+        and int(model.eq_type[e]) == _EQ_CONNECT
+        and int(model.eq_objtype[e]) == _OBJ_BODY
+        and int(model.eq_obj1id[e]) in hand_bodies
+        and int(model.eq_obj2id[e]) in hand_bodies
+    ]
+    data = mujoco.MjData(model)
+    name_to_id = {name: j for j, name in joint_of.items()}
+
+    def limits(j: int) -> tuple[float, float]:
+        if model.jnt_limited[j]:
+            return float(model.jnt_range[j][0]), float(model.jnt_range[j][1])
+        return -np.inf, np.inf
+
+    def reference(j: int) -> float:
+        lo, hi = limits(j)
+        return float(np.clip(0.0, lo, hi))
+
+    def pose(values: dict[int, float]) -> None:
+        q = dict(values)
+        for _ in range(len(joint_of)):  # mimics of mimics: settle in as many passes
+            for j, name in joint_of.items():
+                m = by_name[name]["mimic"]
+                if m is not None and name_to_id[m["joint"]] in q:
+                    q[j] = m["offset"] + m["multiplier"] * q[name_to_id[m["joint"]]]
+        for j, v in q.items():
+            data.qpos[model.jnt_qposadr[j]] = v
+        mujoco.mj_kinematics(model, data)
+
+    def residual(x: np.ndarray, fixed: dict[int, float], unknown: list[int]) -> np.ndarray:
+        pose({**fixed, **dict(zip(unknown, x))})
+        out = []
+        for e in loops:
+            b1, b2 = int(model.eq_obj1id[e]), int(model.eq_obj2id[e])
+            a1, a2 = model.eq_data[e][0:3], model.eq_data[e][3:6]
+            p1 = data.xpos[b1] + data.xmat[b1].reshape(3, 3) @ a1
+            p2 = data.xpos[b2] + data.xmat[b2].reshape(3, 3) @ a2
+            out.append(p1 - p2)
+        return np.concatenate(out) if out else np.zeros(0)
+
+    held: set[int] = set()
+    if loops:
+        drivers = [
+            j for j, name in joint_of.items() if j not in passive and by_name[name]["mimic"] is None
+        ]
+        lo_b = [limits(j)[0] for j in passive]
+        hi_b = [limits(j)[1] for j in passive]
+        best: dict[int, tuple[float, int, np.ndarray, np.ndarray]] = {}
+        for d in drivers:
+            lo, hi = limits(d)
+            lo, hi = (lo, hi) if np.isfinite(lo) and np.isfinite(hi) else (-np.pi / 2, np.pi / 2)
+            values = np.linspace(lo, hi, LOOP_SAMPLES)
+            base = {j: reference(j) for j in drivers}
+            x = np.array([reference(j) for j in passive])
+            rows = []
+            for v in values:
+                fixed = {**base, d: float(v)}
+                fit = least_squares(
+                    residual, x, args=(fixed, passive), bounds=(lo_b, hi_b), xtol=1e-15,
+                    ftol=1e-15, gtol=1e-15, diff_step=1e-7,
+                )  # fmt: skip
+                if np.abs(fit.fun).max(initial=0.0) > 1e-7:
+                    rows = []
+                    break
+                x = fit.x
+                rows.append(x.copy())
+            if not rows:
+                continue
+            solved = np.array(rows)
+            for k, j in enumerate(passive):
+                span = float(np.ptp(solved[:, k]))
+                if span > 1e-9 and span > best.get(j, (0.0,))[0]:
+                    best[j] = (span, d, values, solved[:, k])
+        for j, (_, d, values, q) in best.items():
+            slope, offset = np.polyfit(values, q, 1)
+            worst = float(np.abs(offset + slope * values - q).max())
+            if worst > LOOP_FIT_TOL:
+                raise ValueError(
+                    f"hand MJCF '{path}': joint {joint_of[j]!r}: expected a closed linkage "
+                    f"that moves it nearly linearly with {joint_of[d]!r}, got a departure of "
+                    f"{worst:.3f} from the best line"
+                )
+            by_name[joint_of[j]]["mimic"] = {
+                "joint": joint_of[d],
+                "multiplier": float(slope),
+                "offset": float(offset) if abs(offset) > 1e-9 else 0.0,
+            }
+            held.add(j)
+            notes.append(
+                f"joint {joint_of[j]!r}: passive, closed by a connect equality: follows "
+                f"{joint_of[d]!r} x {slope:.4g} (largest departure {worst:.2g})"
+            )
+    loose = [joint_of[j] for j in passive if j not in held]
+    if loose and loops:
+        notes.append(
+            f"joints {loose}: no actuator or equality drives them and no loop holds them: kept "
+            "as DOFs of their own"
+        )
+
+
 def read_mjcf(path: str | Path, body: str | None = None) -> MjcfHand:
     """Read a hand from an MJCF file: the subtree under ``body``.
 
@@ -200,7 +358,10 @@ def read_mjcf(path: str | Path, body: str | None = None) -> MjcfHand:
     joints: list[dict[str, Any]] = []
     joint_of: dict[int, str] = {}  # MuJoCo joint id -> our joint name
 
+    hand_bodies: set[int] = {root}
+
     def add_body(b: int, parent_link: int, parent_offset: np.ndarray) -> None:
+        hand_bodies.add(b)
         name = _name(model, "body", b, "body")
         body_in_parent = parent_offset @ _pose(model.body_pos[b], model.body_quat[b])
         moving = _moving_joints(model, b)
@@ -322,6 +483,7 @@ def read_mjcf(path: str | Path, body: str | None = None) -> MjcfHand:
                 constrained_tendons.add(a)
         elif kind in (_EQ_JOINT, _EQ_TENDON):
             notes.append(f"equality {e}: not a coupling between two hand joints; skipped")
+    _close_loops(model, path, joint_of, by_name, hand_bodies, tendon_joints, notes)
     couplings: dict[str, dict[str, Any]] = {}
     actuated = {
         int(model.actuator_trnid[i][0])
@@ -343,7 +505,7 @@ def read_mjcf(path: str | Path, body: str | None = None) -> MjcfHand:
             "equal shares of its length",
         }
     description = {
-        "name": Path(path).stem,
+        "name": hand_name(model, path),
         "source": str(path),
         "links": links,
         "joints": joints,

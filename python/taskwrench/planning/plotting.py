@@ -3,7 +3,11 @@
 All views draw in the object frame, in millimetres: the object mesh, the hand's collision shapes
 at the grasp pose (boxes, cylinders and capsules as polygons, meshes as light translucent hulls
 without edges), the contacts and their inward normals and the thumb site, drawn on top of
-everything, and a default view centred on the contacts.
+everything. A grasp PNG has three views (front: along +y; side: along -x; along the approach:
+from the wrist towards the thumb site), each framed on the whole object and the contacts. The
+HTML view draws the object from a copy decimated to at most ``HTML_TRIANGLES`` triangles
+(vertex clustering) and loads plotly.js from a ``plotly.min.js`` written once beside it, so it
+opens offline and stays small.
 """
 
 from __future__ import annotations
@@ -18,13 +22,70 @@ from taskwrench import _core
 from taskwrench.io import atomic_write, save_figure
 from taskwrench.planning.result import GraspResult, PlanResult
 
-__all__ = ["grasp_html", "hand_polygons", "plot_grasp", "plot_hand_check", "plot_q_k"]
+__all__ = [
+    "decimate_mesh",
+    "grasp_html",
+    "grasp_views",
+    "hand_polygons",
+    "plot_grasp",
+    "plot_hand_check",
+    "plot_q_k",
+]
 
 MM = 1000.0  # figures are in millimetres: hand-sized objects read better than in metres
 NORMAL_LENGTH = 0.015  # m, drawn length of a contact normal
 VIEW_MARGIN = 0.03  # m, room around the contacts in the default view
 HAND_FACE = "#7fa7d1"
 HAND_EDGE = "#2f4f6f"
+CHECK_FACE = "#c9dcf0"  # check pictures: light solids, so the pad frame and arrows read
+CHECK_EDGE = "#8fa9c4"
+HTML_TRIANGLES = 6000  # the object's triangles in the HTML view, at most
+
+
+def decimate_mesh(
+    vertices: np.ndarray, triangles: np.ndarray, max_triangles: int = HTML_TRIANGLES
+) -> tuple[np.ndarray, np.ndarray]:
+    """A display copy of a mesh with at most ``max_triangles`` triangles, by vertex clustering:
+    vertices snap to the mean of their cell of a cubic grid (the cell grows until few enough
+    triangles survive), triangles whose corners share a cell vanish.
+
+    Parameters
+    ----------
+    vertices : (V, 3) float
+    triangles : (T, 3) int
+    max_triangles : int >= 1
+
+    Returns
+    -------
+    vertices : (V', 3) float
+    triangles : (T', 3) int, T' <= max_triangles (the input itself when it has few enough)
+    """
+    v = np.asarray(vertices, dtype=float)
+    t = np.asarray(triangles, dtype=np.int64)
+    if len(t) <= max_triangles or len(v) == 0:
+        return v, t
+    size = float(np.ptp(v, axis=0).max()) or 1.0
+    cell = size / np.sqrt(max_triangles / 2.0)
+    while True:
+        keys = np.floor((v - v.min(axis=0)) / cell).astype(np.int64)
+        _, cluster = np.unique(keys, axis=0, return_inverse=True)
+        cluster = cluster.ravel()
+        tri = cluster[t]
+        keep = (tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])
+        tri = tri[keep]
+        first = np.unique(np.sort(tri, axis=1), axis=0, return_index=True)[1]
+        tri = tri[np.sort(first)]
+        if len(tri) <= max_triangles:
+            break
+        cell *= 1.25
+    counts = np.bincount(cluster, minlength=cluster.max() + 1).astype(float)
+    centres = (
+        np.column_stack(
+            [np.bincount(cluster, weights=v[:, i], minlength=len(counts)) for i in range(3)]
+        )
+        / np.maximum(counts, 1.0)[:, None]
+    )
+    return centres, tri
 
 
 def _as_grasp(item: GraspResult | PlanResult) -> GraspResult:
@@ -161,7 +222,13 @@ def hand_polygons(hand: _core.HandModel, grasp: GraspResult) -> list[tuple[str, 
     ]
 
 
-def _draw_hand(ax: Any, polys: list[tuple[str, np.ndarray, str]], alpha: float = 0.35) -> None:
+def _draw_hand(
+    ax: Any,
+    polys: list[tuple[str, np.ndarray, str]],
+    alpha: float = 0.35,
+    face: str = HAND_FACE,
+    edge: str = HAND_EDGE,
+) -> None:
     """Primitive shapes with thin edges; mesh hulls as light translucent surfaces without edges
     (their many small triangles would otherwise hide everything behind a dense wireframe)."""
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
@@ -172,8 +239,8 @@ def _draw_hand(ax: Any, polys: list[tuple[str, np.ndarray, str]], alpha: float =
         ax.add_collection3d(
             Poly3DCollection(
                 prim,
-                facecolor=HAND_FACE,
-                edgecolor=HAND_EDGE,
+                facecolor=face,
+                edgecolor=edge,
                 linewidth=0.3,
                 alpha=alpha,
                 zorder=1,
@@ -181,7 +248,7 @@ def _draw_hand(ax: Any, polys: list[tuple[str, np.ndarray, str]], alpha: float =
         )
     if mesh:
         ax.add_collection3d(
-            Poly3DCollection(mesh, facecolor=HAND_FACE, edgecolor="none", alpha=0.25, zorder=1)
+            Poly3DCollection(mesh, facecolor=face, edgecolor="none", alpha=0.25, zorder=1)
         )
 
 
@@ -212,6 +279,19 @@ def _set_equal(ax: Any, points: np.ndarray) -> None:
     ax.set_box_aspect((1, 1, 1))
 
 
+def grasp_views(grasp: GraspResult) -> list[tuple[str, float, float]]:
+    """The three views of a grasp picture: (name, elevation, azimuth) in degrees, matplotlib's
+    convention (the camera sits at azimuth and elevation around the centre).
+
+    Front looks along +y, side along -x; "along the approach" looks from the wrist towards the
+    thumb site (from behind the hand, as the arm brings it)."""
+    d = np.asarray(grasp.thumb_site, dtype=float) - np.asarray(grasp.wrist)[:3, 3]
+    d = d / np.linalg.norm(d) if np.linalg.norm(d) > 1e-9 else np.array([0.0, 0.0, -1.0])
+    elev = float(np.degrees(np.arcsin(np.clip(-d[2], -1, 1))))
+    azim = float(np.degrees(np.arctan2(-d[1], -d[0])))
+    return [("front", 0.0, -90.0), ("side", 0.0, 0.0), ("along the approach", elev, azim)]
+
+
 def plot_grasp(
     grasp: GraspResult | PlanResult,
     hand: _core.HandModel,
@@ -219,11 +299,11 @@ def plot_grasp(
     path: str | Path | None = None,
     *,
     title: str | None = None,
-    elev: float = 20.0,
-    azim: float = -60.0,
     dpi: int = 110,
 ) -> Any:
-    """A static 3-D picture of a grasp: object, hand collision shapes, contacts, inward normals.
+    """A static 3-D picture of a grasp in three views (:func:`grasp_views`): object, hand
+    collision shapes, contacts, inward normals, each view framed on the whole object and the
+    contacts.
 
     Parameters
     ----------
@@ -233,60 +313,64 @@ def plot_grasp(
     path : path, optional
         Where to write the PNG (the figure is closed then); otherwise the figure is returned.
     title : str, optional
-    elev, azim : float, degrees
-        View direction.
     dpi : int
 
     Returns
     -------
-    matplotlib Figure, or the path written.
+    matplotlib Figure (one 3-D axes per view), or the path written.
     """
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     g = _as_grasp(grasp)
-    fig = _new_figure(path, (5.5, 5.5), dpi)
-    # Drawing order, not depth, decides what is on top: contacts and the thumb site always show.
-    ax = fig.add_subplot(projection="3d", computed_zorder=False)
-    # The limits are set once from the drawn points (_set_equal); matplotlib's 3-D autoscaling on
-    # every added collection is not needed and can overflow on its empty initial bounds.
-    ax.set_autoscale_on(False)
+    fig = _new_figure(path, (13.5, 4.9), dpi)
     v = np.asarray(obj.mesh.vertices) * MM
     tri = np.asarray(obj.mesh.triangles)
-    ax.add_collection3d(
-        Poly3DCollection(v[tri], facecolor="#d8b365", edgecolor="none", alpha=0.55, zorder=0)
-    )
     polys = hand_polygons_at(hand, np.asarray(g.joints), g.wrist)
-    _draw_hand(ax, polys)
     p = g.contact_points * MM
     n = g.contact_normals * NORMAL_LENGTH * MM
-    if len(p):
-        # Arrows end at the contact: the finger pushes along the inward normal into the object.
-        ax.quiver(
-            *(p - n).T, *n.T, color="#c0392b", linewidth=1.0, arrow_length_ratio=0.25, zorder=5
-        )
-        ax.scatter(*p.T, color="#c0392b", s=16, depthshade=False, label="contacts", zorder=6)
     site = g.thumb_site * MM
-    ax.scatter(
-        *site, color="#27ae60", marker="*", s=80, depthshade=False, label="thumb site", zorder=7
-    )
-    # The default view looks at the contacts (and the thumb site), with some room around them;
-    # the object and hand run on past the frame when they are larger.
-    focus = np.vstack([p, site[None, :]])
-    centre = (focus.min(axis=0) + focus.max(axis=0)) / 2
-    half = max(np.abs(focus - centre).max(), 1.0) + VIEW_MARGIN * MM
-    _set_equal(ax, np.vstack([centre - half, centre + half]))
-    ax.view_init(elev=elev, azim=azim)
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
-    ax.set_zlabel("z (mm)")
+    # Framed on the whole object and the contacts (and the thumb site), with a margin; the
+    # hand runs on past the frame where it is larger.
+    focus = np.vstack([v, p, site[None, :]])
+    lo, hi = focus.min(axis=0), focus.max(axis=0)
+    centre = (lo + hi) / 2
+    half = max((hi - lo).max() / 2, 1.0) + 0.25 * VIEW_MARGIN * MM
+    for k, (name, elev, azim) in enumerate(grasp_views(g)):
+        # Drawing order, not depth, decides what is on top: contacts and the site always show.
+        ax = fig.add_subplot(1, 3, k + 1, projection="3d", computed_zorder=False)
+        # The limits are set once (_set_equal); matplotlib's 3-D autoscaling on every added
+        # collection is not needed and can overflow on its empty initial bounds.
+        ax.set_autoscale_on(False)
+        ax.add_collection3d(
+            Poly3DCollection(v[tri], facecolor="#d8b365", edgecolor="none", alpha=0.55, zorder=0)
+        )
+        _draw_hand(ax, polys)
+        if len(p):
+            # Arrows end at the contact: the finger pushes along the inward normal.
+            ax.quiver(
+                *(p - n).T, *n.T, color="#c0392b", linewidth=1.0, arrow_length_ratio=0.25, zorder=5
+            )
+            ax.scatter(*p.T, color="#c0392b", s=16, depthshade=False, label="contacts", zorder=6)
+        ax.scatter(
+            *site, color="#27ae60", marker="*", s=80, depthshade=False, label="thumb site",
+            zorder=7,
+        )  # fmt: skip
+        _set_equal(ax, np.vstack([centre - half, centre + half]))
+        ax.view_init(elev=elev, azim=azim)
+        ax.set_xlabel("x (mm)", fontsize=7)
+        ax.set_ylabel("y (mm)", fontsize=7)
+        ax.set_zlabel("z (mm)", fontsize=7)
+        ax.tick_params(labelsize=6)
+        ax.set_title(name, fontsize=8)
+        if k == 0:
+            ax.legend(fontsize=7, loc="upper left")
     km = f"{g.k_m:.2f} N" if np.isfinite(g.k_m) else "inf"
-    ax.set_title(
+    fig.suptitle(
         title
         or f"{g.hand}, #{g.position}: Q({g.k:.2f} N) = {g.q:.3f}, "
         f"eps = {g.epsilon:.3f}, k_m = {km}",
-        fontsize=8,
+        fontsize=9,
     )
-    ax.legend(fontsize=7, loc="upper left")
     if path is None:
         return fig
     out = Path(path)
@@ -332,21 +416,27 @@ def plot_hand_check(hand: _core.HandModel, path: str | Path | None = None, dpi: 
     palm = names.index(hand.palm_link)
     fig = _new_figure(path, (10.0, 5.2), dpi)
     frame = np.asarray(hand.thumb_contact_frame)
-    for k, (label, q) in enumerate(zip(("open", "closed"), _check_postures(hand), strict=True)):
+    postures = _check_postures(hand)
+    # One scale for both panels: the limits hold the hand in either posture.
+    drawn = []
+    for q in postures:
+        poses = np.asarray(hand.link_poses(q))
+        root = np.linalg.inv(poses[palm])  # draw in the palm frame
+        drawn.append((q, poses, root, hand_polygons_at(hand, hand.joint_positions(q), root)))
+    everything = [p * MM for *_, polys in drawn for _, p, _ in polys]
+    cloud = np.vstack(everything) if everything else np.zeros((1, 3))
+    # Pad frame and closing arrows scale with the hand: a quarter of its size, at least 20 mm.
+    arrow = max(0.25 * float(np.ptp(cloud, axis=0).max()), 0.02 * MM)
+    for k, (label, (q, poses, root, polys)) in enumerate(zip(("open", "closed"), drawn)):
         ax = fig.add_subplot(1, 2, k + 1, projection="3d", computed_zorder=False)
         ax.set_autoscale_on(False)  # limits from _set_equal, as in plot_grasp
-        poses = np.asarray(hand.link_poses(q))
-        to_palm = np.linalg.inv(poses[palm])
-        root = to_palm  # draw in the palm frame
-        polys = hand_polygons_at(hand, hand.joint_positions(q), root)
-        _draw_hand(ax, polys, alpha=0.3)
-        everything = [p * MM for _, p, _ in polys]
+        _draw_hand(ax, polys, alpha=0.18, face=CHECK_FACE, edge=CHECK_EDGE)
         tip = root @ poses[names.index(hand.thumb_tip_link)] @ frame
         o = tip[:3, 3] * MM
         for col, color, name in ((0, "#c0392b", "pad normal"), (2, "#27ae60", "pointing")):
-            d = tip[:3, col] * 0.02 * MM
+            d = tip[:3, col] * arrow
             ax.quiver(
-                *o, *d, color=color, linewidth=1.6, arrow_length_ratio=0.25, zorder=6, label=name
+                *o, *d, color=color, linewidth=2.2, arrow_length_ratio=0.2, zorder=6, label=name
             )
         ax.scatter(*o, color="#c0392b", s=20, depthshade=False, zorder=7)
         for finger in hand.fingers:
@@ -361,11 +451,11 @@ def plot_hand_check(hand: _core.HandModel, path: str | Path | None = None, dpi: 
             b = b_pose[:3, :3] @ c + b_pose[:3, 3]
             d = b - a
             if np.linalg.norm(d) > 1e-12:
-                d = d / np.linalg.norm(d) * 0.02 * MM
+                d = d / np.linalg.norm(d) * 0.6 * arrow
                 ax.quiver(
                     *(a * MM), *d, color="#2c5fa8", linewidth=1.2, arrow_length_ratio=0.3, zorder=5
                 )
-        _set_equal(ax, np.vstack(everything) if everything else np.zeros((1, 3)))
+        _set_equal(ax, cloud)
         ax.view_init(elev=25, azim=-60)
         ax.set_title(f"{hand.name}: {label} preshape", fontsize=8)
         ax.set_xlabel("x (mm)", fontsize=7)
@@ -397,8 +487,10 @@ def grasp_html(
 ) -> Any:
     """An interactive plotly view of a grasp (object, hand, contacts, normals).
 
-    Needs plotly (in the ``test`` extras). Writes a self-contained HTML file when ``path`` is
-    given (plotly.js embedded, so it opens offline) and returns the path; else the Figure.
+    Needs plotly (in the ``test`` extras). Writes an HTML file when ``path`` is given and
+    returns the path; else the Figure. The object is drawn from a decimated copy
+    (:func:`decimate_mesh`), and the file loads plotly.js from ``plotly.min.js`` in its folder
+    (written there once), so it opens offline and stays well under 1 MB.
     """
     try:
         import plotly.graph_objects as go
@@ -406,8 +498,7 @@ def grasp_html(
         raise ImportError("grasp_html needs plotly: pip install plotly") from error
 
     g = _as_grasp(grasp)
-    v = np.asarray(obj.mesh.vertices) * MM
-    t = np.asarray(obj.mesh.triangles)
+    v, t = decimate_mesh(np.asarray(obj.mesh.vertices) * MM, np.asarray(obj.mesh.triangles))
 
     def mesh3d(vertices: np.ndarray, triangles: np.ndarray, **style: Any) -> Any:
         x, y, z = vertices.T
@@ -490,8 +581,14 @@ def grasp_html(
         return fig
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    # Written whole to a temporary file and renamed, like every output.
-    return atomic_write(out, fig.to_html(include_plotlyjs=True, full_html=True))
+    # plotly.js (3.5 MB) once beside the views, not inside each; written whole to a temporary
+    # file and renamed, like every output.
+    script = out.parent / "plotly.min.js"
+    if not script.exists():
+        from plotly.offline import get_plotlyjs
+
+        atomic_write(script, get_plotlyjs())
+    return atomic_write(out, fig.to_html(include_plotlyjs="directory", full_html=True))
 
 
 def plot_q_k(

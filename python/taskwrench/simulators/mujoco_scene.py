@@ -66,7 +66,7 @@ stiff as the default
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -182,6 +182,10 @@ class Scene:
     base_geoms : set of int
         Geoms of the fixed root body (the palm).
     mass : float, kg
+    link_bodies : dict of str to int
+        MuJoCo body id of every hand link (by link name). A body carries its link's name unless
+        that name is MuJoCo's own (``world``) or one the scene already uses (``object``), when
+        it gets a suffix (:class:`_Names`).
     """
 
     model: mujoco.MjModel
@@ -196,9 +200,37 @@ class Scene:
     object_geoms: set[int]
     base_geoms: set[int]
     mass: float
+    link_bodies: dict[str, int] = field(default_factory=dict)
 
 
-def _add_shape(spec: mujoco.MjSpec, body, shape, name: str, friction: np.ndarray, contact: dict):
+class _Names:
+    """Unique MuJoCo names per object kind: a wanted name is kept when it is free, else it gets
+    the first free suffix ``_1``, ``_2``, ... . ``world`` is always taken (MuJoCo's body 0), and
+    the scene's own names (the object's body, free joint, meshes and geoms) are claimed before
+    any hand name, so no file's names can collide with them or with each other."""
+
+    def __init__(self) -> None:
+        self.taken: dict[str, set[str]] = {"body": {"world"}}
+
+    def claim(self, kind: str, name: str) -> str:
+        used = self.taken.setdefault(kind, set())
+        out, k = name, 0
+        while out in used or not out:
+            k += 1
+            out = f"{name}_{k}"
+        used.add(out)
+        return out
+
+
+def _add_shape(
+    spec: mujoco.MjSpec,
+    body,
+    shape,
+    name: str,
+    friction: np.ndarray,
+    contact: dict,
+    names: _Names,
+):
     g = body.add_geom()
     g.name = name
     g.pos = shape.pose[:3, 3]
@@ -220,7 +252,7 @@ def _add_shape(spec: mujoco.MjSpec, body, shape, name: str, friction: np.ndarray
         if shape.points.shape[0] < 4:
             raise ValueError(f"hand: convex mesh shape {name!r} has fewer than 4 points")
         mesh = spec.add_mesh()
-        mesh.name = f"{name}_mesh"
+        mesh.name = names.claim("mesh", f"{name}_mesh")
         mesh.uservert = shape.points.ravel().tolist()
         mesh.inertia = mujoco.mjtMeshInertia.mjMESH_INERTIA_CONVEX
         g.type = mujoco.mjtGeom.mjGEOM_MESH
@@ -290,16 +322,29 @@ def build_scene(
         "link_density": float(settings["link_density"]),
     }
 
+    # The object's names first: a hand link called "object" is the one renamed.
+    pieces = (
+        [np.asarray(obj.mesh.vertices, dtype=float)] if object_pieces is None else object_pieces
+    )
+    names = _Names()
+    object_body = names.claim("body", "object")
+    object_free = names.claim("joint", "object_free")
+    object_meshes = [names.claim("mesh", f"object_mesh{k}") for k in range(len(pieces))]
+    object_names = [names.claim("geom", f"object_geom{k}") for k in range(len(pieces))]
+    joint_name: dict[int, str] = {}
+    motor_name: dict[int, str] = {}
+    link_body: dict[int, str] = {}
+
     bodies: dict[int, object] = {}
     root = spec.worldbody.add_body()
-    root.name = desc.links[desc.root].name
+    root.name = link_body[desc.root] = names.claim("body", desc.links[desc.root].name)
     root.pos = wrist[:3, 3]
     root.quat = mat_to_quat(wrist[:3, :3])
     bodies[desc.root] = root
     base_names = []
     for s, shape in enumerate(desc.links[desc.root].shapes):
-        base_names.append(f"{root.name}_geom{s}")
-        _add_shape(spec, root, shape, base_names[-1], fr, contact)
+        base_names.append(names.claim("geom", f"{root.name}_geom{s}"))
+        _add_shape(spec, root, shape, base_names[-1], fr, contact, names)
 
     listed: list[int] = []
     pending = list(range(len(desc.joints)))
@@ -313,14 +358,14 @@ def build_scene(
                 continue
             held = rates[j] == 0.0 and not backdrivable
             b = parent.add_body()
-            b.name = desc.links[info.child].name
+            b.name = link_body[info.child] = names.claim("body", desc.links[info.child].name)
             T = joint_transform(info, q_grasp[j]) if (info.type == "fixed" or held) else info.origin
             T = info.origin if info.type == "fixed" else T
             b.pos = T[:3, 3]
             b.quat = mat_to_quat(T[:3, :3])
             if info.type != "fixed" and not held:
                 jt = b.add_joint()
-                jt.name = info.name
+                jt.name = joint_name[j] = names.claim("joint", info.name)
                 jt.type = (
                     mujoco.mjtJoint.mjJNT_SLIDE
                     if info.type == "prismatic"
@@ -350,8 +395,8 @@ def build_scene(
                 speed = abs(rates[j]) * closing_speed if rates[j] != 0.0 else closing_speed
                 jt.damping = [float(torque_limits[j]) / speed, 0.0, 0.0]
                 a = spec.add_actuator()
-                a.name = f"{info.name}_motor"
-                a.target = info.name
+                a.name = motor_name[j] = names.claim("actuator", f"{info.name}_motor")
+                a.target = jt.name
                 a.trntype = mujoco.mjtTrn.mjTRN_JOINT
                 a.gaintype = mujoco.mjtGain.mjGAIN_FIXED
                 a.gainprm[0] = 1.0
@@ -361,7 +406,8 @@ def build_scene(
                 a.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
                 listed.append(j)
             for s, shape in enumerate(desc.links[info.child].shapes):
-                _add_shape(spec, b, shape, f"{b.name}_geom{s}", fr, contact)
+                geom = names.claim("geom", f"{b.name}_geom{s}")
+                _add_shape(spec, b, shape, geom, fr, contact, names)
             if info.type != "fixed" and not held and not desc.links[info.child].shapes:
                 # A moving link without geometry still needs a mass (Bullet's floor, too).
                 b.explicitinertial = True
@@ -379,8 +425,8 @@ def build_scene(
     if np.linalg.det(V) < 0:
         V[:, 2] = -V[:, 2]
     ob = spec.worldbody.add_body()
-    ob.name = "object"
-    ob.add_freejoint().name = "object_free"
+    ob.name = object_body
+    ob.add_freejoint().name = object_free
     ob.explicitinertial = True
     ob.mass = float(mass)
     ob.ipos = np.asarray(m_obj.center_of_mass, dtype=float)
@@ -388,17 +434,13 @@ def build_scene(
     ob.inertia = np.maximum(evals, 1e-12)
     ob.gravcomp = 1.0
     # One convex geom per piece: the mesh's hull, or the pieces of its decomposition.
-    pieces = (
-        [np.asarray(obj.mesh.vertices, dtype=float)] if object_pieces is None else object_pieces
-    )
-    object_names = []
     for k, points in enumerate(pieces):
         mesh = spec.add_mesh()
-        mesh.name = f"object_mesh{k}"
+        mesh.name = object_meshes[k]
         mesh.uservert = np.asarray(points, dtype=float).ravel().tolist()
         mesh.inertia = mujoco.mjtMeshInertia.mjMESH_INERTIA_CONVEX
         og = ob.add_geom()
-        og.name = f"object_geom{k}"
+        og.name = object_names[k]
         og.type = mujoco.mjtGeom.mjGEOM_MESH
         og.meshname = mesh.name
         og.contype, og.conaffinity = 0, 1
@@ -406,18 +448,14 @@ def build_scene(
         og.condim = condim
         og.solref = [contact["solref_time"], 1.0]
         og.density = 1.0  # unused: the body's inertial is explicit
-        object_names.append(og.name)
     try:
         model = spec.compile()
     except Exception as error:  # MuJoCo raises its own error type; make it a ValueError
         raise ValueError(f"MuJoCo scene: the compiler refused the scene: {error}") from None
 
-    jid = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, desc.joints[j].name) for j in listed]
-    aid = [
-        mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{desc.joints[j].name}_motor")
-        for j in listed
-    ]
-    free = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "object_free")
+    jid = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, joint_name[j]) for j in listed]
+    aid = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, motor_name[j]) for j in listed]
+    free = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, object_free)
     return Scene(
         model=model,
         joints=listed,
@@ -425,10 +463,14 @@ def build_scene(
         dof_adr=np.array([model.jnt_dofadr[i] for i in jid], dtype=int),
         rates=np.array([rates[j] for j in listed]),
         actuator_of=np.array(aid, dtype=int),
-        object_body=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "object"),
+        object_body=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, object_body),
         object_qpos=int(model.jnt_qposadr[free]),
         object_dof=int(model.jnt_dofadr[free]),
         object_geoms={mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) for n in object_names},
         base_geoms={mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) for n in base_names},
         mass=float(mass),
+        link_bodies={
+            desc.links[i].name: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, n)
+            for i, n in link_body.items()
+        },
     )
