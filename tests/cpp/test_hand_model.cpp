@@ -401,8 +401,19 @@ TEST(ModelUrdf, BadUrdfsNameTheFile) {
       R"(<link name="base"/><link name="a"/><link name="tip"/>
       <joint name="j0" type="revolute"><parent link="base"/><child link="a"/>)" + joint_tail +
       R"(<mimic joint="j1"/></joint><joint name="j1" type="revolute"><parent link="a"/><child link="tip"/>)" +
-      joint_tail + R"(<mimic joint="j0"/></joint>)"));
+      joint_tail + R"(<mimic joint="j0" multiplier="0.5"/></joint>)"));
   expect_invalid([&] { load_hand(cycle, sidecar); }, {cycle, "cycle"});
+  // A cycle of the model's own mimics that composes to the identity is a closed linkage written
+  // both ways (a parallel gripper's jaws): one DOF, its first joint actuated.
+  const std::string loop = dir.write("loop.urdf", urdf(
+      R"(<link name="base"/><link name="a"/><link name="tip"/>
+      <joint name="j0" type="revolute"><parent link="base"/><child link="a"/>)" + joint_tail +
+      R"(<mimic joint="j1" multiplier="2"/></joint><joint name="j1" type="revolute"><parent link="a"/><child link="tip"/>)" +
+      joint_tail + R"(<mimic joint="j0" multiplier="0.5"/></joint>)"));
+  const HandModel linkage = build_hand(parse_urdf(loop), "");
+  ASSERT_EQ(linkage.n_dofs(), 1);
+  EXPECT_EQ(linkage.joints[static_cast<std::size_t>(linkage.dof_joints[0])].name, "j0");
+  EXPECT_DOUBLE_EQ(linkage.joints[static_cast<std::size_t>(linkage.joint_index("j1"))].multiplier, 0.5);
   const std::string not_xml = dir.write("not_xml.urdf", "<robot name='x'><link name=");
   expect_invalid([&] { load_hand(not_xml, sidecar); }, {not_xml});
   expect_invalid([&] { load_hand(dir.file("absent.urdf"), sidecar); }, {"absent.urdf"});

@@ -661,3 +661,25 @@ def test_mjcf_hand_named_from_its_folder(tmp_path):
     assert read_mjcf(xml).description["name"] == "my_gripper_hand"
     named = write_capsule_hand_mjcf(tmp_path / "x", name="right_hand")  # model="right_hand"
     assert read_mjcf(named).description["name"] == "right_hand"
+
+
+def test_check_picture_uses_one_scale_and_light_solids(mesh_urdf, tmp_path):
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    from taskwrench.planning.plotting import CHECK_FACE, plot_hand_check
+
+    kin, _, _ = load_hand_kinematics(mesh_urdf)
+    side = tmp_path / "s.json"
+    side.write_text(json.dumps(draft_sidecar(kin, thumb="bh_finger_3_tip_link")))
+    hand = load_hand(mesh_urdf, sidecar=side)
+    fig = plot_hand_check(hand)
+    open_ax, closed_ax = fig.axes
+    for get in ("get_xlim", "get_ylim", "get_zlim"):
+        assert getattr(open_ax, get)() == getattr(closed_ax, get)()
+    for ax in fig.axes:
+        solids = [c for c in ax.collections if isinstance(c, Poly3DCollection)]
+        assert solids and all(s.get_alpha() <= 0.25 for s in solids)
+        import matplotlib.colors as mcolors
+
+        light = np.array(mcolors.to_rgb(CHECK_FACE))
+        assert all(np.allclose(s.get_facecolor()[0][:3], light, atol=0.02) for s in solids)

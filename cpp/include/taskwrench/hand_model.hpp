@@ -183,8 +183,10 @@ struct HandModel {
 /// to its convex hull's vertices.
 /// Throws InvalidArgument naming the URDF or sidecar on: a file that does not parse (urdfdom's own
 /// message is included, e.g. a joint naming a missing link), a mimic of an unknown or fixed joint
-/// or a mimic cycle, a missing thumb chain (no "thumb", or its tip not below the palm link), any
-/// unknown link or joint name in the sidecar, a mesh that does not load.
+/// or a mimic cycle (except a cycle of the model's own mimics that composes to the identity: a
+/// closed linkage written both ways, one DOF, its first joint actuated), a missing thumb chain
+/// (no "thumb", or its tip not below the palm link), any unknown link or joint name in the
+/// sidecar, a mesh that does not load.
 HandModel load_hand(const std::string& urdf_path, const std::string& sidecar_path = "",
                     const std::vector<std::string>& package_dirs = {},
                     const HullOptions& hulls = {});
