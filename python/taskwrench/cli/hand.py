@@ -137,7 +137,8 @@ def run_init(args: argparse.Namespace) -> int:
     for line in check_sidecar(full):
         print(f"check: problem: {line}")
     for line in sidecar_notices(full):
-        print(f"check: notice: {line}")
+        if not line.startswith("couplings."):  # the assumed couplings are printed above
+            print(f"check: notice: {line}")
     print(f"next: taskwrench plan --hand {hand_file} --hand-sidecar {out} --object ... --task ...")
     return 0
 

@@ -244,7 +244,8 @@ def frame_report(task: TaskWrenchCluster, obj: _core.PlanningObject) -> list[str
         "task force directions (main first):   "
         + "  ".join(fmt(task_axes[:, i]) for i in range(3))
         + f"; mean force {fmt(mean)} N",
-        f"the task's main direction is {angle:.0f} degrees from the object's axis {nearest + 1}"
+        f"the task's main force direction is {angle:.0f} degrees from the object's "
+        f"{('longest', 'middle', 'shortest')[nearest]} axis"
         + (
             " (a task recorded on another object whose axes differ: --task-rotation)"
             if angle > 20
