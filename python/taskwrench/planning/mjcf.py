@@ -264,6 +264,9 @@ def _close_loops(
         return np.concatenate(out) if out else np.zeros(0)
 
     held: set[int] = set()
+    if loops and any(limits(j)[0] >= limits(j)[1] for j in passive):
+        notes.append("connect equalities: a passive joint has an empty range; loops not solved")
+        loops = []
     if loops:
         drivers = [
             j for j, name in joint_of.items() if j not in passive and by_name[name]["mimic"] is None
