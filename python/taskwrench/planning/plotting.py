@@ -364,6 +364,7 @@ def plot_grasp(
         ax.set_title(name, fontsize=8)
         if k == 0:
             ax.legend(fontsize=7, loc="upper left")
+    fig.subplots_adjust(left=0.01, right=0.97, bottom=0.03, top=0.9, wspace=0.08)
     km = f"{g.k_m:.2f} N" if np.isfinite(g.k_m) else "inf"
     fig.suptitle(
         title
