@@ -615,15 +615,13 @@ def test_drafted_couplings_of_an_uncoupled_three_finger_urdf(tmp_path, capsys):
                     progress=False),
     )  # fmt: skip
     assert result.grasps
-    pressing = 0
     for g in result.grasps:
         assert g.epsilon > 0
         touched = set(g.contact_link_names)
         fingers = {
             f for f in (1, 2, 3) if touched & {f"bh_finger_{f}2_link", f"bh_finger_{f}3_link"}
         }
-        pressing += fingers == {1, 2, 3}
-    assert pressing >= 1, [g.contact_link_names for g in result.grasps]
+        assert fingers == {1, 2, 3}, (g.position, sorted(touched))
 
 
 def test_hand_check_exit_codes(tmp_path, capsys):
