@@ -291,8 +291,9 @@ def write_parallel_gripper(folder: str | Path, *, kind: str = "urdf", name: str 
       tags: follower = -1 x driver, spring link = driver, and the two drivers mimic *each other*
       (a mimic cycle, as in a public 2F-85 URDF);
     * ``kind="mjcf"``: the loops are closed by ``connect`` equalities between each follower and
-      its spring link, the drivers coupled by a joint equality, one position actuator on the
-      right driver; the followers and spring links are passive joints.
+      its spring link, the drivers coupled by a joint equality, one position actuator on a
+      tendon splitting its pull between them (as MuJoCo Menagerie's 2F-85 does); the followers
+      and spring links are passive joints.
 
     Parameters
     ----------
@@ -418,11 +419,17 @@ def write_parallel_gripper(folder: str | Path, *, kind: str = "urdf", name: str 
       <geom type="box" size="{GRIPPER_BASE[0] / 2:g} {GRIPPER_BASE[1] / 2:g} {GRIPPER_BASE[2] / 2:g}" pos="0 0 {GRIPPER_BASE[2] / 2:g}"/>{bodies}
     </body>
   </worldbody>
+  <tendon>
+    <fixed name="split">
+      <joint joint="right_driver_joint" coef="0.5"/>
+      <joint joint="left_driver_joint" coef="0.5"/>
+    </fixed>
+  </tendon>
   <equality>{eqs}
-    <joint joint1="left_driver_joint" joint2="right_driver_joint" polycoef="0 1 0 0 0"/>
+    <joint joint1="right_driver_joint" joint2="left_driver_joint" polycoef="0 1 0 0 0"/>
   </equality>
   <actuator>
-    <position name="jaws" joint="right_driver_joint" kp="10" ctrlrange="{lo} {hi}"/>
+    <position name="jaws" tendon="split" kp="10" ctrlrange="{lo} {hi}"/>
   </actuator>
 </mujoco>
 """

@@ -59,14 +59,17 @@ def test_the_linkage_is_one_actuated_dof(gripper):
 def test_mjcf_passive_joints_follow_the_driver_by_the_closed_loop(tmp_path):
     read = read_mjcf(write_parallel_gripper(tmp_path, kind="mjcf"))
     joints = {j["name"]: j for j in read.description["joints"]}
+    # The equality makes the right driver follow the left (as in Menagerie's 2F-85); the split
+    # tendon over both proposes no second, contradicting coupling.
+    assert joints["right_driver_joint"]["mimic"]["joint"] == "left_driver_joint"
+    assert joints["left_driver_joint"]["mimic"] is None and not read.couplings
     for side in ("left", "right"):
         follower = joints[f"{side}_follower_joint"]["mimic"]
         spring = joints[f"{side}_spring_link_joint"]["mimic"]
-        assert follower["joint"] == spring["joint"] == "right_driver_joint"
+        assert follower["joint"] == spring["joint"] == "left_driver_joint"
         # A parallelogram: the spring link turns with the driver, the follower back by as much.
         assert follower["multiplier"] == pytest.approx(-1.0, abs=1e-4)
         assert spring["multiplier"] == pytest.approx(1.0, abs=1e-4)
-    assert joints["left_driver_joint"]["mimic"]["joint"] == "right_driver_joint"
     assert any("connect equality" in n for n in read.notes)
 
 

@@ -500,6 +500,8 @@ def read_mjcf(path: str | Path, body: str | None = None) -> MjcfHand:
         (lead, ca), (follow, cb) = pair
         if by_name[follow]["mimic"] is not None:
             continue
+        if (by_name[lead]["mimic"] or {}).get("joint") == follow:
+            continue  # an equality couples the two already (a gripper's split tendon)
         couplings[follow] = {
             "follows": lead,
             "ratio": ca / cb,
