@@ -144,7 +144,7 @@ def test_a_urdf_hand_whose_root_is_world_runs_in_mujoco(tmp_path):
     limits = np.asarray(_core._joint_torque_limits(hand, 20.0))
     scene = build_scene(
         hand, desc, obj, best.wrist, np.asarray(best.joints), np.asarray(best.joints), limits,
-        friction=1.0, closing_speed=1.0, backdrivable=False, mass=0.1,
+        friction=1.0, closing_speed=1.0, locked=[r == 0.0 for r in _core._closing_rates(hand)], mass=0.1,
         settings=EXECUTION_DEFAULTS,
     )  # fmt: skip
     names = {scene.model.body(b).name for b in range(scene.model.nbody)}

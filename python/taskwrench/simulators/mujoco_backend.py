@@ -71,6 +71,8 @@ class MujocoBackend(_core.ExecutionBackend):
         quat = np.zeros(4)
         mujoco.mju_mat2Quat(quat, np.ascontiguousarray(R).ravel())
         data.qpos[scene.object_qpos + 3 : scene.object_qpos + 7] = quat
+        # Link names by body id (a body's own name may carry a suffix that keeps it unique).
+        self._link_of = {b: name for name, b in scene.link_bodies.items()}
         self._held = False
         self._pinned = None
         self._keep = 1.0
@@ -164,7 +166,8 @@ class MujocoBackend(_core.ExecutionBackend):
             else:
                 continue
             mujoco.mj_contactForce(model, data, i, f)
-            name = model.body(int(model.geom_bodyid[other])).name
+            body = int(model.geom_bodyid[other])
+            name = self._link_of.get(body, model.body(body).name)
             entry = found.setdefault(name, [0.0, 0])
             entry[0] += float(f[0])
             entry[1] += 1
