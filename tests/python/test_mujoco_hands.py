@@ -145,7 +145,7 @@ def test_a_urdf_hand_whose_root_is_world_runs_in_mujoco(tmp_path):
     scene = build_scene(
         hand, desc, obj, best.wrist, np.asarray(best.joints), np.asarray(best.joints), limits,
         friction=1.0, closing_speed=1.0, locked=[r == 0.0 for r in _core._closing_rates(hand)], mass=0.1,
-        settings=EXECUTION_DEFAULTS,
+        settings=SCENE_DEFAULTS,
     )  # fmt: skip
     names = {scene.model.body(b).name for b in range(scene.model.nbody)}
     assert len(names) == scene.model.nbody  # no name twice
