@@ -14,6 +14,7 @@ pybind11_add_module(_core MODULE
   bind_preshapes.cpp
   bind_sim.cpp
   bind_execution.cpp
+  bind_tolerances.cpp
 )
 target_link_libraries(_core PRIVATE taskwrench::core taskwrench::planner)
 target_link_libraries(_core PRIVATE taskwrench::sim)  # bind_sim.cpp: demonstrations

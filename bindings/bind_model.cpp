@@ -40,6 +40,171 @@ ShapeType hand_shape_type(const std::string& type, const std::string& link) {
                         "cylinder, capsule or convex_hull, got \"" + type + "\"");
 }
 
+const char* joint_type_name(JointType t) {
+  switch (t) {
+    case JointType::Revolute: return "revolute";
+    case JointType::Continuous: return "continuous";
+    case JointType::Prismatic: return "prismatic";
+    case JointType::Fixed: return "fixed";
+  }
+  return "fixed";
+}
+
+JointType parse_joint_type(const std::string& type, const std::string& joint) {
+  for (JointType t : {JointType::Revolute, JointType::Continuous, JointType::Prismatic, JointType::Fixed})
+    if (type == joint_type_name(t)) return t;
+  throw py::value_error("description: joint \"" + joint + "\": expected type revolute, "
+                        "continuous, prismatic or fixed, got \"" + type + "\"");
+}
+
+// The one reader of a hand description's dict form (HandDescription.to_dict writes it): what
+// taskwrench.planning.mjcf.read_mjcf returns, and what build_hand takes besides the class.
+HandDescription description_from_dict(const py::handle& d) {
+  if (!py::isinstance<py::dict>(d))
+    throw py::value_error("description: expected a HandDescription or its dict, got " +
+                          std::string(py::str(py::type::of(d).attr("__name__"))));
+  auto entry = [](const py::handle& obj, const char* key, const std::string& where) {
+    if (!py::isinstance<py::dict>(obj) || !obj.contains(key))
+      throw py::value_error("description: " + where + "expected a \"" + key + "\" entry");
+    return py::reinterpret_borrow<py::object>(obj[key]);
+  };
+  auto str = [&](const py::handle& obj, const char* key, const std::string& where) {
+    const py::object v = entry(obj, key, where);
+    if (!py::isinstance<py::str>(v))
+      throw py::value_error("description: " + where + "\"" + key + "\": expected a string, got " +
+                            std::string(py::repr(v)));
+    return v.cast<std::string>();
+  };
+  auto pose = [&](const py::handle& obj, const char* name) {
+    return pose_of(obj.contains("origin") ? py::reinterpret_borrow<py::object>(obj["origin"]) : py::none(), name);
+  };
+  auto real = [&](const py::handle& obj, const char* key, const std::string& where) {
+    return number_arg(entry(obj, key, where), key);
+  };
+  auto index = [&](const py::handle& obj, const char* key, const std::string& where) {
+    const py::object v = entry(obj, key, where);
+    py::object i;
+    if (!py::isinstance<py::bool_>(v)) {
+      try {
+        i = py::module_::import("operator").attr("index")(v);
+      } catch (const py::error_already_set&) {
+      }
+    }
+    if (!i) throw py::value_error("description: " + where + "\"" + key +
+                                  "\": expected a link index, got " + std::string(py::repr(v)));
+    return i.cast<int>();
+  };
+  HandDescription desc;
+  desc.name = str(d, "name", "");
+  desc.source = str(d, "source", "");
+  for (const py::handle& l : entry(d, "links", "")) {
+    Link link;
+    link.name = str(l, "name", "link: ");
+    const std::string where = "link \"" + link.name + "\": ";
+    for (const py::handle& sh : entry(l, "shapes", where)) {
+      LinkCollision collision;
+      collision.origin = pose(sh, "shape origin");
+      Shape& shape = collision.shape;
+      shape.type = hand_shape_type(str(sh, "type", where), link.name);
+      if (shape.type == ShapeType::ConvexHull) {
+        DoubleArray pts = as_array(entry(sh, "points", where), "points");
+        shape.points = rows_of<3>(pts, "points", "n");
+      } else {
+        shape.half_sizes = vector_of(entry(sh, "half_sizes", where), "half_sizes", 3, false);
+      }
+      link.collisions.push_back(std::move(collision));
+    }
+    desc.links.push_back(std::move(link));
+  }
+  for (const py::handle& jd : entry(d, "joints", "")) {
+    Joint joint;
+    joint.name = str(jd, "name", "joint: ");
+    const std::string where = "joint \"" + joint.name + "\": ";
+    joint.type = parse_joint_type(str(jd, "type", where), joint.name);
+    joint.parent_link = index(jd, "parent_link", where);
+    joint.child_link = index(jd, "child_link", where);
+    joint.origin = pose(jd, "joint origin");
+    joint.axis = vector_of(entry(jd, "axis", where), "axis", 3, false);
+    joint.lower = real(jd, "lower", where);
+    joint.upper = real(jd, "upper", where);
+    MimicSpec mimic;
+    if (jd.contains("mimic") && !jd["mimic"].is_none()) {
+      const py::handle mm = jd["mimic"];
+      mimic = {str(mm, "joint", where + "mimic: "), real(mm, "multiplier", where + "mimic: "),
+               real(mm, "offset", where + "mimic: ")};
+    }
+    desc.joints.push_back(std::move(joint));
+    desc.mimics.push_back(std::move(mimic));
+  }
+  return desc;
+}
+
+py::dict description_to_dict(const HandDescription& desc) {
+  py::dict d;
+  d["name"] = desc.name;
+  d["source"] = desc.source;
+  py::list links;
+  for (const Link& l : desc.links) {
+    py::dict ld;
+    ld["name"] = l.name;
+    py::list shapes;
+    for (const LinkCollision& c : l.collisions) {
+      py::dict sd;
+      sd["type"] = shape_type_name(c.shape.type);
+      sd["origin"] = Eigen::Matrix4d(c.origin.matrix());
+      sd["half_sizes"] = Vec3(c.shape.half_sizes);
+      sd["points"] = Points(c.shape.points);
+      shapes.append(sd);
+    }
+    ld["shapes"] = shapes;
+    links.append(ld);
+  }
+  d["links"] = links;
+  py::list joints;
+  for (std::size_t j = 0; j < desc.joints.size(); ++j) {
+    const Joint& joint = desc.joints[j];
+    py::dict jd;
+    jd["name"] = joint.name;
+    jd["type"] = joint_type_name(joint.type);
+    jd["parent_link"] = joint.parent_link;
+    jd["child_link"] = joint.child_link;
+    jd["origin"] = Eigen::Matrix4d(joint.origin.matrix());
+    jd["axis"] = Vec3(joint.axis);
+    jd["lower"] = joint.lower;
+    jd["upper"] = joint.upper;
+    const MimicSpec* mimic = j < desc.mimics.size() ? &desc.mimics[j] : nullptr;
+    if (mimic && !mimic->leader.empty()) {
+      py::dict md;
+      md["joint"] = mimic->leader;
+      md["multiplier"] = mimic->multiplier;
+      md["offset"] = mimic->offset;
+      jd["mimic"] = md;
+    } else {
+      jd["mimic"] = py::none();
+    }
+    joints.append(jd);
+  }
+  d["joints"] = joints;
+  return d;
+}
+
+// The description of a loaded model: its links and joints as built (couplings resolved, DOFs
+// numbered: Joint::dof and Joint::mimic_joint set), with the mimics by leader name.
+HandDescription model_description(const HandModel& h) {
+  HandDescription desc;
+  desc.name = h.name;
+  desc.source = h.urdf_path;
+  desc.links = h.links;
+  desc.joints = h.joints;
+  for (const Joint& j : h.joints) {
+    MimicSpec m;
+    if (j.mimic_joint >= 0)
+      m = {h.joints[static_cast<std::size_t>(j.mimic_joint)].name, j.multiplier, j.offset};
+    desc.mimics.push_back(m);
+  }
+  return desc;
+}
+
 }  // namespace
 
 Eigen::Isometry3d pose_from_python(const py::object& obj, const char* name) { return pose_of(obj, name); }
@@ -168,7 +333,7 @@ ValueError
                     "bool: every edge shared by exactly two consistently wound triangles.")
       .def_readonly("warning", &MassProperties::warning,
                     "empty for a closed solid; otherwise why and which fallback was used");
-  m.def("mass_properties", &mass_properties, py::arg("mesh"), py::arg("density") = 1000.0,
+  m.def("mass_properties", &mass_properties, py::arg("mesh"), py::arg("density") = kDefaultDensity,
         "Volume, mass, COM, inertia and largest radius of a mesh's solid at `density` kg/m^3.");
 
   py::class_<ThumbRegion>(m, "ThumbRegion", "Painted vertices where the thumb may go, and its directions.")
@@ -196,6 +361,126 @@ ValueError
 Match a thumb-region sidecar (JSON: colour -> thumb directions) against the mesh's vertex colours.
 No sidecar: every vertex allowed along the six axes, with a warning in ``.warning``.
 )doc");
+
+  py::class_<HullOptions>(m, "HullOptions", R"doc(
+How mesh collision shapes of a hand are reduced (the C++ ``taskwrench::HullOptions``): the convex
+hull, then at most ``max_vertices`` of its vertices chosen farthest first until every hull vertex
+is within ``tolerance`` of their hull. Its defaults are those of :func:`load_hand` and
+:func:`build_hand`.
+)doc")
+      .def(py::init<>())
+      .def_readwrite("max_vertices", &HullOptions::max_vertices, "int >= 4, default 48")
+      .def_readwrite("tolerance", &HullOptions::tolerance, "float > 0, m, default 0.5e-3");
+
+  // The hand's tree, one definition for every reader and writer: the C++ structs of
+  // hand_model.hpp (Joint, LinkCollision, Link, HandDescription) bound as classes. The
+  // simulators build their hands from HandModel.description(); build_hand takes a description
+  // (or its dict form, read by HandDescription.from_dict only).
+  py::class_<LinkCollision>(m, "HandShape", R"doc(
+One collision shape of a hand link, in the link frame (the C++ ``taskwrench::LinkCollision``).
+
+Attributes
+----------
+type : {"box", "sphere", "cylinder", "capsule", "convex_hull"}
+origin : (4, 4) float, m
+    The shape frame in the link frame (cylinders and capsules along the shape's z).
+half_sizes : (3,) float, m
+    Box: half sides. Cylinder and capsule: (radius, half length of the axis or of the capsule's
+    cylinder part, 0). Sphere: (radius, 0, 0). Convex hull: unused (zeros).
+points : (P, 3) float, m
+    Convex hull vertices in the shape frame ((0, 3) otherwise).
+mesh_file : str
+    The mesh a hull came from ('' for primitives).
+hull_deviation : float, m
+    How far the mesh's full hull reaches outside ``points``' hull (0 if whole).
+)doc")
+      .def_property_readonly("type", [](const LinkCollision& c) { return std::string(shape_type_name(c.shape.type)); },
+                             "str: box, sphere, cylinder, capsule or convex_hull")
+      .def_property_readonly("origin", [](const LinkCollision& c) { return Eigen::Matrix4d(c.origin.matrix()); },
+                             "(4, 4) float, m: the shape frame in the link frame")
+      .def_property_readonly("pose", [](const LinkCollision& c) { return Eigen::Matrix4d(c.origin.matrix()); },
+                             "(4, 4) float, m: ``origin`` (the name the simulators read)")
+      .def_property_readonly("half_sizes", [](const LinkCollision& c) { return Vec3(c.shape.half_sizes); },
+                             "(3,) float, m: half sizes (see the class)")
+      .def_property_readonly("points", [](const LinkCollision& c) { return Points(c.shape.points); },
+                             "(P, 3) float, m: convex hull vertices ((0, 3) otherwise)")
+      .def_readonly("mesh_file", &LinkCollision::mesh_file, "str: a hull's mesh file ('' otherwise)")
+      .def_readonly("hull_deviation", &LinkCollision::hull_deviation, "float, m (see the class)")
+      .def("__repr__", [](const LinkCollision& c) {
+        return std::string("<taskwrench.HandShape ") + shape_type_name(c.shape.type) + ">";
+      });
+
+  py::class_<Link>(m, "HandLink", "One link of a hand: its name, the joint that moves it and its shapes.")
+      .def_readonly("name", &Link::name, "str")
+      .def_readonly("parent_joint", &Link::parent_joint, "int: index of the joint that moves it; -1 for the root")
+      .def_readonly("collisions", &Link::collisions, "list of HandShape: its collision shapes (link frame)")
+      .def_readonly("shapes", &Link::collisions, "list of HandShape: ``collisions`` (the name the simulators read)")
+      .def("__repr__", [](const Link& l) { return "<taskwrench.HandLink '" + l.name + "'>"; });
+
+  py::class_<Joint>(m, "HandJoint", R"doc(
+One joint of a hand's tree (the C++ ``taskwrench::Joint``).
+
+The child link frame is ``origin`` (in the parent link frame) at value 0, then moved about or
+along ``axis`` (unit, child frame) by the joint's value.
+)doc")
+      .def_readonly("name", &Joint::name, "str")
+      .def_property_readonly("type", [](const Joint& j) { return std::string(joint_type_name(j.type)); },
+                             "str: revolute, continuous, prismatic or fixed")
+      .def_readonly("parent_link", &Joint::parent_link, "int: index of the parent link")
+      .def_readonly("child_link", &Joint::child_link, "int: index of the child link")
+      .def_readonly("parent", &Joint::parent_link, "int: ``parent_link`` (the name the simulators read)")
+      .def_readonly("child", &Joint::child_link, "int: ``child_link`` (the name the simulators read)")
+      .def_property_readonly("origin", [](const Joint& j) { return Eigen::Matrix4d(j.origin.matrix()); },
+                             "(4, 4) float, m: the child frame in the parent frame at value 0")
+      .def_property_readonly("axis", [](const Joint& j) { return Vec3(j.axis); }, "(3,) float: unit, child frame")
+      .def_readonly("lower", &Joint::lower, "float, rad or m (-inf for continuous joints)")
+      .def_readonly("upper", &Joint::upper, "float, rad or m (inf for continuous joints)")
+      .def_readonly("effort", &Joint::effort, "float, N m or N (0 if the model gives none)")
+      .def_readonly("velocity", &Joint::velocity, "float, rad/s or m/s (0 if the model gives none)")
+      .def_readonly("dof", &Joint::dof, "int: index into the actuated vector q; -1 for fixed and mimic joints")
+      .def_readonly("mimic_joint", &Joint::mimic_joint,
+                    "int: index of the actuated joint this one follows (-1: none); "
+                    "value = multiplier * leader + offset")
+      .def_readonly("mimic", &Joint::mimic_joint, "int: ``mimic_joint`` (the name the simulators read)")
+      .def_readonly("multiplier", &Joint::multiplier, "float")
+      .def_readonly("offset", &Joint::offset, "float, rad or m")
+      .def("__repr__", [](const Joint& j) {
+        return "<taskwrench.HandJoint '" + j.name + "' " + joint_type_name(j.type) + ">";
+      });
+
+  py::class_<HandDescription>(m, "HandDescription", R"doc(
+A hand's kinematic tree and collision shapes (the C++ ``taskwrench::HandDescription``): what a
+model file gives (the URDF parser, the MJCF reader) and what a loaded ``HandModel`` is made of
+(:meth:`HandModel.description`). ``links[0]`` is the root; links come parents first.
+
+Its dict form (:meth:`to_dict`, :meth:`from_dict`, the one reader and writer):
+``{"name", "source", "links": [{"name", "shapes": [{"type", "origin", "half_sizes",
+"points"}]}], "joints": [{"name", "type", "parent_link", "child_link", "origin", "axis",
+"lower", "upper", "mimic": None or {"joint", "multiplier", "offset"}}]}`` (arrays as numpy
+arrays, m and rad).
+)doc")
+      .def_readonly("name", &HandDescription::name, "str: the hand's name")
+      .def_readonly("source", &HandDescription::source, "str: the model file")
+      .def_readonly("links", &HandDescription::links, "list of HandLink, root first, parents before children")
+      .def_readonly("joints", &HandDescription::joints, "list of HandJoint")
+      .def_property_readonly("root", [](const HandDescription&) { return 0; },
+                             "int: index of the root link (the wrist, fixed in the world): 0")
+      .def_property_readonly(
+          "mimic_leaders",
+          [](const HandDescription& d) {
+            std::vector<std::string> out;
+            for (std::size_t j = 0; j < d.joints.size(); ++j)
+              out.push_back(j < d.mimics.size() ? d.mimics[j].leader : std::string());
+            return out;
+          },
+          "list of str: per joint, the name of the joint it follows ('' for none)")
+      .def("to_dict", &description_to_dict, "The dict form (see the class).")
+      .def_static("from_dict", &description_from_dict, py::arg("doc"),
+                  "A description from its dict form (see the class); ValueError naming the entry.")
+      .def("__repr__", [](const HandDescription& d) {
+        return "<taskwrench.HandDescription '" + d.name + "' links=" + std::to_string(d.links.size()) +
+               " joints=" + std::to_string(d.joints.size()) + ">";
+      });
 
   py::class_<HandModel, std::shared_ptr<HandModel>>(m, "HandModel", R"doc(
 A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, synergies, clutch).
@@ -245,10 +530,7 @@ A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, syn
         for (const Joint& j : h.joints) {
           py::dict d;
           d["name"] = j.name;
-          d["type"] = j.type == JointType::Revolute     ? "revolute"
-                      : j.type == JointType::Continuous ? "continuous"
-                      : j.type == JointType::Prismatic  ? "prismatic"
-                                                        : "fixed";
+          d["type"] = joint_type_name(j.type);
           d["parent_link"] = j.parent_link;
           d["child_link"] = j.child_link;
           d["origin"] = Eigen::Matrix4d(j.origin.matrix());
@@ -307,6 +589,9 @@ A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, syn
       }, "every collision shape: link, link_index, type (box, sphere, cylinder, capsule, convex_hull), "
          "half_sizes (3,) m (box half extents; sphere (r, 0, 0); cylinder and capsule (r, half length, 0) "
          "along z), origin 4x4, points (n, 3) m, hull_deviation (m)")
+      .def("description", &model_description,
+           "HandDescription: the model's links and joints as built (couplings resolved, DOFs "
+           "numbered), what the simulators build their hands from.")
       .def("dof_index", &HandModel::dof_index, py::arg("joint"))
       .def("joint_positions", [](const HandModel& h, const py::object& q) {
         return joint_positions(h, vector_of(q, "q", h.n_dofs(), false));
@@ -369,59 +654,10 @@ ValueError
 )doc");
   m.def(
       "build_hand",
-      [](const py::dict& d, const py::object& sidecar, int max_hull_vertices, double hull_tolerance) {
-        HandDescription desc;
-        auto str = [&](const py::handle& obj, const char* key) {
-          if (!obj.contains(key)) throw py::value_error(std::string("description: expected a \"") + key + "\" entry");
-          return obj[key].cast<std::string>();
-        };
-        auto pose = [&](const py::handle& obj, const char* name) {
-          return pose_of(obj.contains("origin") ? py::reinterpret_borrow<py::object>(obj["origin"]) : py::none(), name);
-        };
-        desc.name = str(d, "name");
-        desc.source = str(d, "source");
-        for (const py::handle& l : d["links"].cast<py::list>()) {
-          Link link;
-          link.name = str(l, "name");
-          for (const py::handle& sh : l["shapes"].cast<py::list>()) {
-            LinkCollision collision;
-            collision.origin = pose(sh, "shape origin");
-            Shape& shape = collision.shape;
-            shape.type = hand_shape_type(str(sh, "type"), link.name);
-            if (shape.type == ShapeType::ConvexHull) {
-              DoubleArray pts = as_array(sh["points"], "points");
-              shape.points = rows_of<3>(pts, "points", "n");
-            } else {
-              shape.half_sizes = vector_of(sh["half_sizes"], "half_sizes", 3, false);
-            }
-            link.collisions.push_back(std::move(collision));
-          }
-          desc.links.push_back(std::move(link));
-        }
-        for (const py::handle& jd : d["joints"].cast<py::list>()) {
-          Joint joint;
-          joint.name = str(jd, "name");
-          const std::string type = str(jd, "type");
-          if (type == "revolute") joint.type = JointType::Revolute;
-          else if (type == "continuous") joint.type = JointType::Continuous;
-          else if (type == "prismatic") joint.type = JointType::Prismatic;
-          else if (type == "fixed") joint.type = JointType::Fixed;
-          else throw py::value_error("description: joint \"" + joint.name + "\": expected type revolute, "
-                                     "continuous, prismatic or fixed, got \"" + type + "\"");
-          joint.parent_link = jd["parent"].cast<int>();
-          joint.child_link = jd["child"].cast<int>();
-          joint.origin = pose(jd, "joint origin");
-          joint.axis = vector_of(jd["axis"], "axis", 3, false);
-          joint.lower = jd["lower"].cast<double>();
-          joint.upper = jd["upper"].cast<double>();
-          MimicSpec mimic;
-          if (jd.contains("mimic") && !jd["mimic"].is_none()) {
-            const py::handle mm = jd["mimic"];
-            mimic = {str(mm, "joint"), mm["multiplier"].cast<double>(), mm["offset"].cast<double>()};
-          }
-          desc.joints.push_back(std::move(joint));
-          desc.mimics.push_back(std::move(mimic));
-        }
+      [](const py::object& description, const py::object& sidecar, int max_hull_vertices, double hull_tolerance) {
+        const HandDescription desc = py::isinstance<HandDescription>(description)
+                                         ? description.cast<HandDescription>()
+                                         : description_from_dict(description);
         const std::string path = sidecar.is_none() ? std::string() : sidecar.cast<std::string>();
         py::gil_scoped_release release;
         return std::make_shared<HandModel>(build_hand(desc, path, HullOptions{max_hull_vertices, hull_tolerance}));
@@ -434,12 +670,8 @@ native model a URDF gives, with its forward kinematics.
 
 Parameters
 ----------
-description : dict
-    ``name``, ``source``, ``links`` (root first; each ``name`` and ``shapes``: ``type`` box,
-    sphere, cylinder, capsule or convex_hull, ``origin`` 4x4, ``half_sizes`` (3,) m as in
-    ``collision_shapes`` or ``points`` (n, 3) m) and ``joints`` (``name``, ``type``, ``parent``
-    and ``child`` link indices, ``origin`` 4x4, ``axis``, ``lower``, ``upper``, ``mimic``
-    None or ``{"joint", "multiplier", "offset"}``).
+description : HandDescription or dict
+    A description, or its dict form (read by :meth:`HandDescription.from_dict`).
 sidecar : str, optional
     The hand sidecar; None gives a kinematics-only model.
 max_hull_vertices, hull_tolerance

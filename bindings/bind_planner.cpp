@@ -58,13 +58,13 @@ Parameters
 ----------
 mesh : TriangleMesh
 regions : ThumbRegions
-density : float, kg/m^3, default 1000
+density : float, kg/m^3, default DEFAULT_DENSITY (1000)
 )doc")
       .def(py::init([](const TriangleMesh& mesh, const ThumbRegions& regions, double density) {
              py::gil_scoped_release release;
              return std::make_shared<PlanningObject>(make_planning_object(mesh, regions, density));
            }),
-           py::arg("mesh"), py::arg("regions"), py::arg("density") = 1000.0)
+           py::arg("mesh"), py::arg("regions"), py::arg("density") = kDefaultDensity)
       .def_readonly("mesh", &PlanningObject::mesh, "TriangleMesh: the object's surface, metres.")
       .def_readonly("mass", &PlanningObject::mass,
                     "MassProperties: volume, mass, COM, inertia at the object's density.")

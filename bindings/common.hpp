@@ -124,6 +124,7 @@ void bind_planner(py::module_& m);
 void bind_preshapes(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_execution(py::module_& m);
+void bind_tolerances(py::module_& m);
 
 }  // namespace taskwrench::bindings
 

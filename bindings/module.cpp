@@ -43,4 +43,5 @@ PYBIND11_MODULE(_core, m) {
   bind_preshapes(m);
   bind_sim(m);
   bind_execution(m);
+  bind_tolerances(m);
 }

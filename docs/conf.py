@@ -78,6 +78,7 @@ API_MODULES = [
     "taskwrench.planning",
     "taskwrench.demos",
     "taskwrench.validation",
+    "taskwrench.tolerances",
     "taskwrench.sweep",
 ]
 autosummary_generate = True

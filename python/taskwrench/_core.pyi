@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
+__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'DEFAULT_DENSITY', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandDescription', 'HandJoint', 'HandLink', 'HandModel', 'HandShape', 'HullOptions', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TOLERANCES', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -391,6 +391,260 @@ class ThumbRegions:
         """
         str: empty when the regions were painted and matched, else why not.
         """
+class HullOptions:
+    """
+    How mesh collision shapes of a hand are reduced (the C++ ``taskwrench::HullOptions``): the convex
+    hull, then at most ``max_vertices`` of its vertices chosen farthest first until every hull vertex
+    is within ``tolerance`` of their hull. Its defaults are those of :func:`load_hand` and
+    :func:`build_hand`.
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def max_vertices(self) -> int:
+        """
+        int >= 4, default 48
+        """
+    @max_vertices.setter
+    def max_vertices(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tolerance(self) -> float:
+        """
+        float > 0, m, default 0.5e-3
+        """
+    @tolerance.setter
+    def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class HandShape:
+    """
+    One collision shape of a hand link, in the link frame (the C++ ``taskwrench::LinkCollision``).
+    
+    Attributes
+    ----------
+    type : {"box", "sphere", "cylinder", "capsule", "convex_hull"}
+    origin : (4, 4) float, m
+        The shape frame in the link frame (cylinders and capsules along the shape's z).
+    half_sizes : (3,) float, m
+        Box: half sides. Cylinder and capsule: (radius, half length of the axis or of the capsule's
+        cylinder part, 0). Sphere: (radius, 0, 0). Convex hull: unused (zeros).
+    points : (P, 3) float, m
+        Convex hull vertices in the shape frame ((0, 3) otherwise).
+    mesh_file : str
+        The mesh a hull came from ('' for primitives).
+    hull_deviation : float, m
+        How far the mesh's full hull reaches outside ``points``' hull (0 if whole).
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def half_sizes(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) float, m: half sizes (see the class)
+        """
+    @property
+    def hull_deviation(self) -> float:
+        """
+        float, m (see the class)
+        """
+    @property
+    def mesh_file(self) -> str:
+        """
+        str: a hull's mesh file ('' otherwise)
+        """
+    @property
+    def origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) float, m: the shape frame in the link frame
+        """
+    @property
+    def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        (P, 3) float, m: convex hull vertices ((0, 3) otherwise)
+        """
+    @property
+    def pose(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) float, m: ``origin`` (the name the simulators read)
+        """
+    @property
+    def type(self) -> str:
+        """
+        str: box, sphere, cylinder, capsule or convex_hull
+        """
+class HandLink:
+    """
+    One link of a hand: its name, the joint that moves it and its shapes.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def collisions(self) -> list[HandShape]:
+        """
+        list of HandShape: its collision shapes (link frame)
+        """
+    @property
+    def name(self) -> str:
+        """
+        str
+        """
+    @property
+    def parent_joint(self) -> int:
+        """
+        int: index of the joint that moves it; -1 for the root
+        """
+    @property
+    def shapes(self) -> list[HandShape]:
+        """
+        list of HandShape: ``collisions`` (the name the simulators read)
+        """
+class HandJoint:
+    """
+    One joint of a hand's tree (the C++ ``taskwrench::Joint``).
+    
+    The child link frame is ``origin`` (in the parent link frame) at value 0, then moved about or
+    along ``axis`` (unit, child frame) by the joint's value.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def axis(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) float: unit, child frame
+        """
+    @property
+    def child(self) -> int:
+        """
+        int: ``child_link`` (the name the simulators read)
+        """
+    @property
+    def child_link(self) -> int:
+        """
+        int: index of the child link
+        """
+    @property
+    def dof(self) -> int:
+        """
+        int: index into the actuated vector q; -1 for fixed and mimic joints
+        """
+    @property
+    def effort(self) -> float:
+        """
+        float, N m or N (0 if the model gives none)
+        """
+    @property
+    def lower(self) -> float:
+        """
+        float, rad or m (-inf for continuous joints)
+        """
+    @property
+    def mimic(self) -> int:
+        """
+        int: ``mimic_joint`` (the name the simulators read)
+        """
+    @property
+    def mimic_joint(self) -> int:
+        """
+        int: index of the actuated joint this one follows (-1: none); value = multiplier * leader + offset
+        """
+    @property
+    def multiplier(self) -> float:
+        """
+        float
+        """
+    @property
+    def name(self) -> str:
+        """
+        str
+        """
+    @property
+    def offset(self) -> float:
+        """
+        float, rad or m
+        """
+    @property
+    def origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) float, m: the child frame in the parent frame at value 0
+        """
+    @property
+    def parent(self) -> int:
+        """
+        int: ``parent_link`` (the name the simulators read)
+        """
+    @property
+    def parent_link(self) -> int:
+        """
+        int: index of the parent link
+        """
+    @property
+    def type(self) -> str:
+        """
+        str: revolute, continuous, prismatic or fixed
+        """
+    @property
+    def upper(self) -> float:
+        """
+        float, rad or m (inf for continuous joints)
+        """
+    @property
+    def velocity(self) -> float:
+        """
+        float, rad/s or m/s (0 if the model gives none)
+        """
+class HandDescription:
+    """
+    A hand's kinematic tree and collision shapes (the C++ ``taskwrench::HandDescription``): what a
+    model file gives (the URDF parser, the MJCF reader) and what a loaded ``HandModel`` is made of
+    (:meth:`HandModel.description`). ``links[0]`` is the root; links come parents first.
+    
+    Its dict form (:meth:`to_dict`, :meth:`from_dict`, the one reader and writer):
+    ``{"name", "source", "links": [{"name", "shapes": [{"type", "origin", "half_sizes",
+    "points"}]}], "joints": [{"name", "type", "parent_link", "child_link", "origin", "axis",
+    "lower", "upper", "mimic": None or {"joint", "multiplier", "offset"}}]}`` (arrays as numpy
+    arrays, m and rad).
+    """
+    @staticmethod
+    def from_dict(doc: typing.Any) -> HandDescription:
+        """
+        A description from its dict form (see the class); ValueError naming the entry.
+        """
+    def __repr__(self) -> str:
+        ...
+    def to_dict(self) -> dict:
+        """
+        The dict form (see the class).
+        """
+    @property
+    def joints(self) -> list[HandJoint]:
+        """
+        list of HandJoint
+        """
+    @property
+    def links(self) -> list[HandLink]:
+        """
+        list of HandLink, root first, parents before children
+        """
+    @property
+    def mimic_leaders(self) -> list[str]:
+        """
+        list of str: per joint, the name of the joint it follows ('' for none)
+        """
+    @property
+    def name(self) -> str:
+        """
+        str: the hand's name
+        """
+    @property
+    def root(self) -> int:
+        """
+        int: index of the root link (the wrist, fixed in the world): 0
+        """
+    @property
+    def source(self) -> str:
+        """
+        str: the model file
+        """
 class HandModel:
     """
     A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, synergies, clutch).
@@ -400,6 +654,10 @@ class HandModel:
     def clamp(self, q: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
         q clamped into the joint limits.
+        """
+    def description(self) -> HandDescription:
+        """
+        HandDescription: the model's links and joints as built (couplings resolved, DOFs numbered), what the simulators build their hands from.
         """
     def dof_index(self, joint: str) -> int:
         ...
@@ -538,7 +796,7 @@ class PlanningObject:
     ----------
     mesh : TriangleMesh
     regions : ThumbRegions
-    density : float, kg/m^3, default 1000
+    density : float, kg/m^3, default DEFAULT_DENSITY (1000)
     """
     def __init__(self, mesh: TriangleMesh, regions: ThumbRegions, density: typing.SupportsFloat | typing.SupportsIndex = 1000.0) -> None:
         ...
@@ -1972,19 +2230,15 @@ def _run_trials(hand: HandModel, object: PlanningObject, wrists: typing.Any, joi
     """
     Native seeded trials behind taskwrench.validation.validate (see there).
     """
-def build_hand(description: dict, sidecar: typing.Any = None, max_hull_vertices: typing.SupportsInt | typing.SupportsIndex = 48, hull_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0005) -> HandModel:
+def build_hand(description: typing.Any, sidecar: typing.Any = None, max_hull_vertices: typing.SupportsInt | typing.SupportsIndex = 48, hull_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0005) -> HandModel:
     """
     Build a hand from a description (what ``taskwrench.planning.mjcf.read_mjcf`` returns): the same
     native model a URDF gives, with its forward kinematics.
     
     Parameters
     ----------
-    description : dict
-        ``name``, ``source``, ``links`` (root first; each ``name`` and ``shapes``: ``type`` box,
-        sphere, cylinder, capsule or convex_hull, ``origin`` 4x4, ``half_sizes`` (3,) m as in
-        ``collision_shapes`` or ``points`` (n, 3) m) and ``joints`` (``name``, ``type``, ``parent``
-        and ``child`` link indices, ``origin`` 4x4, ``axis``, ``lower``, ``upper``, ``mimic``
-        None or ``{"joint", "multiplier", "offset"}``).
+    description : HandDescription or dict
+        A description, or its dict form (read by :meth:`HandDescription.from_dict`).
     sidecar : str, optional
         The hand sidecar; None gives a kinematics-only model.
     max_hull_vertices, hull_tolerance
@@ -2182,5 +2436,7 @@ def select_k(disturbances: typing.Any, f_max: typing.Any) -> float:
     -------
     float, N
     """
+DEFAULT_DENSITY: float = 1000.0
 OBJECTIVES: tuple = ('coverage', 'epsilon', 'volume', 'km')
+TOLERANCES: dict = {'zero_length': 1e-12, 'zero_sidecar_vector': 1e-09, 'parallel_relative': 1e-09, 'rigid_rotation': 1e-06, 'homogeneous_row': 1e-09, 'unit_quaternion': 1e-06, 'rate_product_slack': 1e-12, 'sample_count_slack': 1e-09, 'small_angle': 1e-15, 'small_angle_quaternion': 1e-12, 'palm_clear': 1e-06}
 __version__: str = '0.1.0'

@@ -261,18 +261,68 @@ def test_bad_input_is_refused_with_a_clear_message(barrett, rod):
 
 
 def _plan_file(tmp_path, grasps, hand="barrett_bh8_280", obj_path=""):
+    """A plan file of the format written before plans recorded their hand's files (the hand is
+    found by its name) holding auto-grasps: what validate reads (wrist, joints) is the
+    auto-grasp's; the metrics, which it does not read, are left at zero."""
+
+    def grasp(i, g):
+        return {
+            "rank": i + 1,
+            "candidate_index": i,
+            "thumb_vertex": 0,
+            "thumb_site": [0.0, 0.0, 0.0],
+            "thumb_direction": [0.0, 0.0, 1.0],
+            "pitch": 0.0,
+            "preshape": np.asarray(g["dofs"]).tolist(),
+            "wrist": np.asarray(g["wrist"]).tolist(),
+            "dofs": np.asarray(g["dofs"]).tolist(),
+            "joints": np.asarray(g["joints"]).tolist(),
+            "contact_points": [],
+            "contact_normals": [],
+            "contact_links": [],
+            "contact_link_names": [],
+            "contact_depths": [],
+            "friction": 1.0,
+            "q": 0.0,
+            "epsilon": 0.0,
+            "volume": 0.0,
+            "k_m": None,
+            "force_closure": False,
+            "gws_rank": 0,
+            "score": 0.0,
+            "curve_ks": [],
+            "curve_q": [],
+            "rho": 1.0,
+            "k": 1.0,
+            "center": [0.0, 0.0, 0.0],
+            "seed": 0,
+            "hand": hand,
+            "object": obj_path,
+        }
+
     doc = {
         "format": "taskwrench.plan/1",
+        "grasps": [grasp(i, g) for i, g in enumerate(grasps)],
+        "candidates": len(grasps),
+        "evaluated": len(grasps),
+        "valid": len(grasps),
+        "rejected": {},
+        "contact_seconds": 0.0,
+        "hull_seconds": 0.0,
+        "coverage_seconds": 0.0,
+        "wall_seconds": 0.0,
+        "threads": 1,
+        "cancelled": False,
+        "rho": 1.0,
+        "k": 1.0,
+        "ks": [],
+        "seed": 0,
+        "objective": "coverage",
+        "method": "exhaustive",
         "hand": hand,
         "object": obj_path,
-        "grasps": [
-            {
-                "wrist": np.asarray(g["wrist"]).tolist(),
-                "joints": np.asarray(g["joints"]).tolist(),
-                "hand": hand,
-            }
-            for g in grasps
-        ],
+        "center": [0.0, 0.0, 0.0],
+        "n_disturbances": 0,
     }
     path = tmp_path / "plan.json"
     path.write_text(json.dumps(doc))

@@ -1,6 +1,8 @@
-"""The defaults seen from Python are the C++ defaults, field by field (read from default-built
-native objects), and the values chosen for them are the ones the demo and the experiments ran
-with before they were defined once."""
+"""What still guards a boundary between the native request objects and Python, now that every
+default is read from them: the Python face of PlanRequest exposes every native field (None for
+the C++ empty values), the conversions of the mm / degree keywords of validation back to the
+native m / rad are exact, the CLI shows the native defaults, the native setters name the field,
+and requests travel by value. The values chosen in C++ that the paper fixes are pinned once."""
 
 from __future__ import annotations
 
@@ -51,6 +53,7 @@ def test_the_chosen_plan_defaults():
     assert (r.objective, r.f_max, r.friction, r.cone_edges, r.top) == ("coverage", 20.0, 1.0, 8, 10)
     assert (r.max_penetration, r.contact_distance, r.closing_tolerance) == (1e-3, 4e-4, 2e-4)
     assert r.screen is True and r.seed == 0 and r.max_candidates == 0
+    assert _core.DEFAULT_DENSITY == 1000.0  # kg/m^3, water: every object without a density
     r.friction = 0.0
     with pytest.raises(ValueError, match="^friction: expected a finite value > 0, got 0"):
         r.validate()
@@ -76,25 +79,42 @@ def _signature_defaults(function) -> dict:
 
 
 @pytest.mark.parametrize("function", [validation.validate, validation.execute_grasp])
-def test_execution_keyword_defaults_are_the_native_ones(function):
-    """validate() and execute_grasp() take thresholds in mm and degrees; converted, their
-    defaults are the native ExecutionRequest's."""
+def test_millimetre_and_degree_defaults_convert_back_to_the_native_ones(function):
+    """validate() and execute_grasp() take thresholds in mm and degrees, read from the native
+    requests; converted back as they convert them, they are the native values bit for bit."""
     native = _core.ExecutionRequest()
     d = _signature_defaults(function)
     assert d["slip_mm"] / 1000.0 == native.slip_distance
     assert math.radians(d["slip_deg"]) == native.slip_angle
-    assert d["friction"] == native.friction
+    if function is validation.validate:
+        trial = _core.TrialRequest()
+        assert d["pose_jitter_mm"] / 1000.0 == trial.pose_jitter
+        assert math.radians(d["pose_jitter_deg"]) == trial.angle_jitter
+        assert d["threads"] is None and trial.threads == 0  # None: every core
 
 
-def test_trial_keyword_defaults_are_the_native_ones():
-    native = _core.TrialRequest()
-    d = _signature_defaults(validation.validate)
-    assert d["trials"] == native.trials
-    assert d["seed"] == native.seed
-    assert d["pose_jitter_mm"] / 1000.0 == native.pose_jitter
-    assert math.radians(d["pose_jitter_deg"]) == native.angle_jitter
-    assert d["friction_jitter"] == native.friction_jitter
-    assert d["threads"] is None and native.threads == 0  # None: every core
+def _cli_defaults(argv: list[str]) -> dict:
+    from taskwrench.cli import build_parser
+
+    return vars(build_parser().parse_args(argv))
+
+
+def test_the_command_line_shows_the_native_defaults():
+    plan = _core.PlanRequest()
+    trial, execution = _core.TrialRequest(), _core.ExecutionRequest()
+    d = _cli_defaults(["plan", "--object", "o", "--hand", "h", "--task", "t", "--out", "x"])
+    assert (d["top"], d["seed"], d["density"]) == (plan.top, plan.seed, _core.DEFAULT_DENSITY)
+    assert d["objective"] == plan.objective and d["max_candidates"] == plan.max_candidates
+    d = _cli_defaults(["validate", "--grasps", "g"])
+    assert (d["trials"], d["seed"], d["density"]) == (
+        trial.trials,
+        trial.seed,
+        _core.DEFAULT_DENSITY,
+    )
+    assert d["slip_mm"] / 1000.0 == execution.slip_distance
+    assert math.radians(d["slip_deg"]) == execution.slip_angle
+    d = _cli_defaults(["quality", "--contacts", "c", "--disturbances", "d"])
+    assert (d["f_max"], d["cone_edges"]) == (plan.f_max, plan.cone_edges)
 
 
 def test_native_setters_name_the_field():

@@ -43,7 +43,7 @@ struct PlanningObject {
 
 /// Builds a PlanningObject (computes normals, mass properties at `density` kg/m^3, the BVH).
 PlanningObject make_planning_object(const TriangleMesh& mesh, const ThumbRegions& regions,
-                                    double density = 1000.0);
+                                    double density = kDefaultDensity);
 
 /// What to rank grasps by. Every result carries every metric regardless.
 enum class Objective { Coverage, Epsilon, Volume, Km };

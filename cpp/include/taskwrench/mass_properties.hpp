@@ -33,12 +33,17 @@ struct MassProperties {
   std::string warning;
 };
 
+/// The density (kg/m^3) of an object when its caller gives none: water, roughly that of the
+/// plastic and wooden tools of the paper. The one definition of that default (Python reads it
+/// from ``_core.DEFAULT_DENSITY``).
+inline constexpr double kDefaultDensity = 1000.0;
+
 /// Mass properties of the solid the mesh bounds, at `density` (kg/m^3, finite and > 0).
 /// A closed mesh wound inward is accepted (the integrals are negated, inward_facing is set, and a
 /// warning says so). A mesh that is not watertight gets `warning` and the ConvexHull fallback:
 /// for a closed shape with a hole the hull is the closest solid we can define without guessing,
 /// and for convex objects (most tool handles) it is exact.
-MassProperties mass_properties(const TriangleMesh& mesh, double density = 1000.0);
+MassProperties mass_properties(const TriangleMesh& mesh, double density = kDefaultDensity);
 
 /// True when, after welding vertices with identical coordinates, every edge is used by exactly
 /// two triangles, once in each direction (closed, manifold along edges, consistently oriented).

@@ -32,7 +32,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--object", required=True, help="object mesh (PLY, OBJ, STL, DAE, glTF)")
     p.add_argument("--regions", help="thumb-region sidecar (default: <mesh stem>.regions.json)")
     p.add_argument("--units", default="m", choices=["m", "cm", "mm"], help="mesh length unit")
-    p.add_argument("--density", type=float, default=1000.0, help="kg/m^3 (default 1000)")
+    p.add_argument(
+        "--density",
+        type=float,
+        default=_core.DEFAULT_DENSITY,
+        help=f"kg/m^3 (default {_core.DEFAULT_DENSITY:g})",
+    )
     p.add_argument("--hand", required=True, help="barrett, shadow, a URDF or an MJCF .xml file")
     p.add_argument(
         "--hand-sidecar",
@@ -86,7 +91,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--seed", type=int, default=default.seed)
     p.add_argument("--threads", type=int, help="worker threads (default: all cores)")
-    p.add_argument("--top", type=int, default=5, help="grasps kept and drawn (default 5)")
+    p.add_argument(
+        "--top",
+        type=int,
+        default=default.top,
+        help=f"grasps kept and drawn (default {default.top}; 0 keeps every valid grasp)",
+    )
     p.add_argument("--out", required=True, help="output folder (new or empty, unless --force)")
     p.add_argument(
         "--force", action="store_true", help="write into a folder that already holds files"

@@ -7,14 +7,16 @@ import json
 
 import numpy as np
 
-from taskwrench._core import Disturbances, GraspWrenchSpace, select_k
+from taskwrench._core import Disturbances, GraspWrenchSpace, PlanRequest, select_k
 from taskwrench.cli._options import add_point_option
 from taskwrench.coverage import format_report, grasp_report
 from taskwrench.io import load_contacts, read_wrench_csv
 
 
 def add_gws_options(parser: argparse.ArgumentParser) -> None:
-    """Options of a grasp wrench space, shared by the subcommands that build one."""
+    """Options of a grasp wrench space, shared by the subcommands that build one (defaults: the
+    native planner's, ``_core.PlanRequest()``)."""
+    edges = PlanRequest().cone_edges
     add_point_option(
         parser, "--center", "torque reference point, m (default 0 0 0)", (0.0, 0.0, 0.0)
     )
@@ -24,11 +26,14 @@ def add_gws_options(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="rho, m (default: largest center-to-contact distance)",
     )
-    parser.add_argument("--cone-edges", type=int, default=8, help="friction cone edges (default 8)")
+    parser.add_argument(
+        "--cone-edges", type=int, default=edges, help=f"friction cone edges (default {edges})"
+    )
     parser.add_argument("--norm", default="L1", choices=["L1", "Linf"], help="UGWS norm")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    f_max = PlanRequest().f_max
     p = sub.add_parser(
         "quality",
         help="metrics of one grasp against a task's disturbances",
@@ -49,8 +54,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     group.add_argument(
         "--f-max",
         type=float,
-        default=20.0,
-        help="hand force limit for k0 = min(max|f|, f_max) (eq. 10; default 20 N)",
+        default=f_max,
+        help=f"hand force limit for k0 = min(max|f|, f_max) (eq. 10; default {f_max:g} N)",
     )
     add_gws_options(p)
     p.add_argument("--curve-points", type=int, default=10, help="points on the Q-k curve")

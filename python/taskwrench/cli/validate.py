@@ -4,35 +4,33 @@
 and every disagreement with its failure phases); ``--protocol directions`` replaces the task's
 sequence by the benchmark's six directional forces (:mod:`taskwrench.simulators.protocols`).
 
-Reads a grasp file written by ``taskwrench.planning`` (``PlanResult.save_json``): a JSON object
-with a ``"grasps"`` list whose entries hold ``"wrist"`` (4 x 4 nested list, the hand's root link
-in the object frame, m) and ``"joints"`` (every joint, rad), plus ``"hand"`` and ``"object"``
-identifiers when present. It is read defensively (only those fields are used), so any file of
-that shape works. A file planned for another hand (another name or joint count) is refused.
+Reads a plan file written by ``taskwrench plan`` (``PlanResult.save_json``), through the one
+plan reader (:func:`taskwrench.planning.load_plan_json`). The plan records its hand's files and
+their digests (``hand_files``): the same hand is loaded from them, and a file that changed since
+is refused by name. ``--hand FILE --hand-sidecar FILE`` (URDF or MJCF alike) name the hand
+instead; plans written before plans recorded their hand's files need them unless the hand is a
+bundled one. A plan for another hand (another name or joint count) is refused.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 from pathlib import Path
-from typing import Any
 
 from taskwrench import _core
 from taskwrench.assets import asset_path
 from taskwrench.io import atomic_write, check_output
+from taskwrench.planning.models import bundled_hand, load_recorded_hand
+from taskwrench.planning.result import PlanResult, load_plan_json
 from taskwrench.twc import load_twc
-
-# Hand names the CLI resolves to bundled URDFs (the names the planner's JSON records, too).
-HANDS = {
-    "barrett": "barrett_bh8_280.urdf",
-    "barrett_bh8_280": "barrett_bh8_280.urdf",
-    "shadow": "shadow_hand.urdf",
-    "shadow_hand": "shadow_hand.urdf",
-}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
+    # The defaults are the native requests', read here for the help text only.
+    trial, execution = _core.TrialRequest(), _core.ExecutionRequest()
+    slip_mm, slip_deg = 1000.0 * execution.slip_distance, math.degrees(execution.slip_angle)
     p = sub.add_parser(
         "validate",
         help="execute planned grasps in Bullet or MuJoCo under a task's disturbances (Table 1)",
@@ -64,15 +62,44 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="force of the directions protocol, in object weights (default 1)",
     )
-    p.add_argument("--trials", type=int, default=10, help="trials per grasp (default 10)")
     p.add_argument(
-        "--hand", default=None, help="barrett, shadow or a URDF path (default: the plan's hand)"
+        "--trials",
+        type=int,
+        default=trial.trials,
+        help=f"trials per grasp (default {trial.trials})",
+    )
+    p.add_argument(
+        "--hand",
+        default=None,
+        help="barrett, shadow, a URDF or an MJCF .xml file (default: the hand files the plan "
+        "records, refused if one changed since)",
+    )
+    p.add_argument(
+        "--hand-sidecar",
+        metavar="SIDECAR",
+        default=None,
+        help="the hand's sidecar (default: the plan's, or <hand stem>.hand.json beside --hand)",
     )
     p.add_argument("--object", default=None, help="object mesh (default: the plan's object)")
-    p.add_argument("--density", type=float, default=1000.0, help="object density, kg/m^3")
-    p.add_argument("--seed", type=int, default=0, help="base seed (default 0)")
-    p.add_argument("--slip-mm", type=float, default=10.0, help="position threshold (10 mm)")
-    p.add_argument("--slip-deg", type=float, default=10.0, help="orientation threshold (10 deg)")
+    p.add_argument(
+        "--density",
+        type=float,
+        default=_core.DEFAULT_DENSITY,
+        help=f"object density, kg/m^3 (default {_core.DEFAULT_DENSITY:g})",
+    )
+    p.add_argument("--seed", type=int, default=trial.seed, help=f"base seed (default {trial.seed})")
+    p.add_argument(
+        "--slip-mm",
+        type=float,
+        default=slip_mm,
+        help=f"position threshold, mm (default {slip_mm:g})",
+    )
+    p.add_argument(
+        "--slip-deg",
+        type=float,
+        default=slip_deg,
+        help=f"orientation threshold, degrees (default {slip_deg:g})",
+    )
     p.add_argument(
         "--demonstration",
         type=int,
@@ -98,32 +125,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=run)
 
 
-def read_grasp_file(path: str | Path) -> dict[str, Any]:
-    """The plan document, checked for the fields validation needs (ValueError naming the file)."""
-    p = Path(path)
-    if not p.is_file():
-        raise ValueError(f"grasps: no such file: {p}")
-    try:
-        doc = json.loads(p.read_text())
-    except json.JSONDecodeError as error:
-        raise ValueError(f"grasps: {p} is not valid JSON: {error}") from None
-    if not isinstance(doc, dict) or not isinstance(doc.get("grasps"), list):
-        raise ValueError(f"grasps: {p}: expected a JSON object with a 'grasps' list")
-    if not doc["grasps"]:
-        raise ValueError(f"grasps: {p} holds no grasp")
-    for i, g in enumerate(doc["grasps"]):
-        if not isinstance(g, dict) or "wrist" not in g or "joints" not in g:
-            raise ValueError(f"grasps: {p}: grasp {i} lacks 'wrist' or 'joints'")
-    return doc
-
-
-def resolve_hand(name: str) -> _core.HandModel:
-    key = name.lower()
-    if key in HANDS:
-        return _core.load_hand(str(asset_path("hands", HANDS[key])), None, [])
-    if Path(name).is_file():
-        return _core.load_hand(name, None, [])
-    raise ValueError(f"hand: expected barrett, shadow or a URDF file, got {name!r}")
+def load_hand_for(plan: PlanResult, args: argparse.Namespace) -> _core.HandModel:
+    """The hand to validate ``plan`` with: ``--hand`` / ``--hand-sidecar`` when given, else the
+    files the plan records (each refused if it is missing or changed since)."""
+    return load_recorded_hand(
+        plan.hand_files,
+        plan.hand,
+        model=args.hand,
+        sidecar=args.hand_sidecar,
+        what=f"plan file {args.grasps}",
+    )
 
 
 def resolve_task(task: str):
@@ -137,15 +148,15 @@ def resolve_task(task: str):
         ) from None
 
 
-def check_hand(hand: _core.HandModel, doc: dict[str, Any], path: str) -> None:
-    """Refuse a plan made for another hand: by name when the file records one, and always by the
-    joint count of its grasps."""
-    planned = doc.get("hand") or doc["grasps"][0].get("hand")
-    if planned and planned != hand.name and HANDS.get(str(planned).lower()) != HANDS.get(hand.name):
-        raise ValueError(f"grasps: {path} was planned for hand {planned!r}, not {hand.name!r}")
+def check_hand(hand: _core.HandModel, plan: PlanResult, path: str) -> None:
+    """Refuse a plan made for another hand: by name, and always by the joint count of its
+    grasps."""
+    planned, name = plan.hand, hand.name
+    if planned and (bundled_hand(planned) or planned) != (bundled_hand(name) or name):
+        raise ValueError(f"grasps: {path} was planned for hand {planned!r}, not {name!r}")
     n = len(hand.joint_names)
-    for i, g in enumerate(doc["grasps"]):
-        got = len(g["joints"])
+    for i, g in enumerate(plan.grasps):
+        got = len(g.joints)
         if got != n:
             raise ValueError(
                 f"grasps: {path}: grasp {i} has {got} joint values, hand "
@@ -166,13 +177,12 @@ def run(args: argparse.Namespace) -> int:
         check_output(args.out, force=args.force, inputs=inputs, what="--out")
     if protocol == "task" and args.task is None:
         raise ValueError("task: --protocol task needs --task (a TWC file or a bundled task name)")
-    doc = read_grasp_file(args.grasps)
-    hand_name = args.hand or doc.get("hand") or doc["grasps"][0].get("hand")
-    if not hand_name:
-        raise ValueError("hand: the plan file names no hand; pass --hand")
-    hand = resolve_hand(str(hand_name))
-    check_hand(hand, doc, args.grasps)
-    mesh_path = args.object or doc.get("object") or doc["grasps"][0].get("object")
+    plan = load_plan_json(args.grasps)
+    if not plan.grasps:
+        raise ValueError(f"grasps: {args.grasps} holds no grasp")
+    hand = load_hand_for(plan, args)
+    check_hand(hand, plan, args.grasps)
+    mesh_path = args.object or plan.object
     if not mesh_path:
         raise ValueError("object: the plan file names no object mesh; pass --object")
     if not Path(mesh_path).is_file():
@@ -182,7 +192,7 @@ def run(args: argparse.Namespace) -> int:
             raise ValueError(f"object: no such mesh: {mesh_path}") from None
     mesh = _core.load_mesh(str(mesh_path), "m")
     obj = _core.PlanningObject(mesh, _core.load_thumb_regions(mesh), args.density)
-    grasps = doc["grasps"][: args.top] if args.top else doc["grasps"]
+    grasps = plan.grasps[: args.top] if args.top else plan.grasps
     task = resolve_task(args.task) if args.task is not None else None
     extra = {}
     if args.directions_factor is not None:

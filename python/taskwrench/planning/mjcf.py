@@ -48,7 +48,8 @@ class MjcfHand:
     Attributes
     ----------
     description : dict
-        ``{"name", "source", "links": [...], "joints": [...]}`` for ``_core.build_hand``.
+        ``{"name", "source", "links": [...], "joints": [...]}`` for ``_core.build_hand``: the
+        dict form of ``_core.HandDescription`` (``HandDescription.from_dict`` reads it).
     root_body : str
         The body the hand hangs from (its own joints to its parent are dropped).
     couplings : dict
@@ -228,8 +229,8 @@ def read_mjcf(path: str | Path, body: str | None = None) -> MjcfHand:
                 {
                     "name": jname,
                     "type": ("revolute" if limited else "continuous") if hinge else "prismatic",
-                    "parent": link,
-                    "child": child,
+                    "parent_link": link,
+                    "child_link": child,
                     "origin": offset @ _translation(pivot),
                     "axis": np.asarray(model.jnt_axis[j], dtype=float),
                     "lower": lo,
@@ -246,8 +247,8 @@ def read_mjcf(path: str | Path, body: str | None = None) -> MjcfHand:
                 {
                     "name": f"{name}__fixed",
                     "type": "fixed",
-                    "parent": link,
-                    "child": child,
+                    "parent_link": link,
+                    "child_link": child,
                     "origin": offset,
                     "axis": np.array([1.0, 0.0, 0.0]),
                     "lower": 0.0,

@@ -3,6 +3,7 @@ default preshapes (the search's remaining DOFs, paper section 2.6)."""
 
 from __future__ import annotations
 
+import hashlib
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
@@ -15,11 +16,14 @@ from taskwrench.assets import asset_path
 
 __all__ = [
     "BUNDLED_HANDS",
-    "load_hand_kinematics",
     "DEFAULT_PRESHAPES",
+    "bundled_hand",
     "default_preshapes",
+    "hand_files",
     "load_hand",
+    "load_hand_kinematics",
     "load_object",
+    "load_recorded_hand",
     "preshape_grid_size",
 ]
 
@@ -44,7 +48,7 @@ def load_object(
     mesh: str | Path | _core.TriangleMesh,
     regions: str | Path | None = None,
     unit: str = "m",
-    density: float = 1000.0,
+    density: float = _core.DEFAULT_DENSITY,
 ) -> _core.PlanningObject:
     """Load an object for planning: mesh, thumb regions, mass properties and collision mesh.
 
@@ -57,7 +61,7 @@ def load_object(
         beside the mesh if it exists, else none (every vertex allowed, with a warning).
     unit : {"m", "cm", "mm"}, default "m"
         Length unit of the mesh file.
-    density : float, kg/m^3, default 1000
+    density : float, kg/m^3, default ``_core.DEFAULT_DENSITY`` (1000)
         For the mass properties (the COM is the torque reference point; rho the largest
         COM-to-surface distance).
 
@@ -105,6 +109,14 @@ def load_object(
 HAND_SUFFIXES = (".urdf", ".xml")
 
 
+def bundled_hand(name: str) -> str | None:
+    """The :data:`BUNDLED_HANDS` key of a bundled hand's name: the key itself or the name its
+    model file carries (its stem: ``barrett_bh8_280``), any case; None for another name."""
+    key = str(name).lower()
+    stems = {Path(f).stem: k for k, f in BUNDLED_HANDS.items()}
+    return key if key in BUNDLED_HANDS else stems.get(key)
+
+
 def _hand_path(hand: str | Path) -> Path:
     name = str(hand)
     if name.lower() in BUNDLED_HANDS:
@@ -145,8 +157,8 @@ def load_hand(
     sidecar: str | Path | None = None,
     *,
     body: str | None = None,
-    max_hull_vertices: int = 48,
-    hull_tolerance: float = 0.5e-3,
+    max_hull_vertices: int = _core.HullOptions().max_vertices,
+    hull_tolerance: float = _core.HullOptions().tolerance,
 ) -> _core.HandModel:
     """Load a hand: a bundled name ("barrett", "shadow"), a URDF or an MJCF file, with its
     sidecar.
@@ -162,8 +174,8 @@ def load_hand(
     body : str, optional
         MJCF only: the body the hand hangs from; default the sidecar's ``mjcf_body``, else the
         reader's default (the parent of the first body with joints).
-    max_hull_vertices : int >= 4, default 48
-    hull_tolerance : float, m, default 0.5e-3
+    max_hull_vertices : int >= 4, default 48 (``_core.HullOptions()``)
+    hull_tolerance : float, m, default 0.5e-3 (``_core.HullOptions()``)
         Mesh collision shapes become their convex hull, reduced to at most
         ``max_hull_vertices`` vertices (farthest first) once all are within ``hull_tolerance``.
 
@@ -359,3 +371,123 @@ def hand_summary(hand: _core.HandModel) -> dict[str, Any]:
         "dof_names": list(hand.dof_names),
         "thumb_dofs": list(hand.thumb_dofs),
     }
+
+
+# ----------------------------------------------------------------------- the hand of a plan
+#: What a plan records about its hand's files (``PlanResult.hand_files``).
+HAND_FILE_FIELDS = ("model", "model_sha256", "sidecar", "sidecar_sha256", "mjcf_body")
+
+
+def file_sha256(path: str | Path) -> str:
+    """The SHA-256 digest of a file's bytes, as lowercase hex."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def hand_files(hand: _core.HandModel) -> dict[str, str | None]:
+    """The files a hand was loaded from, as a plan records them (see :func:`load_recorded_hand`).
+
+    Returns
+    -------
+    dict
+        ``model``: the URDF or MJCF file (absolute path); ``model_sha256``: its SHA-256;
+        ``sidecar``, ``sidecar_sha256``: the same for the hand sidecar (None for a
+        kinematics-only model); ``mjcf_body``: for an MJCF hand, the body it hangs from (its
+        root link), else None. A path that is no file (a hand built in memory) has digest None.
+    """
+    out: dict[str, str | None] = {}
+    for key, name in (("model", hand.urdf_path), ("sidecar", hand.sidecar_path)):
+        path = Path(name) if name else None
+        is_file = path is not None and path.is_file()
+        out[key] = None if path is None else str(path.resolve() if is_file else path)
+        out[f"{key}_sha256"] = file_sha256(path) if is_file else None
+    model = out["model"] or ""
+    out["mjcf_body"] = str(hand.link_names[0]) if model.lower().endswith(".xml") else None
+    return out
+
+
+def _check_record(record: Any, what: str) -> dict[str, str | None]:
+    if not isinstance(record, dict) or set(record) != set(HAND_FILE_FIELDS):
+        got = sorted(record) if isinstance(record, dict) else type(record).__name__
+        raise ValueError(
+            f"{what}: hand_files: expected the fields {list(HAND_FILE_FIELDS)}, got {got}"
+        )
+    for key in HAND_FILE_FIELDS:
+        if record[key] is not None and not isinstance(record[key], str):
+            raise ValueError(
+                f"{what}: hand_files.{key}: expected a string or null, got {record[key]!r}"
+            )
+    if record["model"] is None:
+        raise ValueError(f"{what}: hand_files.model: expected the hand's file, got null")
+    return record
+
+
+def _checked_file(record: dict[str, str | None], key: str, what: str) -> str:
+    path = str(record[key])
+    if not Path(path).is_file():
+        raise ValueError(
+            f"hand: {what} was planned with the hand {key} file {path}, which is missing; "
+            f"pass --hand FILE (and --hand-sidecar FILE) to name the hand"
+        )
+    want, got = record[f"{key}_sha256"], file_sha256(path)
+    if want is not None and got != want:
+        raise ValueError(
+            f"hand: the {key} file {path} changed since {what} was planned (sha256 "
+            f"{want[:12]}... recorded, {got[:12]}... now): re-plan, or pass --hand FILE "
+            "(and --hand-sidecar FILE) to validate with the hand as it is now"
+        )
+    return path
+
+
+def load_recorded_hand(
+    record: dict[str, str | None] | None,
+    name: str = "",
+    *,
+    model: str | Path | None = None,
+    sidecar: str | Path | None = None,
+    what: str = "the plan",
+) -> _core.HandModel:
+    """The hand a plan was made with, from its :func:`hand_files` record.
+
+    Each recorded file must still exist with the recorded digest; ``model`` and ``sidecar``
+    replace the recorded files (and their checks), as ``validate --hand FILE --hand-sidecar
+    FILE`` does. A plan written before plans recorded their hand's files (``record`` None)
+    names its hand only: a bundled hand's name (``barrett``, ``shadow``, or the name their
+    models carry) still resolves; any other needs ``model``.
+
+    Parameters
+    ----------
+    record : dict or None
+        ``PlanResult.hand_files``.
+    name : str
+        ``PlanResult.hand``, for plans without a record.
+    model, sidecar : path, optional
+        The hand file (a bundled name, a URDF or an MJCF file) and its sidecar, overriding the
+        record.
+    what : str
+        The plan, for messages (e.g. its file name).
+
+    Raises
+    ------
+    ValueError
+        A recorded file that is missing or whose digest changed (naming the file and the plan),
+        a plan that names a hand no file is known for, and every error of :func:`load_hand`.
+    """
+    if model is not None:
+        return load_hand(bundled_hand(str(model)) or model, sidecar=sidecar)
+    if record is None:
+        key = bundled_hand(name)
+        if key is not None:
+            return load_hand(key, sidecar=sidecar)
+        raise ValueError(
+            f"hand: {what} names its hand {name!r} only (it was written before plans recorded "
+            f"the hand's files); pass --hand FILE (and --hand-sidecar FILE) to name it"
+        )
+    record = _check_record(record, what)
+    path = _checked_file(record, "model", what)
+    if sidecar is None and record["sidecar"] is not None:
+        sidecar = _checked_file(record, "sidecar", what)
+    return load_hand(path, sidecar=sidecar, body=record["mjcf_body"])

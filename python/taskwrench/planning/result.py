@@ -15,10 +15,11 @@ from taskwrench.io import atomic_write
 
 __all__ = ["FORMAT", "GraspResult", "PlanResult", "load_plan_json"]
 
-FORMAT = "taskwrench.plan/2"
-# Plans written before ``GraspResult.rank`` became ``position`` (and the request's ``extra_ks``
-# became ``ks``); read, never written.
-READABLE_FORMATS = ("taskwrench.plan/1", FORMAT)
+FORMAT = "taskwrench.plan/3"
+# Read, never written: plan/1, before ``GraspResult.rank`` became ``position`` (and the
+# request's ``extra_ks`` became ``ks``); plan/2, before plans recorded their hand's files
+# (``PlanResult.hand_files``: such a plan names its hand only).
+READABLE_FORMATS = ("taskwrench.plan/1", "taskwrench.plan/2", FORMAT)
 
 
 def _array(value: Any, shape_tail: tuple[int, ...] = ()) -> np.ndarray:
@@ -244,6 +245,12 @@ class PlanResult:
     tops : dict of str -> list of GraspResult
         The best grasps by each further objective of ``request["objectives"]``, ranked by the
         same search (:meth:`top_by`); empty for a single objective.
+    hand_files : dict or None
+        The files the hand was loaded from, with their SHA-256 digests
+        (:func:`taskwrench.planning.models.hand_files`: ``model``, ``model_sha256``,
+        ``sidecar``, ``sidecar_sha256``, ``mjcf_body``), so that ``taskwrench validate`` loads
+        the same hand (:func:`~taskwrench.planning.models.load_recorded_hand`); None in plans
+        written before plans recorded them.
     """
 
     grasps: list[GraspResult]
@@ -271,6 +278,7 @@ class PlanResult:
     screened: int = 0
     screen_seconds: float = 0.0
     tops: dict[str, list[GraspResult]] = field(default_factory=dict)
+    hand_files: dict[str, str | None] | None = None
 
     def top_by(self, objective: str) -> list[GraspResult]:
         """The best grasps by one of the searched objectives (``objective`` or one of the
@@ -314,6 +322,8 @@ class PlanResult:
                 value = {o: [g.to_dict() for g in gs] for o, gs in value.items()}
             elif isinstance(value, np.ndarray):
                 value = value.tolist()
+            elif name == "hand_files" and value is not None:
+                value = dict(value)
             doc[name] = value
         return doc
 
@@ -339,6 +349,8 @@ class PlanResult:
             d["ks"] = _array(d["ks"])
             d["center"] = _array(d["center"])
             d["rejected"] = {str(k): int(v) for k, v in d["rejected"].items()}
+            if (doc["format"] == FORMAT) != ("hand_files" in d):
+                raise ValueError(f"hand_files: expected it in {FORMAT!r} documents only")
             return cls(**d)
         except (KeyError, TypeError, ValueError) as error:
             raise ValueError(f"{what}: {error}") from None

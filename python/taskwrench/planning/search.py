@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from taskwrench import _core
-from taskwrench.planning.models import default_preshapes
+from taskwrench.planning.models import default_preshapes, hand_files
 from taskwrench.planning.request import PlanRequest
 from taskwrench.planning.result import GraspResult, PlanResult
 from taskwrench.planning.task_frame import REFERENCE_TOLERANCE, resolve_task
@@ -315,6 +315,7 @@ def _finish(
         n_disturbances=int(n_dist),
         request=req,
         tops=tops,
+        hand_files=hand_files(hand),
     )
 
 

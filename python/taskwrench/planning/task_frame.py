@@ -16,13 +16,14 @@ from typing import Any
 import numpy as np
 
 from taskwrench import _core
+from taskwrench.tolerances import TASK_REFERENCE
 from taskwrench.twc import TaskWrenchCluster, load_twc
 
 __all__ = ["OBJECT_FRAMES", "REFERENCE_TOLERANCE", "about_center", "resolve_task"]
 
 # How far (m) a TWC's torque reference point may sit from the object's COM and still be used as
-# it is: 1 mm changes a torque by at most 1 mm x |f|.
-REFERENCE_TOLERANCE = 1e-3
+# it is (taskwrench.tolerances).
+REFERENCE_TOLERANCE = TASK_REFERENCE
 OBJECT_FRAMES = ("object",)
 
 

@@ -22,6 +22,7 @@ import numpy as np
 
 from taskwrench import _core
 from taskwrench.io import WRENCH_COLUMNS
+from taskwrench.tolerances import same_point
 from taskwrench.twc import files
 from taskwrench.twc.files import load_twc, sidecar_path
 from taskwrench.twc.frames import (
@@ -627,9 +628,7 @@ def concatenate(
     first = items[0]._metadata
     for i, c in enumerate(items[1:], start=1):
         m = c._metadata
-        if m.frame != first.frame or not np.allclose(
-            m.reference_point, first.reference_point, rtol=0, atol=1e-12
-        ):
+        if m.frame != first.frame or not same_point(m.reference_point, first.reference_point):
             raise ValueError(
                 f"clusters[{i}]: expected frame {first.frame!r} and reference point "
                 f"{list(first.reference_point)} like clusters[0], got {m.frame!r} and "

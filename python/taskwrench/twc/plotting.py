@@ -24,6 +24,7 @@ from matplotlib.figure import Figure
 
 from taskwrench import _core
 from taskwrench.io import save_figure
+from taskwrench.tolerances import same_point
 from taskwrench.twc.analysis import qq, qq_two_sample
 from taskwrench.twc.cluster import COMPONENT_UNITS, COMPONENTS, TaskWrenchCluster, as_wrench_array
 
@@ -141,9 +142,7 @@ def plot_projections(
         raise ValueError("gws, k: expected both (coverage colouring) or neither")
     covered = None
     if gws is not None:
-        if isinstance(data, TaskWrenchCluster) and not np.allclose(
-            np.asarray(gws.center), data.reference_point, rtol=0, atol=1e-12
-        ):
+        if isinstance(data, TaskWrenchCluster) and not same_point(gws.center, data.reference_point):
             raise ValueError(
                 f"gws: expected center {data.reference_point.tolist()} (the "
                 f"cluster's reference point), got {np.asarray(gws.center).tolist()}"

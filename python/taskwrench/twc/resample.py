@@ -38,6 +38,7 @@ from scipy import optimize, stats
 from scipy.special import logsumexp
 
 from taskwrench import _core
+from taskwrench.tolerances import same_point
 from taskwrench.twc.cluster import TaskWrenchCluster, as_wrench_array
 
 __all__ = [
@@ -523,7 +524,7 @@ def faithfulness(
     """
     a = full if isinstance(full, TaskWrenchCluster) else TaskWrenchCluster(full)
     b = sample if isinstance(sample, TaskWrenchCluster) else TaskWrenchCluster(sample)
-    if not np.allclose(a.reference_point, b.reference_point, rtol=0, atol=1e-12):
+    if not same_point(a.reference_point, b.reference_point):
         raise ValueError(
             f"sample: expected the reference point {a.reference_point.tolist()} of "
             f"full, got {b.reference_point.tolist()}"
@@ -685,7 +686,7 @@ def _ecdf_gap(
 
 def _as_gws(grasp: Any, center: np.ndarray, index: int) -> _core.GraspWrenchSpace:
     if isinstance(grasp, _core.GraspWrenchSpace):
-        if not np.allclose(np.asarray(grasp.center), center, rtol=0, atol=1e-12):
+        if not same_point(grasp.center, center):
             raise ValueError(
                 f"grasps[{index}]: expected a GraspWrenchSpace about the cluster's "
                 f"reference point {center.tolist()}, got center "
