@@ -1,4 +1,5 @@
 // Objects and hands: meshes (assimp), mass properties, thumb regions, URDF hand models and FK.
+#include <map>
 #include <taskwrench/hand_model.hpp>
 #include <taskwrench/mass_properties.hpp>
 #include <taskwrench/mesh.hpp>
@@ -38,6 +39,92 @@ ShapeType hand_shape_type(const std::string& type, const std::string& link) {
     if (type == shape_type_name(t)) return t;
   throw py::value_error("description: link \"" + link + "\": expected shape type box, sphere, "
                         "cylinder, capsule or convex_hull, got \"" + type + "\"");
+}
+
+// A collision shape with the link it belongs to: what HandModel.collision_shapes and
+// HandLink.shapes give (one class, HandShape, for both).
+struct ShapeRecord {
+  LinkCollision collision;
+  int link_index = -1;
+  std::string link;
+};
+
+std::vector<ShapeRecord> shape_records(const Link& l, int index) {
+  std::vector<ShapeRecord> out;
+  for (const LinkCollision& c : l.collisions) out.push_back({c, index, l.name});
+  return out;
+}
+
+// A link with its index (HandDescription.links), so its shapes know their link.
+struct LinkRecord {
+  Link link;
+  int index = -1;
+};
+
+std::vector<LinkRecord> link_records(const std::vector<Link>& links) {
+  std::vector<LinkRecord> out;
+  for (std::size_t i = 0; i < links.size(); ++i) out.push_back({links[i], static_cast<int>(i)});
+  return out;
+}
+
+// A joint with the name of the joint it follows (HandModel.joints, HandDescription.joints).
+struct JointRecord {
+  Joint joint;
+  std::string leader;  ///< "" when it follows none
+};
+
+std::vector<JointRecord> joint_records(const std::vector<Joint>& joints, const std::vector<MimicSpec>& mimics) {
+  std::vector<JointRecord> out;
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    JointRecord r{joints[j], j < mimics.size() ? mimics[j].leader : std::string()};
+    if (!r.leader.empty() && r.joint.mimic_joint < 0) {  // a description before build_hand
+      for (std::size_t k = 0; k < joints.size(); ++k)
+        if (joints[k].name == r.leader) r.joint.mimic_joint = static_cast<int>(k);
+      if (j < mimics.size()) r.joint.multiplier = mimics[j].multiplier, r.joint.offset = mimics[j].offset;
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+// A finger with its links named (HandModel.fingers).
+struct FingerRecord {
+  std::string name;
+  std::string tip_link;
+  int tip_link_index = -1;
+  std::vector<int> links;
+  VectorX closing;
+};
+
+// Item access by the attribute names below, for callers written against the dicts these
+// records replace (``shape["points"]``): the keys are exactly the attributes.
+template <typename Class>
+void add_item_access(Class& cls, std::vector<std::string> keys,
+                     std::map<std::string, std::string> aliases = {}) {
+  for (const auto& [key, attribute] : aliases) keys.push_back(key);
+  auto lookup = [keys, aliases](const py::object& self, const std::string& key) -> py::object {
+    const auto alias = aliases.find(key);
+    if (alias != aliases.end()) return self.attr(alias->second.c_str());
+    for (const std::string& k : keys)
+      if (k == key) return self.attr(key.c_str());
+    return py::object();
+  };
+  cls.def(
+      "__getitem__",
+      [lookup](const py::object& self, const std::string& key) -> py::object {
+        py::object value = lookup(self, key);
+        if (!value) throw py::key_error(key);
+        return value;
+      },
+      py::arg("key"), "The attribute ``key`` (see the class; KeyError for other names).");
+  cls.def(
+      "get",
+      [lookup](const py::object& self, const std::string& key, const py::object& fallback) -> py::object {
+        py::object value = lookup(self, key);
+        return value ? value : fallback;
+      },
+      py::arg("key"), py::arg("default") = py::none(), "The item ``key``, or ``default``.");
+  cls.def("keys", [keys](const py::object&) { return keys; }, "The names item access takes.");
 }
 
 const char* joint_type_name(JointType t) {
@@ -376,11 +463,15 @@ is within ``tolerance`` of their hull. Its defaults are those of :func:`load_han
   // hand_model.hpp (Joint, LinkCollision, Link, HandDescription) bound as classes. The
   // simulators build their hands from HandModel.description(); build_hand takes a description
   // (or its dict form, read by HandDescription.from_dict only).
-  py::class_<LinkCollision>(m, "HandShape", R"doc(
-One collision shape of a hand link, in the link frame (the C++ ``taskwrench::LinkCollision``).
+  py::class_<ShapeRecord> hand_shape(m, "HandShape", R"doc(
+One collision shape of a hand link, in the link frame (the C++ ``taskwrench::LinkCollision``, with
+the link it belongs to).
 
 Attributes
 ----------
+link : str
+link_index : int
+    The link (``HandModel.link_names`` order).
 type : {"box", "sphere", "cylinder", "capsule", "convex_hull"}
 origin : (4, 4) float, m
     The shape frame in the link frame (cylinders and capsules along the shape's z).
@@ -393,60 +484,119 @@ mesh_file : str
     The mesh a hull came from ('' for primitives).
 hull_deviation : float, m
     How far the mesh's full hull reaches outside ``points``' hull (0 if whole).
-)doc")
-      .def_property_readonly("type", [](const LinkCollision& c) { return std::string(shape_type_name(c.shape.type)); },
+
+Item access (``shape["points"]``) takes the same names.
+)doc");
+  hand_shape
+      .def_readonly("link", &ShapeRecord::link, "str: the link's name")
+      .def_readonly("link_index", &ShapeRecord::link_index, "int: the link's index")
+      .def_property_readonly("type", [](const ShapeRecord& r) { return std::string(shape_type_name(r.collision.shape.type)); },
                              "str: box, sphere, cylinder, capsule or convex_hull")
-      .def_property_readonly("origin", [](const LinkCollision& c) { return Eigen::Matrix4d(c.origin.matrix()); },
+      .def_property_readonly("origin", [](const ShapeRecord& r) { return Eigen::Matrix4d(r.collision.origin.matrix()); },
                              "(4, 4) float, m: the shape frame in the link frame")
-      .def_property_readonly("pose", [](const LinkCollision& c) { return Eigen::Matrix4d(c.origin.matrix()); },
+      .def_property_readonly("pose", [](const ShapeRecord& r) { return Eigen::Matrix4d(r.collision.origin.matrix()); },
                              "(4, 4) float, m: ``origin`` (the name the simulators read)")
-      .def_property_readonly("half_sizes", [](const LinkCollision& c) { return Vec3(c.shape.half_sizes); },
+      .def_property_readonly("half_sizes", [](const ShapeRecord& r) { return Vec3(r.collision.shape.half_sizes); },
                              "(3,) float, m: half sizes (see the class)")
-      .def_property_readonly("points", [](const LinkCollision& c) { return Points(c.shape.points); },
+      .def_property_readonly("points", [](const ShapeRecord& r) { return Points(r.collision.shape.points); },
                              "(P, 3) float, m: convex hull vertices ((0, 3) otherwise)")
-      .def_readonly("mesh_file", &LinkCollision::mesh_file, "str: a hull's mesh file ('' otherwise)")
-      .def_readonly("hull_deviation", &LinkCollision::hull_deviation, "float, m (see the class)")
-      .def("__repr__", [](const LinkCollision& c) {
-        return std::string("<taskwrench.HandShape ") + shape_type_name(c.shape.type) + ">";
+      .def_property_readonly("mesh_file", [](const ShapeRecord& r) { return r.collision.mesh_file; },
+                             "str: a hull's mesh file ('' otherwise)")
+      .def_property_readonly("hull_deviation", [](const ShapeRecord& r) { return r.collision.hull_deviation; },
+                             "float, m (see the class)")
+      .def("__repr__", [](const ShapeRecord& r) {
+        return "<taskwrench.HandShape " + std::string(shape_type_name(r.collision.shape.type)) + " on '" +
+               r.link + "'>";
       });
+  add_item_access(hand_shape, {"link", "link_index", "type", "origin", "half_sizes", "points",
+                               "mesh_file", "hull_deviation"});
 
-  py::class_<Link>(m, "HandLink", "One link of a hand: its name, the joint that moves it and its shapes.")
-      .def_readonly("name", &Link::name, "str")
-      .def_readonly("parent_joint", &Link::parent_joint, "int: index of the joint that moves it; -1 for the root")
-      .def_readonly("collisions", &Link::collisions, "list of HandShape: its collision shapes (link frame)")
-      .def_readonly("shapes", &Link::collisions, "list of HandShape: ``collisions`` (the name the simulators read)")
-      .def("__repr__", [](const Link& l) { return "<taskwrench.HandLink '" + l.name + "'>"; });
+  py::class_<FingerRecord> hand_finger(m, "HandFinger", R"doc(
+One finger of a hand's sidecar (the C++ ``taskwrench::Finger``, its tip link named).
 
-  py::class_<Joint>(m, "HandJoint", R"doc(
-One joint of a hand's tree (the C++ ``taskwrench::Joint``).
+Attributes
+----------
+name : str
+tip_link : str
+tip_link_index : int
+links : list of int
+    Links from the palm (exclusive) to the tip (inclusive).
+closing : (n_dofs,) float
+    Closing rate per actuated DOF (0 for the others).
+
+Item access (``finger["tip_link"]``) takes the same names.
+)doc");
+  hand_finger.def_readonly("name", &FingerRecord::name, "str")
+      .def_readonly("tip_link", &FingerRecord::tip_link, "str: the tip link's name")
+      .def_readonly("tip_link_index", &FingerRecord::tip_link_index, "int: the tip link's index")
+      .def_readonly("links", &FingerRecord::links, "list of int: palm (exclusive) to tip (inclusive)")
+      .def_readonly("closing", &FingerRecord::closing, "(n_dofs,) float: closing rate per actuated DOF")
+      .def("__repr__", [](const FingerRecord& f) { return "<taskwrench.HandFinger '" + f.name + "'>"; });
+  add_item_access(hand_finger, {"name", "tip_link", "tip_link_index", "links", "closing"});
+
+  py::class_<LinkRecord>(m, "HandLink", "One link of a hand: its name, the joint that moves it and its shapes.")
+      .def_property_readonly("name", [](const LinkRecord& r) { return r.link.name; }, "str")
+      .def_readonly("index", &LinkRecord::index, "int: its index (``HandModel.link_names`` order)")
+      .def_property_readonly("parent_joint", [](const LinkRecord& r) { return r.link.parent_joint; },
+                             "int: index of the joint that moves it; -1 for the root")
+      .def_property_readonly("shapes", [](const LinkRecord& r) { return shape_records(r.link, r.index); },
+                             "list of HandShape: its collision shapes (link frame)")
+      .def("__repr__", [](const LinkRecord& r) { return "<taskwrench.HandLink '" + r.link.name + "'>"; });
+
+  py::class_<JointRecord> hand_joint(m, "HandJoint", R"doc(
+One joint of a hand's tree (the C++ ``taskwrench::Joint``, with the name of the joint it follows).
 
 The child link frame is ``origin`` (in the parent link frame) at value 0, then moved about or
-along ``axis`` (unit, child frame) by the joint's value.
-)doc")
-      .def_readonly("name", &Joint::name, "str")
-      .def_property_readonly("type", [](const Joint& j) { return std::string(joint_type_name(j.type)); },
+along ``axis`` (unit, child frame) by the joint's value. Item access (``joint["child_link"]``)
+takes the attribute names, except ``"mimic"``, which gives ``mimic_leader`` (the leader's name, as
+the dicts these records replace did).
+)doc");
+  hand_joint.def_property_readonly("name", [](const JointRecord& r) { return r.joint.name; }, "str")
+      .def_property_readonly("type", [](const JointRecord& r) { return std::string(joint_type_name(r.joint.type)); },
                              "str: revolute, continuous, prismatic or fixed")
-      .def_readonly("parent_link", &Joint::parent_link, "int: index of the parent link")
-      .def_readonly("child_link", &Joint::child_link, "int: index of the child link")
-      .def_readonly("parent", &Joint::parent_link, "int: ``parent_link`` (the name the simulators read)")
-      .def_readonly("child", &Joint::child_link, "int: ``child_link`` (the name the simulators read)")
-      .def_property_readonly("origin", [](const Joint& j) { return Eigen::Matrix4d(j.origin.matrix()); },
+      .def_property_readonly("parent_link", [](const JointRecord& r) { return r.joint.parent_link; },
+                             "int: index of the parent link")
+      .def_property_readonly("child_link", [](const JointRecord& r) { return r.joint.child_link; },
+                             "int: index of the child link")
+      .def_property_readonly("parent", [](const JointRecord& r) { return r.joint.parent_link; },
+                             "int: ``parent_link`` (the name the simulators read)")
+      .def_property_readonly("child", [](const JointRecord& r) { return r.joint.child_link; },
+                             "int: ``child_link`` (the name the simulators read)")
+      .def_property_readonly("origin", [](const JointRecord& r) { return Eigen::Matrix4d(r.joint.origin.matrix()); },
                              "(4, 4) float, m: the child frame in the parent frame at value 0")
-      .def_property_readonly("axis", [](const Joint& j) { return Vec3(j.axis); }, "(3,) float: unit, child frame")
-      .def_readonly("lower", &Joint::lower, "float, rad or m (-inf for continuous joints)")
-      .def_readonly("upper", &Joint::upper, "float, rad or m (inf for continuous joints)")
-      .def_readonly("effort", &Joint::effort, "float, N m or N (0 if the model gives none)")
-      .def_readonly("velocity", &Joint::velocity, "float, rad/s or m/s (0 if the model gives none)")
-      .def_readonly("dof", &Joint::dof, "int: index into the actuated vector q; -1 for fixed and mimic joints")
-      .def_readonly("mimic_joint", &Joint::mimic_joint,
-                    "int: index of the actuated joint this one follows (-1: none); "
-                    "value = multiplier * leader + offset")
-      .def_readonly("mimic", &Joint::mimic_joint, "int: ``mimic_joint`` (the name the simulators read)")
-      .def_readonly("multiplier", &Joint::multiplier, "float")
-      .def_readonly("offset", &Joint::offset, "float, rad or m")
-      .def("__repr__", [](const Joint& j) {
-        return "<taskwrench.HandJoint '" + j.name + "' " + joint_type_name(j.type) + ">";
+      .def_property_readonly("axis", [](const JointRecord& r) { return Vec3(r.joint.axis); },
+                             "(3,) float: unit, child frame")
+      .def_property_readonly("lower", [](const JointRecord& r) { return r.joint.lower; },
+                             "float, rad or m (-inf for continuous joints)")
+      .def_property_readonly("upper", [](const JointRecord& r) { return r.joint.upper; },
+                             "float, rad or m (inf for continuous joints)")
+      .def_property_readonly("effort", [](const JointRecord& r) { return r.joint.effort; },
+                             "float, N m or N (0 if the model gives none)")
+      .def_property_readonly("velocity", [](const JointRecord& r) { return r.joint.velocity; },
+                             "float, rad/s or m/s (0 if the model gives none)")
+      .def_property_readonly("dof", [](const JointRecord& r) { return r.joint.dof; },
+                             "int: index into the actuated vector q; -1 for fixed and mimic joints (and "
+                             "in a description not built yet)")
+      .def_property_readonly("mimic_joint", [](const JointRecord& r) { return r.joint.mimic_joint; },
+                             "int: index of the joint this one follows (-1: none); value = multiplier "
+                             "* leader + offset")
+      .def_property_readonly("mimic", [](const JointRecord& r) { return r.joint.mimic_joint; },
+                             "int: ``mimic_joint`` (the name the simulators read)")
+      .def_property_readonly("mimic_leader",
+                             [](const JointRecord& r) -> py::object {
+                               if (r.leader.empty()) return py::none();
+                               return py::str(r.leader);
+                             },
+                             "str or None: the name of the joint this one follows")
+      .def_property_readonly("multiplier", [](const JointRecord& r) { return r.joint.multiplier; }, "float")
+      .def_property_readonly("offset", [](const JointRecord& r) { return r.joint.offset; }, "float, rad or m")
+      .def("__repr__", [](const JointRecord& r) {
+        return "<taskwrench.HandJoint '" + r.joint.name + "' " + joint_type_name(r.joint.type) + ">";
       });
+  add_item_access(hand_joint, {"name", "type", "parent_link", "child_link", "origin", "axis", "lower",
+                               "upper", "effort", "velocity", "dof", "mimic_joint", "mimic_leader",
+                               "multiplier", "offset"},
+                  {{"mimic", "mimic_leader"}});
 
   py::class_<HandDescription>(m, "HandDescription", R"doc(
 A hand's kinematic tree and collision shapes (the C++ ``taskwrench::HandDescription``): what a
@@ -461,19 +611,12 @@ arrays, m and rad).
 )doc")
       .def_readonly("name", &HandDescription::name, "str: the hand's name")
       .def_readonly("source", &HandDescription::source, "str: the model file")
-      .def_readonly("links", &HandDescription::links, "list of HandLink, root first, parents before children")
-      .def_readonly("joints", &HandDescription::joints, "list of HandJoint")
+      .def_property_readonly("links", [](const HandDescription& d) { return link_records(d.links); },
+                             "list of HandLink, root first, parents before children")
+      .def_property_readonly("joints", [](const HandDescription& d) { return joint_records(d.joints, d.mimics); },
+                             "list of HandJoint")
       .def_property_readonly("root", [](const HandDescription&) { return 0; },
                              "int: index of the root link (the wrist, fixed in the world): 0")
-      .def_property_readonly(
-          "mimic_leaders",
-          [](const HandDescription& d) {
-            std::vector<std::string> out;
-            for (std::size_t j = 0; j < d.joints.size(); ++j)
-              out.push_back(j < d.mimics.size() ? d.mimics[j].leader : std::string());
-            return out;
-          },
-          "list of str: per joint, the name of the joint it follows ('' for none)")
       .def("to_dict", &description_to_dict, "The dict form (see the class).")
       .def_static("from_dict", &description_from_dict, py::arg("doc"),
                   "A description from its dict form (see the class); ValueError naming the entry.")
@@ -526,41 +669,17 @@ A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, syn
         return Eigen::Matrix4d(thumb_contact_frame(h).matrix());
       }, "(4, 4) the pad frame in the tip link: x out of the pad, z along pointing")
       .def_property_readonly("joints", [](const HandModel& h) {
-        py::list out;
-        for (const Joint& j : h.joints) {
-          py::dict d;
-          d["name"] = j.name;
-          d["type"] = joint_type_name(j.type);
-          d["parent_link"] = j.parent_link;
-          d["child_link"] = j.child_link;
-          d["origin"] = Eigen::Matrix4d(j.origin.matrix());
-          d["axis"] = Vec3(j.axis);
-          d["lower"] = j.lower;
-          d["upper"] = j.upper;
-          d["dof"] = j.dof;
-          d["mimic"] = j.mimic_joint >= 0 ? py::object(py::str(h.joints[static_cast<std::size_t>(j.mimic_joint)].name))
-                                          : py::object(py::none());
-          d["multiplier"] = j.multiplier;
-          d["offset"] = j.offset;
-          out.append(d);
-        }
-        return out;
-      }, "every joint: name, type, parent_link and child_link (indices into link_names), origin "
-         "4x4, axis, lower, upper, dof (-1 if none), mimic (the actuated leader or None), "
-         "multiplier, offset")
+        return joint_records(h.joints, model_description(h).mimics);
+      }, "list of HandJoint: every joint, in model order (couplings resolved: ``mimic_leader`` names "
+         "the actuated joint a mimic follows)")
       .def_property_readonly("thumb_dofs", [](const HandModel& h) { return thumb_dofs(h); },
                              "indices of the actuated DOFs on the thumb chain, palm first")
       .def_property_readonly("fingers", [](const HandModel& h) {
-        py::list out;
-        for (const Finger& f : h.fingers) {
-          py::dict d;
-          d["name"] = f.name;
-          d["tip_link"] = h.links[static_cast<std::size_t>(f.tip_link)].name;
-          d["closing"] = f.closing;
-          out.append(d);
-        }
+        std::vector<FingerRecord> out;
+        for (const Finger& f : h.fingers)
+          out.push_back({f.name, h.links[static_cast<std::size_t>(f.tip_link)].name, f.tip_link, f.links, f.closing});
         return out;
-      }, "list of dicts: name, tip_link, closing rate per DOF")
+      }, "list of HandFinger: the sidecar's fingers (name, tip_link, closing rate per DOF)")
       .def_property_readonly("grasp_types", [](const HandModel& h) {
         std::vector<std::string> names;
         for (const GraspType& g : h.grasp_types) names.push_back(g.name);
@@ -572,23 +691,13 @@ A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, syn
           "synergy_mean", [](const HandModel& h) { return VectorX(h.synergies.mean); },
           "(n_dofs,) rad or m: the synergy origin, q = mean + basis^T c (empty without synergies)")
       .def_property_readonly("collision_shapes", [](const HandModel& h) {
-        py::list out;
+        std::vector<ShapeRecord> out;
         for (std::size_t l = 0; l < h.links.size(); ++l)
-          for (const LinkCollision& c : h.links[l].collisions) {
-            py::dict d;
-            d["link"] = h.links[l].name;
-            d["link_index"] = static_cast<int>(l);
-            d["type"] = shape_type_name(c.shape.type);
-            d["half_sizes"] = Vec3(c.shape.half_sizes);
-            d["origin"] = Eigen::Matrix4d(c.origin.matrix());
-            d["points"] = Points(c.shape.points);
-            d["hull_deviation"] = c.hull_deviation;
-            out.append(d);
-          }
+          for (ShapeRecord& r : shape_records(h.links[l], static_cast<int>(l))) out.push_back(std::move(r));
         return out;
-      }, "every collision shape: link, link_index, type (box, sphere, cylinder, capsule, convex_hull), "
-         "half_sizes (3,) m (box half extents; sphere (r, 0, 0); cylinder and capsule (r, half length, 0) "
-         "along z), origin 4x4, points (n, 3) m, hull_deviation (m)")
+      }, "list of HandShape: every collision shape, links in model order (type box, sphere, cylinder, "
+         "capsule or convex_hull; half_sizes (3,) m: box half extents, sphere (r, 0, 0), cylinder and "
+         "capsule (r, half length, 0) along z; origin 4x4; points (n, 3) m; hull_deviation m)")
       .def("description", &model_description,
            "HandDescription: the model's links and joints as built (couplings resolved, DOFs "
            "numbered), what the simulators build their hands from.")

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'DEFAULT_DENSITY', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandDescription', 'HandJoint', 'HandLink', 'HandModel', 'HandShape', 'HullOptions', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TOLERANCES', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
+__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'DEFAULT_DENSITY', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandDescription', 'HandFinger', 'HandJoint', 'HandLink', 'HandModel', 'HandShape', 'HullOptions', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TOLERANCES', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -418,10 +418,14 @@ class HullOptions:
         ...
 class HandShape:
     """
-    One collision shape of a hand link, in the link frame (the C++ ``taskwrench::LinkCollision``).
+    One collision shape of a hand link, in the link frame (the C++ ``taskwrench::LinkCollision``, with
+    the link it belongs to).
     
     Attributes
     ----------
+    link : str
+    link_index : int
+        The link (``HandModel.link_names`` order).
     type : {"box", "sphere", "cylinder", "capsule", "convex_hull"}
     origin : (4, 4) float, m
         The shape frame in the link frame (cylinders and capsules along the shape's z).
@@ -434,9 +438,23 @@ class HandShape:
         The mesh a hull came from ('' for primitives).
     hull_deviation : float, m
         How far the mesh's full hull reaches outside ``points``' hull (0 if whole).
+    
+    Item access (``shape["points"]``) takes the same names.
     """
+    def __getitem__(self, key: str) -> typing.Any:
+        """
+        The attribute ``key`` (see the class; KeyError for other names).
+        """
     def __repr__(self) -> str:
         ...
+    def get(self, key: str, default: typing.Any = None) -> typing.Any:
+        """
+        The item ``key``, or ``default``.
+        """
+    def keys(self) -> list[str]:
+        """
+        The names item access takes.
+        """
     @property
     def half_sizes(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
@@ -446,6 +464,16 @@ class HandShape:
     def hull_deviation(self) -> float:
         """
         float, m (see the class)
+        """
+    @property
+    def link(self) -> str:
+        """
+        str: the link's name
+        """
+    @property
+    def link_index(self) -> int:
+        """
+        int: the link's index
         """
     @property
     def mesh_file(self) -> str:
@@ -472,6 +500,61 @@ class HandShape:
         """
         str: box, sphere, cylinder, capsule or convex_hull
         """
+class HandFinger:
+    """
+    One finger of a hand's sidecar (the C++ ``taskwrench::Finger``, its tip link named).
+    
+    Attributes
+    ----------
+    name : str
+    tip_link : str
+    tip_link_index : int
+    links : list of int
+        Links from the palm (exclusive) to the tip (inclusive).
+    closing : (n_dofs,) float
+        Closing rate per actuated DOF (0 for the others).
+    
+    Item access (``finger["tip_link"]``) takes the same names.
+    """
+    def __getitem__(self, key: str) -> typing.Any:
+        """
+        The attribute ``key`` (see the class; KeyError for other names).
+        """
+    def __repr__(self) -> str:
+        ...
+    def get(self, key: str, default: typing.Any = None) -> typing.Any:
+        """
+        The item ``key``, or ``default``.
+        """
+    def keys(self) -> list[str]:
+        """
+        The names item access takes.
+        """
+    @property
+    def closing(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_dofs,) float: closing rate per actuated DOF
+        """
+    @property
+    def links(self) -> list[int]:
+        """
+        list of int: palm (exclusive) to tip (inclusive)
+        """
+    @property
+    def name(self) -> str:
+        """
+        str
+        """
+    @property
+    def tip_link(self) -> str:
+        """
+        str: the tip link's name
+        """
+    @property
+    def tip_link_index(self) -> int:
+        """
+        int: the tip link's index
+        """
 class HandLink:
     """
     One link of a hand: its name, the joint that moves it and its shapes.
@@ -479,9 +562,9 @@ class HandLink:
     def __repr__(self) -> str:
         ...
     @property
-    def collisions(self) -> list[HandShape]:
+    def index(self) -> int:
         """
-        list of HandShape: its collision shapes (link frame)
+        int: its index (``HandModel.link_names`` order)
         """
     @property
     def name(self) -> str:
@@ -496,17 +579,31 @@ class HandLink:
     @property
     def shapes(self) -> list[HandShape]:
         """
-        list of HandShape: ``collisions`` (the name the simulators read)
+        list of HandShape: its collision shapes (link frame)
         """
 class HandJoint:
     """
-    One joint of a hand's tree (the C++ ``taskwrench::Joint``).
+    One joint of a hand's tree (the C++ ``taskwrench::Joint``, with the name of the joint it follows).
     
     The child link frame is ``origin`` (in the parent link frame) at value 0, then moved about or
-    along ``axis`` (unit, child frame) by the joint's value.
+    along ``axis`` (unit, child frame) by the joint's value. Item access (``joint["child_link"]``)
+    takes the attribute names, except ``"mimic"``, which gives ``mimic_leader`` (the leader's name, as
+    the dicts these records replace did).
     """
+    def __getitem__(self, key: str) -> typing.Any:
+        """
+        The attribute ``key`` (see the class; KeyError for other names).
+        """
     def __repr__(self) -> str:
         ...
+    def get(self, key: str, default: typing.Any = None) -> typing.Any:
+        """
+        The item ``key``, or ``default``.
+        """
+    def keys(self) -> list[str]:
+        """
+        The names item access takes.
+        """
     @property
     def axis(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
@@ -525,7 +622,7 @@ class HandJoint:
     @property
     def dof(self) -> int:
         """
-        int: index into the actuated vector q; -1 for fixed and mimic joints
+        int: index into the actuated vector q; -1 for fixed and mimic joints (and in a description not built yet)
         """
     @property
     def effort(self) -> float:
@@ -545,7 +642,12 @@ class HandJoint:
     @property
     def mimic_joint(self) -> int:
         """
-        int: index of the actuated joint this one follows (-1: none); value = multiplier * leader + offset
+        int: index of the joint this one follows (-1: none); value = multiplier * leader + offset
+        """
+    @property
+    def mimic_leader(self) -> typing.Any:
+        """
+        str or None: the name of the joint this one follows
         """
     @property
     def multiplier(self) -> float:
@@ -626,11 +728,6 @@ class HandDescription:
         list of HandLink, root first, parents before children
         """
     @property
-    def mimic_leaders(self) -> list[str]:
-        """
-        list of str: per joint, the name of the joint it follows ('' for none)
-        """
-    @property
     def name(self) -> str:
         """
         str: the hand's name
@@ -678,9 +775,9 @@ class HandModel:
         Posture from synergy coefficients, clamped to the limits.
         """
     @property
-    def collision_shapes(self) -> list:
+    def collision_shapes(self) -> list[HandShape]:
         """
-        every collision shape: link, link_index, type (box, sphere, cylinder, capsule, convex_hull), half_sizes (3,) m (box half extents; sphere (r, 0, 0); cylinder and capsule (r, half length, 0) along z), origin 4x4, points (n, 3) m, hull_deviation (m)
+        list of HandShape: every collision shape, links in model order (type box, sphere, cylinder, capsule or convex_hull; half_sizes (3,) m: box half extents, sphere (r, 0, 0), cylinder and capsule (r, half length, 0) along z; origin 4x4; points (n, 3) m; hull_deviation m)
         """
     @property
     def dof_names(self) -> list[str]:
@@ -688,9 +785,9 @@ class HandModel:
         names of the actuated joints, in the order of q
         """
     @property
-    def fingers(self) -> list:
+    def fingers(self) -> list[HandFinger]:
         """
-        list of dicts: name, tip_link, closing rate per DOF
+        list of HandFinger: the sidecar's fingers (name, tip_link, closing rate per DOF)
         """
     @property
     def grasp_types(self) -> list[str]:
@@ -703,9 +800,9 @@ class HandModel:
         list of str: every joint of the URDF (fixed and mimic ones too), in model order
         """
     @property
-    def joints(self) -> list:
+    def joints(self) -> list[HandJoint]:
         """
-        every joint: name, type, parent_link and child_link (indices into link_names), origin 4x4, axis, lower, upper, dof (-1 if none), mimic (the actuated leader or None), multiplier, offset
+        list of HandJoint: every joint, in model order (couplings resolved: ``mimic_leader`` names the actuated joint a mimic follows)
         """
     @property
     def link_names(self) -> list[str]:

@@ -184,11 +184,20 @@ def test_the_description_round_trips_and_rebuilds_the_same_hand(mjcf_plan):
     rebuilt = _core.build_hand(back, str(sidecar))
     q = np.linspace(0.1, 0.4, hand.n_dofs)
     np.testing.assert_array_equal(rebuilt.link_poses(q), hand.link_poses(q))
-    # The joint records are the ones the simulators read (the MJCF couplings as mimics).
-    leaders = dict(zip(hand.joint_names, desc.mimic_leaders))
-    for j in desc.joints:
+    # The joint records are the ones the simulators read (the MJCF couplings as mimics), and
+    # HandModel.joints gives the same records (item access as the dicts they replace).
+    assert any(j.mimic >= 0 for j in desc.joints)
+    for j, k in zip(desc.joints, hand.joints):
+        assert (j.name, j.mimic, j.mimic_leader, j.dof) == (k.name, k.mimic, k["mimic"], k["dof"])
         if j.mimic >= 0:
-            assert leaders[j.name] == desc.joints[j.mimic].name and j.dof == -1
+            assert j.mimic_leader == desc.joints[j.mimic].name and j.dof == -1
+    shapes = [s for link in desc.links for s in link.shapes]
+    assert [(s.link, s.link_index, s.type) for s in shapes] == [
+        (s["link"], s["link_index"], s["type"]) for s in hand.collision_shapes
+    ]
+    assert {f["tip_link"] for f in hand.fingers} == {f.tip_link for f in hand.fingers}
+    with pytest.raises(KeyError):
+        hand.fingers[0]["tip"]
 
 
 def test_the_description_dict_has_one_schema(mjcf_plan):
