@@ -578,8 +578,8 @@ the dicts these records replace did).
                              "int: index into the actuated vector q; -1 for fixed and mimic joints (and "
                              "in a description not built yet)")
       .def_property_readonly("mimic_joint", [](const JointRecord& r) { return r.joint.mimic_joint; },
-                             "int: index of the joint this one follows (-1: none); value = multiplier "
-                             "* leader + offset")
+                             "int: index of the joint this one follows (-1: none); its value is "
+                             "multiplier times the leader's plus offset")
       .def_property_readonly("mimic", [](const JointRecord& r) { return r.joint.mimic_joint; },
                              "int: ``mimic_joint`` (the name the simulators read)")
       .def_property_readonly("mimic_leader",

@@ -642,7 +642,7 @@ class HandJoint:
     @property
     def mimic_joint(self) -> int:
         """
-        int: index of the joint this one follows (-1: none); value = multiplier * leader + offset
+        int: index of the joint this one follows (-1: none); its value is multiplier times the leader's plus offset
         """
     @property
     def mimic_leader(self) -> typing.Any:

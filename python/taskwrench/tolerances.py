@@ -45,11 +45,11 @@ ZERO_SIDECAR_VECTOR: float = _NATIVE["zero_sidecar_vector"]
 #: A tangent whose part orthogonal to its normal is below this fraction of its length is parallel
 #: to it (``kParallelRelative``).
 PARALLEL_RELATIVE: float = _NATIVE["parallel_relative"]
-#: Largest |R^T R - I| of a rotation a caller gives (``kRigidRotation``).
+#: Largest entry of ``abs(R.T @ R - I)`` of a rotation a caller gives (``kRigidRotation``).
 RIGID_ROTATION: float = _NATIVE["rigid_rotation"]
 #: Largest deviation of a pose's last row from (0, 0, 0, 1) (``kHomogeneousRow``).
 HOMOGENEOUS_ROW: float = _NATIVE["homogeneous_row"]
-#: Largest | |q| - 1 | of a quaternion knot (``kUnitQuaternion``).
+#: Largest ``abs(norm(q) - 1)`` of a quaternion knot (``kUnitQuaternion``).
 UNIT_QUATERNION: float = _NATIVE["unit_quaternion"]
 #: Slack on products of periods and rates, e.g. a step times a sample rate that should be 1
 #: (``kRateProductSlack``). Changes results: it decides sample counts.
@@ -72,7 +72,7 @@ PALM_CLEAR: float = _NATIVE["palm_clear"]
 SAME_POINT: float = 1e-12
 #: m: a task's torque reference point within this of the object's COM is used as it is by the
 #: planner and validation; farther, the task must be shifted (``--shift-to-com``). 1 mm changes
-#: a torque by at most 1 mm x |f|.
+#: a torque by at most 1 mm times the force's magnitude.
 TASK_REFERENCE: float = 1e-3
 
 

@@ -29,6 +29,7 @@ API_MODULES = [
     "taskwrench.planning",
     "taskwrench.demos",
     "taskwrench.validation",
+    "taskwrench.tolerances",
     "taskwrench.sweep",
 ]
 

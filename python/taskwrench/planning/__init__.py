@@ -13,7 +13,14 @@ Quick tour::
     planning.plot_grasp(result.best, hand, obj, "best.png")
 """
 
-from taskwrench.planning.models import BUNDLED_HANDS, default_preshapes, load_hand, load_object
+from taskwrench.planning.models import (
+    BUNDLED_HANDS,
+    default_preshapes,
+    hand_files,
+    load_hand,
+    load_object,
+    load_recorded_hand,
+)
 from taskwrench.planning.plotting import grasp_html, plot_grasp, plot_q_k
 from taskwrench.planning.request import OBJECTIVES, PlanRequest
 from taskwrench.planning.result import GraspResult, PlanResult, load_plan_json
@@ -27,9 +34,11 @@ __all__ = [
     "PlanResult",
     "default_preshapes",
     "grasp_html",
+    "hand_files",
     "load_hand",
     "load_object",
     "load_plan_json",
+    "load_recorded_hand",
     "optimize",
     "plan",
     "plot_grasp",

@@ -247,9 +247,9 @@ class PlanResult:
         same search (:meth:`top_by`); empty for a single objective.
     hand_files : dict or None
         The files the hand was loaded from, with their SHA-256 digests
-        (:func:`taskwrench.planning.models.hand_files`: ``model``, ``model_sha256``,
-        ``sidecar``, ``sidecar_sha256``, ``mjcf_body``), so that ``taskwrench validate`` loads
-        the same hand (:func:`~taskwrench.planning.models.load_recorded_hand`); None in plans
+        (:func:`taskwrench.planning.hand_files`: ``model``, ``model_sha256``, ``sidecar``,
+        ``sidecar_sha256``, ``mjcf_body``), so that ``taskwrench validate`` loads the same hand
+        (:func:`taskwrench.planning.load_recorded_hand`); None in plans
         written before plans recorded them.
     """
 
