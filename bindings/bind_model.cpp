@@ -87,6 +87,14 @@ std::vector<JointRecord> joint_records(const std::vector<Joint>& joints, const s
   return out;
 }
 
+// The records of an immutable description, converted once: the simulators index them in loops.
+template <typename Make>
+py::object cached(const py::object& self, const char* key, Make make) {
+  py::dict attrs = self.attr("__dict__");
+  if (!attrs.contains(key)) attrs[key] = make();
+  return attrs[key];
+}
+
 // A finger with its links named (HandModel.fingers).
 struct FingerRecord {
   std::string name;
@@ -598,7 +606,7 @@ the dicts these records replace did).
                                "multiplier", "offset"},
                   {{"mimic", "mimic_leader"}});
 
-  py::class_<HandDescription>(m, "HandDescription", R"doc(
+  py::class_<HandDescription>(m, "HandDescription", py::dynamic_attr(), R"doc(
 A hand's kinematic tree and collision shapes (the C++ ``taskwrench::HandDescription``): what a
 model file gives (the URDF parser, the MJCF reader) and what a loaded ``HandModel`` is made of
 (:meth:`HandModel.description`). ``links[0]`` is the root; links come parents first.
@@ -611,10 +619,15 @@ arrays, m and rad).
 )doc")
       .def_readonly("name", &HandDescription::name, "str: the hand's name")
       .def_readonly("source", &HandDescription::source, "str: the model file")
-      .def_property_readonly("links", [](const HandDescription& d) { return link_records(d.links); },
-                             "list of HandLink, root first, parents before children")
-      .def_property_readonly("joints", [](const HandDescription& d) { return joint_records(d.joints, d.mimics); },
-                             "list of HandJoint")
+      .def_property_readonly("links", [](const py::object& self) {
+        return cached(self, "_links", [&] { return py::cast(link_records(self.cast<const HandDescription&>().links)); });
+      }, "list of HandLink, root first, parents before children (the same list at every access)")
+      .def_property_readonly("joints", [](const py::object& self) {
+        return cached(self, "_joints", [&] {
+          const auto& d = self.cast<const HandDescription&>();
+          return py::cast(joint_records(d.joints, d.mimics));
+        });
+      }, "list of HandJoint (the same list at every access)")
       .def_property_readonly("root", [](const HandDescription&) { return 0; },
                              "int: index of the root link (the wrist, fixed in the world): 0")
       .def("to_dict", &description_to_dict, "The dict form (see the class).")

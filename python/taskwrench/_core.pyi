@@ -718,14 +718,14 @@ class HandDescription:
         The dict form (see the class).
         """
     @property
-    def joints(self) -> list[HandJoint]:
+    def joints(self) -> typing.Any:
         """
-        list of HandJoint
+        list of HandJoint (the same list at every access)
         """
     @property
-    def links(self) -> list[HandLink]:
+    def links(self) -> typing.Any:
         """
-        list of HandLink, root first, parents before children
+        list of HandLink, root first, parents before children (the same list at every access)
         """
     @property
     def name(self) -> str:
