@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'ClosingState', 'Contacts', 'Coupling', 'Disturbances', 'Environment', 'ExecutionBackend', 'ExecutionRequest', 'ExecutionResult', 'ExecutionSetup', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandModel', 'LinkContact', 'MassProperties', 'MujocoSettings', 'OBJECTIVES', 'ObjectPose', 'ObjectRegime', 'OutOfMemoryError', 'PalmOverlap', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'protocol', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
+__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'DEFAULT_DENSITY', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandDescription', 'HandFinger', 'HandJoint', 'HandLink', 'HandModel', 'HandShape', 'HullOptions', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TOLERANCES', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -391,6 +391,357 @@ class ThumbRegions:
         """
         str: empty when the regions were painted and matched, else why not.
         """
+class HullOptions:
+    """
+    How mesh collision shapes of a hand are reduced (the C++ ``taskwrench::HullOptions``): the convex
+    hull, then at most ``max_vertices`` of its vertices chosen farthest first until every hull vertex
+    is within ``tolerance`` of their hull. Its defaults are those of :func:`load_hand` and
+    :func:`build_hand`.
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def max_vertices(self) -> int:
+        """
+        int >= 4, default 48
+        """
+    @max_vertices.setter
+    def max_vertices(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tolerance(self) -> float:
+        """
+        float > 0, m, default 0.5e-3
+        """
+    @tolerance.setter
+    def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class HandShape:
+    """
+    One collision shape of a hand link, in the link frame (the C++ ``taskwrench::LinkCollision``, with
+    the link it belongs to).
+    
+    Attributes
+    ----------
+    link : str
+    link_index : int
+        The link (``HandModel.link_names`` order).
+    type : {"box", "sphere", "cylinder", "capsule", "convex_hull"}
+    origin : (4, 4) float, m
+        The shape frame in the link frame (cylinders and capsules along the shape's z).
+    half_sizes : (3,) float, m
+        Box: half sides. Cylinder and capsule: (radius, half length of the axis or of the capsule's
+        cylinder part, 0). Sphere: (radius, 0, 0). Convex hull: unused (zeros).
+    points : (P, 3) float, m
+        Convex hull vertices in the shape frame ((0, 3) otherwise).
+    mesh_file : str
+        The mesh a hull came from ('' for primitives).
+    hull_deviation : float, m
+        How far the mesh's full hull reaches outside ``points``' hull (0 if whole).
+    
+    Item access (``shape["points"]``) takes the same names.
+    """
+    def __getitem__(self, key: str) -> typing.Any:
+        """
+        The attribute ``key`` (see the class; KeyError for other names).
+        """
+    def __repr__(self) -> str:
+        ...
+    def get(self, key: str, default: typing.Any = None) -> typing.Any:
+        """
+        The item ``key``, or ``default``.
+        """
+    def keys(self) -> list[str]:
+        """
+        The names item access takes.
+        """
+    @property
+    def half_sizes(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) float, m: half sizes (see the class)
+        """
+    @property
+    def hull_deviation(self) -> float:
+        """
+        float, m (see the class)
+        """
+    @property
+    def link(self) -> str:
+        """
+        str: the link's name
+        """
+    @property
+    def link_index(self) -> int:
+        """
+        int: the link's index
+        """
+    @property
+    def mesh_file(self) -> str:
+        """
+        str: a hull's mesh file ('' otherwise)
+        """
+    @property
+    def origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) float, m: the shape frame in the link frame
+        """
+    @property
+    def points(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+        """
+        (P, 3) float, m: convex hull vertices ((0, 3) otherwise)
+        """
+    @property
+    def pose(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) float, m: ``origin`` (the name the simulators read)
+        """
+    @property
+    def type(self) -> str:
+        """
+        str: box, sphere, cylinder, capsule or convex_hull
+        """
+class HandFinger:
+    """
+    One finger of a hand's sidecar (the C++ ``taskwrench::Finger``, its tip link named).
+    
+    Attributes
+    ----------
+    name : str
+    tip_link : str
+    tip_link_index : int
+    links : list of int
+        Links from the palm (exclusive) to the tip (inclusive).
+    closing : (n_dofs,) float
+        Closing rate per actuated DOF (0 for the others).
+    
+    Item access (``finger["tip_link"]``) takes the same names.
+    """
+    def __getitem__(self, key: str) -> typing.Any:
+        """
+        The attribute ``key`` (see the class; KeyError for other names).
+        """
+    def __repr__(self) -> str:
+        ...
+    def get(self, key: str, default: typing.Any = None) -> typing.Any:
+        """
+        The item ``key``, or ``default``.
+        """
+    def keys(self) -> list[str]:
+        """
+        The names item access takes.
+        """
+    @property
+    def closing(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_dofs,) float: closing rate per actuated DOF
+        """
+    @property
+    def links(self) -> list[int]:
+        """
+        list of int: palm (exclusive) to tip (inclusive)
+        """
+    @property
+    def name(self) -> str:
+        """
+        str
+        """
+    @property
+    def tip_link(self) -> str:
+        """
+        str: the tip link's name
+        """
+    @property
+    def tip_link_index(self) -> int:
+        """
+        int: the tip link's index
+        """
+class HandLink:
+    """
+    One link of a hand: its name, the joint that moves it and its shapes.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def index(self) -> int:
+        """
+        int: its index (``HandModel.link_names`` order)
+        """
+    @property
+    def name(self) -> str:
+        """
+        str
+        """
+    @property
+    def parent_joint(self) -> int:
+        """
+        int: index of the joint that moves it; -1 for the root
+        """
+    @property
+    def shapes(self) -> list[HandShape]:
+        """
+        list of HandShape: its collision shapes (link frame)
+        """
+class HandJoint:
+    """
+    One joint of a hand's tree (the C++ ``taskwrench::Joint``, with the name of the joint it follows).
+    
+    The child link frame is ``origin`` (in the parent link frame) at value 0, then moved about or
+    along ``axis`` (unit, child frame) by the joint's value. Item access (``joint["child_link"]``)
+    takes the attribute names, except ``"mimic"``, which gives ``mimic_leader`` (the leader's name, as
+    the dicts these records replace did).
+    """
+    def __getitem__(self, key: str) -> typing.Any:
+        """
+        The attribute ``key`` (see the class; KeyError for other names).
+        """
+    def __repr__(self) -> str:
+        ...
+    def get(self, key: str, default: typing.Any = None) -> typing.Any:
+        """
+        The item ``key``, or ``default``.
+        """
+    def keys(self) -> list[str]:
+        """
+        The names item access takes.
+        """
+    @property
+    def axis(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) float: unit, child frame
+        """
+    @property
+    def child(self) -> int:
+        """
+        int: ``child_link`` (the name the simulators read)
+        """
+    @property
+    def child_link(self) -> int:
+        """
+        int: index of the child link
+        """
+    @property
+    def dof(self) -> int:
+        """
+        int: index into the actuated vector q; -1 for fixed and mimic joints (and in a description not built yet)
+        """
+    @property
+    def effort(self) -> float:
+        """
+        float, N m or N (0 if the model gives none)
+        """
+    @property
+    def lower(self) -> float:
+        """
+        float, rad or m (-inf for continuous joints)
+        """
+    @property
+    def mimic(self) -> int:
+        """
+        int: ``mimic_joint`` (the name the simulators read)
+        """
+    @property
+    def mimic_joint(self) -> int:
+        """
+        int: index of the joint this one follows (-1: none); its value is multiplier times the leader's plus offset
+        """
+    @property
+    def mimic_leader(self) -> typing.Any:
+        """
+        str or None: the name of the joint this one follows
+        """
+    @property
+    def multiplier(self) -> float:
+        """
+        float
+        """
+    @property
+    def name(self) -> str:
+        """
+        str
+        """
+    @property
+    def offset(self) -> float:
+        """
+        float, rad or m
+        """
+    @property
+    def origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) float, m: the child frame in the parent frame at value 0
+        """
+    @property
+    def parent(self) -> int:
+        """
+        int: ``parent_link`` (the name the simulators read)
+        """
+    @property
+    def parent_link(self) -> int:
+        """
+        int: index of the parent link
+        """
+    @property
+    def type(self) -> str:
+        """
+        str: revolute, continuous, prismatic or fixed
+        """
+    @property
+    def upper(self) -> float:
+        """
+        float, rad or m (inf for continuous joints)
+        """
+    @property
+    def velocity(self) -> float:
+        """
+        float, rad/s or m/s (0 if the model gives none)
+        """
+class HandDescription:
+    """
+    A hand's kinematic tree and collision shapes (the C++ ``taskwrench::HandDescription``): what a
+    model file gives (the URDF parser, the MJCF reader) and what a loaded ``HandModel`` is made of
+    (:meth:`HandModel.description`). ``links[0]`` is the root; links come parents first.
+    
+    Its dict form (:meth:`to_dict`, :meth:`from_dict`, the one reader and writer):
+    ``{"name", "source", "links": [{"name", "shapes": [{"type", "origin", "half_sizes",
+    "points"}]}], "joints": [{"name", "type", "parent_link", "child_link", "origin", "axis",
+    "lower", "upper", "mimic": None or {"joint", "multiplier", "offset"}}]}`` (arrays as numpy
+    arrays, m and rad).
+    """
+    @staticmethod
+    def from_dict(doc: typing.Any) -> HandDescription:
+        """
+        A description from its dict form (see the class); ValueError naming the entry.
+        """
+    def __repr__(self) -> str:
+        ...
+    def to_dict(self) -> dict:
+        """
+        The dict form (see the class).
+        """
+    @property
+    def joints(self) -> typing.Any:
+        """
+        list of HandJoint (the same list at every access)
+        """
+    @property
+    def links(self) -> typing.Any:
+        """
+        list of HandLink, root first, parents before children (the same list at every access)
+        """
+    @property
+    def name(self) -> str:
+        """
+        str: the hand's name
+        """
+    @property
+    def root(self) -> int:
+        """
+        int: index of the root link (the wrist, fixed in the world): 0
+        """
+    @property
+    def source(self) -> str:
+        """
+        str: the model file
+        """
 class HandModel:
     """
     A robot hand from a URDF and its sidecar (thumb chain, fingers, grasp types, synergies, clutch).
@@ -400,6 +751,10 @@ class HandModel:
     def clamp(self, q: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
         q clamped into the joint limits.
+        """
+    def description(self) -> HandDescription:
+        """
+        HandDescription: the model's links and joints as built (couplings resolved, DOFs numbered), what the simulators build their hands from.
         """
     def dof_index(self, joint: str) -> int:
         ...
@@ -420,9 +775,9 @@ class HandModel:
         Posture from synergy coefficients, clamped to the limits.
         """
     @property
-    def collision_shapes(self) -> list:
+    def collision_shapes(self) -> list[HandShape]:
         """
-        every collision shape: link, link_index, type (box, sphere, cylinder, capsule, convex_hull), half_sizes (3,) m (box half extents; sphere (r, 0, 0); cylinder and capsule (r, half length, 0) along z), origin 4x4, points (n, 3) m, hull_deviation (m)
+        list of HandShape: every collision shape, links in model order (type box, sphere, cylinder, capsule or convex_hull; half_sizes (3,) m: box half extents, sphere (r, 0, 0), cylinder and capsule (r, half length, 0) along z; origin 4x4; points (n, 3) m; hull_deviation m)
         """
     @property
     def dof_names(self) -> list[str]:
@@ -430,9 +785,9 @@ class HandModel:
         names of the actuated joints, in the order of q
         """
     @property
-    def fingers(self) -> list:
+    def fingers(self) -> list[HandFinger]:
         """
-        list of dicts: name, tip_link, closing rate per DOF
+        list of HandFinger: the sidecar's fingers (name, tip_link, closing rate per DOF)
         """
     @property
     def grasp_types(self) -> list[str]:
@@ -445,9 +800,9 @@ class HandModel:
         list of str: every joint of the URDF (fixed and mimic ones too), in model order
         """
     @property
-    def joints(self) -> list:
+    def joints(self) -> list[HandJoint]:
         """
-        every joint: name, type, parent_link and child_link (indices into link_names), origin 4x4, axis, lower, upper, dof (-1 if none), mimic (the actuated leader or None), multiplier, offset
+        list of HandJoint: every joint, in model order (couplings resolved: ``mimic_leader`` names the actuated joint a mimic follows)
         """
     @property
     def link_names(self) -> list[str]:
@@ -538,7 +893,7 @@ class PlanningObject:
     ----------
     mesh : TriangleMesh
     regions : ThumbRegions
-    density : float, kg/m^3, default 1000
+    density : float, kg/m^3, default DEFAULT_DENSITY (1000)
     """
     def __init__(self, mesh: TriangleMesh, regions: ThumbRegions, density: typing.SupportsFloat | typing.SupportsIndex = 1000.0) -> None:
         ...
@@ -1710,21 +2065,8 @@ class Perturbation:
     """
     Where the object actually sits relative to the planned pose, and how far friction differs.
     """
-    @staticmethod
-    def from_dict(doc: dict) -> Perturbation:
-        """
-        From :meth:`to_dict`'s dict (ValueError naming a bad field).
-        """
-    def __getstate__(self) -> dict:
-        ...
     def __init__(self) -> None:
         ...
-    def __setstate__(self, arg0: dict) -> None:
-        ...
-    def to_dict(self) -> dict:
-        """
-        JSON-ready dict: translation, rotation, friction_scale.
-        """
     def validate(self) -> None:
         """
         ValueError naming the first bad field.
@@ -1757,21 +2099,6 @@ class ExecutionResult:
     """
     The outcome of one execution (C++ taskwrench::ExecutionResult).
     """
-    @staticmethod
-    def from_dict(doc: dict) -> ExecutionResult:
-        """
-        From :meth:`to_dict`'s dict (ValueError naming a missing or bad field).
-        """
-    def __getstate__(self) -> dict:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, arg0: dict) -> None:
-        ...
-    def to_dict(self, trace: bool = False) -> dict:
-        """
-        JSON-ready dict of every field (a NaN failure time as None; the slip trace only if ``trace``): the one serializer of an execution outcome.
-        """
     @property
     def close_duration(self) -> float:
         """
@@ -1968,395 +2295,9 @@ class TrialsResult:
     @trials.setter
     def trials(self, arg0: collections.abc.Sequence[ExecutionResult]) -> None:
         ...
-class protocol:
-    """
-    The execution protocol's fixed numbers (C++ taskwrench::protocol).
-    """
-    HOLD_SERVO_GAIN: typing.ClassVar[float] = 50.0
-    MIN_LINK_CONTACT_FORCE: typing.ClassVar[float] = 0.05
-    MIN_LINK_INERTIA: typing.ClassVar[float] = 1e-07
-    MIN_LINK_MASS: typing.ClassVar[float] = 0.005
-    PALM_CLEAR_DEPTH: typing.ClassVar[float] = 1e-06
-    PALM_CLEAR_PASSES: typing.ClassVar[int] = 8
-    SAMPLE_INDEX_SLACK: typing.ClassVar[float] = 1e-09
-    STALL_FRACTION: typing.ClassVar[float] = 0.02
-    STALL_TIME: typing.ClassVar[float] = 0.02
-class ObjectRegime:
-    """
-    What the object does in a phase of the protocol.
-    """
-    def __init__(self) -> None:
-        ...
-    @property
-    def damping(self) -> float:
-        """
-        float in [0, 1]: fraction of its velocity lost per second
-        """
-    @damping.setter
-    def damping(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def held(self) -> bool:
-        """
-        bool: pinned where it is (static)
-        """
-    @held.setter
-    def held(self, arg0: bool) -> None:
-        ...
-    @property
-    def weight(self) -> bool:
-        """
-        bool: the world's gravity acts on it
-        """
-    @weight.setter
-    def weight(self, arg0: bool) -> None:
-        ...
-class ObjectPose:
-    """
-    The object's COM (m) and orientation in the world.
-    """
-    @typing.overload
-    def __init__(self) -> None:
-        ...
-    @typing.overload
-    def __init__(self, com: typing.Any, rotation: typing.Any) -> None:
-        """
-        From a (3,) COM (m) and a (3, 3) rotation.
-        """
-    @property
-    def com(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        """
-        (3,) float, m, world frame
-        """
-    @com.setter
-    def com(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
-        ...
-    @property
-    def rotation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
-        """
-        (3, 3) float: the object axes as columns
-        """
-    @rotation.setter
-    def rotation(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
-        ...
-class PalmOverlap:
-    """
-    The deepest object-palm overlap and the way out.
-    """
-    @typing.overload
-    def __init__(self) -> None:
-        ...
-    @typing.overload
-    def __init__(self, depth: typing.SupportsFloat | typing.SupportsIndex, direction: typing.Any) -> None:
-        """
-        From a depth (m) and a (3,) unit direction.
-        """
-    @property
-    def depth(self) -> float:
-        """
-        float, m (0: no overlap)
-        """
-    @depth.setter
-    def depth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def direction(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        """
-        (3,) float: the way the object moves out
-        """
-    @direction.setter
-    def direction(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
-        ...
-class LinkContact:
-    """
-    One hand link touching the object.
-    """
-    def __init__(self, link: str, force: typing.SupportsFloat | typing.SupportsIndex, points: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def force(self) -> float:
-        """
-        float, N: summed normal force
-        """
-    @force.setter
-    def force(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def link(self) -> str:
-        """
-        str: the link's name
-        """
-    @link.setter
-    def link(self, arg0: str) -> None:
-        ...
-    @property
-    def points(self) -> int:
-        """
-        int: contact points
-        """
-    @points.setter
-    def points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-class ClosingState:
-    """
-    The state when the fingers have closed (phase 1).
-    """
-    @property
-    def close_duration(self) -> float:
-        """
-        float, s
-        """
-    @property
-    def close_slip_angle(self) -> float:
-        """
-        float, rad
-        """
-    @property
-    def close_slip_distance(self) -> float:
-        """
-        float, m
-        """
-    @property
-    def links(self) -> list[LinkContact]:
-        """
-        list of LinkContact
-        """
-    @property
-    def weight(self) -> float:
-        """
-        float, N: object mass x |gravity|
-        """
-class ExecutionSetup:
-    """
-    What the protocol decides for one run before any physics (C++ taskwrench::ExecutionSetup, made by
-    :func:`_execution_setup`): a backend builds its scene from it. Per-joint arrays are in the hand's
-    joint order.
-    """
-    @property
-    def closing_rates(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        """
-        (n_joints,) float
-        """
-    @property
-    def friction(self) -> float:
-        """
-        float: mu as used
-        """
-    @property
-    def joints(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        """
-        (n_joints,) float: the planned joint values
-        """
-    @property
-    def locked(self) -> list[bool]:
-        """
-        list of bool: locked at the grasp value
-        """
-    @property
-    def object_com(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        """
-        (3,) float, m: the start COM
-        """
-    @property
-    def object_mass(self) -> float:
-        """
-        float, kg
-        """
-    @property
-    def object_rotation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
-        """
-        (3, 3) float: the object's start orientation (about its COM)
-        """
-    @property
-    def perturbation(self) -> Perturbation:
-        """
-        Perturbation
-        """
-    @property
-    def range_lower(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        """
-        (n_joints,) float
-        """
-    @property
-    def range_upper(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        """
-        (n_joints,) float
-        """
-    @property
-    def start_joints(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        """
-        (n_joints,) float: preopened start
-        """
-    @property
-    def torque_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        """
-        (n_joints,) float, N m (N)
-        """
-    @property
-    def wrist(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
-        """
-        (4, 4) float: the wrist pose, object frame = world
-        """
-class ExecutionBackend:
-    """
-    A physics engine behind the execution protocol (C++ taskwrench::ExecutionBackend). Subclass it in
-    Python and implement every method; :func:`_run_protocol` calls, per step, ``joint_positions()``,
-    ``command_joints(velocity, lower, upper)`` (and ``apply_object_wrench(force, torque)`` in the
-    disturbance phase), ``step()``, ``object_pose()``; ``set_object_regime(regime)`` at each phase;
-    ``palm_overlap()`` / ``translate_object(shift)`` before the first step; ``link_contacts()`` after
-    closing (diagnosis only). Call ``super().__init__()`` in ``__init__``.
-    """
-    def __init__(self) -> None:
-        ...
-    def apply_object_wrench(self, force: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], torque: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
-        """
-        (3,) N at the COM and (3,) N m, world frame, for the next step.
-        """
-    def command_joints(self, velocity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], lower: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], upper: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
-        """
-        Velocity targets and ranges (n_joints,) for the next step.
-        """
-    def joint_positions(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        """
-        (n_joints,) float: joint values now.
-        """
-    def link_contacts(self) -> list[LinkContact]:
-        """
-        list of LinkContact now.
-        """
-    def object_pose(self) -> ObjectPose:
-        """
-        ObjectPose now.
-        """
-    def palm_overlap(self) -> PalmOverlap:
-        """
-        PalmOverlap now.
-        """
-    def set_object_regime(self, regime: ObjectRegime) -> None:
-        """
-        The object's ObjectRegime from now on.
-        """
-    def step(self) -> None:
-        """
-        One step.
-        """
-    def step_size(self) -> float:
-        """
-        float, s: the engine's fixed step.
-        """
-    def translate_object(self, shift: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
-        """
-        Move the object rigidly by (3,) m, world frame.
-        """
-class MujocoSettings:
-    """
-    The MuJoCo scene's own settings (C++ taskwrench::MujocoSettings; the protocol's are
-    ExecutionRequest's). Every default is the C++ default; :meth:`validate` is the one check.
-    taskwrench.simulators.mujoco_scene says why each value.
-    """
-    @typing.overload
-    def __init__(self) -> None:
-        ...
-    @typing.overload
-    def __init__(self, other: MujocoSettings) -> None:
-        """
-        A copy.
-        """
-    def validate(self) -> None:
-        """
-        ValueError naming the first bad field.
-        """
-    @property
-    def armature(self) -> float:
-        """
-        float > 0, kg m^2, default 1e-3: reflected motor inertia per hand joint.
-        """
-    @armature.setter
-    def armature(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def coacd_threshold(self) -> float:
-        """
-        float in (0, 1], default 0.05: CoACD's concavity threshold.
-        """
-    @coacd_threshold.setter
-    def coacd_threshold(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def condim(self) -> int:
-        """
-        int, 3 (default, sliding friction) or 4 (and torsional).
-        """
-    @condim.setter
-    def condim(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def impratio(self) -> float:
-        """
-        float > 0, default 10: frictional / normal impedance of elliptic cones.
-        """
-    @impratio.setter
-    def impratio(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def internal_step(self) -> float:
-        """
-        float > 0, s, default 1e-3: MuJoCo's fixed step (implicitfast).
-        """
-    @internal_step.setter
-    def internal_step(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def noslip_iterations(self) -> int:
-        """
-        int >= 0, default 10: noslip passes.
-        """
-    @noslip_iterations.setter
-    def noslip_iterations(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def object_collision(self) -> str:
-        """
-        str, 'hull' (default) or 'coacd': the object's collision geometry.
-        """
-    @object_collision.setter
-    def object_collision(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def solref_time(self) -> float:
-        """
-        float > 0, s, default 0.004: contact time constant.
-        """
-    @solref_time.setter
-    def solref_time(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def solver_iterations(self) -> int:
-        """
-        int >= 1, default 100: Newton iterations.
-        """
-    @solver_iterations.setter
-    def solver_iterations(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def torsional(self) -> float:
-        """
-        float > 0, m, default 0.005: torsional friction = this x mu (condim 4).
-        """
-    @torsional.setter
-    def torsional(self, arg1: typing.Any) -> None:
-        ...
 def _auto_grasp(hand: HandModel, object: PlanningObject, request: PlanRequest, candidate: GraspCandidate) -> dict:
     """
     Auto-grasp one candidate: wrist, joints, per-link contacts (link, points, normals, depths).
-    """
-def _closing_rates(hand: HandModel) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-    """
-    (n_joints,) float: the closing rate of every joint (0: holding or fixed).
-    """
-def _closing_state(hand: HandModel, object: PlanningObject, wrist: typing.Any, joints: typing.Any, request: ExecutionRequest, perturbation: Perturbation = ...) -> ClosingState:
-    """
-    Phase 1 in Bullet, then the links touching the object: ClosingState.
     """
 def _convex_hull(points: typing.Any) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], float]:
     """
@@ -2374,10 +2315,6 @@ def _execute_grasp(hand: HandModel, object: PlanningObject, wrist: typing.Any, j
     """
     Native single execution behind taskwrench.validation.execute_grasp (see there).
     """
-def _execution_setup(hand: HandModel, object: PlanningObject, wrist: typing.Any, joints: typing.Any, request: ExecutionRequest, perturbation: Perturbation = ...) -> ExecutionSetup:
-    """
-    The protocol's setup of one run (checks every input; ValueError naming it).
-    """
 def _joint_torque_limits(hand: HandModel, fingertip_force: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
     Torque limit (N m) of every joint: fingertip_force x the joint's lever to its fingertip.
@@ -2386,35 +2323,19 @@ def _plan(hand: HandModel, object: PlanningObject, disturbances: typing.Any, req
     """
     Native search behind taskwrench.planning.plan (see there); on_progress(done, total).
     """
-def _run_closing(backend: ExecutionBackend, hand: HandModel, setup: ExecutionSetup, request: ExecutionRequest) -> ClosingState:
-    """
-    Phase 1 of the protocol on a backend, then its link contacts: ClosingState.
-    """
-def _run_protocol(backend: ExecutionBackend, hand: HandModel, setup: ExecutionSetup, disturbances: typing.Any, request: ExecutionRequest) -> ExecutionResult:
-    """
-    One run of the protocol on a backend: ExecutionResult.
-    """
 def _run_trials(hand: HandModel, object: PlanningObject, wrists: typing.Any, joints: typing.Any, disturbances: typing.Any, request: ExecutionRequest, trials: TrialRequest, on_progress: typing.Any = None) -> list[TrialsResult]:
     """
     Native seeded trials behind taskwrench.validation.validate (see there).
     """
-def _trial_perturbations(trials: TrialRequest) -> list[tuple[Perturbation, int]]:
-    """
-    [(Perturbation, trial seed)] of every trial: the one seeded draw both simulators use.
-    """
-def build_hand(description: dict, sidecar: typing.Any = None, max_hull_vertices: typing.SupportsInt | typing.SupportsIndex = 48, hull_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0005) -> HandModel:
+def build_hand(description: typing.Any, sidecar: typing.Any = None, max_hull_vertices: typing.SupportsInt | typing.SupportsIndex = 48, hull_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0005) -> HandModel:
     """
     Build a hand from a description (what ``taskwrench.planning.mjcf.read_mjcf`` returns): the same
     native model a URDF gives, with its forward kinematics.
     
     Parameters
     ----------
-    description : dict
-        ``name``, ``source``, ``links`` (root first; each ``name`` and ``shapes``: ``type`` box,
-        sphere, cylinder, capsule or convex_hull, ``origin`` 4x4, ``half_sizes`` (3,) m as in
-        ``collision_shapes`` or ``points`` (n, 3) m) and ``joints`` (``name``, ``type``, ``parent``
-        and ``child`` link indices, ``origin`` 4x4, ``axis``, ``lower``, ``upper``, ``mimic``
-        None or ``{"joint", "multiplier", "offset"}``).
+    description : HandDescription or dict
+        A description, or its dict form (read by :meth:`HandDescription.from_dict`).
     sidecar : str, optional
         The hand sidecar; None gives a kinematics-only model.
     max_hull_vertices, hull_tolerance
@@ -2612,5 +2533,7 @@ def select_k(disturbances: typing.Any, f_max: typing.Any) -> float:
     -------
     float, N
     """
+DEFAULT_DENSITY: float = 1000.0
 OBJECTIVES: tuple = ('coverage', 'epsilon', 'volume', 'km')
+TOLERANCES: dict = {'zero_length': 1e-12, 'zero_sidecar_vector': 1e-09, 'parallel_relative': 1e-09, 'rigid_rotation': 1e-06, 'homogeneous_row': 1e-09, 'unit_quaternion': 1e-06, 'rate_product_slack': 1e-12, 'sample_count_slack': 1e-09, 'small_angle': 1e-15, 'small_angle_quaternion': 1e-12, 'palm_clear': 1e-06}
 __version__: str = '0.1.0'
