@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'Contacts', 'Coupling', 'DEFAULT_DENSITY', 'Disturbances', 'Environment', 'ExecutionRequest', 'ExecutionResult', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandDescription', 'HandFinger', 'HandJoint', 'HandLink', 'HandModel', 'HandShape', 'HullOptions', 'MassProperties', 'OBJECTIVES', 'OutOfMemoryError', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TOLERANCES', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
+__all__: list[str] = ['Cancelled', 'ClosingState', 'Contacts', 'Coupling', 'DEFAULT_DENSITY', 'Disturbances', 'Environment', 'ExecutionBackend', 'ExecutionRequest', 'ExecutionResult', 'ExecutionSetup', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandDescription', 'HandFinger', 'HandJoint', 'HandLink', 'HandModel', 'HandShape', 'HullOptions', 'LinkContact', 'MassProperties', 'MujocoSettings', 'OBJECTIVES', 'ObjectPose', 'ObjectRegime', 'OutOfMemoryError', 'PalmOverlap', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TOLERANCES', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'protocol', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -2065,8 +2065,21 @@ class Perturbation:
     """
     Where the object actually sits relative to the planned pose, and how far friction differs.
     """
+    @staticmethod
+    def from_dict(doc: dict) -> Perturbation:
+        """
+        From :meth:`to_dict`'s dict (ValueError naming a bad field).
+        """
+    def __getstate__(self) -> dict:
+        ...
     def __init__(self) -> None:
         ...
+    def __setstate__(self, arg0: dict) -> None:
+        ...
+    def to_dict(self) -> dict:
+        """
+        JSON-ready dict: translation, rotation, friction_scale.
+        """
     def validate(self) -> None:
         """
         ValueError naming the first bad field.
@@ -2099,6 +2112,21 @@ class ExecutionResult:
     """
     The outcome of one execution (C++ taskwrench::ExecutionResult).
     """
+    @staticmethod
+    def from_dict(doc: dict) -> ExecutionResult:
+        """
+        From :meth:`to_dict`'s dict (ValueError naming a missing or bad field).
+        """
+    def __getstate__(self) -> dict:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict) -> None:
+        ...
+    def to_dict(self, trace: bool = False) -> dict:
+        """
+        JSON-ready dict of every field (a NaN failure time as None; the slip trace only if ``trace``): the one serializer of an execution outcome.
+        """
     @property
     def close_duration(self) -> float:
         """
@@ -2295,9 +2323,395 @@ class TrialsResult:
     @trials.setter
     def trials(self, arg0: collections.abc.Sequence[ExecutionResult]) -> None:
         ...
+class protocol:
+    """
+    The execution protocol's fixed numbers (C++ taskwrench::protocol).
+    """
+    HOLD_SERVO_GAIN: typing.ClassVar[float] = 50.0
+    MIN_LINK_CONTACT_FORCE: typing.ClassVar[float] = 0.05
+    MIN_LINK_INERTIA: typing.ClassVar[float] = 1e-07
+    MIN_LINK_MASS: typing.ClassVar[float] = 0.005
+    PALM_CLEAR_DEPTH: typing.ClassVar[float] = 1e-06
+    PALM_CLEAR_PASSES: typing.ClassVar[int] = 8
+    SAMPLE_INDEX_SLACK: typing.ClassVar[float] = 1e-09
+    STALL_FRACTION: typing.ClassVar[float] = 0.02
+    STALL_TIME: typing.ClassVar[float] = 0.02
+class ObjectRegime:
+    """
+    What the object does in a phase of the protocol.
+    """
+    def __init__(self) -> None:
+        ...
+    @property
+    def damping(self) -> float:
+        """
+        float in [0, 1]: fraction of its velocity lost per second
+        """
+    @damping.setter
+    def damping(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def held(self) -> bool:
+        """
+        bool: pinned where it is (static)
+        """
+    @held.setter
+    def held(self, arg0: bool) -> None:
+        ...
+    @property
+    def weight(self) -> bool:
+        """
+        bool: the world's gravity acts on it
+        """
+    @weight.setter
+    def weight(self, arg0: bool) -> None:
+        ...
+class ObjectPose:
+    """
+    The object's COM (m) and orientation in the world.
+    """
+    @typing.overload
+    def __init__(self) -> None:
+        ...
+    @typing.overload
+    def __init__(self, com: typing.Any, rotation: typing.Any) -> None:
+        """
+        From a (3,) COM (m) and a (3, 3) rotation.
+        """
+    @property
+    def com(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) float, m, world frame
+        """
+    @com.setter
+    def com(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def rotation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        (3, 3) float: the object axes as columns
+        """
+    @rotation.setter
+    def rotation(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]) -> None:
+        ...
+class PalmOverlap:
+    """
+    The deepest object-palm overlap and the way out.
+    """
+    @typing.overload
+    def __init__(self) -> None:
+        ...
+    @typing.overload
+    def __init__(self, depth: typing.SupportsFloat | typing.SupportsIndex, direction: typing.Any) -> None:
+        """
+        From a depth (m) and a (3,) unit direction.
+        """
+    @property
+    def depth(self) -> float:
+        """
+        float, m (0: no overlap)
+        """
+    @depth.setter
+    def depth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def direction(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) float: the way the object moves out
+        """
+    @direction.setter
+    def direction(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+class LinkContact:
+    """
+    One hand link touching the object.
+    """
+    def __init__(self, link: str, force: typing.SupportsFloat | typing.SupportsIndex, points: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def force(self) -> float:
+        """
+        float, N: summed normal force
+        """
+    @force.setter
+    def force(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def link(self) -> str:
+        """
+        str: the link's name
+        """
+    @link.setter
+    def link(self, arg0: str) -> None:
+        ...
+    @property
+    def points(self) -> int:
+        """
+        int: contact points
+        """
+    @points.setter
+    def points(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class ClosingState:
+    """
+    The state when the fingers have closed (phase 1).
+    """
+    @property
+    def close_duration(self) -> float:
+        """
+        float, s
+        """
+    @property
+    def close_slip_angle(self) -> float:
+        """
+        float, rad
+        """
+    @property
+    def close_slip_distance(self) -> float:
+        """
+        float, m
+        """
+    @property
+    def links(self) -> list[LinkContact]:
+        """
+        list of LinkContact
+        """
+    @property
+    def weight(self) -> float:
+        """
+        float, N: object mass x |gravity|
+        """
+class ExecutionSetup:
+    """
+    What the protocol decides for one run before any physics (C++ taskwrench::ExecutionSetup, made by
+    :func:`_execution_setup`): a backend builds its scene from it. Per-joint arrays are in the hand's
+    joint order.
+    """
+    @property
+    def closing_rates(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) float
+        """
+    @property
+    def friction(self) -> float:
+        """
+        float: mu as used
+        """
+    @property
+    def joints(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) float: the planned joint values
+        """
+    @property
+    def locked(self) -> list[bool]:
+        """
+        list of bool: locked at the grasp value
+        """
+    @property
+    def object_com(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) float, m: the start COM
+        """
+    @property
+    def object_mass(self) -> float:
+        """
+        float, kg
+        """
+    @property
+    def object_rotation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        (3, 3) float: the object's start orientation (about its COM)
+        """
+    @property
+    def perturbation(self) -> Perturbation:
+        """
+        Perturbation
+        """
+    @property
+    def range_lower(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) float
+        """
+    @property
+    def range_upper(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) float
+        """
+    @property
+    def start_joints(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) float: preopened start
+        """
+    @property
+    def torque_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) float, N m (N)
+        """
+    @property
+    def wrist(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) float: the wrist pose, object frame = world
+        """
+class ExecutionBackend:
+    """
+    A physics engine behind the execution protocol (C++ taskwrench::ExecutionBackend). Subclass it in
+    Python and implement every method; :func:`_run_protocol` calls, per step, ``joint_positions()``,
+    ``command_joints(velocity, lower, upper)`` (and ``apply_object_wrench(force, torque)`` in the
+    disturbance phase), ``step()``, ``object_pose()``; ``set_object_regime(regime)`` at each phase;
+    ``palm_overlap()`` / ``translate_object(shift)`` before the first step; ``link_contacts()`` after
+    closing (diagnosis only). Call ``super().__init__()`` in ``__init__``.
+    """
+    def __init__(self) -> None:
+        ...
+    def apply_object_wrench(self, force: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], torque: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        """
+        (3,) N at the COM and (3,) N m, world frame, for the next step.
+        """
+    def command_joints(self, velocity: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], lower: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], upper: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        """
+        Velocity targets and ranges (n_joints,) for the next step.
+        """
+    def joint_positions(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) float: joint values now.
+        """
+    def link_contacts(self) -> list[LinkContact]:
+        """
+        list of LinkContact now.
+        """
+    def object_pose(self) -> ObjectPose:
+        """
+        ObjectPose now.
+        """
+    def palm_overlap(self) -> PalmOverlap:
+        """
+        PalmOverlap now.
+        """
+    def set_object_regime(self, regime: ObjectRegime) -> None:
+        """
+        The object's ObjectRegime from now on.
+        """
+    def step(self) -> None:
+        """
+        One step.
+        """
+    def step_size(self) -> float:
+        """
+        float, s: the engine's fixed step.
+        """
+    def translate_object(self, shift: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        """
+        Move the object rigidly by (3,) m, world frame.
+        """
+class MujocoSettings:
+    """
+    The MuJoCo scene's own settings (C++ taskwrench::MujocoSettings; the protocol's are
+    ExecutionRequest's). Every default is the C++ default; :meth:`validate` is the one check.
+    taskwrench.simulators.mujoco_scene says why each value.
+    """
+    @typing.overload
+    def __init__(self) -> None:
+        ...
+    @typing.overload
+    def __init__(self, other: MujocoSettings) -> None:
+        """
+        A copy.
+        """
+    def validate(self) -> None:
+        """
+        ValueError naming the first bad field.
+        """
+    @property
+    def armature(self) -> float:
+        """
+        float > 0, kg m^2, default 1e-3: reflected motor inertia per hand joint.
+        """
+    @armature.setter
+    def armature(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def coacd_threshold(self) -> float:
+        """
+        float in (0, 1], default 0.05: CoACD's concavity threshold.
+        """
+    @coacd_threshold.setter
+    def coacd_threshold(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def condim(self) -> int:
+        """
+        int, 3 (default, sliding friction) or 4 (and torsional).
+        """
+    @condim.setter
+    def condim(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def impratio(self) -> float:
+        """
+        float > 0, default 10: frictional / normal impedance of elliptic cones.
+        """
+    @impratio.setter
+    def impratio(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def internal_step(self) -> float:
+        """
+        float > 0, s, default 1e-3: MuJoCo's fixed step (implicitfast).
+        """
+    @internal_step.setter
+    def internal_step(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def noslip_iterations(self) -> int:
+        """
+        int >= 0, default 10: noslip passes.
+        """
+    @noslip_iterations.setter
+    def noslip_iterations(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def object_collision(self) -> str:
+        """
+        str, 'hull' (default) or 'coacd': the object's collision geometry.
+        """
+    @object_collision.setter
+    def object_collision(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def solref_time(self) -> float:
+        """
+        float > 0, s, default 0.004: contact time constant.
+        """
+    @solref_time.setter
+    def solref_time(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def solver_iterations(self) -> int:
+        """
+        int >= 1, default 100: Newton iterations.
+        """
+    @solver_iterations.setter
+    def solver_iterations(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def torsional(self) -> float:
+        """
+        float > 0, m, default 0.005: torsional friction = this x mu (condim 4).
+        """
+    @torsional.setter
+    def torsional(self, arg1: typing.Any) -> None:
+        ...
 def _auto_grasp(hand: HandModel, object: PlanningObject, request: PlanRequest, candidate: GraspCandidate) -> dict:
     """
     Auto-grasp one candidate: wrist, joints, per-link contacts (link, points, normals, depths).
+    """
+def _closing_rates(hand: HandModel) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    (n_joints,) float: the closing rate of every joint (0: holding or fixed).
+    """
+def _closing_state(hand: HandModel, object: PlanningObject, wrist: typing.Any, joints: typing.Any, request: ExecutionRequest, perturbation: Perturbation = ...) -> ClosingState:
+    """
+    Phase 1 in Bullet, then the links touching the object: ClosingState.
     """
 def _convex_hull(points: typing.Any) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], float]:
     """
@@ -2315,6 +2729,10 @@ def _execute_grasp(hand: HandModel, object: PlanningObject, wrist: typing.Any, j
     """
     Native single execution behind taskwrench.validation.execute_grasp (see there).
     """
+def _execution_setup(hand: HandModel, object: PlanningObject, wrist: typing.Any, joints: typing.Any, request: ExecutionRequest, perturbation: Perturbation = ...) -> ExecutionSetup:
+    """
+    The protocol's setup of one run (checks every input; ValueError naming it).
+    """
 def _joint_torque_limits(hand: HandModel, fingertip_force: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
     """
     Torque limit (N m) of every joint: fingertip_force x the joint's lever to its fingertip.
@@ -2323,9 +2741,21 @@ def _plan(hand: HandModel, object: PlanningObject, disturbances: typing.Any, req
     """
     Native search behind taskwrench.planning.plan (see there); on_progress(done, total).
     """
+def _run_closing(backend: ExecutionBackend, hand: HandModel, setup: ExecutionSetup, request: ExecutionRequest) -> ClosingState:
+    """
+    Phase 1 of the protocol on a backend, then its link contacts: ClosingState.
+    """
+def _run_protocol(backend: ExecutionBackend, hand: HandModel, setup: ExecutionSetup, disturbances: typing.Any, request: ExecutionRequest) -> ExecutionResult:
+    """
+    One run of the protocol on a backend: ExecutionResult.
+    """
 def _run_trials(hand: HandModel, object: PlanningObject, wrists: typing.Any, joints: typing.Any, disturbances: typing.Any, request: ExecutionRequest, trials: TrialRequest, on_progress: typing.Any = None) -> list[TrialsResult]:
     """
     Native seeded trials behind taskwrench.validation.validate (see there).
+    """
+def _trial_perturbations(trials: TrialRequest) -> list[tuple[Perturbation, int]]:
+    """
+    [(Perturbation, trial seed)] of every trial: the one seeded draw both simulators use.
     """
 def build_hand(description: typing.Any, sidecar: typing.Any = None, max_hull_vertices: typing.SupportsInt | typing.SupportsIndex = 48, hull_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0005) -> HandModel:
     """
