@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from taskwrench import _core
 from taskwrench.assets import asset_path
 from taskwrench.demos import TASKS
 from taskwrench.io import atomic_write
@@ -41,7 +42,8 @@ __all__ = [
     "write_json",
 ]
 
-F_MAX_BARRETT = 20.0  # N, eq. 10 with the Barrett's fingertip force (FACTS.md)
+# N, eq. 10 with the Barrett's fingertip force (FACTS.md): the native planning default.
+F_MAX_BARRETT = float(_core.PlanRequest().f_max)
 
 
 @dataclass(frozen=True)
@@ -100,14 +102,14 @@ QUICK = Settings(
     max_sequence=150,
     pool_per_objective=3,
 )
-# Full: the paper's protocol (10 trials, the whole held-out demonstration) on a seeded 3,000
-# candidate subset of the default grid (about 15 s of search per task on 2 cores); the same
-# pitches and preshape grid as quick.
+# Full: the paper's protocol (10 trials, the native default; the whole held-out demonstration) on
+# a seeded 3,000 candidate subset of the default grid (about 15 s of search per task on 2 cores);
+# the same pitches and preshape grid as quick.
 FULL = replace(
     QUICK,
     site_spacing=0.01,
     max_candidates=3000,
-    trials=10,
+    trials=_core.TrialRequest().trials,
     max_sequence=None,
     pool_per_objective=8,
 )

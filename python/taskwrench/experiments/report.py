@@ -19,8 +19,8 @@ from pathlib import Path
 from typing import Any
 
 from taskwrench import __version__
-from taskwrench.experiments import EXPERIMENTS, check_names
 from taskwrench.experiments.common import check_args, clean_json
+from taskwrench.experiments.registry import EXPERIMENTS, check_names
 from taskwrench.io import atomic_write
 
 __all__ = ["reproduce", "software_versions"]
