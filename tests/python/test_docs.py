@@ -16,8 +16,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import require
 
-pytest.importorskip("sphinx")
+require("sphinx")
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"

@@ -7,6 +7,7 @@ import json
 import mujoco
 import numpy as np
 import pytest
+from conftest import require
 from scipy.spatial import ConvexHull, Delaunay
 from test_own_hand import handle_object
 
@@ -21,7 +22,7 @@ from taskwrench.simulators.mujoco_exec import EXECUTION_DEFAULTS, closing_diagno
 from taskwrench.simulators.mujoco_scene import build_scene
 from taskwrench.validation import validate
 
-pytest.importorskip("coacd")
+require("coacd")
 
 
 @pytest.fixture(scope="module")

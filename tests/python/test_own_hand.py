@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import require
 from scipy.spatial import ConvexHull
 
 from taskwrench import _core
@@ -31,7 +32,7 @@ from taskwrench.planning.models import (
 )
 from taskwrench.twc import TaskWrenchCluster
 
-pytest.importorskip("mujoco")
+require("mujoco")
 
 ANGLE_TOL_DEG = 10.0  # drafted pad directions against the bundled sidecars'
 POINT_TOL = 0.015  # m, drafted pad point against the bundled sidecars'

@@ -24,9 +24,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import require
 
-pytest.importorskip("distributed")
-pytest.importorskip("pyarrow")
+require("distributed")
+require("pyarrow")
 
 import pyarrow.parquet as pq  # noqa: E402
 from distributed import Client, LocalCluster  # noqa: E402

@@ -7,12 +7,13 @@ import shutil
 
 import numpy as np
 import pytest
+from conftest import require
 from scipy.spatial.transform import Rotation
 
 from taskwrench.cli import main
 from taskwrench.twc import load_twc, read_wrench_bag, transform_wrenches
 
-pytest.importorskip("rosbags")  # a test dependency; an import failure here is a setup error
+require("rosbags")  # a test dependency: an import failure here is a setup error
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore  # noqa: E402
 
 STAMPED = "geometry_msgs/msg/WrenchStamped"
