@@ -4,7 +4,7 @@ PY        := $(VENV)/bin/python
 CPP_BUILD ?= build/cpp
 JOBS      ?= $(shell nproc)
 
-.PHONY: setup demo test test-cpp test-python docs bench stubs lint clean fuzz sanitize assets
+.PHONY: setup demo test test-fast test-cpp test-python docs bench stubs lint clean fuzz sanitize assets
 
 setup:
 	@bash scripts/setup.sh
@@ -14,6 +14,12 @@ demo: setup
 
 # GoogleTest through ctest, then pytest. The C++ tests build in their own CMake tree.
 test: setup test-cpp test-python
+
+# The quick loop while editing: every Python test not marked slow (no notebook, no reproduce
+# run; see the `slow` marker in pyproject.toml), fuzz tier included. Under 4 minutes on 2 cores.
+# The C++ suite is left out (its build tree alone takes minutes from scratch): make test-cpp.
+test-fast: setup
+	$(PY) -m pytest tests/python -m "not slow"
 
 test-cpp:
 	cmake -S . -B $(CPP_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release \

@@ -1,5 +1,7 @@
 """The paper's experiments: seeded quick runs repeat their numbers exactly, the report holds every
-figure and table, and bad input gets a clear error."""
+figure and table, and bad input gets a clear error.
+
+The slow tests share the session's one quick reproduction (conftest's ``quick_reproduction``)."""
 
 from __future__ import annotations
 
@@ -20,28 +22,50 @@ def _without_timing(doc):
     return {k: v for k, v in clean_json(doc).items() if k != "timing"}
 
 
-@pytest.fixture(scope="module")
-def quick_report(tmp_path_factory):
-    out = tmp_path_factory.mktemp("reproduce")
-    report = reproduce(out, quick=True, seed=0, progress=False)
-    return out, report
+def _only(sim, by_sim):
+    """The entry of one simulator in a {simulator: ...} mapping."""
+    return {sim: by_sim[sim]}
 
 
 @pytest.mark.slow
-def test_quick_table1_repeats_exactly(quick_report, tmp_path):
-    out, _ = quick_report
-    first = json.loads((out / "table1.json").read_text())
-    again = table1.run(tmp_path, quick=True, seed=0)
-    assert _without_timing(again) == _without_timing(first)
+def test_quick_table1_repeats_exactly(quick_reproduction, tmp_path):
+    # The session's one reproduction ran Table 1 in both simulators on searches shared with
+    # fig14. Run again alone, searching by itself, in MuJoCo only (Bullet's trials take most of
+    # the run; its own repeatability is tests/python/test_execution.py's): the MuJoCo numbers
+    # and everything shared by the simulators repeat exactly.
+    out, _ = quick_reproduction
+    first = _without_timing(json.loads((out / "table1.json").read_text()))
+    again = _without_timing(table1.run(tmp_path, quick=True, seed=0, simulator="mujoco"))
     # What the file says is what the function returned.
-    assert _without_timing(json.loads((tmp_path / "table1.json").read_text())) == _without_timing(
-        again
-    )
+    assert _without_timing(json.loads((tmp_path / "table1.json").read_text())) == again
+    documented = {"results", "tables", "figures"}
+    assert {k: v for k, v in again.items() if k not in documented} == {
+        k: v for k, v in first.items() if k not in documented
+    }
+    a, f = again["results"], first["results"]
+    assert a["simulators"] == ["mujoco"] and f["simulators"] == ["bullet", "mujoco"]
+    assert "agreement" not in a
+    for key in ("sizes", "thresholds", "perturbations", "validation_seed", "paper"):
+        assert a[key] == f[key], key
+    for key in ("overall", "consistency", "correlation"):
+        assert a[key] == _only("mujoco", f[key]), key
+    per_sim = {"cells", "consistency", "correlation_failures"}
+    for task in table1.TASKS:
+        ta, tf = a["tasks"][task], f["tasks"][task]
+        assert set(ta) == set(tf)
+        for key in set(ta) - per_sim - {"correlation_grasps"}:
+            assert ta[key] == tf[key], (task, key)
+        for key in per_sim:
+            assert ta[key] == _only("mujoco", tf[key]), (task, key)
+        assert ta["correlation_grasps"] == [
+            {**g, "success_rate": _only("mujoco", g["success_rate"])}
+            for g in tf["correlation_grasps"]
+        ]
 
 
 @pytest.mark.slow
-def test_table1_numbers_are_consistent(quick_report):
-    out, _ = quick_report
+def test_table1_numbers_are_consistent(quick_reproduction):
+    out, _ = quick_reproduction
     res = json.loads((out / "table1.json").read_text())["results"]
     assert res["simulators"] == ["bullet", "mujoco"]
     trials = res["sizes"]["trials"]
@@ -103,8 +127,8 @@ def test_bootstrap_and_partial_rank_correlations_on_known_cases():
 
 
 @pytest.mark.slow
-def test_report_holds_every_figure_and_table(quick_report):
-    out, report = quick_report
+def test_report_holds_every_figure_and_table(quick_reproduction):
+    out, report = quick_reproduction
     text = report.read_text()
     results = json.loads((out / "results.json").read_text())
     assert list(results["experiments"]) == list(EXPERIMENTS)
