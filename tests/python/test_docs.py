@@ -20,6 +20,9 @@ from conftest import require
 
 require("sphinx")
 
+# A whole Sphinx build of the site (the slowest part of the suite): make test only.
+pytestmark = pytest.mark.slow
+
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
 ARTIFACTS = ROOT / "build" / "test-artifacts"

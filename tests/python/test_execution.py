@@ -150,6 +150,7 @@ def test_a_planned_force_closure_grasp_on_the_mouse_holds_under_gravity_alone():
     assert res.settle_slip_distance < 0.003 and res.settle_slip_angle < np.radians(6.0)
 
 
+@pytest.mark.slow  # Table 1's full search of the plug, then 30 trials in two simulators
 def test_a_planned_plug_grasp_against_the_palm_is_not_kicked_out_at_release():
     """Regression: every Table 1 plug trial dropped at 'settle', before any disturbance. The
     fingers closed on a STATIC plug, where their squeezes need not balance and a proximal link

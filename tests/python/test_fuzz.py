@@ -15,6 +15,8 @@ from fuzz import campaign
 
 SEED = 20261215
 CASES = int(os.environ.get("TASKWRENCH_FUZZ_CASES", "150"))
+# The fuzz tier: minutes of subprocesses, in make test, not in make test-fast.
+pytestmark = pytest.mark.slow
 
 
 @pytest.mark.parametrize("target", campaign.TARGET_NAMES)
