@@ -16,8 +16,12 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import require
 
-pytest.importorskip("sphinx")
+require("sphinx")
+
+# A whole Sphinx build of the site (the slowest part of the suite): make test only.
+pytestmark = pytest.mark.slow
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
