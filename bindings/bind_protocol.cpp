@@ -59,10 +59,8 @@ void bind_protocol(py::module_& m) {
   consts.attr("STALL_TIME") = protocol::kStallTime;
   consts.attr("HOLD_SERVO_GAIN") = protocol::kHoldServoGain;
   consts.attr("PALM_CLEAR_PASSES") = protocol::kPalmClearPasses;
-  consts.attr("PALM_CLEAR_DEPTH") = protocol::kPalmClearDepth;
   consts.attr("MIN_LINK_MASS") = protocol::kMinLinkMass;
   consts.attr("MIN_LINK_INERTIA") = protocol::kMinLinkInertia;
-  consts.attr("SAMPLE_INDEX_SLACK") = protocol::kSampleIndexSlack;
   consts.attr("MIN_LINK_CONTACT_FORCE") = protocol::kMinLinkContactForce;
 
   py::class_<ObjectRegime>(m, "ObjectRegime", "What the object does in a phase of the protocol.")

@@ -261,7 +261,7 @@ class Driver {
 void clear_of_palm(ExecutionBackend& backend) {
   for (int pass = 0; pass < protocol::kPalmClearPasses; ++pass) {
     const PalmOverlap o = backend.palm_overlap();
-    if (!(o.depth >= protocol::kPalmClearDepth)) break;
+    if (!(o.depth >= detail::tol::kPalmClear)) break;
     backend.translate_object(Vec3(o.depth * o.direction));
   }
 }
@@ -331,7 +331,7 @@ void disturb_phase(Driver& run, const Eigen::Ref<const Wrenches>& disturbances,
     const double t = static_cast<double>(i) * h;
     const Eigen::Index k = std::min<Eigen::Index>(
         K - 1, static_cast<Eigen::Index>(
-                   std::floor(t * request.sample_rate + protocol::kSampleIndexSlack)));
+                   std::floor(t * request.sample_rate + detail::tol::kSampleCountSlack)));
     if (k != last_sample) {
       trace.emplace_back(sample_d, sample_a);
       last_sample = k;

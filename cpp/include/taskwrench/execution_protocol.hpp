@@ -32,16 +32,12 @@ inline constexpr double kStallTime = 0.02;
 /// spread) at their grasp value: velocity target = gain x error, clamped at closing_speed.
 inline constexpr double kHoldServoGain = 50.0;
 /// Passes of the palm clearance (one shift along the deepest palm contact's normal can leave a
-/// shallower one) and the depth (m) below which the object counts as clear of the palm.
+/// shallower one); the depth below which the object counts as clear is tol::kPalmClear.
 inline constexpr int kPalmClearPasses = 8;
-inline constexpr double kPalmClearDepth = 1e-6;
 /// kg and kg m^2: the mass and inertia floor of a moving hand link (a link without geometry
 /// still needs a finite mass for the dynamics).
 inline constexpr double kMinLinkMass = 0.005;
 inline constexpr double kMinLinkInertia = 1e-7;
-/// Slack of the disturbance schedule's sample index (floor(t * rate + this)), so that a step
-/// that lands on a sample boundary by rounding starts that sample.
-inline constexpr double kSampleIndexSlack = 1e-9;
 /// N: a link pressing on the object with less than this counts as not touching it (diagnosis).
 inline constexpr double kMinLinkContactForce = 0.05;
 }  // namespace protocol
