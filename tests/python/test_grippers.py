@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import require
 from test_own_hand import handle_object
 
 from taskwrench import _core
@@ -22,7 +23,7 @@ from taskwrench.example_hands import (
 from taskwrench.planning.mjcf import read_mjcf
 from taskwrench.planning.models import load_hand, load_hand_kinematics, preshape_grid_size
 
-pytest.importorskip("mujoco")
+require("mujoco")
 
 
 @pytest.fixture(scope="module", params=["urdf", "mjcf"])

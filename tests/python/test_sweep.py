@@ -762,7 +762,8 @@ def test_progress_lines_and_a_lost_worker_outside_a_terminal(inputs, client, tmp
         busy = client.run(lambda dask_worker: [str(t.key) for t in dask_worker.state.executing])
         for address, keys in busy.items():
             if any(k.startswith("taskwrench-unit-") for k in keys):
-                time.sleep(1.0)  # long enough for the progress watcher to see it there
+                # At once, while the unit runs (the progress watcher knows every worker from its
+                # first poll): a unit finishes in about a second, and a later kill may miss it.
                 victim = pids[address]
                 os.kill(victim, signal.SIGKILL)
                 break
@@ -772,7 +773,7 @@ def test_progress_lines_and_a_lost_worker_outside_a_terminal(inputs, client, tmp
     assert lines[0] == "0 of 4 units done, 4 to run"
     assert lines[1].startswith("dashboard: ")
     lost = [line for line in lines if " lost; " in line]
-    assert len(lost) == 1
+    assert len(lost) == 1, lines
     assert re.fullmatch(r"sweep: worker tcp://\S+ lost; [12] units? resubmitted", lost[0])
     progress = [line for line in lines if re.match(r"sweep: \d/4 units done", line)]
     assert [p.split()[1] for p in progress] == ["1/4", "2/4", "3/4", "4/4"]

@@ -531,6 +531,7 @@ class _Progress:
         self.stop.set()
         if self.thread is not None:
             self.thread.join()
+            self._poll()  # a worker lost since the last poll is still reported
         self.bar.close()
 
 
