@@ -2,9 +2,9 @@
 function that adds its parser; ``main`` dispatches to the chosen one.
 
 Exit codes, the same for every command: 0 done; 1 the work ran but some of it failed (the command
-prints a summary), or an internal error; 2 bad input or usage, with one line
-``taskwrench: error: ...`` and no traceback; 130 interrupted by Ctrl-C (one line; work that keeps
-partial results has written them). Set ``TASKWRENCH_DEBUG=1`` to see the traceback of an
+prints a summary), or an internal error; 2 bad input or usage, or a missing optional extra, with
+one line ``taskwrench: error: ...`` and no traceback; 130 interrupted by Ctrl-C (one line; work
+that keeps partial results has written them). Set ``TASKWRENCH_DEBUG=1`` to see the traceback of an
 internal error.
 """
 
@@ -17,6 +17,7 @@ from collections.abc import Sequence
 
 from taskwrench import __version__
 from taskwrench._core import Cancelled, TaskwrenchError
+from taskwrench._extras import MissingExtraError
 from taskwrench.cli import demo, hand, plan, quality, record, reproduce, sweep, twc, validate
 
 # Subcommand modules, in the order `taskwrench --help` lists them.
@@ -55,8 +56,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (KeyboardInterrupt, Cancelled):
         print("taskwrench: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    except (ValueError, OSError, TaskwrenchError) as error:
-        # OSError covers a missing, unreadable or unwritable file (it names the path).
+    except (ValueError, OSError, TaskwrenchError, MissingExtraError) as error:
+        # OSError covers a missing, unreadable or unwritable file (it names the path);
+        # MissingExtraError says which extra to install (taskwrench._extras).
         print(f"taskwrench: error: {_one_line(error)}", file=sys.stderr)
         return EXIT_USAGE
     except SystemExit:

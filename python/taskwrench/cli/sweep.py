@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from taskwrench._extras import require_extra
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -44,12 +46,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     # Imported here: the sweep extra (dask, pyarrow) is only needed by this command.
-    try:
-        from taskwrench.sweep import run as run_sweep
-    except ImportError as error:
-        raise ValueError(
-            f"sweep needs the 'sweep' extra (pip install 'taskwrench[sweep]'): {error}"
-        ) from None
+    require_extra("sweep", "distributed", "pyarrow", "pandas", feature="running a sweep")
+    from taskwrench.sweep import run as run_sweep
+
     try:
         frame = run_sweep(
             args.spec,

@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from taskwrench._extras import import_extra
 from taskwrench._quaternion import to_rotation
 
 __all__ = ["MjcfHand", "default_root_body", "read_mjcf"]
@@ -66,10 +67,7 @@ class MjcfHand:
 
 
 def _load(path: str | Path) -> Any:
-    try:
-        import mujoco
-    except ImportError as error:  # pragma: no cover - mujoco is a test dependency
-        raise ImportError("MJCF hands need mujoco: pip install 'taskwrench[mujoco]'") from error
+    mujoco = import_extra("mujoco", "mujoco", "loading an MJCF hand")
     p = Path(path)
     if not p.is_file():
         raise ValueError(f"hand MJCF '{p}': expected a readable MJCF file, got no such file")

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from taskwrench import _core
+from taskwrench._extras import import_extra
 from taskwrench.io import atomic_write, save_figure
 from taskwrench.planning.result import GraspResult, PlanResult
 
@@ -400,10 +401,7 @@ def grasp_html(
     Needs plotly (in the ``test`` extras). Writes a self-contained HTML file when ``path`` is
     given (plotly.js embedded, so it opens offline) and returns the path; else the Figure.
     """
-    try:
-        import plotly.graph_objects as go
-    except ImportError as error:  # plotly is optional
-        raise ImportError("grasp_html needs plotly: pip install plotly") from error
+    go = import_extra("plotly.graph_objects", "interactive", "an interactive grasp view")
 
     g = _as_grasp(grasp)
     v = np.asarray(obj.mesh.vertices) * MM

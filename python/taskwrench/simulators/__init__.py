@@ -8,6 +8,8 @@ disturbance sequence; ``directions`` is the benchmark test of DexGraspBench / BO
 
 from __future__ import annotations
 
+from taskwrench._extras import require_extra
+
 __all__ = ["PROTOCOLS", "SIMULATORS", "check_protocol", "check_simulator"]
 
 SIMULATORS = ("bullet", "mujoco")
@@ -15,10 +17,16 @@ PROTOCOLS = ("task", "directions")
 
 
 def check_simulator(simulator: object, allow_both: bool = False) -> str:
-    """The simulator name, or ValueError naming what is accepted."""
+    """The simulator name, or ValueError naming what is accepted.
+
+    ``mujoco`` (and ``both``) also need the ``mujoco`` extra: without it,
+    :class:`taskwrench._extras.MissingExtraError` before any work starts.
+    """
     known = SIMULATORS + (("both",) if allow_both else ())
     if not isinstance(simulator, str) or simulator not in known:
         raise ValueError(f"simulator: expected one of {', '.join(known)}, got {simulator!r}")
+    if simulator in ("mujoco", "both"):
+        require_extra("mujoco", "mujoco", feature="the MuJoCo simulator")
     return simulator
 
 

@@ -18,6 +18,8 @@ import threading
 
 import numpy as np
 
+from taskwrench._extras import import_extra
+
 __all__ = ["COACD_DEFAULTS", "OBJECT_COLLISIONS", "convex_pieces"]
 
 OBJECT_COLLISIONS = ("hull", "coacd")
@@ -82,7 +84,7 @@ def convex_pieces(
     with _lock:
         if key in _cache:
             return [p.copy() for p in _cache[key]]
-    import coacd
+    coacd = import_extra("coacd", "mujoco", "the CoACD object decomposition")
 
     coacd.set_log_level("error")
     parts = coacd.run_coacd(

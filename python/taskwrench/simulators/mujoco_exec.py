@@ -43,13 +43,15 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
-import mujoco
 import numpy as np
 
 from taskwrench import _core
+from taskwrench._extras import import_extra
 from taskwrench.simulators.decomposition import COACD_DEFAULTS, OBJECT_COLLISIONS, convex_pieces
 from taskwrench.simulators.hand_adapter import hand_description
 from taskwrench.simulators.mujoco_scene import SCENE_DEFAULTS, build_scene
+
+mujoco = import_extra("mujoco", "mujoco", "the MuJoCo simulator")
 
 __all__ = [
     "EXECUTION_DEFAULTS",

@@ -68,11 +68,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 
 from taskwrench import _core
+from taskwrench._extras import import_extra
 from taskwrench.simulators.hand_adapter import HandDescription, joint_transform
+
+mujoco = import_extra("mujoco", "mujoco", "the MuJoCo simulator")
 
 __all__ = [
     "SCENE_DEFAULTS",

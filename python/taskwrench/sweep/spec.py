@@ -44,13 +44,14 @@ from pathlib import Path
 from typing import Any
 
 from taskwrench import __version__
+from taskwrench._extras import import_extra
 from taskwrench.planning import BUNDLED_HANDS, OBJECTIVES, PlanRequest
 from taskwrench.planning.request import NATIVE_FIELDS
 
 try:
     import tomllib
 except ModuleNotFoundError:  # Python < 3.11: the same parser, from PyPI (the `sweep` extra)
-    import tomli as tomllib
+    tomllib = import_extra("tomli", "sweep", "reading a sweep spec on Python 3.10")
 
 __all__ = ["UNIT_FORMAT", "SweepSpec", "Unit", "load_spec", "plan_request_fields"]
 

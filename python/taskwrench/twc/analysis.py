@@ -22,6 +22,7 @@ import numpy as np
 from scipy import stats
 from scipy.spatial.distance import cdist
 
+from taskwrench._extras import import_extra
 from taskwrench.twc.cluster import COMPONENTS, TaskWrenchCluster, as_wrench_array
 
 __all__ = [
@@ -409,6 +410,6 @@ def _table(rows: list[dict[str, Any]], as_frame: bool | None) -> Any:
         import pandas as pd
     except ImportError:
         if as_frame:
-            raise
+            import_extra("pandas", "sweep", "as_frame=True")  # raises, naming the extra
         return rows
     return pd.DataFrame.from_records(rows)

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from taskwrench._extras import import_extra
 from taskwrench._quaternion import to_rotation
 from taskwrench.twc.cluster import time_order
 
@@ -41,14 +42,9 @@ def is_bag(path: str | Path) -> bool:
 
 
 def _rosbags() -> Any:
-    try:
-        from rosbags.highlevel import AnyReader
-        from rosbags.typesys import Stores, get_typestore
-    except ImportError:
-        raise ValueError(
-            "ROS bags need the rosbags package: pip install 'taskwrench[rosbag]'"
-        ) from None
-    return AnyReader, get_typestore(Stores.ROS2_HUMBLE)
+    highlevel = import_extra("rosbags.highlevel", "rosbag", "reading a ROS bag")
+    typesys = import_extra("rosbags.typesys", "rosbag", "reading a ROS bag")
+    return highlevel.AnyReader, typesys.get_typestore(typesys.Stores.ROS2_HUMBLE)
 
 
 class _Bag:
