@@ -1,15 +1,22 @@
-# The two commands of the README: `make demo` and `make test`. Both install what is missing first.
+# The two commands of the README: `make demo` and `make test`. Both install what is missing first:
+# `make demo` the lean set (build packages, core Python dependencies), `make test` everything.
 VENV      ?= .venv
 PY        := $(VENV)/bin/python
 CPP_BUILD ?= build/cpp
 JOBS      ?= $(shell nproc)
 
-.PHONY: setup demo test test-cpp test-python docs bench stubs lint clean fuzz sanitize assets
+.PHONY: setup setup-demo demo test test-cpp test-python docs bench stubs lint clean fuzz sanitize \
+        assets wheel sdist wheel-check sdist-check
 
+# Everything: every Debian list, the editable package with its test extras.
 setup:
 	@bash scripts/setup.sh
 
-demo: setup
+# The lean path: the build packages (debian-packages.txt) and `pip install -e .` (core only).
+setup-demo:
+	@bash scripts/setup.sh --demo
+
+demo: setup-demo
 	$(PY) -m taskwrench demo --out build/demo --force
 
 # GoogleTest through ctest, then pytest. The C++ tests build in their own CMake tree.
@@ -67,9 +74,26 @@ assets: setup
 	$(PY) scripts/make_assets.py
 	$(PY) scripts/make_task_assets.py
 
+# A self-contained manylinux wheel in dist/ (scikit-build-core in the editable install's build
+# tree, auditwheel, the grafted libraries' licences), then a check of it in a fresh venv outside
+# the checkout with the core dependencies only (scripts/check_wheel.sh).
+wheel: setup-demo
+	@bash scripts/build_wheel.sh
+
+wheel-check: wheel
+	@bash scripts/check_wheel.sh
+
+# The source distribution in dist/; sdist-check builds a wheel from it (a fresh tree, the
+# compiler cache) and compares its file list and contents with the wheel of make wheel.
+sdist: setup-demo
+	@bash scripts/build_sdist.sh
+
+sdist-check: sdist wheel
+	@bash scripts/build_sdist.sh --check
+
 lint: setup
 	$(VENV)/bin/ruff check python tests benchmarks scripts
 	$(VENV)/bin/ruff format --check python tests benchmarks scripts
 
 clean:
-	rm -rf build $(VENV) python/taskwrench/*.so
+	rm -rf build dist $(VENV) python/taskwrench/*.so

@@ -307,7 +307,7 @@ def run_doxygen(root: Path, xml_dir: Path) -> None:
     comes from the Debian list (``make setup``)."""
     doxygen = shutil.which("doxygen")
     if doxygen is None:
-        raise RuntimeError("doxygen is not installed: run `make setup` (debian-packages.txt)")
+        raise RuntimeError("doxygen is not installed: run `make setup` (debian-packages-docs.txt)")
     xml_dir.parent.mkdir(parents=True, exist_ok=True)
     config = "\n".join(
         [

@@ -116,7 +116,7 @@ def _chromium() -> str:
         path = shutil.which(name)
         if path:
             return path
-    pytest.fail("headless Chromium is not installed: run `make setup` (debian-packages.txt)")
+    pytest.fail("headless Chromium is not installed: run `make setup` (debian-packages-docs.txt)")
 
 
 def _browse(url: str, *args: str) -> subprocess.CompletedProcess:
