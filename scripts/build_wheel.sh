@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 VENV=${VENV:-.venv}
 PY="$VENV/bin/python"
 RAW=build/wheel/raw
-export PATH="$PWD/$VENV/bin:$PATH"   # the venv's patchelf (auditwheel needs >= 0.14.5)
+export PATH="$(cd "$VENV/bin" && pwd):$PATH"   # the venv's patchelf (auditwheel needs >= 0.14.5)
 
 # The same build tree as the editable install: one build at a time (scripts/setup.sh's lock).
 mkdir -p build dist
@@ -20,8 +20,7 @@ exec 9>build/.setup.lock
 flock 9
 
 # Wheel tools (PyPI): Debian's patchelf 0.14.3 is older than auditwheel accepts.
-if ! "$PY" -c "import auditwheel" 2>/dev/null || ! command -v patchelf >/dev/null \
-   || [ "$(command -v patchelf)" != "$PWD/$VENV/bin/patchelf" ]; then
+if ! "$PY" -c "import auditwheel" 2>/dev/null || [ ! -x "$VENV/bin/patchelf" ]; then
   "$PY" -m pip install -q "auditwheel>=6.1" "patchelf>=0.14.5"
 fi
 
