@@ -5,8 +5,8 @@ PY        := $(VENV)/bin/python
 CPP_BUILD ?= build/cpp
 JOBS      ?= $(shell nproc)
 
-.PHONY: setup setup-demo demo test test-cpp test-python test-clang docs bench stubs lint clean \
-        fuzz sanitize assets wheel sdist wheel-check sdist-check
+.PHONY: setup setup-demo demo test test-fast test-cpp test-python test-clang docs bench stubs \
+        lint clean fuzz sanitize assets wheel sdist wheel-check sdist-check
 
 # Everything: every Debian list, the editable package with its test extras.
 setup:
@@ -21,6 +21,12 @@ demo: setup-demo
 
 # GoogleTest through ctest, then pytest. The C++ tests build in their own CMake tree.
 test: setup test-cpp test-python
+
+# The quick loop while editing: every Python test not marked slow (no notebook, no reproduce
+# run; see the `slow` marker in pyproject.toml), fuzz tier included. Under 4 minutes on 2 cores.
+# The C++ suite is left out (its build tree alone takes minutes from scratch): make test-cpp.
+test-fast: setup
+	$(PY) -m pytest tests/python -m "not slow"
 
 test-cpp:
 	cmake -S . -B $(CPP_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release \

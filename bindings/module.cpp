@@ -44,4 +44,5 @@ PYBIND11_MODULE(_core, m) {
   bind_sim(m);
   bind_execution(m);
   bind_protocol(m);
+  bind_tolerances(m);
 }

@@ -82,7 +82,10 @@ def test_unknown_extra_and_no_module_are_refused():
 
 
 def test_every_extra_named_is_one_of_pyproject():
-    tomllib = pytest.importorskip("tomllib")
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10: the same parser from PyPI (in the sweep extra)
+        import tomli as tomllib
     pyproject = Path(__file__).resolve().parents[2] / "pyproject.toml"
     extras = tomllib.loads(pyproject.read_text())["project"]["optional-dependencies"]
     assert set(EXTRAS) <= set(extras)
