@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from taskwrench import _core
+from taskwrench._extras import import_extra
 from taskwrench.io import atomic_write, save_figure
 from taskwrench.planning.result import GraspResult, PlanResult
 
@@ -493,10 +494,7 @@ def grasp_html(
     (:func:`decimate_mesh`), and the file loads plotly.js from ``plotly.min.js`` in its folder
     (written there once), so it opens offline and stays well under 1 MB.
     """
-    try:
-        import plotly.graph_objects as go
-    except ImportError as error:  # plotly is optional
-        raise ImportError("grasp_html needs plotly: pip install plotly") from error
+    go = import_extra("plotly.graph_objects", "interactive", "an interactive grasp view")
 
     g = _as_grasp(grasp)
     v, t = decimate_mesh(np.asarray(obj.mesh.vertices) * MM, np.asarray(obj.mesh.triangles))

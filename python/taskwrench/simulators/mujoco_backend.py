@@ -23,11 +23,13 @@ How each call maps onto MuJoCo:
 
 from __future__ import annotations
 
-import mujoco
 import numpy as np
 
 from taskwrench import _core
+from taskwrench._extras import import_extra
 from taskwrench.simulators.mujoco_scene import Scene
+
+mujoco = import_extra("mujoco", "mujoco", "the MuJoCo simulator")
 
 __all__ = ["MujocoBackend"]
 

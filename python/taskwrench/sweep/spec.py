@@ -50,6 +50,7 @@ from pathlib import Path
 from typing import Any
 
 from taskwrench import __version__, _core
+from taskwrench._extras import import_extra
 from taskwrench.planning import BUNDLED_HANDS, OBJECTIVES, PlanRequest
 from taskwrench.planning.request import NATIVE_FIELDS
 from taskwrench.sweep.hands import hand_files
@@ -57,7 +58,7 @@ from taskwrench.sweep.hands import hand_files
 try:
     import tomllib
 except ModuleNotFoundError:  # Python < 3.11: the same parser, from PyPI (the `sweep` extra)
-    import tomli as tomllib
+    tomllib = import_extra("tomli", "sweep", "reading a sweep spec on Python 3.10")
 
 __all__ = ["UNIT_FORMAT", "SweepSpec", "Unit", "load_spec", "plan_request_fields"]
 
