@@ -69,7 +69,7 @@ sanitize:
 # The execution tests built with clang in their own tree: the golden perturbation draws and the
 # protocol must give the same numbers whichever compiler CMake picks (CI runs it).
 CLANG_BUILD ?= build/clang
-test-clang:
+test-clang: setup
 	CXX=clang++ cmake -S . -B $(CLANG_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release \
 	      -DTASKWRENCH_BUILD_PYTHON=OFF -DTASKWRENCH_BUILD_TESTS=ON
 	cmake --build $(CLANG_BUILD) -j $(JOBS) --target taskwrench_execution_tests
