@@ -16,6 +16,7 @@ from test_own_hand import handle_object
 
 from taskwrench.cli import main
 from taskwrench.planning.plotting import decimate_mesh
+from taskwrench.planning.result import PlanResult
 from taskwrench.planning.task_frame import parse_rotation, rotate_task
 from taskwrench.twc import TaskWrenchCluster, load_twc
 
@@ -81,7 +82,12 @@ def test_plan_with_task_rotation_equals_planning_the_rotated_file(tmp_path, caps
     assert "object principal axes (long to short): [+0.00, +0.00, +1.00]" in out.replace(
         "-0.00", "+0.00"
     )
+    # The plan records the rotation (and reads it back), and a plan without one records None.
+    np.testing.assert_allclose(turned["task_rotation"], R, atol=1e-15)
+    back = PlanResult.from_dict(turned)
+    np.testing.assert_allclose(back.task_rotation, R, atol=1e-15)
     direct = _plan(["plan", "--object", str(mesh), "--task", str(task_file)], tmp_path / "direct")
+    assert direct["task_rotation"] is None
     assert [g["q"] for g in turned["grasps"]] == pytest.approx([g["q"] for g in direct["grasps"]])
     assert [g["thumb_vertex"] for g in turned["grasps"]] == [
         g["thumb_vertex"] for g in direct["grasps"]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -140,8 +141,10 @@ def run(args: argparse.Namespace) -> int:
     if args.preshapes < 1:
         raise ValueError(f"--preshapes: expected an integer >= 1, got {args.preshapes}")
     task = load_twc(args.task)
+    rotation = None
     if args.task_rotation is not None:
-        task = rotate_task(task, parse_rotation(args.task_rotation, "--task-rotation"))
+        rotation = parse_rotation(args.task_rotation, "--task-rotation")
+        task = rotate_task(task, rotation)
         print(f"task re-expressed in the object's frame (--task-rotation {args.task_rotation})")
     for line in frame_report(task, obj):
         print(line)
@@ -164,6 +167,8 @@ def run(args: argparse.Namespace) -> int:
         **{name: value for name, value in given.items() if value is not None},
     )
     result = plan(hand, obj, task, request)
+    if rotation is not None:  # the plan says how its task was re-expressed
+        result = dataclasses.replace(result, task_rotation=rotation)
     print(
         f"{hand.name} on {Path(obj.mesh.source).name}, task {Path(args.task).name} "
         f"({result.n_disturbances} disturbances), objective {result.objective}, "

@@ -251,6 +251,10 @@ class PlanResult:
         ``sidecar_sha256``, ``mjcf_body``), so that ``taskwrench validate`` loads the same hand
         (:func:`taskwrench.planning.load_recorded_hand`); None in plans
         written before plans recorded them.
+    task_rotation : (3, 3) float or None
+        The rotation the task was re-expressed with before planning (CLI ``plan
+        --task-rotation``, :func:`taskwrench.planning.task_frame.rotate_task`): its wrenches are
+        R times the file's. None when the task was planned as recorded.
     """
 
     grasps: list[GraspResult]
@@ -279,6 +283,7 @@ class PlanResult:
     screen_seconds: float = 0.0
     tops: dict[str, list[GraspResult]] = field(default_factory=dict)
     hand_files: dict[str, str | None] | None = None
+    task_rotation: np.ndarray | None = None
 
     def top_by(self, objective: str) -> list[GraspResult]:
         """The best grasps by one of the searched objectives (``objective`` or one of the
@@ -349,6 +354,11 @@ class PlanResult:
             d["ks"] = _array(d["ks"])
             d["center"] = _array(d["center"])
             d["rejected"] = {str(k): int(v) for k, v in d["rejected"].items()}
+            if d.get("task_rotation") is not None:
+                R = _array(d["task_rotation"])
+                if R.shape != (3, 3):
+                    raise ValueError(f"task_rotation: expected a (3, 3) matrix, got {R.shape}")
+                d["task_rotation"] = R
             if (doc["format"] == FORMAT) != ("hand_files" in d):
                 raise ValueError(f"hand_files: expected it in {FORMAT!r} documents only")
             return cls(**d)
