@@ -112,14 +112,7 @@ def main() -> None:
                 )
                 if sim != "mujoco":
                     continue
-                req = {
-                    "slip_distance": SLIP_MM / 1000.0,
-                    "slip_angle": math.radians(SLIP_DEG),
-                    "friction": v.friction,
-                    "sample_rate": v.sample_rate,
-                    "disturbances_include_gravity": v.task_gravity == "included",
-                    **extra,
-                }
+                req = {**v.replay_options(), **extra}
                 for i in drops:
                     t = gv.trials[i]
                     d = closing_diagnosis(hand, p.obj, g.wrist, g.joints, req, t.perturbation)

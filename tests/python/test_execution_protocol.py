@@ -174,3 +174,31 @@ def test_mujoco_options_go_to_the_native_struct_that_owns_them():
         mujoco_requests({"coacd_threshold": 2.0})
     with pytest.raises(ValueError, match="unknown field 'timestep'"):
         mujoco_requests({"timestep": 1e-3})
+
+
+def test_a_validation_says_how_to_replay_its_runs():
+    from taskwrench.validation import ValidationResult
+
+    v = ValidationResult(
+        grasps=[],
+        success_rates=np.zeros(0),
+        trials=1,
+        seed=0,
+        slip_mm=5.0,
+        slip_deg=7.0,
+        friction=0.8,
+        friction_jitter=0.2,
+        pose_jitter_mm=3.0,
+        pose_jitter_deg=3.0,
+        task_gravity="included",
+        sample_rate=50.0,
+        n_disturbances=3,
+        options={"fingertip_force": 10.0, "condim": 4, "demonstration": 2, "shift_to_com": False},
+    )
+    opts = v.replay_options()
+    assert "demonstration" not in opts and "shift_to_com" not in opts
+    req, settings = mujoco_requests(opts)
+    req.validate()
+    assert req.slip_distance == 0.005 and req.slip_angle == pytest.approx(np.radians(7.0))
+    assert req.friction == 0.8 and req.sample_rate == 50.0 and req.disturbances_include_gravity
+    assert req.fingertip_force == 10.0 and settings.condim == 4

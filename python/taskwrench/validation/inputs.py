@@ -15,9 +15,12 @@ from taskwrench.simulators import check_protocol
 from taskwrench.twc import TaskWrenchCluster
 from taskwrench.twc.cluster import as_wrench_array
 
-__all__ = ["as_grasp", "protocol_sequence", "task_sequence"]
+__all__ = ["PROTOCOL_PARAMETERS", "as_grasp", "protocol_sequence", "task_sequence"]
 
 _GRAVITY = ("included", "removed")
+#: The parameters of the disturbance protocols (recorded in ``ValidationResult.options`` beside
+#: the execution options; not execution options themselves).
+PROTOCOL_PARAMETERS = ("demonstration", "shift_to_com", "directions_factor", "direction_seconds")
 
 
 def as_grasp(

@@ -5,6 +5,7 @@ serializer in C++), a grasp's trials and a whole validation, and their JSON docu
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -13,6 +14,7 @@ import numpy as np
 
 from taskwrench import _core
 from taskwrench.io import atomic_write
+from taskwrench.validation.inputs import PROTOCOL_PARAMETERS
 
 __all__ = ["FORMAT", "ExecutionOutcome", "GraspValidation", "ValidationResult"]
 
@@ -124,6 +126,21 @@ class ValidationResult:
                 value = value.tolist()
             doc[name] = value
         return doc
+
+    def replay_options(self) -> dict[str, Any]:
+        """The execution options that replay one of its runs (e.g. through
+        :func:`taskwrench.simulators.mujoco_exec.closing_diagnosis`): every option it was given,
+        the disturbance protocol's parameters left out, with the slip thresholds (m, rad), the
+        friction, the sample rate and the gravity policy as the native request's fields."""
+        out = {k: v for k, v in self.options.items() if k not in PROTOCOL_PARAMETERS}
+        out.update(
+            slip_distance=self.slip_mm / 1000.0,
+            slip_angle=math.radians(self.slip_deg),
+            friction=self.friction,
+            sample_rate=self.sample_rate,
+            disturbances_include_gravity=self.task_gravity == "included",
+        )
+        return out
 
     def save_json(self, path: str | Path, trace: bool = False) -> Path:
         """Write :meth:`to_dict` as JSON; returns the path."""

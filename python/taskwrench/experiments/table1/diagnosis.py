@@ -9,8 +9,6 @@ from typing import Any
 
 import numpy as np
 
-from taskwrench.experiments.table1.config import SLIP_DEG, SLIP_MM
-
 __all__ = ["drop_counts", "settle_drops", "why_dropped"]
 
 
@@ -21,13 +19,7 @@ def why_dropped(hand: Any, obj: Any, grasps: list[Any], result: Any) -> dict[Any
     closing lasted."""
     from taskwrench.simulators.mujoco_exec import closing_diagnosis
 
-    req = {
-        "slip_distance": SLIP_MM / 1000.0,
-        "slip_angle": math.radians(SLIP_DEG),
-        "friction": result.friction,
-        "sample_rate": result.sample_rate,
-        "disturbances_include_gravity": result.task_gravity == "included",
-    }
+    req = result.replay_options()
     out = {}
     for g, gv in zip(grasps, result.grasps):
         for i, t in enumerate(gv.trials):
