@@ -2331,9 +2331,7 @@ class protocol:
     MIN_LINK_CONTACT_FORCE: typing.ClassVar[float] = 0.05
     MIN_LINK_INERTIA: typing.ClassVar[float] = 1e-07
     MIN_LINK_MASS: typing.ClassVar[float] = 0.005
-    PALM_CLEAR_DEPTH: typing.ClassVar[float] = 1e-06
     PALM_CLEAR_PASSES: typing.ClassVar[int] = 8
-    SAMPLE_INDEX_SLACK: typing.ClassVar[float] = 1e-09
     STALL_FRACTION: typing.ClassVar[float] = 0.02
     STALL_TIME: typing.ClassVar[float] = 0.02
 class ObjectRegime:
