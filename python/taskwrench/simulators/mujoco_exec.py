@@ -165,7 +165,7 @@ def closing_diagnosis(
         ``slip_distance``, ``friction``, ``sample_rate``) and the scene's (``_core.MujocoSettings``
         fields), as :func:`taskwrench.simulators.requests.mujoco_requests` routes them.
     perturbation : Perturbation or dict, optional
-        The trial's (an ``ExecutionOutcome.perturbation`` works).
+        The trial's (an ``ExecutionResult.perturbation`` works).
 
     Returns
     -------

@@ -39,6 +39,7 @@ from taskwrench.validation.inputs import as_grasp, protocol_sequence, task_seque
 from taskwrench.validation.results import (
     FORMAT,
     ExecutionOutcome,
+    ExecutionResult,
     GraspValidation,
     ValidationResult,
 )
@@ -46,7 +47,7 @@ from taskwrench.validation.run import execute_grasp, validate
 
 __all__ = [
     "FORMAT",
-    "ExecutionOutcome",
+    "ExecutionResult",
     "GraspValidation",
     "ValidationResult",
     "as_grasp",

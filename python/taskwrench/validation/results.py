@@ -16,17 +16,19 @@ from taskwrench import _core
 from taskwrench.io import atomic_write
 from taskwrench.validation.inputs import PROTOCOL_PARAMETERS
 
-__all__ = ["FORMAT", "ExecutionOutcome", "GraspValidation", "ValidationResult"]
+__all__ = ["FORMAT", "ExecutionResult", "GraspValidation", "ValidationResult"]
 
 #: The ``format`` of the documents :meth:`ValidationResult.to_dict` writes.
 FORMAT = "taskwrench.validation/1"
 
-#: One execution of one grasp: the native result (``_core.ExecutionResult``: ``success``,
-#: ``failure`` ("" / "settle" / "disturbance"), ``failure_time`` s, the slips in m and rad, the
-#: ``slip_trace`` (K, 2), the ``perturbation`` (a ``_core.Perturbation``), ``friction``, ``seed``,
-#: ``torque_limits`` (n_joints,) N m, ``fingertip_force`` N, ``object_mass`` kg,
-#: ``internal_step`` s, ``sequence_duration`` s), with ``to_dict`` / ``from_dict``.
-ExecutionOutcome = _core.ExecutionResult
+# One execution of one grasp is the native result, re-exported under its own name (so that the
+# reference documents it where users meet it): ``success``, ``failure`` ("" / "settle" /
+# "disturbance"), ``failure_time`` s, the slips in m and rad, the ``slip_trace`` (K, 2), the
+# ``perturbation`` (a ``Perturbation``), ``friction``, ``seed``, ``torque_limits`` (n_joints,)
+# N m, ``fingertip_force`` N, ``object_mass`` kg, ``internal_step`` s, ``sequence_duration`` s,
+# with one ``to_dict`` / ``from_dict``. ``ExecutionOutcome`` is its earlier name.
+ExecutionResult = _core.ExecutionResult
+ExecutionOutcome = ExecutionResult
 
 
 @dataclass(frozen=True, eq=False)
@@ -39,7 +41,7 @@ class GraspValidation:
         Position of the grasp in the input.
     success_rate : float in [0, 1]
     successes : int
-    trials : list of ExecutionOutcome
+    trials : list of ExecutionResult
         Trial i used the same perturbation for every grasp (common random numbers).
     """
 

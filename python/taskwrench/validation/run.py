@@ -108,7 +108,7 @@ def execute_grasp(
     Returns
     -------
     ExecutionResult
-        The native outcome (:data:`taskwrench.validation.ExecutionOutcome`).
+        The native outcome (:class:`taskwrench.validation.ExecutionResult`).
     """
     check_simulator(simulator)
     wrist, joints = as_grasp(hand, grasp)
