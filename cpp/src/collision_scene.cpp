@@ -17,6 +17,7 @@
 #include "collision_detail.hpp"  // first: check.hpp expects Eigen already included
 #include "bullet_shape.hpp"
 #include "check.hpp"
+#include "contact_order.hpp"
 #include "tolerances.hpp"
 
 namespace taskwrench {
@@ -43,6 +44,12 @@ struct ShapeData {
   // triangles that can matter (the early-out every query below takes first).
   Vec3 box_centre = Vec3::Zero();
   Vec3 box_half = Vec3::Zero();
+  // Shape-frame points whose convex hull, grown by a ball, is the true shape: a box's corners, a
+  // hull's points, a capsule's cap centres. The feature facing the object is read from them
+  // (flush_feature). Empty for a sphere (always a point contact) and a cylinder: GJK on its
+  // curved core stops with normals up to ~0.1 rad off a flush side (measured), too far to tell a
+  // flush side from a tilted one, so a cylinder keeps Bullet's point.
+  Points core = Points(0, 3);
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   btTransform transform = btTransform::getIdentity();
 };
@@ -79,6 +86,88 @@ double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
   return (p - (a + s * ab)).norm();
 }
 
+// --- flush contacts ------------------------------------------------------------------------
+// A flat finger face along an object edge (or on a face) touches a whole segment (or polygon),
+// and GJK's single closest point may be any point of it: a rounding change moves it across the
+// whole overlap. So where both bodies' features facing each other along the contact normal are
+// more than a point (within tol::kFlushBand of flush), the contact is the overlap of the two
+// features in the plane across the normal, reported by its vertices: both ends of a line
+// contact, every corner of a face contact. Each vertex is a point of the triangle.
+
+using Point2 = Eigen::Vector2d;
+
+double cross2(const Point2& a, const Point2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Indices of the vertices of the convex hull of `points`, counter-clockwise; points within
+// `band` of a hull edge's line are not vertices, so a nearly collinear set gives its two ends
+// and a nearly coincident one a single index.
+std::vector<int> hull2(const std::vector<Point2>& points, double band) {
+  std::vector<int> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const Point2& p = points[static_cast<std::size_t>(a)];
+    const Point2& q = points[static_cast<std::size_t>(b)];
+    return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y());
+  });
+  // Drop points within band of one already kept (in sort order), so coincident points count
+  // once.
+  std::vector<int> unique;
+  for (int i : order) {
+    bool seen = false;
+    for (int j : unique)
+      if ((points[static_cast<std::size_t>(i)] - points[static_cast<std::size_t>(j)]).norm() <= band)
+        seen = true;
+    if (!seen) unique.push_back(i);
+  }
+  if (unique.size() <= 2) return unique;
+  // Andrew's monotone chain; the middle point a of o, a, b goes when it is within band of the
+  // chord ob or right of it.
+  auto flat = [&](int o, int a, int b) {
+    const Point2& po = points[static_cast<std::size_t>(o)];
+    const Point2 ob = points[static_cast<std::size_t>(b)] - po;
+    return cross2(ob, points[static_cast<std::size_t>(a)] - po) >= -band * ob.norm();
+  };
+  std::vector<int> hull(2 * unique.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < unique.size(); ++i) {
+    while (k >= 2 && flat(hull[k - 2], hull[k - 1], unique[i])) --k;
+    hull[k++] = unique[i];
+  }
+  for (std::size_t i = unique.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && flat(hull[k - 2], hull[k - 1], unique[i])) --k;
+    hull[k++] = unique[i];
+  }
+  hull.resize(k - 1);
+  if (hull.size() == 2 && hull[0] == hull[1]) hull.resize(1);
+  return hull;
+}
+
+// Clips the convex polygon (or segment, as two points) `subject` to the convex polygon `clip`
+// (counter-clockwise, >= 3 vertices), Sutherland-Hodgman. A subject vertex within band outside
+// an edge counts as inside (a subject edge along a clip edge is kept whatever the rounding); a
+// subject edge that leaves the clip is cut where it crosses the true edge.
+std::vector<Point2> clip_convex(std::vector<Point2> subject, const std::vector<Point2>& clip,
+                                double band) {
+  for (std::size_t e = 0; e < clip.size() && !subject.empty(); ++e) {
+    const Point2& p = clip[e];
+    const Point2 edge = clip[(e + 1) % clip.size()] - p;
+    const double length = edge.norm();
+    auto side = [&](const Point2& x) { return cross2(edge, x - p) / length; };  // > 0 inside
+    std::vector<Point2> kept;
+    for (std::size_t i = 0; i < subject.size(); ++i) {
+      const Point2& a = subject[i];
+      const Point2& b = subject[(i + 1) % subject.size()];
+      const double sa = side(a), sb = side(b);
+      const bool in_a = sa >= -band, in_b = sb >= -band;
+      if (in_a) kept.push_back(a);
+      // sa != sb here: one is at least -band, the other below it.
+      if (in_a != in_b) kept.push_back(a + std::clamp(sa / (sa - sb), 0.0, 1.0) * (b - a));
+    }
+    subject = std::move(kept);
+  }
+  return subject;
+}
+
 }  // namespace
 
 struct CollisionScene::Impl {
@@ -89,6 +178,8 @@ struct CollisionScene::Impl {
   mutable btGjkEpaPenetrationDepthSolver epa;
   mutable std::vector<int> candidates;
   mutable std::vector<Raw> raws;
+  mutable std::vector<Raw> expanded;
+  mutable std::vector<Vec3> feature;
 
   const CollisionMesh::Impl& m() const { return *mesh->impl_; }
 
@@ -171,12 +262,25 @@ struct CollisionScene::Impl {
     return gap.norm() - kBoxBoundSlack;
   }
 
+  // Triangle t's corners sorted by their coordinates (winding dropped: GJK and the overlap need
+  // only the set).
+  std::array<Vec3, 3> canonical_corners(int t) const {
+    const CollisionMesh::Impl& mesh_impl = m();
+    std::array<Vec3, 3> v = {mesh_impl.vertex(t, 0), mesh_impl.vertex(t, 1), mesh_impl.vertex(t, 2)};
+    std::sort(v.begin(), v.end(), [](const Vec3& a, const Vec3& b) {
+      return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+    });
+    return v;
+  }
+
   // Measures the shape against one triangle. Returns false when Bullet gives no answer.
   bool measure(const ShapeData& l, int t, Raw& out) const {
-    const CollisionMesh::Impl& mesh_impl = m();
-    btTriangleShape triangle(taskwrench::to_bt(mesh_impl.vertex(t, 0)),
-                             taskwrench::to_bt(mesh_impl.vertex(t, 1)),
-                             taskwrench::to_bt(mesh_impl.vertex(t, 2)));
+    // GJK's answer depends on the order of the triangle's corners in its last digits (~1e-8 m
+    // on a tilted face, measured); corners in a canonical order make it a function of the
+    // triangle alone, however the mesh lists them.
+    const std::array<Vec3, 3> v = canonical_corners(t);
+    btTriangleShape triangle(taskwrench::to_bt(v[0]), taskwrench::to_bt(v[1]),
+                             taskwrench::to_bt(v[2]));
     triangle.setMargin(collision::kObjectMargin);
     btGjkPairDetector gjk(l.shape.get(), &triangle, &simplex, &epa);
     btGjkPairDetector::ClosestPointInput input;
@@ -265,6 +369,99 @@ struct CollisionScene::Impl {
     return true;
   }
 
+  // The shape's feature facing the object along `outward` (world frame): the points of its core
+  // within tol::kFlushBand of the lowest along outward (a corner, an edge's ends, a face's
+  // corners). Empty for a sphere and a cylinder (see ShapeData::core).
+  void flush_feature(const ShapeData& l, const Vec3& outward, std::vector<Vec3>& out) const {
+    out.clear();
+    const double band = detail::tol::kFlushBand;
+    double lowest = kInf;
+    for (Eigen::Index i = 0; i < l.core.rows(); ++i)
+      lowest = std::min(lowest, outward.dot(l.pose * Vec3(l.core.row(i).transpose())));
+    for (Eigen::Index i = 0; i < l.core.rows(); ++i) {
+      const Vec3 p = l.pose * Vec3(l.core.row(i).transpose());
+      if (outward.dot(p) <= lowest + band) out.push_back(p);
+    }
+  }
+
+  // The overlap of the triangle's and the shape's flush features (see "flush contacts" above),
+  // as points of the triangle appended to `out`, each with raw's normal, distance and triangle.
+  // Returns false (appending nothing) when the contact is a single point: a feature is a
+  // vertex, or the overlap has shrunk to a point.
+  bool overlap(const ShapeData& l, const Raw& raw, std::vector<Raw>& out) const {
+    const double band = detail::tol::kFlushBand;
+    const Vec3& n = raw.outward;
+    const std::array<Vec3, 3> v = canonical_corners(raw.triangle);
+    const double highest = std::max({n.dot(v[0]), n.dot(v[1]), n.dot(v[2])});
+    std::vector<Vec3> tri;
+    for (const Vec3& p : v)
+      if (n.dot(p) >= highest - band) tri.push_back(p);
+    if (tri.size() < 2) return false;
+    std::vector<Vec3>& shape = feature;
+    flush_feature(l, n, shape);
+    if (shape.size() < 2) return false;
+    // Coordinates across the normal.
+    Eigen::Index axis;
+    n.cwiseAbs().minCoeff(&axis);
+    const Vec3 e1 = n.cross(Vec3::Unit(axis)).normalized(), e2 = n.cross(e1);
+    auto flat = [&](const Vec3& p) { return Point2(e1.dot(p), e2.dot(p)); };
+    std::vector<Point2> t2, s2;
+    for (const Vec3& p : tri) t2.push_back(flat(p));
+    for (const Vec3& p : shape) s2.push_back(flat(p));
+    const std::vector<int> th = hull2(t2, band), sh = hull2(s2, band);
+    if (th.size() < 2 || sh.size() < 2) return false;
+    std::vector<Point2> tp, sp;
+    for (int i : th) tp.push_back(t2[static_cast<std::size_t>(i)]);
+    for (int i : sh) sp.push_back(s2[static_cast<std::size_t>(i)]);
+    std::vector<Point2> region;
+    if (sp.size() >= 3) {
+      region = clip_convex(tp, sp, band);
+    } else if (tp.size() >= 3) {
+      region = clip_convex(sp, tp, band);
+    } else {
+      // Two segments: an overlap only if they lie on one line (within band).
+      const Point2 a = tp[0], d = tp[1] - tp[0];
+      const double length = d.norm();
+      for (const Point2& q : sp)
+        if (std::abs(cross2(d, q - a)) / length > band) return false;
+      double lo = (sp[0] - a).dot(d) / (length * length), hi = (sp[1] - a).dot(d) / (length * length);
+      if (lo > hi) std::swap(lo, hi);
+      lo = std::max(lo, 0.0);
+      hi = std::min(hi, 1.0);
+      if (!((hi - lo) * length > band)) return false;
+      region = {a + lo * d, a + hi * d};
+    }
+    // Back onto the triangle: along its edge, or onto its plane.
+    std::vector<Vec3> lifted;
+    if (tp.size() == 2) {
+      const Vec3 a = tri[static_cast<std::size_t>(th[0])], b = tri[static_cast<std::size_t>(th[1])];
+      const Point2 d = tp[1] - tp[0];
+      for (const Point2& q : region)
+        lifted.push_back(a + std::clamp((q - tp[0]).dot(d) / d.squaredNorm(), 0.0, 1.0) * (b - a));
+    } else {
+      const Vec3 plane = (v[1] - v[0]).cross(v[2] - v[0]);
+      const double along = plane.dot(n);
+      if (!(std::abs(along) > 0.0)) return false;
+      for (const Point2& q : region) {
+        const Vec3 p = q.x() * e1 + q.y() * e2;
+        lifted.push_back(p + (plane.dot(v[0] - p) / along) * n);
+      }
+    }
+    // Vertices closer than band are one.
+    const std::size_t start = out.size();
+    for (const Vec3& p : lifted) {
+      bool seen = false;
+      for (std::size_t i = start; i < out.size(); ++i)
+        if ((out[i].point - p).norm() <= band) seen = true;
+      if (!seen) out.push_back({p, n, raw.signed_distance, raw.triangle});
+    }
+    if (out.size() - start < 2) {
+      out.resize(start);
+      return false;
+    }
+    return true;
+  }
+
   // Every admitted triangle measurement within max_distance, into raws.
   void measure_all(const ShapeData& l, double max_distance) const {
     raws.clear();
@@ -343,6 +540,10 @@ int CollisionScene::add_shape(const Shape& shape, const Eigen::Isometry3d& pose)
       l.shape = detail::convex_bullet_shape(shape, std::min(margin, 0.5 * h.minCoeff()));
       l.inner = l.shape->getMargin();
       l.box_half = h;
+      l.core.resize(8, 3);
+      for (int i = 0; i < 8; ++i)
+        l.core.row(i) << ((i & 1) ? h.x() : -h.x()), ((i & 2) ? h.y() : -h.y()),
+            ((i & 4) ? h.z() : -h.z());
       break;
     case ShapeType::Sphere:
       l.shape = detail::convex_bullet_shape(shape, margin);
@@ -358,6 +559,8 @@ int CollisionScene::add_shape(const Shape& shape, const Eigen::Isometry3d& pose)
       l.shape = detail::convex_bullet_shape(shape, margin);
       l.inner = h.x();
       l.box_half = Vec3(h.x(), h.x(), h.y() + h.x());
+      l.core.resize(2, 3);
+      l.core << 0.0, 0.0, -h.y(), 0.0, 0.0, h.y();
       break;
     case ShapeType::ConvexHull: {
       l.shape = detail::convex_bullet_shape(shape, margin);  // outside: removed from distances
@@ -367,6 +570,7 @@ int CollisionScene::add_shape(const Shape& shape, const Eigen::Isometry3d& pose)
       const Vec3 hi = shape.points.colwise().maxCoeff().transpose();
       l.box_centre = 0.5 * (lo + hi);
       l.box_half = 0.5 * (hi - lo);
+      l.core = shape.points;
       break;
     }
     case ShapeType::Plane:
@@ -398,34 +602,42 @@ ShapeContacts CollisionScene::contacts(int shape, const ContactRequest& request)
     fail("request.merge_angle: expected radians in (0, pi], got ", request.merge_angle);
 
   impl_->measure_all(l, request.max_distance);
-  std::vector<Raw>& raws = impl_->raws;
-  // Deepest first; ties by triangle so the result does not depend on the BVH's visiting order.
-  std::sort(raws.begin(), raws.end(), [](const Raw& a, const Raw& b) {
-    return a.signed_distance != b.signed_distance ? a.signed_distance < b.signed_distance
-                                                  : a.triangle < b.triangle;
-  });
+  // A flush contact stands for the vertices of its overlap, any other for Bullet's point.
+  std::vector<Raw>& raws = impl_->expanded;
+  raws.clear();
+  for (const Raw& r : impl_->raws)
+    if (!impl_->overlap(l, r, raws)) raws.push_back(r);
+  // Visited in the order of their snapped keys (contact_order.hpp), not of the triangles: the
+  // clusters depend on the set of points only.
+  std::vector<std::pair<detail::ContactKey, std::size_t>> order;
+  order.reserve(raws.size());
+  for (std::size_t i = 0; i < raws.size(); ++i)
+    order.push_back({detail::contact_key(-raws[i].signed_distance, raws[i].point, raws[i].outward), i});
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   struct Cluster {
     const Raw* seed;
     Vec3 point_sum, normal_sum;
+    double depth;
     int count;
   };
   std::vector<Cluster> clusters;
+  std::vector<std::size_t> home_of(raws.size());
   const double cos_angle = std::cos(request.merge_angle);
-  for (const Raw& r : raws) {
-    Cluster* home = nullptr;
-    for (Cluster& c : clusters)
-      if (r.outward.dot(c.seed->outward) >= cos_angle &&
-          (r.point - c.seed->point).norm() <= request.merge_radius) {
-        home = &c;
-        break;
-      }
-    if (!home) {
-      clusters.push_back({&r, Vec3::Zero(), Vec3::Zero(), 0});
-      home = &clusters.back();
-    }
-    home->point_sum += r.point;
-    home->normal_sum += r.outward;
-    ++home->count;
+  for (const auto& [key, index] : order) {
+    const Raw& r = raws[index];
+    std::size_t home = clusters.size();
+    for (std::size_t c = 0; c < clusters.size() && home == clusters.size(); ++c)
+      if (r.outward.dot(clusters[c].seed->outward) >= cos_angle &&
+          (r.point - clusters[c].seed->point).norm() <= request.merge_radius)
+        home = c;
+    if (home == clusters.size()) clusters.push_back({&r, Vec3::Zero(), Vec3::Zero(), -kInf, 0});
+    Cluster& c = clusters[home];
+    c.point_sum += r.point;
+    c.normal_sum += r.outward;
+    c.depth = std::max(c.depth, -r.signed_distance);
+    ++c.count;
+    home_of[index] = home;
   }
   ShapeContacts out;
   const auto k = static_cast<Eigen::Index>(clusters.size());
@@ -434,24 +646,21 @@ ShapeContacts CollisionScene::contacts(int shape, const ContactRequest& request)
   out.depths.resize(k);
   out.merged.resize(k);
   // Second pass: each cluster's member nearest its mean position stands for it, so the reported
-  // point stays on the surface (a mean of points on a curved surface sinks below it).
+  // point stays on the surface (a mean of points on a curved surface sinks below it). Ties go to
+  // the first in key order.
   std::vector<const Raw*> central(clusters.size(), nullptr);
   std::vector<double> central_distance(clusters.size(), kInf);
-  for (const Raw& r : raws)
-    for (size_t i = 0; i < clusters.size(); ++i) {
-      const Cluster& c = clusters[i];
-      if (r.outward.dot(c.seed->outward) >= cos_angle &&
-          (r.point - c.seed->point).norm() <= request.merge_radius) {
-        const double d = (r.point - c.point_sum / c.count).norm();
-        if (d < central_distance[i]) central_distance[i] = d, central[i] = &r;
-        break;
-      }
-    }
+  for (const auto& [key, index] : order) {
+    const std::size_t i = home_of[index];
+    const Cluster& c = clusters[i];
+    const double d = (raws[index].point - c.point_sum / c.count).norm();
+    if (d < central_distance[i]) central_distance[i] = d, central[i] = &raws[index];
+  }
   for (Eigen::Index i = 0; i < k; ++i) {
     const Cluster& c = clusters[static_cast<size_t>(i)];
     out.points.row(i) = central[static_cast<size_t>(i)]->point.transpose();
     out.normals.row(i) = (-c.normal_sum.normalized()).transpose();  // inward
-    out.depths(i) = -c.seed->signed_distance;
+    out.depths(i) = c.depth;
     out.merged(i) = c.count;
   }
   return out;

@@ -1,4 +1,6 @@
 #include "planner_contacts.hpp"
+
+#include "contact_order.hpp"
 #include "tolerances.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -97,10 +99,21 @@ std::vector<Eigen::Index> plane_hull(const Points& points, const std::vector<Eig
 }  // namespace
 
 ShapeContacts patch_corners(const ShapeContacts& in) {
-  if (in.size() <= 2) return in;
+  // Rows visited in the order of their snapped keys (contact_order.hpp): the seeds, hence the
+  // normal clusters and the kept rows' order, depend on the set of contacts, not their order.
+  std::vector<std::pair<ContactKey, Eigen::Index>> order;
+  for (Eigen::Index i = 0; i < in.size(); ++i)
+    order.push_back({contact_key(in.depths[i], in.points.row(i).transpose(),
+                                 in.normals.row(i).transpose()),
+                     i});
+  std::sort(order.begin(), order.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Eigen::Index> rank(static_cast<std::size_t>(in.size()));
+  for (std::size_t r = 0; r < order.size(); ++r)
+    rank[static_cast<std::size_t>(order[r].second)] = static_cast<Eigen::Index>(r);
   std::vector<int> cluster(static_cast<std::size_t>(in.size()), -1);
   std::vector<Vec3> seeds;
-  for (Eigen::Index i = 0; i < in.size(); ++i) {
+  for (const auto& [key, i] : order) {
     const Vec3 n = in.normals.row(i).transpose();
     for (std::size_t c = 0; c < seeds.size() && cluster[i] < 0; ++c)
       if (n.dot(seeds[c]) >= std::cos(kPatchAngle)) cluster[i] = static_cast<int>(c);
@@ -112,7 +125,7 @@ ShapeContacts patch_corners(const ShapeContacts& in) {
   std::vector<Eigen::Index> keep;
   for (std::size_t c = 0; c < seeds.size(); ++c) {
     std::vector<Eigen::Index> members;
-    for (Eigen::Index i = 0; i < in.size(); ++i)
+    for (const auto& [key, i] : order)
       if (cluster[i] == static_cast<int>(c)) members.push_back(i);
     if (members.size() <= 2) {
       keep.insert(keep.end(), members.begin(), members.end());
@@ -121,7 +134,9 @@ ShapeContacts patch_corners(const ShapeContacts& in) {
     const std::vector<Eigen::Index> corners = plane_hull(in.points, members, seeds[c]);
     keep.insert(keep.end(), corners.begin(), corners.end());
   }
-  std::sort(keep.begin(), keep.end());
+  std::sort(keep.begin(), keep.end(), [&](Eigen::Index a, Eigen::Index b) {
+    return rank[static_cast<std::size_t>(a)] < rank[static_cast<std::size_t>(b)];
+  });
   ShapeContacts out;
   const Eigen::Index m = static_cast<Eigen::Index>(keep.size());
   out.points.resize(m, 3);

@@ -55,6 +55,17 @@ inline constexpr double kQuerySlack = 1e-9;
 /// coordinates (~1e-17 m: a flush line contact has all its points at one u up to 1 ulp), far
 /// below the millimetre size of a patch. Changes results: it decides which contacts stay.
 inline constexpr double kPatchGrid = 1e-9;
+/// Band (m) within which a shape's feature lies flush with a triangle's along the contact normal:
+/// triangle vertices within it of the triangle's highest point, and shape points within it of
+/// the shape's lowest, make the two features whose overlap is reported (both ends of a line
+/// contact, every corner of a face contact). Far above the error of Bullet's normal times a
+/// feature's size (~1e-12 m), far below a visible tilt (1 um over a 20 mm link is 0.003 deg).
+/// Changes results: it decides whether a contact is a point or a patch.
+inline constexpr double kFlushBand = 1e-6;
+/// Grid (m; unitless for normals) of the keys that order contacts before they are clustered, so
+/// that the clusters do not depend on the order of the mesh's triangles or of Bullet's visits:
+/// values that differ by rounding (~1e-17) tie on it, and ties fall to the next key.
+inline constexpr double kOrderGrid = 1e-9;
 
 // --- planner ----------------------------------------------------------------------------------
 /// A thumb direction within this (unit vectors) of the vertex normal gives no tangent frame:

@@ -2,9 +2,12 @@
 // object, small primitive and hull shapes pressed onto them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <random>
 #include <string>
 #include <taskwrench/collision_scene.hpp>
 #include <taskwrench/errors.hpp>
@@ -14,6 +17,7 @@ namespace taskwrench {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Tolerances, in one place.
 constexpr double kExact = 1e-9;    // flat faces, no tessellation error, GJK path
@@ -376,7 +380,6 @@ TEST(CollisionBox, FlatFaceOnSubdividedFaceHasExactNormalsAndDepth) {
         scene.set_pose(shape, at(xy + Vec3(0, 0, half_object.z() + half.z() - depth), r));
         const ShapeContacts c = scene.contacts(shape);
         ASSERT_FALSE(c.empty());
-        EXPECT_LE(c.size(), 8);  // merged into a few
         EXPECT_NEAR(c.depths(0), depth, kEpa);
         int merged = 0;
         for (Eigen::Index i = 0; i < c.size(); ++i) {
@@ -391,6 +394,25 @@ TEST(CollisionBox, FlatFaceOnSubdividedFaceHasExactNormalsAndDepth) {
         EXPECT_GE(merged, c.size());
         EXPECT_NEAR(scene.penetration(shape), depth, kEpa);
         EXPECT_NEAR(scene.distance(shape), -depth, kEpa);
+        // The face is flush: unmerged, the contacts are the corners of its footprint on each
+        // triangle, so every point lies in the footprint and its four corners are among them.
+        ContactRequest fine;
+        fine.merge_radius = 1e-6;
+        const ShapeContacts corners = scene.contacts(shape, fine);
+        for (Eigen::Index i = 0; i < corners.size(); ++i) {
+          const Vec3 local = r.transpose() * (corners.points.row(i).transpose() - xy);
+          EXPECT_LE(std::abs(local.x()), half.x() + kExact) << local.transpose();
+          EXPECT_LE(std::abs(local.y()), half.y() + kExact) << local.transpose();
+        }
+        for (const double sx : {-1.0, 1.0})
+          for (const double sy : {-1.0, 1.0}) {
+            const Vec3 corner = xy + r * Vec3(sx * half.x(), sy * half.y(), 0.0) +
+                                Vec3(0, 0, half_object.z());
+            double nearest = kInf;
+            for (Eigen::Index i = 0; i < corners.size(); ++i)
+              nearest = std::min(nearest, (corners.points.row(i).transpose() - corner).norm());
+            EXPECT_LT(nearest, kExact) << "corner " << corner.transpose() << " yaw " << yaw;
+          }
       }
 }
 
@@ -526,6 +548,169 @@ TEST(CollisionCylinder, CapsuleAndCylinderShapesMeasureTheirTrueSurface) {
     EXPECT_NEAR(c.max_depth(), 0.25e-3, kEpa);
     for (Eigen::Index i = 0; i < c.size(); ++i)
       EXPECT_TRUE(c.normals.row(i).isApprox(Eigen::RowVector3d(0, 0, -1), kEpa));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Flush contacts: a flat side along an object edge touches a segment, and Bullet's closest point
+// per triangle may be any point of it. The scene reports the overlap's ends instead, which do not
+// move with rounding noise.
+
+// A shape lying along the edge y = z = h of the box [-h, h]^3 (split at x = 0 by box_mesh(.., 2)),
+// its flat side facing the edge along the bisector, `gap` (m) off it (< 0 penetrating); the side
+// spans x in [x0, x1] (m).
+struct EdgeCase {
+  const char* name;
+  Shape shape;
+  double x0, x1;
+  // Pose of the shape for a gap: its flat side's centre at the edge point (centre_x, h, h) plus
+  // gap along the bisector.
+  Eigen::Isometry3d pose(double h, double gap) const {
+    const Vec3 bisector = Vec3(0, 1, 1).normalized();
+    const double centre_x = 0.5 * (x0 + x1);
+    // Boxes and hulls have their flat side at local -z, capsules their axis along local z (turned
+    // onto x), `reach` from the origin.
+    Eigen::Matrix3d r = facing(bisector);
+    double reach = 0.0;
+    switch (shape.type) {
+      case ShapeType::Box: reach = shape.half_sizes.z(); break;
+      case ShapeType::ConvexHull: reach = -shape.points.col(2).minCoeff(); break;
+      case ShapeType::Capsule:
+        reach = shape.half_sizes.x();
+        // Axis (local z) along x, then the radius towards the edge.
+        r = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitX()).toRotationMatrix();
+        break;
+      default: break;
+    }
+    return at(Vec3(centre_x, h, h) + (reach + gap) * bisector, r);
+  }
+};
+
+std::vector<EdgeCase> edge_cases() {
+  const Vec3 half(0.02, 0.004, 0.003);  // box: 40 mm along its x, centred at x = -0.01
+  Points corners(8, 3);
+  for (int i = 0; i < 8; ++i)
+    corners.row(i) << ((i & 1) ? 1 : -1) * half.x(), ((i & 2) ? 1 : -1) * half.y(),
+        ((i & 4) ? 1 : -1) * half.z();
+  return {
+      {"box", Shape::box(half), -0.03, 0.01},
+      {"hull", Shape::convex_hull(corners), -0.03, 0.01},
+      // A line contact along the axis, between the cap centres.
+      {"capsule", Shape::capsule(0.004, 0.015), -0.03, 0.0},
+  };
+}
+
+TEST(CollisionFlush, ShapeAlongAnEdgeReportsTheEndsOfTheOverlap) {
+  const double h = 0.02;
+  const Mesh b = box_mesh(Vec3(h, h, h), 2);
+  ContactRequest request;
+  request.max_distance = 0.4e-3;
+  request.merge_radius = 1e-3;  // the planner's: the overlap's ends stay apart
+  for (const EdgeCase& e : edge_cases())
+    for (const double gap : {0.2e-3, 0.0, -0.1e-3}) {
+      CollisionScene scene(b.v, b.f);
+      scene.add_shape(e.shape, e.pose(h, gap));
+      const ShapeContacts c = scene.contacts(0, request);
+      // Expected: the overlap [max(x0, -h), min(x1, h)] of the side with the edge, cut at the
+      // edge's vertex x = 0 into the two triangles' pieces: their ends, each once.
+      std::vector<double> expected = {std::max(e.x0, -h), std::min(e.x1, h)};
+      if (expected[0] < 0.0 && expected[1] > 0.0) expected.insert(expected.begin() + 1, 0.0);
+      std::vector<double> xs;
+      for (Eigen::Index i = 0; i < c.size(); ++i) {
+        EXPECT_NEAR(c.points(i, 1), h, kExact) << e.name;
+        EXPECT_NEAR(c.points(i, 2), h, kExact) << e.name;
+        EXPECT_LT(angle(c.normals.row(i).transpose(), -Vec3(0, 1, 1).normalized()), 1e-6) << e.name;
+        EXPECT_NEAR(c.depths(i), -gap, kEpa) << e.name;
+        xs.push_back(c.points(i, 0));
+      }
+      std::sort(xs.begin(), xs.end());
+      ASSERT_EQ(xs.size(), expected.size()) << e.name << " gap " << gap;
+      for (std::size_t i = 0; i < xs.size(); ++i)
+        EXPECT_NEAR(xs[i], expected[i], kExact) << e.name << " gap " << gap;
+    }
+}
+
+// The same contacts, to 1e-12 m, when the shape moves by rounding noise (1e-15 m and rad): Bullet's
+// own closest point on such an edge moves by millimetres (issue 22's plug grasp).
+TEST(CollisionFlush, EdgeContactsDoNotMoveWithFemtometreNoise) {
+  const double h = 0.02;
+  const Mesh b = box_mesh(Vec3(h, h, h), 2);
+  ContactRequest request;
+  request.max_distance = 0.4e-3;
+  request.merge_radius = 1e-3;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> noise(-1e-15, 1e-15);
+  for (const EdgeCase& e : edge_cases()) {
+    CollisionScene scene(b.v, b.f);
+    const Eigen::Isometry3d pose = e.pose(h, 0.1e-3);
+    scene.add_shape(e.shape, pose);
+    const ShapeContacts base = scene.contacts(0, request);
+    ASSERT_GE(base.size(), 2) << e.name;
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::Isometry3d moved = pose;
+      moved.translation() += Vec3(noise(rng), noise(rng), noise(rng));
+      moved.linear() = (Eigen::AngleAxisd(noise(rng), Vec3::UnitX()) *
+                        Eigen::AngleAxisd(noise(rng), Vec3::UnitY()) *
+                        Eigen::AngleAxisd(noise(rng), Vec3::UnitZ()))
+                           .toRotationMatrix() *
+                       pose.linear();
+      scene.set_pose(0, moved);
+      const ShapeContacts c = scene.contacts(0, request);
+      ASSERT_EQ(c.size(), base.size()) << e.name << " trial " << trial;
+      EXPECT_LT((c.points - base.points).cwiseAbs().maxCoeff(), 1e-12) << e.name;
+      EXPECT_LT((c.normals - base.normals).cwiseAbs().maxCoeff(), 1e-9) << e.name;
+    }
+  }
+}
+
+// The mesh's triangles in another order, each with its corners rotated (the winding kept), give
+// the same contacts in the same order: the merge visits points by their own snapped values.
+TEST(CollisionFlush, ContactsDoNotDependOnTheOrderOfTheTriangles) {
+  const std::vector<Mesh> meshes = {box_mesh(Vec3(0.02, 0.02, 0.02), 3), uv_sphere()};
+  std::mt19937 rng(11);
+  for (const Mesh& m : meshes) {
+    Mesh p = m;
+    std::vector<int> order(static_cast<std::size_t>(m.f.rows()));
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::shuffle(order.begin(), order.end(), rng);
+    for (Eigen::Index t = 0; t < m.f.rows(); ++t) {
+      const int shift = static_cast<int>(rng() % 3);
+      for (int k = 0; k < 3; ++k) p.f(t, k) = m.f(order[static_cast<std::size_t>(t)], (k + shift) % 3);
+    }
+    CollisionScene a(m.v, m.f), b(p.v, p.f);
+    ASSERT_EQ(a.mesh().closed(), b.mesh().closed());
+    for (CollisionScene* s : {&a, &b}) {
+      s->add_shape(Shape::box(Vec3(0.006, 0.005, 0.003)));
+      s->add_shape(Shape::capsule(0.004, 0.01));
+    }
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    int touching = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      const Vec3 d = Vec3(unit(rng), unit(rng), unit(rng)).normalized();
+      const double radius = m.v.rowwise().norm().maxCoeff();
+      // Some flush (facing d), some tilted; some apart, some pressed in.
+      Eigen::Matrix3d r = facing(d);
+      if (trial % 2) r = r * Eigen::AngleAxisd(0.3 * unit(rng), Vec3::UnitX()).toRotationMatrix();
+      const Eigen::Isometry3d pose = at((radius * 0.9 + 0.004 * unit(rng)) * d, r);
+      for (CollisionScene* s : {&a, &b}) {
+        s->set_pose(0, pose);
+        s->set_pose(1, pose);
+      }
+      ContactRequest request;
+      request.max_distance = 0.4e-3;
+      request.merge_radius = 1e-3;
+      for (int shape = 0; shape < 2; ++shape) {
+        const ShapeContacts ca = a.contacts(shape, request), cb = b.contacts(shape, request);
+        ASSERT_EQ(ca.size(), cb.size()) << "trial " << trial << " shape " << shape;
+        if (ca.empty()) continue;
+        ++touching;
+        EXPECT_LT((ca.points - cb.points).cwiseAbs().maxCoeff(), 1e-12) << trial;
+        EXPECT_LT((ca.normals - cb.normals).cwiseAbs().maxCoeff(), 1e-9) << trial;
+        EXPECT_LT((ca.depths - cb.depths).cwiseAbs().maxCoeff(), 1e-9) << trial;
+        EXPECT_EQ(ca.merged, cb.merged) << trial;
+      }
+    }
+    EXPECT_GE(touching, 20);  // of 80 shape poses: the comparison is not vacuous
   }
 }
 

@@ -182,5 +182,41 @@ TEST(PlannerPatchCorners, SeparateNormalsAreSeparatePatches) {
   EXPECT_EQ(kept_ids(patch_corners(in), points), (std::set<int>{0, 2, 3, 5}));
 }
 
+TEST(PlannerPatchCorners, NormalClustersDoNotDependOnTheInputOrder) {
+  // Three collinear triples whose normals are 7 degrees apart in a chain (0, 7, 14 degrees about
+  // x): seeded by the first row, the middle normal either joins the first (and the third stands
+  // alone) or takes both. Seeded by the rows' own keys, every order gives one answer, row for
+  // row.
+  const double step = 7.0 * M_PI / 180.0;
+  std::vector<Vec3> points;
+  Points normals(9, 3);
+  for (int g = 0; g < 3; ++g)
+    for (int i = 0; i < 3; ++i) {
+      points.push_back(Vec3(0.01 * i, 0.004 * g, 0.001 * g * i));
+      normals.row(3 * g + i) << 0.0, std::sin(g * step), std::cos(g * step);
+    }
+  auto reduce = [&](const std::vector<int>& order) {
+    ShapeContacts in = patch(std::vector<Vec3>(9, Vec3::Zero()), Vec3::UnitZ());
+    for (int k = 0; k < 9; ++k) {
+      in.points.row(k) = points[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])].transpose();
+      in.normals.row(k) = normals.row(order[static_cast<std::size_t>(k)]);
+      in.depths[k] = 1e-4 * (order[static_cast<std::size_t>(k)] % 2);  // ties and non-ties
+    }
+    return patch_corners(in);
+  };
+  std::vector<int> order(9);
+  std::iota(order.begin(), order.end(), 0);
+  const ShapeContacts reference = reduce(order);
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::shuffle(order.begin(), order.end(), rng);
+    const ShapeContacts out = reduce(order);
+    ASSERT_EQ(out.size(), reference.size()) << "trial " << trial;
+    EXPECT_EQ(out.points, reference.points) << "trial " << trial;
+    EXPECT_EQ(out.normals, reference.normals) << "trial " << trial;
+    EXPECT_EQ(out.depths, reference.depths) << "trial " << trial;
+  }
+}
+
 }  // namespace
 }  // namespace taskwrench
