@@ -370,11 +370,11 @@ struct CollisionScene::Impl {
   }
 
   // The shape's feature facing the object along `outward` (world frame): the points of its core
-  // within tol::kFlushBand of the lowest along outward (a corner, an edge's ends, a face's
+  // within band (m) of the lowest along outward (a corner, an edge's ends, a face's
   // corners). Empty for a sphere and a cylinder (see ShapeData::core).
-  void flush_feature(const ShapeData& l, const Vec3& outward, std::vector<Vec3>& out) const {
+  void flush_feature(const ShapeData& l, const Vec3& outward, std::vector<Vec3>& out,
+                     double band) const {
     out.clear();
-    const double band = detail::tol::kFlushBand;
     double lowest = kInf;
     for (Eigen::Index i = 0; i < l.core.rows(); ++i)
       lowest = std::min(lowest, outward.dot(l.pose * Vec3(l.core.row(i).transpose())));
@@ -390,16 +390,53 @@ struct CollisionScene::Impl {
   // vertex, or the overlap has shrunk to a point.
   bool overlap(const ShapeData& l, const Raw& raw, std::vector<Raw>& out) const {
     const double band = detail::tol::kFlushBand;
-    const Vec3& n = raw.outward;
     const std::array<Vec3, 3> v = canonical_corners(raw.triangle);
-    const double highest = std::max({n.dot(v[0]), n.dot(v[1]), n.dot(v[2])});
     std::vector<Vec3> tri;
-    for (const Vec3& p : v)
-      if (n.dot(p) >= highest - band) tri.push_back(p);
-    if (tri.size() < 2) return false;
     std::vector<Vec3>& shape = feature;
-    flush_feature(l, n, shape);
-    if (shape.size() < 2) return false;
+    auto features = [&](const Vec3& n, double width) {
+      const double highest = std::max({n.dot(v[0]), n.dot(v[1]), n.dot(v[2])});
+      tri.clear();
+      for (const Vec3& p : v)
+        if (n.dot(p) >= highest - width) tri.push_back(p);
+      flush_feature(l, n, shape, width);
+    };
+    // Bullet's normal near a flush contact is off by up to ~5e-5 rad (its stopping rule; it
+    // changes with 1e-16 m of the pose), which over a 50 mm link is more than the band. So the
+    // normal is replaced by the exact one of the flat feature it points to, the nearest of: the
+    // triangle's normal, the normal of the shape's face, or (two parallel segments) Bullet's
+    // normal made square to them; and the features are read again with it.
+    Vec3 n = raw.outward;
+    features(n, detail::tol::kFlushSearch);
+    std::vector<Vec3> normals;
+    const Vec3 face = (v[1] - v[0]).cross(v[2] - v[0]);
+    if (face.norm() > 0.0) normals.push_back(face.normalized());
+    if (shape.size() >= 3) {
+      // The plane through the feature's widest triangle.
+      std::size_t far1 = 0, far2 = 0;
+      for (std::size_t i = 1; i < shape.size(); ++i)
+        if ((shape[i] - shape[0]).norm() > (shape[far1] - shape[0]).norm()) far1 = i;
+      const Vec3 d = shape[far1] - shape[0];
+      double widest = 0.0;
+      for (std::size_t i = 1; i < shape.size(); ++i) {
+        const double w = d.cross(shape[i] - shape[0]).norm();
+        if (w > widest) widest = w, far2 = i;
+      }
+      if (widest > 0.0) normals.push_back(d.cross(shape[far2] - shape[0]).normalized());
+    }
+    if (tri.size() == 2 && shape.size() == 2) {
+      const Vec3 d = (tri[1] - tri[0]).normalized();
+      const Vec3 square = n - n.dot(d) * d;
+      if (square.norm() > 0.0) normals.push_back(square.normalized());
+    }
+    double best = std::cos(detail::tol::kFlushAngle);
+    Vec3 chosen = n;
+    for (Vec3 c : normals) {
+      if (c.dot(n) < 0.0) c = -c;
+      if (c.dot(n) > best) best = c.dot(n), chosen = c;
+    }
+    n = chosen;
+    features(n, band);
+    if (tri.size() < 2 || shape.size() < 2) return false;
     // Coordinates across the normal.
     Eigen::Index axis;
     n.cwiseAbs().minCoeff(&axis);

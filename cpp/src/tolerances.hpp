@@ -62,6 +62,12 @@ inline constexpr double kPatchGrid = 1e-9;
 /// feature's size (~1e-12 m), far below a visible tilt (1 um over a 20 mm link is 0.003 deg).
 /// Changes results: it decides whether a contact is a point or a patch.
 inline constexpr double kFlushBand = 1e-6;
+/// Band (m) and angle (rad) of the first reading of a flush contact, with Bullet's normal: wide
+/// enough for its error (~5e-5 rad, measured, times a 50 mm link), so that the exact normal of
+/// the flat feature found (within kFlushAngle of Bullet's) can replace it before the
+/// kFlushBand reading decides.
+inline constexpr double kFlushSearch = 1e-5;
+inline constexpr double kFlushAngle = 1e-3;
 /// Grid (m; unitless for normals) of the keys that order contacts before they are clustered, so
 /// that the clusters do not depend on the order of the mesh's triangles or of Bullet's visits:
 /// values that differ by rounding (~1e-17) tie on it, and ties fall to the next key.
