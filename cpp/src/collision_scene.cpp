@@ -436,7 +436,7 @@ struct CollisionScene::Impl {
     }
     n = chosen;
     features(n, band);
-    if (tri.size() < 2 || shape.size() < 2) return false;
+    if (tri.empty() || shape.empty()) return false;
     // Coordinates across the normal.
     Eigen::Index axis;
     n.cwiseAbs().minCoeff(&axis);
@@ -446,10 +446,32 @@ struct CollisionScene::Impl {
     for (const Vec3& p : tri) t2.push_back(flat(p));
     for (const Vec3& p : shape) s2.push_back(flat(p));
     const std::vector<int> th = hull2(t2, band), sh = hull2(s2, band);
-    if (th.size() < 2 || sh.size() < 2) return false;
     std::vector<Point2> tp, sp;
     for (int i : th) tp.push_back(t2[static_cast<std::size_t>(i)]);
     for (int i : sh) sp.push_back(s2[static_cast<std::size_t>(i)]);
+    // A vertex on a face: one point, but Bullet's is as noisy as its normal there; the exact one
+    // is the vertex (of the triangle) or its foot on the triangle (of the shape).
+    auto inside = [&](const Point2& q, const std::vector<Point2>& polygon) {
+      for (std::size_t e = 0; e < polygon.size(); ++e) {
+        const Point2 edge = polygon[(e + 1) % polygon.size()] - polygon[e];
+        if (cross2(edge, q - polygon[e]) / edge.norm() < -band) return false;
+      }
+      return true;
+    };
+    if (tp.size() == 1 && sp.size() >= 3) {
+      if (!inside(tp[0], sp)) return false;
+      out.push_back({tri[static_cast<std::size_t>(th[0])], n, raw.signed_distance, raw.triangle});
+      return true;
+    }
+    if (sp.size() == 1 && tp.size() >= 3) {
+      if (!inside(sp[0], tp)) return false;
+      const Vec3 plane = (v[1] - v[0]).cross(v[2] - v[0]);
+      const Vec3& p = shape[static_cast<std::size_t>(sh[0])];
+      out.push_back({p + (plane.dot(v[0] - p) / plane.dot(n)) * n, n, raw.signed_distance,
+                     raw.triangle});
+      return true;
+    }
+    if (tp.size() < 2 || sp.size() < 2) return false;
     std::vector<Point2> region;
     if (sp.size() >= 3) {
       region = clip_convex(tp, sp, band);

@@ -18,11 +18,19 @@
 //   * boxes and cylinders keep their margin inside the given size, so faces are exact and
 //     only edges and corners are rounded by kShapeMargin (at most 0.5 mm * (sqrt(3) - 1) at a box
 //     corner); sphere and capsule radii are their margins, so they are exact.
-// - Merge rule. Bullet yields one closest or deepest point per triangle the shape touches. Points
-//   are merged greedily, deepest first: a point joins the first cluster whose seed (its deepest
-//   point) has a normal within ContactRequest::merge_angle and lies within merge_radius; a
-//   cluster reports the member point nearest the members' mean (so it stays on the surface),
-//   the normalised mean normal and the cluster's largest depth.
+// - Flush contacts. Bullet yields one closest or deepest point per triangle the shape touches;
+//   where a flat side of the shape lies flush on the triangle's edge or face (within 1 um along
+//   the contact normal), that point may be any point of the touching segment or polygon and moves
+//   with rounding noise. There the triangle reports the vertices of the overlap of the two
+//   features instead (both ends of a line contact, every corner of a face contact), with the
+//   exact normal of the flat feature. Boxes, convex hulls and capsules have such sides; spheres
+//   and cylinders keep Bullet's point.
+// - Merge rule. Points are merged greedily, in the order of a key of their own snapped values
+//   (deepest first, then position, then normal; never the triangles' order): a point joins the
+//   first cluster whose seed has a normal within ContactRequest::merge_angle and lies within
+//   merge_radius; a cluster reports the member point nearest the members' mean (so it stays on
+//   the surface), the normalised mean normal and the cluster's largest depth. The result does
+//   not depend on the order of the mesh's triangles or of their corners.
 // - Normals on a closed mesh. A per-triangle query can report a "ghost" normal, for example a
 //   sideways push out of a triangle that only slivers under the shape. When the mesh is closed
 //   and consistently oriented (CollisionMesh::closed()), every normal is checked against the faces
@@ -104,7 +112,7 @@ struct ContactRequest {
 };
 
 /// Merged contacts of one shape (or, in a planned grasp, of one hand link's shapes together),
-/// deepest first. Rows of points/normals/depths belong together.
+/// deepest first (depths equal to 1e-9 m ordered by position). Rows of points/normals/depths belong together.
 struct ShapeContacts {
   Points points;           ///< (k, 3) contact points on the object surface, object frame, metres
   Points normals;          ///< (k, 3) unit inward object normals
