@@ -157,7 +157,10 @@ def test_cylinder_normals_are_inward_radial(barrett):
     if rim.any():
         axial = normals[rim, 2] * np.sign(points[rim, 2])
         radial_part = np.einsum("ij,ij->i", normals[rim, :2], points[rim, :2]) / rho[rim]
-        assert np.all(axial < 1e-6) and np.all(radial_part < 1e-6)
+        # A facet vertex or edge under a flat finger face takes the face's exact normal
+        # (collision_scene.hpp, flush contacts), tilted out of the wedge by at most the flush
+        # angle, 1e-3 rad.
+        assert np.all(axial < 1e-3) and np.all(radial_part < 1e-3)
         # Mostly in the wedge's plane (the faceted rim tilts it a little round the axis).
         assert np.all(np.hypot(axial, radial_part) > 0.94)
     assert np.all(np.einsum("ij,ij->i", normals, points) < 0)
