@@ -128,16 +128,16 @@ def test_both_simulators_meet_the_same_perturbations_and_agreement_is_reported(b
     }
     for tb, tm in zip(runs["bullet"].grasps[0].trials, runs["mujoco"].grasps[0].trials):
         assert tb.seed == tm.seed
-        np.testing.assert_array_equal(
-            tb.perturbation.translation, tm.perturbation.translation
-        )
+        np.testing.assert_array_equal(tb.perturbation.translation, tm.perturbation.translation)
         np.testing.assert_array_equal(tb.perturbation.rotation, tm.perturbation.rotation)
         assert tb.perturbation.friction_scale == tm.perturbation.friction_scale
     req = _core.TrialRequest()
     req.seed = 11
     p, s = _core._trial_perturbations(req)[0]
     assert s == runs["mujoco"].grasps[0].trials[0].seed
-    np.testing.assert_array_equal(p.translation, runs["mujoco"].grasps[0].trials[0].perturbation.translation)
+    np.testing.assert_array_equal(
+        p.translation, runs["mujoco"].grasps[0].trials[0].perturbation.translation
+    )
     doc = compare(runs)
     agree = sum(
         tb.success == tm.success

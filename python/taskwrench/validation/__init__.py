@@ -38,8 +38,10 @@ from __future__ import annotations
 from taskwrench.validation.inputs import as_grasp, protocol_sequence, task_sequence
 from taskwrench.validation.results import (
     FORMAT,
-    ExecutionOutcome,
-    ExecutionResult,
+    # Not in __all__: the native result (the reference lists it among the native types) and its
+    # earlier name, both importable from here.
+    ExecutionOutcome as ExecutionOutcome,
+    ExecutionResult as ExecutionResult,
     GraspValidation,
     ValidationResult,
 )
@@ -47,7 +49,6 @@ from taskwrench.validation.run import execute_grasp, validate
 
 __all__ = [
     "FORMAT",
-    "ExecutionResult",
     "GraspValidation",
     "ValidationResult",
     "as_grasp",

@@ -16,13 +16,13 @@ from taskwrench import _core
 from taskwrench.io import atomic_write
 from taskwrench.validation.inputs import PROTOCOL_PARAMETERS
 
-__all__ = ["FORMAT", "ExecutionResult", "GraspValidation", "ValidationResult"]
+__all__ = ["FORMAT", "GraspValidation", "ValidationResult"]
 
 #: The ``format`` of the documents :meth:`ValidationResult.to_dict` writes.
 FORMAT = "taskwrench.validation/1"
 
-# One execution of one grasp is the native result, re-exported under its own name (so that the
-# reference documents it where users meet it): ``success``, ``failure`` ("" / "settle" /
+# One execution of one grasp is the native result (the reference lists it among the native types
+# of this module, from the docstrings that name it): ``success``, ``failure`` ("" / "settle" /
 # "disturbance"), ``failure_time`` s, the slips in m and rad, the ``slip_trace`` (K, 2), the
 # ``perturbation`` (a ``Perturbation``), ``friction``, ``seed``, ``torque_limits`` (n_joints,)
 # N m, ``fingertip_force`` N, ``object_mass`` kg, ``internal_step`` s, ``sequence_duration`` s,

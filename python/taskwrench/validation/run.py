@@ -108,7 +108,7 @@ def execute_grasp(
     Returns
     -------
     ExecutionResult
-        The native outcome (:class:`taskwrench.validation.ExecutionResult`).
+        The native outcome (``_core.ExecutionResult``; ``validation.ExecutionOutcome`` names it too).
     """
     check_simulator(simulator)
     wrist, joints = as_grasp(hand, grasp)
