@@ -36,15 +36,12 @@ sequence must say whether it already contains the object's weight:
 from __future__ import annotations
 
 from taskwrench.validation.inputs import as_grasp, protocol_sequence, task_sequence
-from taskwrench.validation.results import (
-    FORMAT,
-    # Not in __all__: the native result (the reference lists it among the native types) and its
-    # earlier name, both importable from here.
-    ExecutionOutcome as ExecutionOutcome,
-    ExecutionResult as ExecutionResult,
-    GraspValidation,
-    ValidationResult,
-)
+from taskwrench.validation.results import FORMAT, GraspValidation, ValidationResult
+
+# Importable from here but not in __all__: the native result (the reference lists it among the
+# native types) and its earlier name.
+from taskwrench.validation.results import ExecutionOutcome as ExecutionOutcome  # noqa: I001
+from taskwrench.validation.results import ExecutionResult as ExecutionResult
 from taskwrench.validation.run import execute_grasp, validate
 
 __all__ = [
