@@ -87,6 +87,21 @@ def test_enclosing_grasp_holds_a_small_disturbance_and_fails_far_above_20_newton
     assert 0 < big.failure_time <= 0.4
 
 
+def test_bullet_says_which_links_press_after_closing_through_the_one_protocol(barrett, rod):
+    # The enclosing grasp: its three fingers wrap the rod, so each finger's links press on it;
+    # the end grasp (two fingers beyond the face) has fewer pressing links.
+    good, end = _grasp_at_ring(barrett, rod, 10), _grasp_at_ring(barrett, rod, 1)
+    req = _core.ExecutionRequest()
+    state = _core._closing_state(barrett, rod, good["wrist"], good["joints"], req)
+    fingers = {link.link.split("_")[0] for link in state.links}
+    assert {"f1", "f2", "f3"} <= fingers, [(c.link, c.force) for c in state.links]
+    assert all(c.force > 0.05 and c.points >= 1 for c in state.links)
+    assert req.close_time <= state.close_duration <= req.max_close_time
+    assert state.weight == pytest.approx(float(rod.mass.mass) * 9.80665)
+    fewer = _core._closing_state(barrett, rod, end["wrist"], end["joints"], req)
+    assert len(fewer.links) < len(state.links)
+
+
 def test_seeded_trials_discriminate_a_centred_from_an_end_grasp(barrett, rod):
     centred, end = _grasp_at_ring(barrett, rod, 10), _grasp_at_ring(barrett, rod, 1)
     assert end["touching"] == 2  # thumb and one finger only
