@@ -22,6 +22,13 @@ def hand(request):
     return planning.load_hand(request.param)
 
 
+# The scene's object is its convex hull by default, which fills a hammer's head-handle corner:
+# the Shadow hand's best hammer grasp wraps a finger into that corner (its middle phalanx 25 mm
+# inside the hull), so the hull kicks the object out while closing (0.4 m), where its CoACD
+# pieces let six links press on it. The hammer runs with its decomposition.
+COLLISION = {"hammer": {"object_collision": "coacd"}}
+
+
 @pytest.mark.parametrize("tool", sorted(TASK_OF_OBJECT))
 def test_a_planned_grasp_of_every_bundled_object_runs_in_mujoco(hand, tool):
     obj, twc, _ = load_task(TASK_OF_OBJECT[tool])
@@ -42,6 +49,7 @@ def test_a_planned_grasp_of_every_bundled_object_runs_in_mujoco(hand, tool):
         simulator="mujoco",
         protocol="directions",
         progress=False,
+        **COLLISION.get(tool, {}),
     )
     assert outcome.simulator == "mujoco"
     trial = outcome.grasps[0].trials[0]
@@ -55,6 +63,8 @@ def test_a_planned_grasp_of_every_bundled_object_runs_in_mujoco(hand, tool):
     if grasp.force_closure:
         # Under the trial's own placement error, the fingers stop on the object: a frame or size
         # error between the planner and the scene leaves fewer than two links touching it.
-        state = closing_diagnosis(hand, obj, grasp.wrist, grasp.joints, {}, trial.perturbation)
+        state = closing_diagnosis(
+            hand, obj, grasp.wrist, grasp.joints, COLLISION.get(tool, {}), trial.perturbation
+        )
         assert len(state["links"]) >= 2, (tool, sorted(state["links"]))
         assert all(v["force"] > 0 and v["points"] >= 1 for v in state["links"].values())

@@ -741,7 +741,10 @@ def test_results_are_written_with_the_umask_mode(inputs, reference, client, tmp_
 
 
 def test_progress_lines_and_a_lost_worker_outside_a_terminal(inputs, client, tmp_path):
+    # Units of a few seconds each (more candidates than the other tests'), so that a worker can be
+    # killed while it runs one, after the progress watcher has seen the unit there.
     spec = _spec(inputs, pairs=(("pencil", "writing"),), seeds=[2])
+    spec["plan"]["max_candidates"] = 2000
     lines: list[str] = []
     sweep = threading.Thread(
         target=lambda: run(
@@ -762,8 +765,10 @@ def test_progress_lines_and_a_lost_worker_outside_a_terminal(inputs, client, tmp
         busy = client.run(lambda dask_worker: [str(t.key) for t in dask_worker.state.executing])
         for address, keys in busy.items():
             if any(k.startswith("taskwrench-unit-") for k in keys):
-                # At once, while the unit runs (the progress watcher knows every worker from its
-                # first poll): a unit finishes in about a second, and a later kill may miss it.
+                # While the unit runs (it takes about a second), once the progress watcher has
+                # polled at least twice since it started (every 0.2 s), so that it knows the unit
+                # is on this worker and can say it is resubmitted.
+                time.sleep(0.45)
                 victim = pids[address]
                 os.kill(victim, signal.SIGKILL)
                 break

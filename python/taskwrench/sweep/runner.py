@@ -47,7 +47,7 @@ PROGRESS_EVERY = 10
 #: ... and at least every this many seconds.
 PROGRESS_SECONDS = 30.0
 # How often the progress watcher asks the scheduler about its workers, s.
-_POLL_SECONDS = 0.5
+_POLL_SECONDS = 0.2
 
 
 def _manifest_path(out: Path) -> Path:
