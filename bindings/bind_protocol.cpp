@@ -189,6 +189,16 @@ taskwrench.simulators.mujoco_scene says why each value.
   fields::property(ms, "coacd_threshold", &MujocoSettings::coacd_threshold, real,
                    "float in (0, 1], default 0.05: CoACD's concavity threshold.");
 
+  m.def(
+      "_execution_object_mass",
+      [](const PlanningObject& object, double density) {
+        ExecutionRequest r;
+        r.object_density = density;
+        r.validate();
+        return execution_object_mass(object, r);
+      },
+      py::arg("object"), py::arg("object_density") = 0.0,
+      "kg: the object's mass in a run (density x volume, or its own mass for density 0).");
   m.def("_closing_rates", &closing_rates, py::arg("hand"),
         "(n_joints,) float: the closing rate of every joint (0: holding or fixed).");
   m.def(

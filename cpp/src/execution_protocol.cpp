@@ -402,6 +402,11 @@ VectorX closing_rates(const HandModel& hand) {
   return out;
 }
 
+double execution_object_mass(const PlanningObject& object, const ExecutionRequest& request) {
+  return request.object_density > 0 ? request.object_density * object.mass.volume
+                                    : object.mass.mass;
+}
+
 ExecutionSetup execution_setup(const HandModel& hand, const PlanningObject& object,
                                const ExecutionGrasp& grasp, const ExecutionRequest& request,
                                const Perturbation& perturbation) {
@@ -438,8 +443,7 @@ ExecutionSetup execution_setup(const HandModel& hand, const PlanningObject& obje
     s.locked[static_cast<std::size_t>(j)] = s.closing_rates[j] == 0.0 && !request.backdrivable;
   }
   s.friction = request.friction * perturbation.friction_scale;
-  s.object_mass = request.object_density > 0 ? request.object_density * object.mass.volume
-                                             : object.mass.mass;
+  s.object_mass = execution_object_mass(object, request);
   s.object_rotation = exp_map(perturbation.rotation);
   s.object_com = object.mass.center_of_mass + perturbation.translation;
   s.perturbation = perturbation;

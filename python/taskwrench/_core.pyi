@@ -2727,6 +2727,10 @@ def _execute_grasp(hand: HandModel, object: PlanningObject, wrist: typing.Any, j
     """
     Native single execution behind taskwrench.validation.execute_grasp (see there).
     """
+def _execution_object_mass(object: PlanningObject, object_density: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> float:
+    """
+    kg: the object's mass in a run (density x volume, or its own mass for density 0).
+    """
 def _execution_setup(hand: HandModel, object: PlanningObject, wrist: typing.Any, joints: typing.Any, request: ExecutionRequest, perturbation: Perturbation = ...) -> ExecutionSetup:
     """
     The protocol's setup of one run (checks every input; ValueError naming it).

@@ -69,6 +69,10 @@ struct ExecutionSetup {
 /// hold (the spread) and fixed joints.
 VectorX closing_rates(const HandModel& hand);
 
+/// kg: the object's mass in a run, request.object_density x its volume, or (density 0) the
+/// PlanningObject's own mass.
+double execution_object_mass(const PlanningObject& object, const ExecutionRequest& request);
+
 /// Checks the inputs (InvalidArgument naming the argument) and decides the run's setup.
 ExecutionSetup execution_setup(const HandModel& hand, const PlanningObject& object,
                                const ExecutionGrasp& grasp, const ExecutionRequest& request,

@@ -171,9 +171,7 @@ def protocol_sequence(
             options,
             {"demonstration": demonstration, "shift_to_com": bool(shift_to_com)},
         )
-    # The protocol's mass rule (ExecutionRequest.object_density: 0 keeps the object's own mass).
-    density = options.get("object_density") or 0.0
-    mass = density * float(obj.mass.volume) if density > 0 else float(obj.mass.mass)
+    mass = _core._execution_object_mass(obj, float(options.get("object_density") or 0.0))
     factor = DIRECTIONS_FACTOR if factor is None else factor
     seconds = DIRECTION_SECONDS if seconds is None else seconds
     w, rate, gravity = directions_sequence(mass, options.get("gravity"), factor, seconds)
