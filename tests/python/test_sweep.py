@@ -468,6 +468,8 @@ def test_scheduler_that_does_not_answer(inputs, tmp_path, capsys):
         assert err[0].startswith(f"taskwrench: error: scheduler {address}: connection refused")
 
 
+# Kills a worker or interrupts a sweep in a subprocess (10-20 s): make test only.
+@pytest.mark.slow
 def test_ctrl_c_stops_cleanly_and_resumes(inputs, reference, client, tmp_path):
     import psutil
 
@@ -740,6 +742,8 @@ def test_results_are_written_with_the_umask_mode(inputs, reference, client, tmp_
     assert unit_file.stat().st_mode & 0o777 == 0o644
 
 
+# Kills a worker or interrupts a sweep in a subprocess (10-20 s): make test only.
+@pytest.mark.slow
 def test_progress_lines_and_a_lost_worker_outside_a_terminal(inputs, client, tmp_path):
     # Units of a few seconds each (more candidates than the other tests'), so that a worker can be
     # killed while it runs one, after the progress watcher has seen the unit there.
