@@ -15,8 +15,8 @@ namespace taskwrench::bindings {
 
 Eigen::Isometry3d pose_from_python(const py::object& obj, const char* name);
 
-namespace {
-
+// The disturbance sequence and the grasp of an execution from Python (bind_protocol.cpp uses
+// them too).
 Wrenches wrenches_of(const py::object& obj) {
   DoubleArray a = as_array(obj, "disturbances");
   return Wrenches(rows_of<6>(a, "disturbances", "K"));
@@ -29,6 +29,8 @@ ExecutionGrasp grasp_of(const HandModel& hand, const py::object& wrist, const py
   g.joints = vector_of(joints, "joints", static_cast<py::ssize_t>(hand.joints.size()), false);
   return g;
 }
+
+namespace {
 
 py::list list_of(const VectorX& v) {
   py::list out;

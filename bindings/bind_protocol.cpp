@@ -9,7 +9,10 @@
 
 namespace taskwrench::bindings {
 
-Eigen::Isometry3d pose_from_python(const py::object& obj, const char* name);
+// From bind_execution.cpp: the disturbance sequence and the grasp of an execution from Python.
+Wrenches wrenches_of(const py::object& obj);
+ExecutionGrasp grasp_of(const HandModel& hand, const py::object& wrist, const py::object& joints,
+                        const char* name);
 
 namespace {
 
@@ -38,11 +41,6 @@ class PyExecutionBackend : public ExecutionBackend {
     PYBIND11_OVERRIDE_PURE(std::vector<LinkContact>, ExecutionBackend, link_contacts, );
   }
 };
-
-Wrenches wrenches_arg(const py::object& obj) {
-  DoubleArray a = as_array(obj, "disturbances");
-  return Wrenches(rows_of<6>(a, "disturbances", "K"));
-}
 
 }  // namespace
 
@@ -205,9 +203,7 @@ taskwrench.simulators.mujoco_scene says why each value.
       "_execution_setup",
       [](const HandModel& hand, const PlanningObject& object, const py::object& wrist,
          const py::object& joints, const ExecutionRequest& request, const Perturbation& perturbation) {
-        ExecutionGrasp g;
-        g.wrist = pose_from_python(wrist, "wrist");
-        g.joints = vector_of(joints, "joints", static_cast<py::ssize_t>(hand.joints.size()), false);
+        const ExecutionGrasp g = grasp_of(hand, wrist, joints, "wrist");
         return execution_setup(hand, object, g, request, perturbation);
       },
       py::arg("hand"), py::arg("object"), py::arg("wrist"), py::arg("joints"), py::arg("request"),
@@ -219,7 +215,7 @@ taskwrench.simulators.mujoco_scene says why each value.
       "_run_protocol",
       [](ExecutionBackend& backend, const HandModel& hand, const ExecutionSetup& setup,
          const py::object& disturbances, const ExecutionRequest& request) {
-        const Wrenches w = wrenches_arg(disturbances);
+        const Wrenches w = wrenches_of(disturbances);
         return run_protocol(backend, hand, setup, w, request);
       },
       py::arg("backend"), py::arg("hand"), py::arg("setup"), py::arg("disturbances"),
@@ -234,9 +230,7 @@ taskwrench.simulators.mujoco_scene says why each value.
       "_closing_state",
       [](const HandModel& hand, const PlanningObject& object, const py::object& wrist,
          const py::object& joints, const ExecutionRequest& request, const Perturbation& perturbation) {
-        ExecutionGrasp g;
-        g.wrist = pose_from_python(wrist, "wrist");
-        g.joints = vector_of(joints, "joints", static_cast<py::ssize_t>(hand.joints.size()), false);
+        const ExecutionGrasp g = grasp_of(hand, wrist, joints, "wrist");
         py::gil_scoped_release release;
         return closing_state(hand, object, g, request, perturbation);
       },
