@@ -76,9 +76,10 @@ density : float, kg/m^3, default DEFAULT_DENSITY (1000)
                              "(3,) m: the COM, the torque reference point")
       .def_property_readonly("torque_scale", &PlanningObject::torque_scale, "rho, m");
 
-  py::tuple objectives(4);
+  py::tuple objectives(7);
   int i = 0;
-  for (Objective o : {Objective::Coverage, Objective::Epsilon, Objective::Volume, Objective::Km})
+  for (Objective o : {Objective::Coverage, Objective::Epsilon, Objective::Volume, Objective::Km,
+                      Objective::RobustQ, Objective::RobustQP10, Objective::RobustFc})
     objectives[static_cast<std::size_t>(i++)] = objective_name(o);
   m.attr("OBJECTIVES") = objectives;
 
@@ -102,7 +103,9 @@ the field, what was expected and what came). Setting a field checks its type onl
             r.objective = parse_objective(fields::text(v, "objective"));
           },
           "str, default 'coverage': rank by task coverage Q at k (eq. 9), 'epsilon' (Ferrari-Canny, "
-          "L1), 'volume' (UGWS volume, scaled space) or 'km' (k_m of eq. 6, smaller is better).")
+          "L1), 'volume' (UGWS volume, scaled space), 'km' (k_m of eq. 6, smaller is better), or "
+          "with robust_samples > 0 'robust_q' (mean Q(k) over perturbed object poses), "
+          "'robust_q_p10' (its robust_quantile) or 'robust_fc' (share in force closure).")
       .def_property(
           "objectives",
           [](const PlanRequest& r) {
@@ -117,7 +120,8 @@ the field, what was expected and what came). Setting a field checks its type onl
                 out.push_back(parse_objective(name));
               } catch (const InvalidArgument&) {
                 throw py::value_error("objectives: expected names among coverage, epsilon, "
-                                      "volume, km, got '" + name + "'");
+                                      "volume, km, robust_q, robust_q_p10, robust_fc, got '" +
+                                      name + "'");
               }
             }
             r.objectives = std::move(out);
@@ -219,6 +223,40 @@ the field, what was expected and what came). Setting a field checks its type onl
           [](PlanRequest& r, const py::object& v) { r.threads = fields::integer(v, "threads"); },
           "int >= 0, default 0 (one per hardware thread): worker threads; results do not depend "
           "on it.")
+      .def_property(
+          "robust_samples", [](const PlanRequest& r) { return r.robust_samples; },
+          [](PlanRequest& r, const py::object& v) {
+            r.robust_samples = fields::integer(v, "robust_samples");
+          },
+          "int >= 0, default 0 (off): re-close each kept grasp on this many seeded perturbations "
+          "of the object pose (the same ones for every grasp) and score it by robust_q, "
+          "robust_q_p10 and robust_fc.")
+      .def_property(
+          "robust_position", [](const PlanRequest& r) { return r.robust_position; },
+          [](PlanRequest& r, const py::object& v) {
+            r.robust_position = fields::real(v, "robust_position");
+          },
+          "float >= 0, m, default 0.002: largest translation of a perturbation (uniform in a "
+          "ball).")
+      .def_property(
+          "robust_angle", [](const PlanRequest& r) { return r.robust_angle; },
+          [](PlanRequest& r, const py::object& v) { r.robust_angle = fields::real(v, "robust_angle"); },
+          "float in [0, pi], rad, default 3 degrees: largest rotation of a perturbation about the "
+          "object's COM (angle uniform up to it, uniform axis).")
+      .def_property(
+          "robust_quantile", [](const PlanRequest& r) { return r.robust_quantile; },
+          [](PlanRequest& r, const py::object& v) {
+            r.robust_quantile = fields::real(v, "robust_quantile");
+          },
+          "float in [0, 1], default 0.1: the quantile of the perturbations' Q(k) reported as "
+          "robust_q_p10 (linear interpolation, numpy's default).")
+      .def_property(
+          "robust_pool", [](const PlanRequest& r) { return r.robust_pool; },
+          [](PlanRequest& r, const py::object& v) {
+            r.robust_pool = static_cast<std::size_t>(fields::count(v, "robust_pool"));
+          },
+          "int >= 1, default 20: with a robust objective, the best max(top, robust_pool) grasps "
+          "by coverage are re-closed and ranked by it (top = 0: every valid grasp).")
       .def_property_readonly_static(
           "default_pitches", [](const py::object&) { return PlanRequest::default_pitches(); },
           "The default pitches (rad).")
@@ -266,6 +304,9 @@ wraps it with names, the thumb site and JSON I/O.
       .def_readwrite("contacts", &GraspResult::contacts, "Contacts on the object, inward normals")
       .def_readwrite("contact_links", &GraspResult::contact_links, "list of int: hand link of each contact")
       .def_readwrite("contact_depths", &GraspResult::contact_depths, "(n,) float, m: > 0 penetrating")
+      .def_readwrite("contact_margin", &GraspResult::contact_margin,
+                     "float, m: clearance of the least engaged touching link (each link's nearest "
+                     "contact's signed distance, negative = penetrating; the largest over links)")
       .def_readwrite("q", &GraspResult::q, "float: Q at the result's k (eq. 9)")
       .def_readwrite("coverage", &GraspResult::coverage, "(m,) float: Q at each of the result's ks")
       .def_readwrite("epsilon", &GraspResult::epsilon, "float: Ferrari-Canny epsilon (L1, scaled space)")
@@ -273,6 +314,15 @@ wraps it with names, the thumb site and JSON I/O.
       .def_readwrite("k_m", &GraspResult::k_m, "float, N: eq. 6; inf if some disturbance is never covered")
       .def_readwrite("force_closure", &GraspResult::force_closure, "bool")
       .def_readwrite("rank", &GraspResult::rank, "int: rank of the UGWS (6 unless degenerate)")
+      .def_readwrite("robust_samples", &GraspResult::robust_samples,
+                     "int: perturbations the grasp was re-closed on (0: not re-closed)")
+      .def_readwrite("robust_q", &GraspResult::robust_q, "float: mean Q(k) over the perturbations")
+      .def_readwrite("robust_q_p10", &GraspResult::robust_q_p10,
+                     "float: the request's robust_quantile of Q(k) over the perturbations")
+      .def_readwrite("robust_fc", &GraspResult::robust_fc,
+                     "float in [0, 1]: share of the perturbations in force closure")
+      .def_readwrite("robust_qs", &GraspResult::robust_qs,
+                     "(robust_samples,) float: Q(k) of each perturbation (0: no valid grasp)")
       .def_readwrite("score", &GraspResult::score,
                      "float: the objective's value (higher is better; -k_m for 'km')");
 
@@ -305,6 +355,10 @@ The outcome of a native search (the C++ ``taskwrench::PlanResult``).
       .def_readwrite("screen_seconds", &PlanResult::screen_seconds, "float, s: screening bounds")
       .def_readwrite("hull_seconds", &PlanResult::hull_seconds, "float, s: building hulls")
       .def_readwrite("coverage_seconds", &PlanResult::coverage_seconds, "float, s: gauge and Q")
+      .def_readwrite("robust_grasps", &PlanResult::robust_grasps,
+                     "int: grasps re-closed for robust ranking")
+      .def_readwrite("robust_seconds", &PlanResult::robust_seconds,
+                     "float, s: robust re-closing (closing, contacts, hulls, Q), over workers")
       .def_readwrite("torque_scale", &PlanResult::torque_scale, "float, m: rho of every hull")
       .def_readwrite("k", &PlanResult::k, "float, N: the k of each grasp's q")
       .def_readwrite("ks", &PlanResult::ks, "list of float, N: the scales of each grasp's coverage")
@@ -314,22 +368,27 @@ The outcome of a native search (the C++ ``taskwrench::PlanResult``).
 
   m.def(
       "rank_key",
-      [](const std::string& objective, double q, double k_m, double epsilon, double volume) {
-        return rank_key(parse_objective(objective), q, k_m, epsilon, volume);
+      [](const std::string& objective, double q, double k_m, double epsilon, double volume,
+         double robust_q, double robust_q_p10, double robust_fc) {
+        return rank_key(parse_objective(objective), q, k_m, epsilon, volume, robust_q,
+                        robust_q_p10, robust_fc);
       },
-      py::arg("objective"), py::arg("q"), py::arg("k_m"),
-        py::arg("epsilon"), py::arg("volume"), R"doc(
+      py::arg("objective"), py::arg("q"), py::arg("k_m"), py::arg("epsilon"), py::arg("volume"),
+      py::arg("robust_q") = 0.0, py::arg("robust_q_p10") = 0.0, py::arg("robust_fc") = 0.0,
+      R"doc(
 The planner's ranking key of a grasp: three numbers compared lexicographically, larger is better
 (ties then go to the lower candidate index). The other metrics break ties on the objective; an
 infinite k_m ranks last.
 
 Parameters
 ----------
-objective : {"coverage", "epsilon", "volume", "km"}
+objective : {"coverage", "epsilon", "volume", "km", "robust_q", "robust_q_p10", "robust_fc"}
 q : float
     Q at k.
 k_m : float, N
 epsilon, volume : float
+robust_q, robust_q_p10, robust_fc : float, default 0
+    The robust scores (GraspResult.robust_*), used by the robust objectives only.
 )doc");
 
   m.def(

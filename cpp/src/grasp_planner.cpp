@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -23,6 +24,7 @@
 #include "parallel.hpp"
 #include "planner_contacts.hpp"
 #include "planner_ranking.hpp"
+#include "seeded_rng.hpp"
 
 namespace taskwrench {
 
@@ -45,7 +47,44 @@ using detail::objective_score;
 using detail::rank_key;
 using detail::ranks_before;
 
+// The quantile p of `values` with linear interpolation between order statistics (numpy's
+// default): the value at position p (n - 1) of the sorted values.
+double quantile(VectorX values, double p) {
+  std::sort(values.data(), values.data() + values.size());
+  const double h = p * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<Eigen::Index>(std::floor(h));
+  if (lo + 1 >= values.size()) return values[values.size() - 1];
+  return values[lo] + (h - static_cast<double>(lo)) * (values[lo + 1] - values[lo]);
+}
+
 }  // namespace
+
+std::vector<Eigen::Isometry3d> robust_perturbations(const PlanningObject& object,
+                                                    const PlanRequest& request) {
+  request.validate();
+  // A stream of its own (the seed mixed with a constant), so that robust ranking does not shift
+  // any other seeded choice of the search.
+  detail::SplitMix64 rng(request.seed ^ 0x5A17E5B0B057ull);
+  auto gaussian3 = [&] {
+    Vec3 v;
+    for (int i = 0; i < 3; ++i)
+      v[i] = std::sqrt(-2.0 * std::log(rng.uniform_open())) * std::cos(2.0 * M_PI * rng.uniform_open());
+    return v;
+  };
+  const Vec3 c = object.center();
+  std::vector<Eigen::Isometry3d> out;
+  for (int n = 0; n < request.robust_samples; ++n) {
+    const Vec3 axis = gaussian3().normalized();
+    const double angle = request.robust_angle * rng.uniform();
+    const Vec3 direction = gaussian3().normalized();
+    const double radius = request.robust_position * std::cbrt(rng.uniform());  // uniform in a ball
+    Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
+    m.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    m.translation() = c - m.linear() * c + radius * direction;
+    out.push_back(m);
+  }
+  return out;
+}
 
 const char* rejection_name(Rejection r) {
   switch (r) {
@@ -183,16 +222,14 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
     std::optional<Grasper> grasper;
     std::vector<GraspResult> valid;
     std::vector<std::size_t> rejected = std::vector<std::size_t>(static_cast<std::size_t>(Rejection::Count), 0);
-    std::size_t evaluated = 0, screened = 0;
-    double contact = 0, screen = 0, hull = 0, coverage = 0;
+    std::size_t evaluated = 0, screened = 0, robust_grasps = 0;
+    double contact = 0, screen = 0, hull = 0, coverage = 0, robust = 0;
   };
   std::vector<Worker> workers(static_cast<std::size_t>(result.threads));
 
   // Places the hand, closes it and checks the contacts; false if the candidate is rejected.
-  auto sample = [&](Worker& me, std::size_t item, GraspResult& r) {
-    ++me.evaluated;
-    const auto start = Clock::now();
-    AutoGrasp g = me.grasper->run(candidates[item]);
+  // The contacts of a closed hand, or the rejection it earns (set on g).
+  auto read_contacts = [&](AutoGrasp& g, GraspResult& r) {
     if (g.rejection == Rejection::None) {
       // Links touching, not points: one link's patch gives several corner points, and a thumb
       // touching alone is no grasp however many corners its patch has.
@@ -228,8 +265,17 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
           }
         }
         r.contacts = ContactSet::make(p, nrm, VectorX::Constant(1, request.friction));
+        r.contact_margin = -std::numeric_limits<double>::infinity();
+        for (const ShapeContacts& lc : g.contacts)
+          if (!lc.empty()) r.contact_margin = std::max(r.contact_margin, -lc.max_depth());
       }
     }
+  };
+  auto sample = [&](Worker& me, std::size_t item, GraspResult& r) {
+    ++me.evaluated;
+    const auto start = Clock::now();
+    AutoGrasp g = me.grasper->run(candidates[item]);
+    read_contacts(g, r);
     me.contact += seconds_since(start);
     if (g.rejection != Rejection::None) {
       ++me.rejected[static_cast<std::size_t>(g.rejection)];
@@ -277,7 +323,20 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
   };
 
   std::size_t undecided = 0;  // valid grasps neither scored nor screened (cancelled)
-  const std::vector<Objective> objectives = request.ranked_objectives();
+  // The objectives the search ranks: the request's nominal ones, and coverage (whose best
+  // max(top, robust_pool) grasps are the pool a robust objective ranks) when a robust one is
+  // asked for; limits[o] is the length of list o.
+  const std::vector<Objective> ranked = request.ranked_objectives();
+  std::vector<Objective> objectives;
+  for (Objective o : ranked)
+    if (!is_robust(o)) objectives.push_back(o);
+  const bool any_robust = objectives.size() < ranked.size();
+  if (any_robust && std::find(objectives.begin(), objectives.end(), Objective::Coverage) == objectives.end())
+    objectives.push_back(Objective::Coverage);
+  std::vector<std::size_t> limits(objectives.size(), request.top);
+  const std::size_t pool_list = static_cast<std::size_t>(
+      std::find(objectives.begin(), objectives.end(), Objective::Coverage) - objectives.begin());
+  if (any_robust && request.top > 0) limits[pool_list] = std::max(request.top, request.robust_pool);
   const bool screening =
       request.screen && request.top > 0 &&
       std::find(objectives.begin(), objectives.end(), Objective::Volume) == objectives.end();
@@ -306,7 +365,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
       std::lock_guard<std::mutex> lock(top_mutex);
       for (std::size_t o = 0; o < objectives.size(); ++o) {
         const std::vector<GraspResult>& top = tops[o];
-        if (top.size() < request.top) return false;
+        if (top.size() < limits[o]) return false;
         const GraspResult& last = top.back();
         if (!ranks_before(rank_key(objectives[o], last), last.candidate_index,
                           b.key(objectives[o]), index))
@@ -384,9 +443,9 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
             auto at = std::find_if(top.begin(), top.end(), [&](const GraspResult& g) {
               return ranks_before(key, index, rank_key(objectives[o], g), g.candidate_index);
             });
-            if (static_cast<std::size_t>(at - top.begin()) < request.top) {
+            if (static_cast<std::size_t>(at - top.begin()) < limits[o]) {
               top.insert(at, p.grasp);
-              if (top.size() > request.top) top.pop_back();
+              if (top.size() > limits[o]) top.pop_back();
             }
           }
         }
@@ -420,15 +479,86 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
         return ranks_before(rank_key(objectives[o], a), a.candidate_index,
                             rank_key(objectives[o], b), b.candidate_index);
       });
-      if (request.top > 0 && all.size() > request.top) all.resize(request.top);
+      if (limits[o] > 0 && all.size() > limits[o]) all.resize(limits[o]);
       tops[o] = std::move(all);
     }
   }
-  for (std::size_t o = 0; o < objectives.size(); ++o)
-    for (GraspResult& g : tops[o]) g.score = objective_score(objectives[o], g);
-  result.objectives = objectives;
-  result.grasps = tops[0];
-  result.tops = std::move(tops);
+
+  bool robust_complete = true;
+  if (request.robust_samples > 0) {
+    // Every grasp of every list once (in candidate order), re-closed on the common motions.
+    const std::vector<Eigen::Isometry3d> motions = robust_perturbations(object, request);
+    std::map<std::size_t, GraspResult> unique;
+    for (const std::vector<GraspResult>& list : tops)
+      for (const GraspResult& g : list) unique.emplace(g.candidate_index, g);
+    std::vector<GraspResult*> todo;
+    for (auto& [index, g] : unique) todo.push_back(&g);
+    detail::parallel_for(todo.size(), result.threads, progress, [&](int w, std::size_t i) {
+      Worker& me = worker_for(w);
+      const auto start = Clock::now();
+      GraspResult& g = *todo[i];
+      VectorX qs = VectorX::Zero(static_cast<Eigen::Index>(motions.size()));
+      int closures = 0;
+      for (std::size_t n = 0; n < motions.size(); ++n) {
+        AutoGrasp moved = me.grasper->run_moved(g.candidate, motions[n]);
+        GraspResult r;
+        read_contacts(moved, r);
+        if (moved.rejection != Rejection::None) continue;
+        std::optional<GraspWrenchSpace> gws;
+        try {
+          gws.emplace(r.contacts, gws_options);
+        } catch (const QhullError&) {
+          continue;  // no hull: no grasp on this perturbation
+        }
+        qs[static_cast<Eigen::Index>(n)] = coverage(*gws, task, scales.k);
+        closures += gws->force_closure() ? 1 : 0;
+      }
+      g.robust_samples = static_cast<int>(motions.size());
+      g.robust_qs = qs;
+      g.robust_q = qs.mean();
+      g.robust_q_p10 = quantile(qs, request.robust_quantile);
+      g.robust_fc = static_cast<double>(closures) / static_cast<double>(motions.size());
+      ++me.robust_grasps;
+      me.robust += seconds_since(start);
+    }, false);
+    for (std::vector<GraspResult>& list : tops)
+      for (GraspResult& g : list) {
+        const GraspResult& done = unique.at(g.candidate_index);
+        robust_complete = robust_complete && done.robust_samples > 0;
+        g.robust_samples = done.robust_samples;
+        g.robust_qs = done.robust_qs;
+        g.robust_q = done.robust_q;
+        g.robust_q_p10 = done.robust_q_p10;
+        g.robust_fc = done.robust_fc;
+      }
+    for (const Worker& w : workers) {
+      result.robust_grasps += w.robust_grasps;
+      result.robust_seconds += w.robust;
+    }
+  }
+  result.cancelled = result.cancelled || !robust_complete;
+
+  // The request's lists, in its order: a nominal objective's list as searched (cut to top), a
+  // robust objective's the coverage pool ranked by its key.
+  std::vector<std::vector<GraspResult>> lists;
+  for (Objective o : ranked) {
+    std::vector<GraspResult> list;
+    if (!is_robust(o)) {
+      list = tops[static_cast<std::size_t>(std::find(objectives.begin(), objectives.end(), o) -
+                                           objectives.begin())];
+    } else {
+      list = tops[pool_list];
+      std::sort(list.begin(), list.end(), [&](const GraspResult& a, const GraspResult& b) {
+        return ranks_before(rank_key(o, a), a.candidate_index, rank_key(o, b), b.candidate_index);
+      });
+    }
+    if (request.top > 0 && list.size() > request.top) list.resize(request.top);
+    for (GraspResult& g : list) g.score = objective_score(o, g);
+    lists.push_back(std::move(list));
+  }
+  result.objectives = ranked;
+  result.grasps = lists[0];
+  result.tops = std::move(lists);
   return result;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "check.hpp"
@@ -92,22 +93,91 @@ Grasper::Grasper(const HandModel& hand, const PlanningObject& object, const Plan
   bound_t_.assign(extent_.size(), 0.0);
 }
 
-AutoGrasp Grasper::run(const GraspCandidate& c) {
-  AutoGrasp out;
+bool Grasper::thumb_target(const GraspCandidate& c, Eigen::Isometry3d& target) const {
   const Vec3 site = object_.mesh.vertices.row(c.vertex).transpose();
   const Vec3 inward = -object_.vertex_normals.row(c.vertex).transpose();
   Vec3 z = c.direction - inward * inward.dot(c.direction);
-  if (z.norm() < tol::kDegenerateDirection) {
-    out.rejection = Rejection::BadPlacement;
-    return out;
-  }
+  if (z.norm() < tol::kDegenerateDirection) return false;
   z.normalize();
   const Vec3 y = z.cross(inward);
   Eigen::Matrix3d frame;
   frame << inward, y, z;
-  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  target = Eigen::Isometry3d::Identity();
   target.linear() = frame * Eigen::AngleAxisd(c.pitch, Vec3::UnitY()).toRotationMatrix();
   target.translation() = site;
+  return true;
+}
+
+AutoGrasp Grasper::run(const GraspCandidate& c) {
+  Eigen::Isometry3d target;
+  if (!thumb_target(c, target)) {
+    AutoGrasp out;
+    out.rejection = Rejection::BadPlacement;
+    return out;
+  }
+  return close_at(c, target);
+}
+
+namespace {
+
+// The parameter t of the mesh surface point on the line origin + t * axis nearest the origin
+// (|t| smallest, either side), if the line meets the mesh within |t| <= reach. Moller-Trumbore
+// per triangle, with a small slack on the barycentric test so that a line through a vertex or
+// an edge (the nominal thumb sits on a vertex) is not lost to rounding.
+std::optional<double> surface_along(const TriangleMesh& mesh, const Vec3& origin, const Vec3& axis,
+                                    double reach) {
+  constexpr double kSlack = 1e-9;
+  std::optional<double> best;
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    const Vec3 a = mesh.vertices.row(mesh.triangles(t, 0)).transpose();
+    const Vec3 e1 = mesh.vertices.row(mesh.triangles(t, 1)).transpose() - a;
+    const Vec3 e2 = mesh.vertices.row(mesh.triangles(t, 2)).transpose() - a;
+    const Vec3 p = axis.cross(e2);
+    const double det = e1.dot(p);
+    if (std::abs(det) < 1e-300) continue;
+    const double inv = 1.0 / det;
+    const Vec3 s = origin - a;
+    const double u = s.dot(p) * inv;
+    if (u < -kSlack || u > 1.0 + kSlack) continue;
+    const Vec3 q = s.cross(e1);
+    const double v = axis.dot(q) * inv;
+    if (v < -kSlack || u + v > 1.0 + kSlack) continue;
+    const double along = e2.dot(q) * inv;
+    if (std::abs(along) <= reach && (!best || std::abs(along) < std::abs(*best))) best = along;
+  }
+  return best;
+}
+
+}  // namespace
+
+AutoGrasp Grasper::run_moved(const GraspCandidate& c, const Eigen::Isometry3d& motion) {
+  Eigen::Isometry3d target;
+  if (!thumb_target(c, target)) {
+    AutoGrasp out;
+    out.rejection = Rejection::BadPlacement;
+    return out;
+  }
+  target = motion.inverse(Eigen::Isometry) * target;
+  // The approach: the pad's x axis points into the object. Far enough for any motion of the
+  // object's surface point under the thumb (the translation plus the rotation's sweep).
+  const Vec3 axis = target.linear().col(0);
+  const double reach =
+      2.0 * (motion.translation().norm() +
+             Eigen::AngleAxisd(motion.linear()).angle() *
+                 (object_.mass.max_radius > 0 ? object_.mass.max_radius : 1.0)) +
+      1e-6;
+  const std::optional<double> along = surface_along(object_.mesh, target.translation(), axis, reach);
+  if (!along) {
+    AutoGrasp out;
+    out.rejection = Rejection::ThumbNoContact;
+    return out;
+  }
+  target.translation() += *along * axis;
+  return close_at(c, target);
+}
+
+AutoGrasp Grasper::close_at(const GraspCandidate& c, const Eigen::Isometry3d& target) {
+  AutoGrasp out;
   target_ = target;
 
   const VectorX q0 = clamp_to_limits(hand_, preshapes_[static_cast<std::size_t>(c.preshape)]);

@@ -33,6 +33,11 @@ class Grasper {
           const HandFacts& facts, const std::vector<VectorX>& preshapes);
 
   AutoGrasp run(const GraspCandidate& c);
+  /// The candidate re-closed with the object moved by `motion` (object frame: x -> motion * x),
+  /// computed as the hand moved by its inverse. The hand then approaches along its thumb pad's
+  /// axis until the pad meets the surface (the guarded move that places the nominal thumb on
+  /// its site), and closes as run() does. The thumb missing the object: ThumbNoContact.
+  AutoGrasp run_moved(const GraspCandidate& c, const Eigen::Isometry3d& motion);
 
  private:
   template <typename Path, typename Wrist>
@@ -42,6 +47,10 @@ class Grasper {
                     const VectorX& joints);
   std::vector<int> shapes_of(const std::vector<int>& links);
   void close_finger(const Finger& finger, AutoGrasp& g);
+  // The thumb pad's frame of a candidate (false: BadPlacement).
+  bool thumb_target(const GraspCandidate& c, Eigen::Isometry3d& target) const;
+  // Places the hand with its thumb pad at `target` and closes it (run's body).
+  AutoGrasp close_at(const GraspCandidate& c, const Eigen::Isometry3d& target);
 
   const HandModel& hand_;
   const PlanningObject& object_;

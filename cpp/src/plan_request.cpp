@@ -15,15 +15,20 @@ const char* objective_name(Objective objective) {
     case Objective::Epsilon: return "epsilon";
     case Objective::Volume: return "volume";
     case Objective::Km: return "km";
+    case Objective::RobustQ: return "robust_q";
+    case Objective::RobustQP10: return "robust_q_p10";
+    case Objective::RobustFc: return "robust_fc";
   }
   return "coverage";
 }
 
 Objective parse_objective(const std::string& name) {
-  for (Objective o : {Objective::Coverage, Objective::Epsilon, Objective::Volume, Objective::Km})
+  for (Objective o : {Objective::Coverage, Objective::Epsilon, Objective::Volume, Objective::Km,
+                      Objective::RobustQ, Objective::RobustQP10, Objective::RobustFc})
     if (name == objective_name(o)) return o;
   if (name == "k_m") return Objective::Km;
-  detail::fail("objective: expected one of coverage, epsilon, volume, km, got '", name, "'");
+  detail::fail("objective: expected one of coverage, epsilon, volume, km, robust_q, "
+               "robust_q_p10, robust_fc, got '", name, "'");
 }
 
 std::vector<double> PlanRequest::default_pitches() {
@@ -61,6 +66,22 @@ void PlanRequest::validate() const {
         detail::fail("objectives: expected distinct objectives, got '", objective_name(objectives[i]),
                      "' at positions ", j, " and ", i);
   if (threads < 0) detail::fail("threads: expected an integer >= 0 (0: every core), got ", threads);
+  if (robust_samples < 0)
+    detail::fail("robust_samples: expected an integer >= 0 (0: robust ranking off), got ",
+                 robust_samples);
+  if (!(std::isfinite(robust_position) && robust_position >= 0.0))
+    detail::fail("robust_position: expected a finite distance >= 0 (m), got ", robust_position);
+  if (!(std::isfinite(robust_angle) && robust_angle >= 0.0 && robust_angle <= M_PI))
+    detail::fail("robust_angle: expected an angle in [0, pi] (rad), got ", robust_angle);
+  if (!(robust_quantile >= 0.0 && robust_quantile <= 1.0))
+    detail::fail("robust_quantile: expected a value in [0, 1], got ", robust_quantile);
+  if (robust_pool < 1) detail::fail("robust_pool: expected an integer >= 1, got ", robust_pool);
+  if (robust_samples == 0)
+    for (Objective o : ranked_objectives())
+      if (is_robust(o))
+        detail::fail(o == objective ? "objective" : "objectives", ": '", objective_name(o),
+                     "' ranks by re-closing on perturbed poses: expected robust_samples > 0, "
+                     "got 0");
 }
 
 std::vector<Objective> PlanRequest::ranked_objectives() const {

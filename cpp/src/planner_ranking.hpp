@@ -18,7 +18,7 @@ using taskwrench::RankKey;
 using taskwrench::rank_key;
 
 inline RankKey rank_key(Objective o, const GraspResult& r) {
-  return rank_key(o, r.q, r.k_m, r.epsilon, r.volume);
+  return rank_key(o, r.q, r.k_m, r.epsilon, r.volume, r.robust_q, r.robust_q_p10, r.robust_fc);
 }
 
 // Whether (a, ia) ranks strictly before (b, ib).

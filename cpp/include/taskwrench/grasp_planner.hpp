@@ -45,10 +45,17 @@ struct PlanningObject {
 PlanningObject make_planning_object(const TriangleMesh& mesh, const ThumbRegions& regions,
                                     double density = kDefaultDensity);
 
-/// What to rank grasps by. Every result carries every metric regardless.
-enum class Objective { Coverage, Epsilon, Volume, Km };
+/// What to rank grasps by. Every result carries every metric regardless. The robust objectives
+/// (PlanRequest::robust_samples > 0) rank by the grasp's scores over perturbed object poses
+/// (GraspResult::robust_q, robust_q_p10, robust_fc).
+enum class Objective { Coverage, Epsilon, Volume, Km, RobustQ, RobustQP10, RobustFc };
 
-/// "coverage", "epsilon", "volume" or "km".
+/// Whether an objective ranks by the perturbation scores (re-closing, not the screen).
+inline bool is_robust(Objective o) {
+  return o == Objective::RobustQ || o == Objective::RobustQP10 || o == Objective::RobustFc;
+}
+
+/// "coverage", "epsilon", "volume", "km", "robust_q", "robust_q_p10" or "robust_fc".
 const char* objective_name(Objective objective);
 /// The objective of a name (objective_name's, or "k_m"); throws InvalidArgument naming the field.
 Objective parse_objective(const std::string& name);
@@ -110,6 +117,26 @@ struct PlanRequest {
   /// Worker threads, >= 0; 0: one per hardware thread. Results do not depend on it.
   int threads = 0;
 
+  /// Robust ranking: > 0 re-closes each kept grasp on this many seeded perturbations of the
+  /// object pose (the same perturbations for every grasp: common random numbers) with the
+  /// planner's own closing and contact reading, and scores it by the mean and a low quantile
+  /// of Q(k) and the share of force-closure perturbations (GraspResult::robust_*). 0: off (the
+  /// search is exactly the nominal one). Re-closed are the grasps of the result's top lists
+  /// and, when a robust objective is ranked, the best max(top, robust_pool) grasps by coverage
+  /// (the pool a robust objective ranks; exact from the screened search, so thread-independent).
+  int robust_samples = 0;
+  /// Largest object translation of a perturbation (m, finite, >= 0): uniform in a ball.
+  double robust_position = 0.002;
+  /// Largest object rotation of a perturbation about its COM (rad, in [0, pi]): angle uniform
+  /// in [0, robust_angle] about a uniform axis. Default 3 degrees.
+  double robust_angle = 3.0 * 3.14159265358979323846 / 180.0;
+  /// Quantile of the perturbations' Q(k) reported as robust_q_p10, in [0, 1] (linear
+  /// interpolation between order statistics, numpy's default).
+  double robust_quantile = 0.1;
+  /// With a robust objective, how many of the best grasps by coverage it ranks (>= 1; at least
+  /// `top` are used when top > 0; top = 0 ranks every valid grasp).
+  std::size_t robust_pool = 20;
+
   /// Checks every field that does not depend on the hand (the planner also checks the preshape
   /// width and the grasp type against the hand). Throws InvalidArgument naming the field, what
   /// was expected and what came.
@@ -141,13 +168,20 @@ PlanScales resolve_scales(const PlanRequest& request, const Disturbances& task);
 /// other metrics break ties on the objective (many grasps cover all of a small task); an
 /// infinite k_m ranks last.
 using RankKey = std::array<double, 3>;
-inline RankKey rank_key(Objective objective, double q, double k_m, double epsilon, double volume) {
+/// The robust objectives break ties on the other robust scores, then on Q; their scores are
+/// those of GraspResult (0 for a grasp not re-closed).
+inline RankKey rank_key(Objective objective, double q, double k_m, double epsilon, double volume,
+                        double robust_q = 0.0, double robust_q_p10 = 0.0,
+                        double robust_fc = 0.0) {
   const double small_km = -k_m;  // an infinite k_m ranks last
   switch (objective) {
     case Objective::Coverage: return {q, small_km, epsilon};
     case Objective::Epsilon: return {epsilon, q, small_km};
     case Objective::Volume: return {volume, q, epsilon};
     case Objective::Km: return {small_km, q, epsilon};
+    case Objective::RobustQ: return {robust_q, robust_fc, q};
+    case Objective::RobustQP10: return {robust_q_p10, robust_q, q};
+    case Objective::RobustFc: return {robust_fc, robust_q, q};
   }
   return {q, small_km, epsilon};
 }
@@ -183,6 +217,11 @@ struct GraspResult {
   ContactSet contacts;     ///< contacts on the object, inward normals
   std::vector<int> contact_links;  ///< hand link of each contact
   VectorX contact_depths;  ///< (n,) m, > 0 penetrating
+  /// m: the clearance of the least engaged touching link. Each touching link's clearance is the
+  /// signed distance of its nearest contact (-its largest depth; negative = penetrating); the
+  /// margin is the largest over the links. Near contact_distance, some link only grazes the
+  /// object (a contact that a small pose error loses); <= 0, every link touches or presses.
+  double contact_margin = 0.0;
   double q = 0.0;          ///< Q at PlanResult::k (eq. 9)
   VectorX coverage;        ///< Q at each of PlanResult::ks (the Q-k curve)
   double epsilon = 0.0;    ///< Ferrari-Canny epsilon (L1 UGWS, scaled space); 0 without closure
@@ -191,6 +230,15 @@ struct GraspResult {
   bool force_closure = false;
   int rank = 0;            ///< rank of the UGWS (6 unless degenerate)
   double score = 0.0;      ///< the objective's value (higher is better; -k_m for Km)
+  /// Perturbations this grasp was re-closed on (PlanRequest::robust_samples; 0: not re-closed,
+  /// and the robust scores below are 0).
+  int robust_samples = 0;
+  double robust_q = 0.0;      ///< mean of Q(k) over the perturbations
+  double robust_q_p10 = 0.0;  ///< the robust_quantile of Q(k) over the perturbations
+  double robust_fc = 0.0;     ///< share of the perturbations that are force closure, [0, 1]
+  /// (robust_samples,) Q(k) of each perturbation (0 where the re-closed grasp is invalid: the
+  /// hand collides, the thumb misses, fewer than two links touch, Qhull fails).
+  VectorX robust_qs;
 };
 
 /// The outcome of a search.
@@ -209,6 +257,10 @@ struct PlanResult {
   /// Seconds summed over workers: placing and closing the hand and reading contacts; the
   /// screening bounds; building the hulls; the gauge and Q.
   double contact_seconds = 0.0, screen_seconds = 0.0, hull_seconds = 0.0, coverage_seconds = 0.0;
+  /// Robust ranking: grasps re-closed (each on PlanRequest::robust_samples perturbations) and
+  /// the seconds spent on it summed over workers (closing, contacts, hulls, Q).
+  std::size_t robust_grasps = 0;
+  double robust_seconds = 0.0;
   double torque_scale = 0.0;        ///< rho (m) of every hull
   double k = 0.0;                   ///< N: the k of GraspResult::q
   std::vector<double> ks;           ///< N: the scales of GraspResult::coverage
@@ -248,5 +300,10 @@ struct AutoGrasp {
 };
 AutoGrasp auto_grasp(const HandModel& hand, const PlanningObject& object,
                      const PlanRequest& request, const GraspCandidate& candidate);
+
+/// The object motions of robust ranking: `request.robust_samples` seeded rigid motions
+/// (object frame, x -> R (x - c) + c + t about the COM c), drawn from request.seed alone.
+std::vector<Eigen::Isometry3d> robust_perturbations(const PlanningObject& object,
+                                                    const PlanRequest& request);
 
 }  // namespace taskwrench

@@ -41,6 +41,11 @@ NATIVE_FIELDS = (
     "top",
     "screen",
     "threads",
+    "robust_samples",
+    "robust_position",
+    "robust_angle",
+    "robust_quantile",
+    "robust_pool",
 )
 # Python None <-> the C++ empty value.
 _EMPTY = {"objectives": [], "ks": [], "grasp_type": "", "threads": 0}
@@ -53,10 +58,13 @@ class PlanRequest:
 
     Attributes
     ----------
-    objective : {"coverage", "epsilon", "volume", "km"}, default "coverage"
+    objective : {"coverage", "epsilon", "volume", "km", "robust_q", "robust_q_p10", "robust_fc"}
         What to rank by: task coverage Q at k (eq. 9), the Ferrari-Canny epsilon (L1), the UGWS
         volume in the scaled space, or k_m (eq. 6; smaller is better). Every result carries
-        every metric regardless.
+        every metric regardless. With ``robust_samples > 0``: the mean Q(k) over perturbed
+        object poses ("robust_q"), its ``robust_quantile`` ("robust_q_p10") or the share of
+        perturbations in force closure ("robust_fc"); these rank the best
+        ``max(top, robust_pool)`` grasps by coverage.
     objectives : sequence of str, optional
         Further objectives (distinct, from the same set) whose top lists the same search keeps,
         ``objective`` always first: :meth:`PlanResult.top_by` gives each list. The screen keeps
@@ -106,6 +114,24 @@ class PlanRequest:
         every valid grasp is scored in full.
     threads : int >= 1, optional
         Worker threads; None (default) uses every core. Results do not depend on it.
+    robust_samples : int >= 0, default 0
+        Robust ranking: > 0 re-closes every kept grasp on this many seeded perturbations of the
+        object pose (the same perturbations for every grasp), with the planner's own closing and
+        contact reading: the hand stays at the planned wrist, approaches along the thumb pad's
+        axis until the pad meets the moved surface, and closes. Each grasp then carries
+        ``robust_q`` (mean Q(k)), ``robust_q_p10`` (the ``robust_quantile`` of Q(k)) and
+        ``robust_fc`` (share in force closure). 0 (default): off, the nominal search exactly.
+    robust_position : float >= 0, m, default 0.002
+        Largest translation of a perturbation (uniform in a ball).
+    robust_angle : float in [0, pi], rad, default 3 degrees
+        Largest rotation of a perturbation about the object's COM (uniform axis, angle uniform
+        up to it).
+    robust_quantile : float in [0, 1], default 0.1
+        The quantile of the perturbations' Q(k) reported as ``robust_q_p10`` (linear
+        interpolation between order statistics, numpy's default).
+    robust_pool : int >= 1, default 20
+        With a robust objective, how many of the best grasps by coverage it ranks (at least
+        ``top``; ``top=0``: every valid grasp).
     progress : bool, default True
         Show a tqdm progress bar (Python only).
 
@@ -224,6 +250,26 @@ class PlanRequest:
     @property
     def threads(self) -> int | None:
         return int(self._native.threads) or None
+
+    @property
+    def robust_samples(self) -> int:
+        return int(self._native.robust_samples)
+
+    @property
+    def robust_position(self) -> float:
+        return float(self._native.robust_position)
+
+    @property
+    def robust_angle(self) -> float:
+        return float(self._native.robust_angle)
+
+    @property
+    def robust_quantile(self) -> float:
+        return float(self._native.robust_quantile)
+
+    @property
+    def robust_pool(self) -> int:
+        return int(self._native.robust_pool)
 
     @property
     def progress(self) -> bool:

@@ -97,6 +97,18 @@ class GraspResult:
         Hand name.
     object : str
         Object mesh source (file).
+    contact_margin : float, m, or None
+        Clearance of the least engaged touching link: each touching link's clearance is the
+        signed distance of its nearest contact (minus its largest depth; negative =
+        penetrating), and the margin is the largest over the links. Close to the request's
+        ``contact_distance`` (0.4 mm by default), some link only grazes the object: a contact a
+        small pose error loses. None in plans written before it was recorded.
+    robust_q, robust_q_p10, robust_fc : float or None
+        Robust ranking (``PlanRequest.robust_samples > 0``): the mean and the
+        ``robust_quantile`` of Q(k) over the perturbed object poses, and the share of them in
+        force closure. None when robust ranking was off.
+    robust_samples : int
+        Perturbations the grasp was re-closed on (0: robust ranking off).
     """
 
     position: int
@@ -130,6 +142,11 @@ class GraspResult:
     seed: int
     hand: str
     object: str
+    contact_margin: float | None = None
+    robust_q: float | None = None
+    robust_q_p10: float | None = None
+    robust_fc: float | None = None
+    robust_samples: int = 0
 
     @property
     def n_contacts(self) -> int:
@@ -158,6 +175,8 @@ class GraspResult:
             doc[name] = value
         doc["k_m"] = _finite_or_none(self.k_m)
         doc["score"] = _finite_or_none(self.score)
+        if self.contact_margin is not None:
+            doc["contact_margin"] = _finite_or_none(self.contact_margin)
         return doc
 
     @classmethod
@@ -217,6 +236,11 @@ class PlanResult:
     contact_seconds, hull_seconds, coverage_seconds : float, s
         Time spent placing and closing the hand and reading contacts, building hulls, and
         computing coverage, summed over worker threads.
+    robust_grasps : int
+        Grasps re-closed for robust ranking (each on ``request["robust_samples"]``
+        perturbations); 0 when it was off.
+    robust_seconds : float, s
+        Time spent re-closing them (closing, contacts, hulls, Q), summed over worker threads.
     screen_seconds : float, s
         Time spent on the screening bounds, summed over worker threads.
     wall_seconds : float, s
@@ -284,6 +308,8 @@ class PlanResult:
     tops: dict[str, list[GraspResult]] = field(default_factory=dict)
     hand_files: dict[str, str | None] | None = None
     task_rotation: np.ndarray | None = None
+    robust_grasps: int = 0
+    robust_seconds: float = 0.0
 
     def top_by(self, objective: str) -> list[GraspResult]:
         """The best grasps by one of the searched objectives (``objective`` or one of the
@@ -373,19 +399,29 @@ class PlanResult:
         return atomic_write(p, json.dumps(self.to_dict(), indent=1, allow_nan=False) + "\n")
 
     def table(self, n: int | None = None) -> str:
-        """A short text table of the top grasps: ranking position, Q, epsilon, k_m, contacts,
-        thumb site."""
-        rows = [
-            f"{'rank':>4} {'Q(k)':>7} {'epsilon':>8} {'k_m (N)':>8} {'FC':>3} "
-            f"{'contacts':>8}  thumb site (mm)"
-        ]
+        """A short text table of the top grasps: ranking position, Q, epsilon, k_m, force
+        closure, contacts, the contact margin (mm), the robust scores when robust ranking was
+        on, and the thumb site."""
+        robust = any(g.robust_q is not None for g in self.grasps)
+        head = f"{'rank':>4} {'Q(k)':>7} {'epsilon':>8} {'k_m (N)':>8} {'FC':>3} {'contacts':>8}"
+        head += f" {'margin':>7}"
+        if robust:
+            head += f" {'rob. Q':>7} {'Q p10':>7} {'rob. FC':>7}"
+        rows = [head + "  thumb site (mm)"]
         for g in self.grasps[: n or len(self.grasps)]:
             km = f"{g.k_m:8.3f}" if math.isfinite(g.k_m) else f"{'inf':>8}"
             site = " ".join(f"{1000 * v:+6.1f}" for v in g.thumb_site)
-            rows.append(
+            margin = f"{'-':>7}" if g.contact_margin is None else f"{1000 * g.contact_margin:+7.3f}"
+            row = (
                 f"{g.position:>4} {g.q:7.4f} {g.epsilon:8.4f} {km} "
-                f"{'yes' if g.force_closure else 'no':>3} {g.n_contacts:>8}  {site}"
+                f"{'yes' if g.force_closure else 'no':>3} {g.n_contacts:>8} {margin}"
             )
+            if robust:
+                row += "".join(
+                    f"{'-':>8}" if v is None else f" {v:7.4f}"
+                    for v in (g.robust_q, g.robust_q_p10, g.robust_fc)
+                )
+            rows.append(row + f"  {site}")
         return "\n".join(rows)
 
 

@@ -36,13 +36,22 @@ def rank_order(objective: str) -> Callable[[Any], tuple]:
     """Sort key (ascending = best first) of the native planner's ranking: ``_core.rank_key``
     (larger is better), then the lower candidate index, so the ranking never depends on the
     thread count. Works on native and Python grasp results alike (``q``, ``k_m``, ``epsilon``,
-    ``volume``, ``candidate_index``)."""
+    ``volume``, ``candidate_index``, and for the robust objectives ``robust_q``,
+    ``robust_q_p10``, ``robust_fc``: None, a grasp not re-closed, counts as 0 as natively)."""
 
     def key(g: Any) -> tuple:
-        native = _core.rank_key(objective, g.q, g.k_m, g.epsilon, g.volume)
+        native = _core.rank_key(objective, g.q, g.k_m, g.epsilon, g.volume, *_robust_scores(g))
         return (*(-v for v in native), g.candidate_index)
 
     return key
+
+
+def _robust_scores(g: Any) -> tuple[float, float, float]:
+    """(robust_q, robust_q_p10, robust_fc) of a native or Python grasp, 0 where unset."""
+    return tuple(float(getattr(g, name) or 0.0) for name in _ROBUST_FIELDS)  # type: ignore[return-value]
+
+
+_ROBUST_FIELDS = ("robust_q", "robust_q_p10", "robust_fc")
 
 
 def rerank(result: PlanResult, objective: str, top: int | None = None) -> PlanResult:
@@ -67,7 +76,9 @@ def rerank(result: PlanResult, objective: str, top: int | None = None) -> PlanRe
         replace(
             g,
             position=i + 1,
-            score=float(_core.rank_key(objective, g.q, g.k_m, g.epsilon, g.volume)[0]),
+            score=float(
+                _core.rank_key(objective, g.q, g.k_m, g.epsilon, g.volume, *_robust_scores(g))[0]
+            ),
         )
         for i, g in enumerate(ranked)
     ]
@@ -106,6 +117,7 @@ def _grasp(
         return arr
 
     links.setflags(write=False)
+    robust = int(native.robust_samples) > 0
     return GraspResult(
         position=position,
         candidate_index=index,
@@ -138,6 +150,11 @@ def _grasp(
         seed=int(seed),
         hand=hand.name,
         object=obj.mesh.source,
+        contact_margin=float(native.contact_margin),
+        robust_q=float(native.robust_q) if robust else None,
+        robust_q_p10=float(native.robust_q_p10) if robust else None,
+        robust_fc=float(native.robust_fc) if robust else None,
+        robust_samples=int(native.robust_samples),
     )
 
 
@@ -316,6 +333,8 @@ def _finish(
         request=req,
         tops=tops,
         hand_files=hand_files(hand),
+        robust_grasps=sum(int(r.robust_grasps) for r in raws),
+        robust_seconds=sum(float(r.robust_seconds) for r in raws),
     )
 
 
@@ -381,6 +400,11 @@ def optimize(
     from scipy.optimize import differential_evolution
 
     request = PlanRequest() if request is None else request
+    if request.robust_samples > 0:
+        raise ValueError(
+            "request: robust ranking (robust_samples > 0) re-closes the kept grasps of an "
+            f"exhaustive search; use plan() for it, got robust_samples={request.robust_samples}"
+        )
     if seed is not None:
         request = request.replace(seed=seed)
     for name, value, low in (("iterations", iterations, 1), ("population", population, 5)):
