@@ -355,6 +355,13 @@ The outcome of a native search (the C++ ``taskwrench::PlanResult``).
       .def_readwrite("screen_seconds", &PlanResult::screen_seconds, "float, s: screening bounds")
       .def_readwrite("hull_seconds", &PlanResult::hull_seconds, "float, s: building hulls")
       .def_readwrite("coverage_seconds", &PlanResult::coverage_seconds, "float, s: gauge and Q")
+      .def_property_readonly("robust_rejected", [](const PlanResult& r) {
+        py::dict d;
+        for (std::size_t i = 0; i < r.robust_rejected.size(); ++i)
+          d[i == 0 ? "valid" : rejection_name(static_cast<Rejection>(i))] = r.robust_rejected[i];
+        return d;
+      }, "dict of str -> int: robust re-closings per outcome ('valid', or the rejection reason; "
+         "empty when robust ranking is off)")
       .def_readwrite("robust_grasps", &PlanResult::robust_grasps,
                      "int: grasps re-closed for robust ranking")
       .def_readwrite("robust_seconds", &PlanResult::robust_seconds,

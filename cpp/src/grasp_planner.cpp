@@ -222,6 +222,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
     std::optional<Grasper> grasper;
     std::vector<GraspResult> valid;
     std::vector<std::size_t> rejected = std::vector<std::size_t>(static_cast<std::size_t>(Rejection::Count), 0);
+    std::vector<std::size_t> robust_rejected = std::vector<std::size_t>(static_cast<std::size_t>(Rejection::Count), 0);
     std::size_t evaluated = 0, screened = 0, robust_grasps = 0;
     double contact = 0, screen = 0, hull = 0, coverage = 0, robust = 0;
   };
@@ -503,13 +504,18 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
         AutoGrasp moved = me.grasper->run_moved(g.candidate, motions[n]);
         GraspResult r;
         read_contacts(moved, r);
-        if (moved.rejection != Rejection::None) continue;
+        if (moved.rejection != Rejection::None) {
+          ++me.robust_rejected[static_cast<std::size_t>(moved.rejection)];
+          continue;
+        }
         std::optional<GraspWrenchSpace> gws;
         try {
           gws.emplace(r.contacts, gws_options);
         } catch (const QhullError&) {
+          ++me.robust_rejected[static_cast<std::size_t>(Rejection::HullFailed)];
           continue;  // no hull: no grasp on this perturbation
         }
+        ++me.robust_rejected[0];
         qs[static_cast<Eigen::Index>(n)] = coverage(*gws, task, scales.k);
         closures += gws->force_closure() ? 1 : 0;
       }
@@ -531,7 +537,10 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
         g.robust_q_p10 = done.robust_q_p10;
         g.robust_fc = done.robust_fc;
       }
+    result.robust_rejected.assign(static_cast<std::size_t>(Rejection::Count), 0);
     for (const Worker& w : workers) {
+      for (std::size_t i = 0; i < w.robust_rejected.size(); ++i)
+        result.robust_rejected[i] += w.robust_rejected[i];
       result.robust_grasps += w.robust_grasps;
       result.robust_seconds += w.robust;
     }

@@ -1037,7 +1037,7 @@ class PlanRequest:
     @property
     def objective(self) -> str:
         """
-        str, default 'coverage': rank by task coverage Q at k (eq. 9), 'epsilon' (Ferrari-Canny, L1), 'volume' (UGWS volume, scaled space) or 'km' (k_m of eq. 6, smaller is better).
+        str, default 'coverage': rank by task coverage Q at k (eq. 9), 'epsilon' (Ferrari-Canny, L1), 'volume' (UGWS volume, scaled space), 'km' (k_m of eq. 6, smaller is better), or with robust_samples > 0 'robust_q' (mean Q(k) over perturbed object poses), 'robust_q_p10' (its robust_quantile) or 'robust_fc' (share in force closure).
         """
     @objective.setter
     def objective(self, arg1: typing.Any) -> None:
@@ -1065,6 +1065,46 @@ class PlanRequest:
         """
     @preshapes.setter
     def preshapes(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def robust_angle(self) -> float:
+        """
+        float in [0, pi], rad, default 3 degrees: largest rotation of a perturbation about the object's COM (angle uniform up to it, uniform axis).
+        """
+    @robust_angle.setter
+    def robust_angle(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def robust_pool(self) -> int:
+        """
+        int >= 1, default 20: with a robust objective, the best max(top, robust_pool) grasps by coverage are re-closed and ranked by it (top = 0: every valid grasp).
+        """
+    @robust_pool.setter
+    def robust_pool(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def robust_position(self) -> float:
+        """
+        float >= 0, m, default 0.002: largest translation of a perturbation (uniform in a ball).
+        """
+    @robust_position.setter
+    def robust_position(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def robust_quantile(self) -> float:
+        """
+        float in [0, 1], default 0.1: the quantile of the perturbations' Q(k) reported as robust_q_p10 (linear interpolation, numpy's default).
+        """
+    @robust_quantile.setter
+    def robust_quantile(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def robust_samples(self) -> int:
+        """
+        int >= 0, default 0 (off): re-close each kept grasp on this many seeded perturbations of the object pose (the same ones for every grasp) and score it by robust_q, robust_q_p10 and robust_fc.
+        """
+    @robust_samples.setter
+    def robust_samples(self, arg1: typing.Any) -> None:
         ...
     @property
     def screen(self) -> bool:
@@ -1184,6 +1224,14 @@ class GraspResult:
     def contact_links(self, arg0: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
         ...
     @property
+    def contact_margin(self) -> float:
+        """
+        float, m: clearance of the least engaged touching link (each link's nearest contact's signed distance, negative = penetrating; the largest over links)
+        """
+    @contact_margin.setter
+    def contact_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def contacts(self) -> Contacts:
         """
         Contacts on the object, inward normals
@@ -1254,6 +1302,46 @@ class GraspResult:
         """
     @rank.setter
     def rank(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def robust_fc(self) -> float:
+        """
+        float in [0, 1]: share of the perturbations in force closure
+        """
+    @robust_fc.setter
+    def robust_fc(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def robust_q(self) -> float:
+        """
+        float: mean Q(k) over the perturbations
+        """
+    @robust_q.setter
+    def robust_q(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def robust_q_p10(self) -> float:
+        """
+        float: the request's robust_quantile of Q(k) over the perturbations
+        """
+    @robust_q_p10.setter
+    def robust_q_p10(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def robust_qs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (robust_samples,) float: Q(k) of each perturbation (0: no valid grasp)
+        """
+    @robust_qs.setter
+    def robust_qs(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        ...
+    @property
+    def robust_samples(self) -> int:
+        """
+        int: perturbations the grasp was re-closed on (0: not re-closed)
+        """
+    @robust_samples.setter
+    def robust_samples(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def score(self) -> float:
@@ -1362,6 +1450,22 @@ class PlanResult:
         """
         dict of str -> int: rejected candidates per reason
         """
+    @property
+    def robust_grasps(self) -> int:
+        """
+        int: grasps re-closed for robust ranking
+        """
+    @robust_grasps.setter
+    def robust_grasps(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def robust_seconds(self) -> float:
+        """
+        float, s: robust re-closing (closing, contacts, hulls, Q), over workers
+        """
+    @robust_seconds.setter
+    def robust_seconds(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
     @property
     def screen_seconds(self) -> float:
         """
@@ -2870,7 +2974,7 @@ def primitive_wrenches(contacts: Contacts, center: typing.Any, torque_scale: typ
     -------
     (n * m, 6) float
     """
-def rank_key(objective: str, q: typing.SupportsFloat | typing.SupportsIndex, k_m: typing.SupportsFloat | typing.SupportsIndex, epsilon: typing.SupportsFloat | typing.SupportsIndex, volume: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(3)"]:
+def rank_key(objective: str, q: typing.SupportsFloat | typing.SupportsIndex, k_m: typing.SupportsFloat | typing.SupportsIndex, epsilon: typing.SupportsFloat | typing.SupportsIndex, volume: typing.SupportsFloat | typing.SupportsIndex, robust_q: typing.SupportsFloat | typing.SupportsIndex = 0.0, robust_q_p10: typing.SupportsFloat | typing.SupportsIndex = 0.0, robust_fc: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[list[float], "FixedSize(3)"]:
     """
     The planner's ranking key of a grasp: three numbers compared lexicographically, larger is better
     (ties then go to the lower candidate index). The other metrics break ties on the objective; an
@@ -2878,11 +2982,13 @@ def rank_key(objective: str, q: typing.SupportsFloat | typing.SupportsIndex, k_m
     
     Parameters
     ----------
-    objective : {"coverage", "epsilon", "volume", "km"}
+    objective : {"coverage", "epsilon", "volume", "km", "robust_q", "robust_q_p10", "robust_fc"}
     q : float
         Q at k.
     k_m : float, N
     epsilon, volume : float
+    robust_q, robust_q_p10, robust_fc : float, default 0
+        The robust scores (GraspResult.robust_*), used by the robust objectives only.
     """
 def record_demonstration(tool: ToolModel, environment: Environment, times: typing.Any, positions: typing.Any, orientations: typing.Any, coupling: Coupling, sample_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, internal_step: typing.SupportsFloat | typing.SupportsIndex = 0.001, solver_iterations: typing.SupportsInt | typing.SupportsIndex = 50, on_progress: typing.Any = None) -> dict:
     """
@@ -2966,6 +3072,6 @@ def select_k(disturbances: typing.Any, f_max: typing.Any) -> float:
     float, N
     """
 DEFAULT_DENSITY: float = 1000.0
-OBJECTIVES: tuple = ('coverage', 'epsilon', 'volume', 'km')
+OBJECTIVES: tuple = ('coverage', 'epsilon', 'volume', 'km', 'robust_q', 'robust_q_p10', 'robust_fc')
 TOLERANCES: dict = {'zero_length': 1e-12, 'zero_sidecar_vector': 1e-09, 'parallel_relative': 1e-09, 'rigid_rotation': 1e-06, 'homogeneous_row': 1e-09, 'unit_quaternion': 1e-06, 'rate_product_slack': 1e-12, 'sample_count_slack': 1e-09, 'small_angle': 1e-15, 'small_angle_quaternion': 1e-12, 'palm_clear': 1e-06}
 __version__: str = '0.1.0'

@@ -261,6 +261,9 @@ struct PlanResult {
   /// the seconds spent on it summed over workers (closing, contacts, hulls, Q).
   std::size_t robust_grasps = 0;
   double robust_seconds = 0.0;
+  /// Robust ranking: per Rejection, the perturbations whose re-closed grasp it rejected (each
+  /// such perturbation scores Q = 0 and no force closure); robust_rejected[0] counts the valid.
+  std::vector<std::size_t> robust_rejected;
   double torque_scale = 0.0;        ///< rho (m) of every hull
   double k = 0.0;                   ///< N: the k of GraspResult::q
   std::vector<double> ks;           ///< N: the scales of GraspResult::coverage

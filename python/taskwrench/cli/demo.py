@@ -45,6 +45,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         help=f"seeded subset of the default grid (default {MAX_CANDIDATES}; 0: all)",
     )
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--robust",
+        type=int,
+        default=0,
+        metavar="N",
+        help="robust ranking of the coverage search: re-close its best grasps on N seeded "
+        "perturbations of the pencil's pose and rank them by mean Q (default 0: off)",
+    )
     p.add_argument("--force", action="store_true", help="write into a non-empty --out folder")
     p.set_defaults(run=run)
 
@@ -70,9 +78,14 @@ def run(args: argparse.Namespace) -> int:
         f"{hand.name} on {Path(obj.mesh.source).name}; task {task_file.name}: {len(task)} "
         f"disturbances, max |f| = {np.linalg.norm(task.forces, axis=1).max():.2f} N"
     )
+    if args.robust < 0:
+        raise ValueError(f"--robust: expected an integer >= 0 (0: off), got {args.robust}")
     # One search per objective: with top > 0 each hulls only the grasps whose certified bounds
     # can reach its top, which is faster than hulling every grasp once and re-ranking.
-    by_q = plan(hand, obj, task, request)
+    q_request = request
+    if args.robust:
+        q_request = request.replace(objective="robust_q", robust_samples=args.robust)
+    by_q = plan(hand, obj, task, q_request)
     by_eps = plan(hand, obj, task, request.replace(objective="epsilon"))
     for name, r in (("coverage Q(k0)", by_q), ("epsilon", by_eps)):
         print(
@@ -82,6 +95,14 @@ def run(args: argparse.Namespace) -> int:
             f"(seed {r.seed})"
         )
         print(r.table())
+    print(
+        f"\nplanning: {by_q.wall_seconds + by_eps.wall_seconds:.1f} s on {by_q.threads} threads "
+        + (
+            f"(robust ranking, {args.robust} perturbations: {by_q.robust_grasps} grasps re-closed)"
+            if args.robust
+            else "(robust ranking off)"
+        )
+    )
     gq, ge = by_q.best, by_eps.best
     for name, g in (("coverage-optimal", gq), ("epsilon-optimal", ge)):
         z = g.contact_points[:, 2].mean()

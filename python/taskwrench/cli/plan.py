@@ -68,7 +68,34 @@ def register(sub: argparse._SubParsersAction) -> None:
         "object's frame, as a quaternion 'w,x,y,z' or a rotation vector 'x,y,z' (rad); the "
         "task turns about its reference point (before --shift-to-com)",
     )
-    p.add_argument("--objective", default=default.objective, choices=list(OBJECTIVES))
+    p.add_argument(
+        "--objective",
+        choices=list(OBJECTIVES),
+        help=f"what to rank by (default {default.objective}; with --robust N, robust_q)",
+    )
+    p.add_argument(
+        "--robust",
+        type=int,
+        default=default.robust_samples,
+        metavar="N",
+        help="robust ranking: re-close each kept grasp on N seeded perturbations of the object "
+        "pose and report its mean and 10th-percentile Q and its share in force closure; ranks "
+        f"by robust_q unless --objective says otherwise (default {default.robust_samples}: off)",
+    )
+    p.add_argument(
+        "--robust-position-mm",
+        type=float,
+        metavar="MM",
+        help=f"largest object translation of a perturbation, mm (default "
+        f"{1000 * default.robust_position:g})",
+    )
+    p.add_argument(
+        "--robust-angle-deg",
+        type=float,
+        metavar="DEG",
+        help=f"largest object rotation of a perturbation about its COM, degrees (default "
+        f"{np.degrees(default.robust_angle):g})",
+    )
     group = p.add_mutually_exclusive_group()
     group.add_argument("--k", type=float, help="contact-force scale k, N (default: k0, eq. 10)")
     group.add_argument(
@@ -150,13 +177,31 @@ def run(args: argparse.Namespace) -> int:
         print(line)
     if args.shift_to_com:
         task = task.shifted(obj.center)
+    if args.robust < 0:
+        raise ValueError(f"--robust: expected an integer >= 0 (0: off), got {args.robust}")
+    for flag, value in (
+        ("--robust-position-mm", args.robust_position_mm),
+        ("--robust-angle-deg", args.robust_angle_deg),
+    ):
+        if value is not None and not args.robust:
+            raise ValueError(f"{flag}: expected with --robust N (N > 0), got --robust 0")
+    objective = args.objective
+    if objective is None:
+        objective = "robust_q" if args.robust > 0 else _core.PlanRequest().objective
     given = {
+        "robust_position": None
+        if args.robust_position_mm is None
+        else args.robust_position_mm / 1000.0,
+        "robust_angle": None
+        if args.robust_angle_deg is None
+        else float(np.deg2rad(args.robust_angle_deg)),
         "f_max": args.f_max,
         "site_spacing": args.spacing,
         "pitches": None if not args.pitches else tuple(np.deg2rad(args.pitches)),
     }
     request = PlanRequest(
-        objective=args.objective,
+        objective=objective,
+        robust_samples=args.robust,
         k=args.k,
         grasp_type=args.grasp_type,
         max_candidates=args.max_candidates,
@@ -178,6 +223,13 @@ def run(args: argparse.Namespace) -> int:
         f"{result.candidates} candidates, {result.valid} valid, rejected {result.rejected}, "
         f"{result.wall_seconds:.1f} s on {result.threads} threads"
     )
+    if request.robust_samples:
+        print(
+            f"robust ranking: {result.robust_grasps} grasps re-closed on "
+            f"{request.robust_samples} perturbations (up to "
+            f"{1000 * request.robust_position:g} mm, {np.degrees(request.robust_angle):g} deg), "
+            f"{result.robust_seconds:.1f} s over threads"
+        )
     if not result.grasps:
         print("no valid grasp: try a finer --spacing, more pitches or another --grasp-type")
         return 1

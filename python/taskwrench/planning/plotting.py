@@ -293,6 +293,20 @@ def grasp_views(grasp: GraspResult) -> list[tuple[str, float, float]]:
     return [("front", 0.0, -90.0), ("side", 0.0, 0.0), ("along the approach", elev, azim)]
 
 
+def _margin_text(g: Any) -> str:
+    """The contact margin and the robust scores of a grasp for a picture's title ("" when the
+    plan recorded neither): a margin near the contact distance marks a grazing link."""
+    text = ""
+    if getattr(g, "contact_margin", None) is not None:
+        text += f"\ncontact margin {1000 * g.contact_margin:+.2f} mm"
+    if getattr(g, "robust_q", None) is not None:
+        text += (
+            f", robust Q {g.robust_q:.3f} (p10 {g.robust_q_p10:.3f}), "
+            f"FC {100 * g.robust_fc:.0f} % of {g.robust_samples}"
+        )
+    return text
+
+
 def plot_grasp(
     grasp: GraspResult | PlanResult,
     hand: _core.HandModel,
@@ -370,7 +384,7 @@ def plot_grasp(
     fig.suptitle(
         title
         or f"{g.hand}, #{g.position}: Q({g.k:.2f} N) = {g.q:.3f}, "
-        f"eps = {g.epsilon:.3f}, k_m = {km}",
+        f"eps = {g.epsilon:.3f}, k_m = {km}{_margin_text(g)}",
         fontsize=9,
     )
     if path is None:
@@ -568,7 +582,7 @@ def grasp_html(
     fig.update_layout(
         title=title
         or f"{g.hand}, #{g.position}: Q({g.k:.2f} N) = {g.q:.3f}, "
-        f"epsilon = {g.epsilon:.3f}, k_m = {km}",
+        f"epsilon = {g.epsilon:.3f}, k_m = {km}{_margin_text(g).replace(chr(10), '<br>')}",
         scene={
             "aspectmode": "data",
             "xaxis_title": "x (mm)",
