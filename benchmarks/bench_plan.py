@@ -3,6 +3,7 @@
     .venv/bin/python benchmarks/bench_plan.py [--candidates N] [--quick] [--repeat R]
     .venv/bin/python benchmarks/bench_plan.py --mesh-hand [--candidates N]
     .venv/bin/python benchmarks/bench_plan.py --multi [--candidates N] [--repeat R]
+    .venv/bin/python benchmarks/bench_plan.py --robust N [--repeat R]
 
 The Barrett BH8-280 on the bundled pencil against a 5,000-wrench TWC (the bundled writing model,
 2,000 samples, tiled and jittered to 5,000, torques moved to the COM), on a seeded subset of the
@@ -18,6 +19,13 @@ them.
 on 1 thread, against the full scoring that re-ranking one result needs (screen=False), with
 whether both lists equal those of the two separate full searches (target >= 350 grasps/s per
 core).
+
+--robust N: robust ranking (PlanRequest.robust_samples, issue 22) on the search of `make demo`
+(the Barrett on the pencil with the bundled writing model, 3,000 candidates, seed 0, 2 threads):
+the demo's planning time (its coverage and epsilon searches) with robust ranking off and with the
+coverage search ranked by robust_q over N perturbations; and the cost of one re-closed grasp (N
+re-closings: closing, contacts, hull, Q) against the nominal cost of the same grasps, measured by
+scoring exactly those candidates in full once (target <= N x that cost).
 """
 
 from __future__ import annotations
@@ -160,6 +168,76 @@ def multi(n: int, repeat: int) -> None:
         print(f"top {req.top} by {o} equal to its full search's: {mine == ref}")
 
 
+def robust(n_samples: int, repeat: int) -> None:
+    """Robust ranking on the demo's search (see the module docstring)."""
+    from taskwrench import _core
+    from taskwrench.cli.demo import F_MAX_BARRETT, MAX_CANDIDATES
+    from taskwrench.planning.search import _native_request
+    from taskwrench.planning.task_frame import resolve_task
+
+    hand = load_hand("barrett")
+    obj = load_object(asset_path("objects", "pencil.ply"))
+    task = load_twc(asset_path("tasks", "pencil_writing_model.csv")).shifted(obj.center)
+    demo = PlanRequest(
+        objective="coverage",
+        f_max=F_MAX_BARRETT,
+        top=3,
+        threads=2,
+        max_candidates=MAX_CANDIDATES,
+        seed=0,
+        progress=False,
+    )
+    robust_req = demo.replace(objective="robust_q", robust_samples=n_samples)
+    plan(hand, obj, task, demo.replace(max_candidates=50))  # warm-up
+    best: dict[str, float] = {}
+    runs = {}
+    for _ in range(max(1, repeat)):
+        eps = plan(hand, obj, task, demo.replace(objective="epsilon"))
+        for name, req in (("off", demo), (f"--robust {n_samples}", robust_req)):
+            r = plan(hand, obj, task, req)
+            wall = r.wall_seconds + eps.wall_seconds
+            if name not in best or wall < best[name]:
+                best[name], runs[name] = wall, r
+    print(
+        f"bench_plan --robust: make demo's planning ({hand.name} on pencil.ply, "
+        f"{MAX_CANDIDATES} candidates, seed 0, coverage + epsilon searches, 2 threads), "
+        f"fastest of {max(1, repeat)}"
+    )
+    for name, wall in best.items():
+        r = runs[name]
+        print(
+            f"  robust ranking {name:>12}: {wall:6.2f} s planning (coverage search "
+            f"{r.wall_seconds:.2f} s: {r.valid - r.screened} hulled, {r.robust_grasps} re-closed)"
+        )
+    print(
+        "  target: make demo under 20 s of planning on 2 threads with robust ranking off -> "
+        f"{best['off']:.2f} s ({'met' if best['off'] < 20 else 'NOT met'})"
+    )
+    r = runs[f"--robust {n_samples}"]
+    # The nominal cost of the grasps re-closed: exactly those candidates scored in full once.
+    native = _native_request(hand, robust_req)
+    candidates = _core._enumerate_candidates(obj, native)
+    pool = sorted({g.candidate_index for gs in (r.grasps, *r.tops.values()) for g in gs})
+    pool_req = _core.PlanRequest(native)
+    pool_req.objective, pool_req.objectives = "coverage", []
+    pool_req.robust_samples, pool_req.top, pool_req.screen, pool_req.threads = 0, 0, False, 1
+    dist, _ = resolve_task(task, obj)
+    nominal = None
+    for _ in range(max(1, repeat)):
+        raw = _core._plan(hand, obj, dist, pool_req, candidates=[candidates[i] for i in pool])
+        cost = raw.contact_seconds + raw.hull_seconds + raw.coverage_seconds
+        nominal = cost if nominal is None else min(nominal, cost)
+    per_nominal = nominal / len(pool)
+    per_robust = r.robust_seconds / r.robust_grasps
+    print(
+        f"  cost per re-closed grasp ({n_samples} perturbations; "
+        f"outcomes {r.robust_rejected}): "
+        f"{1000 * per_robust:.1f} ms against {1000 * per_nominal:.1f} ms nominal for the same "
+        f"{len(pool)} grasps = {per_robust / per_nominal:.2f}x "
+        f"(target <= {n_samples}x: {'met' if per_robust <= n_samples * per_nominal else 'NOT met'})"
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(
@@ -185,8 +263,17 @@ def main() -> None:
         action="store_true",
         help="top 10 by coverage and by epsilon from one screened search, against full searches",
     )
+    ap.add_argument(
+        "--robust",
+        type=int,
+        metavar="N",
+        help="robust ranking on the demo's search with N perturbations: timing and cost",
+    )
     args = ap.parse_args()
     n = 300 if args.quick else args.candidates
+    if args.robust:
+        robust(args.robust, args.repeat)
+        return
     if args.multi:
         multi(n, args.repeat)
         return

@@ -344,8 +344,6 @@ def _plan_cli(tmp_path, hand: str, obj: str, task: str, *extra: str) -> list[str
         "--shift-to-com",
         "--spacing",
         "0.02",
-        "--pitches",
-        "0",
         "--max-candidates",
         "60",
         "--seed",

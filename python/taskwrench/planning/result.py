@@ -241,6 +241,11 @@ class PlanResult:
         perturbations); 0 when it was off.
     robust_seconds : float, s
         Time spent re-closing them (closing, contacts, hulls, Q), summed over worker threads.
+    robust_rejected : dict of str -> int
+        The outcomes of those re-closings: "valid", or why the re-closed hand gave no grasp
+        (hand_collides: a link deeper than ``max_penetration`` before closing;
+        thumb_no_contact: the thumb's approach misses the moved object; few_contacts;
+        grasp_type; hull_failed). Each such perturbation scores Q = 0 and no force closure.
     screen_seconds : float, s
         Time spent on the screening bounds, summed over worker threads.
     wall_seconds : float, s
@@ -310,6 +315,7 @@ class PlanResult:
     task_rotation: np.ndarray | None = None
     robust_grasps: int = 0
     robust_seconds: float = 0.0
+    robust_rejected: dict[str, int] = field(default_factory=dict)
 
     def top_by(self, objective: str) -> list[GraspResult]:
         """The best grasps by one of the searched objectives (``objective`` or one of the

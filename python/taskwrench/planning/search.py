@@ -46,6 +46,15 @@ def rank_order(objective: str) -> Callable[[Any], tuple]:
     return key
 
 
+def _summed(counts: Any) -> dict[str, int]:
+    """Counts per key, summed over dicts."""
+    out: dict[str, int] = {}
+    for c in counts:
+        for key, value in c.items():
+            out[key] = out.get(key, 0) + int(value)
+    return out
+
+
 def _robust_scores(g: Any) -> tuple[float, float, float]:
     """(robust_q, robust_q_p10, robust_fc) of a native or Python grasp, 0 where unset."""
     return tuple(float(getattr(g, name) or 0.0) for name in _ROBUST_FIELDS)  # type: ignore[return-value]
@@ -335,6 +344,7 @@ def _finish(
         hand_files=hand_files(hand),
         robust_grasps=sum(int(r.robust_grasps) for r in raws),
         robust_seconds=sum(float(r.robust_seconds) for r in raws),
+        robust_rejected=_summed(dict(r.robust_rejected) for r in raws),
     )
 
 
