@@ -31,6 +31,7 @@ scoring exactly those candidates in full once (target <= N x that cost).
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import platform
 
@@ -214,26 +215,30 @@ def robust(n_samples: int, repeat: int) -> None:
         f"{best['off']:.2f} s ({'met' if best['off'] < 20 else 'NOT met'})"
     )
     r = runs[f"--robust {n_samples}"]
-    # The nominal cost of the grasps re-closed: exactly those candidates scored in full once.
+    # The nominal cost of the grasps re-closed (robust_q ranks the best max(top, robust_pool)
+    # by coverage): exactly those candidates scored in full once, on one thread, interleaved
+    # with a one-thread robust search so that both see the same machine.
+    wide = plan(hand, obj, task, demo.replace(top=max(demo.top, robust_req.robust_pool)))
+    pool = sorted({g.candidate_index for g in wide.grasps})
     native = _native_request(hand, robust_req)
     candidates = _core._enumerate_candidates(obj, native)
-    pool = sorted({g.candidate_index for gs in (r.grasps, *r.tops.values()) for g in gs})
     pool_req = _core.PlanRequest(native)
     pool_req.objective, pool_req.objectives = "coverage", []
     pool_req.robust_samples, pool_req.top, pool_req.screen, pool_req.threads = 0, 0, False, 1
     dist, _ = resolve_task(task, obj)
-    nominal = None
+    nominal = robust_cost = math.inf
     for _ in range(max(1, repeat)):
         raw = _core._plan(hand, obj, dist, pool_req, candidates=[candidates[i] for i in pool])
-        cost = raw.contact_seconds + raw.hull_seconds + raw.coverage_seconds
-        nominal = cost if nominal is None else min(nominal, cost)
+        nominal = min(nominal, raw.contact_seconds + raw.hull_seconds + raw.coverage_seconds)
+        one = plan(hand, obj, task, robust_req.replace(threads=1))
+        assert one.robust_grasps == len(pool), (one.robust_grasps, len(pool))
+        robust_cost = min(robust_cost, one.robust_seconds)
     per_nominal = nominal / len(pool)
-    per_robust = r.robust_seconds / r.robust_grasps
+    per_robust = robust_cost / len(pool)
     print(
-        f"  cost per re-closed grasp ({n_samples} perturbations; "
-        f"outcomes {r.robust_rejected}): "
-        f"{1000 * per_robust:.1f} ms against {1000 * per_nominal:.1f} ms nominal for the same "
-        f"{len(pool)} grasps = {per_robust / per_nominal:.2f}x "
+        f"  cost per re-closed grasp ({n_samples} perturbations, 1 thread; outcomes "
+        f"{r.robust_rejected}): {1000 * per_robust:.1f} ms against {1000 * per_nominal:.1f} ms "
+        f"nominal for the same {len(pool)} grasps = {per_robust / per_nominal:.2f}x "
         f"(target <= {n_samples}x: {'met' if per_robust <= n_samples * per_nominal else 'NOT met'})"
     )
 

@@ -1459,6 +1459,11 @@ class PlanResult:
     def robust_grasps(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def robust_rejected(self) -> dict:
+        """
+        dict of str -> int: robust re-closings per outcome ('valid', or the rejection reason; empty when robust ranking is off)
+        """
+    @property
     def robust_seconds(self) -> float:
         """
         float, s: robust re-closing (closing, contacts, hulls, Q), over workers

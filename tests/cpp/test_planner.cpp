@@ -219,5 +219,68 @@ TEST(Planner, BadRequestsAreRefused) {
   EXPECT_THROW(plan_grasps(b.hand, object, task, r), InvalidArgument);
 }
 
+// Robust ranking's object motions: as many as asked, within both scales, about the COM, drawn
+// from the seed alone (the same for every grasp and any other field of the request).
+TEST(Planner, RobustPerturbationsStayWithinTheirScalesAndRepeat) {
+  const TriangleMesh mesh = cylinder(0.02, 0.2);
+  const PlanningObject object = make_planning_object(mesh, unconstrained_thumb_regions(mesh));
+  PlanRequest request;
+  request.robust_samples = 64;
+  request.robust_position = 0.002;
+  request.robust_angle = 0.05;
+  request.seed = 7;
+  const std::vector<Eigen::Isometry3d> a = robust_perturbations(object, request);
+  ASSERT_EQ(a.size(), 64u);
+  const Vec3 c = object.center();
+  double largest_angle = 0, largest_shift = 0;
+  for (const Eigen::Isometry3d& m : a) {
+    EXPECT_NEAR((m.linear().transpose() * m.linear() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-12);
+    EXPECT_NEAR(m.linear().determinant(), 1.0, 1e-12);
+    const double angle = Eigen::AngleAxisd(m.linear()).angle();
+    const double shift = (m * c - c).norm();  // the COM moves by the translation alone
+    EXPECT_LE(angle, request.robust_angle + 1e-12);
+    EXPECT_LE(shift, request.robust_position + 1e-15);
+    largest_angle = std::max(largest_angle, angle);
+    largest_shift = std::max(largest_shift, shift);
+  }
+  // Uniform in the ball and in the angle: 64 draws come near both bounds.
+  EXPECT_GT(largest_angle, 0.8 * request.robust_angle);
+  EXPECT_GT(largest_shift, 0.8 * request.robust_position);
+  PlanRequest other = request;
+  other.top = 3;
+  other.max_candidates = 5;
+  other.objective = Objective::RobustFc;
+  const std::vector<Eigen::Isometry3d> b = robust_perturbations(object, other);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a[i].isApprox(b[i], 0.0));
+  other.seed = 8;
+  EXPECT_FALSE(robust_perturbations(object, other)[0].isApprox(a[0], 1e-9));
+  request.robust_position = request.robust_angle = 0.0;
+  for (const Eigen::Isometry3d& m : robust_perturbations(object, request))
+    EXPECT_TRUE(m.isApprox(Eigen::Isometry3d::Identity(), 0.0));
+}
+
+TEST(Planner, RobustFieldsAreValidatedByName) {
+  auto refused = [](auto change, const std::string& field) {
+    PlanRequest r;
+    r.robust_samples = 4;
+    change(r);
+    try {
+      r.validate();
+      ADD_FAILURE() << field << " accepted";
+    } catch (const InvalidArgument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(field + ":", 0), 0u) << e.what();
+    }
+  };
+  refused([](PlanRequest& r) { r.robust_samples = -1; }, "robust_samples");
+  refused([](PlanRequest& r) { r.robust_position = -1e-3; }, "robust_position");
+  refused([](PlanRequest& r) { r.robust_angle = 4.0; }, "robust_angle");
+  refused([](PlanRequest& r) { r.robust_quantile = -0.1; }, "robust_quantile");
+  refused([](PlanRequest& r) { r.robust_pool = 0; }, "robust_pool");
+  refused([](PlanRequest& r) { r.robust_samples = 0; r.objective = Objective::RobustQ; },
+          "objective");
+  EXPECT_EQ(parse_objective("robust_q_p10"), Objective::RobustQP10);
+  EXPECT_STREQ(objective_name(Objective::RobustFc), "robust_fc");
+}
+
 }  // namespace
 }  // namespace taskwrench

@@ -250,7 +250,11 @@ def test_several_objectives_round_trip_and_rerank(hand, pencil, tip_task, multi_
         (("coverage", "coverage"), "objectives: expected distinct objectives, got 'coverage'"),
         ("epsilon", "objectives: expected a sequence of strings, got 'epsilon'"),
         (("epsilon", 3), "objectives: expected a sequence of strings"),
-        (("speed",), "objectives: expected names among coverage, epsilon, volume, km, got 'speed'"),
+        (
+            ("speed",),
+            "objectives: expected names among coverage, epsilon, volume, km, robust_q, "
+            "robust_q_p10, robust_fc, got 'speed'",
+        ),
     ],
 )
 def test_bad_objectives_are_refused(value, message):

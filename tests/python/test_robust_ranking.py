@@ -364,7 +364,7 @@ def _plan_cli(tmp_path, hand: str, obj: str, task: str, *extra: str) -> list[str
 def test_plan_robust_8_on_every_bundled_hand_and_object(hand, name, tmp_path, capsys):
     obj = str(asset_path("objects", f"{name}.ply"))
     task = str(asset_path("tasks", f"{OBJECT_TASKS[name]}.csv"))
-    code = main(_plan_cli(tmp_path, hand, obj, task, "--robust", "8"))
+    code = main(_plan_cli(tmp_path, hand, obj, task, "--robust", "8", "--objective", "robust_q"))
     out = capsys.readouterr().out
     assert code == 0, out
     assert "robust ranking:" in out and "rob. Q" in out
@@ -412,6 +412,8 @@ def test_plan_robust_8_on_an_mjcf_hand(tmp_path, capsys):
         str(task),
         "--robust",
         "8",
+        "--objective",
+        "robust_fc",
         "--hand-sidecar",
         str(sidecar),
         "--robust-position-mm",
@@ -427,7 +429,19 @@ def test_plan_robust_8_on_an_mjcf_hand(tmp_path, capsys):
     result = load_plan_json(tmp_path / "plan" / "plan.json")
     assert result.request["robust_position"] == pytest.approx(1e-3)
     assert result.request["robust_angle"] == pytest.approx(np.deg2rad(2.0))
-    assert result.best.robust_samples == 8
+    assert result.best.robust_samples == 8 and result.objective == "robust_fc"
+    # Without --objective, --robust reports the robust scores beside the nominal ranking.
+    args = _plan_cli(
+        tmp_path / "nominal",
+        "barrett",
+        str(asset_path("objects", "mouse.ply")),
+        str(asset_path("tasks", "mouse_sliding.csv")),
+        "--robust",
+        "3",
+    )
+    assert main(args) == 0
+    result = load_plan_json(tmp_path / "nominal" / "plan.json")
+    assert result.objective == "coverage" and result.best.robust_samples == 3
 
 
 @pytest.mark.parametrize(

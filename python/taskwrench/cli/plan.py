@@ -70,8 +70,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--objective",
+        default=default.objective,
         choices=list(OBJECTIVES),
-        help=f"what to rank by (default {default.objective}; with --robust N, robust_q)",
+        help=f"what to rank by (default {default.objective}); robust_q, robust_q_p10 and "
+        "robust_fc need --robust N",
     )
     p.add_argument(
         "--robust",
@@ -79,8 +81,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=default.robust_samples,
         metavar="N",
         help="robust ranking: re-close each kept grasp on N seeded perturbations of the object "
-        "pose and report its mean and 10th-percentile Q and its share in force closure; ranks "
-        f"by robust_q unless --objective says otherwise (default {default.robust_samples}: off)",
+        "pose and report its mean and 10th-percentile Q and its share in force closure (rank "
+        "by them with --objective robust_q, robust_q_p10 or robust_fc; default "
+        f"{default.robust_samples}: off)",
     )
     p.add_argument(
         "--robust-position-mm",
@@ -185,9 +188,6 @@ def run(args: argparse.Namespace) -> int:
     ):
         if value is not None and not args.robust:
             raise ValueError(f"{flag}: expected with --robust N (N > 0), got --robust 0")
-    objective = args.objective
-    if objective is None:
-        objective = "robust_q" if args.robust > 0 else _core.PlanRequest().objective
     given = {
         "robust_position": None
         if args.robust_position_mm is None
@@ -200,7 +200,7 @@ def run(args: argparse.Namespace) -> int:
         "pitches": None if not args.pitches else tuple(np.deg2rad(args.pitches)),
     }
     request = PlanRequest(
-        objective=objective,
+        objective=args.objective,
         robust_samples=args.robust,
         k=args.k,
         grasp_type=args.grasp_type,
