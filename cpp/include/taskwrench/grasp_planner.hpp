@@ -119,8 +119,13 @@ struct PlanRequest {
 
   /// Robust ranking: > 0 re-closes each kept grasp on this many seeded perturbations of the
   /// object pose (the same perturbations for every grasp: common random numbers) with the
-  /// planner's own closing and contact reading, and scores it by the mean and a low quantile
-  /// of Q(k) and the share of force-closure perturbations (GraspResult::robust_*). 0: off (the
+  /// planner's own closing and contact reading (the hand stays at the planned wrist relative to
+  /// the nominal pose, approaches along the thumb pad's axis until the pad meets the moved
+  /// surface, and closes: Grasper::run_moved), and scores it by the mean and a low quantile of
+  /// Q(k) and the share of force-closure perturbations (GraspResult::robust_*). A perturbation
+  /// whose hand collides before closing (max_penetration), whose thumb misses the object or
+  /// which gives no grasp scores Q = 0 and no closure (PlanResult::robust_rejected). The task's
+  /// disturbances stay in the object frame (a 3-degree tilt of gravity is ignored). 0: off (the
   /// search is exactly the nominal one). Re-closed are the grasps of the result's top lists
   /// and, when a robust objective is ranked, the best max(top, robust_pool) grasps by coverage
   /// (the pool a robust objective ranks; exact from the screened search, so thread-independent).
