@@ -78,6 +78,10 @@ py::dict result_to_dict(const ExecutionResult& r, bool trace) {
   d["close_duration"] = r.close_duration;
   d["slip_distance_threshold"] = r.slip_distance_threshold;
   d["slip_angle_threshold"] = r.slip_angle_threshold;
+  // inf (closing drift not judged) is null: JSON has no infinity.
+  auto or_null = [](double v) { return std::isfinite(v) ? py::object(py::float_(v)) : py::none(); };
+  d["close_slip_distance_threshold"] = or_null(r.close_slip_distance_threshold);
+  d["close_slip_angle_threshold"] = or_null(r.close_slip_angle_threshold);
   if (trace) {
     py::list rows;
     for (Eigen::Index i = 0; i < r.slip_trace.rows(); ++i)
@@ -116,6 +120,12 @@ ExecutionResult result_from_dict(const py::dict& d) {
   r.close_duration = real("close_duration");
   r.slip_distance_threshold = real("slip_distance_threshold");
   r.slip_angle_threshold = real("slip_angle_threshold");
+  // Absent (a result recorded before closing drift was judged) or null: not judged (inf).
+  for (auto [key, field] : {std::pair{"close_slip_distance_threshold", &r.close_slip_distance_threshold},
+                            std::pair{"close_slip_angle_threshold", &r.close_slip_angle_threshold}}) {
+    const bool given = d.contains(key) && !d[key].is_none();
+    *field = given ? fields::real(d[key], key) : std::numeric_limits<double>::infinity();
+  }
   r.slip_trace.setZero(0, 2);
   if (d.contains("slip_trace")) {
     DoubleArray a = as_array(d["slip_trace"], "slip_trace");
@@ -189,6 +199,12 @@ the C++ default; :meth:`validate` is the one check (ValueError naming the field)
                    "float > 0, m, default 0.01: the position threshold of success.");
   fields::property(req, "slip_angle", &ExecutionRequest::slip_angle, real,
                    "float > 0, rad, default 10 degrees: the orientation threshold of success.");
+  fields::property(req, "close_slip_distance", &ExecutionRequest::close_slip_distance, real,
+                   "float > 0, m, default 0.01 (inf: not judged): a free object the closing "
+                   "fingers push farther fails with phase 'closing' (not the planned grasp).");
+  fields::property(req, "close_slip_angle", &ExecutionRequest::close_slip_angle, real,
+                   "float > 0, rad, default 15 degrees (inf: not judged): the closing-drift "
+                   "orientation threshold.");
   fields::property(req, "object_density", &ExecutionRequest::object_density, real,
                    "float >= 0, kg/m^3, default 0 (the PlanningObject's own mass).");
   fields::property(req, "link_density", &ExecutionRequest::link_density, real,
@@ -240,7 +256,8 @@ Where the object actually sits relative to the planned pose, and how far frictio
   py::class_<ExecutionResult>(m, "ExecutionResult", "The outcome of one execution (C++ taskwrench::ExecutionResult).")
       .def_readwrite("success", &ExecutionResult::success, "bool")
       .def_readwrite("failure", &ExecutionResult::failure,
-                     "str: '' on success, 'settle' (lost while held against gravity) or 'disturbance'")
+                     "str: '' on success, 'closing' (pushed beyond the closing-drift thresholds: not the "
+                     "planned grasp), 'settle' (lost while held against gravity) or 'disturbance'")
       .def_readwrite("failure_time", &ExecutionResult::failure_time,
                      "float, s since the start of the failing phase; nan on success")
       .def_readwrite("max_slip_distance", &ExecutionResult::max_slip_distance,
@@ -257,6 +274,10 @@ Where the object actually sits relative to the planned pose, and how far frictio
                      "float, s: how long the closing lasted (until the fingers stalled)")
       .def_readwrite("slip_distance_threshold", &ExecutionResult::slip_distance_threshold, "float, m, as used")
       .def_readwrite("slip_angle_threshold", &ExecutionResult::slip_angle_threshold, "float, rad, as used")
+      .def_readwrite("close_slip_distance_threshold", &ExecutionResult::close_slip_distance_threshold,
+                     "float, m, as used (inf: closing drift not judged)")
+      .def_readwrite("close_slip_angle_threshold", &ExecutionResult::close_slip_angle_threshold,
+                     "float, rad, as used (inf: closing drift not judged)")
       .def_readwrite("slip_trace", &ExecutionResult::slip_trace,
                      "(K, 2) float: slip distance (m) and angle (rad) after each disturbance sample")
       .def_readwrite("perturbation", &ExecutionResult::perturbation, "Perturbation, as applied")

@@ -60,6 +60,10 @@ void bind_protocol(py::module_& m) {
   consts.attr("MIN_LINK_MASS") = protocol::kMinLinkMass;
   consts.attr("MIN_LINK_INERTIA") = protocol::kMinLinkInertia;
   consts.attr("MIN_LINK_CONTACT_FORCE") = protocol::kMinLinkContactForce;
+  py::tuple phases(std::size(protocol::kFailurePhases));
+  for (std::size_t i = 0; i < std::size(protocol::kFailurePhases); ++i)
+    phases[i] = py::str(protocol::kFailurePhases[i]);
+  consts.attr("FAILURE_PHASES") = phases;
 
   py::class_<ObjectRegime>(m, "ObjectRegime", "What the object does in a phase of the protocol.")
       .def(py::init<>())

@@ -55,6 +55,9 @@ void check_execution_request(const ExecutionRequest& r) {
   detail::require_positive(r.settle_time, "request.settle_time");
   detail::require_positive(r.slip_distance, "request.slip_distance");
   detail::require_positive(r.slip_angle, "request.slip_angle");
+  for (const auto& [v, name] : {std::pair{r.close_slip_distance, "request.close_slip_distance"},
+                                std::pair{r.close_slip_angle, "request.close_slip_angle"}})
+    if (!(v > 0.0)) fail(name, ": expected a value > 0 (inf: not judged), got ", v);
   nonneg(r.object_density, "request.object_density");
   detail::require_positive(r.link_density, "request.link_density");
   nonneg(r.object_margin, "request.object_margin");
@@ -296,6 +299,17 @@ void close_phase(Driver& run, const ExecutionRequest& request, ExecutionResult& 
   std::tie(res.close_slip_distance, res.close_slip_angle) = slip(b.object_pose(), ref);
 }
 
+// The closing drift, judged once the fingers have stalled: beyond the closing thresholds the
+// grasp that holds (if any) is not the planned one. Returns whether the run stops.
+bool judge_closing(ExecutionResult& res, const ExecutionRequest& request) {
+  if (!res.failure.empty() || !(res.close_slip_distance > request.close_slip_distance ||
+                                res.close_slip_angle > request.close_slip_angle))
+    return false;
+  res.failure = "closing";
+  res.failure_time = res.close_duration;
+  return request.stop_at_failure;
+}
+
 // Phase 2: lifted, holding against gravity (undamped from here on); judged.
 void settle_phase(Driver& run, const ExecutionRequest& request, ExecutionResult& res) {
   ExecutionBackend& b = run.backend();
@@ -460,6 +474,8 @@ ExecutionResult run_protocol(ExecutionBackend& backend, const HandModel& hand,
   ExecutionResult res;
   res.slip_distance_threshold = request.slip_distance;
   res.slip_angle_threshold = request.slip_angle;
+  res.close_slip_distance_threshold = request.close_slip_distance;
+  res.close_slip_angle_threshold = request.close_slip_angle;
   res.perturbation = setup.perturbation;
   res.friction = setup.friction;
   res.fingertip_force = request.fingertip_force;
@@ -472,9 +488,11 @@ ExecutionResult run_protocol(ExecutionBackend& backend, const HandModel& hand,
   Driver run(backend, setup, request, progress);
   res.internal_step = run.h();
   close_phase(run, request, res);
-  settle_phase(run, request, res);
   res.slip_trace.setZero(0, 2);
-  if (res.failure.empty() || !request.stop_at_failure) disturb_phase(run, disturbances, request, res);
+  if (!judge_closing(res, request)) {
+    settle_phase(run, request, res);
+    if (res.failure.empty() || !request.stop_at_failure) disturb_phase(run, disturbances, request, res);
+  }
   res.success = res.failure.empty();
   return res;
 }

@@ -1837,6 +1837,22 @@ class ExecutionRequest:
     def backdrivable(self, arg1: typing.Any) -> None:
         ...
     @property
+    def close_slip_angle(self) -> float:
+        """
+        float > 0, rad, default 15 degrees (inf: not judged): the closing-drift orientation threshold.
+        """
+    @close_slip_angle.setter
+    def close_slip_angle(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def close_slip_distance(self) -> float:
+        """
+        float > 0, m, default 0.01 (inf: not judged): a free object the closing fingers push farther fails with phase 'closing' (not the planned grasp).
+        """
+    @close_slip_distance.setter
+    def close_slip_distance(self, arg1: typing.Any) -> None:
+        ...
+    @property
     def close_time(self) -> float:
         """
         float >= 0, s, default 0.25: phase 1 (closing) lasts at least this long.
@@ -2144,6 +2160,14 @@ class ExecutionResult:
     def close_slip_angle(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def close_slip_angle_threshold(self) -> float:
+        """
+        float, rad, as used (inf: closing drift not judged)
+        """
+    @close_slip_angle_threshold.setter
+    def close_slip_angle_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def close_slip_distance(self) -> float:
         """
         float, m: drift of the free object while the fingers closed
@@ -2152,9 +2176,17 @@ class ExecutionResult:
     def close_slip_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def close_slip_distance_threshold(self) -> float:
+        """
+        float, m, as used (inf: closing drift not judged)
+        """
+    @close_slip_distance_threshold.setter
+    def close_slip_distance_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def failure(self) -> str:
         """
-        str: '' on success, 'settle' (lost while held against gravity) or 'disturbance'
+        str: '' on success, 'closing' (pushed beyond the closing-drift thresholds: not the planned grasp), 'settle' (lost while held against gravity) or 'disturbance'
         """
     @failure.setter
     def failure(self, arg0: str) -> None:
@@ -2327,6 +2359,7 @@ class protocol:
     """
     The execution protocol's fixed numbers (C++ taskwrench::protocol).
     """
+    FAILURE_PHASES: typing.ClassVar[tuple] = ('closing', 'settle', 'disturbance')
     HOLD_SERVO_GAIN: typing.ClassVar[float] = 50.0
     MIN_LINK_CONTACT_FORCE: typing.ClassVar[float] = 0.05
     MIN_LINK_INERTIA: typing.ClassVar[float] = 1e-07

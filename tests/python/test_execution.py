@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -173,12 +174,13 @@ def test_a_planned_plug_grasp_against_the_palm_is_not_kicked_out_at_release():
     60 g plug (1.7 rad/s in the first step) and it fell within ~35 ms. Even this grasp, the
     best-covering one that presses the plug against the palm with three fingers (force closure),
     lost 7 of 10 trials that way (hold_object_while_closing=True still does). The fingers now
-    close on the free plug (no gravity until they have closed), which they move by up to ~10 mm
-    to where their squeezes balance, so no trial is kicked out at release. Since the closing
-    goes on until the fingers stall (here F1's distal link wraps on for the whole 1 s), Bullet's
-    squeezed plug drifts more while the fingers close (median settle 4.6 degrees against 0.9 with
-    0.25 s of closing; one of the 10 trials crosses the 10 degree threshold after 0.3 s); in
-    MuJoCo the same trials all hold, settling by 0.2 degrees in the median. The plan is Table 1's
+    close on the free plug (no gravity until they have closed), which they move by up to ~14 mm
+    and ~22 degrees to where their squeezes balance, so no trial is kicked out at release.
+
+    That drift is now judged (close_slip_distance / close_slip_angle, 10 mm / 15 degrees): where
+    the fingers pushed the plug beyond it, the grasp that holds is not the planned one and the
+    trial fails with phase "closing" (measured on this grasp: 6 of 10 in Bullet, 4 of 10 in
+    MuJoCo). With the drift not judged (inf), the trials hold as before. The plan is Table 1's
     own (full settings, seed 0, last demonstration held out)."""
     from taskwrench.experiments.common import FULL, plan_held_out
     from taskwrench.planning import load_hand, rerank
@@ -191,10 +193,48 @@ def test_a_planned_plug_grasp_against_the_palm_is_not_kicked_out_at_release():
         if g.force_closure and "palm" in set(g.contact_link_names)
     ]
     assert palm, "no force-closure plug grasp against the palm"
-    v = validate(hand, p.obj, [palm[0]], np.zeros((10, 6)), trials=10, seed=0, progress=False)
-    kicked = [t.seed for t in v.grasps[0].trials if not t.success and t.failure_time < 0.1]
-    assert not kicked, kicked
-    assert sum(t.success for t in v.grasps[0].trials) >= 9
+    req = _core.ExecutionRequest()
+    runs = {}
+    for sim in ("bullet", "mujoco"):
+        v = validate(
+            hand,
+            p.obj,
+            [palm[0]],
+            np.zeros((10, 6)),
+            trials=10,
+            seed=0,
+            progress=False,
+            simulator=sim,
+        )
+        runs[sim] = trials = v.grasps[0].trials
+        # No trial is kicked out at release.
+        kicked = [t.seed for t in trials if t.failure == "settle" and t.failure_time < 0.1]
+        assert not kicked, (sim, kicked)
+        # "closing" exactly where the drift crossed a closing threshold, with the thresholds
+        # recorded.
+        for t in trials:
+            beyond = (
+                t.close_slip_distance > req.close_slip_distance
+                or t.close_slip_angle > req.close_slip_angle
+            )
+            assert (t.failure == "closing") == beyond, (sim, t.to_dict(trace=False))
+            assert t.close_slip_distance_threshold == req.close_slip_distance
+            assert t.close_slip_angle_threshold == req.close_slip_angle
+    assert any(t.failure == "closing" for t in runs["bullet"])
+    # Not judged: the drifted trials go on and the free-object closing holds the plug.
+    free = validate(
+        hand,
+        p.obj,
+        [palm[0]],
+        np.zeros((10, 6)),
+        trials=10,
+        seed=0,
+        progress=False,
+        close_slip_distance=math.inf,
+        close_slip_angle=math.inf,
+    )
+    assert sum(t.success for t in free.grasps[0].trials) >= 9
+    assert not any(t.failure == "closing" for t in free.grasps[0].trials)
     held = validate(
         hand,
         p.obj,
@@ -206,18 +246,9 @@ def test_a_planned_plug_grasp_against_the_palm_is_not_kicked_out_at_release():
         hold_object_while_closing=True,
     )
     assert sum(not t.success for t in held.grasps[0].trials) >= 5
-    mj = validate(
-        hand,
-        p.obj,
-        [palm[0]],
-        np.zeros((10, 6)),
-        trials=10,
-        seed=0,
-        progress=False,
-        simulator="mujoco",
-    )
-    assert all(t.success for t in mj.grasps[0].trials)
-    assert np.median([t.settle_slip_angle for t in mj.grasps[0].trials]) < np.radians(2.0)
+    mj_held = [t for t in runs["mujoco"] if t.failure != "closing"]
+    assert mj_held and all(t.success for t in mj_held)
+    assert np.median([t.settle_slip_angle for t in mj_held]) < np.radians(2.0)
 
 
 def test_a_cluster_with_gravity_included_is_applied_as_recorded(barrett, rod):

@@ -55,9 +55,15 @@ def test_a_planned_grasp_of_every_bundled_object_runs_in_mujoco(hand, tool):
     trial = outcome.grasps[0].trials[0]
     # The free body is the planning object: its mass from the same mass properties.
     assert trial.object_mass == pytest.approx(obj.mass.mass, rel=1e-12)
-    assert trial.failure in ("", "settle", "disturbance")
-    assert trial.success == (trial.failure == "")
+    assert trial.failure in ("", *_core.protocol.FAILURE_PHASES)
+    # "closing" exactly when the fingers pushed the object beyond a closing-drift threshold.
     defaults = _core.ExecutionRequest()
+    drifted = (
+        trial.close_slip_distance > defaults.close_slip_distance
+        or trial.close_slip_angle > defaults.close_slip_angle
+    )
+    assert (trial.failure == "closing") == drifted
+    assert trial.success == (trial.failure == "")
     close_time = defaults.close_time
     assert close_time - 1e-9 <= trial.close_duration <= defaults.max_close_time + 1e-9
     if grasp.force_closure:

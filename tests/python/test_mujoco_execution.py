@@ -101,7 +101,7 @@ def test_a_poor_grasp_fails_under_a_large_torque_that_the_enclosing_grasp_holds(
     assert res.simulator == "mujoco" and res.protocol == "task"
     assert res.grasps[0].success_rate == 1.0
     assert res.grasps[1].success_rate == 0.0
-    assert all(t.failure in ("settle", "disturbance") for t in res.grasps[1].trials)
+    assert all(t.failure in _core.protocol.FAILURE_PHASES for t in res.grasps[1].trials)
 
 
 def test_seeded_mujoco_runs_repeat_exactly_for_any_thread_count(barrett, rod):

@@ -57,7 +57,10 @@
 //    FREE while they close: dynamic, with its own mass and inertia, but without gravity (the
 //    support it stands on is not modelled) and with its velocity damped (closing_damping, this
 //    phase only), so the fingers push it to where their squeezes balance and it comes to rest
-//    there. Its drift during closing is recorded (close_slip_*), not judged.
+//    there. Its drift during closing is recorded (close_slip_*) and judged against the
+//    closing-drift thresholds (close_slip_distance, 10 mm; close_slip_angle, 15 deg): beyond
+//    them the trial fails with phase "closing", since the executed grasp is not the planned one
+//    (an Allegro grasp on a YCB hammer moved it 26-29 mm and 57-66 deg and still counted).
 //    Why not a static object (hold_object_while_closing = true, the protocol before): a static
 //    body cannot move, so the fingers' squeezes need not balance on it, and a link whose contact
 //    normal passes near its own joint axis (e.g. a proximal link lying along a face) is not
@@ -145,6 +148,15 @@ struct ExecutionRequest {
   double settle_time = 0.5;      ///< s of phase 2, > 0
   double slip_distance = 0.01;   ///< m: the position threshold (default 10 mm), > 0
   double slip_angle = 0.17453292519943295;  ///< rad: the orientation threshold (10 deg), > 0
+  /// m and rad (defaults 10 mm, 15 deg), > 0, inf: not judged. The closing-drift thresholds: a
+  /// free object that the closing fingers pushed farther than this from where it started (or
+  /// turned more) is no longer held by the planned grasp, and the trial fails with phase
+  /// "closing" (the executed grasp is not the planned one). Why 15 deg, not the 10 of the slip
+  /// threshold: closing nudges an object as it centres it between the fingers (measured up to
+  /// 10 mm on power grasps of the plug), which a real close command also does; a turn beyond
+  /// 15 deg changes which faces the fingers hold (the pencil's coverage-best grasp: 1.5 rad).
+  double close_slip_distance = 0.01;
+  double close_slip_angle = 0.2617993877991494;
   /// kg/m^3 of the object; 0 keeps the PlanningObject's own mass (its density at construction).
   double object_density = 0.0;
   double link_density = 2700.0;  ///< kg/m^3 of the hand links (aluminium), > 0
@@ -175,7 +187,9 @@ struct Perturbation {
 /// The outcome of one execution.
 struct ExecutionResult {
   bool success = false;
-  /// "" on success; "settle" (lost while held against gravity) or "disturbance".
+  /// "" on success; "closing" (the fingers pushed the object beyond the closing-drift
+  /// thresholds: not the planned grasp), "settle" (lost while held against gravity) or
+  /// "disturbance" (protocol::kFailurePhases, in the protocol's order).
   std::string failure;
   /// s since the start of the failing phase at the first threshold crossing; NaN on success.
   double failure_time = 0.0;
@@ -189,6 +203,8 @@ struct ExecutionResult {
   double close_slip_distance = 0.0, close_slip_angle = 0.0;
   double close_duration = 0.0;  ///< s that phase 1 lasted (until the fingers stalled)
   double slip_distance_threshold = 0.0, slip_angle_threshold = 0.0;  ///< m, rad, as used
+  /// m, rad, as used (inf: closing drift not judged, as in results recorded before it was).
+  double close_slip_distance_threshold = 0.0, close_slip_angle_threshold = 0.0;
   /// (K, 2) slip distance (m) and angle (rad) at the end of each disturbance sample (rows up to
   /// the failure when stop_at_failure).
   MatrixXr slip_trace;

@@ -40,6 +40,9 @@ inline constexpr double kMinLinkMass = 0.005;
 inline constexpr double kMinLinkInertia = 1e-7;
 /// N: a link pressing on the object with less than this counts as not touching it (diagnosis).
 inline constexpr double kMinLinkContactForce = 0.05;
+/// The failure phases of ExecutionResult::failure, in the protocol's order: the one list every
+/// report counts by (a trial fails in at most one).
+inline constexpr const char* kFailurePhases[] = {"closing", "settle", "disturbance"};
 }  // namespace protocol
 
 /// What the protocol decides for one run before any physics: the backend builds its scene from it.

@@ -14,7 +14,7 @@ FORMAT = "taskwrench.validation-agreement/1"
 
 
 def outcome_label(trial: Any) -> str:
-    """``"success"`` or the failure phase (``"settle"``, ``"disturbance"``)."""
+    """``"success"`` or the failure phase (one of ``_core.protocol.FAILURE_PHASES``)."""
     return "success" if trial.success else str(trial.failure)
 
 

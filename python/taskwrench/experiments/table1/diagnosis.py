@@ -11,9 +11,13 @@ import numpy as np
 
 __all__ = ["drop_counts", "settle_drops", "why_dropped"]
 
+# The failure phases of a grasp that did not hold its object through settling: pushed beyond the
+# closing-drift thresholds while closing, or dropped under the weight.
+_LOST = ("closing", "settle")
+
 
 def why_dropped(hand: Any, obj: Any, grasps: list[Any], result: Any) -> dict[Any, Any]:
-    """For every MuJoCo settle drop, replayed through the closing phase with the trial's
+    """For every MuJoCo closing or settle failure, replayed through the closing phase with the trial's
     perturbation: the planned contact links that did not form, the normal force and contact
     points of every link touching the object, the net force of the squeeze and how long the
     closing lasted."""
@@ -23,7 +27,7 @@ def why_dropped(hand: Any, obj: Any, grasps: list[Any], result: Any) -> dict[Any
     out = {}
     for g, gv in zip(grasps, result.grasps):
         for i, t in enumerate(gv.trials):
-            if t.failure != "settle":
+            if t.failure not in _LOST:
                 continue
             c = closing_diagnosis(hand, obj, g.wrist, g.joints, req, t.perturbation)
             planned = sorted(set(g.contact_link_names))
@@ -43,13 +47,14 @@ def why_dropped(hand: Any, obj: Any, grasps: list[Any], result: Any) -> dict[Any
 
 
 def settle_drops(result: Any, why: dict[Any, Any]) -> list[dict[str, Any]]:
-    """Every trial of ``result`` (a validation) that failed while settling: when, the object's
-    drift while closing and settling (mm, degrees), and the replay of :func:`why_dropped` for
-    that (grasp, trial) when ``why`` has one."""
+    """Every trial of ``result`` (a validation) that failed while closing or settling (``phase``):
+    when, the object's drift while closing and settling (mm, degrees), and the replay of
+    :func:`why_dropped` for that (grasp, trial) when ``why`` has one."""
     return [
         {
             "grasp": g.index,
             "trial": i,
+            "phase": t.failure,
             "failure_time_s": float(t.failure_time),
             "close_slip_mm": 1000 * float(t.close_slip_distance),
             "close_slip_deg": math.degrees(t.close_slip_angle),
@@ -59,7 +64,7 @@ def settle_drops(result: Any, why: dict[Any, Any]) -> list[dict[str, Any]]:
         }
         for g in result.grasps
         for i, t in enumerate(g.trials)
-        if t.failure == "settle"
+        if t.failure in _LOST
     ]
 
 

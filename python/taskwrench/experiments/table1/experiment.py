@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from taskwrench import _core
 from taskwrench.experiments.common import (
     Advance,
     HeldOutPlan,
@@ -155,7 +156,8 @@ def run(
                         **run_kw,
                     )
                     trials = [t for g in c.grasps for t in g.trials]
-                    survived = sum(t.failure != "settle" for t in trials)
+                    # Survived settling: held through it (a closing failure never got there).
+                    survived = sum(t.failure in ("", "disturbance") for t in trials)
                     why = why_dropped(hand, obj, fc, c) if sim == "mujoco" else {}
                     consistency[sim] = {
                         "grasps": len(fc),
@@ -178,7 +180,7 @@ def run(
                     simulator=sim,
                     **run_kw,
                 )
-                corr_fail[sim] = {"settle": 0, "disturbance": 0}
+                corr_fail[sim] = dict.fromkeys(_core.protocol.FAILURE_PHASES, 0)
                 for g, gv in zip(chosen, cv.grasps):
                     corr_rates.setdefault(g.candidate_index, {})[sim] = float(gv.success_rate)
                     for k, n in failures(gv.trials).items():

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from taskwrench import _core
 from taskwrench.experiments.table1.config import TASKS
 
 __all__ = [
@@ -116,8 +117,9 @@ def partial_spearman(success: Any, q: Any, eps: Any, n: int, seed: int) -> dict[
 
 
 def failures(trials: list[Any]) -> dict[str, int]:
-    """Failed trials by phase (``settle``, ``disturbance``) of a list of trial results."""
-    out = {"settle": 0, "disturbance": 0}
+    """Failed trials by phase (``_core.protocol.FAILURE_PHASES``: ``closing``, ``settle``,
+    ``disturbance``) of a list of trial results."""
+    out = dict.fromkeys(_core.protocol.FAILURE_PHASES, 0)
     for t in trials:
         if not t.success:
             out[t.failure] = out.get(t.failure, 0) + 1
@@ -142,7 +144,7 @@ def overall(tasks: dict[str, Any], sim: str, n: int) -> dict[str, Any]:
     es = sum(tasks[t]["cells"][sim]["epsilon"]["successes"] for t in TASKS)
     total = n * len(TASKS)
     fisher = stats.fisher_exact([[cs, total - cs], [es, total - es]]).pvalue
-    failed = {"settle": 0, "disturbance": 0}
+    failed = dict.fromkeys(_core.protocol.FAILURE_PHASES, 0)
     for t in TASKS:
         for arm in ("coverage", "epsilon"):
             for k, c in tasks[t]["cells"][sim][arm]["failures"].items():

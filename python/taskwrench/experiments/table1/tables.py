@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from taskwrench import _core
 from taskwrench.experiments.common import fmt, table
 from taskwrench.experiments.table1.config import PAPER, PAPER_OVERALL, TASKS
 
@@ -53,7 +54,7 @@ def add_tables(doc: dict[str, Any], res: dict[str, Any]) -> None:
         doc,
         "The two arms' metrics",
         ["task", "arm", "candidate", "Q(k0)", "epsilon", "k_m (N)", "force closure", "contacts"]
-        + [f"failed settle / disturbance, {s}" for s in sims],
+        + [f"failed {' / '.join(_core.protocol.FAILURE_PHASES)}, {s}" for s in sims],
         [
             [
                 t.replace("_", " "),
@@ -66,8 +67,10 @@ def add_tables(doc: dict[str, Any], res: dict[str, Any]) -> None:
                 str(tasks[t][arm]["n_contacts"]),
             ]
             + [
-                f"{tasks[t]['cells'][s][arm]['failures']['settle']} / "
-                f"{tasks[t]['cells'][s][arm]['failures']['disturbance']}"
+                " / ".join(
+                    str(tasks[t]["cells"][s][arm]["failures"].get(phase, 0))
+                    for phase in _core.protocol.FAILURE_PHASES
+                )
                 for s in sims
             ]
             for t in TASKS
@@ -111,7 +114,8 @@ def add_tables(doc: dict[str, Any], res: dict[str, Any]) -> None:
         if why:
             table(
                 doc,
-                "Why each MuJoCo settle drop of the consistency trials dropped: the closing "
+                "Why each MuJoCo closing failure or settle drop of the consistency trials failed "
+                "(phase 'closing': pushed beyond the closing-drift thresholds): the closing "
                 "replayed with the trial's perturbation (links touching the object when the "
                 "fingers had stalled, with normal force and contact points; planned contact "
                 "links that did not form; the object's drift while closing)",
@@ -119,7 +123,8 @@ def add_tables(doc: dict[str, Any], res: dict[str, Any]) -> None:
                     "task",
                     "grasp",
                     "trial",
-                    "dropped after (ms)",
+                    "phase",
+                    "failed after (ms)",
                     "links after closing (N / points)",
                     "planned links missing",
                     "drift while closing (mm / deg)",
@@ -129,6 +134,7 @@ def add_tables(doc: dict[str, Any], res: dict[str, Any]) -> None:
                         t.replace("_", " "),
                         str(d["grasp"]),
                         str(d["trial"]),
+                        d.get("phase", "settle"),
                         f"{1000 * d['failure_time_s']:.0f}",
                         ", ".join(
                             f"{k} {c['force_n']:.1f} / {c['points']}"

@@ -1,0 +1,168 @@
+"""Bullet against MuJoCo on the user's world: the bundled hands on generated third-party-style
+meshes (STL files as a newcomer brings them), the same seeded trials in both simulators, with
+the agreement table and, for every Bullet failure, the Bullet closing state (which links press,
+with what force; the drift while closing).
+
+    .venv/bin/python benchmarks/bench_agreement.py [--trials N] [--grasps G] [--seed S]
+        [--hands barrett,shadow] [--objects handle,block,bottle] [--candidates C]
+
+Each object is written as a binary STL (a cylinder handle r 16 mm x 110 mm, a rounded block
+50 x 35 x 90 mm, a bottle of two radii), planned with the bundled hand (seeded, ``--candidates``
+per posture), and its top G force-closure grasps by Q are executed with N trials each under a
+seeded push sequence (the same in both simulators). "Held grasps" are those MuJoCo holds in
+the majority of trials; the agreement is over their trials (the issue's figure), and over all.
+
+The script prints the figures and never fails on them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from taskwrench import _core
+from taskwrench.example_hands import rounded_box_mesh
+from taskwrench.planning import PlanRequest, load_hand, load_object, plan
+from taskwrench.simulators.agreement import compare
+from taskwrench.twc import TaskWrenchCluster
+from taskwrench.validation import validate
+
+
+def _revolved(radii: list[tuple[float, float]], segments: int = 40) -> tuple[np.ndarray, list]:
+    """A closed surface of revolution about z through (radius, z) rings, bottom to top."""
+    a = np.linspace(0, 2 * np.pi, segments, endpoint=False)
+    v = [np.column_stack([r * np.cos(a), r * np.sin(a), np.full(segments, z)]) for r, z in radii]
+    v = np.vstack([*v, [[0, 0, radii[0][1]], [0, 0, radii[-1][1]]]])
+    tri, n = [], segments
+    for i in range(len(radii) - 1):
+        for j in range(n):
+            p, q = i * n + j, i * n + (j + 1) % n
+            tri += [[p, q, q + n], [p, q + n, p + n]]
+    bottom, top = len(v) - 2, len(v) - 1
+    for j in range(n):
+        tri.append([bottom, (j + 1) % n, j])
+        tri.append([top, (len(radii) - 1) * n + j, (len(radii) - 1) * n + (j + 1) % n])
+    return v, tri
+
+
+def write_objects(folder: Path) -> dict[str, Path]:
+    """The generated objects, as STL files, COM near the origin."""
+    out = {}
+    z = np.linspace(-0.055, 0.055, 12)
+    shapes = {
+        "handle": _revolved([(0.016, zz) for zz in z]),
+        "bottle": _revolved(
+            [(0.032, -0.06), (0.032, 0.0), (0.024, 0.02), (0.014, 0.04), (0.014, 0.07)]
+        ),
+    }
+    v, t = rounded_box_mesh((0.05, 0.035, 0.09), radius=0.004, points=600)
+    shapes["block"] = (v, t)
+    for name, (v, t) in shapes.items():
+        path = folder / f"{name}.stl"
+        _core.save_mesh(_core.TriangleMesh(np.asarray(v, float), np.asarray(t)), str(path))
+        out[name] = path
+    return out
+
+
+def push_task(seed: int, n: int = 200) -> TaskWrenchCluster:
+    """A seeded push: forces of ~1 N about a 2 N downward mean, small torques (no gravity)."""
+    rng = np.random.default_rng(seed)
+    w = np.zeros((n, 6))
+    w[:, :3] = rng.normal(scale=1.0, size=(n, 3)) + [0, 0, -2.0]
+    w[:, 3:] = rng.normal(scale=0.01, size=(n, 3))
+    return TaskWrenchCluster(w, reference_point=(0, 0, 0), task="push", sample_rate=100.0)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--trials", type=int, default=5)
+    ap.add_argument("--grasps", type=int, default=3)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--hands", default="barrett,shadow")
+    ap.add_argument("--objects", default="handle,block,bottle")
+    ap.add_argument("--candidates", type=int, default=400)
+    args = ap.parse_args()
+    task = push_task(args.seed)
+    req = _core.ExecutionRequest()
+    rows, held_agree, held_total, all_agree, all_total = [], 0, 0, 0, 0
+    with tempfile.TemporaryDirectory() as tmp:
+        objects = write_objects(Path(tmp))
+        for hand_name in args.hands.split(","):
+            hand = load_hand(hand_name)
+            for obj_name in args.objects.split(","):
+                obj = load_object(str(objects[obj_name]))
+                t0 = time.perf_counter()
+                result = plan(
+                    hand,
+                    obj,
+                    task,
+                    PlanRequest(
+                        seed=args.seed, max_candidates=args.candidates, top=50, progress=False
+                    ),
+                )
+                fc = [g for g in result.grasps if g.force_closure][: args.grasps]
+                t_plan = time.perf_counter() - t0
+                if not fc:
+                    print(f"{hand_name} / {obj_name}: no force-closure grasp ({t_plan:.1f} s)")
+                    continue
+                runs = {
+                    sim: validate(
+                        hand, obj, fc, task, trials=args.trials, seed=args.seed,
+                        simulator=sim, progress=False,
+                    )
+                    for sim in ("bullet", "mujoco")
+                }  # fmt: skip
+                doc = compare(runs)
+                for gi in range(len(doc["grasps"])):
+                    mj = runs["mujoco"].grasps[gi].trials
+                    bt = runs["bullet"].grasps[gi].trials
+                    agree = sum(a.success == b.success for a, b in zip(bt, mj))
+                    held = sum(t.success for t in mj) * 2 > len(mj)
+                    all_agree += agree
+                    all_total += len(mj)
+                    if held:
+                        held_agree += agree
+                        held_total += len(mj)
+                    phases = {
+                        sim: ",".join(t.failure or "ok" for t in runs[sim].grasps[gi].trials)
+                        for sim in runs
+                    }
+                    rows.append((hand_name, obj_name, gi, fc[gi].q, held, agree, len(mj), phases))
+                    for ti, t in enumerate(bt):
+                        if t.success or not held:
+                            continue
+                        state = _core._closing_state(
+                            hand, obj, fc[gi].wrist, fc[gi].joints, req, t.perturbation
+                        )
+                        links = ", ".join(f"{c.link} {c.force:.1f} N" for c in state.links)
+                        print(
+                            f"  bullet {hand_name}/{obj_name} grasp {gi} trial {ti}: "
+                            f"{t.failure} after {1000 * t.failure_time:.0f} ms; closing drift "
+                            f"{1000 * t.close_slip_distance:.1f} mm / "
+                            f"{math.degrees(t.close_slip_angle):.1f} deg; pressing: "
+                            f"{links or 'none'}; planned: {sorted(set(fc[gi].contact_link_names))}"
+                        )
+                print(f"{hand_name} / {obj_name}: planned in {t_plan:.1f} s, {len(fc)} grasps")
+    print()
+    print("hand     object  grasp  Q(k0)   MuJoCo-held  agree  bullet | mujoco outcomes")
+    for h, o, gi, q, held, agree, n, phases in rows:
+        print(
+            f"{h:8s} {o:7s} {gi:5d}  {q:6.3f}  {'yes' if held else 'no ':11s}  {agree}/{n}    "
+            f"{phases['bullet']} | {phases['mujoco']}"
+        )
+    if held_total:
+        print(
+            f"agreement on MuJoCo-held grasps: {held_agree}/{held_total} = "
+            f"{100 * held_agree / held_total:.0f} %"
+        )
+    if all_total:
+        print(f"agreement on all: {all_agree}/{all_total} = {100 * all_agree / all_total:.0f} %")
+
+
+if __name__ == "__main__":
+    main()
