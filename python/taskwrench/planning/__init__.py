@@ -13,6 +13,13 @@ Quick tour::
     planning.plot_grasp(result.best, hand, obj, "best.png")
 """
 
+from taskwrench.planning.hand_coverage import (
+    contact_jacobians,
+    hand_gauges,
+    hand_scales,
+    q_hand,
+    q_hand_curve,
+)
 from taskwrench.planning.models import (
     BUNDLED_HANDS,
     default_preshapes,
@@ -32,9 +39,12 @@ __all__ = [
     "GraspResult",
     "PlanRequest",
     "PlanResult",
+    "contact_jacobians",
     "default_preshapes",
     "grasp_html",
     "hand_files",
+    "hand_gauges",
+    "hand_scales",
     "load_hand",
     "load_object",
     "load_plan_json",
@@ -43,6 +53,8 @@ __all__ = [
     "plan",
     "plot_grasp",
     "plot_q_k",
+    "q_hand",
+    "q_hand_curve",
     "rerank",
     "resolve_task",
 ]
