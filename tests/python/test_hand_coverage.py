@@ -62,43 +62,56 @@ def _wrenches(rng, task_wrenches, n):
 
 
 # --------------------------------------------------------------------------- the oracle
-def _fd_jacobians(grasp, hand, h=1e-6):
-    """Contact Jacobians by central differences of the forward kinematics: each contact point
-    moves rigidly with its link."""
+def _fd_jacobians(grasp, hand, directions=None, h=1e-6):
+    """Contact Jacobians by central differences of the forward kinematics along each row of
+    ``directions`` in joint space (default: every joint alone): each contact point moves
+    rigidly with its link. Returns (n_contacts, 3, n_directions)."""
     joints = np.asarray(grasp.joints, dtype=float)
+    if directions is None:
+        directions = np.eye(joints.size)
     poses = np.asarray(hand.link_poses_from_joints(joints, grasp.wrist))
     local = []
     for p, link in zip(grasp.contact_points, grasp.contact_links, strict=True):
         T = poses[int(link)]
         local.append(np.linalg.solve(T, np.append(p, 1.0)))
-    out = np.zeros((grasp.n_contacts, 3, joints.size))
-    for j in range(joints.size):
-        moved = []
-        for sign in (1.0, -1.0):
-            q = joints.copy()
-            q[j] += sign * h
-            moved.append(np.asarray(hand.link_poses_from_joints(q, grasp.wrist)))
+    out = np.zeros((grasp.n_contacts, 3, len(directions)))
+    for j, d in enumerate(directions):
+        plus = np.asarray(hand.link_poses_from_joints(joints + h * d, grasp.wrist))
+        minus = np.asarray(hand.link_poses_from_joints(joints - h * d, grasp.wrist))
         for c, link in enumerate(grasp.contact_links):
-            plus = moved[0][int(link)] @ local[c]
-            minus = moved[1][int(link)] @ local[c]
-            out[c, :, j] = (plus[:3] - minus[:3]) / (2 * h)
+            delta = (plus[int(link)] - minus[int(link)]) @ local[c]
+            out[c, :, j] = delta[:3] / (2 * h)
     return out
 
 
-def _oracle_scale(grasp, hand, w, limits, cone_edges=8):
+def _dof_directions(hand, h=1e-3):
+    """(n_dofs, n_joints): how every joint moves per unit of each actuated DOF, from the hand's
+    own mimic map (``HandModel.joint_positions``), and each DOF's leader joint."""
+    q0 = np.zeros(hand.n_dofs)
+    rows = []
+    for d in range(hand.n_dofs):
+        e = np.zeros(hand.n_dofs)
+        e[d] = h
+        rows.append((hand.joint_positions(q0 + e) - hand.joint_positions(q0 - e)) / (2 * h))
+    leaders = [hand.joint_names.index(name) for name in hand.dof_names]
+    return np.asarray(rows), leaders
+
+
+def _oracle_scale(grasp, hand, w, limits, directions=None, cone_edges=8):
     """s_hand(w) from the DUAL LP (strong duality), solved by interior point:
 
         min sum_j L_j (u_j + v_j)  s.t.  g_k . y + sum_j (u_j - v_j) t_jk >= 0  (every edge k),
                                           (S w) . y >= 1,   u, v >= 0,  y free,
 
     with g_k the scaled primitive wrenches of the GWS and t_jk the torque edge k's force puts on
-    joint j through finite-difference Jacobians. inf when the dual is infeasible."""
+    motor j (a joint, or a direction in joint space) through finite-difference Jacobians. inf
+    when the dual is infeasible."""
     contacts = grasp.contacts()
     g = np.asarray(primitive_wrenches(contacts, grasp.center, grasp.rho, cone_edges))
     forces = g[:, :3]
-    jac = _fd_jacobians(grasp, hand)
+    jac = _fd_jacobians(grasp, hand, directions)
     contact_of = np.repeat(np.arange(grasp.n_contacts), cone_edges)
-    t = np.einsum("kx,kxj->jk", forces, jac[contact_of])  # (n_joints, n * m)
+    t = np.einsum("kx,kxj->jk", forces, jac[contact_of])  # (n_motors, n * m)
     moving = [j for j in range(len(limits)) if np.any(np.abs(t[j]) > 1e-12)]
     t = t[moving]
     L = np.asarray(limits)[moving]
@@ -143,6 +156,30 @@ def test_scales_are_exact_to_the_dual_lp_oracle(barrett, mouse_grasps, mouse_tas
                 checked_finite += 1
                 assert got[i] == pytest.approx(want, rel=RTOL, abs=1e-9), (g.position, i)
     assert checked_finite >= 30  # the oracle had finite answers to compare
+
+
+def test_per_dof_scales_are_exact_to_the_dual_lp_oracle(barrett, mouse_grasps, mouse_task):
+    """motors="dof": one motor per actuated DOF moving its mimics, with the leader's limit."""
+    rng = np.random.default_rng(7)
+    joint_limits = np.asarray(_core._joint_torque_limits(barrett, 20.0))
+    directions, leaders = _dof_directions(barrett)
+    limits = joint_limits[leaders]
+    checked_finite = 0
+    differs = 0
+    for g in mouse_grasps:
+        w = _wrenches(rng, mouse_task.wrenches, 8)
+        got = hand_scales(g, barrett, w, fingertip_force=20.0, motors="dof")
+        per_joint = hand_scales(g, barrett, w, fingertip_force=20.0)
+        differs += int(np.any(np.abs(got - per_joint) > 1e-3 * np.abs(per_joint)))
+        for i, row in enumerate(w):
+            want = _oracle_scale(g, barrett, row, limits, directions)
+            if math.isinf(want):
+                assert math.isinf(got[i]), (i, got[i])
+            else:
+                checked_finite += 1
+                assert got[i] == pytest.approx(want, rel=RTOL, abs=1e-9), (g.position, i)
+    assert checked_finite >= 20
+    assert differs >= 1  # the two motor models are different models
 
 
 def test_torque_limits_bind_on_planned_grasps(barrett, mouse_grasps, mouse_task):
@@ -227,13 +264,14 @@ H = 0.08  # m: the joints sit H above their contacts (the lever of a normal forc
 MU = 0.5
 
 
-def _pinch_hand(mimic: bool):
-    """A palm (root) and two one-link fingers on revolute joints about y, right above their
-    contacts: a normal (x) force f has torque -H f_x about its joint, a tangential one none."""
+def _pinch_hand(mimic: bool, height: float = H):
+    """A palm (root) and two one-link fingers on revolute joints about y, ``height`` right above
+    their contacts: a normal (x) force f has torque -height f_x about its joint, a tangential one
+    none."""
 
     def origin(x):
         T = np.eye(4)
-        T[:3, 3] = (x, 0.0, H)
+        T[:3, 3] = (x, 0.0, height)
         return T
 
     joints = [
@@ -346,6 +384,25 @@ def test_pinch_closed_forms(mimic):
     np.testing.assert_allclose(s2, [2 * L2 / (H * W), L1 / (H * W)], rtol=RTOL)
 
 
+def test_pinch_with_one_motor_for_both_fingers():
+    """motors="dof" on the mimic pinch (j2 = -j1): one motor with j1's limit squeezes both
+    fingers, so a push into either finger gets L1 / H, and a push along the pads, which needs
+    both normal forces, only half of the per-joint answer."""
+    hand = _pinch_hand(True)
+    grasp = _pinch(hand)
+    L1, L2, W = 0.6, 1.5, 3.0
+    w = np.array([[W, 0, 0, 0, 0, 0], [-W, 0, 0, 0, 0, 0], [0, 0, W, 0, 0, 0]])
+    s = hand_scales(grasp, hand, w, torque_limits=[L1, L2], motors="dof")
+    np.testing.assert_allclose(
+        s, [L1 / (H * W), L1 / (H * W), MU * L1 / (H * W)], rtol=RTOL, atol=1e-12
+    )
+    # Without a mimic each joint is its own DOF: the two models agree.
+    free = _pinch_hand(False)
+    a = hand_scales(_pinch(free), free, w, torque_limits=[L1, L2], motors="dof")
+    b = hand_scales(_pinch(free), free, w, torque_limits=[L1, L2])
+    np.testing.assert_allclose(a, b, rtol=RTOL)
+
+
 def test_pinch_without_limits_is_the_paper_gauge():
     hand = _pinch_hand(False)
     grasp = _pinch(hand)
@@ -357,6 +414,24 @@ def test_pinch_without_limits_is_the_paper_gauge():
     # Without any bound every resisted direction is resisted at every scale.
     s = hand_scales(grasp, hand, w, torque_limits=[np.inf, np.inf])
     assert np.all(np.isinf(s))
+
+
+def test_hand_gauge_of_a_finger_pressing_at_its_lever_is_the_paper_gauge():
+    """The normalisation: the rule's limit of a joint is fingertip_force x its lever, so a finger
+    whose normal force acts at that lever needs exactly the force the paper's gauge counts."""
+    hand = _pinch_hand(False)
+    grasp = _pinch(hand)
+    lever = np.asarray(_core._joint_torque_limits(hand, 1.0))  # m: limit per N of fingertip force
+    W = 4.0
+    w = np.array([[W, 0, 0, 0, 0, 0], [-2 * W, 0, 0, 0, 0, 0]])
+    paper = np.asarray(grasp.wrench_space().gauge(w))
+    np.testing.assert_allclose(paper, [W, 2 * W], rtol=RTOL)
+    # Pressing at H instead of the lever takes H / lever times the force.
+    np.testing.assert_allclose(
+        hand_gauges(grasp, hand, w), [W * H / lever[1], 2 * W * H / lever[0]], rtol=RTOL
+    )
+    at_lever = _pinch_hand(False, height=float(lever[0]))
+    np.testing.assert_allclose(hand_gauges(_pinch(at_lever), at_lever, w), paper, rtol=RTOL)
 
 
 def test_a_palm_contact_loads_no_joint():
@@ -415,6 +490,8 @@ def _with(grasp, **changes):
         ({"cone_edges": 2}, "cone_edges"),
         ({"cone_edges": 8.0}, "cone_edges"),
         ({"normal_force_budget": 0.0}, "normal_force_budget"),
+        ({"motors": "finger"}, "motors"),
+        ({"motors": None}, "motors"),
     ],
 )
 def test_bad_arguments_are_named(kwargs, name):

@@ -25,11 +25,17 @@ one small linear programme per disturbance (``scipy.optimize.linprog``, HiGHS):
   prismatic one ``axis . f``; a contact on the palm (the root link, held by the arm) loads no
   joint, so its force is limited by friction alone.
 
-**Per joint, not per DOF.** Every moving joint, mimic followers included, is constrained by its
-own limit. That is how both simulators drive a hand (``execution.hpp``, ``mujoco_scene``): one
-motor per moving joint with its own torque limit, the mimic couplings not enforced once a link
-stalls (the Barrett clutch). A per-DOF limit (``tau_leader + multiplier * tau_follower`` against
-the leader's limit) would model one rigid motor per coupled group, which neither simulator runs.
+**The hand it models** is the force-limited (backdrivable) hand of the coverage protocol: every
+moving joint holds with at most its torque limit. The default, non-backdrivable Barrett of the
+Table 1 protocol ratchets its closing joints, so its holding is not bounded by these limits.
+
+**Per joint, not per DOF** (``motors="joint"``, the default). Every moving joint, mimic
+followers included, is constrained by its own limit. That is how both simulators drive a hand
+(``execution.hpp``, ``mujoco_scene``): one motor per moving joint with its own torque limit, the
+mimic couplings not enforced once a link stalls (the Barrett clutch), so this is the model of the
+coverage protocol's experiment. ``motors="dof"`` models one motor per actuated DOF driving its
+mimic followers rigidly: the DOF's generalised force ``tau_leader + sum multiplier *
+tau_follower`` against the leader's limit (a real one-motor finger without a clutch).
 The joints' position limits are ignored: a joint resting on its stop could take more torque one
 way, which this LP does not credit.
 
@@ -223,6 +229,31 @@ def _torque_limits(hand: _core.HandModel, fingertip_force: Any, torque_limits: A
     return limits
 
 
+def _per_dof(
+    hand: _core.HandModel, tau: np.ndarray, limits: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Joint torques (n_joints, k) to the DOFs' generalised forces (n_dofs, k), with the leader
+    joints' limits: a mimic follower's torque counts ``multiplier`` times on its leader's DOF."""
+    joints = hand.joints
+    coupling = np.zeros((hand.n_dofs, len(joints)))
+    dof_limits = np.zeros(hand.n_dofs)
+    for j, jt in enumerate(joints):
+        if jt.type not in _MOVING:
+            continue
+        if jt.dof >= 0:
+            coupling[jt.dof, j] = 1.0
+            dof_limits[jt.dof] = limits[j]
+        elif jt.mimic_joint >= 0 and joints[jt.mimic_joint].dof >= 0:
+            coupling[joints[jt.mimic_joint].dof, j] = jt.multiplier
+    return coupling @ tau, dof_limits
+
+
+def _motors(motors: Any) -> str:
+    if not isinstance(motors, str) or motors not in ("joint", "dof"):
+        raise ValueError(f'motors: expected "joint" or "dof", got {motors!r}')
+    return str(motors)
+
+
 class _HandLP:
     """The constraint matrices of one grasp's LP, shared by every disturbance."""
 
@@ -233,6 +264,7 @@ class _HandLP:
         limits: np.ndarray,
         cone_edges: int,
         normal_force_budget: float | None,
+        motors: str,
     ) -> None:
         contacts = grasp.contacts()
         n = grasp.n_contacts
@@ -246,6 +278,8 @@ class _HandLP:
         jac = _jacobians(grasp, hand)
         # tau[j, c * m + e] = torque on joint j of a unit coefficient of edge e of contact c.
         tau = np.einsum("cxj,cex->jce", jac, edges).reshape(len(limits), -1)
+        if motors == "dof":
+            tau, limits = _per_dof(hand, tau, limits)
         rows, rhs = [], []
         for j, limit in enumerate(limits):
             row = tau[j]
@@ -299,6 +333,7 @@ def hand_scales(
     torque_limits: Any = None,
     cone_edges: int = 8,
     normal_force_budget: float | None = None,
+    motors: str = "joint",
 ) -> np.ndarray:
     """The largest scale ``s_hand(w)`` of each disturbance the hand resists (one LP each).
 
@@ -328,6 +363,10 @@ def hand_scales(
         Also bound the sum of the normal contact forces, as the paper's L1 UGWS does: with no
         torque limits (``torque_limits`` all ``inf``), ``s_hand = budget / g(w)``, ``g`` being
         :meth:`GraspWrenchSpace.gauge`.
+    motors : {"joint", "dof"}, default "joint"
+        Which torques the limits bound: every moving joint's (the simulators' drive), or every
+        actuated DOF's generalised force with its mimic followers rigidly coupled (the leader's
+        limit); see the module docstring.
 
     Returns
     -------
@@ -341,13 +380,14 @@ def hand_scales(
     ValueError
         Wrong shapes, NaN, no disturbances, a grasp without contacts, a contact on a link the
         hand does not have, ``fingertip_force <= 0``, bad ``torque_limits``, ``cone_edges < 3``,
-        ``normal_force_budget <= 0`` (naming the argument).
+        ``normal_force_budget <= 0``, an unknown ``motors`` (naming the argument).
     TaskwrenchError
         HiGHS failed on an LP.
     """
     _check_grasp(grasp, hand)
     w = _disturbances(disturbances)
     m = _cone_edges(cone_edges)
+    kind = _motors(motors)
     if torque_limits is None and fingertip_force is None:
         fingertip_force = _default_fingertip_force()
     limits = _torque_limits(hand, fingertip_force, torque_limits)
@@ -356,12 +396,17 @@ def hand_scales(
         if normal_force_budget is None
         else _positive(normal_force_budget, "normal_force_budget")
     )
-    lp = _HandLP(grasp, hand, limits, m, budget)
+    lp = _HandLP(grasp, hand, limits, m, budget, kind)
     return np.array([lp.scale(row) for row in w])
 
 
 def hand_gauges(
-    grasp: GraspResult, hand: _core.HandModel, disturbances: Any, *, cone_edges: int = 8
+    grasp: GraspResult,
+    hand: _core.HandModel,
+    disturbances: Any,
+    *,
+    cone_edges: int = 8,
+    motors: str = "joint",
 ) -> np.ndarray:
     """The fingertip force the hand needs to resist each disturbance: the hand's analogue of
     :meth:`GraspWrenchSpace.gauge`.
@@ -374,7 +419,7 @@ def hand_gauges(
 
     Parameters
     ----------
-    grasp, hand, disturbances, cone_edges
+    grasp, hand, disturbances, cone_edges, motors
         As in :func:`hand_scales`.
 
     Returns
@@ -389,7 +434,9 @@ def hand_gauges(
         As :func:`hand_scales`.
     """
     force = _default_fingertip_force()
-    s = hand_scales(grasp, hand, disturbances, fingertip_force=force, cone_edges=cone_edges)
+    s = hand_scales(
+        grasp, hand, disturbances, fingertip_force=force, cone_edges=cone_edges, motors=motors
+    )
     with np.errstate(divide="ignore"):
         return np.where(s == 0.0, math.inf, force / s)
 
@@ -457,13 +504,14 @@ def q_hand(
     *,
     cone_edges: int = 8,
     weights: Any = None,
+    motors: str = "joint",
 ) -> np.ndarray:
     """``Q_hand`` at every fingertip force of ``ks``: :func:`q_hand_curve` of
     :func:`hand_gauges`.
 
     Parameters
     ----------
-    grasp, hand, disturbances, cone_edges
+    grasp, hand, disturbances, cone_edges, motors
         As in :func:`hand_scales`.
     ks : (m,) float >= 0, N
         Fingertip forces.
@@ -485,4 +533,5 @@ def q_hand(
         weights = disturbances.weights
     if weights is not None:
         _weights(weights, _disturbances(disturbances).shape[0])
-    return q_hand_curve(hand_gauges(grasp, hand, disturbances, cone_edges=cone_edges), ks, weights)
+    gauges = hand_gauges(grasp, hand, disturbances, cone_edges=cone_edges, motors=motors)
+    return q_hand_curve(gauges, ks, weights)
