@@ -79,6 +79,7 @@ bench: setup
 	$(PY) benchmarks/bench_core.py
 	$(PY) benchmarks/bench_plan.py
 	$(PY) benchmarks/bench_resample_coverage.py
+	$(PY) benchmarks/bench_hand_coverage.py
 
 # Regenerate the typing stub of the native module (checked by tests/python/test_stubs.py).
 stubs: setup
