@@ -301,14 +301,8 @@ class _HandLP:
         self.c[-1] = -1.0
         self.n_x = n_x
 
-    def scale(self, w: np.ndarray) -> float:
-        """Largest s with s * w resisted; inf when every scale is."""
-        ws = np.concatenate([w[:3], w[3:] / self.rho])
-        norm = float(np.linalg.norm(ws))
-        if norm == 0.0:
-            return math.inf
-        a_eq = np.hstack([self.a_eq_edges, (ws / norm)[:, None]])
-        res = linprog(
+    def _solve(self, a_eq: np.ndarray, presolve: bool) -> Any:
+        return linprog(
             self.c,
             A_ub=self.a_ub,
             b_ub=self.b_ub,
@@ -316,8 +310,21 @@ class _HandLP:
             b_eq=np.zeros(6),
             bounds=(0, None),
             method="highs",
+            options={"presolve": presolve},
         )
-        if res.status == 3:  # unbounded: s = 0 is always feasible, so no infeasibility
+
+    def scale(self, w: np.ndarray) -> float:
+        """Largest s with s * w resisted; inf when every scale is."""
+        ws = np.concatenate([w[:3], w[3:] / self.rho])
+        norm = float(np.linalg.norm(ws))
+        if norm == 0.0:
+            return math.inf
+        a_eq = np.hstack([self.a_eq_edges, (ws / norm)[:, None]])
+        res = self._solve(a_eq, presolve=True)
+        if res.status == 4 and "unbounded or infeasible" in res.message:
+            # Presolve may stop at "unbounded or infeasible"; without it HiGHS says which.
+            res = self._solve(a_eq, presolve=False)
+        if res.status == 3:  # unbounded: s = 0 is always feasible, so never infeasible
             return math.inf
         if res.status != 0:
             raise _core.TaskwrenchError(f"hand LP: HiGHS failed: {res.message}")
