@@ -69,13 +69,16 @@ def write_objects(folder: Path) -> dict[str, Path]:
     return out
 
 
-def push_task(seed: int, n: int = 200) -> TaskWrenchCluster:
-    """A seeded push: forces of ~1 N about a 2 N downward mean, small torques (no gravity)."""
+def push_task(seed: int, center, n: int = 200) -> TaskWrenchCluster:
+    """A seeded push about ``center`` (the object's COM, m): forces of ~1 N about a 2 N
+    downward mean, small torques (no gravity)."""
     rng = np.random.default_rng(seed)
     w = np.zeros((n, 6))
     w[:, :3] = rng.normal(scale=1.0, size=(n, 3)) + [0, 0, -2.0]
     w[:, 3:] = rng.normal(scale=0.01, size=(n, 3))
-    return TaskWrenchCluster(w, reference_point=(0, 0, 0), task="push", sample_rate=100.0)
+    return TaskWrenchCluster(
+        w, reference_point=tuple(center), task="push", sample_rate=100.0, gravity="removed"
+    )
 
 
 def main() -> None:
@@ -87,7 +90,6 @@ def main() -> None:
     ap.add_argument("--objects", default="handle,block,bottle")
     ap.add_argument("--candidates", type=int, default=400)
     args = ap.parse_args()
-    task = push_task(args.seed)
     req = _core.ExecutionRequest()
     rows, held_agree, held_total, all_agree, all_total = [], 0, 0, 0, 0
     with tempfile.TemporaryDirectory() as tmp:
@@ -96,6 +98,7 @@ def main() -> None:
             hand = load_hand(hand_name)
             for obj_name in args.objects.split(","):
                 obj = load_object(str(objects[obj_name]))
+                task = push_task(args.seed, obj.center)
                 t0 = time.perf_counter()
                 result = plan(
                     hand,

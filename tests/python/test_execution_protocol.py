@@ -17,12 +17,14 @@ from taskwrench.simulators.requests import as_perturbation, mujoco_requests
 
 class ToyBackend(_core.ExecutionBackend):
     """Joints move at their commanded velocity up to ``contact``; the object drifts along x at
-    ``drift`` m/s while its weight acts, and by ``push`` m per N of applied force per step."""
+    ``drift`` m/s while its weight acts (at ``close_drift`` m/s while it does not: the fingers
+    pushing it while they close), and by ``push`` m per N of applied force per step."""
 
-    def __init__(self, setup, contact=0.0, drift=0.0, push=0.0):
+    def __init__(self, setup, contact=0.0, drift=0.0, push=0.0, close_drift=0.0):
         super().__init__()
         self.q = np.array(setup.start_joints)
         self.contact, self.drift, self.push = contact, drift, push
+        self.close_drift = close_drift
         self.com = np.array(setup.object_com)
         self.weight = False
         self.v = np.zeros_like(self.q)
@@ -49,6 +51,8 @@ class ToyBackend(_core.ExecutionBackend):
         self.q = np.where(self.v > 0, np.minimum(self.contact, self.q + self.v * 1e-3), self.q)
         if self.weight:
             self.com[0] += self.drift * 1e-3
+        elif len(self.regimes) == 1:
+            self.com[0] += self.close_drift * 1e-3
         self.com[0] += self.push * float(np.linalg.norm(self.force))
         self.force[:] = 0.0
 
@@ -103,6 +107,34 @@ def test_a_python_backend_is_driven_through_each_ending(hand_and_object, drift, 
         assert r.failure_time == pytest.approx(0.019)  # 5 N x 0.11 mm/N a step: step 19
     if failure == "":
         assert math.isnan(r.failure_time) and r.slip_trace.shape == (10, 2)
+
+
+def test_a_grasp_pushed_beyond_the_closing_drift_fails_at_closing(hand_and_object):
+    hand, obj = hand_and_object
+    req = _core.ExecutionRequest()
+    setup = _setup(hand, obj, req)
+    w = np.zeros((10, 6))
+    # 0.05 m/s for the 0.25 s the fingers take to stall: 12.5 mm, beyond the 10 mm default.
+    backend = ToyBackend(setup, contact=0.1, close_drift=0.05)
+    r = _core._run_protocol(backend, hand, setup, w, req)
+    assert r.failure == "closing" and not r.success
+    assert r.failure_time == pytest.approx(r.close_duration)
+    assert r.close_slip_distance == pytest.approx(0.05 * r.close_duration, rel=1e-9)
+    assert r.close_slip_distance_threshold == req.close_slip_distance
+    assert len(backend.regimes) == 1  # stopped before settling
+    # Within the threshold (20 mm), or not judged (inf): the run goes on and holds.
+    for value in (0.02, math.inf):
+        req.close_slip_distance = value
+        backend = ToyBackend(setup, contact=0.1, close_drift=0.05)
+        r = _core._run_protocol(backend, hand, setup, w, req)
+        assert r.success and r.failure == "" and len(backend.regimes) == 3
+    d = r.to_dict()
+    assert d["close_slip_distance_threshold"] is None  # inf: JSON has none
+    assert math.isinf(_core.ExecutionResult.from_dict(d).close_slip_distance_threshold)
+    for bad in (0.0, -1.0, math.nan):
+        req.close_slip_distance = bad
+        with pytest.raises(ValueError, match="request.close_slip_distance"):
+            req.validate()
 
 
 def test_a_backend_that_breaks_the_interface_is_refused_by_name(hand_and_object):
