@@ -1,13 +1,16 @@
 #include <taskwrench/hand_model.hpp>
 
 // Loading a hand, the URDF part: links, joints, limits, mimics and collision geometry through
-// urdfdom (meshes through assimp, reduced to their convex hulls); then the sidecar.
+// urdfdom (meshes through assimp, reduced to their convex hulls); then the sidecar. urdfdom has no
+// capsule: a `<capsule radius length>` geometry (the pybullet / Drake extension, length between
+// the cap centres) is renamed to a cylinder for urdfdom and turned back into a capsule here.
 
 #include <algorithm>
 #include <console_bridge/console.h>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -87,12 +90,22 @@ std::string resolve_mesh_path(const std::string& uri, const fs::path& urdf_dir,
 // the half sizes of shape.hpp (exact in binary).
 LinkCollision convert_geometry(const urdf::Collision& collision, const fs::path& urdf_dir,
                                const std::vector<std::string>& package_dirs,
-                               const std::string& urdf_path, const std::string& link) {
+                               const std::string& urdf_path, const std::string& link,
+                               const detail::UrdfCapsule* capsule) {
   LinkCollision out;
   out.origin = to_isometry(collision.origin);
   Shape& shape = out.shape;
   const urdf::GeometrySharedPtr& g = collision.geometry;
   if (!g) fail("hand URDF '", urdf_path, "': link \"", link, "\": expected a collision geometry, got none");
+  if (capsule) {
+    // Renamed from <capsule> by rename_urdf_capsules: urdfdom read it as a cylinder.
+    if (g->type != urdf::Geometry::CYLINDER)
+      fail("hand URDF '", urdf_path, "': link \"", link,
+           "\": expected the capsule geometry to read as a cylinder, got another type");
+    shape.type = ShapeType::Capsule;
+    shape.half_sizes = Vec3(capsule->radius, 0.5 * capsule->length, 0.0);
+    return out;
+  }
   switch (g->type) {
     case urdf::Geometry::BOX: {
       const auto& box = static_cast<const urdf::Box&>(*g);
@@ -135,7 +148,7 @@ LinkCollision convert_geometry(const urdf::Collision& collision, const fs::path&
     }
     default:
       fail("hand URDF '", urdf_path, "': link \"", link,
-           "\": expected box, cylinder, sphere or mesh geometry, got an unknown type");
+           "\": expected box, cylinder, sphere, capsule or mesh geometry, got an unknown type");
   }
   return out;
 }
@@ -149,8 +162,10 @@ HandDescription parse_urdf(const std::string& urdf_path,
   std::ostringstream text;
   text << in.rdbuf();
   // urdfdom's XML parser recurses per element and reads NaN sizes as given: bounded depth and
-  // finite geometry are checked first.
-  detail::check_xml(text.str(), "hand URDF '" + urdf_path + "'");
+  // finite geometry are checked first, in the same pass that renames capsules for urdfdom.
+  std::vector<detail::UrdfCapsule> capsules;
+  const std::string urdf_text =
+      detail::rename_urdf_capsules(text.str(), "hand URDF '" + urdf_path + "'", capsules);
 
   urdf::ModelInterfaceSharedPtr model;
   std::string messages;
@@ -159,7 +174,7 @@ HandDescription parse_urdf(const std::string& urdf_path,
     CollectMessages collector;
     console_bridge::useOutputHandler(&collector);
     try {
-      model = urdf::parseURDF(text.str());
+      model = urdf::parseURDF(urdf_text);
     } catch (const std::exception& e) {
       model.reset();
       messages = e.what();
@@ -171,6 +186,9 @@ HandDescription parse_urdf(const std::string& urdf_path,
     fail("hand URDF '", urdf_path, "': expected a valid URDF, got one urdfdom rejects: ",
          messages.empty() ? std::string("(no message)") : messages);
   if (!model->getRoot()) fail("hand URDF '", urdf_path, "': expected a root link, got none");
+
+  std::map<std::pair<std::string, int>, const detail::UrdfCapsule*> capsule_at;
+  for (const auto& cap : capsules) capsule_at[{cap.link, cap.collision}] = &cap;
 
   HandDescription hand;
   hand.name = model->getName();
@@ -184,8 +202,14 @@ HandDescription parse_urdf(const std::string& urdf_path,
     Link out;
     out.name = link.name;
     out.parent_joint = parent_joint;
-    for (const auto& c : link.collision_array)
-      if (c) out.collisions.push_back(convert_geometry(*c, urdf_dir, package_dirs, urdf_path, link.name));
+    for (std::size_t k = 0; k < link.collision_array.size(); ++k) {
+      const auto& c = link.collision_array[k];
+      if (!c) continue;
+      const auto found = capsule_at.find({link.name, static_cast<int>(k)});
+      const detail::UrdfCapsule* capsule = found == capsule_at.end() ? nullptr : found->second;
+      out.collisions.push_back(
+          convert_geometry(*c, urdf_dir, package_dirs, urdf_path, link.name, capsule));
+    }
     hand.links.push_back(std::move(out));
     if (parent_joint >= 0) hand.joints[parent_joint].child_link = index;
     std::vector<urdf::JointSharedPtr> children = link.child_joints;

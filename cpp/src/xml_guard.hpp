@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace taskwrench::detail {
 
@@ -22,5 +23,21 @@ struct XmlLimits {
 /// radius and length, sphere radius, mesh scale, origin xyz and rpy, axis xyz, limit, mimic,
 /// mass, inertia, dynamics) is not a list of finite numbers.
 void check_xml(std::string_view text, const std::string& what, const XmlLimits& limits = {});
+
+/// One `<capsule radius="r" length="l"/>` collision geometry of a URDF: the pybullet / Drake
+/// extension (length = the distance between the cap centres) that urdfdom does not read.
+struct UrdfCapsule {
+  std::string link;    ///< the <link> it belongs to
+  int collision = 0;   ///< index of its <collision> among the link's <collision> children
+  double radius = 0.0, length = 0.0;  ///< m, as written (full length)
+};
+
+/// The URDF text with every capsule geometry (the first child of a <geometry>) renamed to a
+/// cylinder of the same radius and length, which urdfdom reads, and the capsules of the links'
+/// <collision> elements in document order; the text is checked as by check_xml first. Throws
+/// InvalidArgument naming the line and the link when a capsule lacks its radius or length, or
+/// when radius <= 0 or length < 0.
+std::string rename_urdf_capsules(std::string_view text, const std::string& what,
+                                 std::vector<UrdfCapsule>& capsules, const XmlLimits& limits = {});
 
 }  // namespace taskwrench::detail

@@ -96,7 +96,35 @@ TEST(ModelBarrett, StructureLimitsAndSidecar) {
   ASSERT_EQ(h.grasp_types.size(), 2u);
   EXPECT_TRUE(h.grasp_types[0].name == "power" && h.grasp_types[0].palm_contact);
   EXPECT_TRUE(h.grasp_types[1].name == "precision" && h.grasp_types[1].fingertips_only);
-  // Palm from FACTS.md: 0.089 x 0.1095 m footprint.
+  // Palm from FACTS.md: a 0.089 x 0.1095 m footprint, here the hull of a round-ended plate
+  // (its mesh beside the URDF) under F3's round knuckle, a cylinder about F3's proximal axis.
+  const Link& palm = h.links[h.palm_link];
+  ASSERT_EQ(palm.collisions.size(), 2u);
+  EXPECT_EQ(palm.collisions[0].shape.type, ShapeType::Cylinder);
+  EXPECT_LT((palm.collisions[0].origin.translation() - Vec3(0, -0.05, 0.0754)).norm(), 1e-12);
+  EXPECT_LT((palm.collisions[0].origin.linear() * Vec3::UnitZ() - Vec3::UnitX()).norm(), 1e-9);
+  const Shape& plate = palm.collisions[1].shape;
+  ASSERT_EQ(plate.type, ShapeType::ConvexHull);
+  const Eigen::RowVector3d lo = plate.points.colwise().minCoeff(), hi = plate.points.colwise().maxCoeff();
+  EXPECT_LT((hi - lo - Eigen::RowVector3d(0.089, 0.1095, 0.066)).norm(), 1e-9);
+  // Round-ended: no hull point near the corners of the bounding rectangle.
+  for (Eigen::Index i = 0; i < plate.points.rows(); ++i)
+    EXPECT_GT(std::hypot(0.0445 - std::abs(plate.points(i, 0)), 0.05475 - std::abs(plate.points(i, 1))), 0.01);
+  // The finger links are capsules (half length between the cap centres), none a box.
+  for (const char* f : {"f1", "f2", "f3"}) {
+    const Shape& dist = h.links[h.link_index(std::string(f) + "_dist_link")].collisions.at(0).shape;
+    EXPECT_EQ(dist.type, ShapeType::Capsule);
+    EXPECT_EQ(dist.half_sizes.head<2>(), Eigen::Vector2d(0.008, 0.017));
+  }
+  for (const Link& link : h.links)
+    for (const LinkCollision& c : link.collisions) EXPECT_NE(c.shape.type, ShapeType::Box) << link.name;
+}
+
+// The first bundled model, kept as barrett_boxes: one box palm of the FACTS.md footprint.
+TEST(ModelBarrett, TheBoxModelKeepsItsBoxPalm) {
+  const HandModel h = load_hand((assets_dir() / "hands" / "barrett_boxes.urdf").string());
+  EXPECT_EQ(h.name, "barrett_boxes");
+  EXPECT_EQ(h.n_dofs(), barrett().n_dofs());
   const Link& palm = h.links[h.palm_link];
   ASSERT_EQ(palm.collisions.size(), 1u);
   // The URDF gives full sides; the model keeps half extents.
@@ -365,6 +393,54 @@ TEST(ModelUrdf, PrismaticContinuousSphereCylinderAndMeshGeometry) {
     EXPECT_LT((mesh.shape.points.row(v).cwiseAbs() - Eigen::RowVector3d(0.01, 0.02, 0.03)).norm(), 1e-8);
   // The default sidecar is <urdf stem>.hand.json beside the URDF.
   EXPECT_EQ(load_hand(path).sidecar_path, dir.file("hand.hand.json"));
+}
+
+// The pybullet / Drake <capsule radius length> extension: length between the cap centres, any
+// collision of a link, self-closing or not; a capsule of a visual is read past (urdfdom would
+// refuse the unknown element), and the urdfdom cylinders keep their own type.
+TEST(ModelUrdf, CapsuleGeometryIsTheExtensionsCapsule) {
+  TempDir dir;
+  const std::string path = dir.write("capsules.urdf", urdf(R"(
+  <link name="base">
+    <visual><geometry><capsule radius="0.5" length="2"/></geometry></visual>
+    <collision><geometry><cylinder radius="0.01" length="0.05"/></geometry></collision>
+    <collision><origin xyz="0 0 0.03"/>
+      <geometry><capsule radius="0.008" length="0.04"></capsule></geometry></collision>
+  </link>
+  <link name="tip">
+    <collision><geometry><capsule length="0" radius="0.006"/></geometry></collision>
+  </link>
+  <joint name="j" type="revolute"><parent link="base"/><child link="tip"/><axis xyz="1 0 0"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+)"));
+  const HandModel h = load_hand(path, dir.write("capsules.hand.json", kSidecar));
+  const auto& base = h.links[h.link_index("base")].collisions;
+  ASSERT_EQ(base.size(), 2u);
+  EXPECT_EQ(base[0].shape.type, ShapeType::Cylinder);
+  EXPECT_EQ(base[0].shape.half_sizes.head<2>(), Eigen::Vector2d(0.01, 0.025));
+  EXPECT_EQ(base[1].shape.type, ShapeType::Capsule);
+  EXPECT_EQ(base[1].shape.half_sizes.head<2>(), Eigen::Vector2d(0.008, 0.02));
+  EXPECT_NEAR(base[1].origin.translation().z(), 0.03, 1e-15);
+  const Shape& tip = h.links[h.link_index("tip")].collisions.at(0).shape;
+  EXPECT_EQ(tip.type, ShapeType::Capsule);
+  EXPECT_EQ(tip.half_sizes.head<2>(), Eigen::Vector2d(0.006, 0.0));
+
+  const std::string sidecar = dir.write("s.json", kSidecar);
+  auto one = [&](const std::string& file, const std::string& capsule) {
+    return dir.write(file, urdf("<link name=\"base\">\n<collision><geometry>" + capsule +
+                                "</geometry></collision></link>\n"));
+  };
+  const std::string no_length = one("no_length.urdf", R"(<capsule radius="0.01"/>)");
+  expect_invalid([&] { load_hand(no_length, sidecar); },
+                 {no_length, "line 4", "\"base\"", "<capsule>", "no length"});
+  const std::string flat = one("flat.urdf", R"(<capsule radius="0" length="0.02"/>)");
+  expect_invalid([&] { load_hand(flat, sidecar); }, {flat, "radius > 0", "got radius 0"});
+  const std::string negative = one("negative.urdf", R"(<capsule radius="0.01" length="-0.02"/>)");
+  expect_invalid([&] { load_hand(negative, sidecar); }, {negative, "length >= 0", "-0.02"});
+  const std::string two = one("two.urdf", R"(<capsule radius="0.01 0.02" length="0.02"/>)");
+  expect_invalid([&] { load_hand(two, sidecar); }, {two, "radius", "one number"});
+  const std::string nan = one("nan.urdf", R"(<capsule radius="nan" length="0.02"/>)");
+  expect_invalid([&] { load_hand(nan, sidecar); }, {nan, "<capsule> radius", "finite"});
 }
 
 TEST(ModelUrdf, MimicOfAMimicComposes) {
