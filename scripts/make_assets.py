@@ -2,10 +2,15 @@
 
     .venv/bin/python scripts/make_assets.py
 
-Every file is authored here (numpy only); nothing is copied from another model. Outputs:
+Every file is authored here (numpy, and the core's save_mesh for the PLY files); nothing is copied
+from another model. Outputs:
 
-- assets/hands/barrett_bh8_280.urdf + .hand.json   Barrett BH8-280, primitive collision shapes
-- assets/hands/shadow_hand.urdf + .hand.json       Shadow Dexterous Hand (E series), 24 joints
+- assets/hands/barrett_bh8_280.urdf + .hand.json   Barrett BH8-280: capsule finger links with
+  rounded pads, round knuckles, the palm plate as a convex hull (barrett_bh8_280_palm.ply)
+- assets/hands/shadow_hand.urdf + .hand.json       Shadow Dexterous Hand (E series), 24 joints,
+  capsule phalanges
+- assets/hands/barrett_boxes.urdf, shadow_boxes.urdf (+ .hand.json)   the same hands with the
+  box links of the first models, kept for comparison (bundled names barrett_boxes, shadow_boxes)
 - assets/objects/{pencil,knife,hammer}.ply + .regions.json   painted thumb regions (Fig. 8)
 
 The object meshes are lofts built with the helpers of scripts/asset_meshes.py.
@@ -33,6 +38,7 @@ from asset_meshes import (
     section_angles,
     write_object,
 )
+from taskwrench import _core
 
 SCRIPT = Path(__file__).name
 
@@ -175,8 +181,10 @@ class Urdf:
     def __init__(self, name: str, comment: str):
         self.lines = ['<?xml version="1.0"?>', f"<!-- {comment} -->", f'<robot name="{name}">']
 
-    def link(self, name: str, boxes=(), cylinders=()):
-        """boxes: (size xyz, centre xyz); cylinders: (radius, length, centre, rpy)."""
+    def link(self, name: str, boxes=(), cylinders=(), capsules=(), spheres=(), meshes=()):
+        """boxes: (size xyz, centre xyz); cylinders and capsules: (radius, length, centre, rpy),
+        a capsule's length between its cap centres (the pybullet / Drake ``<capsule>``, which
+        the core's URDF reader takes); spheres: (radius, centre); meshes: (file, centre)."""
         self.lines.append(f'  <link name="{name}">')
         for size, centre in boxes:
             self.lines += [
@@ -191,6 +199,28 @@ class Urdf:
                 f'      <origin xyz="{fmt(centre)}" rpy="{fmt(rpy)}"/>',
                 f'      <geometry><cylinder radius="{radius:.10g}" length="{length:.10g}"/>'
                 "</geometry>",
+                "    </collision>",
+            ]
+        for radius, length, centre, rpy in capsules:
+            self.lines += [
+                "    <collision>",
+                f'      <origin xyz="{fmt(centre)}" rpy="{fmt(rpy)}"/>',
+                f'      <geometry><capsule radius="{radius:.10g}" length="{length:.10g}"/>'
+                "</geometry>",
+                "    </collision>",
+            ]
+        for radius, centre in spheres:
+            self.lines += [
+                "    <collision>",
+                f'      <origin xyz="{fmt(centre)}" rpy="0 0 0"/>',
+                f'      <geometry><sphere radius="{radius:.10g}"/></geometry>',
+                "    </collision>",
+            ]
+        for filename, centre in meshes:
+            self.lines += [
+                "    <collision>",
+                f'      <origin xyz="{fmt(centre)}" rpy="0 0 0"/>',
+                f'      <geometry><mesh filename="{filename}"/></geometry>',
                 "    </collision>",
             ]
         self.lines.append("  </link>")
@@ -250,24 +280,88 @@ BARRETT = {
     "ratio": 1.0 / 3.0,
     "palm": (0.089, 0.1095, 0.066),
     "finger_width": 0.020,
+    # The true-shape model (the default). FACTS.md gives the palm's extent (0.089 x 0.1095 m)
+    # and the joint positions, not the shapes; the rest are assumptions, said here:
+    # - the palm plate is round-ish: a stadium, two half discs of the 0.089 m width joined by the
+    #   straight part that makes the 0.1095 m length (its convex hull, 10 segments per half
+    #   disc), as tall as the box palm (0.066 m: the finger joints sit 9.4 mm above its top);
+    # - each proximal joint sits in a round knuckle: a cylinder about the joint axis as wide as
+    #   the finger (20 mm) and as thick as the proximal link (radius 9 mm); F3's is fixed to the
+    #   palm, F1's and F2's turn with the spread;
+    # - the finger links are capsules as thick as the box links (proximal 18 mm, distal 16 mm),
+    #   their caps inside the joint-to-joint length, so the distal cap is the rounded fingertip
+    #   pad ending at the tip frame. The thumb's pad point (sidecar) stays on the distal surface.
+    "palm_segments": 10,
+    "knuckle_radius": 0.009,
+    "prox_radius": 0.009,
+    "dist_radius": 0.008,
 }
 
 
-def make_barrett(hands: Path):
+def stadium_prism(width: float, length: float, height: float, segments: int):
+    """The palm plate: a stadium section in (x, y) (half discs of diameter `width` at +-y, the
+    whole `length` along y) from z = 0 to `height`; a closed, outward-wound mesh whose vertices
+    are all on its convex hull (the two cap centres aside). Returns vertices (V, 3), triangles."""
+    r, half_straight = width / 2, (length - width) / 2
+    theta = np.linspace(0.0, math.pi, segments + 1)
+    ends = [
+        np.column_stack([r * np.cos(t), sign * half_straight + r * np.sin(t)])
+        for sign, t in ((+1, theta), (-1, theta + math.pi))
+    ]
+    corners = np.concatenate(ends)
+    angles = section_angles([corners], per_side=1)
+    v, t, _ = loft([(0.0, corners), (height, corners)], angles, axis=2)
+    return v, t
+
+
+def make_barrett(hands: Path, boxes: bool = False):
+    """The Barrett BH8-280: true shapes (``barrett_bh8_280``) or the first box-link model
+    (``barrett_boxes``, kept for comparison); the same kinematics and sidecar."""
     b = BARRETT
+    stem = "barrett_boxes" if boxes else "barrett_bh8_280"
     u = Urdf(
-        "barrett_bh8_280",
-        "Barrett BH8-280, authored by scripts/make_assets.py from "
-        "FACTS.md (no file copied). Units m, rad.",
+        stem,
+        (
+            "Barrett BH8-280 with box links (the first bundled model, kept for comparison), "
+            if boxes
+            else "Barrett BH8-280, "
+        )
+        + "authored by scripts/make_assets.py from FACTS.md (no file copied). Units m, rad.",
     )
     px, py, pz = b["palm"]
-    u.link("palm", boxes=[((px, py, pz), (0, 0, pz / 2))])
     w = b["finger_width"]
+    kx, ky, kz = b["knuckle"]
+    # A cylinder along x (a finger joint's axis): z turned onto x.
+    along_x = (0.0, math.pi / 2, 0.0)
+    knuckle = (b["knuckle_radius"], w)
+    if boxes:
+        u.link("palm", boxes=[((px, py, pz), (0, 0, pz / 2))])
+    else:
+        palm_mesh = f"{stem}_palm.ply"
+        v, t = stadium_prism(px, py, pz, b["palm_segments"])
+        _core.save_mesh(
+            _core.TriangleMesh(v, t),
+            str(hands / palm_mesh),
+            ascii=True,
+            significant_digits=10,
+            comments=[
+                "Barrett BH8-280 palm plate (a stadium prism), metres",
+                f"generated by scripts/{SCRIPT}",
+            ],
+        )
+        f3 = b["f3_knuckle"]
+        u.link(
+            "palm",
+            cylinders=[(*knuckle, f3, along_x)],
+            meshes=[(palm_mesh, (0, 0, 0))],
+        )
     fingers = [("f1", +1), ("f2", -1)]
     for name, side in fingers:
         pivot = (side * b["pivot"][0], b["pivot"][1], b["pivot"][2])
-        kx, ky, kz = b["knuckle"]
-        u.link(f"{name}_knuckle", boxes=[((w, 0.03, 0.014), (0, ky, kz - 0.007))])
+        if boxes:
+            u.link(f"{name}_knuckle", boxes=[((w, 0.03, 0.014), (0, ky, kz - 0.007))])
+        else:
+            u.link(f"{name}_knuckle", cylinders=[(*knuckle, (kx, ky, kz), along_x)])
         # F1 spreads about -z (tip towards +x), F2 about +z (towards -x): one value, mirrored.
         u.joint(
             f"{name}_spread_joint",
@@ -287,10 +381,23 @@ def make_barrett(hands: Path):
     ]
     for name, parent, origin, axis in chains:
         # Positive proximal angle closes the finger towards the palm centre.
-        u.link(f"{name}_prox_link", boxes=[((w, 0.018, b["proximal"]), (0, 0, b["proximal"] / 2))])
-        u.link(
-            f"{name}_dist_link", boxes=[((w * 0.9, 0.016, b["distal"]), (0, 0, b["distal"] / 2))]
-        )
+        if boxes:
+            u.link(
+                f"{name}_prox_link", boxes=[((w, 0.018, b["proximal"]), (0, 0, b["proximal"] / 2))]
+            )
+            u.link(
+                f"{name}_dist_link",
+                boxes=[((w * 0.9, 0.016, b["distal"]), (0, 0, b["distal"] / 2))],
+            )
+        else:
+            for link, length, radius in (
+                ("prox", b["proximal"], b["prox_radius"]),
+                ("dist", b["distal"], b["dist_radius"]),
+            ):
+                u.link(
+                    f"{name}_{link}_link",
+                    capsules=[(radius, length - 2 * radius, (0, 0, length / 2), (0, 0, 0))],
+                )
         u.link(f"{name}_tip")
         u.joint(
             f"{name}_prox_joint",
@@ -316,11 +423,11 @@ def make_barrett(hands: Path):
         u.joint(
             f"{name}_tip_joint", "fixed", f"{name}_dist_link", f"{name}_tip", (0, 0, b["distal"])
         )
-    u.write(hands / "barrett_bh8_280.urdf")
+    u.write(hands / f"{stem}.urdf")
     sidecar = {
         "format": "taskwrench.hand/1",
-        "name": "Barrett BH8-280",
-        "urdf": "barrett_bh8_280.urdf",
+        "name": "Barrett BH8-280, box links" if boxes else "Barrett BH8-280",
+        "urdf": f"{stem}.urdf",
         "palm_link": "palm",
         "thumb": {
             "tip_link": "f3_tip",
@@ -349,7 +456,7 @@ def make_barrett(hands: Path):
             "distal_limit": b["dist_limit"][1],
         },
     }
-    (hands / "barrett_bh8_280.hand.json").write_text(json.dumps(sidecar, indent=2) + "\n")
+    (hands / f"{stem}.hand.json").write_text(json.dumps(sidecar, indent=2) + "\n")
 
 
 # Shadow Dexterous Hand, E series (FACTS.md). Palm frame: z along the fingers, the palm's front
@@ -366,17 +473,35 @@ SHADOW = {
     "th_proximal": 0.038,
     "th_middle": 0.032,
     "th_distal": 0.0275,  # not in FACTS.md: an authored estimate, about a finger's distal
+    # The true-shape model (the default): capsule phalanges as thick as the box links were
+    # (FACTS.md gives lengths, not thicknesses: these are assumptions), their caps inside each
+    # joint-to-joint length so the distal cap is the rounded fingertip ending at the tip frame.
+    # Radii, m: finger proximal, middle, distal; thumb proximal, middle, distal. The thumb's
+    # distal radius keeps its pad point (sidecar, 8 mm off the axis) on the surface.
+    "radii": {"proximal": 0.009, "middle": 0.008, "distal": 0.007},
+    "th_radii": {"th_proximal": 0.009, "th_middle": 0.0085, "th_distal": 0.008},
     "forearm_to_wrist": (0.0, -0.010, 0.213),
     "wrist_to_palm": (0.0, 0.0, 0.034),
 }
 
 
-def finger_chain(u: Urdf, f: str, parent: str, origin, j4_axis, s=SHADOW):
+def phalanx(u: Urdf, name: str, length: float, radius: float) -> None:
+    """A link along +z from its joint: a capsule within [0, length]."""
+    u.link(name, capsules=[(radius, length - 2 * radius, (0, 0, length / 2), (0, 0, 0))])
+
+
+def finger_chain(u: Urdf, f: str, parent: str, origin, j4_axis, boxes: bool, s=SHADOW):
     F = f.upper()
-    u.link(f"{f}knuckle", boxes=[((0.014, 0.014, 0.010), (0, 0, 0))])
-    u.link(f"{f}proximal", boxes=[((0.018, 0.018, s["proximal"]), (0, 0, s["proximal"] / 2))])
-    u.link(f"{f}middle", boxes=[((0.016, 0.016, s["middle"]), (0, 0, s["middle"] / 2))])
-    u.link(f"{f}distal", boxes=[((0.015, 0.014, s["distal"]), (0, 0, s["distal"] / 2))])
+    if boxes:
+        u.link(f"{f}knuckle", boxes=[((0.014, 0.014, 0.010), (0, 0, 0))])
+        u.link(f"{f}proximal", boxes=[((0.018, 0.018, s["proximal"]), (0, 0, s["proximal"] / 2))])
+        u.link(f"{f}middle", boxes=[((0.016, 0.016, s["middle"]), (0, 0, s["middle"] / 2))])
+        u.link(f"{f}distal", boxes=[((0.015, 0.014, s["distal"]), (0, 0, s["distal"] / 2))])
+    else:
+        # The knuckle: a ball as wide as its box was (14 mm) at the joint.
+        u.link(f"{f}knuckle", spheres=[(0.007, (0, 0, 0))])
+        for part in ("proximal", "middle", "distal"):
+            phalanx(u, f"{f}{part}", s[part], s["radii"][part])
     u.link(f"{f}tip")
     u.joint(
         f"{F}J4",
@@ -496,15 +621,25 @@ def shadow_synergies():
     return [mean.get(j, 0.0) for j in SHADOW_SYNERGY_JOINTS], b.round(6).tolist()
 
 
-def make_shadow(hands: Path):
+def make_shadow(hands: Path, boxes: bool = False):
+    """The Shadow hand: capsule phalanges (``shadow_hand``) or the first box-link model
+    (``shadow_boxes``, kept for comparison); the same kinematics and sidecar."""
     s = SHADOW
+    stem = "shadow_boxes" if boxes else "shadow_hand"
     u = Urdf(
-        "shadow_hand",
-        "Shadow Dexterous Hand (E series), authored by "
-        "scripts/make_assets.py from FACTS.md (no file copied). Units m, rad.",
+        stem,
+        "Shadow Dexterous Hand (E series)"
+        + (" with box links (the first bundled model, kept for comparison)" if boxes else "")
+        + ", authored by scripts/make_assets.py from FACTS.md (no file copied). Units m, rad.",
     )
     u.link("forearm", cylinders=[(0.04, 0.18, (0, 0, 0.09), (0, 0, 0))])
-    u.link("wrist", boxes=[((0.05, 0.03, 0.03), (0, 0, 0.015))])
+    if boxes:
+        u.link("wrist", boxes=[((0.05, 0.03, 0.03), (0, 0, 0.015))])
+    else:
+        # The wrist: a capsule across the hand (x), its box's 50 mm width and 30 mm thickness.
+        u.link("wrist", capsules=[(0.015, 0.02, (0, 0, 0.015), (0, math.pi / 2, 0))])
+    # The palm is a flat plate on the real hand too: it stays a box (84 x 24 x 88 mm), and so
+    # does the little finger's metacarpal, a movable part of that plate.
     u.link("palm", boxes=[((0.084, 0.024, 0.088), (0, 0, 0.044))])
     u.joint(
         "WRJ2",
@@ -528,7 +663,7 @@ def make_shadow(hands: Path):
     )
     # Positive J4 spreads a finger away from the middle finger (MF's towards FF).
     for f, axis in (("ff", (0, 1, 0)), ("mf", (0, 1, 0)), ("rf", (0, -1, 0))):
-        finger_chain(u, f, "palm", s["knuckles"][f], axis)
+        finger_chain(u, f, "palm", s["knuckles"][f], axis, boxes)
     u.link("lfmetacarpal", boxes=[((0.018, 0.018, 0.06), (0, 0, 0.03))])
     u.joint(
         "LFJ5",
@@ -539,14 +674,23 @@ def make_shadow(hands: Path):
         axis=s["lf_axis"],
         limits=(0.0, deg(45)),
     )
-    finger_chain(u, "lf", "lfmetacarpal", s["lf_knuckle"], (0, -1, 0))
+    finger_chain(u, "lf", "lfmetacarpal", s["lf_knuckle"], (0, -1, 0), boxes)
     # Thumb: base rotated 45 degrees about y; THJ5 turns the thumb about its base axis, THJ4
     # and THJ3 swing it across the palm, THJ2 and THJ1 flex it (pad towards local -x).
-    u.link("thbase", boxes=[((0.012, 0.012, 0.012), (0, 0, 0))])
-    u.link("thproximal", boxes=[((0.018, 0.018, s["th_proximal"]), (0, 0, s["th_proximal"] / 2))])
-    u.link("thhub")
-    u.link("thmiddle", boxes=[((0.017, 0.017, s["th_middle"]), (0, 0, s["th_middle"] / 2))])
-    u.link("thdistal", boxes=[((0.016, 0.016, s["th_distal"]), (0, 0, s["th_distal"] / 2))])
+    if boxes:
+        u.link("thbase", boxes=[((0.012, 0.012, 0.012), (0, 0, 0))])
+        u.link(
+            "thproximal", boxes=[((0.018, 0.018, s["th_proximal"]), (0, 0, s["th_proximal"] / 2))]
+        )
+        u.link("thhub")
+        u.link("thmiddle", boxes=[((0.017, 0.017, s["th_middle"]), (0, 0, s["th_middle"] / 2))])
+        u.link("thdistal", boxes=[((0.016, 0.016, s["th_distal"]), (0, 0, s["th_distal"] / 2))])
+    else:
+        u.link("thbase", spheres=[(0.006, (0, 0, 0))])
+        phalanx(u, "thproximal", s["th_proximal"], s["th_radii"]["th_proximal"])
+        u.link("thhub")
+        phalanx(u, "thmiddle", s["th_middle"], s["th_radii"]["th_middle"])
+        phalanx(u, "thdistal", s["th_distal"], s["th_radii"]["th_distal"])
     u.link("thtip")
     u.joint(
         "THJ5",
@@ -589,13 +733,13 @@ def make_shadow(hands: Path):
         limits=(deg(-15), deg(90)),
     )
     u.joint("THtip", "fixed", "thdistal", "thtip", (0, 0, s["th_distal"]))
-    u.write(hands / "shadow_hand.urdf")
+    u.write(hands / f"{stem}.urdf")
 
     mean, basis = shadow_synergies()
     sidecar = {
         "format": "taskwrench.hand/1",
-        "name": "Shadow Dexterous Hand (E series)",
-        "urdf": "shadow_hand.urdf",
+        "name": "Shadow Dexterous Hand (E series)" + (", box links" if boxes else ""),
+        "urdf": f"{stem}.urdf",
         "palm_link": "palm",
         "thumb": {
             "tip_link": "thtip",
@@ -629,13 +773,14 @@ def make_shadow(hands: Path):
             "basis": basis,
         },
     }
-    (hands / "shadow_hand.hand.json").write_text(json.dumps(sidecar, indent=2) + "\n")
+    (hands / f"{stem}.hand.json").write_text(json.dumps(sidecar, indent=2) + "\n")
 
 
 def main(argv: list[str] | None = None) -> None:
     hands, objects = output_folders(argv, __doc__)
-    make_barrett(hands)
-    make_shadow(hands)
+    for boxes in (False, True):
+        make_barrett(hands, boxes)
+        make_shadow(hands, boxes)
     for make in (make_pencil, make_knife, make_hammer):
         v, t = make(objects)
         props = mass_properties(v, t)

@@ -3,14 +3,18 @@
 <robot name="barrett_bh8_280">
   <link name="palm">
     <collision>
-      <origin xyz="0 0 0.033" rpy="0 0 0"/>
-      <geometry><box size="0.089 0.1095 0.066"/></geometry>
+      <origin xyz="0 -0.05 0.0754" rpy="0 1.570796327 0"/>
+      <geometry><cylinder radius="0.009" length="0.02"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><mesh filename="barrett_bh8_280_palm.ply"/></geometry>
     </collision>
   </link>
   <link name="f1_knuckle">
     <collision>
-      <origin xyz="0 0.05 0.0269" rpy="0 0 0"/>
-      <geometry><box size="0.02 0.03 0.014"/></geometry>
+      <origin xyz="0 0.05 0.0339" rpy="0 1.570796327 0"/>
+      <geometry><cylinder radius="0.009" length="0.02"/></geometry>
     </collision>
   </link>
   <joint name="f1_spread_joint" type="revolute">
@@ -22,8 +26,8 @@
   </joint>
   <link name="f2_knuckle">
     <collision>
-      <origin xyz="0 0.05 0.0269" rpy="0 0 0"/>
-      <geometry><box size="0.02 0.03 0.014"/></geometry>
+      <origin xyz="0 0.05 0.0339" rpy="0 1.570796327 0"/>
+      <geometry><cylinder radius="0.009" length="0.02"/></geometry>
     </collision>
   </link>
   <joint name="f2_spread_joint" type="revolute">
@@ -37,13 +41,13 @@
   <link name="f1_prox_link">
     <collision>
       <origin xyz="0 0 0.035" rpy="0 0 0"/>
-      <geometry><box size="0.02 0.018 0.07"/></geometry>
+      <geometry><capsule radius="0.009" length="0.052"/></geometry>
     </collision>
   </link>
   <link name="f1_dist_link">
     <collision>
       <origin xyz="0 0 0.025" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.016 0.05"/></geometry>
+      <geometry><capsule radius="0.008" length="0.034"/></geometry>
     </collision>
   </link>
   <link name="f1_tip">
@@ -71,13 +75,13 @@
   <link name="f2_prox_link">
     <collision>
       <origin xyz="0 0 0.035" rpy="0 0 0"/>
-      <geometry><box size="0.02 0.018 0.07"/></geometry>
+      <geometry><capsule radius="0.009" length="0.052"/></geometry>
     </collision>
   </link>
   <link name="f2_dist_link">
     <collision>
       <origin xyz="0 0 0.025" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.016 0.05"/></geometry>
+      <geometry><capsule radius="0.008" length="0.034"/></geometry>
     </collision>
   </link>
   <link name="f2_tip">
@@ -105,13 +109,13 @@
   <link name="f3_prox_link">
     <collision>
       <origin xyz="0 0 0.035" rpy="0 0 0"/>
-      <geometry><box size="0.02 0.018 0.07"/></geometry>
+      <geometry><capsule radius="0.009" length="0.052"/></geometry>
     </collision>
   </link>
   <link name="f3_dist_link">
     <collision>
       <origin xyz="0 0 0.025" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.016 0.05"/></geometry>
+      <geometry><capsule radius="0.008" length="0.034"/></geometry>
     </collision>
   </link>
   <link name="f3_tip">

@@ -9,8 +9,8 @@
   </link>
   <link name="wrist">
     <collision>
-      <origin xyz="0 0 0.015" rpy="0 0 0"/>
-      <geometry><box size="0.05 0.03 0.03"/></geometry>
+      <origin xyz="0 0 0.015" rpy="0 1.570796327 0"/>
+      <geometry><capsule radius="0.015" length="0.02"/></geometry>
     </collision>
   </link>
   <link name="palm">
@@ -36,25 +36,25 @@
   <link name="ffknuckle">
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.014 0.014 0.01"/></geometry>
+      <geometry><sphere radius="0.007"/></geometry>
     </collision>
   </link>
   <link name="ffproximal">
     <collision>
       <origin xyz="0 0 0.0225" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.045"/></geometry>
+      <geometry><capsule radius="0.009" length="0.027"/></geometry>
     </collision>
   </link>
   <link name="ffmiddle">
     <collision>
       <origin xyz="0 0 0.0125" rpy="0 0 0"/>
-      <geometry><box size="0.016 0.016 0.025"/></geometry>
+      <geometry><capsule radius="0.008" length="0.009"/></geometry>
     </collision>
   </link>
   <link name="ffdistal">
     <collision>
       <origin xyz="0 0 0.013" rpy="0 0 0"/>
-      <geometry><box size="0.015 0.014 0.026"/></geometry>
+      <geometry><capsule radius="0.007" length="0.012"/></geometry>
     </collision>
   </link>
   <link name="fftip">
@@ -96,25 +96,25 @@
   <link name="mfknuckle">
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.014 0.014 0.01"/></geometry>
+      <geometry><sphere radius="0.007"/></geometry>
     </collision>
   </link>
   <link name="mfproximal">
     <collision>
       <origin xyz="0 0 0.0225" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.045"/></geometry>
+      <geometry><capsule radius="0.009" length="0.027"/></geometry>
     </collision>
   </link>
   <link name="mfmiddle">
     <collision>
       <origin xyz="0 0 0.0125" rpy="0 0 0"/>
-      <geometry><box size="0.016 0.016 0.025"/></geometry>
+      <geometry><capsule radius="0.008" length="0.009"/></geometry>
     </collision>
   </link>
   <link name="mfdistal">
     <collision>
       <origin xyz="0 0 0.013" rpy="0 0 0"/>
-      <geometry><box size="0.015 0.014 0.026"/></geometry>
+      <geometry><capsule radius="0.007" length="0.012"/></geometry>
     </collision>
   </link>
   <link name="mftip">
@@ -156,25 +156,25 @@
   <link name="rfknuckle">
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.014 0.014 0.01"/></geometry>
+      <geometry><sphere radius="0.007"/></geometry>
     </collision>
   </link>
   <link name="rfproximal">
     <collision>
       <origin xyz="0 0 0.0225" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.045"/></geometry>
+      <geometry><capsule radius="0.009" length="0.027"/></geometry>
     </collision>
   </link>
   <link name="rfmiddle">
     <collision>
       <origin xyz="0 0 0.0125" rpy="0 0 0"/>
-      <geometry><box size="0.016 0.016 0.025"/></geometry>
+      <geometry><capsule radius="0.008" length="0.009"/></geometry>
     </collision>
   </link>
   <link name="rfdistal">
     <collision>
       <origin xyz="0 0 0.013" rpy="0 0 0"/>
-      <geometry><box size="0.015 0.014 0.026"/></geometry>
+      <geometry><capsule radius="0.007" length="0.012"/></geometry>
     </collision>
   </link>
   <link name="rftip">
@@ -229,25 +229,25 @@
   <link name="lfknuckle">
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.014 0.014 0.01"/></geometry>
+      <geometry><sphere radius="0.007"/></geometry>
     </collision>
   </link>
   <link name="lfproximal">
     <collision>
       <origin xyz="0 0 0.0225" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.045"/></geometry>
+      <geometry><capsule radius="0.009" length="0.027"/></geometry>
     </collision>
   </link>
   <link name="lfmiddle">
     <collision>
       <origin xyz="0 0 0.0125" rpy="0 0 0"/>
-      <geometry><box size="0.016 0.016 0.025"/></geometry>
+      <geometry><capsule radius="0.008" length="0.009"/></geometry>
     </collision>
   </link>
   <link name="lfdistal">
     <collision>
       <origin xyz="0 0 0.013" rpy="0 0 0"/>
-      <geometry><box size="0.015 0.014 0.026"/></geometry>
+      <geometry><capsule radius="0.007" length="0.012"/></geometry>
     </collision>
   </link>
   <link name="lftip">
@@ -289,13 +289,13 @@
   <link name="thbase">
     <collision>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.012 0.012 0.012"/></geometry>
+      <geometry><sphere radius="0.006"/></geometry>
     </collision>
   </link>
   <link name="thproximal">
     <collision>
       <origin xyz="0 0 0.019" rpy="0 0 0"/>
-      <geometry><box size="0.018 0.018 0.038"/></geometry>
+      <geometry><capsule radius="0.009" length="0.02"/></geometry>
     </collision>
   </link>
   <link name="thhub">
@@ -303,13 +303,13 @@
   <link name="thmiddle">
     <collision>
       <origin xyz="0 0 0.016" rpy="0 0 0"/>
-      <geometry><box size="0.017 0.017 0.032"/></geometry>
+      <geometry><capsule radius="0.0085" length="0.015"/></geometry>
     </collision>
   </link>
   <link name="thdistal">
     <collision>
       <origin xyz="0 0 0.01375" rpy="0 0 0"/>
-      <geometry><box size="0.016 0.016 0.0275"/></geometry>
+      <geometry><capsule radius="0.008" length="0.0115"/></geometry>
     </collision>
   </link>
   <link name="thtip">

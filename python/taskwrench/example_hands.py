@@ -22,7 +22,7 @@ __all__ = [
     "write_parallel_gripper",
 ]
 
-# Barrett BH8-280 links (FACTS.md; the same numbers as assets/hands/barrett_bh8_280.urdf).
+# Barrett BH8-280 links (FACTS.md; the same numbers as the box model, assets/hands/barrett_boxes.urdf).
 PALM_BOX = ((0.089, 0.1095, 0.066), (0.0, 0.0, 0.033))  # full size, centre in the palm frame
 KNUCKLE_BOX = ((0.02, 0.03, 0.014), (0.0, 0.05, 0.0269))
 PROX_BOX = ((0.02, 0.018, 0.07), (0.0, 0.0, 0.035))

@@ -242,8 +242,8 @@ def test_drafted_thumb_pad_faces_the_palm_and_matches_the_bundled_sidecar(name):
 
 
 def test_a_urdf_box_becomes_half_extents():
-    # The bundled Barrett's palm is a 0.089 x 0.1095 m box in its URDF (full sides).
-    hand = load_hand("barrett")
+    # The bundled box Barrett's palm is a 0.089 x 0.1095 m box in its URDF (full sides).
+    hand = load_hand("barrett_boxes")
     palm = next(s for s in hand.collision_shapes if s["link"] == hand.palm_link)
     assert palm["type"] == "box"
     np.testing.assert_allclose(palm["half_sizes"][:2], [0.089 / 2, 0.1095 / 2], rtol=0, atol=1e-15)

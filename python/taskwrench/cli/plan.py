@@ -12,7 +12,13 @@ import numpy as np
 # whose file map predates taskwrench/planning/__init__.py.
 from taskwrench import _core
 from taskwrench.io import check_output_dir
-from taskwrench.planning.models import DEFAULT_PRESHAPES, default_preshapes, load_hand, load_object
+from taskwrench.planning.models import (
+    BUNDLED_HANDS,
+    DEFAULT_PRESHAPES,
+    default_preshapes,
+    load_hand,
+    load_object,
+)
 from taskwrench.planning.plotting import grasp_html, plot_grasp, plot_q_k
 from taskwrench.planning.request import OBJECTIVES, PlanRequest
 from taskwrench.planning.result import PlanResult
@@ -40,7 +46,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=_core.DEFAULT_DENSITY,
         help=f"kg/m^3 (default {_core.DEFAULT_DENSITY:g})",
     )
-    p.add_argument("--hand", required=True, help="barrett, shadow, a URDF or an MJCF .xml file")
+    p.add_argument(
+        "--hand",
+        required=True,
+        help=f"a bundled hand ({', '.join(BUNDLED_HANDS)}), a URDF or an MJCF .xml file",
+    )
     p.add_argument(
         "--hand-sidecar",
         metavar="SIDECAR",

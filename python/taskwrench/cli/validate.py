@@ -22,7 +22,7 @@ from pathlib import Path
 from taskwrench import _core
 from taskwrench.assets import asset_path
 from taskwrench.io import atomic_write, check_output
-from taskwrench.planning.models import bundled_hand, load_recorded_hand
+from taskwrench.planning.models import BUNDLED_HANDS, bundled_hand, load_recorded_hand
 from taskwrench.planning.result import PlanResult, load_plan_json
 from taskwrench.twc import load_twc
 
@@ -71,8 +71,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--hand",
         default=None,
-        help="barrett, shadow, a URDF or an MJCF .xml file (default: the hand files the plan "
-        "records, refused if one changed since)",
+        help=f"a bundled hand ({', '.join(BUNDLED_HANDS)}), a URDF or an MJCF .xml file "
+        "(default: the hand files the plan records, refused if one changed since)",
     )
     p.add_argument(
         "--hand-sidecar",

@@ -27,8 +27,15 @@ __all__ = [
     "preshape_grid_size",
 ]
 
-#: Names :func:`load_hand` resolves to the bundled URDFs (assets/hands/).
-BUNDLED_HANDS = {"barrett": "barrett_bh8_280.urdf", "shadow": "shadow_hand.urdf"}
+#: Names :func:`load_hand` resolves to the bundled URDFs (assets/hands/): the hands with their
+#: true link shapes (capsules, the Barrett's round palm plate and knuckles) and, for comparison,
+#: the first box-link models of the same kinematics (``*_boxes``).
+BUNDLED_HANDS = {
+    "barrett": "barrett_bh8_280.urdf",
+    "shadow": "shadow_hand.urdf",
+    "barrett_boxes": "barrett_boxes.urdf",
+    "shadow_boxes": "shadow_boxes.urdf",
+}
 
 # The native defaults of the preshape rule (preshapes.hpp), read once.
 _DEFAULTS = _core.PreshapeOptions()
