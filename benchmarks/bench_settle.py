@@ -1,7 +1,7 @@
 """Planner-execution consistency: the share of trials of the planner's top force-closure grasps
 that survive settling under gravity, per task and simulator, and why each drop dropped.
 
-    .venv/bin/python benchmarks/bench_settle.py [--quick] [--trials N] [--grasps G]
+    .venv/bin/python benchmarks/bench_settle.py [--quick] [--trials N] [--grasps G] [--hand NAME]
         [--simulator both|bullet|mujoco] [--seed S] [--set KEY=VALUE ...] [--mujoco-set KEY=VALUE ...]
 
 On the three Table 1 tasks (mouse sliding, plug insertion, bulb screwing) the Barrett is planned
@@ -11,7 +11,8 @@ the top G force-closure grasps by Q are taken (default 5) and each is executed f
 sequence) with the Table 1 thresholds (10 mm, 10 degrees). This is the figure of the consistency
 table in ``table1.json``, at more trials. ``--set`` passes execution options to both simulators
 (e.g. ``--set max_close_time=0.25``, the fixed-time closing of before), ``--mujoco-set`` to MuJoCo
-only (e.g. ``--mujoco-set condim=4``, ``--mujoco-set object_collision=coacd``).
+only (e.g. ``--mujoco-set condim=4``, ``--mujoco-set object_collision=coacd``). ``--hand`` takes
+a bundled hand's name: ``barrett_boxes`` runs the box-link Barrett against the default true shapes.
 
 For every MuJoCo drop the closing phase is replayed with the trial's perturbation and the script
 prints the links touching the object after closing (normal force N and contact points each), the
@@ -32,7 +33,7 @@ import numpy as np
 
 from taskwrench.experiments.common import FULL, QUICK, plan_held_out
 from taskwrench.experiments.table1 import SLIP_DEG, SLIP_MM
-from taskwrench.planning import load_hand, rerank
+from taskwrench.planning import BUNDLED_HANDS, load_hand, rerank
 from taskwrench.simulators.mujoco_exec import closing_diagnosis
 from taskwrench.validation import validate
 
@@ -52,6 +53,7 @@ def main() -> None:
     ap.add_argument("--trials", type=int, default=10)
     ap.add_argument("--grasps", type=int, default=5)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--hand", choices=sorted(BUNDLED_HANDS), default="barrett")
     ap.add_argument("--simulator", choices=("both", "bullet", "mujoco"), default="both")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--mujoco-set", action="append", default=[], metavar="KEY=VALUE")
@@ -65,7 +67,7 @@ def main() -> None:
         key, _, text = item.partition("=")
         extra[key] = _value(text)
     sims = ("bullet", "mujoco") if args.simulator == "both" else (args.simulator,)
-    hand = load_hand("barrett")
+    hand = load_hand(args.hand)
     settings = QUICK if args.quick else FULL
     totals = {s: [0, 0] for s in sims}
     walls = {s: 0.0 for s in sims}

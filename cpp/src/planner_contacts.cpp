@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -13,13 +14,25 @@
 namespace taskwrench::detail {
 
 Points vertex_normals(const TriangleMesh& mesh) {
+  // The normals are a function of the mesh, not of how its file lists the triangles: each
+  // triangle is read from its smallest vertex index (winding kept) and the triangles are summed
+  // in the order of those keys, since a float sum's last bits follow its order and the thumb's
+  // placement (and every contact after it) follows these normals.
+  const Eigen::Index count = mesh.triangles.rows();
+  std::vector<std::array<int, 3>> keys(static_cast<std::size_t>(count));
+  for (Eigen::Index t = 0; t < count; ++t) {
+    std::array<int, 3> k = {mesh.triangles(t, 0), mesh.triangles(t, 1), mesh.triangles(t, 2)};
+    std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
+    keys[static_cast<std::size_t>(t)] = k;
+  }
+  std::sort(keys.begin(), keys.end());
   Points normals = Points::Zero(mesh.vertices.rows(), 3);
-  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
-    const Vec3 a = mesh.vertices.row(mesh.triangles(t, 0)).transpose();
-    const Vec3 b = mesh.vertices.row(mesh.triangles(t, 1)).transpose();
-    const Vec3 c = mesh.vertices.row(mesh.triangles(t, 2)).transpose();
+  for (const std::array<int, 3>& k : keys) {
+    const Vec3 a = mesh.vertices.row(k[0]).transpose();
+    const Vec3 b = mesh.vertices.row(k[1]).transpose();
+    const Vec3 c = mesh.vertices.row(k[2]).transpose();
     const Vec3 area_normal = (b - a).cross(c - a);  // length = twice the area: area weighting
-    for (int k = 0; k < 3; ++k) normals.row(mesh.triangles(t, k)) += area_normal.transpose();
+    for (int v : k) normals.row(v) += area_normal.transpose();
   }
   for (Eigen::Index v = 0; v < normals.rows(); ++v) {
     const double length = normals.row(v).norm();

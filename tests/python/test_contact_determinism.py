@@ -63,13 +63,12 @@ def test_permutation_changes_the_mesh_listing_but_not_the_mesh():
     assert canonical(before) == canonical(after)
 
 
-# The pencil's contacts are left out of the row-for-row comparison (its metrics are not): where a
-# box link's end overhangs a hexagonal face, Bullet sees the link's rounded end edge and its
-# normal there moves by ~1e-5 rad with the last bits of the hand pose (the vertex normals sum
-# the triangles in their order); that noise can move a point across a merge boundary and change
-# the number of kept contacts by one, while Q(k0), epsilon and k_m stay equal (measured: Q
-# exactly, epsilon to 4e-11).
-CONTACT_OBJECTS = [name for name in OBJECTS if name != "pencil"]
+# Every object's contacts are compared row for row: the vertex normals the thumb is placed on are
+# summed in an order of the mesh's own (planner_contacts.cpp), so the hand's pose is the same to
+# the last bit. (Summed in the file's order they moved the pose by its last bits, and where a
+# link lies nearly flush on a face, as the true-shape Barrett's capsules do on the bulb, the
+# plug and the pencil, that moved kept contacts by up to 0.7 mm and Q(k0) by 2e-3.)
+CONTACT_OBJECTS = OBJECTS
 
 
 @pytest.fixture(scope="module")

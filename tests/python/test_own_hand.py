@@ -362,12 +362,15 @@ def test_hand_check_names_what_to_change(tmp_path, capsys):
 
 # ----------------------------------------------------------------------------- couplings
 def _uncoupled_barrett(tmp_path: Path) -> Path:
-    """The bundled Barrett with its mimic tags removed (as public models come)."""
+    """The bundled Barrett with its mimic tags removed (as public models come), its palm mesh
+    beside it."""
+    import re
+    import shutil
+
     from taskwrench.assets import asset_path
 
     text = asset_path("hands", "barrett_bh8_280.urdf").read_text()
-    import re
-
+    shutil.copy(asset_path("hands", "barrett_bh8_280_palm.ply"), tmp_path)
     path = tmp_path / "bh.urdf"
     path.write_text(re.sub(r"\s*<mimic [^>]*/>", "", text))
     return path

@@ -25,13 +25,10 @@ def pencil():
 
 @pytest.fixture
 def barrett_copy(tmp_path):
-    """The bundled Barrett URDF and sidecar copied to tmp_path for breaking."""
-    urdf = tmp_path / "barrett_bh8_280.urdf"
-    shutil.copy(asset_path("hands", "barrett_bh8_280.urdf"), urdf)
-    shutil.copy(
-        asset_path("hands", "barrett_bh8_280.hand.json"), tmp_path / "barrett_bh8_280.hand.json"
-    )
-    return urdf
+    """The bundled Barrett URDF, its palm mesh and sidecar copied to tmp_path for breaking."""
+    for name in ("barrett_bh8_280.urdf", "barrett_bh8_280_palm.ply", "barrett_bh8_280.hand.json"):
+        shutil.copy(asset_path("hands", name), tmp_path / name)
+    return tmp_path / "barrett_bh8_280.urdf"
 
 
 # ------------------------------------------------------------------ meshes and regions

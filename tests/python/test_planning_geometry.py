@@ -141,9 +141,10 @@ def test_box_normals_are_inward_face_normals(barrett):
     assert np.all(np.einsum("ij,ij->i", normals, points) < 0)
 
 
-def test_cylinder_normals_are_inward_radial(barrett):
+@pytest.mark.parametrize("name", ["barrett", "barrett_boxes"])
+def test_cylinder_normals_are_inward_radial(name):
     r, length = 0.02, 0.16
-    points, normals = _all_contacts(barrett, _planning_object(_cylinder(r, length)))
+    points, normals = _all_contacts(load_hand(name), _planning_object(_cylinder(r, length)))
     side = np.abs(points[:, 2]) < length / 2 - 1e-3
     assert side.sum() > 0
     radial = points[side, :2] / np.linalg.norm(points[side, :2], axis=1, keepdims=True)
@@ -154,7 +155,9 @@ def test_cylinder_normals_are_inward_radial(barrett):
     if caps.any():
         assert np.all(normals[caps, 2] * np.sign(points[caps, 2]) < -0.95)
     rim = ~side & ~caps  # on the edge: the normal lies between the two inward face normals
-    if rim.any():
+    # The flush rule below is the box hand's: the capsule links of the bundled Barrett have no
+    # flat face to lay on a rim.
+    if rim.any() and name == "barrett_boxes":
         axial = normals[rim, 2] * np.sign(points[rim, 2])
         radial_part = np.einsum("ij,ij->i", normals[rim, :2], points[rim, :2]) / rho[rim]
         # A facet vertex or edge under a flat finger face takes the face's exact normal

@@ -379,8 +379,13 @@ def _mesh(ext: str) -> Callable[[Path, bytes, dict], Any]:
 
 
 def _prepare_hand(folder: Path) -> dict:
+    # The palm plate's mesh by its absolute path, so the copy loads in any folder.
+    palm = "barrett_bh8_280_palm.ply"
+    urdf = (ASSETS / "hands" / "barrett_bh8_280.urdf").read_text()
+    assert f'filename="{palm}"' in urdf
+    urdf = urdf.replace(f'filename="{palm}"', f'filename="{ASSETS / "hands" / palm}"')
     return {
-        "urdf": (ASSETS / "hands" / "barrett_bh8_280.urdf").read_bytes(),
+        "urdf": urdf.encode(),
         "sidecar": (ASSETS / "hands" / "barrett_bh8_280.hand.json").read_bytes(),
     }
 
