@@ -148,7 +148,11 @@ def test_a_planned_force_closure_grasp_on_the_mouse_holds_under_gravity_alone():
     obj = planning.load_object(str(asset_path("objects", "mouse.ply")))
     twc = load_twc(str(asset_path("tasks", "mouse_sliding.csv")))
     req = planning.PlanRequest(max_candidates=600, top=5, progress=False)
-    hand = planning.load_hand("barrett")
+    # The box-link Barrett the regression was found on: the true-shape hand's top 20 of these
+    # 600 candidates have no grasp with the palm and all three distal links (its best enclosing
+    # one, the palm, F1's proximal and F2's and F3's distal links, rotates the mouse 10 degrees
+    # at 'settle' without a perturbation and holds 5 of 5 seeded trials in both simulators).
+    hand = planning.load_hand("barrett_boxes")
     # The best of the top 5 with the palm and all three fingers (the top one, palm and a single
     # finger, is force closure only through the palm patch's torsional friction, which Bullet's
     # one-point face contacts cannot give: see execution.hpp).
