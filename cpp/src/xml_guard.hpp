@@ -21,7 +21,7 @@ struct XmlLimits {
 /// unterminated tag, comment, CDATA or processing instruction, declares a DOCTYPE with an
 /// internal subset (entity definitions), or when a URDF numeric attribute (box size, cylinder
 /// radius and length, sphere radius, mesh scale, origin xyz and rpy, axis xyz, limit, mimic,
-/// mass, inertia, dynamics) is not a list of finite numbers.
+/// mass, inertia, dynamics; capsule radius and length) is not a list of finite numbers.
 void check_xml(std::string_view text, const std::string& what, const XmlLimits& limits = {});
 
 /// One `<capsule radius="r" length="l"/>` collision geometry of a URDF: the pybullet / Drake
