@@ -15,6 +15,7 @@ pybind11_add_module(_core MODULE
   bind_sim.cpp
   bind_execution.cpp
   bind_protocol.cpp
+  bind_coverage_protocol.cpp
   bind_tolerances.cpp
 )
 target_link_libraries(_core PRIVATE taskwrench::core taskwrench::planner)

@@ -189,6 +189,12 @@ the C++ default; :meth:`validate` is the one check (ValueError naming the field)
                    "float > 0, m, default 0.01: the position threshold of success.");
   fields::property(req, "slip_angle", &ExecutionRequest::slip_angle, real,
                    "float > 0, rad, default 10 degrees: the orientation threshold of success.");
+  fields::property(req, "close_slip_distance", &ExecutionRequest::close_slip_distance, real,
+                   "float > 0, m, default 0.01 (inf: not judged): a free object the closing "
+                   "fingers push farther fails with phase 'closing' (not the planned grasp).");
+  fields::property(req, "close_slip_angle", &ExecutionRequest::close_slip_angle, real,
+                   "float > 0, rad, default 15 degrees (inf: not judged): the closing-drift "
+                   "orientation threshold.");
   fields::property(req, "object_density", &ExecutionRequest::object_density, real,
                    "float >= 0, kg/m^3, default 0 (the PlanningObject's own mass).");
   fields::property(req, "link_density", &ExecutionRequest::link_density, real,

@@ -40,6 +40,8 @@ class PyExecutionBackend : public ExecutionBackend {
   std::vector<LinkContact> link_contacts() override {
     PYBIND11_OVERRIDE_PURE(std::vector<LinkContact>, ExecutionBackend, link_contacts, );
   }
+  void save_state() override { PYBIND11_OVERRIDE(void, ExecutionBackend, save_state, ); }
+  void restore_state() override { PYBIND11_OVERRIDE(void, ExecutionBackend, restore_state, ); }
 };
 
 }  // namespace
@@ -140,7 +142,9 @@ Python and implement every method; :func:`_run_protocol` calls, per step, ``join
 ``command_joints(velocity, lower, upper)`` (and ``apply_object_wrench(force, torque)`` in the
 disturbance phase), ``step()``, ``object_pose()``; ``set_object_regime(regime)`` at each phase;
 ``palm_overlap()`` / ``translate_object(shift)`` before the first step; ``link_contacts()`` after
-closing (diagnosis only). Call ``super().__init__()`` in ``__init__``.
+closing (diagnosis only); ``save_state()`` / ``restore_state()`` (one snapshot slot) for the
+coverage protocol only (:func:`_run_coverage`; the base class refuses). Call
+``super().__init__()`` in ``__init__``.
 )doc")
       .def(py::init<>())
       .def("step_size", &ExecutionBackend::step_size, "float, s: the engine's fixed step.")
@@ -156,7 +160,11 @@ closing (diagnosis only). Call ``super().__init__()`` in ``__init__``.
       .def("palm_overlap", &ExecutionBackend::palm_overlap, "PalmOverlap now.")
       .def("translate_object", &ExecutionBackend::translate_object, py::arg("shift"),
            "Move the object rigidly by (3,) m, world frame.")
-      .def("link_contacts", &ExecutionBackend::link_contacts, "list of LinkContact now.");
+      .def("link_contacts", &ExecutionBackend::link_contacts, "list of LinkContact now.")
+      .def("save_state", &ExecutionBackend::save_state,
+           "Keep the whole dynamic state now in the one snapshot slot (the coverage protocol).")
+      .def("restore_state", &ExecutionBackend::restore_state,
+           "Return to the snapshot: runs from it repeat bit for bit.");
 
   py::class_<MujocoSettings> ms(m, "MujocoSettings", R"doc(
 The MuJoCo scene's own settings (C++ taskwrench::MujocoSettings; the protocol's are

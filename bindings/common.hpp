@@ -125,6 +125,7 @@ void bind_preshapes(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_execution(py::module_& m);
 void bind_protocol(py::module_& m);
+void bind_coverage_protocol(py::module_& m);
 void bind_tolerances(py::module_& m);
 
 }  // namespace taskwrench::bindings

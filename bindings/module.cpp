@@ -44,5 +44,6 @@ PYBIND11_MODULE(_core, m) {
   bind_sim(m);
   bind_execution(m);
   bind_protocol(m);
+  bind_coverage_protocol(m);
   bind_tolerances(m);
 }

@@ -111,6 +111,7 @@ add_library(taskwrench_execution
   src/execution_protocol.cpp
   src/bullet_backend.cpp
   src/execution.cpp
+  src/coverage_protocol.cpp
 )
 add_library(taskwrench::execution ALIAS taskwrench_execution)
 target_include_directories(taskwrench_execution

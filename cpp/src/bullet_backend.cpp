@@ -523,6 +523,65 @@ class BulletBackend final : public ExecutionBackend {
     return out;
   }
 
+ void save_state() override {
+    Snapshot& s = snapshot_;
+    s.q.resize(static_cast<std::size_t>(hand_.n_bodies));
+    s.qd.resize(s.q.size());
+    for (int k = 0; k < hand_.n_bodies; ++k) {
+      s.q[static_cast<std::size_t>(k)] = hand_.mb->getJointPos(k);
+      s.qd[static_cast<std::size_t>(k)] = hand_.mb->getJointVel(k);
+    }
+    const btRigidBody& body = *object_.body;
+    s.transform = body.getCenterOfMassTransform();
+    s.linear = body.getLinearVelocity();
+    s.angular = body.getAngularVelocity();
+    s.gravity = body.getGravity();
+    s.damping = {body.getLinearDamping(), body.getAngularDamping()};
+    s.is_static = static_;
+    s.valid = true;
+  }
+
+  // Back to the snapshot, and Bullet's caches rebuilt from nothing: every collision object leaves
+  // the world, the broadphase is reset (its dynamic trees and pair ids depend on the path taken,
+  // and the pair order sets the solver's order) and they come back in the order they were built,
+  // so that every run from the snapshot repeats bit for bit (tests/cpp: two restores).
+  void restore_state() override {
+    const Snapshot& s = snapshot_;
+    if (!s.valid) fail("backend.restore_state: no state saved (call save_state first)");
+    if (s.is_static != static_) fail("backend.restore_state: the object was released since the snapshot");
+    btRigidBody& body = *object_.body;
+    struct Entry { btCollisionObject* object; int group, mask; };
+    std::vector<Entry> entries;
+    for (auto& c : w_.colliders) {
+      const btBroadphaseProxy* proxy = c->getBroadphaseHandle();
+      entries.push_back({c.get(), proxy->m_collisionFilterGroup, proxy->m_collisionFilterMask});
+    }
+    for (const Entry& e : entries) w_.world.removeCollisionObject(e.object);
+    w_.world.removeRigidBody(&body);
+    w_.broadphase.resetPool(&w_.dispatcher);
+    for (const Entry& e : entries) w_.world.addCollisionObject(e.object, e.group, e.mask);
+    btMultiBody& mb = *hand_.mb;
+    for (int k = 0; k < hand_.n_bodies; ++k) {
+      mb.setJointPos(k, s.q[static_cast<std::size_t>(k)]);
+      mb.setJointVel(k, s.qd[static_cast<std::size_t>(k)]);
+    }
+    mb.clearForcesAndTorques();
+    btAlignedObjectArray<btQuaternion> scratch_q;
+    btAlignedObjectArray<btVector3> scratch_m;
+    mb.forwardKinematics(scratch_q, scratch_m);
+    mb.updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+    body.setCenterOfMassTransform(s.transform);
+    body.setInterpolationWorldTransform(s.transform);
+    body.setLinearVelocity(s.linear);
+    body.setAngularVelocity(s.angular);
+    body.setInterpolationLinearVelocity(s.linear);
+    body.setInterpolationAngularVelocity(s.angular);
+    body.clearForces();
+    w_.world.addRigidBody(&body);  // resets its gravity to the world's: the regime's comes back
+    body.setGravity(s.gravity);
+    body.setDamping(s.damping.first, s.damping.second);
+  }
+
  private:
   // The object becomes a dynamic body of its own mass and inertia, at rest.
   void make_dynamic() {
@@ -547,6 +606,13 @@ class BulletBackend final : public ExecutionBackend {
   HandRig hand_;
   ObjectRig object_;
   bool static_ = true;
+  struct Snapshot {
+    bool valid = false, is_static = true;
+    std::vector<double> q, qd;  // per multibody link
+    btTransform transform;
+    btVector3 linear{0, 0, 0}, angular{0, 0, 0}, gravity{0, 0, 0};
+    std::pair<double, double> damping{0.0, 0.0};
+  } snapshot_;
 };
 
 }  // namespace

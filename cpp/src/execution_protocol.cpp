@@ -3,6 +3,7 @@
 // the seeded perturbations. The engines are behind ExecutionBackend (Bullet: bullet_backend.cpp;
 // MuJoCo: taskwrench.simulators.mujoco_backend).
 #include <taskwrench/execution_protocol.hpp>
+#include <taskwrench/coverage_protocol.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -55,6 +56,9 @@ void check_execution_request(const ExecutionRequest& r) {
   detail::require_positive(r.settle_time, "request.settle_time");
   detail::require_positive(r.slip_distance, "request.slip_distance");
   detail::require_positive(r.slip_angle, "request.slip_angle");
+  for (const auto& [v, name] : {std::pair{r.close_slip_distance, "request.close_slip_distance"},
+                                std::pair{r.close_slip_angle, "request.close_slip_angle"}})
+    if (!(v > 0.0)) fail(name, ": expected a value > 0 (inf: not judged), got ", v);
   nonneg(r.object_density, "request.object_density");
   detail::require_positive(r.link_density, "request.link_density");
   nonneg(r.object_margin, "request.object_margin");
@@ -558,6 +562,157 @@ std::vector<std::pair<Perturbation, std::uint64_t>> trial_perturbations(const Tr
   for (int t = 0; t < request.trials; ++t) {
     auto& [p, s] = out[static_cast<std::size_t>(t)];
     p = trial_perturbation(request, t, &s);
+  }
+  return out;
+}
+
+// --------------------------------------------------------------------------- coverage protocol
+// (coverage_protocol.hpp tells the protocol and its reasons.) Here, beside the phases it reuses:
+// the Driver, the palm clearance, the closing phase and the slip measure.
+namespace {
+
+// One hold from the snapshot: s x w ramped over ramp_time, then held hold_time; whether the
+// object stayed within the slip thresholds of the snapshot pose all along.
+bool hold_from_snapshot(Driver& run, const ObjectPose& ref, const Wrench& w, double s,
+                        const ExecutionRequest& request, const CoverageRequest& coverage) {
+  ExecutionBackend& b = run.backend();
+  b.restore_state();
+  b.set_object_regime(ObjectRegime{false, !request.disturbances_include_gravity, 0.0});
+  const long ramp = std::max(1L, std::lround(coverage.ramp_time / run.h()));
+  const long total = ramp + std::max(1L, std::lround(coverage.hold_time / run.h()));
+  for (long i = 0; i < total; ++i) {
+    const double f = s * std::min(1.0, static_cast<double>(i + 1) / static_cast<double>(ramp));
+    const ObjectPose now = b.object_pose();
+    b.apply_object_wrench(Vec3(f * (now.rotation * w.head<3>())), Vec3(f * (now.rotation * w.tail<3>())));
+    run.step();
+    const auto [d, a] = slip(b.object_pose(), ref);
+    if (d > request.slip_distance || a > request.slip_angle) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void CoverageRequest::validate() const {
+  detail::require_positive(ramp_time, "coverage.ramp_time");
+  detail::require_positive(hold_time, "coverage.hold_time");
+  if (halvings < 1) fail("coverage.halvings: expected >= 1, got ", halvings);
+  detail::require_positive(initial_scale, "coverage.initial_scale");
+  if (!(std::isfinite(max_scale) && max_scale > initial_scale))
+    fail("coverage.max_scale: expected a finite value > initial_scale (", initial_scale, "), got ",
+         max_scale);
+  if (!(std::isfinite(min_scale) && min_scale > 0.0 && min_scale <= initial_scale))
+    fail("coverage.min_scale: expected a value in (0, initial_scale] (", initial_scale, "), got ",
+         min_scale);
+}
+
+ExecutionRequest coverage_execution_request(const ExecutionRequest& request) {
+  ExecutionRequest r = request;
+  r.backdrivable = true;
+  r.hold_object_while_closing = true;
+  return r;
+}
+
+CoverageResult run_coverage(ExecutionBackend& backend, const HandModel& hand,
+                            const ExecutionSetup& setup, const Eigen::Ref<const Wrenches>& wrenches,
+                            const ExecutionRequest& request, const CoverageRequest& coverage,
+                            Progress* progress) {
+  check_request(request);
+  coverage.validate();
+  if (wrenches.rows() < 1) fail("wrenches: expected at least one (6,) wrench, got 0 rows");
+  detail::require_finite(wrenches, "wrenches");
+  check_setup(hand, setup);
+  if (!request.backdrivable || !request.hold_object_while_closing)
+    fail("request: the coverage protocol runs a backdrivable hand closing on the held object "
+         "(coverage_execution_request), got backdrivable ", request.backdrivable,
+         ", hold_object_while_closing ", request.hold_object_while_closing);
+  for (std::size_t j = 0; j < setup.locked.size(); ++j)
+    if (setup.locked[j])
+      fail("setup: joint '", hand.joints[j].name, "' is locked; make the setup from "
+           "coverage_execution_request(request)");
+  bool limited = false;
+  for (Eigen::Index j = 0; j < setup.closing_rates.size(); ++j)
+    limited = limited || (setup.closing_rates[j] != 0.0 && setup.torque_limits[j] > 0.0);
+  if (!limited)
+    fail("hand: the coverage protocol needs a force-limited hand, and hand '", hand.name,
+         "' has no closing joint with a torque limit (its sidecar's fingers close no joint)");
+
+  const Eigen::Index n = wrenches.rows();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CoverageResult out;
+  out.breaking_scales = VectorX::Constant(n, nan);
+  out.brackets = MatrixXr::Constant(n, 2, nan);
+  out.holds = Eigen::VectorXi::Zero(n);
+  out.torque_limits = setup.torque_limits;
+  out.fingertip_force = request.fingertip_force;
+  out.friction = setup.friction;
+  out.object_mass = setup.object_mass;
+
+  ExecutionBackend& b = backend;
+  const ObjectPose planned = b.object_pose();  // the planned pose, before any palm clearance
+  clear_of_palm(b);
+  Driver run(b, setup, request, progress);
+  out.internal_step = run.h();
+  ExecutionResult closing;
+  close_phase(run, request, closing);  // held: the fingers close on the planned pose
+  out.close_duration = closing.close_duration;
+  // Released into the torque-limited squeeze, settling under the task's gravity policy; the
+  // drift is from the planned pose.
+  b.set_object_regime(ObjectRegime{false, !request.disturbances_include_gravity, 0.0});
+  const long settle_steps = std::max(1L, std::lround(request.settle_time / run.h()));
+  for (long i = 0; i < settle_steps; ++i) {
+    run.step();
+    const auto [d, a] = slip(b.object_pose(), planned);
+    out.close_slip_distance = std::max(out.close_slip_distance, d);
+    out.close_slip_angle = std::max(out.close_slip_angle, a);
+  }
+  for (LinkContact& c : b.link_contacts())
+    if (c.force > protocol::kMinLinkContactForce) out.pressing_links.push_back(std::move(c));
+  out.executed_as_planned = !(out.close_slip_distance > request.close_slip_distance ||
+                              out.close_slip_angle > request.close_slip_angle);
+  if (!out.executed_as_planned) return out;
+
+  const ObjectPose ref = b.object_pose();
+  b.save_state();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Wrench w = wrenches.row(i).transpose();
+    int holds = 0;
+    auto held = [&](double s) {
+      ++holds;
+      return hold_from_snapshot(run, ref, w, s, request, coverage);
+    };
+    // The bracket: lo held (0: the snapshot itself, which held at rest), hi broke.
+    double lo = 0.0, hi = inf, s = coverage.initial_scale;
+    if (held(s)) {
+      lo = s;
+      while (2.0 * lo <= coverage.max_scale) {
+        if (!held(2.0 * lo)) {
+          hi = 2.0 * lo;
+          break;
+        }
+        lo *= 2.0;
+      }
+    } else {
+      hi = s;
+      while (0.5 * hi >= coverage.min_scale) {
+        if (held(0.5 * hi)) {
+          lo = 0.5 * hi;
+          break;
+        }
+        hi *= 0.5;
+      }
+    }
+    if (std::isfinite(hi))
+      for (int k = 0; k < coverage.halvings; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (held(mid) ? lo : hi) = mid;
+      }
+    out.breaking_scales[i] = lo;
+    out.brackets(i, 0) = lo;
+    out.brackets(i, 1) = hi;
+    out.holds[i] = holds;
+    if (progress) progress->done.fetch_add(1, std::memory_order_relaxed);
   }
   return out;
 }

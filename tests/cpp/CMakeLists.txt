@@ -42,7 +42,8 @@ target_compile_definitions(taskwrench_planner_tests PRIVATE
 gtest_discover_tests(taskwrench_planner_tests DISCOVERY_TIMEOUT 60)
 
 # --- execution tests (grasps executed in Bullet dynamics): suites named Exec* -----------------
-add_executable(taskwrench_execution_tests test_execution.cpp test_execution_protocol.cpp)
+add_executable(taskwrench_execution_tests test_execution.cpp test_execution_protocol.cpp
+               test_coverage_protocol.cpp)
 target_link_libraries(taskwrench_execution_tests PRIVATE taskwrench::execution GTest::gtest_main)
 target_compile_definitions(taskwrench_execution_tests PRIVATE
   TASKWRENCH_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

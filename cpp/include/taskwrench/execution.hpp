@@ -145,6 +145,15 @@ struct ExecutionRequest {
   double settle_time = 0.5;      ///< s of phase 2, > 0
   double slip_distance = 0.01;   ///< m: the position threshold (default 10 mm), > 0
   double slip_angle = 0.17453292519943295;  ///< rad: the orientation threshold (10 deg), > 0
+  /// m and rad (defaults 10 mm, 15 deg), > 0, inf: not judged. The closing-drift thresholds: a
+  /// free object that the closing fingers pushed farther than this from where it started (or
+  /// turned more) is no longer held by the planned grasp, and the trial fails with phase
+  /// "closing" (the executed grasp is not the planned one). Why 15 deg, not the 10 of the slip
+  /// threshold: closing nudges an object as it centres it between the fingers (measured up to
+  /// 10 mm on power grasps of the plug), which a real close command also does; a turn beyond
+  /// 15 deg changes which faces the fingers hold (the pencil's coverage-best grasp: 1.5 rad).
+  double close_slip_distance = 0.01;
+  double close_slip_angle = 0.2617993877991494;
   /// kg/m^3 of the object; 0 keeps the PlanningObject's own mass (its density at construction).
   double object_density = 0.0;
   double link_density = 2700.0;  ///< kg/m^3 of the hand links (aluminium), > 0

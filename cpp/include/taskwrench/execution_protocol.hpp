@@ -131,6 +131,14 @@ class ExecutionBackend {
   virtual void translate_object(const Vec3& shift) = 0;
   /// The hand links touching the object now (only needed by closing_diagnosis).
   virtual std::vector<LinkContact> link_contacts() = 0;
+  /// One snapshot slot (the coverage protocol, coverage_protocol.hpp: close and settle once,
+  /// then every hold from the same state). save_state() keeps the whole dynamic state now (hand
+  /// joints, the object's pose and velocities, the object's regime); restore_state() returns to
+  /// it such that two runs from one snapshot repeat bit for bit (engines with contact caches
+  /// rebuild them). The defaults throw InvalidArgument: a backend without snapshots cannot run
+  /// the coverage protocol.
+  virtual void save_state();
+  virtual void restore_state();
 };
 
 /// The state when the fingers have closed (phase 1 only): to say why a grasp dropped.

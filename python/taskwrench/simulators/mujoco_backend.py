@@ -16,12 +16,16 @@ How each call maps onto MuJoCo:
 * ``set_object_regime``: weight on or off through ``body_gravcomp`` (compiled in at 1); held:
   the free joint's state is pinned after every step; damping: the free joint's velocity is scaled
   by ``(1 - damping) ** h`` after every step (what Bullet's body damping does).
+* ``save_state`` / ``restore_state`` (the coverage protocol's snapshot): a copy of ``MjData``
+  and the object's regime, put back with ``mj_copyData``.
 * ``object_pose``: the COM and the axes from the free joint's ``qpos`` (the state after the last
   step), not from ``xipos``/``xmat``, which ``mj_step`` leaves at the positions before its
   integration.
 """
 
 from __future__ import annotations
+
+import copy
 
 import numpy as np
 
@@ -174,6 +178,28 @@ class MujocoBackend(_core.ExecutionBackend):
             entry[0] += float(f[0])
             entry[1] += 1
         return [_core.LinkContact(k, v[0], int(v[1])) for k, v in found.items()]
+
+    def save_state(self) -> None:
+        """Keep the whole state now in the one snapshot slot: a copy of ``MjData`` (positions,
+        velocities, actuator state, the solver's warm start) and the object's regime."""
+        self._snapshot = (
+            copy.copy(self.data),
+            self._held,
+            None if self._pinned is None else self._pinned.copy(),
+            self._keep,
+            float(self.model.body_gravcomp[self._body]),
+        )
+
+    def restore_state(self) -> None:
+        """Back to the snapshot (``mj_copyData``): runs from it repeat bit for bit."""
+        snap = getattr(self, "_snapshot", None)
+        if snap is None:
+            raise ValueError("backend.restore_state: no state saved (call save_state first)")
+        data, self._held, pinned, self._keep, gravcomp = snap
+        mujoco.mj_copyData(self.data, self.model, data)
+        self._pinned = None if pinned is None else pinned.copy()
+        self.model.body_gravcomp[self._body] = gravcomp
+        self._wrench_set = False
 
     # ------------------------------------------------------------------ diagnosis only
     def hand_force(self) -> np.ndarray:

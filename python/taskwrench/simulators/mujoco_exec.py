@@ -29,7 +29,7 @@ from taskwrench.simulators.mujoco_backend import MujocoBackend
 from taskwrench.simulators.mujoco_scene import build_scene, scene_settings
 from taskwrench.simulators.requests import as_perturbation, mujoco_requests
 
-__all__ = ["closing_diagnosis", "execute_one", "run_trials"]
+__all__ = ["closing_diagnosis", "execute_one", "measure_coverage", "run_trials"]
 
 
 class _Context:
@@ -97,6 +97,26 @@ def execute_one(
     ctx = _Context(hand, obj, request, settings)
     w = np.ascontiguousarray(disturbances, dtype=float)
     return ctx.run(wrist, joints, w, perturbation or _core.Perturbation())
+
+
+def measure_coverage(
+    hand,
+    obj,
+    wrist: np.ndarray,
+    joints: np.ndarray,
+    wrenches: np.ndarray,
+    request: _core.ExecutionRequest,
+    settings: _core.MujocoSettings,
+    coverage: _core.CoverageRequest,
+) -> _core.CoverageResult:
+    """The coverage protocol (``_core._run_coverage``, the C++ one) on one grasp in MuJoCo, at
+    the planned pose (behind ``validation.measure_coverage(..., simulator="mujoco")``)."""
+    ctx = _Context(hand, obj, _core._coverage_execution_request(request), settings)
+    setup, backend = ctx.backend(
+        np.asarray(wrist, dtype=float), np.asarray(joints, dtype=float), _core.Perturbation()
+    )
+    w = np.ascontiguousarray(wrenches, dtype=float)
+    return _core._run_coverage(backend, hand, setup, w, ctx.request, coverage)
 
 
 def run_trials(

@@ -20,6 +20,12 @@ relative to the hand for the whole sequence. The physics is in C++
 * success: the COM stays within ``slip_mm`` and the orientation within ``slip_deg`` of the
   reference (palm frame) for the whole sequence, and also during the release.
 
+Measured coverage
+-----------------
+:func:`measure_coverage` (``taskwrench validate --protocol coverage``) tests what Q predicts:
+the breaking scale of each task wrench on a force-limited hand holding the planned grasp, against
+the gauge of the planned contacts (:mod:`taskwrench.validation.coverage`).
+
 Gravity
 -------
 The world applies gravity (``gravity``, in the object's nominal frame, default -z). A disturbance
@@ -35,6 +41,7 @@ sequence must say whether it already contains the object's weight:
 
 from __future__ import annotations
 
+from taskwrench.validation.coverage import CoverageValidation, GraspCoverage, measure_coverage
 from taskwrench.validation.inputs import as_grasp, protocol_sequence, task_sequence
 from taskwrench.validation.results import FORMAT, GraspValidation, ValidationResult
 
@@ -46,10 +53,13 @@ from taskwrench.validation.run import execute_grasp, validate
 
 __all__ = [
     "FORMAT",
+    "CoverageValidation",
+    "GraspCoverage",
     "GraspValidation",
     "ValidationResult",
     "as_grasp",
     "execute_grasp",
+    "measure_coverage",
     "protocol_sequence",
     "task_sequence",
     "validate",
