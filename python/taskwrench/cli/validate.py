@@ -2,7 +2,11 @@
 
 ``--simulator both`` runs the same trials in both and reports the agreement (per grasp, per trial,
 and every disagreement with its failure phases); ``--protocol directions`` replaces the task's
-sequence by the benchmark's six directional forces (:mod:`taskwrench.simulators.protocols`).
+sequence by the benchmark's six directional forces (:mod:`taskwrench.simulators.protocols`);
+``--protocol coverage`` measures each task wrench's breaking scale on a force-limited hand holding
+the planned grasp, against the gauge of the planned contacts
+(:func:`taskwrench.validation.measure_coverage`): ``--out`` draws predicted against measured Q-k
+curves, ``--json`` writes the document.
 
 Reads a plan file written by ``taskwrench plan`` (``PlanResult.save_json``), through the one
 plan reader (:func:`taskwrench.planning.load_plan_json`). The plan records its hand's files and
@@ -25,6 +29,7 @@ from taskwrench.io import atomic_write, check_output
 from taskwrench.planning.models import bundled_hand, load_recorded_hand
 from taskwrench.planning.result import PlanResult, load_plan_json
 from taskwrench.twc import load_twc
+from taskwrench.validation.coverage import DEFAULT_WRENCHES
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -53,8 +58,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--protocol",
         default="task",
-        help="task (default: the task's disturbance sequence) or directions (a force of "
-        "--directions-factor x the weight along +-x, +-y, +-z of the object frame in turn)",
+        help="task (default: the task's disturbance sequence), directions (a force of "
+        "--directions-factor x the weight along +-x, +-y, +-z of the object frame in turn) or "
+        "coverage (each of --wrenches task wrenches scaled to its breaking point on a "
+        "force-limited hand, against the predicted gauge)",
     )
     p.add_argument(
         "--directions-factor",
@@ -119,7 +126,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--top", type=int, default=None, help="validate only the first N grasps")
     p.add_argument("--threads", type=int, default=None, help="worker threads (default: all)")
-    p.add_argument("--out", default=None, help="write the result JSON here")
+    p.add_argument(
+        "--wrenches",
+        type=int,
+        default=DEFAULT_WRENCHES,
+        help=f"--protocol coverage: task wrenches drawn (default {DEFAULT_WRENCHES})",
+    )
+    p.add_argument(
+        "--out",
+        default=None,
+        help="write the result JSON here (--protocol coverage: the predicted and measured Q-k "
+        "curves as a picture, e.g. plot.png)",
+    )
+    p.add_argument(
+        "--json", default=None, help="--protocol coverage: write the coverage document here"
+    )
     p.add_argument("--force", action="store_true", help="replace an existing --out file")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
@@ -164,19 +185,8 @@ def check_hand(hand: _core.HandModel, plan: PlanResult, path: str) -> None:
             )
 
 
-def run(args: argparse.Namespace) -> int:
-    from taskwrench.simulators import check_protocol, check_simulator
-    from taskwrench.validation import validate
-
-    simulator = check_simulator(args.simulator, allow_both=True)
-    protocol = check_protocol(args.protocol)
-    if args.out:
-        # Refused before any trial runs: never an input, and an existing file only with --force.
-        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-        inputs = [a for a in (args.grasps, args.task) if a]
-        check_output(args.out, force=args.force, inputs=inputs, what="--out")
-    if protocol == "task" and args.task is None:
-        raise ValueError("task: --protocol task needs --task (a TWC file or a bundled task name)")
+def load_inputs(args: argparse.Namespace):
+    """The plan, hand, object and grasps of a validate command (each refused by name)."""
     plan = load_plan_json(args.grasps)
     if not plan.grasps:
         raise ValueError(f"grasps: {args.grasps} holds no grasp")
@@ -193,6 +203,71 @@ def run(args: argparse.Namespace) -> int:
     mesh = _core.load_mesh(str(mesh_path), "m")
     obj = _core.PlanningObject(mesh, _core.load_thumb_regions(mesh), args.density)
     grasps = plan.grasps[: args.top] if args.top else plan.grasps
+    return plan, hand, obj, grasps
+
+
+def run_coverage(args: argparse.Namespace) -> int:
+    """``--protocol coverage``: :func:`taskwrench.validation.measure_coverage` on the plan."""
+    from taskwrench.simulators import check_simulator
+    from taskwrench.validation import measure_coverage
+
+    simulator = check_simulator(args.simulator)
+    if args.task is None:
+        raise ValueError(
+            "task: --protocol coverage needs --task (a TWC file or a bundled task name)"
+        )
+    if args.demonstration is not None or args.directions_factor is not None:
+        raise ValueError(
+            "--demonstration, --directions-factor: --protocol coverage draws --wrenches from "
+            "the whole task and takes neither"
+        )
+    inputs = [a for a in (args.grasps, args.task) if a]
+    for path, what in ((args.out, "--out"), (args.json, "--json")):
+        if path:
+            Path(path).parent.mkdir(parents=True, exist_ok=True)
+            check_output(path, force=args.force, inputs=inputs, what=what)
+    _, hand, obj, grasps = load_inputs(args)
+    result = measure_coverage(
+        hand,
+        obj,
+        grasps,
+        resolve_task(args.task),
+        wrenches=args.wrenches,
+        seed=args.seed,
+        simulator=simulator,
+        task_gravity=args.task_gravity,
+        shift_to_com=args.shift_to_com,
+        progress=not args.no_progress,
+        slip_distance=args.slip_mm / 1000.0,
+        slip_angle=math.radians(args.slip_deg),
+    )
+    print(f"simulator: {simulator}, protocol: coverage, {result.parameters['wrenches']} wrenches")
+    print(result.table())
+    if args.out:
+        print(f"wrote {result.plot(args.out)}")
+    if args.json:
+        print(f"wrote {result.save_json(args.json)}")
+    return 0
+
+
+def run(args: argparse.Namespace) -> int:
+    from taskwrench.simulators import check_protocol, check_simulator
+    from taskwrench.validation import validate
+
+    if args.protocol == "coverage":
+        return run_coverage(args)
+    if args.json is not None:
+        raise ValueError("--json: only --protocol coverage writes a coverage document")
+    simulator = check_simulator(args.simulator, allow_both=True)
+    protocol = check_protocol(args.protocol)
+    if args.out:
+        # Refused before any trial runs: never an input, and an existing file only with --force.
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        inputs = [a for a in (args.grasps, args.task) if a]
+        check_output(args.out, force=args.force, inputs=inputs, what="--out")
+    if protocol == "task" and args.task is None:
+        raise ValueError("task: --protocol task needs --task (a TWC file or a bundled task name)")
+    plan, hand, obj, grasps = load_inputs(args)
     task = resolve_task(args.task) if args.task is not None else None
     extra = {}
     if args.directions_factor is not None:

@@ -34,7 +34,16 @@ from taskwrench.simulators.requests import MUJOCO_OWN, execution_request, mujoco
 from taskwrench.twc import TaskWrenchCluster
 from taskwrench.validation.inputs import as_grasp
 
-__all__ = ["FORMAT", "CoverageValidation", "GraspCoverage", "measure_coverage"]
+__all__ = [
+    "DEFAULT_WRENCHES",
+    "FORMAT",
+    "CoverageValidation",
+    "GraspCoverage",
+    "measure_coverage",
+    "predicted_gauges",
+    "spearman",
+    "task_wrenches",
+]
 
 #: The ``format`` of the documents :meth:`CoverageValidation.to_dict` writes.
 FORMAT = "taskwrench.coverage/1"
@@ -53,6 +62,8 @@ _RESERVED = (
 )
 #: Friction pyramid edges of the predicted GWS (the planner's default).
 CONE_EDGES = 8
+#: N, the task wrenches drawn from a cluster by default (the issue's 32).
+DEFAULT_WRENCHES = 32
 
 
 def _finite_or_none(v: float) -> float | None:
@@ -224,7 +235,9 @@ class GraspCoverage:
             index = int(d.pop("index"))
             gauges = np.array([math.inf if v is None else float(v) for v in d.pop("gauges")])
         except (KeyError, TypeError) as error:
-            raise ValueError(f"grasp coverage: expected the fields of a GraspCoverage: {error}")
+            raise ValueError(
+                f"grasp coverage: expected the fields of a GraspCoverage: {error}"
+            ) from None
         for derived in ("spearman", "fitted_scale", "budget_reference"):
             d.pop(derived, None)
         return cls.from_native(index, gauges, _core.CoverageResult.from_dict(d))
@@ -465,7 +478,7 @@ def measure_coverage(
     grasps: Sequence[Any],
     task: Any,
     *,
-    wrenches: int = 32,
+    wrenches: int = DEFAULT_WRENCHES,
     seed: int = 0,
     simulator: str = "mujoco",
     friction: float = _core.ExecutionRequest().friction,
@@ -572,8 +585,6 @@ def measure_coverage(
         "coverage": _fields(cov),
     }
     if settings is not None:
-        params["execution"] = {
-            k: v for k, v in params["execution"].items() if k not in MUJOCO_OWN
-        }
+        params["execution"] = {k: v for k, v in params["execution"].items() if k not in MUJOCO_OWN}
         params["mujoco"] = _fields(settings)
     return CoverageValidation(wrenches=w, grasps=out, parameters=params)
