@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'ClosingState', 'Contacts', 'Coupling', 'DEFAULT_DENSITY', 'Disturbances', 'Environment', 'ExecutionBackend', 'ExecutionRequest', 'ExecutionResult', 'ExecutionSetup', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandDescription', 'HandFinger', 'HandJoint', 'HandLink', 'HandModel', 'HandShape', 'HullOptions', 'LinkContact', 'MassProperties', 'MujocoSettings', 'OBJECTIVES', 'ObjectPose', 'ObjectRegime', 'OutOfMemoryError', 'PalmOverlap', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TOLERANCES', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'protocol', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
+__all__: list[str] = ['Cancelled', 'ClosingState', 'Contacts', 'Coupling', 'CoverageRequest', 'CoverageResult', 'DEFAULT_DENSITY', 'Disturbances', 'Environment', 'ExecutionBackend', 'ExecutionRequest', 'ExecutionResult', 'ExecutionSetup', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandDescription', 'HandFinger', 'HandJoint', 'HandLink', 'HandModel', 'HandShape', 'HullOptions', 'LinkContact', 'MassProperties', 'MujocoSettings', 'OBJECTIVES', 'ObjectPose', 'ObjectRegime', 'OutOfMemoryError', 'PalmOverlap', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TOLERANCES', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'protocol', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -1837,6 +1837,22 @@ class ExecutionRequest:
     def backdrivable(self, arg1: typing.Any) -> None:
         ...
     @property
+    def close_slip_angle(self) -> float:
+        """
+        float > 0, rad, default 15 degrees (inf: not judged): the closing-drift orientation threshold.
+        """
+    @close_slip_angle.setter
+    def close_slip_angle(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def close_slip_distance(self) -> float:
+        """
+        float > 0, m, default 0.01 (inf: not judged): a free object the closing fingers push farther fails with phase 'closing' (not the planned grasp).
+        """
+    @close_slip_distance.setter
+    def close_slip_distance(self, arg1: typing.Any) -> None:
+        ...
+    @property
     def close_time(self) -> float:
         """
         float >= 0, s, default 0.25: phase 1 (closing) lasts at least this long.
@@ -2557,7 +2573,9 @@ class ExecutionBackend:
     ``command_joints(velocity, lower, upper)`` (and ``apply_object_wrench(force, torque)`` in the
     disturbance phase), ``step()``, ``object_pose()``; ``set_object_regime(regime)`` at each phase;
     ``palm_overlap()`` / ``translate_object(shift)`` before the first step; ``link_contacts()`` after
-    closing (diagnosis only). Call ``super().__init__()`` in ``__init__``.
+    closing (diagnosis only); ``save_state()`` / ``restore_state()`` (one snapshot slot) for the
+    coverage protocol only (:func:`_run_coverage`; the base class refuses). Call
+    ``super().__init__()`` in ``__init__``.
     """
     def __init__(self) -> None:
         ...
@@ -2584,6 +2602,14 @@ class ExecutionBackend:
     def palm_overlap(self) -> PalmOverlap:
         """
         PalmOverlap now.
+        """
+    def restore_state(self) -> None:
+        """
+        Return to the snapshot: runs from it repeat bit for bit.
+        """
+    def save_state(self) -> None:
+        """
+        Keep the whole dynamic state now in the one snapshot slot (the coverage protocol).
         """
     def set_object_regime(self, regime: ObjectRegime) -> None:
         """
@@ -2699,6 +2725,154 @@ class MujocoSettings:
     @torsional.setter
     def torsional(self, arg1: typing.Any) -> None:
         ...
+class CoverageRequest:
+    """
+    The coverage protocol's own knobs (C++ taskwrench::CoverageRequest; the protocol is told in
+    cpp/include/taskwrench/coverage_protocol.hpp). Every default is the C++ default; :meth:`validate`
+    is the one check (ValueError naming the field).
+    """
+    @typing.overload
+    def __init__(self) -> None:
+        ...
+    @typing.overload
+    def __init__(self, other: CoverageRequest) -> None:
+        """
+        A copy.
+        """
+    def validate(self) -> None:
+        """
+        ValueError naming the first bad field.
+        """
+    @property
+    def halvings(self) -> int:
+        """
+        int >= 1, default 6: bisections of the bracket.
+        """
+    @halvings.setter
+    def halvings(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def hold_time(self) -> float:
+        """
+        float > 0, s, default 0.3: then is held this long.
+        """
+    @hold_time.setter
+    def hold_time(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def initial_scale(self) -> float:
+        """
+        float > 0, default 1: the first scale tried.
+        """
+    @initial_scale.setter
+    def initial_scale(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def max_scale(self) -> float:
+        """
+        float > initial_scale, default 1024: the bracket doubles up to this at most.
+        """
+    @max_scale.setter
+    def max_scale(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def min_scale(self) -> float:
+        """
+        float in (0, initial_scale], default 1/1024: the bracket halves down to this at most.
+        """
+    @min_scale.setter
+    def min_scale(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def ramp_time(self) -> float:
+        """
+        float > 0, s, default 0.1: s x w ramps linearly from 0 over this.
+        """
+    @ramp_time.setter
+    def ramp_time(self, arg1: typing.Any) -> None:
+        ...
+class CoverageResult:
+    """
+    The coverage protocol's outcome on one grasp (C++ taskwrench::CoverageResult).
+    """
+    @staticmethod
+    def from_dict(doc: dict) -> CoverageResult:
+        """
+        From :meth:`to_dict`'s dict (ValueError naming a missing or bad field).
+        """
+    def __getstate__(self) -> dict:
+        ...
+    def __setstate__(self, arg0: dict) -> None:
+        ...
+    def to_dict(self) -> dict:
+        """
+        JSON-ready dict of every field (non-finite numbers as None).
+        """
+    @property
+    def brackets(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (N, 2) float: [lo, hi] (hi inf: held at max_scale); nan when not executed
+        """
+    @property
+    def breaking_scales(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N,) float: s_i*, the largest scale held; nan when not executed
+        """
+    @property
+    def close_duration(self) -> float:
+        """
+        float, s
+        """
+    @property
+    def close_slip_angle(self) -> float:
+        """
+        float, rad: largest turn from the planned pose (release and settling)
+        """
+    @property
+    def close_slip_distance(self) -> float:
+        """
+        float, m: largest drift from the planned pose (release and settling)
+        """
+    @property
+    def executed_as_planned(self) -> bool:
+        """
+        bool: within the closing thresholds of the planned pose after release and settling
+        """
+    @property
+    def fingertip_force(self) -> float:
+        """
+        float, N
+        """
+    @property
+    def friction(self) -> float:
+        """
+        float: mu as used
+        """
+    @property
+    def holds(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 1]"]:
+        """
+        (N,) int: holds run per wrench
+        """
+    @property
+    def internal_step(self) -> float:
+        """
+        float, s
+        """
+    @property
+    def object_mass(self) -> float:
+        """
+        float, kg
+        """
+    @property
+    def pressing_links(self) -> list[LinkContact]:
+        """
+        list of LinkContact: the links pressing in the settled snapshot
+        """
+    @property
+    def torque_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n_joints,) float, N m (N)
+        """
 def _auto_grasp(hand: HandModel, object: PlanningObject, request: PlanRequest, candidate: GraspCandidate) -> dict:
     """
     Auto-grasp one candidate: wrist, joints, per-link contacts (link, points, normals, depths).
@@ -2714,6 +2888,10 @@ def _closing_state(hand: HandModel, object: PlanningObject, wrist: typing.Any, j
 def _convex_hull(points: typing.Any) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], float]:
     """
     Testing hook: the raw Qhull backend, (normals, offsets, volume) of conv(points).
+    """
+def _coverage_execution_request(request: ExecutionRequest) -> ExecutionRequest:
+    """
+    The request the coverage protocol runs with (backdrivable, closing on the held object).
     """
 def _enumerate_candidates(object: PlanningObject, request: PlanRequest) -> list[GraspCandidate]:
     """
@@ -2739,6 +2917,10 @@ def _joint_torque_limits(hand: HandModel, fingertip_force: typing.SupportsFloat 
     """
     Torque limit (N m) of every joint: fingertip_force x the joint's lever to its fingertip.
     """
+def _measure_coverage(hand: HandModel, object: PlanningObject, wrist: typing.Any, joints: typing.Any, wrenches: typing.Any, request: ExecutionRequest, coverage: CoverageRequest, on_progress: typing.Any = None) -> CoverageResult:
+    """
+    The coverage protocol in Bullet on one grasp: CoverageResult (on_progress(wrenches done)).
+    """
 def _plan(hand: HandModel, object: PlanningObject, disturbances: typing.Any, request: PlanRequest, candidates: typing.Any = None, on_progress: typing.Any = None) -> PlanResult:
     """
     Native search behind taskwrench.planning.plan (see there); on_progress(done, total).
@@ -2746,6 +2928,10 @@ def _plan(hand: HandModel, object: PlanningObject, disturbances: typing.Any, req
 def _run_closing(backend: ExecutionBackend, hand: HandModel, setup: ExecutionSetup, request: ExecutionRequest) -> ClosingState:
     """
     Phase 1 of the protocol on a backend, then its link contacts: ClosingState.
+    """
+def _run_coverage(backend: ExecutionBackend, hand: HandModel, setup: ExecutionSetup, wrenches: typing.Any, request: ExecutionRequest, coverage: CoverageRequest) -> CoverageResult:
+    """
+    The coverage protocol on a backend (its setup made from _coverage_execution_request): CoverageResult.
     """
 def _run_protocol(backend: ExecutionBackend, hand: HandModel, setup: ExecutionSetup, disturbances: typing.Any, request: ExecutionRequest) -> ExecutionResult:
     """
