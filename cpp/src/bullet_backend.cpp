@@ -512,7 +512,9 @@ class BulletBackend final : public ExecutionBackend {
       c.link = it->second;
       for (int p = 0; p < mf->getNumContacts(); ++p) {
         const btManifoldPoint& pt = mf->getContactPoint(p);
-        if (pt.getDistance() > 0.0) continue;
+        // A point within the margins (distance > 0) that carries an impulse presses too (a
+        // sphere pad on a hull: every point of the pinch).
+        if (pt.getDistance() > 0.0 && !(pt.getAppliedImpulse() > 0.0)) continue;
         c.force += pt.getAppliedImpulse() / h_;
         c.points += 1;
       }

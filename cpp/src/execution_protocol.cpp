@@ -668,7 +668,11 @@ CoverageResult run_coverage(ExecutionBackend& backend, const HandModel& hand,
   }
   for (LinkContact& c : b.link_contacts())
     if (c.force > protocol::kMinLinkContactForce) out.pressing_links.push_back(std::move(c));
-  out.executed_as_planned = !(out.close_slip_distance > request.close_slip_distance ||
+  // A grasp is at least two links pressing (the planner's own rule): an object left floating
+  // untouched where it was planned (no weight: a task whose wrenches carry it) did not drift,
+  // and is no grasp either.
+  out.executed_as_planned = out.pressing_links.size() >= 2 &&
+                            !(out.close_slip_distance > request.close_slip_distance ||
                               out.close_slip_angle > request.close_slip_angle);
   if (!out.executed_as_planned) return out;
 

@@ -42,7 +42,8 @@ struct CoverageToy : ExecutionBackend {
   ObjectPose object_pose() override { return pose; }
   PalmOverlap palm_overlap() override { return {}; }
   void translate_object(const Vec3& s) override { pose.com += s; }
-  std::vector<LinkContact> link_contacts() override { return {{"finger", 3.0, 2}, {"grazing", 0.01, 1}}; }
+  std::vector<LinkContact> links{{"finger", 3.0, 2}, {"thumb", 3.0, 1}, {"grazing", 0.01, 1}};
+  std::vector<LinkContact> link_contacts() override { return links; }
   void save_state() override {
     if (!snapshots) ExecutionBackend::save_state();
     saved = pose;
@@ -122,7 +123,7 @@ TEST(ExecCoverage, TheBisectionBracketsTheKnownBreakingScale) {
   EXPECT_TRUE(b.regimes[0].held);
   EXPECT_FALSE(b.regimes[1].held);
   EXPECT_TRUE(b.regimes[1].weight);
-  ASSERT_EQ(r.pressing_links.size(), 1u);  // the grazing link is below the floor
+  ASSERT_EQ(r.pressing_links.size(), 2u);  // the grazing link is below the floor
   EXPECT_EQ(r.pressing_links[0].link, "finger");
 }
 
@@ -143,6 +144,12 @@ TEST(ExecCoverage, AGraspThatDriftsFromThePlannedPoseIsNotExecutedAsPlanned) {
   CoverageToy b2 = f.toy(s);
   b2.settle_drift = 0.5;
   EXPECT_TRUE(run_coverage(b2, f.hand, s, Wrenches::Identity(1, 6), wide, {}).executed_as_planned);
+  // An object that did not move because nothing touches it (no weight) is no grasp either.
+  CoverageToy alone = f.toy(s);
+  alone.links = {{"finger", 3.0, 2}, {"grazing", 0.01, 1}};
+  const CoverageResult untouched = run_coverage(alone, f.hand, s, Wrenches::Identity(1, 6), f.request, {});
+  EXPECT_EQ(untouched.close_slip_distance, 0.0);
+  EXPECT_FALSE(untouched.executed_as_planned);
 }
 
 TEST(ExecCoverage, BadInputIsRefusedByName) {

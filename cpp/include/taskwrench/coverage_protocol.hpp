@@ -12,7 +12,9 @@
 //   squeeze and settles (settle_time) under the task's gravity policy (weight on unless the
 //   wrenches contain it). Its drift from the planned pose, over the release and the settling, is
 //   judged against the closing thresholds (request.close_slip_distance / close_slip_angle):
-//   beyond either the grasp is "not executed as planned", recorded, and no wrench is applied.
+//   beyond either, or with fewer than two hand links pressing on it after the settling (an
+//   object the fingers do not touch stays where it was planned when no weight acts), the grasp
+//   is "not executed as planned", recorded, and no wrench is applied.
 // - Else the settled state is saved (ExecutionBackend::save_state). For each wrench w_i (object
 //   frame, about the COM, N and N m), from that snapshot: s x w_i is applied, ramped linearly
 //   over ramp_time then held hold_time; the object holds when it stays within slip_distance and
@@ -53,7 +55,7 @@ struct CoverageRequest {
 /// The outcome of the coverage protocol on one grasp.
 struct CoverageResult {
   /// The object stayed within the closing thresholds of its planned pose through the release and
-  /// the settling; false: no wrench was applied (breaking_scales NaN).
+  /// the settling, with at least two links pressing; false: no wrench was applied (NaN scales).
   bool executed_as_planned = false;
   /// m, rad: the largest drift from the planned pose during the release and the settling.
   double close_slip_distance = 0.0, close_slip_angle = 0.0;

@@ -14,7 +14,7 @@ How each call maps onto MuJoCo:
   control ``damping x v``, capped at the torque limit by the actuator's force range; the range
   given is written into ``jnt_range`` (the worm-gear ratchet moves it).
 * ``set_object_regime``: weight on or off through ``body_gravcomp`` (compiled in at 1); held:
-  the free joint's state is pinned after every step; damping: the free joint's velocity is scaled
+  the free joint's state is pinned after every step and the body is made heavy meanwhile; damping: the free joint's velocity is scaled
   by ``(1 - damping) ** h`` after every step (what Bullet's body damping does).
 * ``save_state`` / ``restore_state`` (the coverage protocol's snapshot): a copy of ``MjData``
   and the object's regime, put back with ``mj_copyData``.
@@ -35,7 +35,10 @@ from taskwrench.simulators.mujoco_scene import Scene
 
 mujoco = import_extra("mujoco", "mujoco", "the MuJoCo simulator")
 
-__all__ = ["MujocoBackend"]
+__all__ = ["HELD_MASS_FACTOR", "MujocoBackend"]
+
+#: How much heavier the held (pinned) object is made while it is held (see set_object_regime).
+HELD_MASS_FACTOR = 1e4
 
 
 class MujocoBackend(_core.ExecutionBackend):
@@ -69,6 +72,7 @@ class MujocoBackend(_core.ExecutionBackend):
         self._obj_v = slice(scene.object_dof, scene.object_dof + 6)
         self._body = scene.object_body
         self._ipos = model.body_ipos[self._body].copy()
+        self._mass = (float(model.body_mass[self._body]), model.body_inertia[self._body].copy())
         # The start: the closing joints preopened, the object turned about its COM and moved.
         data.qpos[self._qadr] = np.asarray(setup.start_joints, dtype=float)[self._listed]
         R = np.asarray(setup.object_rotation, dtype=float)
@@ -106,6 +110,14 @@ class MujocoBackend(_core.ExecutionBackend):
         """The object's weight (gravcomp), pinning and velocity damping from now on."""
         self.model.body_gravcomp[self._body] = 0.0 if regime.weight else 1.0
         self._held = bool(regime.held)
+        # Held: pinned, and heavy (HELD_MASS_FACTOR x its mass and inertia) while pinned. A light
+        # body put back after every step still takes the contact impulses as a light body: the
+        # solver lets the fingers push it (then it is reset), so they meet no stiff reaction and
+        # pass through a thin object (a 7 mm pencil: every Barrett finger closed through it).
+        mass, inertia = self._mass
+        factor = HELD_MASS_FACTOR if self._held else 1.0
+        self.model.body_mass[self._body] = mass * factor
+        self.model.body_inertia[self._body] = inertia * factor
         self._pinned = self.data.qpos[self._obj_q].copy() if self._held else None
         d = float(regime.damping)
         self._keep = (1.0 - d) ** self._h if d > 0 else 1.0
