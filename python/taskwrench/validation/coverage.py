@@ -362,11 +362,12 @@ class CoverageValidation:
         ax.set_xlabel("k (N): predicted gauge; measured at k = c / s")
         ax.set_ylabel("share of task wrenches covered")
         ax.set_title("Q(k) predicted (solid) and measured (dashed)")
-        ax.legend(fontsize=6)
+        for a in (ax, sc):  # a legend only where something was drawn (none executed: none)
+            if a.get_legend_handles_labels()[0]:
+                a.legend(fontsize=6)
         sc.set_xlabel("1 / g(w_i) (1/N)")
         sc.set_ylabel("breaking scale s_i*")
         sc.set_title("within-grasp prediction")
-        sc.legend(fontsize=6)
         fig.tight_layout()
         if path is None:
             return fig
