@@ -5,9 +5,10 @@ default) starts from the settled snapshot. The wall time of one grasp is split i
 part and a per-hold part by two runs of the same grasp: one wrench with one halving, and every
 wrench with the default halvings (a least-squares line through the two (holds, seconds) points).
 
-Convergence: the same grasps and wrenches with the timestep halved and the hold time doubled; the
-share of wrenches whose breaking scale moves by less than the bisection's resolution (the larger
-of the two runs' bracket widths). The issue asks for 90 %. Whatever it gives is printed.
+Convergence: the same grasps and wrenches with the timestep halved, the hold time doubled, and
+both (the issue's check); the share of wrenches whose breaking scale moves by less than the
+bisection's resolution (the larger of the two runs' bracket widths), and the mean log change (its
+sign says which way s* moves). The issue asks for 90 %. Whatever it gives is printed.
 
 Usage::
 
@@ -66,39 +67,57 @@ def cost(hand, obj, grasp, twc, simulator: str, wrenches: int, seed: int) -> dic
     }
 
 
-def convergence(hand, obj, grasps, twc, simulator: str, wrenches: int, seed: int) -> dict:
-    """Base run against halved step + doubled hold: share of s* moving less than the
-    resolution, over the wrenches of grasps executed as planned in both."""
-    base_req = _core.MujocoSettings() if simulator == "mujoco" else _core.ExecutionRequest()
-    step = base_req.internal_step
-    hold = _core.CoverageRequest().hold_time
-    kw = dict(wrenches=wrenches, seed=seed, simulator=simulator)
-    base, tb = timed(hand, obj, grasps, twc, **kw)
-    fine, tf = timed(hand, obj, grasps, twc, internal_step=step / 2, hold_time=2 * hold, **kw)
-    moved, within = [], 0
+def compare(base, fine) -> dict:
+    """Share of breaking scales moving less than the resolution (the larger bracket width), over
+    the wrenches of grasps executed as planned in both runs."""
+    within, rel = 0, []
     for a, b in zip(base.grasps, fine.grasps):
         if not (a.executed_as_planned and b.executed_as_planned):
             continue
         res = np.maximum(a.resolution, b.resolution)
         d = np.abs(a.breaking_scales - b.breaking_scales)
-        ok = d <= res  # censored at max_scale in both: d 0 <= inf
-        within += int(ok.sum())
-        moved += (d / np.where(a.breaking_scales > 0, a.breaking_scales, np.nan)).tolist()
-    n = len(moved)
-    rel = np.asarray(moved, dtype=float)
+        within += int((d <= res).sum())  # censored at max_scale in both: d 0 <= inf
+        rel += (d / np.where(a.breaking_scales > 0, a.breaking_scales, np.nan)).tolist()
+    n = len(rel)
     return {
         "wrenches_compared": n,
         "share_within_resolution": within / n if n else math.nan,
         "median_relative_change": float(np.nanmedian(rel)) if n else math.nan,
-        "base_seconds": tb,
-        "fine_seconds": tf,
-        "base_step": step,
-        "fine_step": step / 2,
-        "base_hold": hold,
-        "fine_hold": 2 * hold,
-        "spearman_base": [g.spearman for g in base.grasps],
-        "spearman_fine": [g.spearman for g in fine.grasps],
+        "mean_signed_log_change": float(
+            np.nanmean(
+                [
+                    np.log(b_ / a_)
+                    for ga, gb in zip(base.grasps, fine.grasps)
+                    if ga.executed_as_planned and gb.executed_as_planned
+                    for a_, b_ in zip(ga.breaking_scales, gb.breaking_scales)
+                    if a_ > 0 and b_ > 0
+                ]
+            )
+        )
+        if n
+        else math.nan,
+        "spearman": [g.spearman for g in fine.grasps],
     }
+
+
+def convergence(hand, obj, grasps, twc, simulator: str, wrenches: int, seed: int) -> dict:
+    """The base run against the timestep halved, the hold doubled, and both (the issue's check)."""
+    step = (
+        _core.MujocoSettings() if simulator == "mujoco" else _core.ExecutionRequest()
+    ).internal_step
+    hold = _core.CoverageRequest().hold_time
+    kw = dict(wrenches=wrenches, seed=seed, simulator=simulator)
+    base, tb = timed(hand, obj, grasps, twc, **kw)
+    out = {"base_step": step, "base_hold": hold, "base_seconds": tb,
+           "spearman_base": [g.spearman for g in base.grasps]}  # fmt: skip
+    for name, extra in (
+        ("step_halved", {"internal_step": step / 2}),
+        ("hold_doubled", {"hold_time": 2 * hold}),
+        ("both", {"internal_step": step / 2, "hold_time": 2 * hold}),
+    ):
+        fine, tf = timed(hand, obj, grasps, twc, **extra, **kw)
+        out[name] = {**compare(base, fine), "seconds": tf}
+    return out
 
 
 def main() -> None:
@@ -130,13 +149,15 @@ def main() -> None:
         if not args.no_convergence:
             conv = convergence(hand, obj, grasps, twc, args.simulator, args.wrenches, args.seed)
             entry["convergence"] = conv
-            print(f"  convergence (step {conv['base_step']:g} -> {conv['fine_step']:g} s, hold "
-                  f"{conv['base_hold']:g} -> {conv['fine_hold']:g} s): "
-                  f"{100 * conv['share_within_resolution']:.0f} % of "
-                  f"{conv['wrenches_compared']} wrenches within the resolution; median relative "
-                  f"change {conv['median_relative_change']:.3f}")  # fmt: skip
-            print(f"  within-grasp Spearman base {np.round(conv['spearman_base'], 3).tolist()}, "
-                  f"fine {np.round(conv['spearman_fine'], 3).tolist()}")  # fmt: skip
+            print(f"  within-grasp Spearman, base: {np.round(conv['spearman_base'], 3).tolist()}")
+            for name in ("step_halved", "hold_doubled", "both"):
+                c = conv[name]
+                print(f"  {name} (base step {conv['base_step']:g} s, hold {conv['base_hold']:g} "
+                      f"s): {100 * c['share_within_resolution']:.0f} % of "
+                      f"{c['wrenches_compared']} wrenches within the resolution; median relative "
+                      f"change {c['median_relative_change']:.3f}, mean log change "
+                      f"{c['mean_signed_log_change']:+.3f}; Spearman "
+                      f"{np.round(c['spearman'], 3).tolist()}")  # fmt: skip
         report[task] = entry
     if args.json:
         with open(args.json, "w") as f:

@@ -238,12 +238,13 @@ def test_seeded_runs_repeat_exactly_and_the_document_round_trips(pads, tmp_path)
     assert back.parameters == a.parameters
 
 
-def test_bullet_runs_the_same_protocol_and_restores_repeat_bit_for_bit(pads):
+@pytest.mark.parametrize("simulator", ["bullet", "mujoco"])
+def test_both_engines_run_the_one_protocol_and_restores_repeat_bit_for_bit(pads, simulator):
     hand, grasp, _ = pads[True]
     # The point pinch (Bullet's one contact point per pair is exact there): in the plane at
     # 2 mu N; the same wrench twice from the one snapshot gives the same bracket.
     w = np.array([[0, 1.0, 0, 0, 0, 0], [0, 0, 1.0, 0, 0, 0], [0, 1.0, 0, 0, 0, 0]])
-    kw = dict(simulator="bullet", friction=MU, fingertip_force=SQUEEZE, progress=False, **OPTIONS)
+    kw = dict(simulator=simulator, friction=MU, fingertip_force=SQUEEZE, progress=False, **OPTIONS)
     doc = measure_coverage(hand, cube(), [grasp], w, **kw)
     g = doc.grasps[0]
     assert g.executed_as_planned
@@ -251,8 +252,10 @@ def test_bullet_runs_the_same_protocol_and_restores_repeat_bit_for_bit(pads):
         lo, hi = g.brackets[i]
         assert abs(g.breaking_scales[i] - 2 * MU * SQUEEZE) <= hi - lo, (i, lo, hi)
     np.testing.assert_array_equal(g.brackets[0], g.brackets[2])
-    again = measure_coverage(hand, cube(), [grasp], w, **kw)
-    np.testing.assert_array_equal(again.grasps[0].brackets, g.brackets)
+    # Two grasps at once on two threads: the same results.
+    again = measure_coverage(hand, cube(), [grasp, grasp], w, threads=2, **kw)
+    for h in again.grasps:
+        np.testing.assert_array_equal(h.brackets, g.brackets)
 
 
 def test_bad_input_is_refused_by_name(pads, measured):

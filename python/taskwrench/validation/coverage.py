@@ -21,6 +21,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -487,6 +488,7 @@ def measure_coverage(
     task_gravity: str | None = None,
     shift_to_com: bool = False,
     progress: bool = True,
+    threads: int | None = None,
     **options: Any,
 ) -> CoverageValidation:
     """The coverage protocol on every grasp: measured breaking scales against the gauge.
@@ -520,6 +522,9 @@ def measure_coverage(
         Move a cluster's torques to the object's COM instead of refusing another reference.
     progress : bool
         A tqdm bar over grasps x wrenches.
+    threads : int, optional
+        Grasps run at once (default 1). Bullet runs off the GIL and gains; MuJoCo's protocol
+        calls back into Python every step and gains little. Results do not depend on it.
     **options
         The coverage protocol's ``_core.CoverageRequest`` fields (``ramp_time`` s, ``hold_time``
         s, ``halvings``, ``initial_scale``, ``max_scale``, ``min_scale``), the execution's
@@ -551,27 +556,42 @@ def measure_coverage(
         from tqdm.auto import tqdm
 
         bar = tqdm(total=len(pairs) * w.shape[0], desc="coverage", unit="wrench")
-    out = []
+    n_workers = 1 if threads is None else int(threads)
+    if isinstance(threads, bool) or n_workers < 1:
+        raise ValueError(f"threads: expected an integer >= 1 or None, got {threads!r}")
+
+    def one(i: int) -> Any:
+        wrist, joints = pairs[i]
+        if simulator == "mujoco":
+            from taskwrench.simulators.mujoco_exec import measure_coverage as mujoco_one
+
+            return mujoco_one(hand, obj, wrist, joints, w, req, settings, cov)
+        start = 0 if bar is None else bar.n
+
+        def on_progress(done: int) -> None:
+            if bar is not None and n_workers == 1:  # per wrench on one thread, else per grasp
+                bar.update(start + done - bar.n)
+
+        return _core._measure_coverage(hand, obj, wrist, joints, w, req, cov, on_progress)
+
+    natives: list[Any] = [None] * len(pairs)
     try:
-        for i, (wrist, joints) in enumerate(pairs):
-            start = 0 if bar is None else bar.n
-            if simulator == "mujoco":
-                from taskwrench.simulators.mujoco_exec import measure_coverage as mujoco_one
-
-                native = mujoco_one(hand, obj, wrist, joints, w, req, settings, cov)
-            else:
-
-                def on_progress(done: int, start: int = start) -> None:
+        if n_workers == 1:  # on this thread, so that Ctrl-C reaches the run at once
+            for i in range(len(pairs)):
+                natives[i] = one(i)
+                if bar is not None:
+                    bar.update((i + 1) * w.shape[0] - bar.n)
+        else:
+            with ThreadPoolExecutor(max_workers=n_workers) as pool:
+                futures = {pool.submit(one, i): i for i in range(len(pairs))}
+                for done, future in enumerate(as_completed(futures), start=1):
+                    natives[futures[future]] = future.result()
                     if bar is not None:
-                        bar.update(start + done - bar.n)
-
-                native = _core._measure_coverage(hand, obj, wrist, joints, w, req, cov, on_progress)
-            if bar is not None:
-                bar.update(start + w.shape[0] - bar.n)
-            out.append(GraspCoverage.from_native(i, gauges[i], native))
+                        bar.update(done * w.shape[0] - bar.n)
     finally:
         if bar is not None:
             bar.close()
+    out = [GraspCoverage.from_native(i, gauges[i], n) for i, n in enumerate(natives)]
     params: dict[str, Any] = {
         "simulator": simulator,
         "seed": int(seed),
