@@ -40,6 +40,9 @@ inline constexpr double kMinLinkMass = 0.005;
 inline constexpr double kMinLinkInertia = 1e-7;
 /// N: a link pressing on the object with less than this counts as not touching it (diagnosis).
 inline constexpr double kMinLinkContactForce = 0.05;
+/// The failure phases of ExecutionResult::failure, in the protocol's order: the one list every
+/// report counts by (a trial fails in at most one).
+inline constexpr const char* kFailurePhases[] = {"closing", "settle", "disturbance"};
 }  // namespace protocol
 
 /// What the protocol decides for one run before any physics: the backend builds its scene from it.
@@ -131,6 +134,14 @@ class ExecutionBackend {
   virtual void translate_object(const Vec3& shift) = 0;
   /// The hand links touching the object now (only needed by closing_diagnosis).
   virtual std::vector<LinkContact> link_contacts() = 0;
+  /// One snapshot slot (the coverage protocol, coverage_protocol.hpp: close and settle once,
+  /// then every hold from the same state). save_state() keeps the whole dynamic state now (hand
+  /// joints, the object's pose and velocities, the object's regime); restore_state() returns to
+  /// it such that two runs from one snapshot repeat bit for bit (engines with contact caches
+  /// rebuild them). The defaults throw InvalidArgument: a backend without snapshots cannot run
+  /// the coverage protocol.
+  virtual void save_state();
+  virtual void restore_state();
 };
 
 /// The state when the fingers have closed (phase 1 only): to say why a grasp dropped.
