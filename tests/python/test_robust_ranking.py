@@ -16,6 +16,7 @@ from taskwrench.cli import main
 from taskwrench.example_hands import write_capsule_hand_mjcf
 from taskwrench.experiments.common import load_task
 from taskwrench.planning import (
+    BUNDLED_HANDS,
     PlanRequest,
     load_hand,
     load_object,
@@ -37,7 +38,7 @@ OBJECT_TASKS = {
     "plug": "plug_insertion",
     "bulb": "bulb_screwing",
 }
-HANDS = ("barrett", "shadow")
+HANDS = tuple(BUNDLED_HANDS)  # the true-shape hands and their box models
 SMALL = dict(site_spacing=0.02, max_candidates=120, seed=3, top=4, progress=False)
 ROBUST = ("robust_q", "robust_q_p10", "robust_fc")
 
