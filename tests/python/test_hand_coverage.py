@@ -46,11 +46,13 @@ def mouse_task(mouse):
 
 @pytest.fixture(scope="module")
 def mouse_grasps(barrett, mouse, mouse_task):
-    """A few planned mouse grasps, with fingers pressing (links moved by joints)."""
-    request = PlanRequest(max_candidates=300, top=8, progress=False)
+    """A few planned mouse grasps, with fingers pressing (links moved by joints): force-closure
+    ones first, so that gauges of arbitrary wrenches are finite."""
+    request = PlanRequest(max_candidates=300, top=30, progress=False)
     grasps = plan(barrett, mouse, mouse_task, request).grasps
     assert len(grasps) >= 4
-    return grasps[:6]
+    ordered = [g for g in grasps if g.force_closure] + [g for g in grasps if not g.force_closure]
+    return ordered[:6]
 
 
 def _wrenches(rng, task_wrenches, n):
