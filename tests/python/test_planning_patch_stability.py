@@ -36,8 +36,11 @@ def test_plug_plan_is_unchanged_by_a_femtometre_perturbation():
     for index, g in base.items():
         h = moved[index]
         assert h.n_contacts == g.n_contacts, index
-        # Kept contacts are points of the moved mesh, in one order: equal up to the perturbation.
+        # Kept contacts are points of the moved mesh, in one order: a flush contact's ends are
+        # equal up to the perturbation; a round link's point contact (the capsule pads of the
+        # bundled Barrett near the plug's corners) is GJK's closest point, which converges to
+        # ~1e-10 m (measured: 9.5e-11 m apart here), far below the millimetres this test is about.
         np.testing.assert_array_equal(h.contact_links, g.contact_links)
-        np.testing.assert_allclose(h.contact_points, g.contact_points, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(h.contact_points, g.contact_points, rtol=0, atol=1e-9)
         assert h.q == pytest.approx(g.q, rel=0, abs=1e-9), index
         assert h.epsilon == pytest.approx(g.epsilon, rel=0, abs=1e-9), index
