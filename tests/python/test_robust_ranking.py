@@ -221,16 +221,19 @@ def test_a_robust_objective_ranks_the_coverage_pool(barrett, plug):
 
 
 @pytest.mark.slow  # three 1,500-candidate searches with robust ranking: about 50 s on 2 cores
-def test_a_grazing_grasp_is_more_fragile_than_a_firm_one(barrett):
-    """The plug's best grasps count a link touching within the contact distance (issue 22):
-    a link that no closing finger stopped on, only grazing the object. Over the kept
-    force-closure grasps of three Table 1 objects, those whose least engaged link is beyond the
-    closing tolerance (margin > 0.2 mm: a grazing link) stay in force closure on fewer
-    perturbations than those whose every link touches or presses (margin <= 0.05 mm).
+def test_a_grazing_grasp_is_more_fragile_than_a_firm_one():
+    """The plug's best grasps counted a link touching within the contact distance (issue 22,
+    measured on the box Barrett, kept as ``barrett_boxes``): a link that no closing finger
+    stopped on, only grazing the object. Over the kept force-closure grasps of three Table 1
+    objects, those whose least engaged link is beyond the closing tolerance (margin > 0.2 mm: a
+    grazing link) stay in force closure on fewer perturbations than those whose every link
+    touches or presses (margin <= 0.05 mm).
 
-    Measured (seed 0, 1,500 candidates, top 40, 8 perturbations): grazing 0.375 (3 grasps:
-    mouse and plug), firm 0.75 (8 grasps: mouse and bulb). The margin is a weak predictor
-    within one object; pooled, the difference is a factor of two."""
+    Measured (box Barrett, seed 0, 1,500 candidates, top 40, 8 perturbations): grazing 0.375
+    (3 grasps: mouse and plug), firm 0.75 (8 grasps: mouse and bulb). The margin is a weak
+    predictor within one object; pooled, the difference is a factor of two. The true-shape
+    Barrett's rounded links leave no such grazing grasp among these (largest margin 0.2 mm)."""
+    barrett = load_hand("barrett_boxes")
     grazing, firm = [], []
     for task in ("mouse_sliding", "bulb_screwing", "plug_insertion"):
         obj, twc, _ = load_task(task)
