@@ -1,0 +1,98 @@
+"""Execution on the user's world: a generated mesh hand (a Barrett URDF with mesh links and no
+mimic tags, as a download comes) on a generated STL object, planned after ``hand init``, then
+run in both simulators on a grasp that MuJoCo holds; Bullet's drop diagnosis names what presses.
+
+What Bullet does with such a grasp is measured, not assumed (docs/howto/bullet_and_mujoco.md:
+one contact point per link, so line contacts turn the object); the test holds both simulators
+to the protocol's own rules and Bullet's diagnosis to the physics it reports."""
+
+from __future__ import annotations
+
+import warnings
+
+import pytest
+from conftest import require
+
+from taskwrench import _core
+from taskwrench.cli import main
+from taskwrench.example_hands import write_barrett_urdf
+from taskwrench.planning import load_hand, load_object, load_plan_json
+from taskwrench.simulators.agreement import compare
+from taskwrench.validation import validate
+
+require("mujoco")
+
+pytestmark = pytest.mark.slow
+
+
+def _handle_stl(folder) -> tuple[str, str]:
+    """A cylinder handle STL (r 16 mm, 110 mm) and a push task about its COM."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+    from bench_agreement import push_task, write_objects
+
+    objects = write_objects(folder)
+    with pytest.warns(UserWarning, match="no painted thumb region"):
+        obj = load_object(str(objects["handle"]))
+    task = folder / "push.csv"
+    push_task(0, obj.center).save(task)
+    return str(objects["handle"]), str(task)
+
+
+def test_a_mesh_hand_on_an_stl_object_runs_in_both_simulators(tmp_path, capsys):
+    urdf = write_barrett_urdf(tmp_path, points=300)
+    sidecar = tmp_path / "bh.hand.json"
+    assert main(["hand", "init", str(urdf), "--thumb", "bh_finger_3_tip_link",
+                 "--out", str(sidecar)]) == 0  # fmt: skip
+    mesh, task = _handle_stl(tmp_path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # no painted thumb region: every vertex
+        code = main(
+            [
+                "plan", "--hand", str(urdf), "--hand-sidecar", str(sidecar), "--object", mesh,
+                "--task", task, "--spacing", "0.02", "--pitches", "0", "--max-candidates",
+                "200", "--seed", "0", "--top", "10", "--threads", "2", "--no-html",
+                "--out", str(tmp_path / "plan"),
+            ]
+        )  # fmt: skip
+    capsys.readouterr()
+    assert code == 0
+    plan = load_plan_json(tmp_path / "plan" / "plan.json")
+    hand = load_hand(urdf, sidecar)
+    with pytest.warns(UserWarning, match="no painted thumb region"):
+        obj = load_object(mesh)
+    fc = [g for g in plan.grasps if g.force_closure][:3]
+    assert fc, "no force-closure grasp of the mesh hand on the handle"
+    runs = {
+        sim: validate(hand, obj, fc, task_twc(task), trials=2, seed=0, simulator=sim,
+                      progress=False)
+        for sim in ("bullet", "mujoco")
+    }  # fmt: skip
+    held = [i for i, g in enumerate(runs["mujoco"].grasps) if g.successes == len(g.trials)]
+    assert held, [
+        [t.failure for t in g.trials] for g in runs["mujoco"].grasps
+    ]  # MuJoCo holds a planned grasp of the newcomer's hand on the newcomer's object
+    doc = compare(runs)
+    assert 0.0 <= doc["agreement"] <= 1.0 and len(doc["grasps"]) == len(fc)
+    req = _core.ExecutionRequest()
+    links = set(hand.link_names)
+    for i in held:
+        g = fc[i]
+        for t in runs["bullet"].grasps[i].trials:
+            assert t.failure in ("", *_core.protocol.FAILURE_PHASES)
+            state = _core._closing_state(hand, obj, g.wrist, g.joints, req, t.perturbation)
+            # Bullet's diagnosis: the links that press are hand links, each with a positive
+            # force, and the drift it reports is the trial's own closing drift.
+            assert {c.link for c in state.links} <= links
+            assert all(c.force > _core.protocol.MIN_LINK_CONTACT_FORCE for c in state.links)
+            assert state.close_slip_distance == pytest.approx(t.close_slip_distance, abs=1e-9)
+            if t.success:
+                assert len(state.links) >= 2  # a held object is pressed by two links at least
+
+
+def task_twc(path: str):
+    from taskwrench.twc import load_twc
+
+    return load_twc(path)
