@@ -414,6 +414,19 @@ def test_cli_validates_a_plan_file_and_refuses_another_hands(tmp_path, barrett, 
     assert doc["format"] == "taskwrench.validation/1"
     assert doc["seed"] == 2 and doc["trials"] == 1 and doc["slip_mm"] == 10.0
     assert doc["grasps"][0]["success_rate"] == 1.0
+    trial = doc["grasps"][0]["trials"][0]
+    assert trial["close_slip_distance_threshold"] == pytest.approx(0.01)
+    # A closing-drift threshold below the drift this grasp makes: the same trial fails at closing.
+    tight = 1000.0 * trial["close_slip_distance"] / 2
+    assert tight > 0
+    code = main(
+        ["validate", "--grasps", str(plan), "--task", str(task), "--trials", "1", "--seed", "2",
+         "--close-slip-mm", str(tight), "--out", str(out), "--force", "--no-progress"]
+    )  # fmt: skip
+    assert code == 0
+    trial = json.loads(out.read_text())["grasps"][0]["trials"][0]
+    assert trial["failure"] == "closing"
+    assert trial["close_slip_distance_threshold"] == pytest.approx(tight / 1000.0)
 
     capsys.readouterr()
     # A plan recorded for the Shadow hand, validated with the Barrett: refused by name...

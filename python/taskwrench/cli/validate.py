@@ -36,6 +36,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     # The defaults are the native requests', read here for the help text only.
     trial, execution = _core.TrialRequest(), _core.ExecutionRequest()
     slip_mm, slip_deg = 1000.0 * execution.slip_distance, math.degrees(execution.slip_angle)
+    close_mm = 1000.0 * execution.close_slip_distance
+    close_deg = math.degrees(execution.close_slip_angle)
     p = sub.add_parser(
         "validate",
         help="execute planned grasps in Bullet or MuJoCo under a task's disturbances (Table 1)",
@@ -106,6 +108,19 @@ def register(sub: argparse._SubParsersAction) -> None:
         type=float,
         default=slip_deg,
         help=f"orientation threshold, degrees (default {slip_deg:g})",
+    )
+    p.add_argument(
+        "--close-slip-mm",
+        type=float,
+        default=close_mm,
+        help="closing-drift threshold, mm: a trial whose fingers push the object farther while "
+        f"closing fails with phase 'closing' (default {close_mm:g}; inf: not judged)",
+    )
+    p.add_argument(
+        "--close-slip-deg",
+        type=float,
+        default=close_deg,
+        help=f"closing-drift orientation threshold, degrees (default {close_deg:g}; inf: not judged)",
     )
     p.add_argument(
         "--demonstration",
@@ -240,6 +255,8 @@ def run_coverage(args: argparse.Namespace) -> int:
         progress=not args.no_progress,
         slip_distance=args.slip_mm / 1000.0,
         slip_angle=math.radians(args.slip_deg),
+        close_slip_distance=args.close_slip_mm / 1000.0,
+        close_slip_angle=math.radians(args.close_slip_deg),
     )
     print(f"simulator: {simulator}, protocol: coverage, {result.parameters['wrenches']} wrenches")
     print(result.table())
@@ -290,6 +307,8 @@ def run(args: argparse.Namespace) -> int:
             shift_to_com=args.shift_to_com,
             simulator=sim,
             protocol=protocol,
+            close_slip_distance=args.close_slip_mm / 1000.0,
+            close_slip_angle=math.radians(args.close_slip_deg),
             **extra,
         )
     if simulator == "both":
