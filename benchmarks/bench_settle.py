@@ -69,7 +69,7 @@ def main() -> None:
     sims = ("bullet", "mujoco") if args.simulator == "both" else (args.simulator,)
     hand = load_hand(args.hand)
     settings = QUICK if args.quick else FULL
-    totals = {s: [0, 0] for s in sims}
+    totals = {s: [0, 0, 0] for s in sims}
     walls = {s: 0.0 for s in sims}
     lines = []
     for task in TASKS:
@@ -94,13 +94,17 @@ def main() -> None:
             )
             walls[sim] += time.perf_counter() - t0
             trials = [(g, i, t) for g, gv in zip(fc, v.grasps) for i, t in enumerate(gv.trials)]
-            ok = sum(t.failure != "settle" for _, _, t in trials)
+            # Survived settling: held through it; a closing failure (pushed beyond the closing
+            # drift thresholds: not the planned grasp) never got there and is counted apart.
+            ok = sum(t.failure in ("", "disturbance") for _, _, t in trials)
+            closing = sum(t.failure == "closing" for _, _, t in trials)
             totals[sim][0] += ok
             totals[sim][1] += len(trials)
+            totals[sim][2] += closing
             close = np.array([t.close_duration for _, _, t in trials])
             lines.append(
                 f"{task:<16} {sim:<7} {ok:>4}/{len(trials):<4} {100 * ok / len(trials):6.1f} %"
-                f"   closing lasted {1000 * np.median(close):.0f} ms median, "
+                f"   ({closing} failed at closing) closing lasted {1000 * np.median(close):.0f} ms median, "
                 f"{1000 * close.max():.0f} ms max"
             )
             for rank, (g, gv) in enumerate(zip(fc, v.grasps)):
@@ -133,10 +137,10 @@ def main() -> None:
                     )
     print("\n".join(lines))
     for sim in sims:
-        ok, n = totals[sim]
+        ok, n, closing = totals[sim]
         print(
-            f"ALL {sim:<7} {ok}/{n} = {100 * ok / n:.1f} % survive settling "
-            f"({walls[sim]:.1f} s wall)"
+            f"ALL {sim:<7} {ok}/{n} = {100 * ok / n:.1f} % survive settling, {closing} failed "
+            f"at closing ({walls[sim]:.1f} s wall)"
         )
     if extra:
         print(f"options: {both} (both simulators), {extra} (MuJoCo)")
