@@ -2,6 +2,7 @@
 that survive settling under gravity, per task and simulator, and why each drop dropped.
 
     .venv/bin/python benchmarks/bench_settle.py [--quick] [--trials N] [--grasps G] [--hand NAME]
+        [--robust N]
         [--simulator both|bullet|mujoco] [--seed S] [--set KEY=VALUE ...] [--mujoco-set KEY=VALUE ...]
 
 On the three Table 1 tasks (mouse sliding, plug insertion, bulb screwing) the Barrett is planned
@@ -33,7 +34,7 @@ import numpy as np
 
 from taskwrench.experiments.common import FULL, QUICK, plan_held_out
 from taskwrench.experiments.table1 import SLIP_DEG, SLIP_MM
-from taskwrench.planning import BUNDLED_HANDS, load_hand, rerank
+from taskwrench.planning import BUNDLED_HANDS, PlanRequest, load_hand, plan, rerank
 from taskwrench.simulators.mujoco_exec import closing_diagnosis
 from taskwrench.validation import validate
 
@@ -47,6 +48,16 @@ def _value(text: str):
         return text
 
 
+def robust_ranking(p, hand, samples: int) -> list:
+    """The held-out plan's search again (the same request as ``plan_task``), ranked by
+    ``robust_q`` over ``samples`` perturbations of the best ``robust_pool`` grasps by Q."""
+    nominal = PlanRequest.from_dict(p.result.request)
+    request = nominal.replace(
+        objective="robust_q", robust_samples=samples, top=nominal.robust_pool, progress=False
+    )
+    return plan(hand, p.obj, p.planning_twc, request).grasps
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="the quick search (default: the full)")
@@ -54,6 +65,14 @@ def main() -> None:
     ap.add_argument("--grasps", type=int, default=5)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--hand", choices=sorted(BUNDLED_HANDS), default="barrett")
+    ap.add_argument(
+        "--robust",
+        type=int,
+        default=0,
+        metavar="N",
+        help="rank by robust_q over N seeded object-pose perturbations (the planner's robust "
+        "ranking of the best robust_pool grasps by coverage); default 0: by Q",
+    )
     ap.add_argument("--simulator", choices=("both", "bullet", "mujoco"), default="both")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--mujoco-set", action="append", default=[], metavar="KEY=VALUE")
@@ -74,7 +93,13 @@ def main() -> None:
     lines = []
     for task in TASKS:
         p = plan_held_out(hand, task, settings, args.seed)
-        fc = [g for g in rerank(p.result, "coverage").grasps if g.force_closure][: args.grasps]
+        if args.robust:
+            t0 = time.perf_counter()
+            ranked = robust_ranking(p, hand, args.robust)
+            lines.append(f"{task:<16} robust ranking: {time.perf_counter() - t0:.1f} s")
+        else:
+            ranked = rerank(p.result, "coverage").grasps
+        fc = [g for g in ranked if g.force_closure][: args.grasps]
         seq = p.held.subset(slice(0, 1))
         for sim in sims:
             kw = extra if sim == "mujoco" else both
