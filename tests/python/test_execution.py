@@ -185,11 +185,12 @@ def test_a_planned_plug_grasp_against_the_palm_is_not_kicked_out_at_release():
     the fingers pushed the plug beyond it, the grasp that holds is not the planned one and the
     trial fails with phase "closing" (measured on this grasp: 6 of 10 in Bullet, 4 of 10 in
     MuJoCo). With the drift not judged (inf), the trials hold as before. The plan is Table 1's
-    own (full settings, seed 0, last demonstration held out)."""
+    own (full settings, seed 0, last demonstration held out), with the box-link Barrett the
+    regression was found on (the true-shape hand's best palm grasp of the plug is another)."""
     from taskwrench.experiments.common import FULL, plan_held_out
     from taskwrench.planning import load_hand, rerank
 
-    hand = load_hand("barrett")
+    hand = load_hand("barrett_boxes")
     p = plan_held_out(hand, "plug_insertion", FULL, 0)
     palm = [
         g
@@ -225,20 +226,17 @@ def test_a_planned_plug_grasp_against_the_palm_is_not_kicked_out_at_release():
             assert t.close_slip_distance_threshold == req.close_slip_distance
             assert t.close_slip_angle_threshold == req.close_slip_angle
     assert any(t.failure == "closing" for t in runs["bullet"])
-    # Not judged: the drifted trials go on and the free-object closing holds the plug.
+    # Not judged: the drifted trials go on, none is kicked out at release, and the free-object
+    # closing holds the plug in most trials (measured 8 of 10; the other two, pushed 12.6 mm /
+    # 16 deg and 8 mm / 15 deg while closing, turn past 10 deg while settling).
     free = validate(
-        hand,
-        p.obj,
-        [palm[0]],
-        np.zeros((10, 6)),
-        trials=10,
-        seed=0,
-        progress=False,
-        close_slip_distance=math.inf,
-        close_slip_angle=math.inf,
-    )
-    assert sum(t.success for t in free.grasps[0].trials) >= 9
-    assert not any(t.failure == "closing" for t in free.grasps[0].trials)
+        hand, p.obj, [palm[0]], np.zeros((10, 6)), trials=10, seed=0, progress=False,
+        close_slip_distance=math.inf, close_slip_angle=math.inf,
+    )  # fmt: skip
+    free_trials = free.grasps[0].trials
+    assert not [t.seed for t in free_trials if t.failure == "settle" and t.failure_time < 0.1]
+    assert sum(t.success for t in free_trials) >= 7
+    assert not any(t.failure == "closing" for t in free_trials)
     held = validate(
         hand,
         p.obj,
