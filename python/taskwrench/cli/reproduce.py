@@ -5,6 +5,7 @@ and one self-contained HTML report with every figure, table, command, seed and v
 from __future__ import annotations
 
 import argparse
+import time
 
 from taskwrench.experiments import EXPERIMENTS
 from taskwrench.io import check_output_dir
@@ -46,6 +47,7 @@ def run(args: argparse.Namespace) -> int:
     from taskwrench.experiments.report import reproduce
 
     check_output_dir(args.out, force=args.force)
+    start = time.perf_counter()
     report = reproduce(
         args.out,
         quick=args.quick,
@@ -54,5 +56,8 @@ def run(args: argparse.Namespace) -> int:
         progress=not args.no_progress,
         simulator=args.simulator,
     )
-    print(f"wrote {report} and {report.with_name('results.json')}")
+    print(
+        f"wrote {report} and {report.with_name('results.json')} "
+        f"in {time.perf_counter() - start:.1f} s"
+    )
     return 0

@@ -6,6 +6,9 @@
   grasps, coverage-coloured TWCs, Q-k curves;
 * :mod:`~taskwrench.experiments.table1` - Table 1 in simulation: the grasps executed under a
   held-out demonstration, success rates and rank correlations;
+* :mod:`~taskwrench.experiments.coverage_study` - measured task coverage (issue 23): breaking
+  scales of a force-limited hand against Q, q_hand and epsilon, within and across grasps, and
+  Table 1 again with the force-limited hand;
 * :func:`~taskwrench.experiments.report.reproduce` - all of them, one HTML report.
 
 Each experiment is ``run(out_dir, quick=False, seed=0, *, advance=None)``: it writes PNG figures
@@ -15,13 +18,14 @@ exactly (``timing`` excepted).
 
 from __future__ import annotations
 
-from taskwrench.experiments import fig14, figs10_12, table1
+from taskwrench.experiments import coverage_study, fig14, figs10_12, table1
 from taskwrench.experiments.registry import EXPERIMENTS, check_names, run_experiment
 from taskwrench.experiments.report import reproduce
 
 __all__ = [
     "EXPERIMENTS",
     "check_names",
+    "coverage_study",
     "fig14",
     "figs10_12",
     "reproduce",

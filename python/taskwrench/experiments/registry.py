@@ -9,12 +9,17 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from taskwrench.experiments import fig14, figs10_12, table1
+from taskwrench.experiments import coverage_study, fig14, figs10_12, table1
 
 __all__ = ["EXPERIMENTS", "check_names", "run_experiment"]
 
 # Name -> module, in the order the report shows them.
-EXPERIMENTS = {"figs10_12": figs10_12, "fig14": fig14, "table1": table1}
+EXPERIMENTS = {
+    "figs10_12": figs10_12,
+    "fig14": fig14,
+    "table1": table1,
+    "coverage": coverage_study,
+}
 
 
 def check_names(names: Any) -> list[str]:

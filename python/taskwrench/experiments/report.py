@@ -210,10 +210,11 @@ def reproduce(
         bar.update(1)
 
     docs: dict[str, Any] = {}
-    plans: dict[Any, Any] = {}  # fig14 and table1 search the same tasks: once each, shared
+    # fig14, table1 and coverage search the same tasks: once each, shared
+    plans: dict[Any, Any] = {}
     try:
         for n in names:
-            shared = {"plans": plans} if n in ("fig14", "table1") else {}
+            shared = {"plans": plans} if n in ("fig14", "table1", "coverage") else {}
             if n == "table1":
                 shared["simulator"] = simulator
             docs[n] = EXPERIMENTS[n].run(out, quick=quick, seed=seed, advance=advance, **shared)

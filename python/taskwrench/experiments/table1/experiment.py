@@ -39,7 +39,7 @@ from taskwrench.simulators import SIMULATORS, check_simulator
 from taskwrench.simulators.agreement import compare
 from taskwrench.validation import validate
 
-__all__ = ["run", "steps"]
+__all__ = ["arms", "execute_arms", "run", "steps"]
 
 
 def steps(quick: bool) -> int:
@@ -59,6 +59,37 @@ def arms(result: Any) -> tuple[Any, Any, bool]:
         if lower:
             ge = lower[0]
     return gq, ge, same
+
+
+def execute_arms(
+    hand: Any,
+    obj: Any,
+    grasps: list[Any],
+    sequence: Any,
+    sims: list[str],
+    trials: int,
+    run_kw: dict[str, Any],
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The Table 1 cells of one task: the two arms ``grasps`` = [best-Q, epsilon arm] executed
+    ``trials`` times under ``sequence`` in each simulator of ``sims``.
+
+    ``run_kw`` goes to :func:`taskwrench.validation.validate` as it is (seed, slip thresholds,
+    threads, and any execution option: the coverage study passes ``backdrivable=True`` for the
+    force-limited hand).
+
+    Returns
+    -------
+    (cells, runs)
+        ``cells[sim]`` = {"coverage": cell, "epsilon": cell} (:func:`stats.cell`);
+        ``runs[sim]`` the validation result.
+    """
+    cells: dict[str, Any] = {}
+    runs: dict[str, Any] = {}
+    for sim in sims:
+        v = validate(hand, obj, grasps, sequence, trials=trials, simulator=sim, **run_kw)
+        runs[sim] = v
+        cells[sim] = {"coverage": cell(v.grasps[0]), "epsilon": cell(v.grasps[1])}
+    return cells, runs
 
 
 def spread_in_q(grasps: list[Any], n: int) -> list[Any]:
@@ -139,11 +170,10 @@ def run(
         corr_fail: dict[str, dict[str, int]] = {}
         for sim in sims:
             with timed(timing, f"{task}: execute ({sim})"):
-                v = validate(
-                    hand, obj, [gq, ge], sequence, trials=sizes.trials, simulator=sim, **run_kw
-                )
+                one, ran = execute_arms(hand, obj, [gq, ge], sequence, [sim], sizes.trials, run_kw)
+                v = ran[sim]
                 runs_t1[sim].append(v)
-                cells[sim] = {"coverage": cell(v.grasps[0]), "epsilon": cell(v.grasps[1])}
+                cells.update(one)
                 if fc:
                     # Settling does not depend on the sequence: one sample keeps it short.
                     c = validate(

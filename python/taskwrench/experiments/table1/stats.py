@@ -4,6 +4,7 @@ the rank correlations of success with Q and epsilon (Spearman, bootstrap interva
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -48,25 +49,41 @@ def spearman(x: Any, y: Any) -> dict[str, Any]:
     return {"rho": float(r.statistic), "p": float(r.pvalue), "n": n, "note": ""}
 
 
+def _row_pearson(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Pearson correlation of each row of ``a`` with the same row of ``b`` ((n, m) each)."""
+    a = a - a.mean(axis=1, keepdims=True)
+    b = b - b.mean(axis=1, keepdims=True)
+    return (a * b).sum(axis=1) / np.sqrt((a * a).sum(axis=1) * (b * b).sum(axis=1))
+
+
+def _resamples(size: int, n: int, seed: int) -> np.ndarray:
+    """(n, size) bootstrap indices: the same draws as ``n`` calls of
+    ``rng.integers(0, size, size)`` in turn."""
+    return np.random.default_rng(seed).integers(0, size, (n, size))
+
+
+def _varied(*rows: np.ndarray) -> np.ndarray:
+    """Rows where every one of ``rows`` ((n, m) each) varies."""
+    return np.logical_and.reduce([np.ptp(r, axis=1) > 0 for r in rows])
+
+
 def bootstrap_spearman(x: Any, y: Any, n: int, seed: int) -> dict[str, Any]:
     """:func:`spearman` with a percentile bootstrap 95 % interval (resampling the grasps).
 
     Resamples where either variable is constant are skipped (rank correlation is undefined
-    there); ``ci`` is None when fewer than half of them were usable.
+    there); ``ci`` is None when fewer than half of them were usable. The resamples are ranked
+    and correlated all at once (Spearman's rho is Pearson's on mid-ranks).
     """
     out = spearman(x, y)
     out["ci"] = None
     if out["rho"] is None:
         return out
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    rng = np.random.default_rng(seed)
-    rhos = []
-    for _ in range(n):
-        i = rng.integers(0, x.size, x.size)
-        if np.ptp(x[i]) == 0 or np.ptp(y[i]) == 0:
-            continue
-        rhos.append(stats.spearmanr(x[i], y[i]).statistic)
-    if len(rhos) >= n / 2:
+    i = _resamples(x.size, n, seed)
+    xs, ys = x[i], y[i]
+    keep = _varied(xs, ys)
+    rhos = _row_pearson(stats.rankdata(xs[keep], axis=1), stats.rankdata(ys[keep], axis=1))
+    if rhos.size >= n / 2:
         out["ci"] = [float(np.percentile(rhos, 2.5)), float(np.percentile(rhos, 97.5))]
     return out
 
@@ -92,28 +109,37 @@ def partial_spearman(success: Any, q: Any, eps: Any, n: int, seed: int) -> dict[
             "note": f"undefined: only {s.size} grasps",
         }
 
-    def one(i: np.ndarray) -> float | None:
-        if min(np.ptp(s[i]), np.ptp(qv[i]), np.ptp(ev[i])) == 0:
-            return None
-        r = np.corrcoef([stats.rankdata(s[i]), stats.rankdata(qv[i]), stats.rankdata(ev[i])])
-        return _partial(r[0, 1], r[0, 2], r[1, 2])
+    def many(i: np.ndarray) -> np.ndarray:
+        """The partial rho of each resample (rows of ``i``); NaN where undefined."""
+        ss, qq, ee = s[i], qv[i], ev[i]
+        out = np.full(i.shape[0], np.nan)
+        keep = _varied(ss, qq, ee)
+        if not keep.any():
+            return out
+        rs, rq, re = (stats.rankdata(v[keep], axis=1) for v in (ss, qq, ee))
+        r_sq, r_se, r_qe = _row_pearson(rs, rq), _row_pearson(rs, re), _row_pearson(rq, re)
+        d = (1 - r_se**2) * (1 - r_qe**2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            p = np.where(d > 1e-12, (r_sq - r_se * r_qe) / np.sqrt(np.maximum(d, 1e-300)), np.nan)
+        out[keep] = p
+        return out
 
-    rho = one(np.arange(s.size))
-    if rho is None:
+    rho = many(np.arange(s.size)[None, :])[0]
+    if not np.isfinite(rho):
         return {
             "rho": None,
             "ci": None,
             "n": int(s.size),
             "note": "undefined: success, Q or epsilon is constant",
         }
-    rng = np.random.default_rng(seed)
-    boots = [v for v in (one(rng.integers(0, s.size, s.size)) for _ in range(n)) if v is not None]
+    boots = many(_resamples(s.size, n, seed))
+    boots = boots[np.isfinite(boots)]
     ci = (
         [float(np.percentile(boots, 2.5)), float(np.percentile(boots, 97.5))]
-        if len(boots) >= n / 2
+        if boots.size >= n / 2
         else None
     )
-    return {"rho": rho, "ci": ci, "n": int(s.size), "note": ""}
+    return {"rho": float(rho), "ci": ci, "n": int(s.size), "note": ""}
 
 
 def failures(trials: list[Any]) -> dict[str, int]:
@@ -137,15 +163,18 @@ def cell(gv: Any) -> dict[str, Any]:
     }
 
 
-def overall(tasks: dict[str, Any], sim: str, n: int) -> dict[str, Any]:
-    """The two arms over every task in one simulator (``n`` trials per cell): rates, successes,
-    Fisher's exact p of coverage against epsilon, failures by phase."""
-    cs = sum(tasks[t]["cells"][sim]["coverage"]["successes"] for t in TASKS)
-    es = sum(tasks[t]["cells"][sim]["epsilon"]["successes"] for t in TASKS)
-    total = n * len(TASKS)
+def overall(
+    tasks: dict[str, Any], sim: str, n: int, names: Sequence[str] = TASKS
+) -> dict[str, Any]:
+    """The two arms over the tasks ``names`` (default Table 1's) in one simulator (``n`` trials
+    per cell): rates, successes, Fisher's exact p of coverage against epsilon, failures by
+    phase."""
+    cs = sum(tasks[t]["cells"][sim]["coverage"]["successes"] for t in names)
+    es = sum(tasks[t]["cells"][sim]["epsilon"]["successes"] for t in names)
+    total = n * len(names)
     fisher = stats.fisher_exact([[cs, total - cs], [es, total - es]]).pvalue
     failed = dict.fromkeys(_core.protocol.FAILURE_PHASES, 0)
-    for t in TASKS:
+    for t in names:
         for arm in ("coverage", "epsilon"):
             for k, c in tasks[t]["cells"][sim][arm]["failures"].items():
                 failed[k] = failed.get(k, 0) + c

@@ -1,0 +1,60 @@
+"""What the coverage study runs: the tasks, the sizes, and the protocol parameters changed after
+seeing results (none)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+__all__ = ["CHANGED_AFTER_RESULTS", "SIZES", "TASKS", "Sizes"]
+
+#: The three Table 1 tasks plus pencil writing and hammer striking (``taskwrench.demos.TASKS``).
+TASKS = ("mouse_sliding", "plug_insertion", "bulb_screwing", "pencil_writing", "hammer_striking")
+
+#: Protocol parameters changed after seeing results, each ``{"parameter", "from", "to", "why"}``.
+#: The study runs the coverage protocol's native defaults (``_core.CoverageRequest``,
+#: ``_core.ExecutionRequest``); nothing was changed after seeing its numbers.
+CHANGED_AFTER_RESULTS: tuple[dict[str, str], ...] = ()
+
+
+@dataclass(frozen=True)
+class Sizes:
+    """How much the coverage study measures.
+
+    Attributes
+    ----------
+    tasks : tuple of str
+        The tasks, in order.
+    grasps : int
+        Force-closure grasps per task measured in MuJoCo, stratified over Q and epsilon.
+    bullet_grasps : int
+        Of those, how many (again stratified) are measured in Bullet too: Bullet's holds are
+        several times slower than MuJoCo's.
+    wrenches : int
+        Task wrenches N per grasp (stratified draw from the held-out demonstration).
+    table1_trials : int
+        Trials per Table 1 cell, for both hands and both simulators.
+    convergence_grasps, convergence_wrenches : int
+        The convergence check (first task): grasps and wrenches re-measured with the internal
+        step halved and the hold time doubled (0: no check).
+    bootstrap : int
+        Bootstrap resamples of the grasps for every interval.
+    """
+
+    tasks: tuple[str, ...]
+    grasps: int
+    bullet_grasps: int
+    wrenches: int
+    table1_trials: int
+    convergence_grasps: int
+    convergence_wrenches: int
+    bootstrap: int
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+SIZES = {
+    True: Sizes(TASKS[:3], 6, 1, 8, 3, 0, 0, 200),
+    False: Sizes(TASKS, 30, 6, 32, 20, 3, 8, 2000),
+}
