@@ -3,10 +3,12 @@ seeing results (none)."""
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Any
 
-__all__ = ["CHANGED_AFTER_RESULTS", "SIZES", "TASKS", "Sizes"]
+from taskwrench.experiments.common import FULL, QUICK, Settings
+
+__all__ = ["CHANGED_AFTER_RESULTS", "SEARCH", "SIZES", "TASKS", "Sizes"]
 
 #: The three Table 1 tasks plus pencil writing and hammer striking (``taskwrench.demos.TASKS``).
 TASKS = ("mouse_sliding", "plug_insertion", "bulb_screwing", "pencil_writing", "hammer_striking")
@@ -15,6 +17,24 @@ TASKS = ("mouse_sliding", "plug_insertion", "bulb_screwing", "pencil_writing", "
 #: The study runs the coverage protocol's native defaults (``_core.CoverageRequest``,
 #: ``_core.ExecutionRequest``); nothing was changed after seeing its numbers.
 CHANGED_AFTER_RESULTS: tuple[dict[str, str], ...] = ()
+
+
+#: The search the study's grasps come from: the experiments' grid (``common.QUICK`` / ``FULL``)
+#: with pitches every 5 degrees and a 5-value preshape grid, on a seeded subset of 600 (quick) or
+#: 6,000 (full) candidates. Table 1's search (3,000 candidates, 5 pitches, 3-value preshapes)
+#: leaves the plug with 6 force-closure grasps and the bulb with 16, short of the 30 the study
+#: needs; this one gives 58 and 46 (mouse 66). Table 1 again uses Table 1's own search.
+SEARCH: dict[bool, Settings] = {
+    quick: replace(
+        base,
+        pitches_deg=tuple(float(p) for p in range(-30, 31, 5)),
+        n_free=5,
+        n_thumb=5,
+        n_synergy=5,
+        max_candidates=600 if quick else 6000,
+    )
+    for quick, base in ((True, QUICK), (False, FULL))
+}
 
 
 @dataclass(frozen=True)
@@ -56,5 +76,5 @@ class Sizes:
 
 SIZES = {
     True: Sizes(TASKS[:3], 6, 1, 8, 3, 0, 0, 200),
-    False: Sizes(TASKS, 30, 6, 32, 20, 3, 8, 2000),
+    False: Sizes(TASKS, 30, 4, 12, 20, 3, 8, 2000),
 }

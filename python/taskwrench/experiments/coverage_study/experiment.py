@@ -24,7 +24,12 @@ from taskwrench.experiments.common import (
     timed,
     write_json,
 )
-from taskwrench.experiments.coverage_study.config import CHANGED_AFTER_RESULTS, SIZES, Sizes
+from taskwrench.experiments.coverage_study.config import (
+    CHANGED_AFTER_RESULTS,
+    SEARCH,
+    SIZES,
+    Sizes,
+)
 from taskwrench.experiments.coverage_study.interpretation import interpretation
 from taskwrench.experiments.coverage_study.plots import plot_curves, plot_scatter
 from taskwrench.experiments.coverage_study.selection import stratified
@@ -246,6 +251,8 @@ def run(
     """
     out, advance, settings, doc = start_run("coverage", out_dir, quick, seed, advance)
     sizes = SIZES[bool(quick)] if sizes is None else sizes
+    search = SEARCH[bool(quick)]
+    doc["search"] = search.to_dict()
     if not isinstance(sizes, Sizes):
         raise ValueError(f"sizes: expected a coverage_study.Sizes, got {type(sizes).__name__}")
     doc["sizes"] = sizes.to_dict()
@@ -264,7 +271,7 @@ def run(
     )
     for ti, task in enumerate(sizes.tasks):
         with timed(timing, f"{task}: plan"):
-            p = plan_held_out(hand, task, settings, seed, plans)
+            p = plan_held_out(hand, task, search, seed, plans)
         result, obj = p.result, p.obj
         k0 = float(result.k)
         fc = [g for g in result.grasps if g.force_closure]
@@ -300,11 +307,14 @@ def run(
             "held_out_demonstration": p.held_label,
             "task_gravity": parameters["mujoco"]["task_gravity"],
             "search": search_numbers(result),
+            "search_settings": search.to_dict(),
             "force_closure_candidates": len(fc),
             "grasps": {s: records[s][task] for s in sims},
         }
-        if task in TABLE1_TASKS:
-            gq, ge, same = arms(result)
+        if task in TABLE1_TASKS and sizes.table1_trials:
+            with timed(timing, f"{task}: plan (table 1)"):
+                p = plan_held_out(hand, task, settings, seed, plans)
+            gq, ge, same = arms(p.result)
             seq = (
                 p.held
                 if settings.max_sequence is None
@@ -321,7 +331,7 @@ def run(
                 "epsilon": grasp_numbers(ge),
             }
             advance(f"coverage {task}: table 1")
-    t1_tasks = [t for t in sizes.tasks if t in TABLE1_TASKS]
+    t1_tasks = [t for t in sizes.tasks if t in TABLE1_TASKS and sizes.table1_trials]
     res: dict[str, Any] = {
         "simulators": sims,
         "tasks": tasks,
