@@ -59,7 +59,8 @@ HANDS = {"ratchet": {}, "force_limited": {"backdrivable": True}}
 def steps(quick: bool) -> int:
     """Progress steps of :func:`run`: per task measured, Table 1 per Table 1 task, the figures."""
     sizes = SIZES[bool(quick)]
-    return len(sizes.tasks) + sum(t in TABLE1_TASKS for t in sizes.tasks) + 1
+    table1 = sum(t in TABLE1_TASKS for t in sizes.tasks) if sizes.table1_trials else 0
+    return len(sizes.tasks) + table1 + 1
 
 
 def _grasp_record(g: Any, gc: Any, gh: np.ndarray) -> dict[str, Any]:

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.ticker import FormatStrFormatter
 
 from taskwrench.io import save_figure
 
@@ -64,6 +65,8 @@ def plot_curves(res: dict[str, Any], task: str, path: Path, sim: str = "mujoco")
             fontsize=7,
         )
         ax.set_xscale("log")
+        ax.xaxis.set_major_formatter(FormatStrFormatter("%g"))
+        ax.xaxis.set_minor_formatter(FormatStrFormatter(""))
         ax.set_xlabel("k (N)")
         ax.grid(alpha=0.3)
     if not picks:
