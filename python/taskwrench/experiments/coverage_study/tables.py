@@ -10,7 +10,28 @@ from taskwrench.experiments.common import fmt, table
 from taskwrench.experiments.coverage_study.interpretation import best_predictor, goal_met
 from taskwrench.experiments.table1.config import PAPER, PAPER_OVERALL
 
-__all__ = ["add_tables", "corr_cell"]
+__all__ = ["DEFINITIONS", "add_tables", "corr_cell"]
+
+#: What every number of the correlation table is (see :mod:`.stats`).
+DEFINITIONS = (
+    ("s_i*", "breaking scale of wrench w_i: the largest s at which the force-limited hand holds "
+     "s w_i (ramped 0.1 s, held 0.3 s from the settled snapshot) within the slip thresholds; "
+     "bracket doubling then 6 bisections (_core.CoverageRequest defaults)"),
+    ("g(w_i), Q(k)", "the planner's gauge of the planned contacts (GraspWrenchSpace.gauge); Q(k) "
+     "= share of the N wrenches with g <= k (eq. 9)"),
+    ("g_hand(w_i), q_hand", "the fingertip force the hand needs against w_i from the hand LP "
+     "(planning.hand_coverage.hand_gauges: friction cones and joint torque limits); the hand "
+     "holds s w iff s g_hand <= F, F = fingertip_force; q_hand(s0) = share with s0 g_hand <= F"),
+    ("c (N)", "the task's fitted budget: log c = mean(log s_i* + log g_i) over every bracketed "
+     "wrench with s* > 0 of every grasp executed as planned"),
+    ("s0", "c / k0: the scale at which Q_sim corresponds to Q(k0) under s* = c / g"),
+    ("Q_sim(s0)", "share of a grasp's N wrenches with s_i* >= s0"),
+    ("k_m", "measured: min_i s_i*; predicted 1 / max_i g_i (eq. 6) and F / max_i g_hand"),
+    ("intervals", "percentile bootstrap 95 %, resampling grasps, seeded (table1.stats)"),
+    ("not executed as planned", "drifted beyond the closing thresholds (close_slip_distance / "
+     "close_slip_angle) on release and settling, or fewer than two pressing links: counted, "
+     "no wrench applied, left out of every correlation"),
+)  # fmt: skip
 
 
 def corr_cell(c: dict[str, Any] | None) -> str:
@@ -35,6 +56,7 @@ def add_tables(doc: dict[str, Any], res: dict[str, Any]) -> None:
     sims = res["simulators"]
     stats = res["statistics"]
     tasks = list(res["tasks"])
+    table(doc, "Definitions", ["quantity", "definition"], [list(r) for r in DEFINITIONS])
     table(
         doc,
         "Grasps measured: force-closure candidates of the search, grasps measured (stratified "
