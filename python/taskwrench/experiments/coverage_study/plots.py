@@ -44,10 +44,10 @@ def plot_curves(res: dict[str, Any], task: str, path: Path, sim: str = "mujoco")
     axes = fig.subplots(1, 2, sharey=True)
     picks = []
     if recs:
-        picks = [
-            ("best Q", max(recs, key=lambda r: (r["q"], -r["candidate_index"]))),
-            ("best epsilon", max(recs, key=lambda r: (r["epsilon"], -r["candidate_index"]))),
-        ]
+        bq = max(recs, key=lambda r: (r["q"], -r["candidate_index"]))
+        be = max(recs, key=lambda r: (r["epsilon"], -r["candidate_index"]))
+        same = " (the same grasp)" if bq is be else ""
+        picks = [("best Q", bq), ("best epsilon" + same, be)]
     for ax, (label, r) in zip(axes, picks):
         g = _inf(r["gauges"])
         s = _arr(r["breaking_scales"])
