@@ -164,7 +164,14 @@ def interpretation(res: dict[str, Any]) -> str:
             continue
         st = res["statistics"][sim]
         tasks = list(st["tasks"])
-        parts.append(f"{_NAMES[sim]}.")
+        if sim == "bullet":
+            counts = sorted({st["tasks"][t]["grasps"] for t in tasks})
+            parts.append(
+                "Bullet, on fewer grasps (a stratified subset of MuJoCo's: "
+                f"{'/'.join(str(c) for c in counts)} per task; its holds are slower)."
+            )
+        else:
+            parts.append(f"{_NAMES[sim]}.")
         for t in tasks:
             parts.append(_task_text(t.replace("_", " "), st["tasks"][t], detailed=sim == "mujoco"))
         parts.append(_task_text("Pooled", st["pooled"], detailed=False))
