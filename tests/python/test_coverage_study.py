@@ -147,6 +147,8 @@ def _stats(q, qh, e, wmean):
         "grasps": 30,
         "executed": 28,
         "not_executed": 2,
+        "not_executed_drifted": 2,
+        "median_not_executed_drift_mm": 40.0,
         "wrenches": 28 * 32,
         "wrenches_censored_high": 3,
         "wrenches_broke_at_min": 0,
@@ -195,6 +197,7 @@ def test_interpretation_says_where_q_predicts():
     assert "at or above the 0.85 goal" in text
     assert "the across-grasp goal is met on 1 of 1 tasks (mouse sliding), enough" in text
     assert "2 not, left out" in text and "3 of 896 wrenches held at the largest scale" in text
+    assert "Of those, 2 drifted beyond the closing thresholds" in text and "40 mm" in text
     assert "changed after seeing results: none" in text
 
 

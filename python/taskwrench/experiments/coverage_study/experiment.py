@@ -63,15 +63,19 @@ def steps(quick: bool) -> int:
     return len(sizes.tasks) + table1 + 1
 
 
-def _grasp_record(g: Any, gc: Any, gh: np.ndarray) -> dict[str, Any]:
+def _grasp_record(g: Any, gc: Any, gh: np.ndarray, close: tuple[float, float]) -> dict[str, Any]:
     """One measured grasp: the planner's numbers, the per-wrench pairs and the within-grasp
-    numbers (JSON-ready; inf and NaN become None on writing)."""
+    numbers (JSON-ready; inf and NaN become None on writing). ``close``: the closing thresholds
+    (m, rad), to say why a grasp was not executed as planned (``drifted`` beyond them, else too
+    few pressing links)."""
     executed = bool(gc.executed_as_planned)
+    drifted = gc.close_slip_distance > close[0] or gc.close_slip_angle > close[1]
     with np.errstate(divide="ignore"):
         rho_hand = spearman(gc.breaking_scales, inverse_ranks(gh)) if executed else math.nan
     return {
         **grasp_numbers(g),
         "executed_as_planned": executed,
+        "drifted": bool(drifted),
         "close_slip_mm": 1000.0 * gc.close_slip_distance,
         "close_slip_deg": math.degrees(gc.close_slip_angle),
         "gauges": gc.gauges,
@@ -95,8 +99,11 @@ def _measure(
     cv = measure_coverage(
         hand, obj, grasps, task, wrenches=n, seed=seed, simulator=sim, progress=False, **options
     )
+    ex = cv.parameters["execution"]
+    close = (float(ex["close_slip_distance"]), float(ex["close_slip_angle"]))
     records = [
-        _grasp_record(g, gc, hand_gauges(g, hand, cv.wrenches)) for g, gc in zip(grasps, cv.grasps)
+        _grasp_record(g, gc, hand_gauges(g, hand, cv.wrenches), close)
+        for g, gc in zip(grasps, cv.grasps)
     ]
     return cv, records
 
@@ -126,6 +133,12 @@ def summarize(
         "grasps": len(records),
         "executed": len(done),
         "not_executed": len(records) - len(done),
+        "not_executed_drifted": sum(r["drifted"] for r in records if not r["executed_as_planned"]),
+        "median_not_executed_drift_mm": float(
+            np.median([r["close_slip_mm"] for r in records if not r["executed_as_planned"]])
+        )
+        if len(records) > len(done)
+        else None,
         "not_executed_candidates": [
             r["candidate_index"] for r in records if not r["executed_as_planned"]
         ],
@@ -152,6 +165,7 @@ def pooled(per_task: dict[str, Any], records: dict[str, list[Any]], n: int, seed
         "grasps": sum(v["grasps"] for v in per_task.values()),
         "executed": sum(v["executed"] for v in per_task.values()),
         "not_executed": sum(v["not_executed"] for v in per_task.values()),
+        "not_executed_drifted": sum(v["not_executed_drifted"] for v in per_task.values()),
         "wrenches_censored_high": sum(v["wrenches_censored_high"] for v in per_task.values()),
         "wrenches_broke_at_min": sum(v["wrenches_broke_at_min"] for v in per_task.values()),
         "wrenches": sum(v["wrenches"] for v in per_task.values()),

@@ -75,6 +75,20 @@ def _task_text(name: str, st: dict[str, Any], detailed: bool) -> str:
     if st["not_executed"]:
         parts[-1] += f" ({st['not_executed']} not, left out)"
     parts[-1] += "."
+    if st["not_executed"] and "not_executed_drifted" in st:
+        drift = st["not_executed_drifted"]
+        median = st.get("median_not_executed_drift_mm")
+        parts.append(
+            f"Of those, {drift} drifted beyond the closing thresholds when released into the "
+            "force-limited squeeze"
+            + (f" (median drift {median:.0f} mm)" if median is not None else "")
+            + (
+                f" and {st['not_executed'] - drift} had fewer than two pressing links"
+                if drift < st["not_executed"]
+                else ""
+            )
+            + ": the planned contacts do not hold the object statically in this hand."
+        )
     if w["mean"] is None:
         parts.append("No grasp gave a within-grasp correlation.")
         return " ".join(parts)

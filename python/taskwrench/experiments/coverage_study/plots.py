@@ -74,7 +74,8 @@ def plot_curves(res: dict[str, Any], task: str, path: Path, sim: str = "mujoco")
             0.5, 0.5, "no grasp executed as planned", ha="center", transform=axes[0].transAxes
         )
     axes[0].set_ylabel("share of the task wrenches")
-    axes[0].legend(fontsize=6, loc="lower right")
+    if axes[0].get_legend_handles_labels()[0]:
+        axes[0].legend(fontsize=6, loc="lower right")
     fig.suptitle(
         f"{task.replace('_', ' ')} ({sim}), fitted c = {c if c else math.nan:.3g} N", fontsize=9
     )

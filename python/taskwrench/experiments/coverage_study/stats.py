@@ -177,6 +177,13 @@ def within(rhos: Any, n: int, seed: int) -> dict[str, Any]:
     }
 
 
+def _named(d: dict[str, Any], measured: str) -> dict[str, Any]:
+    """Table 1's notes name its variables (the metric, the success rate): name ours."""
+    note = d.get("note") or ""
+    d["note"] = note.replace("the success rate", measured).replace("the metric", "the predictor")
+    return d
+
+
 def across(rows: list[dict[str, Any]], n: int, seed: int) -> dict[str, Any]:
     """Across-grasp rank correlations over the rows of :func:`grasp_numbers_at` (plus
     ``epsilon``), with bootstrap 95 % intervals (resampling grasps; ``n`` resamples, seeds
@@ -205,8 +212,8 @@ def across(rows: list[dict[str, Any]], n: int, seed: int) -> dict[str, Any]:
     }
     out: dict[str, Any] = {"q_sim": {}, "k_m": {}}
     for j, name in enumerate(PREDICTORS):
-        out["q_sim"][name] = bootstrap_spearman(pred[name], qs, n, seed + j)
-        out["k_m"][name] = bootstrap_spearman(km_pred[name], ms, n, seed + 10 + j)
+        out["q_sim"][name] = _named(bootstrap_spearman(pred[name], qs, n, seed + j), "Q_sim")
+        out["k_m"][name] = _named(bootstrap_spearman(km_pred[name], ms, n, seed + 10 + j), "min s*")
     out["partial_q_given_epsilon"] = partial_spearman(qs, pred["q"], eps, n, seed + 20)
     out["partial_q_hand_given_epsilon"] = partial_spearman(qs, pred["q_hand"], eps, n, seed + 21)
     return out

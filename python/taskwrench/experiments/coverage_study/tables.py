@@ -63,12 +63,13 @@ def add_tables(doc: dict[str, Any], res: dict[str, Any]) -> None:
         "over Q and epsilon), not executed as planned (drifted beyond the closing thresholds "
         "on release: counted, left out of every correlation), and wrenches",
         ["task", "k0 (N)", "force-closure candidates"]
-        + [f"{s}: measured / not executed / wrenches" for s in sims],
+        + [f"{s}: measured / not executed (drifted) / wrenches" for s in sims],
         [
             [t.replace("_", " "), fmt(res["tasks"][t]["k0"], 2)]
             + [str(res["tasks"][t]["force_closure_candidates"])]
             + [
-                f"{stats[s]['tasks'][t]['grasps']} / {stats[s]['tasks'][t]['not_executed']} / "
+                f"{stats[s]['tasks'][t]['grasps']} / {stats[s]['tasks'][t]['not_executed']} "
+                f"({stats[s]['tasks'][t]['not_executed_drifted']}) / "
                 f"{stats[s]['tasks'][t]['wrenches']}"
                 for s in sims
             ]
