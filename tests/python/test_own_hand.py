@@ -242,8 +242,8 @@ def test_drafted_thumb_pad_faces_the_palm_and_matches_the_bundled_sidecar(name):
 
 
 def test_a_urdf_box_becomes_half_extents():
-    # The bundled Barrett's palm is a 0.089 x 0.1095 m box in its URDF (full sides).
-    hand = load_hand("barrett")
+    # The bundled box Barrett's palm is a 0.089 x 0.1095 m box in its URDF (full sides).
+    hand = load_hand("barrett_boxes")
     palm = next(s for s in hand.collision_shapes if s["link"] == hand.palm_link)
     assert palm["type"] == "box"
     np.testing.assert_allclose(palm["half_sizes"][:2], [0.089 / 2, 0.1095 / 2], rtol=0, atol=1e-15)
@@ -362,12 +362,15 @@ def test_hand_check_names_what_to_change(tmp_path, capsys):
 
 # ----------------------------------------------------------------------------- couplings
 def _uncoupled_barrett(tmp_path: Path) -> Path:
-    """The bundled Barrett with its mimic tags removed (as public models come)."""
+    """The bundled Barrett with its mimic tags removed (as public models come), its palm mesh
+    beside it."""
+    import re
+    import shutil
+
     from taskwrench.assets import asset_path
 
     text = asset_path("hands", "barrett_bh8_280.urdf").read_text()
-    import re
-
+    shutil.copy(asset_path("hands", "barrett_bh8_280_palm.ply"), tmp_path)
     path = tmp_path / "bh.urdf"
     path.write_text(re.sub(r"\s*<mimic [^>]*/>", "", text))
     return path
