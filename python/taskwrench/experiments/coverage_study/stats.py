@@ -180,7 +180,8 @@ def within(rhos: Any, n: int, seed: int) -> dict[str, Any]:
 def _named(d: dict[str, Any], measured: str) -> dict[str, Any]:
     """Table 1's notes name its variables (the metric, the success rate): name ours."""
     note = d.get("note") or ""
-    d["note"] = note.replace("the success rate", measured).replace("the metric", "the predictor")
+    note = note.replace("the success rate", measured).replace("the metric", "the predictor")
+    d["note"] = note.replace("success, Q or epsilon", f"{measured}, the predictor or epsilon")
     return d
 
 
@@ -214,6 +215,10 @@ def across(rows: list[dict[str, Any]], n: int, seed: int) -> dict[str, Any]:
     for j, name in enumerate(PREDICTORS):
         out["q_sim"][name] = _named(bootstrap_spearman(pred[name], qs, n, seed + j), "Q_sim")
         out["k_m"][name] = _named(bootstrap_spearman(km_pred[name], ms, n, seed + 10 + j), "min s*")
-    out["partial_q_given_epsilon"] = partial_spearman(qs, pred["q"], eps, n, seed + 20)
-    out["partial_q_hand_given_epsilon"] = partial_spearman(qs, pred["q_hand"], eps, n, seed + 21)
+    out["partial_q_given_epsilon"] = _named(
+        partial_spearman(qs, pred["q"], eps, n, seed + 20), "Q_sim"
+    )
+    out["partial_q_hand_given_epsilon"] = _named(
+        partial_spearman(qs, pred["q_hand"], eps, n, seed + 21), "Q_sim"
+    )
     return out
