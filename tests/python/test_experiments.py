@@ -158,7 +158,9 @@ def test_spearman_undefined_for_constant_rates():
 
 
 def test_unknown_experiment_is_refused(tmp_path):
-    with pytest.raises(ValueError, match="expected one of figs10_12, fig14, table1, coverage, got 'fig99'"):
+    with pytest.raises(
+        ValueError, match="expected one of figs10_12, fig14, table1, coverage, got 'fig99'"
+    ):
         run_experiment("fig99", tmp_path, quick=True)
     with pytest.raises(ValueError, match="got 'fig99'"):
         reproduce(tmp_path, quick=True, experiments=["fig99"], progress=False)
