@@ -30,7 +30,7 @@ from taskwrench.planning.models import (
     load_hand_kinematics,
     preshape_grid_size,
 )
-from taskwrench.twc import TaskWrenchCluster
+from taskwrench.twc import TaskWrenchCluster, load_twc
 
 require("mujoco")
 
@@ -336,6 +336,23 @@ def test_mjcf_scene_hand_init_then_plan(scene_mjcf, tmp_path, capsys):
         ),
     )
     assert result.grasps and result.best.epsilon > 0
+    # The coverage protocol runs the MJCF hand in MuJoCo: the prediction is the planned
+    # contacts' own gauge, and each wrench is bracketed around its breaking scale.
+    from taskwrench.validation import measure_coverage
+
+    twc = load_twc(task)
+    cov = measure_coverage(
+        hand, obj, result.grasps[:1], twc, wrenches=2, seed=0, task_gravity="removed",
+        progress=False,
+    )  # fmt: skip
+    g = cov.grasps[0]
+    gws = result.grasps[0].wrench_space(cov.parameters["cone_edges"])
+    np.testing.assert_array_equal(g.gauges, np.asarray(gws.gauge(cov.wrenches)))
+    if g.executed_as_planned:
+        assert np.all(g.brackets[:, 0] <= g.breaking_scales)
+        assert np.all(g.breaking_scales <= g.brackets[:, 1])
+    else:
+        assert np.all(np.isnan(g.breaking_scales))
 
 
 def test_hand_check_names_what_to_change(tmp_path, capsys):
