@@ -34,6 +34,7 @@ import numpy as np
 
 from taskwrench.experiments.common import FULL, QUICK, plan_held_out
 from taskwrench.experiments.table1 import SLIP_DEG, SLIP_MM
+from taskwrench.experiments.table1.diagnosis import lost_before_disturbance
 from taskwrench.planning import BUNDLED_HANDS, PlanRequest, load_hand, plan, rerank
 from taskwrench.simulators.mujoco_exec import closing_diagnosis
 from taskwrench.validation import validate
@@ -121,7 +122,7 @@ def main() -> None:
             trials = [(g, i, t) for g, gv in zip(fc, v.grasps) for i, t in enumerate(gv.trials)]
             # Survived settling: held through it; a closing failure (pushed beyond the closing
             # drift thresholds: not the planned grasp) never got there and is counted apart.
-            ok = sum(t.failure in ("", "disturbance") for _, _, t in trials)
+            ok = sum(not lost_before_disturbance(t) for _, _, t in trials)
             closing = sum(t.failure == "closing" for _, _, t in trials)
             totals[sim][0] += ok
             totals[sim][1] += len(trials)

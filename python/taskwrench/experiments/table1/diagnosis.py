@@ -9,11 +9,18 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["drop_counts", "settle_drops", "why_dropped"]
+__all__ = ["drop_counts", "lost_before_disturbance", "settle_drops", "why_dropped"]
 
 # The failure phases of a grasp that did not hold its object through settling: pushed beyond the
 # closing-drift thresholds while closing, or dropped under the weight.
 _LOST = ("closing", "settle")
+
+
+def lost_before_disturbance(trial: Any) -> bool:
+    """Whether a trial did not hold its object through settling: it failed while closing
+    (pushed beyond the closing-drift thresholds) or while settling (dropped under the weight).
+    The one rule of planner-execution consistency (Table 1 and ``bench_settle.py``)."""
+    return trial.failure in _LOST
 
 
 def why_dropped(hand: Any, obj: Any, grasps: list[Any], result: Any) -> dict[Any, Any]:
@@ -27,7 +34,7 @@ def why_dropped(hand: Any, obj: Any, grasps: list[Any], result: Any) -> dict[Any
     out = {}
     for g, gv in zip(grasps, result.grasps):
         for i, t in enumerate(gv.trials):
-            if t.failure not in _LOST:
+            if not lost_before_disturbance(t):
                 continue
             c = closing_diagnosis(hand, obj, g.wrist, g.joints, req, t.perturbation)
             planned = sorted(set(g.contact_link_names))
@@ -64,7 +71,7 @@ def settle_drops(result: Any, why: dict[Any, Any]) -> list[dict[str, Any]]:
         }
         for g in result.grasps
         for i, t in enumerate(g.trials)
-        if t.failure in _LOST
+        if lost_before_disturbance(t)
     ]
 
 

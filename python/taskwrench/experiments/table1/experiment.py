@@ -29,7 +29,12 @@ from taskwrench.experiments.table1.config import (
     SLIP_MM,
     TASKS,
 )
-from taskwrench.experiments.table1.diagnosis import drop_counts, settle_drops, why_dropped
+from taskwrench.experiments.table1.diagnosis import (
+    drop_counts,
+    lost_before_disturbance,
+    settle_drops,
+    why_dropped,
+)
 from taskwrench.experiments.table1.interpretation import interpretation
 from taskwrench.experiments.table1.plots import plot_consistency, plot_correlation, plot_rates
 from taskwrench.experiments.table1.stats import cell, correlations, failures, overall
@@ -187,7 +192,7 @@ def run(
                     )
                     trials = [t for g in c.grasps for t in g.trials]
                     # Survived settling: held through it (a closing failure never got there).
-                    survived = sum(t.failure in ("", "disturbance") for t in trials)
+                    survived = sum(not lost_before_disturbance(t) for t in trials)
                     why = why_dropped(hand, obj, fc, c) if sim == "mujoco" else {}
                     consistency[sim] = {
                         "grasps": len(fc),
