@@ -338,7 +338,7 @@ def hand_scales(
     *,
     fingertip_force: float | None = None,
     torque_limits: Any = None,
-    cone_edges: int = 8,
+    cone_edges: int = _core.PlanRequest().cone_edges,
     normal_force_budget: float | None = None,
     motors: str = "joint",
 ) -> np.ndarray:
@@ -412,7 +412,7 @@ def hand_gauges(
     hand: _core.HandModel,
     disturbances: Any,
     *,
-    cone_edges: int = 8,
+    cone_edges: int = _core.PlanRequest().cone_edges,
     motors: str = "joint",
 ) -> np.ndarray:
     """The fingertip force the hand needs to resist each disturbance: the hand's analogue of
@@ -509,7 +509,7 @@ def q_hand(
     disturbances: Any,
     ks: Any,
     *,
-    cone_edges: int = 8,
+    cone_edges: int = _core.PlanRequest().cone_edges,
     weights: Any = None,
     motors: str = "joint",
 ) -> np.ndarray:

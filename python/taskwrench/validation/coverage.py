@@ -62,7 +62,7 @@ _RESERVED = (
     "hold_object_while_closing",
 )
 #: Friction pyramid edges of the predicted GWS (the planner's default).
-CONE_EDGES = 8
+CONE_EDGES = _core.PlanRequest().cone_edges
 #: N, the task wrenches drawn from a cluster by default (the issue's 32).
 DEFAULT_WRENCHES = 32
 
