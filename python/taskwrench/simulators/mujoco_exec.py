@@ -3,10 +3,11 @@
 The protocol is ``cpp/include/taskwrench/execution_protocol.hpp`` (its phases and their reasons in
 ``execution.hpp``), the same definition the Bullet harness runs: ``_core._run_protocol`` drives a
 :class:`~taskwrench.simulators.mujoco_backend.MujocoBackend` step by step. This module only builds
-each run's scene from the protocol's setup and spreads runs over threads (MuJoCo releases the GIL
-inside ``mj_step``; one ``MjModel`` and ``MjData`` per run). Trials meet the perturbations of the
-native draw (``_core._trial_perturbations``), bit for bit the Bullet harness's. A run is
-deterministic: the same inputs repeat exactly.
+each run's scene from the protocol's setup and spreads runs over worker processes
+(:mod:`taskwrench.simulators.run_pool`: MuJoCo releases the GIL inside ``mj_step``, but the
+protocol steps it from Python; one ``MjModel`` and ``MjData`` per run). Trials meet the
+perturbations of the native draw (``_core._trial_perturbations``), bit for bit the Bullet
+harness's. A run is deterministic: the same inputs repeat exactly.
 
 The requests are the native ones: ``_core.ExecutionRequest`` (the protocol's knobs, shared with
 Bullet), ``_core.TrialRequest`` and ``_core.Perturbation``, plus ``_core.MujocoSettings`` (the
@@ -17,7 +18,6 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Sequence
-from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 import numpy as np
@@ -28,6 +28,7 @@ from taskwrench.simulators.hand_adapter import hand_description
 from taskwrench.simulators.mujoco_backend import MujocoBackend
 from taskwrench.simulators.mujoco_scene import build_scene, scene_settings
 from taskwrench.simulators.requests import as_perturbation, mujoco_requests
+from taskwrench.simulators.run_pool import map_runs
 
 __all__ = ["closing_diagnosis", "execute_one", "measure_coverage", "run_trials"]
 
@@ -153,13 +154,10 @@ def run_trials(
         pert, seed = perts[t]
         return g, t, ctx.run(np.asarray(wrists[g]), np.asarray(joints[g]), w, pert, seed)
 
-    done = 0
-    with ThreadPoolExecutor(max_workers=threads) as pool:
-        for g, t, r in pool.map(one, items):
-            out[g][t] = r
-            done += 1
-            if on_progress is not None:
-                on_progress(done)
+    for done, (g, t, r) in enumerate(map_runs(one, items, threads), start=1):
+        out[g][t] = r
+        if on_progress is not None:
+            on_progress(done)
     return [
         {"trials": runs, "success_rate": sum(r.success for r in runs) / n, "seed": trials.seed}
         for runs in out

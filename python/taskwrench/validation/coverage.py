@@ -523,8 +523,9 @@ def measure_coverage(
     progress : bool
         A tqdm bar over grasps x wrenches.
     threads : int, optional
-        Grasps run at once (default 1). Bullet runs off the GIL and gains; MuJoCo's protocol
-        calls back into Python every step and gains little. Results do not depend on it.
+        Grasps run at once (default 1): Bullet's on threads (its runs leave the GIL), MuJoCo's
+        in forked worker processes (its protocol calls back into Python every step; see
+        :mod:`taskwrench.simulators.run_pool`). Results do not depend on it.
     **options
         The coverage protocol's ``_core.CoverageRequest`` fields (``ramp_time`` s, ``hold_time``
         s, ``halvings``, ``initial_scale``, ``max_scale``, ``min_scale``), the execution's
@@ -576,7 +577,14 @@ def measure_coverage(
 
     natives: list[Any] = [None] * len(pairs)
     try:
-        if n_workers == 1:  # on this thread, so that Ctrl-C reaches the run at once
+        if simulator == "mujoco":  # worker processes (run_pool: MuJoCo's runs hold the GIL)
+            from taskwrench.simulators.run_pool import map_runs
+
+            for i, native in enumerate(map_runs(one, range(len(pairs)), n_workers)):
+                natives[i] = native
+                if bar is not None:
+                    bar.update((i + 1) * w.shape[0] - bar.n)
+        elif n_workers == 1:  # on this thread, so that Ctrl-C reaches the run at once
             for i in range(len(pairs)):
                 natives[i] = one(i)
                 if bar is not None:

@@ -7,6 +7,7 @@ force-limited hand, the tables, the figures and the interpretation."""
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -94,11 +95,20 @@ def _grasp_record(g: Any, gc: Any, gh: np.ndarray, close: tuple[float, float]) -
 
 
 def _measure(
-    hand: Any, obj: Any, grasps: list[Any], task: Any, sim: str, n: int, seed: int, **options: Any
+    hand: Any,
+    obj: Any,
+    grasps: list[Any],
+    task: Any,
+    sim: str,
+    n: int,
+    seed: int,
+    threads: int,
+    **options: Any,
 ) -> tuple[Any, list[dict[str, Any]]]:
     cv = measure_coverage(
-        hand, obj, grasps, task, wrenches=n, seed=seed, simulator=sim, progress=False, **options
-    )
+        hand, obj, grasps, task, wrenches=n, seed=seed, simulator=sim, progress=False,
+        threads=threads, **options,
+    )  # fmt: skip
     ex = cv.parameters["execution"]
     close = (float(ex["close_slip_distance"]), float(ex["close_slip_angle"]))
     records = [
@@ -176,7 +186,8 @@ def pooled(per_task: dict[str, Any], records: dict[str, list[Any]], n: int, seed
 
 
 def convergence(
-    hand: Any, obj: Any, grasps: list[Any], task: Any, base: Any, n: int, seed: int
+    hand: Any, obj: Any, grasps: list[Any], task: Any, base: Any, n: int, seed: int,
+    threads: int = 1,
 ) -> dict[str, Any]:
     """Section 3's convergence check on ``grasps`` (MuJoCo, the first ``n`` wrenches' draw):
     re-measured with the internal step halved and the hold time doubled; a wrench agrees when
@@ -196,6 +207,7 @@ def convergence(
         progress=False,
         internal_step=step / 2,
         hold_time=2 * hold,
+        threads=threads,
     )
     agree, total, pairs = 0, 0, []
     for a, b in zip(base.grasps, fine.grasps):
@@ -281,6 +293,7 @@ def run(
     table1: dict[str, Any] = {h: {} for h in HANDS}
     parameters: dict[str, Any] = {}
     conv: dict[str, Any] | None = None
+    threads = settings.threads or os.cpu_count() or 1
     run_kw = dict(
         seed=seed, slip_mm=SLIP_MM, slip_deg=SLIP_DEG, threads=settings.threads, progress=False
     )
@@ -297,7 +310,9 @@ def run(
         base = None
         for sim in sims:
             with timed(timing, f"{task}: measure ({sim})"):
-                cv, recs = _measure(hand, obj, per_sim[sim], p.held, sim, sizes.wrenches, seed)
+                cv, recs = _measure(
+                    hand, obj, per_sim[sim], p.held, sim, sizes.wrenches, seed, threads
+                )
             records[sim][task] = recs
             stats[sim][task] = summarize(recs, k0, fingertip, sizes.bootstrap, seed + 100 * ti)
             parameters[sim] = cv.parameters | {"wrenches": sizes.wrenches}
@@ -309,10 +324,10 @@ def run(
                 n_c = min(sizes.convergence_wrenches, sizes.wrenches)
                 first = measure_coverage(
                     hand, obj, [chosen[i] for i in cg], p.held, wrenches=n_c, seed=seed,
-                    simulator="mujoco", progress=False,
+                    simulator="mujoco", progress=False, threads=threads,
                 )  # fmt: skip
                 conv = {"task": task, **convergence(hand, obj, [chosen[i] for i in cg], p.held,
-                                                    first, n_c, seed)}  # fmt: skip
+                                                    first, n_c, seed, threads)}  # fmt: skip
         advance(f"coverage {task}: measured")
         tasks[task] = {
             "object": p.spec.tool,
