@@ -5,12 +5,16 @@ with what force; the drift while closing).
 
     .venv/bin/python benchmarks/bench_agreement.py [--trials N] [--grasps G] [--seed S]
         [--hands barrett,shadow] [--objects handle,block,bottle] [--candidates C]
+        [--pieces 1,4]
 
 Each object is written as a binary STL (a cylinder handle r 16 mm x 110 mm, a rounded block
 50 x 35 x 90 mm, a bottle of two radii), planned with the bundled hand (seeded, ``--candidates``
 per posture), and its top G force-closure grasps by Q are executed with N trials each under a
 seeded push sequence (the same in both simulators). "Held grasps" are those MuJoCo holds in
 the majority of trials; the agreement is over their trials (the issue's figure), and over all.
+``--pieces`` runs Bullet once per value of ``ExecutionRequest.link_contact_pieces`` (1: each
+link one Bullet shape, one contact point per link; the default cuts links into pieces so that a
+line or face contact holds at several points) and prints the agreement of each.
 
 The script prints the figures and never fails on them.
 """
@@ -89,9 +93,13 @@ def main() -> None:
     ap.add_argument("--hands", default="barrett,shadow")
     ap.add_argument("--objects", default="handle,block,bottle")
     ap.add_argument("--candidates", type=int, default=400)
+    default_pieces = _core.ExecutionRequest().link_contact_pieces
+    ap.add_argument("--pieces", default=f"1,{default_pieces}")
     args = ap.parse_args()
-    req = _core.ExecutionRequest()
-    rows, held_agree, held_total, all_agree, all_total = [], 0, 0, 0, 0
+    pieces = [int(v) for v in args.pieces.split(",")]
+    rows = []
+    held_agree, held_total = dict.fromkeys(pieces, 0), dict.fromkeys(pieces, 0)
+    all_agree, all_total = dict.fromkeys(pieces, 0), dict.fromkeys(pieces, 0)
     with tempfile.TemporaryDirectory() as tmp:
         objects = write_objects(Path(tmp))
         for hand_name in args.hands.split(","):
@@ -113,58 +121,80 @@ def main() -> None:
                 if not fc:
                     print(f"{hand_name} / {obj_name}: no force-closure grasp ({t_plan:.1f} s)")
                     continue
-                runs = {
-                    sim: validate(
-                        hand, obj, fc, task, trials=args.trials, seed=args.seed,
-                        simulator=sim, progress=False,
-                    )
-                    for sim in ("bullet", "mujoco")
-                }  # fmt: skip
-                doc = compare(runs)
-                for gi in range(len(doc["grasps"])):
-                    mj = runs["mujoco"].grasps[gi].trials
-                    bt = runs["bullet"].grasps[gi].trials
-                    agree = sum(a.success == b.success for a, b in zip(bt, mj))
-                    held = sum(t.success for t in mj) * 2 > len(mj)
-                    all_agree += agree
-                    all_total += len(mj)
-                    if held:
-                        held_agree += agree
-                        held_total += len(mj)
-                    phases = {
-                        sim: ",".join(t.failure or "ok" for t in runs[sim].grasps[gi].trials)
-                        for sim in runs
-                    }
-                    rows.append((hand_name, obj_name, gi, fc[gi].q, held, agree, len(mj), phases))
-                    for ti, t in enumerate(bt):
-                        if t.success or not held:
-                            continue
-                        state = _core._closing_state(
-                            hand, obj, fc[gi].wrist, fc[gi].joints, req, t.perturbation
-                        )
-                        links = ", ".join(f"{c.link} {c.force:.1f} N" for c in state.links)
-                        print(
-                            f"  bullet {hand_name}/{obj_name} grasp {gi} trial {ti}: "
-                            f"{t.failure} after {1000 * t.failure_time:.0f} ms; closing drift "
-                            f"{1000 * t.close_slip_distance:.1f} mm / "
-                            f"{math.degrees(t.close_slip_angle):.1f} deg; pressing: "
-                            f"{links or 'none'}; planned: {sorted(set(fc[gi].contact_link_names))}"
-                        )
+                mujoco = validate(
+                    hand, obj, fc, task, trials=args.trials, seed=args.seed,
+                    simulator="mujoco", progress=False,
+                )  # fmt: skip
+                for n_pieces in pieces:
+                    req = _core.ExecutionRequest()
+                    req.link_contact_pieces = n_pieces
+                    runs = {
+                        "bullet": validate(
+                            hand, obj, fc, task, trials=args.trials, seed=args.seed,
+                            simulator="bullet", progress=False, link_contact_pieces=n_pieces,
+                        ),
+                        "mujoco": mujoco,
+                    }  # fmt: skip
+                    _report(hand, obj, hand_name, obj_name, fc, runs, req, n_pieces, rows,
+                            (held_agree, held_total, all_agree, all_total))  # fmt: skip
                 print(f"{hand_name} / {obj_name}: planned in {t_plan:.1f} s, {len(fc)} grasps")
-    print()
-    print("hand     object  grasp  Q(k0)   MuJoCo-held  agree  bullet | mujoco outcomes")
-    for h, o, gi, q, held, agree, n, phases in rows:
-        print(
-            f"{h:8s} {o:7s} {gi:5d}  {q:6.3f}  {'yes' if held else 'no ':11s}  {agree}/{n}    "
-            f"{phases['bullet']} | {phases['mujoco']}"
-        )
-    if held_total:
-        print(
-            f"agreement on MuJoCo-held grasps: {held_agree}/{held_total} = "
-            f"{100 * held_agree / held_total:.0f} %"
-        )
-    if all_total:
-        print(f"agreement on all: {all_agree}/{all_total} = {100 * all_agree / all_total:.0f} %")
+    for n_pieces in pieces:
+        print()
+        print(f"Bullet with link_contact_pieces = {n_pieces}")
+        print("hand     object  grasp  Q(k0)   MuJoCo-held  agree  bullet | mujoco outcomes")
+        for h, o, gi, q, held, agree, n, phases, k in rows:
+            if k != n_pieces:
+                continue
+            print(
+                f"{h:8s} {o:7s} {gi:5d}  {q:6.3f}  {'yes' if held else 'no ':11s}  {agree}/{n}"
+                f"    {phases['bullet']} | {phases['mujoco']}"
+            )
+        if held_total[n_pieces]:
+            print(
+                f"agreement on MuJoCo-held grasps: {held_agree[n_pieces]}/{held_total[n_pieces]}"
+                f" = {100 * held_agree[n_pieces] / held_total[n_pieces]:.0f} %"
+            )
+        if all_total[n_pieces]:
+            print(
+                f"agreement on all: {all_agree[n_pieces]}/{all_total[n_pieces]} = "
+                f"{100 * all_agree[n_pieces] / all_total[n_pieces]:.0f} %"
+            )
+
+
+def _report(hand, obj, hand_name, obj_name, fc, runs, req, n_pieces, rows, counts) -> None:
+    """Count the agreement of one hand and object at one ``link_contact_pieces`` into
+    ``counts`` (held agree, held total, all agree, all total; dicts by pieces) and ``rows``, and
+    print the Bullet closing state of every Bullet failure of a MuJoCo-held grasp."""
+    held_agree, held_total, all_agree, all_total = counts
+    doc = compare(runs)
+    for gi in range(len(doc["grasps"])):
+        mj = runs["mujoco"].grasps[gi].trials
+        bt = runs["bullet"].grasps[gi].trials
+        agree = sum(a.success == b.success for a, b in zip(bt, mj))
+        held = sum(t.success for t in mj) * 2 > len(mj)
+        all_agree[n_pieces] += agree
+        all_total[n_pieces] += len(mj)
+        if held:
+            held_agree[n_pieces] += agree
+            held_total[n_pieces] += len(mj)
+        phases = {
+            sim: ",".join(t.failure or "ok" for t in runs[sim].grasps[gi].trials) for sim in runs
+        }
+        rows.append((hand_name, obj_name, gi, fc[gi].q, held, agree, len(mj), phases, n_pieces))
+        for ti, t in enumerate(bt):
+            if t.success or not held:
+                continue
+            state = _core._closing_state(
+                hand, obj, fc[gi].wrist, fc[gi].joints, req, t.perturbation
+            )
+            links = ", ".join(f"{c.link} {c.force:.1f} N" for c in state.links)
+            print(
+                f"  bullet (pieces {n_pieces}) {hand_name}/{obj_name} grasp {gi} trial {ti}: "
+                f"{t.failure} after {1000 * t.failure_time:.0f} ms; closing drift "
+                f"{1000 * t.close_slip_distance:.1f} mm / "
+                f"{math.degrees(t.close_slip_angle):.1f} deg; pressing: "
+                f"{links or 'none'}; planned: {sorted(set(fc[gi].contact_link_names))}"
+            )
 
 
 if __name__ == "__main__":

@@ -23,6 +23,7 @@
 
 #include "bullet_eigen.hpp"
 #include "bullet_shape.hpp"
+#include "contact_pieces.hpp"
 #include "check.hpp"
 
 namespace taskwrench {
@@ -210,7 +211,9 @@ struct World {
   }
 };
 
-btCollisionShape* hand_shape(World& w, const BodyPlan& b) {
+// The body's collision compound: every link shape cut into its contact pieces
+// (contact_pieces.hpp), so that a line or face contact gets several of Bullet's points.
+btCollisionShape* hand_shape(World& w, const BodyPlan& b, int max_pieces) {
   auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(b.shapes.size()));
   // The collider's frame is the body's COM frame: the link frame shifted by com.
   const Iso com_from_link = Iso(Eigen::Translation3d(-b.com));
@@ -218,13 +221,19 @@ btCollisionShape* hand_shape(World& w, const BodyPlan& b) {
     const Vec3& h = s.shape->half_sizes;
     // Boxes and cylinders keep the margin inside their size, so they are exactly their size;
     // hulls grow by it: keep it small.
-    const double margin = s.shape->type == ShapeType::Box ? std::min(1e-3, 0.5 * h.minCoeff())
-                          : s.shape->type == ShapeType::Cylinder
-                              ? std::min({1e-3, 0.25 * h.x(), 0.25 * h.y()})
-                              : 2e-4;
-    std::unique_ptr<btCollisionShape> child = convex_bullet_shape(*s.shape, margin);
-    compound->addChildShape(to_bt_through_quaternion(Iso(com_from_link * s.pose)), child.get());
-    w.shapes.push_back(std::move(child));
+    const double box_margin = std::min(1e-3, 0.5 * h.minCoeff());
+    for (const detail::ShapePiece& piece : detail::contact_pieces(*s.shape, max_pieces, box_margin)) {
+      const Shape& ps = piece.shape;
+      const Vec3& ph = ps.half_sizes;
+      const double margin = ps.type == ShapeType::Box ? std::min(box_margin, 0.5 * ph.minCoeff())
+                            : ps.type == ShapeType::Cylinder
+                                ? std::min({1e-3, 0.25 * ph.x(), 0.25 * ph.y()})
+                                : 2e-4;
+      std::unique_ptr<btCollisionShape> child = convex_bullet_shape(ps, margin);
+      compound->addChildShape(to_bt_through_quaternion(Iso(com_from_link * s.pose * piece.pose)),
+                              child.get());
+      w.shapes.push_back(std::move(child));
+    }
   }
   btCollisionShape* out = compound.get();
   w.shapes.push_back(std::move(compound));
@@ -295,7 +304,7 @@ HandRig build_hand(World& w, const HandModel& hand, const ExecutionSetup& setup,
   auto add_collider = [&](int k, const BodyPlan& b) {
     if (b.shapes.empty()) return;
     auto col = std::make_unique<btMultiBodyLinkCollider>(&mb, k);
-    col->setCollisionShape(hand_shape(w, b));
+    col->setCollisionShape(hand_shape(w, b, request.link_contact_pieces));
     col->setFriction(1.0);  // Bullet multiplies the two bodies' coefficients: the object's is mu
     col->setRestitution(0.0);
     if (k < 0) {

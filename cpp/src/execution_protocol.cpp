@@ -42,6 +42,8 @@ void check_execution_request(const ExecutionRequest& r) {
          " s), got ", r.internal_step);
   if (r.solver_iterations < 1)
     fail("request.solver_iterations: expected >= 1, got ", r.solver_iterations);
+  if (r.link_contact_pieces < 1)
+    fail("request.link_contact_pieces: expected >= 1, got ", r.link_contact_pieces);
   detail::require_positive(r.friction, "request.friction");
   detail::require_positive(r.fingertip_force, "request.fingertip_force");
   detail::require_positive(r.closing_speed, "request.closing_speed");

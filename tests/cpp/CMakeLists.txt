@@ -43,8 +43,11 @@ gtest_discover_tests(taskwrench_planner_tests DISCOVERY_TIMEOUT 60)
 
 # --- execution tests (grasps executed in Bullet dynamics): suites named Exec* -----------------
 add_executable(taskwrench_execution_tests test_execution.cpp test_execution_protocol.cpp
-               test_coverage_protocol.cpp)
-target_link_libraries(taskwrench_execution_tests PRIVATE taskwrench::execution GTest::gtest_main)
+               test_coverage_protocol.cpp test_contact_pieces.cpp)
+target_link_libraries(taskwrench_execution_tests PRIVATE taskwrench::execution taskwrench::bullet
+                      GTest::gtest_main)
+# The contact pieces are private to the Bullet backend: their test includes the sources' header.
+target_include_directories(taskwrench_execution_tests PRIVATE "${PROJECT_SOURCE_DIR}/cpp/src")
 target_compile_definitions(taskwrench_execution_tests PRIVATE
   TASKWRENCH_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(taskwrench_execution_tests DISCOVERY_TIMEOUT 60)

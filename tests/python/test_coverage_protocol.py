@@ -179,6 +179,31 @@ def test_a_torque_about_the_pinch_line_breaks_a_point_pinch_at_once_and_a_flat_p
     assert flat == pytest.approx(2 * MU * SQUEEZE * PAD_CORNER * math.sqrt(2), rel=0.1)
 
 
+def test_bullet_holds_a_flat_pinch_at_several_points_once_its_links_are_cut(pads):
+    """Bullet gives one contact point per shape pair; cut into contact pieces
+    (``link_contact_pieces``, cpp/src/contact_pieces.hpp) a flat pad holds at several. Against
+    the analytic pinch: the in-plane push slides at 2 mu N within the resolution, where the
+    whole pad slid early (4.06 of 5.0); the torque about the pinch line is still below the
+    analytic patch's 2 mu N r sqrt 2 (Bullet keeps at most 4 points per link pair, and not
+    the corners), but well above the one point's."""
+    hand, grasp, _ = pads[False]
+    got = {
+        n: measure_coverage(
+            hand, cube(), [grasp], WRENCHES, simulator="bullet", friction=MU,
+            fingertip_force=SQUEEZE, progress=False, link_contact_pieces=n, **OPTIONS,
+        ).grasps[0]
+        for n in (1, 4)
+    }  # fmt: skip
+    cut, whole = got[4], got[1]
+    lo, hi = cut.brackets[0]
+    assert abs(cut.breaking_scales[0] - 2 * MU * SQUEEZE) <= hi - lo
+    assert whole.breaking_scales[0] < 2 * MU * SQUEEZE - (hi - lo)  # the one point slid early
+    patch = 2 * MU * SQUEEZE * PAD_CORNER * math.sqrt(2)  # N m
+    assert 0.01 * whole.breaking_scales[3] < 0.25 * patch
+    assert 0.01 * cut.breaking_scales[3] > 2 * 0.01 * whole.breaking_scales[3]
+    assert 0.01 * cut.breaking_scales[3] < patch
+
+
 def test_the_gauge_is_the_grasp_wrench_space_gauge_of_the_planned_contacts(measured, pads):
     for tips, doc in measured.items():
         grasp = pads[tips][1]

@@ -161,6 +161,11 @@ struct ExecutionRequest {
   double object_density = 0.0;
   double link_density = 2700.0;  ///< kg/m^3 of the hand links (aluminium), > 0
   double object_margin = 3e-4;   ///< m: Bullet margin of the object hull (grows it by this), >= 0
+  /// Bullet only, >= 1: each hand link's capsules, boxes and convex hulls are cut into up to
+  /// this many pieces per long axis (a piece about as long as the link is thick; the union is
+  /// the link exactly), so that a line or face contact holds at several points: Bullet gives
+  /// one point per shape pair and step (contact_pieces.hpp says why). 1: links whole.
+  int link_contact_pieces = 4;
   /// False (default): the joints are not backdrivable, like the Barrett's worm gears: a finger
   /// squeezes with its torque limit but does not reopen, and the spread is locked. True: every
   /// joint is a symmetric torque-limited servo (it yields once the load exceeds its limit).
