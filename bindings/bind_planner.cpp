@@ -76,11 +76,9 @@ density : float, kg/m^3, default DEFAULT_DENSITY (1000)
                              "(3,) m: the COM, the torque reference point")
       .def_property_readonly("torque_scale", &PlanningObject::torque_scale, "rho, m");
 
-  py::tuple objectives(7);
+  py::tuple objectives(std::size(kObjectives));
   int i = 0;
-  for (Objective o : {Objective::Coverage, Objective::Epsilon, Objective::Volume, Objective::Km,
-                      Objective::RobustQ, Objective::RobustQP10, Objective::RobustFc})
-    objectives[static_cast<std::size_t>(i++)] = objective_name(o);
+  for (Objective o : kObjectives) objectives[static_cast<std::size_t>(i++)] = objective_name(o);
   m.attr("OBJECTIVES") = objectives;
 
   py::class_<PlanRequest>(m, "PlanRequest", R"doc(
@@ -105,7 +103,8 @@ the field, what was expected and what came). Setting a field checks its type onl
           "str, default 'coverage': rank by task coverage Q at k (eq. 9), 'epsilon' (Ferrari-Canny, "
           "L1), 'volume' (UGWS volume, scaled space), 'km' (k_m of eq. 6, smaller is better), or "
           "with robust_samples > 0 'robust_q' (mean Q(k) over perturbed object poses), "
-          "'robust_q_p10' (its robust_quantile) or 'robust_fc' (share in force closure).")
+          "'robust_q_p10' (its robust_quantile), 'robust_fc' (share in force closure) or "
+          "'robust_epsilon' (mean epsilon over them, re-ranking the best by epsilon).")
       .def_property(
           "objectives",
           [](const PlanRequest& r) {
@@ -119,9 +118,8 @@ the field, what was expected and what came). Setting a field checks its type onl
               try {
                 out.push_back(parse_objective(name));
               } catch (const InvalidArgument&) {
-                throw py::value_error("objectives: expected names among coverage, epsilon, "
-                                      "volume, km, robust_q, robust_q_p10, robust_fc, got '" +
-                                      name + "'");
+                throw py::value_error("objectives: expected names among " +
+                                      objective_names() + ", got '" + name + "'");
               }
             }
             r.objectives = std::move(out);
@@ -321,6 +319,8 @@ wraps it with names, the thumb site and JSON I/O.
                      "float: the request's robust_quantile of Q(k) over the perturbations")
       .def_readwrite("robust_fc", &GraspResult::robust_fc,
                      "float in [0, 1]: share of the perturbations in force closure")
+      .def_readwrite("robust_epsilon", &GraspResult::robust_epsilon,
+                     "float: mean epsilon over the perturbations (0 where not force closure)")
       .def_readwrite("robust_qs", &GraspResult::robust_qs,
                      "(robust_samples,) float: Q(k) of each perturbation (0: no valid grasp)")
       .def_readwrite("score", &GraspResult::score,
@@ -376,12 +376,13 @@ The outcome of a native search (the C++ ``taskwrench::PlanResult``).
   m.def(
       "rank_key",
       [](const std::string& objective, double q, double k_m, double epsilon, double volume,
-         double robust_q, double robust_q_p10, double robust_fc) {
+         double robust_q, double robust_q_p10, double robust_fc, double robust_epsilon) {
         return rank_key(parse_objective(objective), q, k_m, epsilon, volume, robust_q,
-                        robust_q_p10, robust_fc);
+                        robust_q_p10, robust_fc, robust_epsilon);
       },
       py::arg("objective"), py::arg("q"), py::arg("k_m"), py::arg("epsilon"), py::arg("volume"),
       py::arg("robust_q") = 0.0, py::arg("robust_q_p10") = 0.0, py::arg("robust_fc") = 0.0,
+      py::arg("robust_epsilon") = 0.0,
       R"doc(
 The planner's ranking key of a grasp: three numbers compared lexicographically, larger is better
 (ties then go to the lower candidate index). The other metrics break ties on the objective; an
@@ -389,12 +390,13 @@ infinite k_m ranks last.
 
 Parameters
 ----------
-objective : {"coverage", "epsilon", "volume", "km", "robust_q", "robust_q_p10", "robust_fc"}
+objective : str
+    One of OBJECTIVES.
 q : float
     Q at k.
 k_m : float, N
 epsilon, volume : float
-robust_q, robust_q_p10, robust_fc : float, default 0
+robust_q, robust_q_p10, robust_fc, robust_epsilon : float, default 0
     The robust scores (GraspResult.robust_*), used by the robust objectives only.
 )doc");
 

@@ -324,20 +324,24 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
   };
 
   std::size_t undecided = 0;  // valid grasps neither scored nor screened (cancelled)
-  // The objectives the search ranks: the request's nominal ones, and coverage (whose best
-  // max(top, robust_pool) grasps are the pool a robust objective ranks) when a robust one is
-  // asked for; limits[o] is the length of list o.
+  // The objectives the search ranks: the request's nominal ones, and the nominal objective of
+  // each robust one asked for (nominal_of: its best max(top, robust_pool) grasps are the pool
+  // the robust objective ranks); limits[o] is the length of list o.
   const std::vector<Objective> ranked = request.ranked_objectives();
   std::vector<Objective> objectives;
   for (Objective o : ranked)
     if (!is_robust(o)) objectives.push_back(o);
-  const bool any_robust = objectives.size() < ranked.size();
-  if (any_robust && std::find(objectives.begin(), objectives.end(), Objective::Coverage) == objectives.end())
-    objectives.push_back(Objective::Coverage);
+  auto list_of = [&](Objective o) {
+    return static_cast<std::size_t>(std::find(objectives.begin(), objectives.end(), o) -
+                                    objectives.begin());
+  };
+  for (Objective o : ranked)
+    if (is_robust(o) && list_of(nominal_of(o)) == objectives.size())
+      objectives.push_back(nominal_of(o));
   std::vector<std::size_t> limits(objectives.size(), request.top);
-  const std::size_t pool_list = static_cast<std::size_t>(
-      std::find(objectives.begin(), objectives.end(), Objective::Coverage) - objectives.begin());
-  if (any_robust && request.top > 0) limits[pool_list] = std::max(request.top, request.robust_pool);
+  for (Objective o : ranked)
+    if (is_robust(o) && request.top > 0)
+      limits[list_of(nominal_of(o))] = std::max(request.top, request.robust_pool);
   const bool screening =
       request.screen && request.top > 0 &&
       std::find(objectives.begin(), objectives.end(), Objective::Volume) == objectives.end();
@@ -500,6 +504,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
       GraspResult& g = *todo[i];
       VectorX qs = VectorX::Zero(static_cast<Eigen::Index>(motions.size()));
       int closures = 0;
+      double epsilons = 0.0;
       for (std::size_t n = 0; n < motions.size(); ++n) {
         AutoGrasp moved = me.grasper->run_moved(g.candidate, motions[n]);
         GraspResult r;
@@ -518,12 +523,14 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
         ++me.robust_rejected[0];
         qs[static_cast<Eigen::Index>(n)] = coverage(*gws, task, scales.k);
         closures += gws->force_closure() ? 1 : 0;
+        epsilons += gws->epsilon();
       }
       g.robust_samples = static_cast<int>(motions.size());
       g.robust_qs = qs;
       g.robust_q = qs.mean();
       g.robust_q_p10 = quantile(qs, request.robust_quantile);
       g.robust_fc = static_cast<double>(closures) / static_cast<double>(motions.size());
+      g.robust_epsilon = epsilons / static_cast<double>(motions.size());
       ++me.robust_grasps;
       me.robust += seconds_since(start);
     }, false);
@@ -536,6 +543,7 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
         g.robust_q = done.robust_q;
         g.robust_q_p10 = done.robust_q_p10;
         g.robust_fc = done.robust_fc;
+        g.robust_epsilon = done.robust_epsilon;
       }
     result.robust_rejected.assign(static_cast<std::size_t>(Rejection::Count), 0);
     for (const Worker& w : workers) {
@@ -548,15 +556,14 @@ PlanResult evaluate_candidates(const HandModel& hand, const PlanningObject& obje
   result.cancelled = result.cancelled || !robust_complete;
 
   // The request's lists, in its order: a nominal objective's list as searched (cut to top), a
-  // robust objective's the coverage pool ranked by its key.
+  // robust objective's the pool of its nominal objective ranked by its key.
   std::vector<std::vector<GraspResult>> lists;
   for (Objective o : ranked) {
     std::vector<GraspResult> list;
     if (!is_robust(o)) {
-      list = tops[static_cast<std::size_t>(std::find(objectives.begin(), objectives.end(), o) -
-                                           objectives.begin())];
+      list = tops[list_of(o)];
     } else {
-      list = tops[pool_list];
+      list = tops[list_of(nominal_of(o))];
       std::sort(list.begin(), list.end(), [&](const GraspResult& a, const GraspResult& b) {
         return ranks_before(rank_key(o, a), a.candidate_index, rank_key(o, b), b.candidate_index);
       });

@@ -18,17 +18,22 @@ const char* objective_name(Objective objective) {
     case Objective::RobustQ: return "robust_q";
     case Objective::RobustQP10: return "robust_q_p10";
     case Objective::RobustFc: return "robust_fc";
+    case Objective::RobustEpsilon: return "robust_epsilon";
   }
   return "coverage";
 }
 
+std::string objective_names() {
+  std::string out;
+  for (Objective o : kObjectives) out += (out.empty() ? "" : ", ") + std::string(objective_name(o));
+  return out;
+}
+
 Objective parse_objective(const std::string& name) {
-  for (Objective o : {Objective::Coverage, Objective::Epsilon, Objective::Volume, Objective::Km,
-                      Objective::RobustQ, Objective::RobustQP10, Objective::RobustFc})
+  for (Objective o : kObjectives)
     if (name == objective_name(o)) return o;
   if (name == "k_m") return Objective::Km;
-  detail::fail("objective: expected one of coverage, epsilon, volume, km, robust_q, "
-               "robust_q_p10, robust_fc, got '", name, "'");
+  detail::fail("objective: expected one of ", objective_names(), ", got '", name, "'");
 }
 
 std::vector<double> PlanRequest::default_pitches() {

@@ -18,7 +18,8 @@ using taskwrench::RankKey;
 using taskwrench::rank_key;
 
 inline RankKey rank_key(Objective o, const GraspResult& r) {
-  return rank_key(o, r.q, r.k_m, r.epsilon, r.volume, r.robust_q, r.robust_q_p10, r.robust_fc);
+  return rank_key(o, r.q, r.k_m, r.epsilon, r.volume, r.robust_q, r.robust_q_p10, r.robust_fc,
+                  r.robust_epsilon);
 }
 
 // Whether (a, ia) ranks strictly before (b, ib).

@@ -1037,7 +1037,7 @@ class PlanRequest:
     @property
     def objective(self) -> str:
         """
-        str, default 'coverage': rank by task coverage Q at k (eq. 9), 'epsilon' (Ferrari-Canny, L1), 'volume' (UGWS volume, scaled space), 'km' (k_m of eq. 6, smaller is better), or with robust_samples > 0 'robust_q' (mean Q(k) over perturbed object poses), 'robust_q_p10' (its robust_quantile) or 'robust_fc' (share in force closure).
+        str, default 'coverage': rank by task coverage Q at k (eq. 9), 'epsilon' (Ferrari-Canny, L1), 'volume' (UGWS volume, scaled space), 'km' (k_m of eq. 6, smaller is better), or with robust_samples > 0 'robust_q' (mean Q(k) over perturbed object poses), 'robust_q_p10' (its robust_quantile), 'robust_fc' (share in force closure) or 'robust_epsilon' (mean epsilon over them, re-ranking the best by epsilon).
         """
     @objective.setter
     def objective(self, arg1: typing.Any) -> None:
@@ -1302,6 +1302,14 @@ class GraspResult:
         """
     @rank.setter
     def rank(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def robust_epsilon(self) -> float:
+        """
+        float: mean epsilon over the perturbations (0 where not force closure)
+        """
+    @robust_epsilon.setter
+    def robust_epsilon(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def robust_fc(self) -> float:
@@ -2032,6 +2040,14 @@ class ExecutionRequest:
         """
     @internal_step.setter
     def internal_step(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def link_contact_pieces(self) -> int:
+        """
+        int >= 1, default 4 (Bullet only): each hand link's capsules, boxes and hulls cut into up to this many pieces per long axis, so that a line or face contact holds at several points (1: links whole, one point per link).
+        """
+    @link_contact_pieces.setter
+    def link_contact_pieces(self, arg1: typing.Any) -> None:
         ...
     @property
     def link_density(self) -> float:
@@ -3182,7 +3198,7 @@ def primitive_wrenches(contacts: Contacts, center: typing.Any, torque_scale: typ
     -------
     (n * m, 6) float
     """
-def rank_key(objective: str, q: typing.SupportsFloat | typing.SupportsIndex, k_m: typing.SupportsFloat | typing.SupportsIndex, epsilon: typing.SupportsFloat | typing.SupportsIndex, volume: typing.SupportsFloat | typing.SupportsIndex, robust_q: typing.SupportsFloat | typing.SupportsIndex = 0.0, robust_q_p10: typing.SupportsFloat | typing.SupportsIndex = 0.0, robust_fc: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[list[float], "FixedSize(3)"]:
+def rank_key(objective: str, q: typing.SupportsFloat | typing.SupportsIndex, k_m: typing.SupportsFloat | typing.SupportsIndex, epsilon: typing.SupportsFloat | typing.SupportsIndex, volume: typing.SupportsFloat | typing.SupportsIndex, robust_q: typing.SupportsFloat | typing.SupportsIndex = 0.0, robust_q_p10: typing.SupportsFloat | typing.SupportsIndex = 0.0, robust_fc: typing.SupportsFloat | typing.SupportsIndex = 0.0, robust_epsilon: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[list[float], "FixedSize(3)"]:
     """
     The planner's ranking key of a grasp: three numbers compared lexicographically, larger is better
     (ties then go to the lower candidate index). The other metrics break ties on the objective; an
@@ -3190,12 +3206,13 @@ def rank_key(objective: str, q: typing.SupportsFloat | typing.SupportsIndex, k_m
     
     Parameters
     ----------
-    objective : {"coverage", "epsilon", "volume", "km", "robust_q", "robust_q_p10", "robust_fc"}
+    objective : str
+        One of OBJECTIVES.
     q : float
         Q at k.
     k_m : float, N
     epsilon, volume : float
-    robust_q, robust_q_p10, robust_fc : float, default 0
+    robust_q, robust_q_p10, robust_fc, robust_epsilon : float, default 0
         The robust scores (GraspResult.robust_*), used by the robust objectives only.
     """
 def record_demonstration(tool: ToolModel, environment: Environment, times: typing.Any, positions: typing.Any, orientations: typing.Any, coupling: Coupling, sample_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, internal_step: typing.SupportsFloat | typing.SupportsIndex = 0.001, solver_iterations: typing.SupportsInt | typing.SupportsIndex = 50, on_progress: typing.Any = None) -> dict:
@@ -3280,6 +3297,6 @@ def select_k(disturbances: typing.Any, f_max: typing.Any) -> float:
     float, N
     """
 DEFAULT_DENSITY: float = 1000.0
-OBJECTIVES: tuple = ('coverage', 'epsilon', 'volume', 'km', 'robust_q', 'robust_q_p10', 'robust_fc')
+OBJECTIVES: tuple = ('coverage', 'epsilon', 'volume', 'km', 'robust_q', 'robust_q_p10', 'robust_fc', 'robust_epsilon')
 TOLERANCES: dict = {'zero_length': 1e-12, 'zero_sidecar_vector': 1e-09, 'parallel_relative': 1e-09, 'rigid_rotation': 1e-06, 'homogeneous_row': 1e-09, 'unit_quaternion': 1e-06, 'rate_product_slack': 1e-12, 'sample_count_slack': 1e-09, 'small_angle': 1e-15, 'small_angle_quaternion': 1e-12, 'palm_clear': 1e-06}
 __version__: str = '0.1.0'

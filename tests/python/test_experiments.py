@@ -89,6 +89,15 @@ def test_table1_numbers_are_consistent(quick_reproduction):
             c = r["consistency"][sim]
             assert c["settle_survival"] == c["survived"] / c["trials"]
         assert len(r["trial_seeds"]) == trials
+        # The robust arms: the best by robust_q and by robust_epsilon of the robust search, two
+        # different grasps, each re-closed on the 8 perturbations.
+        rob = r["robust"]
+        assert rob["coverage"]["candidate_index"] != rob["epsilon"]["candidate_index"]
+        assert rob["coverage"]["robust_samples"] == rob["epsilon"]["robust_samples"] == 8
+        for sim in res["simulators"]:
+            for arm in ("coverage", "epsilon"):
+                cell = rob["cells"][sim][arm]
+                assert cell["success_rate"] == cell["successes"] / trials
         # MuJoCo ran every correlation grasp, Bullet the evenly spread subset.
         assert all("mujoco" in g["success_rate"] for g in r["correlation_grasps"])
         assert sum("bullet" in g["success_rate"] for g in r["correlation_grasps"]) == min(
@@ -102,6 +111,11 @@ def test_table1_numbers_are_consistent(quick_reproduction):
         )
         assert f"{100 * o['coverage_rate']:.1f} %" in res["interpretation"]
         assert f"{100 * o['epsilon_rate']:.1f} %" in res["interpretation"]
+        ro = res["robust"]["overall"][sim]
+        assert ro["coverage_successes"] == sum(
+            res["tasks"][t]["robust"]["cells"][sim]["coverage"]["successes"] for t in table1.TASKS
+        )
+        assert f"{100 * ro['coverage_rate']:.1f} %" in res["interpretation"]
     a = res["agreement"]["table1"]
     assert a["trials"] == 3 * 2 * trials
     assert len(a["disagreements"]) == round((1 - a["agreement"]) * a["trials"])

@@ -161,6 +161,9 @@ def test_the_scores_aggregate_the_per_perturbation_q(barrett, plug):
         assert g.robust_q_p10 == pytest.approx(np.quantile(qs, 0.3), abs=1e-12)
         # A perturbation in force closure covers something only if... FC share is a share.
         assert g.robust_fc * 7 == pytest.approx(round(g.robust_fc * 7), abs=1e-12)
+        # Mean epsilon: 0 without closure, so 0 exactly when no perturbation closes.
+        assert g.robust_epsilon >= 0.0
+        assert (g.robust_epsilon > 0.0) == (g.robust_fc > 0.0)
     outcomes = raw.robust_rejected
     assert sum(outcomes.values()) == 7 * raw.robust_grasps
 
@@ -184,6 +187,7 @@ def test_zero_perturbation_scores_equal_the_nominal_grasp(barrett, pencil):
         assert g.robust_q == pytest.approx(g.q, abs=1e-12)
         assert g.robust_q_p10 == pytest.approx(g.q, abs=1e-12)
         assert g.robust_fc == (1.0 if g.force_closure else 0.0)
+        assert g.robust_epsilon == pytest.approx(g.epsilon, abs=1e-12)
 
 
 def test_a_robust_objective_ranks_the_coverage_pool(barrett, plug):
@@ -218,6 +222,32 @@ def test_a_robust_objective_ranks_the_coverage_pool(barrett, plug):
         assert [g.score for g in ranked] == [getattr(g, name) for g in ranked]
     # The pool's best by robust_q is at least as good as the nominal best's robust_q.
     assert result.top_by("robust_q")[0].robust_q >= result.grasps[0].robust_q
+
+
+def test_robust_epsilon_ranks_the_epsilon_pool(barrett, plug):
+    """The robust epsilon arm re-ranks the best grasps by epsilon (not by coverage), by the
+    native key: robust_epsilon, then robust_fc, then epsilon."""
+    obj, task = plug
+    req = PlanRequest(
+        **{**SMALL, "max_candidates": 300},
+        threads=2,
+        objective="coverage",
+        objectives=("robust_epsilon",),
+        robust_samples=4,
+        robust_pool=8,
+    )
+    result = plan(barrett, obj, task, req)
+    by_eps = plan(barrett, obj, task, req.replace(objectives=None, robust_samples=0, top=8,
+                                                  objective="epsilon"))  # fmt: skip
+    by_q = plan(barrett, obj, task, req.replace(objectives=None, robust_samples=0, top=8))
+    pool = {g.candidate_index for g in by_eps.grasps}
+    ranked = result.top_by("robust_epsilon")
+    assert {g.candidate_index for g in ranked} <= pool and len(ranked) == 4
+    assert pool != {g.candidate_index for g in by_q.grasps}  # the two pools differ here
+    keys = [(-g.robust_epsilon, -g.robust_fc, -g.epsilon, g.candidate_index) for g in ranked]
+    assert keys == sorted(keys)
+    assert [g.score for g in ranked] == [g.robust_epsilon for g in ranked]
+    assert "robust_epsilon" in _core.OBJECTIVES
 
 
 @pytest.mark.slow  # three 1,500-candidate searches with robust ranking: about 50 s on 2 cores

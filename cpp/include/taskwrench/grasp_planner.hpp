@@ -48,15 +48,32 @@ PlanningObject make_planning_object(const TriangleMesh& mesh, const ThumbRegions
 /// What to rank grasps by. Every result carries every metric regardless. The robust objectives
 /// (PlanRequest::robust_samples > 0) rank by the grasp's scores over perturbed object poses
 /// (GraspResult::robust_q, robust_q_p10, robust_fc).
-enum class Objective { Coverage, Epsilon, Volume, Km, RobustQ, RobustQP10, RobustFc };
+enum class Objective { Coverage, Epsilon, Volume, Km, RobustQ, RobustQP10, RobustFc, RobustEpsilon };
+
+/// Every objective, in the order of their names' lists (errors, OBJECTIVES in Python).
+inline constexpr Objective kObjectives[] = {
+    Objective::Coverage, Objective::Epsilon,    Objective::Volume,   Objective::Km,
+    Objective::RobustQ,  Objective::RobustQP10, Objective::RobustFc, Objective::RobustEpsilon};
 
 /// Whether an objective ranks by the perturbation scores (re-closing, not the screen).
 inline bool is_robust(Objective o) {
-  return o == Objective::RobustQ || o == Objective::RobustQP10 || o == Objective::RobustFc;
+  return o == Objective::RobustQ || o == Objective::RobustQP10 || o == Objective::RobustFc ||
+         o == Objective::RobustEpsilon;
 }
 
-/// "coverage", "epsilon", "volume", "km", "robust_q", "robust_q_p10" or "robust_fc".
+/// The nominal objective whose best grasps a robust objective re-ranks: coverage for the robust
+/// Q scores, epsilon for robust_epsilon (so that each arm re-ranks its own metric's best);
+/// a nominal objective is its own.
+inline Objective nominal_of(Objective o) {
+  if (o == Objective::RobustEpsilon) return Objective::Epsilon;
+  return is_robust(o) ? Objective::Coverage : o;
+}
+
+/// "coverage", "epsilon", "volume", "km", "robust_q", "robust_q_p10", "robust_fc" or
+/// "robust_epsilon".
 const char* objective_name(Objective objective);
+/// The names of kObjectives, comma-separated (for error messages).
+std::string objective_names();
 /// The objective of a name (objective_name's, or "k_m"); throws InvalidArgument naming the field.
 Objective parse_objective(const std::string& name);
 
@@ -122,13 +139,15 @@ struct PlanRequest {
   /// planner's own closing and contact reading (the hand stays at the planned wrist relative to
   /// the nominal pose, approaches along the thumb pad's axis until the pad meets the moved
   /// surface, and closes: Grasper::run_moved), and scores it by the mean and a low quantile of
-  /// Q(k) and the share of force-closure perturbations (GraspResult::robust_*). A perturbation
+  /// Q(k), the share of force-closure perturbations and the mean epsilon (GraspResult::robust_*).
+  /// A perturbation
   /// whose hand collides before closing (max_penetration), whose thumb misses the object or
   /// which gives no grasp scores Q = 0 and no closure (PlanResult::robust_rejected). The task's
   /// disturbances stay in the object frame (a 3-degree tilt of gravity is ignored). 0: off (the
   /// search is exactly the nominal one). Re-closed are the grasps of the result's top lists
-  /// and, when a robust objective is ranked, the best max(top, robust_pool) grasps by coverage
-  /// (the pool a robust objective ranks; exact from the screened search, so thread-independent).
+  /// and, when a robust objective is ranked, the best max(top, robust_pool) grasps by its
+  /// nominal objective (nominal_of: coverage, or epsilon for robust_epsilon; the pool the robust
+  /// objective ranks; exact from the screened search, so thread-independent).
   int robust_samples = 0;
   /// Largest object translation of a perturbation (m, finite, >= 0): uniform in a ball.
   double robust_position = 0.002;
@@ -138,7 +157,8 @@ struct PlanRequest {
   /// Quantile of the perturbations' Q(k) reported as robust_q_p10, in [0, 1] (linear
   /// interpolation between order statistics, numpy's default).
   double robust_quantile = 0.1;
-  /// With a robust objective, how many of the best grasps by coverage it ranks (>= 1; at least
+  /// With a robust objective, how many of the best grasps by its nominal objective it ranks
+  /// (nominal_of; >= 1; at least
   /// `top` are used when top > 0; top = 0 ranks every valid grasp).
   std::size_t robust_pool = 20;
 
@@ -177,7 +197,7 @@ using RankKey = std::array<double, 3>;
 /// those of GraspResult (0 for a grasp not re-closed).
 inline RankKey rank_key(Objective objective, double q, double k_m, double epsilon, double volume,
                         double robust_q = 0.0, double robust_q_p10 = 0.0,
-                        double robust_fc = 0.0) {
+                        double robust_fc = 0.0, double robust_epsilon = 0.0) {
   const double small_km = -k_m;  // an infinite k_m ranks last
   switch (objective) {
     case Objective::Coverage: return {q, small_km, epsilon};
@@ -187,6 +207,7 @@ inline RankKey rank_key(Objective objective, double q, double k_m, double epsilo
     case Objective::RobustQ: return {robust_q, robust_fc, q};
     case Objective::RobustQP10: return {robust_q_p10, robust_q, q};
     case Objective::RobustFc: return {robust_fc, robust_q, q};
+    case Objective::RobustEpsilon: return {robust_epsilon, robust_fc, epsilon};
   }
   return {q, small_km, epsilon};
 }
@@ -241,6 +262,9 @@ struct GraspResult {
   double robust_q = 0.0;      ///< mean of Q(k) over the perturbations
   double robust_q_p10 = 0.0;  ///< the robust_quantile of Q(k) over the perturbations
   double robust_fc = 0.0;     ///< share of the perturbations that are force closure, [0, 1]
+  /// mean of epsilon over the perturbations (0 where not force closure or invalid): the robust
+  /// score of the epsilon arm, beside robust_q of the coverage arm
+  double robust_epsilon = 0.0;
   /// (robust_samples,) Q(k) of each perturbation (0 where the re-closed grasp is invalid: the
   /// hand collides, the thumb misses, fewer than two links touch, Qhull fails).
   VectorX robust_qs;

@@ -82,8 +82,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--objective",
         default=default.objective,
         choices=list(OBJECTIVES),
-        help=f"what to rank by (default {default.objective}); robust_q, robust_q_p10 and "
-        "robust_fc need --robust N",
+        help=f"what to rank by (default {default.objective}); robust_q, robust_q_p10, "
+        "robust_fc and robust_epsilon need --robust N",
     )
     p.add_argument(
         "--robust",
@@ -91,8 +91,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=default.robust_samples,
         metavar="N",
         help="robust ranking: re-close each kept grasp on N seeded perturbations of the object "
-        "pose and report its mean and 10th-percentile Q and its share in force closure (rank "
-        "by them with --objective robust_q, robust_q_p10 or robust_fc; default "
+        "pose and report its mean and 10th-percentile Q, its share in force closure and its mean "
+        "epsilon (rank by them with --objective robust_q, robust_q_p10, robust_fc or "
+        "robust_epsilon; default "
         f"{default.robust_samples}: off)",
     )
     p.add_argument(

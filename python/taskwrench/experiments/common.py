@@ -181,11 +181,33 @@ def split_demonstrations(
     return planning, twc.demonstration(held), [v for v in labels if v != held], held
 
 
-def plan_task(hand: Any, obj: Any, task: TaskWrenchCluster, settings: Settings, seed: int) -> Any:
+def plan_task(
+    hand: Any,
+    obj: Any,
+    task: TaskWrenchCluster,
+    settings: Settings,
+    seed: int,
+    robust_samples: int = 0,
+) -> Any:
     """Every valid grasp of one seeded search (``top=0``), ranked by coverage; rerank for the
-    other objectives instead of searching again."""
+    other objectives instead of searching again.
+
+    ``robust_samples > 0``: the same search with robust ranking instead, ranked by ``robust_q``
+    with a ``robust_epsilon`` list (``result.top_by``), each the native ``robust_pool`` best of
+    its nominal objective re-closed on that many perturbations (re-closing every valid grasp,
+    ``top=0``, would cost the search many times over)."""
+    robust = (
+        dict(
+            objective="robust_q",
+            objectives=("robust_epsilon",),
+            robust_samples=int(robust_samples),
+            top=int(_core.PlanRequest().robust_pool),
+        )
+        if robust_samples
+        else dict(objective="coverage", top=0)
+    )
     request = PlanRequest(
-        objective="coverage",
+        **robust,
         f_max=F_MAX_BARRETT,
         site_spacing=settings.site_spacing,
         pitches=tuple(np.deg2rad(settings.pitches_deg)),
@@ -194,7 +216,6 @@ def plan_task(hand: Any, obj: Any, task: TaskWrenchCluster, settings: Settings, 
         ),
         max_candidates=settings.max_candidates,
         seed=seed,
-        top=0,
         threads=settings.threads,
         progress=False,
     )
@@ -222,20 +243,26 @@ class HeldOutPlan:
 
 
 def plan_held_out(
-    hand: Any, task: str, settings: Settings, seed: int, plans: dict[Any, HeldOutPlan] | None = None
+    hand: Any,
+    task: str,
+    settings: Settings,
+    seed: int,
+    plans: dict[Any, HeldOutPlan] | None = None,
+    robust_samples: int = 0,
 ) -> HeldOutPlan:
-    """Load a task, hold out its last demonstration and plan on the others (``plan_task``).
+    """Load a task, hold out its last demonstration and plan on the others (``plan_task``,
+    with ``robust_samples``).
 
     ``plans`` shares searches between experiments run together: Fig. 14 and Table 1 search the
     same tasks with the same settings and seed, so ``reproduce`` passes one dict to both and
     each task is searched once. Without it (a single experiment, the tests) every call plans.
     """
-    key = (hand.name, task, settings, seed)
+    key = (hand.name, task, settings, seed, int(robust_samples))
     if plans is not None and key in plans:
         return plans[key]
     obj, twc, spec = load_task(task)
     planning_twc, held, plan_labels, held_label = split_demonstrations(twc)
-    result = plan_task(hand, obj, planning_twc, settings, seed)
+    result = plan_task(hand, obj, planning_twc, settings, seed, robust_samples)
     planned = HeldOutPlan(obj, spec, planning_twc, held, plan_labels, held_label, result)
     if plans is not None:
         plans[key] = planned

@@ -58,13 +58,14 @@ class PlanRequest:
 
     Attributes
     ----------
-    objective : {"coverage", "epsilon", "volume", "km", "robust_q", "robust_q_p10", "robust_fc"}
+    objective : str, one of ``_core.OBJECTIVES``
         What to rank by: task coverage Q at k (eq. 9), the Ferrari-Canny epsilon (L1), the UGWS
         volume in the scaled space, or k_m (eq. 6; smaller is better). Every result carries
         every metric regardless. With ``robust_samples > 0``: the mean Q(k) over perturbed
         object poses ("robust_q"), its ``robust_quantile`` ("robust_q_p10") or the share of
         perturbations in force closure ("robust_fc"); these rank the best
-        ``max(top, robust_pool)`` grasps by coverage.
+        ``max(top, robust_pool)`` grasps by coverage. "robust_epsilon", their mean epsilon,
+        ranks the best ``max(top, robust_pool)`` grasps by epsilon (the robust epsilon arm).
     objectives : sequence of str, optional
         Further objectives (distinct, from the same set) whose top lists the same search keeps,
         ``objective`` always first: :meth:`PlanResult.top_by` gives each list. The screen keeps
@@ -120,7 +121,8 @@ class PlanRequest:
         contact reading: the hand stays at the planned wrist, approaches along the thumb pad's
         axis until the pad meets the moved surface, and closes. Each grasp then carries
         ``robust_q`` (mean Q(k)), ``robust_q_p10`` (the ``robust_quantile`` of Q(k)) and
-        ``robust_fc`` (share in force closure). 0 (default): off, the nominal search exactly.
+        ``robust_fc`` (share in force closure) and ``robust_epsilon`` (mean epsilon). 0
+        (default): off, the nominal search exactly.
     robust_position : float >= 0, m, default 0.002
         Largest translation of a perturbation (uniform in a ball).
     robust_angle : float in [0, pi], rad, default 3 degrees

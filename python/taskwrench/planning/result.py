@@ -103,10 +103,11 @@ class GraspResult:
         penetrating), and the margin is the largest over the links. Close to the request's
         ``contact_distance`` (0.4 mm by default), some link only grazes the object: a contact a
         small pose error loses. None in plans written before it was recorded.
-    robust_q, robust_q_p10, robust_fc : float or None
+    robust_q, robust_q_p10, robust_fc, robust_epsilon : float or None
         Robust ranking (``PlanRequest.robust_samples > 0``): the mean and the
-        ``robust_quantile`` of Q(k) over the perturbed object poses, and the share of them in
-        force closure. None when robust ranking was off.
+        ``robust_quantile`` of Q(k) over the perturbed object poses, the share of them in
+        force closure and their mean epsilon (0 where not force closure). None when robust
+        ranking was off (and robust_epsilon in plans written before it was recorded).
     robust_samples : int
         Perturbations the grasp was re-closed on (0: robust ranking off).
     """
@@ -147,6 +148,7 @@ class GraspResult:
     robust_q_p10: float | None = None
     robust_fc: float | None = None
     robust_samples: int = 0
+    robust_epsilon: float | None = None
 
     @property
     def n_contacts(self) -> int:
@@ -412,7 +414,7 @@ class PlanResult:
         head = f"{'rank':>4} {'Q(k)':>7} {'epsilon':>8} {'k_m (N)':>8} {'FC':>3} {'contacts':>8}"
         head += f" {'margin':>7}"
         if robust:
-            head += f" {'rob. Q':>7} {'Q p10':>7} {'rob. FC':>7}"
+            head += f" {'rob. Q':>7} {'Q p10':>7} {'rob. FC':>7} {'rob. eps':>8}"
         rows = [head + "  thumb site (mm)"]
         for g in self.grasps[: n or len(self.grasps)]:
             km = f"{g.k_m:8.3f}" if math.isfinite(g.k_m) else f"{'inf':>8}"
@@ -427,6 +429,7 @@ class PlanResult:
                     f"{'-':>8}" if v is None else f" {v:7.4f}"
                     for v in (g.robust_q, g.robust_q_p10, g.robust_fc)
                 )
+                row += f"{'-':>9}" if g.robust_epsilon is None else f" {g.robust_epsilon:8.4f}"
             rows.append(row + f"  {site}")
         return "\n".join(rows)
 

@@ -37,7 +37,8 @@ def rank_order(objective: str) -> Callable[[Any], tuple]:
     (larger is better), then the lower candidate index, so the ranking never depends on the
     thread count. Works on native and Python grasp results alike (``q``, ``k_m``, ``epsilon``,
     ``volume``, ``candidate_index``, and for the robust objectives ``robust_q``,
-    ``robust_q_p10``, ``robust_fc``: None, a grasp not re-closed, counts as 0 as natively)."""
+    ``robust_q_p10``, ``robust_fc``, ``robust_epsilon``: None, a grasp not re-closed, counts as
+    0 as natively)."""
 
     def key(g: Any) -> tuple:
         native = _core.rank_key(objective, g.q, g.k_m, g.epsilon, g.volume, *_robust_scores(g))
@@ -55,12 +56,13 @@ def _summed(counts: Any) -> dict[str, int]:
     return out
 
 
-def _robust_scores(g: Any) -> tuple[float, float, float]:
-    """(robust_q, robust_q_p10, robust_fc) of a native or Python grasp, 0 where unset."""
+def _robust_scores(g: Any) -> tuple[float, float, float, float]:
+    """(robust_q, robust_q_p10, robust_fc, robust_epsilon) of a native or Python grasp, 0 where
+    unset (``_core.rank_key``'s order)."""
     return tuple(float(getattr(g, name) or 0.0) for name in _ROBUST_FIELDS)  # type: ignore[return-value]
 
 
-_ROBUST_FIELDS = ("robust_q", "robust_q_p10", "robust_fc")
+_ROBUST_FIELDS = ("robust_q", "robust_q_p10", "robust_fc", "robust_epsilon")
 
 
 def rerank(result: PlanResult, objective: str, top: int | None = None) -> PlanResult:
@@ -163,6 +165,7 @@ def _grasp(
         robust_q=float(native.robust_q) if robust else None,
         robust_q_p10=float(native.robust_q_p10) if robust else None,
         robust_fc=float(native.robust_fc) if robust else None,
+        robust_epsilon=float(native.robust_epsilon) if robust else None,
         robust_samples=int(native.robust_samples),
     )
 

@@ -186,7 +186,13 @@ def pooled(per_task: dict[str, Any], records: dict[str, list[Any]], n: int, seed
 
 
 def convergence(
-    hand: Any, obj: Any, grasps: list[Any], task: Any, base: Any, n: int, seed: int,
+    hand: Any,
+    obj: Any,
+    grasps: list[Any],
+    task: Any,
+    base: Any,
+    n: int,
+    seed: int,
     threads: int = 1,
 ) -> dict[str, Any]:
     """Section 3's convergence check on ``grasps`` (MuJoCo, the first ``n`` wrenches' draw):

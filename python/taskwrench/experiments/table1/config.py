@@ -8,7 +8,16 @@ from typing import Any
 
 from taskwrench import _core
 
-__all__ = ["PAPER", "PAPER_OVERALL", "SIZES", "SLIP_DEG", "SLIP_MM", "TASKS", "Sizes"]
+__all__ = [
+    "PAPER",
+    "PAPER_OVERALL",
+    "ROBUST_SAMPLES",
+    "SIZES",
+    "SLIP_DEG",
+    "SLIP_MM",
+    "TASKS",
+    "Sizes",
+]
 
 TASKS = ("mouse_sliding", "plug_insertion", "bulb_screwing")
 # The paper's Table 1 (real Barrett, 10 trials each): success of coverage / epsilon planning.
@@ -18,6 +27,10 @@ PAPER_OVERALL = (0.7, 0.433)
 # that `validate` takes and the JSON records.
 SLIP_MM = 1000.0 * _core.ExecutionRequest().slip_distance
 SLIP_DEG = math.degrees(_core.ExecutionRequest().slip_angle)
+#: Table 1 with robust ranking: each arm is the best grasp by the robust score of its own metric
+#: (robust_q against robust_epsilon), re-closed on this many object-pose perturbations (the
+#: robust-ranking issue's ``--robust 8``; the perturbation scales are the native defaults).
+ROBUST_SAMPLES = 8
 
 
 @dataclass(frozen=True)

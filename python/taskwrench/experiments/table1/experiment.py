@@ -24,6 +24,7 @@ from taskwrench.experiments.common import (
 from taskwrench.experiments.table1.config import (
     PAPER,
     PAPER_OVERALL,
+    ROBUST_SAMPLES,
     SIZES,
     SLIP_DEG,
     SLIP_MM,
@@ -44,7 +45,7 @@ from taskwrench.simulators import SIMULATORS, check_simulator
 from taskwrench.simulators.agreement import compare
 from taskwrench.validation import validate
 
-__all__ = ["arms", "execute_arms", "run", "steps"]
+__all__ = ["arms", "execute_arms", "robust_arms", "run", "steps"]
 
 
 def steps(quick: bool) -> int:
@@ -64,6 +65,34 @@ def arms(result: Any) -> tuple[Any, Any, bool]:
         if lower:
             ge = lower[0]
     return gq, ge, same
+
+
+def robust_arms(result: Any) -> tuple[Any, Any, bool]:
+    """(best grasp by robust_q, the robust epsilon arm, whether one grasp was best by both) of a
+    robust search (``common.plan_task(..., robust_samples=N)``); when one grasp is best by both,
+    the epsilon arm is the best grasp by robust_epsilon of lower robust_q (as :func:`arms`)."""
+    by_q, by_e = result.top_by("robust_q"), result.top_by("robust_epsilon")
+    gq, ge = by_q[0], by_e[0]
+    same = gq.candidate_index == ge.candidate_index
+    if same:
+        lower = [
+            g for g in by_e if g.robust_q < gq.robust_q and g.candidate_index != gq.candidate_index
+        ]
+        if lower:
+            ge = lower[0]
+    return gq, ge, same
+
+
+def robust_numbers(g: Any) -> dict[str, Any]:
+    """:func:`common.grasp_numbers` and the grasp's robust scores."""
+    return {
+        **grasp_numbers(g),
+        "robust_samples": int(g.robust_samples),
+        "robust_q": float(g.robust_q),
+        "robust_q_p10": float(g.robust_q_p10),
+        "robust_fc": float(g.robust_fc),
+        "robust_epsilon": float(g.robust_epsilon),
+    }
 
 
 def execute_arms(
@@ -157,8 +186,11 @@ def run(
         with timed(timing, f"{task}: plan"):
             p = plan_held_out(hand, task, settings, seed, plans)
         obj, spec, held, result = p.obj, p.spec, p.held, p.result
+        with timed(timing, f"{task}: plan (robust, {ROBUST_SAMPLES} perturbations)"):
+            p_rob = plan_held_out(hand, task, settings, seed, plans, ROBUST_SAMPLES)
         advance(f"table1 {task}: planned")
         gq, ge, same = arms(result)
+        rq, re_, same_r = robust_arms(p_rob.result)
         sequence = (
             held if settings.max_sequence is None else held.subset(slice(0, settings.max_sequence))
         )
@@ -170,12 +202,17 @@ def run(
         }
         short = held.subset(slice(0, min(len(held), sizes.correlation_sequence)))
         cells: dict[str, Any] = {}
+        robust_cells: dict[str, Any] = {}
         consistency: dict[str, Any] = {}
         corr_rates: dict[int, dict[str, float]] = {}
         corr_fail: dict[str, dict[str, int]] = {}
         for sim in sims:
             with timed(timing, f"{task}: execute ({sim})"):
                 one, ran = execute_arms(hand, obj, [gq, ge], sequence, [sim], sizes.trials, run_kw)
+                robust_one, _ = execute_arms(
+                    hand, obj, [rq, re_], sequence, [sim], sizes.trials, run_kw
+                )
+                robust_cells.update(robust_one)
                 v = ran[sim]
                 runs_t1[sim].append(v)
                 cells.update(one)
@@ -237,6 +274,13 @@ def run(
             "epsilon": grasp_numbers(ge),
             "same_grasp_by_both": same,
             "cells": cells,
+            "robust": {
+                "coverage": robust_numbers(rq),
+                "epsilon": robust_numbers(re_),
+                "same_grasp_by_both": same_r,
+                "cells": robust_cells,
+                "search": search_numbers(p_rob.result),
+            },
             "consistency": consistency,
             "correlation_grasps": rows,
             "correlation_sequence_samples": len(short),
@@ -249,6 +293,10 @@ def run(
         "sizes": sizes.to_dict(),
         "tasks": tasks,
         "overall": {s: overall(tasks, s, n) for s in sims},
+        "robust": {
+            "samples": ROBUST_SAMPLES,
+            "overall": {s: overall({t: tasks[t]["robust"] for t in TASKS}, s, n) for s in sims},
+        },
         "consistency": {},
         "correlation": {},
         "thresholds": {"slip_mm": SLIP_MM, "slip_deg": SLIP_DEG},

@@ -32,6 +32,17 @@ def interpretation(res: dict[str, Any]) -> str:
             f"p = {fmt(p)}, {'' if p is not None and p < 0.05 else 'not '}distinguishable from "
             "chance; trials share perturbations, so p is a rough guide)."
         )
+        r = res["robust"]["overall"][sim]
+        rc, re_ = r["coverage_rate"], r["epsilon_rate"]
+        verdict = (
+            "more often than" if rc > re_ else "less often than" if rc < re_ else "as often as"
+        )
+        rp = r["fisher_p"]
+        parts.append(
+            f"With robust ranking ({res['robust']['samples']} perturbations), the robust-Q arm "
+            f"succeeded {verdict} the robust-epsilon arm, {100 * rc:.1f} % against "
+            f"{100 * re_:.1f} % (Fisher p = {fmt(rp)})."
+        )
         cs = res["consistency"][sim]
         parts.append(
             f"{100 * cs['settle_survival']:.0f} % of the top-5 force-closure grasps' trials "

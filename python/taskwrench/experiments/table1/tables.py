@@ -50,6 +50,47 @@ def add_tables(doc: dict[str, Any], res: dict[str, Any]) -> None:
         cols,
         rows_t,
     )
+    rob = res["robust"]
+    rows_r = []
+    for t in TASKS:
+        r = tasks[t]["robust"]
+        row = [t.replace("_", " "), fmt(r["same_grasp_by_both"])]
+        for arm in ("coverage", "epsilon"):
+            g = r[arm]
+            row += [
+                f"{g['candidate_index']} ({fmt(g['robust_q'])} / {fmt(g['robust_epsilon'], 4)})"
+            ]
+        for sim in sims:
+            row += [pct(r["cells"][sim]["coverage"]), pct(r["cells"][sim]["epsilon"])]
+        row += [f"{100 * PAPER[t][0]:.0f} % / {100 * PAPER[t][1]:.0f} %"]
+        rows_r.append(row)
+    row = ["overall", "", "", ""]
+    for sim in sims:
+        o = rob["overall"][sim]
+        row += [
+            f"{100 * o['coverage_rate']:.1f} % ({o['coverage_successes']}/{o['trials_per_arm']})"
+            + (f", Fisher p {fmt(o['fisher_p'], 3)}" if o["fisher_p"] is not None else ""),
+            f"{100 * o['epsilon_rate']:.1f} % ({o['epsilon_successes']}/{o['trials_per_arm']})",
+        ]
+    row += [f"{100 * PAPER_OVERALL[0]:.1f} % / {100 * PAPER_OVERALL[1]:.1f} %"]
+    rows_r.append(row)
+    cols_r = [
+        "task",
+        "same grasp best by both",
+        "robust Q arm: candidate (robust Q / robust epsilon)",
+        "robust epsilon arm: candidate (robust Q / robust epsilon)",
+    ]
+    for sim in sims:
+        cols_r += [f"robust Q arm, {sim}", f"robust epsilon arm, {sim}"]
+    cols_r += ["paper coverage / epsilon (real robot)"]
+    table(
+        doc,
+        f"Table 1 with robust ranking: each arm is the best grasp by the robust score of its own "
+        f"metric over {rob['samples']} object-pose perturbations (robust_q against "
+        f"robust_epsilon), the same held-out demonstration and trials",
+        cols_r,
+        rows_r,
+    )
     table(
         doc,
         "The two arms' metrics",
