@@ -49,12 +49,19 @@ def test_quick_table1_repeats_exactly(quick_reproduction, tmp_path):
         assert a[key] == f[key], key
     for key in ("overall", "consistency", "correlation"):
         assert a[key] == _only("mujoco", f[key]), key
+    assert a["robust"]["samples"] == f["robust"]["samples"]
+    assert a["robust"]["overall"] == _only("mujoco", f["robust"]["overall"])
     per_sim = {"cells", "consistency", "correlation_failures"}
     for task in table1.TASKS:
         ta, tf = a["tasks"][task], f["tasks"][task]
         assert set(ta) == set(tf)
-        for key in set(ta) - per_sim - {"correlation_grasps"}:
+        for key in set(ta) - per_sim - {"correlation_grasps", "robust"}:
             assert ta[key] == tf[key], (task, key)
+        ra, rf = ta["robust"], tf["robust"]  # the robust arms: their cells per simulator
+        assert {k: v for k, v in ra.items() if k != "cells"} == {
+            k: v for k, v in rf.items() if k != "cells"
+        }
+        assert ra["cells"] == _only("mujoco", rf["cells"]), task
         for key in per_sim:
             assert ta[key] == _only("mujoco", tf[key]), (task, key)
         assert ta["correlation_grasps"] == [

@@ -253,7 +253,7 @@ def test_several_objectives_round_trip_and_rerank(hand, pencil, tip_task, multi_
         (
             ("speed",),
             "objectives: expected names among coverage, epsilon, volume, km, robust_q, "
-            "robust_q_p10, robust_fc, got 'speed'",
+            "robust_q_p10, robust_fc, robust_epsilon, got 'speed'",
         ),
     ],
 )
