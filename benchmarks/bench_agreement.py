@@ -93,8 +93,7 @@ def main() -> None:
     ap.add_argument("--hands", default="barrett,shadow")
     ap.add_argument("--objects", default="handle,block,bottle")
     ap.add_argument("--candidates", type=int, default=400)
-    default_pieces = _core.ExecutionRequest().link_contact_pieces
-    ap.add_argument("--pieces", default=f"1,{default_pieces}")
+    ap.add_argument("--pieces", default="1,4")
     args = ap.parse_args()
     pieces = [int(v) for v in args.pieces.split(",")]
     rows = []

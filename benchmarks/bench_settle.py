@@ -15,10 +15,12 @@ table in ``table1.json``, at more trials. ``--set`` passes execution options to 
 only (e.g. ``--mujoco-set condim=4``, ``--mujoco-set object_collision=coacd``). ``--hand`` takes
 a bundled hand's name: ``barrett_boxes`` runs the box-link Barrett against the default true shapes.
 
-For every MuJoCo drop the closing phase is replayed with the trial's perturbation and the script
-prints the links touching the object after closing (normal force N and contact points each), the
-planned contact links that did not form, the object's drift while closing and the net hand force
-on it at the end of closing (the squeeze balance: a balanced grasp pushes the object nowhere).
+For every trial lost before the disturbance (phase "closing": pushed beyond the closing-drift
+thresholds; or "settle") the closing phase is replayed with the trial's perturbation and the
+script prints the links touching the object after closing (normal force N and contact points
+each), the planned contact links that did not form and the object's drift while closing; MuJoCo
+(``closing_diagnosis``) adds the net hand force on it at the end of closing (the squeeze balance:
+a balanced grasp pushes the object nowhere), Bullet uses ``_core._closing_state``.
 
 The script prints the figures and never fails on them.
 """
@@ -32,11 +34,13 @@ import time
 
 import numpy as np
 
+from taskwrench import _core
 from taskwrench.experiments.common import FULL, QUICK, plan_held_out
 from taskwrench.experiments.table1 import SLIP_DEG, SLIP_MM
 from taskwrench.experiments.table1.diagnosis import lost_before_disturbance
 from taskwrench.planning import BUNDLED_HANDS, PlanRequest, load_hand, plan, rerank
 from taskwrench.simulators.mujoco_exec import closing_diagnosis
+from taskwrench.simulators.requests import execution_request
 from taskwrench.validation import validate
 
 TASKS = ("mouse_sliding", "plug_insertion", "bulb_screwing")
@@ -47,6 +51,32 @@ def _value(text: str):
         return ast.literal_eval(text)
     except (ValueError, SyntaxError):
         return text
+
+
+def _diagnosis(hand, p, g, t, i: int, sim: str, v, extra: dict) -> str:
+    """One lost trial replayed to the end of closing with its perturbation: the links pressing
+    (force, contact points), the planned links missing and the drift while closing. MuJoCo:
+    ``closing_diagnosis`` (also the net hand force); Bullet: ``_core._closing_state``."""
+    if sim == "mujoco":
+        req = {**v.replay_options(), **extra}
+        d = closing_diagnosis(hand, p.obj, g.wrist, g.joints, req, t.perturbation)
+        pressing = {k: (c["force"], c["points"]) for k, c in d["links"].items()}
+        drift, turn, dur = d["close_slip_distance"], d["close_slip_angle"], d["close_duration"]
+        net = (
+            f"; net hand force {np.linalg.norm(d['net_force']):.2f} N (weight {d['weight']:.2f} N)"
+        )
+    else:
+        req = execution_request(v.replay_options())
+        s = _core._closing_state(hand, p.obj, g.wrist, g.joints, req, t.perturbation)
+        pressing = {c.link: (c.force, c.points) for c in s.links}
+        drift, turn, dur, net = s.close_slip_distance, s.close_slip_angle, s.close_duration, ""
+    links = ", ".join(f"{k} {f:.1f} N/{n} pt" for k, (f, n) in pressing.items())
+    missing = sorted(set(g.contact_link_names) - set(pressing))
+    return (
+        f"      trial {i}: {t.failure} at {1000 * t.failure_time:.0f} ms; closed in "
+        f"{1000 * dur:.0f} ms; after closing [{links}]; missing {missing or 'none'}; close drift "
+        f"{1000 * drift:.1f} mm {math.degrees(turn):.1f} deg{net}"
+    )
 
 
 def robust_ranking(p, hand, samples: int) -> list:
@@ -134,33 +164,18 @@ def main() -> None:
                 f"{1000 * close.max():.0f} ms max"
             )
             for rank, (g, gv) in enumerate(zip(fc, v.grasps)):
-                drops = [i for i, t in enumerate(gv.trials) if t.failure == "settle"]
+                drops = [i for i, t in enumerate(gv.trials) if lost_before_disturbance(t)]
                 if not drops:
                     continue
+                phases = [gv.trials[i].failure for i in drops]
                 lines.append(
                     f"    grasp {rank} (candidate {g.candidate_index}, Q {g.q:.3f}, eps "
                     f"{g.epsilon:.4f}, planned links {sorted(set(g.contact_link_names))}): "
-                    f"{len(drops)} drops"
+                    f"{len(drops)} lost ({phases.count('closing')} closing, "
+                    f"{phases.count('settle')} settle)"
                 )
-                if sim != "mujoco":
-                    continue
-                req = {**v.replay_options(), **extra}
                 for i in drops:
-                    t = gv.trials[i]
-                    d = closing_diagnosis(hand, p.obj, g.wrist, g.joints, req, t.perturbation)
-                    links = ", ".join(
-                        f"{k} {c['force']:.1f} N/{c['points']} pt" for k, c in d["links"].items()
-                    )
-                    missing = sorted(set(g.contact_link_names) - set(d["links"]))
-                    lines.append(
-                        f"      trial {i}: closed in {1000 * d['close_duration']:.0f} ms, dropped "
-                        f"at {1000 * t.failure_time:.0f} ms; after closing"
-                        f" [{links}]; missing {missing or 'none'}; close drift "
-                        f"{1000 * d['close_slip_distance']:.1f} mm "
-                        f"{math.degrees(d['close_slip_angle']):.1f} deg; net hand force "
-                        f"{np.linalg.norm(d['net_force']):.2f} N (weight "
-                        f"{d['weight']:.2f} N)"
-                    )
+                    lines.append(_diagnosis(hand, p, g, gv.trials[i], i, sim, v, extra))
     print("\n".join(lines))
     for sim in sims:
         ok, n, closing = totals[sim]

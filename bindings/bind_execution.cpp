@@ -212,7 +212,7 @@ the C++ default; :meth:`validate` is the one check (ValueError naming the field)
   fields::property(req, "object_margin", &ExecutionRequest::object_margin, real,
                    "float >= 0, m, default 3e-4: Bullet margin of the object hull.");
   fields::property(req, "link_contact_pieces", &ExecutionRequest::link_contact_pieces, integer,
-                   "int >= 1, default 4 (Bullet only): each hand link's capsules, boxes and hulls "
+                   "int >= 1, default 1 (Bullet only): each hand link's capsules, boxes and hulls "
                    "cut into up to this many pieces per long axis, so that a line or face contact "
                    "holds at several points (1: links whole, one point per link).");
   fields::property(req, "backdrivable", &ExecutionRequest::backdrivable, flag,

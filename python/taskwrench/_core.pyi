@@ -2044,7 +2044,7 @@ class ExecutionRequest:
     @property
     def link_contact_pieces(self) -> int:
         """
-        int >= 1, default 4 (Bullet only): each hand link's capsules, boxes and hulls cut into up to this many pieces per long axis, so that a line or face contact holds at several points (1: links whole, one point per link).
+        int >= 1, default 1 (Bullet only): each hand link's capsules, boxes and hulls cut into up to this many pieces per long axis, so that a line or face contact holds at several points (1: links whole, one point per link).
         """
     @link_contact_pieces.setter
     def link_contact_pieces(self, arg1: typing.Any) -> None:

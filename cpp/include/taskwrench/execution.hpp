@@ -164,8 +164,12 @@ struct ExecutionRequest {
   /// Bullet only, >= 1: each hand link's capsules, boxes and convex hulls are cut into up to
   /// this many pieces per long axis (a piece about as long as the link is thick; the union is
   /// the link exactly), so that a line or face contact holds at several points: Bullet gives
-  /// one point per shape pair and step (contact_pieces.hpp says why). 1: links whole.
-  int link_contact_pieces = 4;
+  /// one point per shape pair and step (contact_pieces.hpp says why). 1 (default): links whole.
+  /// Why not cut by default (measured, docs/howto/bullet_and_mujoco.md): 4 brings a flat pad
+  /// pinch to the analytic slide (4.94 of 5.0, whole 4.06), but the top-5 grasps of the three
+  /// Table 1 tasks (--robust 8, 150 trials) survive settling less often (116 against 125; MuJoCo
+  /// 134) and the agreement with MuJoCo on generated meshes does not improve (3/24 against 4/24).
+  int link_contact_pieces = 1;
   /// False (default): the joints are not backdrivable, like the Barrett's worm gears: a finger
   /// squeezes with its torque limit but does not reopen, and the spread is locked. True: every
   /// joint is a symmetric torque-limited servo (it yields once the load exceeds its limit).
