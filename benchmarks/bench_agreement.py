@@ -5,7 +5,7 @@ with what force; the drift while closing).
 
     .venv/bin/python benchmarks/bench_agreement.py [--trials N] [--grasps G] [--seed S]
         [--hands barrett,shadow] [--objects handle,block,bottle] [--candidates C]
-        [--pieces 1,4]
+        [--pieces 1,4] [--set NAME=VALUE ...]
 
 Each object is written as a binary STL (a cylinder handle r 16 mm x 110 mm, a rounded block
 50 x 35 x 90 mm, a bottle of two radii), planned with the bundled hand (seeded, ``--candidates``
@@ -14,7 +14,9 @@ seeded push sequence (the same in both simulators). "Held grasps" are those MuJo
 the majority of trials; the agreement is over their trials (the issue's figure), and over all.
 ``--pieces`` runs Bullet once per value of ``ExecutionRequest.link_contact_pieces`` (1: each
 link one Bullet shape, one contact point per link; the default cuts links into pieces so that a
-line or face contact holds at several points) and prints the agreement of each.
+line or face contact holds at several points) and prints the agreement of each. ``--set``
+passes an execution option to both simulators (``--set backdrivable=True``: the torque-limited
+servo hand instead of the worm-gear ratchet; ``--set closing_speed=0.25``).
 
 The script prints the figures and never fails on them.
 """
@@ -29,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
+from set_options import parse_set
 from taskwrench import _core
 from taskwrench.example_hands import rounded_box_mesh
 from taskwrench.planning import PlanRequest, load_hand, load_object, plan
@@ -94,7 +97,9 @@ def main() -> None:
     ap.add_argument("--objects", default="handle,block,bottle")
     ap.add_argument("--candidates", type=int, default=400)
     ap.add_argument("--pieces", default="1,4")
+    ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
     args = ap.parse_args()
+    options = parse_set(args.set)
     pieces = [int(v) for v in args.pieces.split(",")]
     rows = []
     held_agree, held_total = dict.fromkeys(pieces, 0), dict.fromkeys(pieces, 0)
@@ -122,15 +127,18 @@ def main() -> None:
                     continue
                 mujoco = validate(
                     hand, obj, fc, task, trials=args.trials, seed=args.seed,
-                    simulator="mujoco", progress=False,
+                    simulator="mujoco", progress=False, **options,
                 )  # fmt: skip
                 for n_pieces in pieces:
                     req = _core.ExecutionRequest()
                     req.link_contact_pieces = n_pieces
+                    for name, value in options.items():
+                        setattr(req, name, value)
                     runs = {
                         "bullet": validate(
                             hand, obj, fc, task, trials=args.trials, seed=args.seed,
                             simulator="bullet", progress=False, link_contact_pieces=n_pieces,
+                            **options,
                         ),
                         "mujoco": mujoco,
                     }  # fmt: skip

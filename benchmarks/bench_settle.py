@@ -28,12 +28,12 @@ The script prints the figures and never fails on them.
 from __future__ import annotations
 
 import argparse
-import ast
 import math
 import time
 
 import numpy as np
 
+from set_options import parse_set
 from taskwrench import _core
 from taskwrench.experiments.common import FULL, QUICK, plan_held_out
 from taskwrench.experiments.table1 import SLIP_DEG, SLIP_MM
@@ -44,13 +44,6 @@ from taskwrench.simulators.requests import execution_request
 from taskwrench.validation import validate
 
 TASKS = ("mouse_sliding", "plug_insertion", "bulb_screwing")
-
-
-def _value(text: str):
-    try:
-        return ast.literal_eval(text)
-    except (ValueError, SyntaxError):
-        return text
 
 
 def _diagnosis(hand, p, g, t, i: int, sim: str, v, extra: dict) -> str:
@@ -108,14 +101,8 @@ def main() -> None:
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--mujoco-set", action="append", default=[], metavar="KEY=VALUE")
     args = ap.parse_args()
-    both = {}
-    for item in args.set:
-        key, _, text = item.partition("=")
-        both[key] = _value(text)
-    extra = dict(both)
-    for item in args.mujoco_set:
-        key, _, text = item.partition("=")
-        extra[key] = _value(text)
+    both = parse_set(args.set)
+    extra = {**both, **parse_set(args.mujoco_set, "--mujoco-set")}
     sims = ("bullet", "mujoco") if args.simulator == "both" else (args.simulator,)
     hand = load_hand(args.hand)
     settings = QUICK if args.quick else FULL

@@ -193,6 +193,11 @@ the C++ default; :meth:`validate` is the one check (ValueError naming the field)
                    "earlier protocol) instead of free, without gravity and damped.");
   fields::property(req, "closing_damping", &ExecutionRequest::closing_damping, real,
                    "float in [0, 1], default 0.99: Bullet damping of the free object in phase 1.");
+  fields::property(req, "equalize_time", &ExecutionRequest::equalize_time, real,
+                   "float >= 0, s, default 0 (off; non-backdrivable hands): after the fingers "
+                   "stall, phase 1 goes on this long with the ratchet released (each closing "
+                   "joint a torque-limited servo), so the squeeze becomes the motors' and not "
+                   "what the closing impact left; then the ratchet locks again.");
   fields::property(req, "settle_time", &ExecutionRequest::settle_time, real,
                    "float > 0, s, default 0.5: phase 2 (held against gravity).");
   fields::property(req, "slip_distance", &ExecutionRequest::slip_distance, real,

@@ -66,6 +66,8 @@ void check_execution_request(const ExecutionRequest& r) {
   nonneg(r.object_margin, "request.object_margin");
   if (!(std::isfinite(r.closing_damping) && r.closing_damping >= 0.0 && r.closing_damping <= 1.0))
     fail("request.closing_damping: expected a value in [0, 1], got ", r.closing_damping);
+  if (!(std::isfinite(r.equalize_time) && r.equalize_time >= 0.0))
+    fail("request.equalize_time: expected a finite value >= 0 s (0: off), got ", r.equalize_time);
 }
 
 void check_disturbances(const Eigen::Ref<const Wrenches>& w) {
@@ -182,6 +184,17 @@ class Driver {
   double h() const { return h_; }
   ExecutionBackend& backend() { return backend_; }
 
+  // Equalizing (request.equalize_time): while on, the closing joints are torque-limited servos
+  // (the ratchet's open side released to the range); switched off, the ratchet locks again at
+  // the joints' values now, not at the most closed ones reached before.
+  void set_equalizing(bool on) {
+    equalizing_ = on;
+    if (on) return;
+    const VectorX q = joint_positions();
+    for (Eigen::Index j = 0; j < q.size(); ++j)
+      if (setup_.closing_rates[j] != 0.0) most_closed_[j] = q[j];
+  }
+
   // One step of length h, the drive first; throws Cancelled when asked to stop.
   void step() {
     if (progress_ && progress_->cancel.load(std::memory_order_relaxed))
@@ -232,7 +245,10 @@ class Driver {
       const double r = setup_.closing_rates[j];
       if (r != 0.0) {
         velocity_[j] = r * request_.closing_speed;
-        if (!request_.backdrivable) {
+        if (equalizing_) {
+          lower_[j] = setup_.range_lower[j];
+          upper_[j] = setup_.range_upper[j];
+        } else if (!request_.backdrivable) {
           most_closed_[j] = r > 0 ? std::max(most_closed_[j], q[j]) : std::min(most_closed_[j], q[j]);
           if (r > 0)
             lower_[j] = std::min(most_closed_[j], setup_.range_upper[j]);
@@ -257,6 +273,7 @@ class Driver {
   Progress* progress_;
   double h_;
   VectorX most_closed_, velocity_, lower_, upper_;
+  bool equalizing_ = false;
 };
 
 // The planner accepts contacts a little inside the surfaces and the engines' margins add to
@@ -297,6 +314,13 @@ void close_phase(Driver& run, const ExecutionRequest& request, ExecutionResult& 
     const bool stalled = run.fingers_stalled(mark, now, static_cast<double>(window) * run.h());
     mark = now;
     if (steps >= min_steps && stalled) break;
+  }
+  if (request.equalize_time > 0.0 && !request.backdrivable) {
+    const long equalize_steps = std::max(1L, std::lround(request.equalize_time / run.h()));
+    run.set_equalizing(true);
+    for (long i = 0; i < equalize_steps; ++i) run.step();
+    run.set_equalizing(false);
+    steps += equalize_steps;
   }
   res.close_duration = static_cast<double>(steps) * run.h();
   std::tie(res.close_slip_distance, res.close_slip_angle) = slip(b.object_pose(), ref);

@@ -2002,6 +2002,14 @@ class ExecutionRequest:
     def disturbances_include_gravity(self, arg1: typing.Any) -> None:
         ...
     @property
+    def equalize_time(self) -> float:
+        """
+        float >= 0, s, default 0 (off; non-backdrivable hands): after the fingers stall, phase 1 goes on this long with the ratchet released (each closing joint a torque-limited servo), so the squeeze becomes the motors' and not what the closing impact left; then the ratchet locks again.
+        """
+    @equalize_time.setter
+    def equalize_time(self, arg1: typing.Any) -> None:
+        ...
+    @property
     def fingertip_force(self) -> float:
         """
         float > 0, N, default 20: sets every joint's torque limit (force x lever).

@@ -67,10 +67,17 @@ TEST(ExecProtocol, PerturbationsMatchTheGoldenDrawsBitForBit) {
 // A toy backend: one closing joint that moves at its commanded velocity until it reaches
 // `contact` (then it stalls), and an object whose COM drifts along x at `settle_drift` m/s while
 // its weight acts and by `push` m per N of applied force per step in the disturbance phase.
+// `press` > 0 is an elastic contact: the closing impact carries a finger `press` rad past
+// `contact`, and once it is pressed that far the contact pushes it back to `contact` whenever
+// its range lets it reopen (after which the motor alone holds it there: the impact's
+// compression is gone).
 struct ToyBackend : ExecutionBackend {
   int n = 0;
   VectorX q;
-  double contact = 0.0, settle_drift = 0.0, push = 0.0, h = 1e-3;
+  double contact = 0.0, press = 0.0, settle_drift = 0.0, push = 0.0, h = 1e-3;
+  VectorX lower, upper;
+  std::vector<VectorX> lowers;  // the commanded lower bounds, per step
+  bool released = false;        // a pressed finger has backed off: no press from then on
   double overlap = 0.0;  // the palm overlap left, m
   ObjectPose pose;
   ObjectRegime regime;
@@ -81,7 +88,12 @@ struct ToyBackend : ExecutionBackend {
   double step_size() const override { return h; }
   VectorX joint_positions() override { return q; }
   VectorX velocity = VectorX::Zero(0);
-  void command_joints(const VectorX& v, const VectorX&, const VectorX&) override { velocity = v; }
+  void command_joints(const VectorX& v, const VectorX& lo, const VectorX& hi) override {
+    velocity = v;
+    lower = lo;
+    upper = hi;
+    lowers.push_back(lo);
+  }
   void set_object_regime(const ObjectRegime& r) override {
     regime = r;
     regimes.push_back(r);
@@ -92,9 +104,16 @@ struct ToyBackend : ExecutionBackend {
   }
   void step() override {
     ++steps;
-    for (Eigen::Index j = 0; j < q.size(); ++j)
-      if (velocity[j] > 0.0) q[j] = std::min(contact, q[j] + velocity[j] * h);
-      else if (velocity[j] < 0.0) q[j] = std::max(-contact, q[j] + velocity[j] * h);
+    const double over = released ? 0.0 : press;
+    for (Eigen::Index j = 0; j < q.size(); ++j) {
+      if (velocity[j] > 0.0) {
+        q[j] = std::min(contact + over, q[j] + velocity[j] * h);
+        if (over > 0.0 && q[j] >= contact + over && lower[j] < contact) q[j] = contact, released = true;
+      } else if (velocity[j] < 0.0) {
+        q[j] = std::max(-contact - over, q[j] + velocity[j] * h);
+        if (over > 0.0 && q[j] <= -contact - over && upper[j] > -contact) q[j] = -contact, released = true;
+      }
+    }
     if (regime.weight) pose.com.x() += settle_drift * h;
     pose.com.x() += push * force.norm();
     force.setZero();
@@ -151,6 +170,68 @@ TEST(ExecProtocol, AToyBackendHoldsThroughEveryPhase) {
   EXPECT_EQ(b.wrench_steps, 100);
   EXPECT_EQ(r.slip_trace.rows(), 10);
   EXPECT_EQ(b.steps, 260 + 100 + 100);
+}
+
+// equalize_time: the ratchet keeps the compression of the closing impact (the toy's `press`);
+// released for equalize_time after the stall, the fingers back off to where the contact balances
+// the motors, and the ratchet locks again there.
+TEST(ExecProtocol, EqualizingReleasesTheRatchetAfterTheStallThenLocksWhereTheFingersAre) {
+  const ToyFixture f;
+  ExecutionRequest req;
+  req.settle_time = 0.1;
+  const ExecutionSetup s = execution_setup(f.hand, f.object, f.grasp, req, {});
+  const Wrenches w = Wrenches::Zero(10, 6);
+  auto closing_values = [&](const ToyBackend& b) {
+    std::vector<double> out;
+    for (Eigen::Index j = 0; j < b.q.size(); ++j)
+      if (s.closing_rates[j] != 0.0) out.push_back(std::abs(b.q[j]));
+    return out;
+  };
+  ToyBackend kept = f.backend(s, 0.03);
+  kept.press = 0.01;
+  const ExecutionResult r0 = run_protocol(kept, f.hand, s, w, req);
+  ASSERT_TRUE(r0.success);
+  const std::vector<double> pressed = closing_values(kept);
+  ASSERT_FALSE(pressed.empty());
+  for (double v : pressed) EXPECT_NEAR(v, 0.04, 1e-12);  // the ratchet kept the impact's 0.01
+
+  req.equalize_time = 0.05;
+  ToyBackend relaxed = f.backend(s, 0.03);
+  relaxed.press = 0.01;
+  const ExecutionResult r1 = run_protocol(relaxed, f.hand, s, w, req);
+  ASSERT_TRUE(r1.success);
+  for (double v : closing_values(relaxed)) EXPECT_NEAR(v, 0.03, 1e-12);  // backed off to contact
+  EXPECT_NEAR(r1.close_duration, r0.close_duration + 0.05, 1e-12);
+  EXPECT_EQ(relaxed.steps, kept.steps + 50);
+  // During the 50 equalizing steps the closing joints' lower bounds are their ranges; after, the
+  // ratchet locks at the backed-off values.
+  const auto stall = static_cast<std::size_t>(std::lround(r0.close_duration / relaxed.h));
+  for (Eigen::Index j = 0; j < relaxed.q.size(); ++j) {
+    if (!(s.closing_rates[j] > 0.0)) continue;
+    EXPECT_NEAR(relaxed.lowers[stall - 1][j], 0.04, 1e-12);  // the ratchet before it
+    for (std::size_t i = stall; i < stall + 50; ++i) EXPECT_EQ(relaxed.lowers[i][j], s.range_lower[j]);
+    EXPECT_NEAR(relaxed.lowers[stall + 50][j], 0.03, 1e-12);
+    EXPECT_NEAR(relaxed.lowers.back()[j], 0.03, 1e-12);
+  }
+
+  // A backdrivable hand has no ratchet to release: no equalizing steps.
+  ExecutionRequest bd = req;
+  bd.backdrivable = true;
+  ToyBackend servo = f.backend(s, 0.03);
+  const ExecutionResult r2 = run_protocol(servo, f.hand, s, w, bd);
+  EXPECT_NEAR(r2.close_duration, 0.26, 1e-12);
+
+  for (double bad : {-0.1, std::nan("")}) {
+    ExecutionRequest r = req;
+    r.equalize_time = bad;
+    ToyBackend b = f.backend(s, 0.03);
+    try {
+      run_protocol(b, f.hand, s, w, r);
+      ADD_FAILURE() << "equalize_time " << bad << " was accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find("request.equalize_time"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(ExecProtocol, AToyBackendFailsInTheSettlePhaseAtTheThreshold) {

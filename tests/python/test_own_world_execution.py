@@ -96,3 +96,32 @@ def task_twc(path: str):
     from taskwrench.twc import load_twc
 
     return load_twc(path)
+
+
+def test_equalizing_makes_the_ratchet_hands_squeeze_its_motors(tmp_path):
+    """The ratchet keeps what the closing impact pressed into the contact (in MuJoCo ~5x the
+    fingertip force on the handle); ``equalize_time`` releases it after the stall, and each
+    finger then presses with its motor's force: the two distal fingers about ``fingertip_force``
+    each and the thumb, opposite them, their sum (benchmarks/bench_squeeze.py)."""
+    from taskwrench.planning import PlanRequest, plan
+    from taskwrench.simulators.mujoco_exec import closing_diagnosis
+    from taskwrench.twc import load_twc
+
+    mesh, task = _handle_stl(tmp_path)
+    hand = load_hand("barrett")
+    with pytest.warns(UserWarning, match="no painted thumb region"):
+        obj = load_object(mesh)
+    result = plan(hand, obj, load_twc(task), PlanRequest(seed=0, max_candidates=400, top=50,
+                                                         progress=False))  # fmt: skip
+    tips = {"f1_dist_link", "f2_dist_link", "f3_dist_link"}
+    g = next(g for g in result.grasps if g.force_closure and set(g.contact_link_names) == tips)
+    fingertip = _core.ExecutionRequest().fingertip_force
+    kept = closing_diagnosis(hand, obj, g.wrist, g.joints)["links"]
+    equal = closing_diagnosis(hand, obj, g.wrist, g.joints, {"equalize_time": 0.1})["links"]
+    assert set(kept) == tips and set(equal) == tips
+    assert kept["f1_dist_link"]["force"] > 3 * fingertip  # the impact's, locked in
+    for finger in ("f1_dist_link", "f2_dist_link"):
+        assert equal[finger]["force"] == pytest.approx(fingertip, rel=0.25)
+    thumb = equal["f3_dist_link"]["force"]
+    assert thumb == pytest.approx(equal["f1_dist_link"]["force"] + equal["f2_dist_link"]["force"],
+                                  rel=0.1)  # fmt: skip

@@ -145,6 +145,16 @@ struct ExecutionRequest {
   /// on the plug's Table 1 pool (12 grasps x 10 trials): 0, 0.9, 0.99, 0.999 and 1 give 69 to 77
   /// settle drops, against 105 with the object held: the free object matters, not the damping.
   double closing_damping = 0.99;
+  /// s, >= 0, default 0 (off); non-backdrivable hands only. After the fingers stall, phase 1
+  /// goes on this long with the ratchet released: each closing joint is then a torque-limited
+  /// servo still driving closed, so a finger that the closing impact pressed into the object
+  /// backs off until the contact pushes with its motor's torque; then the ratchet locks again
+  /// where the fingers are. Why: the ratchet keeps the compression the impact left, which
+  /// depends on each engine's contact model and solver (benchmarks/bench_squeeze.py: the Barrett's
+  /// handle grasp ends closing at 103 N per finger in MuJoCo, 32 N in Bullet, 175 N with 10x
+  /// the solver iterations, against a 20 N fingertip force), so the hand's squeeze is not its
+  /// motors'. The closing drift is judged after it.
+  double equalize_time = 0.0;
   double settle_time = 0.5;      ///< s of phase 2, > 0
   double slip_distance = 0.01;   ///< m: the position threshold (default 10 mm), > 0
   double slip_angle = 0.17453292519943295;  ///< rad: the orientation threshold (10 deg), > 0

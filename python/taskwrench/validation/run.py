@@ -100,6 +100,8 @@ def execute_grasp(
         ``internal_step`` (s), ``preopen`` (rad),
         ``hold_object_while_closing`` (default False: the object is free, without gravity,
         while the fingers close), ``closing_damping`` (default 0.99, phase 1 only),
+        ``equalize_time`` (s, default 0: after the fingers stall, the ratchet released this long
+        so the squeeze becomes the motors', then locked again),
         ``closing_speed`` (rad/s), ``object_density``, ``link_density`` (kg/m^3),
         ``solver_iterations``, ``object_margin`` (m), ``stop_at_failure``.
     simulator : {"bullet", "mujoco"}

@@ -1,0 +1,98 @@
+"""How hard the closed hand squeezes, and what sets it: the links pressing on the object at the
+end of closing (phase 1) in both simulators, for the default worm-gear ratchet and for variants
+of the closing, on the generated handle of ``bench_agreement.py``.
+
+    .venv/bin/python benchmarks/bench_squeeze.py [--hand barrett] [--object handle] [--grasps 3]
+
+Per grasp (the top force-closure grasps by Q of a seeded search) and variant, it prints each
+pressing link's normal force (N) and the object's drift while closing, from
+``simulators.mujoco_exec.closing_diagnosis`` (MuJoCo) and ``_core._closing_state`` (Bullet).
+The variants: the defaults; ``backdrivable`` (every joint a torque-limited servo: the squeeze
+is the motors' own, ``fingertip_force`` per finger); ``closing_speed`` 0.25 rad/s (a slower
+impact); ``solver_iterations`` 1000 (Bullet only: a stiffer contact solve); ``equalize_time``
+0.1 s (the ratchet released for 0.1 s after the stall, then locked again), alone and with the
+1000 iterations.
+
+What it showed (docs/howto/bullet_and_mujoco.md): with the ratchet, the squeeze is what the
+impact of the closing finger locks in, not the motors' force: it halves in MuJoCo when the
+fingers close four times slower and grows five-fold in Bullet with ten times the solver
+iterations, while the backdrivable hand squeezes with its fingertip force in both; equalizing
+brings MuJoCo's to the fingertip force and Bullet's near it.
+
+The script prints the figures and never fails on them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import tempfile
+from pathlib import Path
+
+from bench_agreement import push_task, write_objects
+from taskwrench import _core
+from taskwrench.planning import PlanRequest, load_hand, load_object, plan
+from taskwrench.simulators.mujoco_exec import closing_diagnosis
+
+# (label, ExecutionRequest fields). solver_iterations varies Bullet's solver: in MuJoCo the name
+# is MuJoCo's own scene setting (simulators.requests.MUJOCO_OWN), another solver, so not run there.
+VARIANTS = (
+    ("defaults (ratchet)", {}),
+    ("backdrivable", {"backdrivable": True}),
+    ("closing_speed 0.25", {"closing_speed": 0.25}),
+    ("solver_iterations 1000", {"solver_iterations": 1000}),
+    ("equalize_time 0.1", {"equalize_time": 0.1}),
+    ("equalize + iters 1000", {"equalize_time": 0.1, "solver_iterations": 1000}),
+)
+BULLET_ONLY = {"solver_iterations"}
+
+
+def _drift(distance: float, angle: float) -> str:
+    return f"drift {1000 * distance:.1f} mm / {math.degrees(angle):.1f} deg"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--hand", default="barrett")
+    ap.add_argument("--object", default="handle", choices=("handle", "block", "bottle"))
+    ap.add_argument("--grasps", type=int, default=3)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+    hand = load_hand(args.hand)
+    print(f"fingertip_force (the backdrivable squeeze per finger): "
+          f"{_core.ExecutionRequest().fingertip_force:.0f} N")  # fmt: skip
+    with tempfile.TemporaryDirectory() as tmp:
+        _run(hand, load_object(str(write_objects(Path(tmp))[args.object])), args)
+
+
+def _run(hand, obj, args) -> None:
+    """Plan, then print every variant's closing state of each top grasp."""
+    task = push_task(args.seed, obj.center)
+    result = plan(hand, obj, task, PlanRequest(seed=args.seed, max_candidates=400, top=50,
+                                               progress=False))  # fmt: skip
+    grasps = [g for g in result.grasps if g.force_closure][: args.grasps]
+    for gi, g in enumerate(grasps):
+        print(f"{args.hand} / {args.object} grasp {gi}: Q {g.q:.3f}, planned "
+              f"{sorted(set(g.contact_link_names))}")  # fmt: skip
+        for label, fields in VARIANTS:
+            req = _core.ExecutionRequest()
+            for name, value in fields.items():
+                setattr(req, name, value)
+            s = _core._closing_state(hand, obj, g.wrist, g.joints, req)
+            bullet = ", ".join(f"{c.link} {c.force:.0f}" for c in s.links) or "none"
+            mj_fields = {k: v for k, v in fields.items() if k not in BULLET_ONLY}
+            if mj_fields == fields:
+                d = closing_diagnosis(hand, obj, g.wrist, g.joints, mj_fields)
+                mujoco = ", ".join(f"{k} {v['force']:.0f}" for k, v in d["links"].items())
+                mujoco = f"{mujoco or 'none'}; " + _drift(
+                    d["close_slip_distance"], d["close_slip_angle"]
+                )
+            else:
+                mujoco = "(a Bullet variant)"
+            print(f"  {label:24s} mujoco: {mujoco}")
+            print(f"  {'':24s} bullet: {bullet}; "
+                  f"{_drift(s.close_slip_distance, s.close_slip_angle)}")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
