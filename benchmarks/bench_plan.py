@@ -25,7 +25,9 @@ core).
 the demo's planning time (its coverage and epsilon searches) with robust ranking off and with the
 coverage search ranked by robust_q over N perturbations; and the cost of one re-closed grasp (N
 re-closings: closing, contacts, hull, Q) against the nominal cost of the same grasps, measured by
-scoring exactly those candidates in full once (target <= N x that cost).
+scoring exactly those candidates in full once (target <= N x that cost); and, as a control, the
+same re-closing on N zero perturbations (the code path's own cost: what is above it is the cost
+of hulling the perturbed grasps' contacts).
 """
 
 from __future__ import annotations
@@ -226,13 +228,17 @@ def robust(n_samples: int, repeat: int) -> None:
     pool_req.objective, pool_req.objectives = "coverage", []
     pool_req.robust_samples, pool_req.top, pool_req.screen, pool_req.threads = 0, 0, False, 1
     dist, _ = resolve_task(task, obj)
-    nominal = robust_cost = math.inf
+    # The control: the same re-closing on zero perturbations (every motion the identity), so the
+    # code path's own cost is told apart from what the perturbed geometry costs.
+    zero_req = robust_req.replace(threads=1, robust_position=0.0, robust_angle=0.0)
+    nominal = robust_cost = zero_cost = math.inf
     for _ in range(max(1, repeat)):
         raw = _core._plan(hand, obj, dist, pool_req, candidates=[candidates[i] for i in pool])
         nominal = min(nominal, raw.contact_seconds + raw.hull_seconds + raw.coverage_seconds)
         one = plan(hand, obj, task, robust_req.replace(threads=1))
         assert one.robust_grasps == len(pool), (one.robust_grasps, len(pool))
         robust_cost = min(robust_cost, one.robust_seconds)
+        zero_cost = min(zero_cost, plan(hand, obj, task, zero_req).robust_seconds)
     per_nominal = nominal / len(pool)
     per_robust = robust_cost / len(pool)
     print(
@@ -240,6 +246,11 @@ def robust(n_samples: int, repeat: int) -> None:
         f"{r.robust_rejected}): {1000 * per_robust:.1f} ms against {1000 * per_nominal:.1f} ms "
         f"nominal for the same {len(pool)} grasps = {per_robust / per_nominal:.2f}x "
         f"(target <= {n_samples}x: {'met' if per_robust <= n_samples * per_nominal else 'NOT met'})"
+    )
+    print(
+        f"  control, {n_samples} zero perturbations: {1000 * zero_cost / len(pool):.1f} ms per "
+        f"grasp = {zero_cost / len(pool) / per_nominal:.2f}x nominal (the re-closing's own cost; "
+        "the rest is what the perturbed contacts cost to hull)"
     )
 
 
