@@ -5,18 +5,19 @@ with what force; the drift while closing).
 
     .venv/bin/python benchmarks/bench_agreement.py [--trials N] [--grasps G] [--seed S]
         [--hands barrett,shadow] [--objects handle,block,bottle] [--candidates C]
-        [--pieces 1,4] [--set NAME=VALUE ...]
+        [--pieces 1,4] [--set NAME=VALUE ...] [--bullet-set NAME=VALUE ...]
 
 Each object is written as a binary STL (a cylinder handle r 16 mm x 110 mm, a rounded block
 50 x 35 x 90 mm, a bottle of two radii), planned with the bundled hand (seeded, ``--candidates``
 per posture), and its top G force-closure grasps by Q are executed with N trials each under a
 seeded push sequence (the same in both simulators). "Held grasps" are those MuJoCo holds in
 the majority of trials; the agreement is over their trials (the issue's figure), and over all.
-``--pieces`` runs Bullet once per value of ``ExecutionRequest.link_contact_pieces`` (1: each
-link one Bullet shape, one contact point per link; the default cuts links into pieces so that a
-line or face contact holds at several points) and prints the agreement of each. ``--set``
+``--pieces`` runs Bullet once per value of ``ExecutionRequest.link_contact_pieces`` (1, the
+default: each link one Bullet shape, one contact point per link; 4 cuts links into pieces so that
+a line or face contact holds at several points) and prints the agreement of each. ``--set``
 passes an execution option to both simulators (``--set backdrivable=True``: the torque-limited
-servo hand instead of the worm-gear ratchet; ``--set closing_speed=0.25``).
+servo hand instead of the worm-gear ratchet; ``--set closing_speed=0.25``), ``--bullet-set`` to
+Bullet only (``--bullet-set solver_iterations=1000``: in MuJoCo that name is its own solver's).
 
 The script prints the figures and never fails on them.
 """
@@ -98,8 +99,10 @@ def main() -> None:
     ap.add_argument("--candidates", type=int, default=400)
     ap.add_argument("--pieces", default="1,4")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    ap.add_argument("--bullet-set", action="append", default=[], metavar="NAME=VALUE")
     args = ap.parse_args()
     options = parse_set(args.set)
+    bullet_options = {**options, **parse_set(args.bullet_set, "--bullet-set")}
     pieces = [int(v) for v in args.pieces.split(",")]
     rows = []
     held_agree, held_total = dict.fromkeys(pieces, 0), dict.fromkeys(pieces, 0)
@@ -132,13 +135,13 @@ def main() -> None:
                 for n_pieces in pieces:
                     req = _core.ExecutionRequest()
                     req.link_contact_pieces = n_pieces
-                    for name, value in options.items():
+                    for name, value in bullet_options.items():
                         setattr(req, name, value)
                     runs = {
                         "bullet": validate(
                             hand, obj, fc, task, trials=args.trials, seed=args.seed,
                             simulator="bullet", progress=False, link_contact_pieces=n_pieces,
-                            **options,
+                            **bullet_options,
                         ),
                         "mujoco": mujoco,
                     }  # fmt: skip

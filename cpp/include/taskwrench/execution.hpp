@@ -126,6 +126,9 @@ struct ExecutionRequest {
   /// Sequential-impulse iterations, >= 1. 100, not fewer: the chain motor -> ratchet limit ->
   /// contact is stiff, and at 60 the unconverged solve let a held mouse creep ~0.1 rad/s
   /// with no load (10 degrees within 1.5 s); 100, 150 and 200 all leave the same ~5 degrees.
+  /// More is closer to MuJoCo on the user's meshes (benchmarks/bench_agreement.py, Barrett and
+  /// Shadow on generated objects: 1000 raise the agreement on MuJoCo-held grasps from 4 to 13 of
+  /// 30) at about 3x the Bullet time; not the default yet, as every recorded number used 100.
   int solver_iterations = 100;
   double friction = 1.0;         ///< Coulomb mu between hand and object (paper: 1), > 0
   double fingertip_force = 20.0; ///< N: sets every joint's torque limit (see the header), > 0
