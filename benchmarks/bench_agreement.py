@@ -30,63 +30,12 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
 from set_options import parse_set
 from taskwrench import _core
-from taskwrench.example_hands import rounded_box_mesh
+from taskwrench.example_objects import push_task, write_objects
 from taskwrench.planning import PlanRequest, load_hand, load_object, plan
 from taskwrench.simulators.agreement import compare
-from taskwrench.twc import TaskWrenchCluster
 from taskwrench.validation import validate
-
-
-def _revolved(radii: list[tuple[float, float]], segments: int = 40) -> tuple[np.ndarray, list]:
-    """A closed surface of revolution about z through (radius, z) rings, bottom to top."""
-    a = np.linspace(0, 2 * np.pi, segments, endpoint=False)
-    v = [np.column_stack([r * np.cos(a), r * np.sin(a), np.full(segments, z)]) for r, z in radii]
-    v = np.vstack([*v, [[0, 0, radii[0][1]], [0, 0, radii[-1][1]]]])
-    tri, n = [], segments
-    for i in range(len(radii) - 1):
-        for j in range(n):
-            p, q = i * n + j, i * n + (j + 1) % n
-            tri += [[p, q, q + n], [p, q + n, p + n]]
-    bottom, top = len(v) - 2, len(v) - 1
-    for j in range(n):
-        tri.append([bottom, (j + 1) % n, j])
-        tri.append([top, (len(radii) - 1) * n + j, (len(radii) - 1) * n + (j + 1) % n])
-    return v, tri
-
-
-def write_objects(folder: Path) -> dict[str, Path]:
-    """The generated objects, as STL files, COM near the origin."""
-    out = {}
-    z = np.linspace(-0.055, 0.055, 12)
-    shapes = {
-        "handle": _revolved([(0.016, zz) for zz in z]),
-        "bottle": _revolved(
-            [(0.032, -0.06), (0.032, 0.0), (0.024, 0.02), (0.014, 0.04), (0.014, 0.07)]
-        ),
-    }
-    v, t = rounded_box_mesh((0.05, 0.035, 0.09), radius=0.004, points=600)
-    shapes["block"] = (v, t)
-    for name, (v, t) in shapes.items():
-        path = folder / f"{name}.stl"
-        _core.save_mesh(_core.TriangleMesh(np.asarray(v, float), np.asarray(t)), str(path))
-        out[name] = path
-    return out
-
-
-def push_task(seed: int, center, n: int = 200) -> TaskWrenchCluster:
-    """A seeded push about ``center`` (the object's COM, m): forces of ~1 N about a 2 N
-    downward mean, small torques (no gravity)."""
-    rng = np.random.default_rng(seed)
-    w = np.zeros((n, 6))
-    w[:, :3] = rng.normal(scale=1.0, size=(n, 3)) + [0, 0, -2.0]
-    w[:, 3:] = rng.normal(scale=0.01, size=(n, 3))
-    return TaskWrenchCluster(
-        w, reference_point=tuple(center), task="push", sample_rate=100.0, gravity="removed"
-    )
 
 
 def main() -> None:

@@ -29,8 +29,8 @@ import math
 import tempfile
 from pathlib import Path
 
-from bench_agreement import push_task, write_objects
 from taskwrench import _core
+from taskwrench.example_objects import push_task, write_objects
 from taskwrench.planning import PlanRequest, load_hand, load_object, plan
 from taskwrench.simulators.mujoco_exec import closing_diagnosis
 

@@ -16,6 +16,7 @@ from conftest import require
 from taskwrench import _core
 from taskwrench.cli import main
 from taskwrench.example_hands import write_barrett_urdf
+from taskwrench.example_objects import push_task, write_objects
 from taskwrench.planning import load_hand, load_object, load_plan_json
 from taskwrench.simulators.agreement import compare
 from taskwrench.validation import validate
@@ -27,12 +28,6 @@ pytestmark = pytest.mark.slow
 
 def _handle_stl(folder) -> tuple[str, str]:
     """A cylinder handle STL (r 16 mm, 110 mm) and a push task about its COM."""
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
-    from bench_agreement import push_task, write_objects
-
     objects = write_objects(folder)
     with pytest.warns(UserWarning, match="no painted thumb region"):
         obj = load_object(str(objects["handle"]))
