@@ -30,8 +30,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from closing_state import closing_state
 from set_options import parse_set
-from taskwrench import _core
 from taskwrench.example_objects import push_task, write_objects
 from taskwrench.planning import PlanRequest, load_hand, load_object, plan
 from taskwrench.simulators.agreement import compare
@@ -82,10 +82,6 @@ def main() -> None:
                     simulator="mujoco", progress=False, **options,
                 )  # fmt: skip
                 for n_pieces in pieces:
-                    req = _core.ExecutionRequest()
-                    req.link_contact_pieces = n_pieces
-                    for name, value in bullet_options.items():
-                        setattr(req, name, value)
                     runs = {
                         "bullet": validate(
                             hand, obj, fc, task, trials=args.trials, seed=args.seed,
@@ -94,7 +90,7 @@ def main() -> None:
                         ),
                         "mujoco": mujoco,
                     }  # fmt: skip
-                    _report(hand, obj, hand_name, obj_name, fc, runs, req, n_pieces, rows,
+                    _report(hand, obj, hand_name, obj_name, fc, runs, n_pieces, rows,
                             (held_agree, held_total, all_agree, all_total))  # fmt: skip
                 print(f"{hand_name} / {obj_name}: planned in {t_plan:.1f} s, {len(fc)} grasps")
     for n_pieces in pieces:
@@ -120,7 +116,7 @@ def main() -> None:
             )
 
 
-def _report(hand, obj, hand_name, obj_name, fc, runs, req, n_pieces, rows, counts) -> None:
+def _report(hand, obj, hand_name, obj_name, fc, runs, n_pieces, rows, counts) -> None:
     """Count the agreement of one hand and object at one ``link_contact_pieces`` into
     ``counts`` (held agree, held total, all agree, all total; dicts by pieces) and ``rows``, and
     print the Bullet closing state of every Bullet failure of a MuJoCo-held grasp."""
@@ -143,10 +139,11 @@ def _report(hand, obj, hand_name, obj_name, fc, runs, req, n_pieces, rows, count
         for ti, t in enumerate(bt):
             if t.success or not held:
                 continue
-            state = _core._closing_state(
-                hand, obj, fc[gi].wrist, fc[gi].joints, req, t.perturbation
-            )
-            links = ", ".join(f"{c.link} {c.force:.1f} N" for c in state.links)
+            state = closing_state(
+                "bullet", hand, obj, fc[gi].wrist, fc[gi].joints,
+                runs["bullet"].replay_options(), t.perturbation,
+            )  # fmt: skip
+            links = ", ".join(f"{k} {f:.1f} N" for k, (f, _) in state.links.items())
             print(
                 f"  bullet (pieces {n_pieces}) {hand_name}/{obj_name} grasp {gi} trial {ti}: "
                 f"{t.failure} after {1000 * t.failure_time:.0f} ms; closing drift "

@@ -33,14 +33,12 @@ import time
 
 import numpy as np
 
+from closing_state import closing_state
 from set_options import parse_set
-from taskwrench import _core
 from taskwrench.experiments.common import FULL, QUICK, plan_held_out
 from taskwrench.experiments.table1 import SLIP_DEG, SLIP_MM
 from taskwrench.experiments.table1.diagnosis import lost_before_disturbance
 from taskwrench.planning import BUNDLED_HANDS, PlanRequest, load_hand, plan, rerank
-from taskwrench.simulators.mujoco_exec import closing_diagnosis
-from taskwrench.simulators.requests import execution_request
 from taskwrench.validation import validate
 
 TASKS = ("mouse_sliding", "plug_insertion", "bulb_screwing")
@@ -48,27 +46,21 @@ TASKS = ("mouse_sliding", "plug_insertion", "bulb_screwing")
 
 def _diagnosis(hand, p, g, t, i: int, sim: str, v, extra: dict) -> str:
     """One lost trial replayed to the end of closing with its perturbation: the links pressing
-    (force, contact points), the planned links missing and the drift while closing. MuJoCo:
-    ``closing_diagnosis`` (also the net hand force); Bullet: ``_core._closing_state``."""
-    if sim == "mujoco":
-        req = {**v.replay_options(), **extra}
-        d = closing_diagnosis(hand, p.obj, g.wrist, g.joints, req, t.perturbation)
-        pressing = {k: (c["force"], c["points"]) for k, c in d["links"].items()}
-        drift, turn, dur = d["close_slip_distance"], d["close_slip_angle"], d["close_duration"]
-        net = (
-            f"; net hand force {np.linalg.norm(d['net_force']):.2f} N (weight {d['weight']:.2f} N)"
-        )
-    else:
-        req = execution_request(v.replay_options())
-        s = _core._closing_state(hand, p.obj, g.wrist, g.joints, req, t.perturbation)
-        pressing = {c.link: (c.force, c.points) for c in s.links}
-        drift, turn, dur, net = s.close_slip_distance, s.close_slip_angle, s.close_duration, ""
-    links = ", ".join(f"{k} {f:.1f} N/{n} pt" for k, (f, n) in pressing.items())
-    missing = sorted(set(g.contact_link_names) - set(pressing))
+    (force, contact points), the planned links missing and the drift while closing (MuJoCo adds
+    the net hand force; ``closing_state``)."""
+    options = {**v.replay_options(), **extra} if sim == "mujoco" else v.replay_options()
+    c = closing_state(sim, hand, p.obj, g.wrist, g.joints, options, t.perturbation)
+    net = (
+        ""
+        if c.net_force is None
+        else f"; net hand force {np.linalg.norm(c.net_force):.2f} N (weight {c.weight:.2f} N)"
+    )
+    links = ", ".join(f"{k} {f:.1f} N/{n} pt" for k, (f, n) in c.links.items())
+    missing = sorted(set(g.contact_link_names) - set(c.links))
     return (
         f"      trial {i}: {t.failure} at {1000 * t.failure_time:.0f} ms; closed in "
-        f"{1000 * dur:.0f} ms; after closing [{links}]; missing {missing or 'none'}; close drift "
-        f"{1000 * drift:.1f} mm {math.degrees(turn):.1f} deg{net}"
+        f"{1000 * c.duration:.0f} ms; after closing [{links}]; missing {missing or 'none'}; close "
+        f"drift {1000 * c.drift:.1f} mm {math.degrees(c.turn):.1f} deg{net}"
     )
 
 

@@ -29,10 +29,10 @@ import math
 import tempfile
 from pathlib import Path
 
+from closing_state import closing_state
 from taskwrench import _core
 from taskwrench.example_objects import push_task, write_objects
 from taskwrench.planning import PlanRequest, load_hand, load_object, plan
-from taskwrench.simulators.mujoco_exec import closing_diagnosis
 
 # (label, ExecutionRequest fields). solver_iterations varies Bullet's solver: in MuJoCo the name
 # is MuJoCo's own scene setting (simulators.requests.MUJOCO_OWN), another solver, so not run there.
@@ -75,23 +75,16 @@ def _run(hand, obj, args) -> None:
         print(f"{args.hand} / {args.object} grasp {gi}: Q {g.q:.3f}, planned "
               f"{sorted(set(g.contact_link_names))}")  # fmt: skip
         for label, fields in VARIANTS:
-            req = _core.ExecutionRequest()
-            for name, value in fields.items():
-                setattr(req, name, value)
-            s = _core._closing_state(hand, obj, g.wrist, g.joints, req)
-            bullet = ", ".join(f"{c.link} {c.force:.0f}" for c in s.links) or "none"
-            mj_fields = {k: v for k, v in fields.items() if k not in BULLET_ONLY}
-            if mj_fields == fields:
-                d = closing_diagnosis(hand, obj, g.wrist, g.joints, mj_fields)
-                mujoco = ", ".join(f"{k} {v['force']:.0f}" for k, v in d["links"].items())
-                mujoco = f"{mujoco or 'none'}; " + _drift(
-                    d["close_slip_distance"], d["close_slip_angle"]
-                )
+            bt = closing_state("bullet", hand, obj, g.wrist, g.joints, fields)
+            bullet = ", ".join(f"{k} {f:.0f}" for k, (f, _) in bt.links.items()) or "none"
+            if not set(fields) & BULLET_ONLY:
+                mj = closing_state("mujoco", hand, obj, g.wrist, g.joints, fields)
+                mujoco = ", ".join(f"{k} {f:.0f}" for k, (f, _) in mj.links.items())
+                mujoco = f"{mujoco or 'none'}; " + _drift(mj.drift, mj.turn)
             else:
                 mujoco = "(a Bullet variant)"
             print(f"  {label:24s} mujoco: {mujoco}")
-            print(f"  {'':24s} bullet: {bullet}; "
-                  f"{_drift(s.close_slip_distance, s.close_slip_angle)}")  # fmt: skip
+            print(f"  {'':24s} bullet: {bullet}; {_drift(bt.drift, bt.turn)}")
 
 
 if __name__ == "__main__":

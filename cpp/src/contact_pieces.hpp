@@ -22,10 +22,11 @@
 #include <vector>
 
 #include <Eigen/Geometry>
-#include <LinearMath/btConvexHullComputer.h>
 
 #include <taskwrench/shape.hpp>
 #include <taskwrench/types.hpp>
+
+#include "hull3d.hpp"
 
 namespace taskwrench::detail {
 
@@ -43,23 +44,16 @@ inline int pieces_along(double extent, double thickness, int max_pieces) {
   return static_cast<int>(std::clamp(n, 1.0, static_cast<double>(max_pieces)));
 }
 
-/// The vertices of the convex hull of `points` (Bullet's hull computer; none if it fails or the
-/// points are flat): a mesh link lists thousands of points, and the slab cut visits pairs.
+/// The vertices of the convex hull of `points` (none if the points are flat or too few): a mesh
+/// link lists thousands of points, and the slab cut visits pairs. The input points themselves
+/// (convex_hull_3d's vertex ids), so a piece's points are exactly the shape's or its cuts'.
 inline Points hull_vertices(const Points& points) {
-  std::vector<double> flat(static_cast<std::size_t>(3 * points.rows()));
-  for (Eigen::Index r = 0; r < points.rows(); ++r)
-    for (int a = 0; a < 3; ++a) flat[static_cast<std::size_t>(3 * r + a)] = points(r, a);
-  btConvexHullComputer hull;
-  if (points.rows() < 4 ||
-      hull.compute(flat.data(), 3 * static_cast<int>(sizeof(double)),
-                   static_cast<int>(points.rows()), 0.0, 0.0) < 0 ||
-      hull.vertices.size() < 4 || hull.faces.size() < 4)
-    return Points(0, 3);
-  // The input points themselves: the computer's own coordinates are rounded to its integer
-  // grid (measured: hull pieces 3e-7 m inside their cut).
-  Points out(hull.original_vertex_index.size(), 3);
-  for (int r = 0; r < hull.original_vertex_index.size(); ++r)
-    out.row(r) = points.row(hull.original_vertex_index[r]);
+  if (points.rows() < 4) return Points(0, 3);
+  const Hull3d hull = convex_hull_3d(points);
+  if (!hull.ok || hull.vertex_ids.size() < 4) return Points(0, 3);
+  Points out(static_cast<Eigen::Index>(hull.vertex_ids.size()), 3);
+  for (std::size_t r = 0; r < hull.vertex_ids.size(); ++r)
+    out.row(static_cast<Eigen::Index>(r)) = points.row(hull.vertex_ids[r]);
   return out;
 }
 
@@ -95,6 +89,10 @@ inline Points clip_to_slab(const Points& vertices, int axis, double lo, double h
 inline std::vector<ShapePiece> contact_pieces(const Shape& shape, int max_pieces,
                                               double box_margin) {
   std::vector<ShapePiece> out;
+  if (max_pieces <= 1) {  // the default: links whole, nothing to cut (and no hull to compute)
+    out.push_back(ShapePiece{shape, Eigen::Isometry3d::Identity()});
+    return out;
+  }
   const Vec3& h = shape.half_sizes;
   switch (shape.type) {
     case ShapeType::Capsule: {

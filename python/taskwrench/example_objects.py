@@ -17,14 +17,22 @@ from taskwrench import _core
 from taskwrench.example_hands import rounded_box_mesh
 from taskwrench.twc import TaskWrenchCluster
 
-__all__ = ["OBJECTS", "push_task", "write_objects"]
+__all__ = ["OBJECTS", "push_task", "revolved_mesh", "write_objects"]
 
 #: The names :func:`write_objects` writes, each as ``NAME.stl``.
 OBJECTS = ("handle", "bottle", "block")
 
 
-def _revolved(radii: list[tuple[float, float]], segments: int = 40) -> tuple[np.ndarray, list]:
-    """A closed surface of revolution about z through (radius, z) rings, bottom to top."""
+def revolved_mesh(
+    radii: list[tuple[float, float]], segments: int = 40
+) -> tuple[np.ndarray, np.ndarray]:
+    """A closed surface of revolution about z through (radius, z) rings (m), bottom to top, each
+    ring of ``segments`` vertices, the two ends closed by a centre vertex each.
+
+    Returns
+    -------
+    (vertices (len(radii) * segments + 2, 3) float, triangles (T, 3) int), wound outward.
+    """
     a = np.linspace(0, 2 * np.pi, segments, endpoint=False)
     v = [np.column_stack([r * np.cos(a), r * np.sin(a), np.full(segments, z)]) for r, z in radii]
     v = np.vstack([*v, [[0, 0, radii[0][1]], [0, 0, radii[-1][1]]]])
@@ -37,7 +45,7 @@ def _revolved(radii: list[tuple[float, float]], segments: int = 40) -> tuple[np.
     for j in range(n):
         tri.append([bottom, (j + 1) % n, j])
         tri.append([top, (len(radii) - 1) * n + j, (len(radii) - 1) * n + (j + 1) % n])
-    return v, tri
+    return v, np.asarray(tri)
 
 
 def write_objects(folder: str | Path) -> dict[str, Path]:
@@ -52,8 +60,8 @@ def write_objects(folder: str | Path) -> dict[str, Path]:
     out = {}
     z = np.linspace(-0.055, 0.055, 12)
     shapes = {
-        "handle": _revolved([(0.016, zz) for zz in z]),
-        "bottle": _revolved(
+        "handle": revolved_mesh([(0.016, zz) for zz in z]),
+        "bottle": revolved_mesh(
             [(0.032, -0.06), (0.032, 0.0), (0.024, 0.02), (0.014, 0.04), (0.014, 0.07)]
         ),
     }

@@ -20,6 +20,7 @@ from taskwrench.example_hands import (
     write_barrett_urdf,
     write_capsule_hand_mjcf,
 )
+from taskwrench.example_objects import revolved_mesh
 from taskwrench.planning import PlanRequest, load_object, plan
 from taskwrench.planning.draft import HandGeometry, draft_sidecar
 from taskwrench.planning.mjcf import read_mjcf
@@ -58,23 +59,9 @@ def scene_mjcf(tmp_path_factory) -> Path:
 def handle_object(folder: Path) -> tuple[Path, Path]:
     """A public-STL-like object (a cylinder handle, r 16 mm, 110 mm long, COM at the origin) and
     a task that pushes it around (seeded), as a newcomer would bring them."""
-    a = np.linspace(0, 2 * np.pi, 40, endpoint=False)
-    z = np.linspace(-0.055, 0.055, 12)
-    ring = np.column_stack([0.016 * np.cos(a), 0.016 * np.sin(a)])
-    v = np.vstack([np.column_stack([ring, np.full(len(a), zz)]) for zz in z])
-    v = np.vstack([v, [[0, 0, z[0]], [0, 0, z[-1]]]])
-    tri = []
-    n = len(a)
-    for i in range(len(z) - 1):
-        for j in range(n):
-            p, q = i * n + j, i * n + (j + 1) % n
-            tri += [[p, q, q + n], [p, q + n, p + n]]
-    bottom, top = len(v) - 2, len(v) - 1
-    for j in range(n):
-        tri.append([bottom, (j + 1) % n, j])
-        tri.append([top, (len(z) - 1) * n + j, (len(z) - 1) * n + (j + 1) % n])
+    v, tri = revolved_mesh([(0.016, zz) for zz in np.linspace(-0.055, 0.055, 12)])
     mesh = folder / "handle.stl"
-    _core.save_mesh(_core.TriangleMesh(v, np.array(tri)), str(mesh))
+    _core.save_mesh(_core.TriangleMesh(v, tri), str(mesh))
     rng = np.random.default_rng(7)
     w = np.zeros((300, 6))
     w[:, :3] = rng.normal(scale=1.0, size=(300, 3)) + [0, 0, -2.0]

@@ -14,6 +14,7 @@ from taskwrench import _core
 from taskwrench.assets import asset_path
 from taskwrench.cli import main
 from taskwrench.example_hands import write_capsule_hand_mjcf
+from taskwrench.example_objects import revolved_mesh
 from taskwrench.experiments.common import load_task
 from taskwrench.planning import (
     BUNDLED_HANDS,
@@ -415,24 +416,9 @@ def test_plan_robust_8_on_an_mjcf_hand(tmp_path, capsys):
     assert main(["hand", "init", str(model), "--thumb", "f3_tip", "--out", str(sidecar)]) == 0
     capsys.readouterr()
     # A cylinder handle, r 16 mm, 110 mm long, COM at the origin, and a pushing task.
-    a = np.linspace(0, 2 * np.pi, 32, endpoint=False)
-    z = np.linspace(-0.055, 0.055, 10)
-    ring = np.column_stack([0.016 * np.cos(a), 0.016 * np.sin(a)])
-    v = np.vstack([np.column_stack([ring, np.full(len(a), zz)]) for zz in z])
-    v = np.vstack([v, [[0, 0, z[0]], [0, 0, z[-1]]]])
-    n, tri = len(a), []
-    for i in range(len(z) - 1):
-        for j in range(n):
-            p, q = i * n + j, i * n + (j + 1) % n
-            tri += [[p, q, q + n], [p, q + n, p + n]]
-    bottom, top = len(v) - 2, len(v) - 1
-    for j in range(n):
-        tri += [
-            [bottom, (j + 1) % n, j],
-            [top, (len(z) - 1) * n + j, (len(z) - 1) * n + (j + 1) % n],
-        ]
+    v, tri = revolved_mesh([(0.016, zz) for zz in np.linspace(-0.055, 0.055, 10)], segments=32)
     mesh = tmp_path / "handle.stl"
-    _core.save_mesh(_core.TriangleMesh(v, np.array(tri)), str(mesh))
+    _core.save_mesh(_core.TriangleMesh(v, tri), str(mesh))
     rng = np.random.default_rng(7)
     w = np.zeros((200, 6))
     w[:, :3] = rng.normal(scale=1.0, size=(200, 3)) + [0, 0, -2.0]

@@ -7,7 +7,6 @@ force-limited hand, the tables, the figures and the interpretation."""
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 from typing import Any
 
@@ -299,7 +298,7 @@ def run(
     table1: dict[str, Any] = {h: {} for h in HANDS}
     parameters: dict[str, Any] = {}
     conv: dict[str, Any] | None = None
-    threads = settings.threads or os.cpu_count() or 1
+    threads = _core.resolve_threads(settings.threads or 0)  # None: every core, as planning
     run_kw = dict(
         seed=seed, slip_mm=SLIP_MM, slip_deg=SLIP_DEG, threads=settings.threads, progress=False
     )

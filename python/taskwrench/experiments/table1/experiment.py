@@ -53,34 +53,33 @@ def steps(quick: bool) -> int:
     return 2 * len(TASKS) + 1
 
 
-def arms(result: Any) -> tuple[Any, Any, bool]:
-    """(best-Q grasp, the epsilon arm, whether one grasp was best by both) of a search: when one
-    grasp is best by both, the epsilon arm is the best-epsilon grasp of lower Q."""
-    by_q = rerank(result, "coverage").grasps
-    by_e = rerank(result, "epsilon").grasps
+def _two_arms(by_q: list[Any], by_e: list[Any], q_of: str) -> tuple[Any, Any, bool]:
+    """(the first of ``by_q``, the epsilon arm, whether it is also the first of ``by_e``): when
+    one grasp is best by both, the epsilon arm is the first of ``by_e`` with a lower ``q_of``
+    score (attribute name) than the Q arm's, so the two arms are always different grasps."""
     gq, ge = by_q[0], by_e[0]
     same = gq.candidate_index == ge.candidate_index
     if same:
-        lower = [g for g in by_e if g.q < gq.q and g.candidate_index != gq.candidate_index]
+        best = getattr(gq, q_of)
+        lower = [
+            g for g in by_e if getattr(g, q_of) < best and g.candidate_index != gq.candidate_index
+        ]
         if lower:
             ge = lower[0]
     return gq, ge, same
+
+
+def arms(result: Any) -> tuple[Any, Any, bool]:
+    """(best-Q grasp, the epsilon arm, whether one grasp was best by both) of a search: when one
+    grasp is best by both, the epsilon arm is the best-epsilon grasp of lower Q."""
+    return _two_arms(rerank(result, "coverage").grasps, rerank(result, "epsilon").grasps, "q")
 
 
 def robust_arms(result: Any) -> tuple[Any, Any, bool]:
     """(best grasp by robust_q, the robust epsilon arm, whether one grasp was best by both) of a
     robust search (``common.plan_task(..., robust_samples=N)``); when one grasp is best by both,
     the epsilon arm is the best grasp by robust_epsilon of lower robust_q (as :func:`arms`)."""
-    by_q, by_e = result.top_by("robust_q"), result.top_by("robust_epsilon")
-    gq, ge = by_q[0], by_e[0]
-    same = gq.candidate_index == ge.candidate_index
-    if same:
-        lower = [
-            g for g in by_e if g.robust_q < gq.robust_q and g.candidate_index != gq.candidate_index
-        ]
-        if lower:
-            ge = lower[0]
-    return gq, ge, same
+    return _two_arms(result.top_by("robust_q"), result.top_by("robust_epsilon"), "robust_q")
 
 
 def robust_numbers(g: Any) -> dict[str, Any]:

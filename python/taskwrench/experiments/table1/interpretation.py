@@ -12,6 +12,11 @@ __all__ = ["interpretation"]
 _NAMES = {"bullet": "Bullet", "mujoco": "MuJoCo"}
 
 
+def _verdict(a: float, b: float) -> str:
+    """How rate ``a`` compares with rate ``b``, as the sentence says it."""
+    return "more often than" if a > b else "less often than" if a < b else "as often as"
+
+
 def interpretation(res: dict[str, Any]) -> str:
     """One honest paragraph from the measured numbers, per simulator."""
     parts = []
@@ -24,7 +29,7 @@ def interpretation(res: dict[str, Any]) -> str:
     for sim in res["simulators"]:
         o = res["overall"][sim]
         c, e = o["coverage_rate"], o["epsilon_rate"]
-        verdict = "more often than" if c > e else "less often than" if c < e else "as often as"
+        verdict = _verdict(c, e)
         p = o["fisher_p"]
         parts.append(
             f"{_NAMES[sim]}: coverage-optimal grasps succeeded {verdict} the epsilon arm, "
@@ -34,13 +39,10 @@ def interpretation(res: dict[str, Any]) -> str:
         )
         r = res["robust"]["overall"][sim]
         rc, re_ = r["coverage_rate"], r["epsilon_rate"]
-        verdict = (
-            "more often than" if rc > re_ else "less often than" if rc < re_ else "as often as"
-        )
         rp = r["fisher_p"]
         parts.append(
             f"With robust ranking ({res['robust']['samples']} perturbations), the robust-Q arm "
-            f"succeeded {verdict} the robust-epsilon arm, {100 * rc:.1f} % against "
+            f"succeeded {_verdict(rc, re_)} the robust-epsilon arm, {100 * rc:.1f} % against "
             f"{100 * re_:.1f} % (Fisher p = {fmt(rp)})."
         )
         cs = res["consistency"][sim]

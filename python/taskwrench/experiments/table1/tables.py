@@ -23,6 +23,20 @@ def add_tables(doc: dict[str, Any], res: dict[str, Any]) -> None:
     def pct(r: dict[str, Any]) -> str:
         return f"{100 * r['success_rate']:.0f} % ({r['successes']}/{n})"
 
+    def paper(t: str) -> str:
+        return f"{100 * PAPER[t][0]:.0f} % / {100 * PAPER[t][1]:.0f} %"
+
+    paper_overall = f"{100 * PAPER_OVERALL[0]:.1f} % / {100 * PAPER_OVERALL[1]:.1f} %"
+
+    def overall_cells(o: dict[str, Any], with_p: bool = False) -> list[str]:
+        """The two arms' overall rates (successes/trials), the coverage arm's with Fisher p."""
+        p = f", Fisher p {fmt(o['fisher_p'], 3)}" if with_p and o["fisher_p"] is not None else ""
+        return [
+            f"{100 * o['coverage_rate']:.1f} % ({o['coverage_successes']}/{o['trials_per_arm']})"
+            + p,
+            f"{100 * o['epsilon_rate']:.1f} % ({o['epsilon_successes']}/{o['trials_per_arm']})",
+        ]
+
     cols = ["task", "k0 (N)", "same grasp best by both"]
     for sim in sims:
         cols += [f"coverage arm, {sim}", f"epsilon arm, {sim}"]
@@ -32,16 +46,12 @@ def add_tables(doc: dict[str, Any], res: dict[str, Any]) -> None:
         row = [t.replace("_", " "), fmt(tasks[t]["k0"], 2), fmt(tasks[t]["same_grasp_by_both"])]
         for sim in sims:
             row += [pct(tasks[t]["cells"][sim]["coverage"]), pct(tasks[t]["cells"][sim]["epsilon"])]
-        row += [f"{100 * PAPER[t][0]:.0f} % / {100 * PAPER[t][1]:.0f} %"]
+        row += [paper(t)]
         rows_t.append(row)
     row = ["overall", "", ""]
     for sim in sims:
-        o = res["overall"][sim]
-        row += [
-            f"{100 * o['coverage_rate']:.1f} % ({o['coverage_successes']}/{o['trials_per_arm']})",
-            f"{100 * o['epsilon_rate']:.1f} % ({o['epsilon_successes']}/{o['trials_per_arm']})",
-        ]
-    row += [f"{100 * PAPER_OVERALL[0]:.1f} % / {100 * PAPER_OVERALL[1]:.1f} %"]
+        row += overall_cells(res["overall"][sim])
+    row += [paper_overall]
     rows_t.append(row)
     table(
         doc,
@@ -62,17 +72,12 @@ def add_tables(doc: dict[str, Any], res: dict[str, Any]) -> None:
             ]
         for sim in sims:
             row += [pct(r["cells"][sim]["coverage"]), pct(r["cells"][sim]["epsilon"])]
-        row += [f"{100 * PAPER[t][0]:.0f} % / {100 * PAPER[t][1]:.0f} %"]
+        row += [paper(t)]
         rows_r.append(row)
     row = ["overall", "", "", ""]
     for sim in sims:
-        o = rob["overall"][sim]
-        row += [
-            f"{100 * o['coverage_rate']:.1f} % ({o['coverage_successes']}/{o['trials_per_arm']})"
-            + (f", Fisher p {fmt(o['fisher_p'], 3)}" if o["fisher_p"] is not None else ""),
-            f"{100 * o['epsilon_rate']:.1f} % ({o['epsilon_successes']}/{o['trials_per_arm']})",
-        ]
-    row += [f"{100 * PAPER_OVERALL[0]:.1f} % / {100 * PAPER_OVERALL[1]:.1f} %"]
+        row += overall_cells(rob["overall"][sim], with_p=True)
+    row += [paper_overall]
     rows_r.append(row)
     cols_r = [
         "task",
