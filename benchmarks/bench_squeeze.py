@@ -33,9 +33,11 @@ from closing_state import closing_state
 from taskwrench import _core
 from taskwrench.example_objects import push_task, write_objects
 from taskwrench.planning import PlanRequest, load_hand, load_object, plan
+from taskwrench.simulators.requests import BULLET_ONLY, MUJOCO_OWN
 
-# (label, ExecutionRequest fields). solver_iterations varies Bullet's solver: in MuJoCo the name
-# is MuJoCo's own scene setting (simulators.requests.MUJOCO_OWN), another solver, so not run there.
+# (label, ExecutionRequest fields). solver_iterations varies Bullet's solver: in MuJoCo that name
+# is MuJoCo's own scene setting (requests.MUJOCO_OWN), another solver, so a variant setting a
+# field of MUJOCO_OWN or BULLET_ONLY is not run in MuJoCo.
 VARIANTS = (
     ("defaults (ratchet)", {}),
     ("backdrivable", {"backdrivable": True}),
@@ -44,7 +46,7 @@ VARIANTS = (
     ("equalize_time 0.1", {"equalize_time": 0.1}),
     ("equalize + iters 1000", {"equalize_time": 0.1, "solver_iterations": 1000}),
 )
-BULLET_ONLY = {"solver_iterations"}
+NOT_MUJOCOS = set(MUJOCO_OWN) | set(BULLET_ONLY)
 
 
 def _drift(distance: float, angle: float) -> str:
@@ -77,7 +79,7 @@ def _run(hand, obj, args) -> None:
         for label, fields in VARIANTS:
             bt = closing_state("bullet", hand, obj, g.wrist, g.joints, fields)
             bullet = ", ".join(f"{k} {f:.0f}" for k, (f, _) in bt.links.items()) or "none"
-            if not set(fields) & BULLET_ONLY:
+            if not set(fields) & NOT_MUJOCOS:
                 mj = closing_state("mujoco", hand, obj, g.wrist, g.joints, fields)
                 mujoco = ", ".join(f"{k} {f:.0f}" for k, (f, _) in mj.links.items())
                 mujoco = f"{mujoco or 'none'}; " + _drift(mj.drift, mj.turn)

@@ -32,7 +32,23 @@ def revolved_mesh(
     Returns
     -------
     (vertices (len(radii) * segments + 2, 3) float, triangles (T, 3) int), wound outward.
+
+    Raises
+    ------
+    ValueError
+        Fewer than two rings, a radius not finite and > 0, heights not finite and increasing, or
+        ``segments`` not an integer >= 3.
     """
+    rings = np.asarray(radii, dtype=float)
+    if rings.ndim != 2 or rings.shape[1] != 2 or len(rings) < 2:
+        raise ValueError(f"radii: expected at least two (radius, z) pairs, got shape {rings.shape}")
+    if not (np.all(np.isfinite(rings)) and np.all(rings[:, 0] > 0)):
+        raise ValueError(f"radii: expected finite radii > 0 and finite z, got {rings.tolist()}")
+    if not np.all(np.diff(rings[:, 1]) > 0):
+        raise ValueError(f"radii: expected z increasing bottom to top, got {rings[:, 1].tolist()}")
+    if isinstance(segments, bool) or int(segments) != segments or segments < 3:
+        raise ValueError(f"segments: expected an integer >= 3, got {segments!r}")
+    segments = int(segments)
     a = np.linspace(0, 2 * np.pi, segments, endpoint=False)
     v = [np.column_stack([r * np.cos(a), r * np.sin(a), np.full(segments, z)]) for r, z in radii]
     v = np.vstack([*v, [[0, 0, radii[0][1]], [0, 0, radii[-1][1]]]])

@@ -244,6 +244,12 @@ TEST(ExecBadInput, IsRefusedNamingTheArgument) {
   EXPECT_NE(message(good, w, r).find("request.closing_damping"), std::string::npos);
   r.closing_damping = -0.1;
   EXPECT_NE(message(good, w, r).find("request.closing_damping"), std::string::npos);
+  r = quick();
+  r.link_contact_pieces = 0;
+  EXPECT_NE(message(good, w, r).find("request.link_contact_pieces"), std::string::npos);
+  r = quick();
+  r.equalize_time = -0.05;
+  EXPECT_NE(message(good, w, r).find("request.equalize_time"), std::string::npos);
   Perturbation p;
   p.friction_scale = -1.0;
   EXPECT_THROW(execute_grasp(f.hand, f.object, good, w, quick(), p), InvalidArgument);

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from taskwrench import _core
-from taskwrench.example_objects import OBJECTS, push_task, write_objects
+from taskwrench.example_objects import OBJECTS, push_task, revolved_mesh, write_objects
 
 # Bounding boxes (m) the module docstring states: the handle r 16 mm x 110 mm, the bottle 64 mm
 # across and 130 mm tall, the block 50 x 35 x 90 mm.
@@ -41,3 +41,19 @@ def test_the_push_task_repeats_with_its_seed_and_pushes_down_about_the_given_poi
     assert a.wrenches[:, 2].mean() == pytest.approx(-2.0, abs=0.2)  # 2 N down, ~1 N scatter
     assert np.abs(a.wrenches[:, 3:]).max() < 0.1  # torques of ~0.01 N m
     assert tuple(a.reference_point) == (0.1, 0.0, 0.0)
+
+
+@pytest.mark.parametrize(
+    ("radii", "segments", "match"),
+    [
+        ([(0.01, 0.0)], 40, "radii: expected at least two"),
+        ([(0.01, 0.0), (-0.01, 0.1)], 40, "radii: expected finite radii > 0"),
+        ([(0.01, 0.0), (float("nan"), 0.1)], 40, "radii: expected finite radii > 0"),
+        ([(0.01, 0.1), (0.01, 0.0)], 40, "radii: expected z increasing"),
+        ([(0.01, 0.0), (0.01, 0.1)], 2, "segments: expected an integer >= 3"),
+        ([(0.01, 0.0), (0.01, 0.1)], 3.5, "segments: expected an integer >= 3"),
+    ],
+)
+def test_a_surface_of_revolution_refuses_impossible_rings(radii, segments, match):
+    with pytest.raises(ValueError, match=match):
+        revolved_mesh(radii, segments)

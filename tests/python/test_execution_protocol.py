@@ -234,3 +234,15 @@ def test_a_validation_says_how_to_replay_its_runs():
     assert req.slip_distance == 0.005 and req.slip_angle == pytest.approx(np.radians(7.0))
     assert req.friction == 0.8 and req.sample_rate == 50.0 and req.disturbances_include_gravity
     assert req.fingertip_force == 10.0 and settings.condim == 4
+
+
+def test_the_new_execution_options_refuse_impossible_values_by_name():
+    """equalize_time (s, >= 0, finite) and link_contact_pieces (>= 1; Bullet's only)."""
+    for name, bad in (("equalize_time", -0.1), ("equalize_time", float("nan")),
+                      ("link_contact_pieces", 0)):  # fmt: skip
+        req = _core.ExecutionRequest()
+        setattr(req, name, bad)
+        with pytest.raises(ValueError, match=f"request.{name}: expected"):
+            req.validate()
+    with pytest.raises(ValueError, match="link_contact_pieces: a Bullet-only"):
+        mujoco_requests({"link_contact_pieces": 4})
