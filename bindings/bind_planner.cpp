@@ -398,6 +398,25 @@ k_m : float, N
 epsilon, volume : float
 robust_q, robust_q_p10, robust_fc, robust_epsilon : float, default 0
     The robust scores (GraspResult.robust_*), used by the robust objectives only.
+
+robust_q and robust_q_p10 rank first by whether any perturbation stays force closure
+(robust_fc > 0): Q needs no closure, and without the gate a grasp that never closes ranked first.
+)doc");
+
+  m.def(
+      "objective_score",
+      [](const std::string& objective, double q, double k_m, double epsilon, double volume,
+         double robust_q, double robust_q_p10, double robust_fc, double robust_epsilon) {
+        return objective_score(parse_objective(objective), q, k_m, epsilon, volume, robust_q,
+                               robust_q_p10, robust_fc, robust_epsilon);
+      },
+      py::arg("objective"), py::arg("q"), py::arg("k_m"), py::arg("epsilon"), py::arg("volume"),
+      py::arg("robust_q") = 0.0, py::arg("robust_q_p10") = 0.0, py::arg("robust_fc") = 0.0,
+      py::arg("robust_epsilon") = 0.0,
+      R"doc(
+The objective's value of a grasp (GraspResult.score, larger is better; -k_m for "km"): the
+component of :func:`rank_key` that is the objective's own score (the first; the second for
+robust_q and robust_q_p10, whose first is the closure gate). Arguments as :func:`rank_key`.
 )doc");
 
   m.def(

@@ -75,7 +75,10 @@ class Screen {
   Wrenches coarse_, fine_;
 };
 
-// The objective's value (higher is better; -k_m for Km): the first component of the rank key.
-inline double objective_score(Objective o, const GraspResult& r) { return rank_key(o, r)[0]; }
+// The objective's value of a result (taskwrench::objective_score).
+inline double objective_score(Objective o, const GraspResult& r) {
+  return taskwrench::objective_score(o, r.q, r.k_m, r.epsilon, r.volume, r.robust_q,
+                                     r.robust_q_p10, r.robust_fc, r.robust_epsilon);
+}
 
 }  // namespace taskwrench::detail

@@ -208,7 +208,8 @@ def test_a_robust_objective_ranks_the_coverage_pool(barrett, plug):
     for name in ROBUST:
         ranked = result.top_by(name)
         assert {g.candidate_index for g in ranked} <= pool and len(ranked) == 4
-        # Native key: robust score, then the other robust score, then Q, then the index.
+        # Native key (robust_q, robust_q_p10: first whether any perturbation closes), then the
+        # robust score, then the other robust score, then the index.
         keys = [
             tuple(
                 -v
@@ -221,8 +222,36 @@ def test_a_robust_objective_ranks_the_coverage_pool(barrett, plug):
         ]
         assert keys == sorted(keys)
         assert [g.score for g in ranked] == [getattr(g, name) for g in ranked]
-    # The pool's best by robust_q is at least as good as the nominal best's robust_q.
-    assert result.top_by("robust_q")[0].robust_q >= result.grasps[0].robust_q
+    # The pool's best by robust_q is at least as good as the nominal best's robust_q, among the
+    # grasps that close on some perturbation when there are any.
+    best, nominal = result.top_by("robust_q")[0], result.grasps[0]
+    if (best.robust_fc > 0) == (nominal.robust_fc > 0):
+        assert best.robust_q >= nominal.robust_q
+    else:
+        assert best.robust_fc > 0 and nominal.robust_fc == 0
+
+
+def test_robust_q_ranks_a_grasp_that_never_closes_after_one_that_does():
+    """Q needs no closure, so without the gate a grasp whose perturbations never close (robust_fc
+    0) would rank first on its higher mean Q; robust_q and robust_q_p10 rank it after every grasp
+    that closes on some perturbation, and after the closing one among themselves by score."""
+    never = dict(robust_q=0.9, robust_q_p10=0.8, robust_fc=0.0)
+    once = dict(robust_q=0.2, robust_q_p10=0.1, robust_fc=0.125)
+    nominal = (0.9, 1.0, 0.01, 1e-4)  # q, k_m, epsilon, volume: the same for both
+    for name in ("robust_q", "robust_q_p10"):
+        k_never = _core.rank_key(name, *nominal, **never)
+        k_once = _core.rank_key(name, *nominal, **once)
+        assert k_once > k_never, name
+        # Among grasps on the same side of the gate the score decides.
+        better = dict(once, robust_q=0.3, robust_q_p10=0.2)
+        assert _core.rank_key(name, *nominal, **better) > k_once, name
+        # The grasp's score stays its robust score, not the gate.
+        assert _core.objective_score(name, *nominal, **never) == never[name]
+        assert _core.objective_score(name, *nominal, **once) == once[name]
+    # robust_fc and robust_epsilon are unchanged: the closure share and epsilon decide.
+    assert _core.rank_key("robust_fc", *nominal, **once) > _core.rank_key(
+        "robust_fc", *nominal, **never
+    )
 
 
 def test_robust_epsilon_ranks_the_epsilon_pool(barrett, plug):

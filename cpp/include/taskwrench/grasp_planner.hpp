@@ -61,6 +61,12 @@ inline bool is_robust(Objective o) {
          o == Objective::RobustEpsilon;
 }
 
+/// Whether an objective ranks first by the closure gate (robust_fc > 0; rank_key says why):
+/// robust_q and robust_q_p10. Their score is then the key's second component.
+inline bool gated_by_closure(Objective o) {
+  return o == Objective::RobustQ || o == Objective::RobustQP10;
+}
+
 /// The nominal objective whose best grasps a robust objective re-ranks: coverage for the robust
 /// Q scores, epsilon for robust_epsilon (so that each arm re-ranks its own metric's best);
 /// a nominal objective is its own.
@@ -194,22 +200,37 @@ PlanScales resolve_scales(const PlanRequest& request, const Disturbances& task);
 /// infinite k_m ranks last.
 using RankKey = std::array<double, 3>;
 /// The robust objectives break ties on the other robust scores, then on Q; their scores are
-/// those of GraspResult (0 for a grasp not re-closed).
+/// those of GraspResult (0 for a grasp not re-closed). robust_q and robust_q_p10 rank first by
+/// whether the grasp stays force closure on any perturbation (robust_fc > 0): Q is partial
+/// coverage and needs no closure (the paper's), so without this gate a grasp that never closes
+/// ranked first (Table 1's plug: robust_q 0.264 at robust_fc 0 of 8, dropped in 20 of 20 trials
+/// at closing in both simulators). robust_epsilon is 0 off closure, so it needs no gate.
 inline RankKey rank_key(Objective objective, double q, double k_m, double epsilon, double volume,
                         double robust_q = 0.0, double robust_q_p10 = 0.0,
                         double robust_fc = 0.0, double robust_epsilon = 0.0) {
   const double small_km = -k_m;  // an infinite k_m ranks last
+  const double closes = robust_fc > 0.0 ? 1.0 : 0.0;  // the closure gate (gated_by_closure)
   switch (objective) {
     case Objective::Coverage: return {q, small_km, epsilon};
     case Objective::Epsilon: return {epsilon, q, small_km};
     case Objective::Volume: return {volume, q, epsilon};
     case Objective::Km: return {small_km, q, epsilon};
-    case Objective::RobustQ: return {robust_q, robust_fc, q};
-    case Objective::RobustQP10: return {robust_q_p10, robust_q, q};
+    case Objective::RobustQ: return {closes, robust_q, robust_fc};
+    case Objective::RobustQP10: return {closes, robust_q_p10, robust_q};
     case Objective::RobustFc: return {robust_fc, robust_q, q};
     case Objective::RobustEpsilon: return {robust_epsilon, robust_fc, epsilon};
   }
   return {q, small_km, epsilon};
+}
+
+/// The objective's value of a grasp (GraspResult::score; higher is better, -k_m for Km): the
+/// first component of its rank key, the second for an objective gated by closure (the first is
+/// the gate).
+inline double objective_score(Objective objective, double q, double k_m, double epsilon,
+                              double volume, double robust_q = 0.0, double robust_q_p10 = 0.0,
+                              double robust_fc = 0.0, double robust_epsilon = 0.0) {
+  return rank_key(objective, q, k_m, epsilon, volume, robust_q, robust_q_p10, robust_fc,
+                  robust_epsilon)[gated_by_closure(objective) ? 1 : 0];
 }
 
 /// One candidate: a thumb site, a direction, a pitch and a preshape (indices into the request).

@@ -64,7 +64,8 @@ class PlanRequest:
         every metric regardless. With ``robust_samples > 0``: the mean Q(k) over perturbed
         object poses ("robust_q"), its ``robust_quantile`` ("robust_q_p10") or the share of
         perturbations in force closure ("robust_fc"); these rank the best
-        ``max(top, robust_pool)`` grasps by coverage. "robust_epsilon", their mean epsilon,
+        ``max(top, robust_pool)`` grasps by coverage ("robust_q" and "robust_q_p10" first by
+        whether any perturbation closes, ``_core.rank_key``). "robust_epsilon", their mean epsilon,
         ranks the best ``max(top, robust_pool)`` grasps by epsilon (the robust epsilon arm).
     objectives : sequence of str, optional
         Further objectives (distinct, from the same set) whose top lists the same search keeps,

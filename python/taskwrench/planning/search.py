@@ -88,7 +88,9 @@ def rerank(result: PlanResult, objective: str, top: int | None = None) -> PlanRe
             g,
             position=i + 1,
             score=float(
-                _core.rank_key(objective, g.q, g.k_m, g.epsilon, g.volume, *_robust_scores(g))[0]
+                _core.objective_score(
+                    objective, g.q, g.k_m, g.epsilon, g.volume, *_robust_scores(g)
+                )
             ),
         )
         for i, g in enumerate(ranked)
