@@ -1,7 +1,7 @@
 """Bullet against MuJoCo on the user's world: the bundled hands on generated third-party-style
 meshes (STL files as a newcomer brings them), the same seeded trials in both simulators, with
 the agreement table and, for every Bullet failure, the Bullet closing state (which links press,
-with what force; the drift while closing).
+with what force; the drift while closing; how far a ratcheted joint was let reopen).
 
     .venv/bin/python benchmarks/bench_agreement.py [--trials N] [--grasps G] [--seed S]
         [--hands barrett,shadow] [--objects handle,block,bottle] [--candidates C]
@@ -148,7 +148,8 @@ def _report(hand, obj, hand_name, obj_name, fc, runs, n_pieces, rows, counts) ->
                 f"  bullet (pieces {n_pieces}) {hand_name}/{obj_name} grasp {gi} trial {ti}: "
                 f"{t.failure} after {1000 * t.failure_time:.0f} ms; closing drift "
                 f"{1000 * t.close_slip_distance:.1f} mm / "
-                f"{math.degrees(t.close_slip_angle):.1f} deg; pressing: "
+                f"{math.degrees(t.close_slip_angle):.1f} deg; ratchet reopened "
+                f"{math.degrees(state.reopening):.1f} deg; pressing: "
                 f"{links or 'none'}; planned: {sorted(set(fc[gi].contact_link_names))}"
             )
 

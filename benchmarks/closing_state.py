@@ -1,6 +1,6 @@
 """The end of closing in either simulator, in one shape, for the benchmark scripts: which links
-press on the object (normal force N, contact points), the object's drift while closing and how
-long closing took. MuJoCo's is ``simulators.mujoco_exec.closing_diagnosis`` (which adds the net
+press on the object (normal force N, contact points), the object's drift while closing, how
+long closing took and how far a ratcheted closing joint stood open past its ratchet. MuJoCo's is ``simulators.mujoco_exec.closing_diagnosis`` (which adds the net
 hand force and the weight), Bullet's ``_core._closing_state``."""
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ class Closed:
     drift: float  # m, the object's move while closing
     turn: float  # rad, its turn
     duration: float  # s of closing
+    reopening: float  # rad, the most a ratcheted closing joint stood open past its ratchet
     net_force: Any = None  # (3,) N, MuJoCo only: the hand's net force on the object
     weight: float | None = None  # N, MuJoCo only
 
@@ -34,12 +35,12 @@ def closing_state(
         return Closed(
             {k: (c["force"], c["points"]) for k, c in d["links"].items()},
             d["close_slip_distance"], d["close_slip_angle"], d["close_duration"],
-            d["net_force"], d["weight"],
+            d["ratchet_reopening"], d["net_force"], d["weight"],
         )  # fmt: skip
     req = execution_request(options)
     args = () if perturbation is None else (perturbation,)
     s = _core._closing_state(hand, obj, wrist, joints, req, *args)
     return Closed(
         {c.link: (c.force, c.points) for c in s.links},
-        s.close_slip_distance, s.close_slip_angle, s.close_duration,
+        s.close_slip_distance, s.close_slip_angle, s.close_duration, s.ratchet_reopening,
     )  # fmt: skip

@@ -116,6 +116,9 @@ void bind_protocol(py::module_& m) {
       .def_readonly("close_slip_distance", &ClosingState::close_slip_distance, "float, m")
       .def_readonly("close_slip_angle", &ClosingState::close_slip_angle, "float, rad")
       .def_readonly("close_duration", &ClosingState::close_duration, "float, s")
+      .def_readonly("ratchet_reopening", &ClosingState::ratchet_reopening,
+                    "float, rad (m for prismatic): the most a ratcheted closing joint stood open "
+                    "past its ratchet while closing (the worm gear allows none); 0 when backdrivable")
       .def_readonly("weight", &ClosingState::weight, "float, N: object mass x |gravity|");
 
   py::class_<ExecutionSetup>(m, "ExecutionSetup", R"doc(

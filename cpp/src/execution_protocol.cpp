@@ -183,6 +183,11 @@ class Driver {
 
   double h() const { return h_; }
   ExecutionBackend& backend() { return backend_; }
+  // The largest amount (rad, or m for a prismatic joint) by which a ratcheted closing joint stood
+  // open past its ratchet at the start of a step so far: 0 for a solver that holds the hand's
+  // constraints exactly (the worm gear cannot reopen), and the engine's failure to hold them
+  // when not (Bullet's sequential impulses under contact load, docs/howto/bullet_and_mujoco.md).
+  double ratchet_reopening() const { return max_reopening_; }
 
   // Equalizing (request.equalize_time): while on, the closing joints are torque-limited servos
   // (the ratchet's open side released to the range); switched off, the ratchet locks again at
@@ -249,6 +254,8 @@ class Driver {
           lower_[j] = setup_.range_lower[j];
           upper_[j] = setup_.range_upper[j];
         } else if (!request_.backdrivable) {
+          const double reopened = r > 0 ? most_closed_[j] - q[j] : q[j] - most_closed_[j];
+          max_reopening_ = std::max(max_reopening_, reopened);
           most_closed_[j] = r > 0 ? std::max(most_closed_[j], q[j]) : std::min(most_closed_[j], q[j]);
           if (r > 0)
             lower_[j] = std::min(most_closed_[j], setup_.range_upper[j]);
@@ -274,6 +281,7 @@ class Driver {
   double h_;
   VectorX most_closed_, velocity_, lower_, upper_;
   bool equalizing_ = false;
+  double max_reopening_ = 0.0;
 };
 
 // The planner accepts contacts a little inside the surfaces and the engines' margins add to
@@ -539,6 +547,7 @@ ClosingState run_closing(ExecutionBackend& backend, const HandModel& hand,
   out.close_slip_distance = res.close_slip_distance;
   out.close_slip_angle = res.close_slip_angle;
   out.close_duration = res.close_duration;
+  out.ratchet_reopening = run.ratchet_reopening();
   out.weight = setup.object_mass * request.gravity.norm();
   return out;
 }

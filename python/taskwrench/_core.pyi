@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cancelled', 'ClosingState', 'Contacts', 'Coupling', 'CoverageRequest', 'CoverageResult', 'DEFAULT_DENSITY', 'Disturbances', 'Environment', 'ExecutionBackend', 'ExecutionRequest', 'ExecutionResult', 'ExecutionSetup', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandDescription', 'HandFinger', 'HandJoint', 'HandLink', 'HandModel', 'HandShape', 'HullOptions', 'LinkContact', 'MassProperties', 'MujocoSettings', 'OBJECTIVES', 'ObjectPose', 'ObjectRegime', 'OutOfMemoryError', 'PalmOverlap', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TOLERANCES', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'protocol', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
+__all__: list[str] = ['Cancelled', 'ClosingState', 'Contacts', 'Coupling', 'CoverageRequest', 'CoverageResult', 'DEFAULT_DENSITY', 'Disturbances', 'Environment', 'ExecutionBackend', 'ExecutionRequest', 'ExecutionResult', 'ExecutionSetup', 'GraspCandidate', 'GraspResult', 'GraspWrenchSpace', 'HandDescription', 'HandFinger', 'HandJoint', 'HandLink', 'HandModel', 'HandShape', 'HullOptions', 'LinkContact', 'MassProperties', 'MujocoSettings', 'OBJECTIVES', 'ObjectPose', 'ObjectRegime', 'OutOfMemoryError', 'PalmOverlap', 'Perturbation', 'PlanRequest', 'PlanResult', 'PlanningObject', 'PreshapeOptions', 'QhullError', 'Shape', 'ShapePart', 'ShapeType', 'TOLERANCES', 'TaskwrenchError', 'ThumbRegion', 'ThumbRegions', 'ToolModel', 'TrialRequest', 'TrialsResult', 'TriangleMesh', 'build_hand', 'default_preshapes', 'default_torque_scale', 'dofs_below_palm', 'finger_closing_rates', 'free_dofs', 'gauge_kernel_variant', 'load_hand', 'load_mesh', 'load_thumb_regions', 'mass_properties', 'objective_score', 'plan_scales', 'preshape_box', 'preshape_grid_size', 'primitive_wrenches', 'protocol', 'rank_key', 'record_demonstration', 'resolve_preshapes', 'resolve_threads', 'save_mesh', 'scrambled_halton', 'select_k']
 class TaskwrenchError(RuntimeError):
     """
     Base class of the errors taskwrench raises on purpose.
@@ -2641,6 +2641,11 @@ class ClosingState:
         list of LinkContact
         """
     @property
+    def ratchet_reopening(self) -> float:
+        """
+        float, rad (m for prismatic): the most a ratcheted closing joint stood open past its ratchet while closing (the worm gear allows none); 0 when backdrivable
+        """
+    @property
     def weight(self) -> float:
         """
         float, N: object mass x |gravity|
@@ -3186,6 +3191,12 @@ def mass_properties(mesh: TriangleMesh, density: typing.SupportsFloat | typing.S
     """
     Volume, mass, COM, inertia and largest radius of a mesh's solid at `density` kg/m^3.
     """
+def objective_score(objective: str, q: typing.SupportsFloat | typing.SupportsIndex, k_m: typing.SupportsFloat | typing.SupportsIndex, epsilon: typing.SupportsFloat | typing.SupportsIndex, volume: typing.SupportsFloat | typing.SupportsIndex, robust_q: typing.SupportsFloat | typing.SupportsIndex = 0.0, robust_q_p10: typing.SupportsFloat | typing.SupportsIndex = 0.0, robust_fc: typing.SupportsFloat | typing.SupportsIndex = 0.0, robust_epsilon: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> float:
+    """
+    The objective's value of a grasp (GraspResult.score, larger is better; -k_m for "km"): the
+    component of :func:`rank_key` that is the objective's own score (the first; the second for
+    robust_q and robust_q_p10, whose first is the closure gate). Arguments as :func:`rank_key`.
+    """
 def plan_scales(request: PlanRequest, disturbances: typing.Any) -> tuple[float, list[float]]:
     """
     (k, ks) of a request on a task: k0 by eq. 10 unless request.k is set, and the Q-k curve's scales (the default curve when request.ks is empty).
@@ -3222,6 +3233,9 @@ def rank_key(objective: str, q: typing.SupportsFloat | typing.SupportsIndex, k_m
     epsilon, volume : float
     robust_q, robust_q_p10, robust_fc, robust_epsilon : float, default 0
         The robust scores (GraspResult.robust_*), used by the robust objectives only.
+    
+    robust_q and robust_q_p10 rank first by whether any perturbation stays force closure
+    (robust_fc > 0): Q needs no closure, and without the gate a grasp that never closes ranked first.
     """
 def record_demonstration(tool: ToolModel, environment: Environment, times: typing.Any, positions: typing.Any, orientations: typing.Any, coupling: Coupling, sample_rate: typing.SupportsFloat | typing.SupportsIndex = 100.0, internal_step: typing.SupportsFloat | typing.SupportsIndex = 0.001, solver_iterations: typing.SupportsInt | typing.SupportsIndex = 50, on_progress: typing.Any = None) -> dict:
     """

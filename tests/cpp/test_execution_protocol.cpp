@@ -308,6 +308,43 @@ TEST(ExecProtocol, TheDriveRatchetsClosingJointsAndLocksHoldingOnes) {
   EXPECT_EQ(c.links[0].link, "finger");
 }
 
+// The protocol measures how far an engine lets a ratcheted joint reopen: the toy's finger is
+// pushed back `give` rad past its ratchet once it has stalled (what Bullet's solver lets
+// through under contact load), and the closing state reports exactly that; a toy that holds
+// reports 0, and a backdrivable hand has no ratchet to measure.
+TEST(ExecProtocol, TheClosingStateReportsHowFarAJointReopenedPastItsRatchet) {
+  const ToyFixture f;
+  ExecutionRequest req;
+  const int prox = f.hand.joint_index("f1_prox_joint");
+  ExecutionGrasp grasp = f.grasp;
+  grasp.joints[prox] = 0.5;
+  const ExecutionSetup s = execution_setup(f.hand, f.object, grasp, req, {});
+  struct Giving : ToyBackend {
+    double give = 0.0;
+    int at_contact = 0;  // steps the finger has stood at the contact
+    void step() override {
+      ToyBackend::step();
+      for (Eigen::Index j = 0; j < q.size(); ++j)
+        if (velocity[j] > 0.0 && q[j] >= contact && ++at_contact == 5)
+          q[j] = contact - give;  // pushed back open once, after the protocol saw it closed
+    }
+  };
+  for (const double give : {0.0, 0.03}) {
+    Giving b;
+    b.q = s.start_joints;
+    b.contact = 0.6;
+    b.give = give;
+    const ClosingState c = run_closing(b, f.hand, s, req);
+    EXPECT_NEAR(c.ratchet_reopening, give, 1e-12) << "give " << give;
+  }
+  req.backdrivable = true;
+  Giving b;
+  b.q = s.start_joints;
+  b.contact = 0.6;
+  b.give = 0.03;
+  EXPECT_EQ(run_closing(b, f.hand, s, req).ratchet_reopening, 0.0);
+}
+
 TEST(ExecProtocol, ABackendStepLongerThanASamplePeriodIsRefused) {
   const ToyFixture f;
   ExecutionRequest req;

@@ -4,6 +4,8 @@ outcome, and a force-closure grasp's fingers close onto the object (not past it)
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 import pytest
@@ -116,6 +118,10 @@ def test_a_planned_grasp_of_every_bundled_object_runs_in_mujoco(hand, tool):
         state = closing_diagnosis(
             hand, obj, grasp.wrist, grasp.joints, COLLISION.get(tool, {}), trial.perturbation
         )
+        # MuJoCo holds the worm-gear ratchet: no closing joint stands open past it by more than
+        # its stiff soft limit lets through (0.00-0.10 degrees measured on the agreement
+        # bench's grasps; Bullet's sequential impulses let the Shadow's reopen by up to 63).
+        assert 0.0 <= state["ratchet_reopening"] < math.radians(0.5), (tool, state)
         if state["close_slip_distance"] <= defaults.slip_distance:
             assert len(state["links"]) >= 2, (tool, sorted(state["links"]))
             assert all(v["force"] > 0 and v["points"] >= 1 for v in state["links"].values())

@@ -149,6 +149,9 @@ struct ClosingState {
   std::vector<LinkContact> links;
   double close_slip_distance = 0.0, close_slip_angle = 0.0;  ///< m, rad
   double close_duration = 0.0;                                ///< s
+  /// rad (m for prismatic): the most a ratcheted closing joint stood open past its ratchet while
+  /// closing (the worm gear allows none; what the engine let through). 0 when backdrivable.
+  double ratchet_reopening = 0.0;
   double weight = 0.0;                                        ///< N, object mass x |gravity|
 };
 

@@ -191,7 +191,8 @@ def closing_diagnosis(
         ``links`` {link name: {"force": normal force N, "points": contact points}},
         ``net_force`` (3,) N (the hand's net force on the object, world frame), ``weight`` N,
         ``close_slip_distance`` m and ``close_slip_angle`` rad (the object's drift while closing),
-        ``close_duration`` s.
+        ``close_duration`` s, ``ratchet_reopening`` rad (the most a ratcheted closing joint
+        stood open past its ratchet while closing; the worm gear allows none).
     """
     request, settings = mujoco_requests(dict(options or {}))
     request.validate()
@@ -207,6 +208,7 @@ def closing_diagnosis(
         "net_force": backend.hand_force(),
         "weight": state.weight,
         "close_slip_distance": state.close_slip_distance,
+        "ratchet_reopening": state.ratchet_reopening,
         "close_slip_angle": state.close_slip_angle,
         "close_duration": state.close_duration,
     }
