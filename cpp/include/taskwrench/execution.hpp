@@ -129,6 +129,8 @@ struct ExecutionRequest {
   /// More is closer to MuJoCo on the user's meshes (benchmarks/bench_agreement.py, Barrett and
   /// Shadow on generated objects: 1000 raise the agreement on MuJoCo-held grasps from 4 to 13 of
   /// 30) at about 3x the Bullet time; not the default yet, as every recorded number used 100.
+  /// Neither holds the Shadow's ratchet: its closing joints reopen up to 63 degrees at 100 and
+  /// 12 at 1000 (ClosingState::ratchet_reopening; MuJoCo 0.1), docs/howto/bullet_and_mujoco.md.
   int solver_iterations = 100;
   double friction = 1.0;         ///< Coulomb mu between hand and object (paper: 1), > 0
   double fingertip_force = 20.0; ///< N: sets every joint's torque limit (see the header), > 0
