@@ -5,13 +5,14 @@ of the closing, on the generated handle of ``bench_agreement.py``.
     .venv/bin/python benchmarks/bench_squeeze.py [--hand barrett] [--object handle] [--grasps 3]
 
 Per grasp (the top force-closure grasps by Q of a seeded search) and variant, it prints each
-pressing link's normal force (N) and the object's drift while closing, from
+pressing link's normal force (N), the object's drift while closing and how far a ratcheted
+closing joint stood open past its ratchet (``ratchet_reopening``; the worm gear allows none), from
 ``simulators.mujoco_exec.closing_diagnosis`` (MuJoCo) and ``_core._closing_state`` (Bullet).
 The variants: the defaults; ``backdrivable`` (every joint a torque-limited servo: the squeeze
 is the motors' own, ``fingertip_force`` per finger); ``closing_speed`` 0.25 rad/s (a slower
 impact); ``solver_iterations`` 1000 (Bullet only: a stiffer contact solve); ``equalize_time``
 0.1 s (the ratchet released for 0.1 s after the stall, then locked again), alone and with the
-1000 iterations.
+1000 iterations; and the object held at its pose while the fingers close.
 
 What it showed (docs/howto/bullet_and_mujoco.md): with the ratchet, the squeeze is what the
 impact of the closing finger locks in, not the motors' force: it halves in MuJoCo when the
@@ -45,12 +46,17 @@ VARIANTS = (
     ("solver_iterations 1000", {"solver_iterations": 1000}),
     ("equalize_time 0.1", {"equalize_time": 0.1}),
     ("equalize + iters 1000", {"equalize_time": 0.1, "solver_iterations": 1000}),
+    ("object held while closing", {"hold_object_while_closing": True}),
 )
 NOT_MUJOCOS = set(MUJOCO_OWN) | set(BULLET_ONLY)
 
 
-def _drift(distance: float, angle: float) -> str:
-    return f"drift {1000 * distance:.1f} mm / {math.degrees(angle):.1f} deg"
+def _drift(c) -> str:
+    """The closing state's drift and how far a ratcheted joint was let reopen."""
+    return (
+        f"drift {1000 * c.drift:.1f} mm / {math.degrees(c.turn):.1f} deg; ratchet reopened "
+        f"{math.degrees(c.reopening):.2f} deg"
+    )
 
 
 def main() -> None:
@@ -82,11 +88,11 @@ def _run(hand, obj, args) -> None:
             if not set(fields) & NOT_MUJOCOS:
                 mj = closing_state("mujoco", hand, obj, g.wrist, g.joints, fields)
                 mujoco = ", ".join(f"{k} {f:.0f}" for k, (f, _) in mj.links.items())
-                mujoco = f"{mujoco or 'none'}; " + _drift(mj.drift, mj.turn)
+                mujoco = f"{mujoco or 'none'}; " + _drift(mj)
             else:
                 mujoco = "(a Bullet variant)"
             print(f"  {label:24s} mujoco: {mujoco}")
-            print(f"  {'':24s} bullet: {bullet}; {_drift(bt.drift, bt.turn)}")
+            print(f"  {'':24s} bullet: {bullet}; {_drift(bt)}")
 
 
 if __name__ == "__main__":
