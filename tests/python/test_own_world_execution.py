@@ -8,6 +8,7 @@ to the protocol's own rules and Bullet's diagnosis to the physics it reports."""
 
 from __future__ import annotations
 
+import math
 import warnings
 
 import pytest
@@ -120,3 +121,47 @@ def test_equalizing_makes_the_ratchet_hands_squeeze_its_motors(tmp_path):
     thumb = equal["f3_dist_link"]["force"]
     assert thumb == pytest.approx(equal["f1_dist_link"]["force"] + equal["f2_dist_link"]["force"],
                                   rel=0.1)  # fmt: skip
+
+
+def _shadow_bottle_grasp(tmp_path):
+    """The Shadow hand, the generated bottle and bench_agreement's best force-closure grasp on it
+    (seed 0), which MuJoCo holds in 4 of 5 trials."""
+    from taskwrench.planning import PlanRequest, plan
+
+    objects = write_objects(tmp_path)
+    with pytest.warns(UserWarning, match="no painted thumb region"):
+        obj = load_object(str(objects["bottle"]))
+    hand = load_hand("shadow")
+    result = plan(hand, obj, push_task(0, obj.center),
+                  PlanRequest(seed=0, max_candidates=400, top=50, progress=False))  # fmt: skip
+    return hand, obj, next(g for g in result.grasps if g.force_closure)
+
+
+def test_mujoco_holds_the_shadows_ratchet_on_the_bottle(tmp_path):
+    """With the object held at its pose while the fingers close, no ratcheted closing joint of
+    the Shadow reopens in MuJoCo by more than its stiff soft limit lets through (0.19 degrees
+    measured): the worm gear allows none (ClosingState.ratchet_reopening)."""
+    from taskwrench.simulators.mujoco_exec import closing_diagnosis
+
+    hand, obj, g = _shadow_bottle_grasp(tmp_path)
+    held = {"hold_object_while_closing": True}
+    assert (
+        0.0
+        <= closing_diagnosis(hand, obj, g.wrist, g.joints, held)["ratchet_reopening"]
+        < (math.radians(0.5))
+    )
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="Bullet's sequential-impulse solve lets the Shadow's closing joints reopen past the "
+    "ratchet under the contact load: 22 degrees with the object held static, 58 at the defaults "
+    "(docs/howto/bullet_and_mujoco.md); a fix turns this into a pass",
+)
+def test_bullet_holds_the_shadows_ratchet_on_the_bottle(tmp_path):
+    """The same grasp, the same held object, in Bullet: the ratchet should hold to 1 degree."""
+    hand, obj, g = _shadow_bottle_grasp(tmp_path)
+    request = _core.ExecutionRequest()
+    request.hold_object_while_closing = True
+    state = _core._closing_state(hand, obj, g.wrist, g.joints, request)
+    assert state.ratchet_reopening < math.radians(1.0)
