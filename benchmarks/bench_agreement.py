@@ -109,6 +109,11 @@ def main() -> None:
                 f"agreement on MuJoCo-held grasps: {held_agree[n_pieces]}/{held_total[n_pieces]}"
                 f" = {100 * held_agree[n_pieces] / held_total[n_pieces]:.0f} %"
             )
+            for hand_name in args.hands.split(","):
+                mine = [r for r in rows if r[8] == n_pieces and r[0] == hand_name and r[4]]
+                agree, total = sum(r[5] for r in mine), sum(r[6] for r in mine)
+                if total:
+                    print(f"  {hand_name}: {agree}/{total} = {100 * agree / total:.0f} %")
         if all_total[n_pieces]:
             print(
                 f"agreement on all: {all_agree[n_pieces]}/{all_total[n_pieces]} = "
