@@ -29,12 +29,12 @@ import math
 import tempfile
 import time
 from pathlib import Path
+from typing import NamedTuple
 
 from closing_state import closing_state
 from set_options import parse_set
 from taskwrench.example_objects import push_task, write_objects
 from taskwrench.planning import PlanRequest, load_hand, load_object, plan
-from taskwrench.simulators.agreement import compare
 from taskwrench.validation import validate
 
 
@@ -53,9 +53,7 @@ def main() -> None:
     options = parse_set(args.set)
     bullet_options = {**options, **parse_set(args.bullet_set, "--bullet-set")}
     pieces = [int(v) for v in args.pieces.split(",")]
-    rows = []
-    held_agree, held_total = dict.fromkeys(pieces, 0), dict.fromkeys(pieces, 0)
-    all_agree, all_total = dict.fromkeys(pieces, 0), dict.fromkeys(pieces, 0)
+    rows: list[Row] = []
     with tempfile.TemporaryDirectory() as tmp:
         objects = write_objects(Path(tmp))
         for hand_name in args.hands.split(","):
@@ -90,57 +88,61 @@ def main() -> None:
                         ),
                         "mujoco": mujoco,
                     }  # fmt: skip
-                    _report(hand, obj, hand_name, obj_name, fc, runs, n_pieces, rows,
-                            (held_agree, held_total, all_agree, all_total))  # fmt: skip
+                    rows += _report(hand, obj, hand_name, obj_name, fc, runs, n_pieces)
                 print(f"{hand_name} / {obj_name}: planned in {t_plan:.1f} s, {len(fc)} grasps")
     for n_pieces in pieces:
         print()
         print(f"Bullet with link_contact_pieces = {n_pieces}")
         print("hand     object  grasp  Q(k0)   MuJoCo-held  agree  bullet | mujoco outcomes")
-        for h, o, gi, q, held, agree, n, phases, k in rows:
-            if k != n_pieces:
-                continue
+        mine = [r for r in rows if r.pieces == n_pieces]
+        for r in mine:
             print(
-                f"{h:8s} {o:7s} {gi:5d}  {q:6.3f}  {'yes' if held else 'no ':11s}  {agree}/{n}"
-                f"    {phases['bullet']} | {phases['mujoco']}"
+                f"{r.hand:8s} {r.object:7s} {r.grasp:5d}  {r.q:6.3f}  "
+                f"{'yes' if r.held else 'no ':11s}  {r.agree}/{r.trials}"
+                f"    {r.phases['bullet']} | {r.phases['mujoco']}"
             )
-        if held_total[n_pieces]:
-            print(
-                f"agreement on MuJoCo-held grasps: {held_agree[n_pieces]}/{held_total[n_pieces]}"
-                f" = {100 * held_agree[n_pieces] / held_total[n_pieces]:.0f} %"
-            )
+        held = [r for r in mine if r.held]
+        if held:
+            _print_agreement("agreement on MuJoCo-held grasps", held)
             for hand_name in args.hands.split(","):
-                mine = [r for r in rows if r[8] == n_pieces and r[0] == hand_name and r[4]]
-                agree, total = sum(r[5] for r in mine), sum(r[6] for r in mine)
-                if total:
-                    print(f"  {hand_name}: {agree}/{total} = {100 * agree / total:.0f} %")
-        if all_total[n_pieces]:
-            print(
-                f"agreement on all: {all_agree[n_pieces]}/{all_total[n_pieces]} = "
-                f"{100 * all_agree[n_pieces] / all_total[n_pieces]:.0f} %"
-            )
+                _print_agreement(f"  {hand_name}", [r for r in held if r.hand == hand_name])
+        _print_agreement("agreement on all", mine)
 
 
-def _report(hand, obj, hand_name, obj_name, fc, runs, n_pieces, rows, counts) -> None:
-    """Count the agreement of one hand and object at one ``link_contact_pieces`` into
-    ``counts`` (held agree, held total, all agree, all total; dicts by pieces) and ``rows``, and
-    print the Bullet closing state of every Bullet failure of a MuJoCo-held grasp."""
-    held_agree, held_total, all_agree, all_total = counts
-    doc = compare(runs)
-    for gi in range(len(doc["grasps"])):
+class Row(NamedTuple):
+    """One grasp's trials at one ``link_contact_pieces``."""
+
+    hand: str
+    object: str
+    grasp: int
+    q: float
+    held: bool  # MuJoCo holds it in the majority of its trials
+    agree: int  # trials where both simulators have the same outcome
+    trials: int
+    phases: dict  # simulator -> the trials' outcomes, comma-separated
+    pieces: int
+
+
+def _print_agreement(label: str, rows: list[Row]) -> None:
+    """``label: agree/trials = P %`` over ``rows`` (nothing when they hold no trial)."""
+    agree, total = sum(r.agree for r in rows), sum(r.trials for r in rows)
+    if total:
+        print(f"{label}: {agree}/{total} = {100 * agree / total:.0f} %")
+
+
+def _report(hand, obj, hand_name, obj_name, fc, runs, n_pieces) -> list[Row]:
+    """The rows of one hand and object at one ``link_contact_pieces``; prints the Bullet closing
+    state of every Bullet failure of a MuJoCo-held grasp."""
+    rows = []
+    for gi in range(len(fc)):
         mj = runs["mujoco"].grasps[gi].trials
         bt = runs["bullet"].grasps[gi].trials
         agree = sum(a.success == b.success for a, b in zip(bt, mj))
         held = sum(t.success for t in mj) * 2 > len(mj)
-        all_agree[n_pieces] += agree
-        all_total[n_pieces] += len(mj)
-        if held:
-            held_agree[n_pieces] += agree
-            held_total[n_pieces] += len(mj)
         phases = {
             sim: ",".join(t.failure or "ok" for t in runs[sim].grasps[gi].trials) for sim in runs
         }
-        rows.append((hand_name, obj_name, gi, fc[gi].q, held, agree, len(mj), phases, n_pieces))
+        rows.append(Row(hand_name, obj_name, gi, fc[gi].q, held, agree, len(mj), phases, n_pieces))
         for ti, t in enumerate(bt):
             if t.success or not held:
                 continue
@@ -157,6 +159,7 @@ def _report(hand, obj, hand_name, obj_name, fc, runs, n_pieces, rows, counts) ->
                 f"{math.degrees(state.reopening):.1f} deg; pressing: "
                 f"{links or 'none'}; planned: {sorted(set(fc[gi].contact_link_names))}"
             )
+    return rows
 
 
 if __name__ == "__main__":

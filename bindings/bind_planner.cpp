@@ -47,6 +47,23 @@ py::object preshapes_to(const std::vector<VectorX>& preshapes) {
   return py::cast(out);
 }
 
+// Binds `f(objective, q, k_m, epsilon, volume, robust_q, robust_q_p10, robust_fc,
+// robust_epsilon)` under `name` with the objective by name (parse_objective's error for a bad
+// one) and the robust scores defaulting to 0.
+template <class F>
+void def_ranking(py::module_& m, const char* name, F f, const char* doc) {
+  m.def(
+      name,
+      [f](const std::string& objective, double q, double k_m, double epsilon, double volume,
+          double robust_q, double robust_q_p10, double robust_fc, double robust_epsilon) {
+        return f(parse_objective(objective), q, k_m, epsilon, volume, robust_q, robust_q_p10,
+                 robust_fc, robust_epsilon);
+      },
+      py::arg("objective"), py::arg("q"), py::arg("k_m"), py::arg("epsilon"), py::arg("volume"),
+      py::arg("robust_q") = 0.0, py::arg("robust_q_p10") = 0.0, py::arg("robust_fc") = 0.0,
+      py::arg("robust_epsilon") = 0.0, doc);
+}
+
 }  // namespace
 
 void bind_planner(py::module_& m) {
@@ -373,17 +390,11 @@ The outcome of a native search (the C++ ``taskwrench::PlanResult``).
       .def_readwrite("cancelled", &PlanResult::cancelled, "bool: stopped early (best so far kept)")
       .def_readwrite("seed", &PlanResult::seed, "int");
 
-  m.def(
-      "rank_key",
-      [](const std::string& objective, double q, double k_m, double epsilon, double volume,
-         double robust_q, double robust_q_p10, double robust_fc, double robust_epsilon) {
-        return rank_key(parse_objective(objective), q, k_m, epsilon, volume, robust_q,
-                        robust_q_p10, robust_fc, robust_epsilon);
-      },
-      py::arg("objective"), py::arg("q"), py::arg("k_m"), py::arg("epsilon"), py::arg("volume"),
-      py::arg("robust_q") = 0.0, py::arg("robust_q_p10") = 0.0, py::arg("robust_fc") = 0.0,
-      py::arg("robust_epsilon") = 0.0,
-      R"doc(
+  // rank_key and objective_score take the same arguments: a grasp's metrics by name.
+  def_ranking(m, "rank_key", [](Objective o, double q, double k_m, double epsilon, double volume,
+                                double rq, double rq10, double rfc, double reps) {
+    return rank_key(o, q, k_m, epsilon, volume, rq, rq10, rfc, reps);
+  }, R"doc(
 The planner's ranking key of a grasp: three numbers compared lexicographically, larger is better
 (ties then go to the lower candidate index). The other metrics break ties on the objective; an
 infinite k_m ranks last.
@@ -403,17 +414,11 @@ robust_q and robust_q_p10 rank first by whether any perturbation stays force clo
 (robust_fc > 0): Q needs no closure, and without the gate a grasp that never closes ranked first.
 )doc");
 
-  m.def(
-      "objective_score",
-      [](const std::string& objective, double q, double k_m, double epsilon, double volume,
-         double robust_q, double robust_q_p10, double robust_fc, double robust_epsilon) {
-        return objective_score(parse_objective(objective), q, k_m, epsilon, volume, robust_q,
-                               robust_q_p10, robust_fc, robust_epsilon);
-      },
-      py::arg("objective"), py::arg("q"), py::arg("k_m"), py::arg("epsilon"), py::arg("volume"),
-      py::arg("robust_q") = 0.0, py::arg("robust_q_p10") = 0.0, py::arg("robust_fc") = 0.0,
-      py::arg("robust_epsilon") = 0.0,
-      R"doc(
+  def_ranking(m, "objective_score", [](Objective o, double q, double k_m, double epsilon,
+                                       double volume, double rq, double rq10, double rfc,
+                                       double reps) {
+    return objective_score(o, q, k_m, epsilon, volume, rq, rq10, rfc, reps);
+  }, R"doc(
 The objective's value of a grasp (GraspResult.score, larger is better; -k_m for "km"): the
 component of :func:`rank_key` that is the objective's own score (the first; the second for
 robust_q and robust_q_p10, whose first is the closure gate). Arguments as :func:`rank_key`.

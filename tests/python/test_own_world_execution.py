@@ -123,12 +123,13 @@ def test_equalizing_makes_the_ratchet_hands_squeeze_its_motors(tmp_path):
                                   rel=0.1)  # fmt: skip
 
 
-def _shadow_bottle_grasp(tmp_path):
+@pytest.fixture(scope="module")
+def shadow_bottle_grasp(tmp_path_factory):
     """The Shadow hand, the generated bottle and bench_agreement's best force-closure grasp on it
     (seed 0), which MuJoCo holds in 4 of 5 trials."""
     from taskwrench.planning import PlanRequest, plan
 
-    objects = write_objects(tmp_path)
+    objects = write_objects(tmp_path_factory.mktemp("objects"))
     with pytest.warns(UserWarning, match="no painted thumb region"):
         obj = load_object(str(objects["bottle"]))
     hand = load_hand("shadow")
@@ -137,13 +138,13 @@ def _shadow_bottle_grasp(tmp_path):
     return hand, obj, next(g for g in result.grasps if g.force_closure)
 
 
-def test_mujoco_holds_the_shadows_ratchet_on_the_bottle(tmp_path):
+def test_mujoco_holds_the_shadows_ratchet_on_the_bottle(shadow_bottle_grasp):
     """With the object held at its pose while the fingers close, no ratcheted closing joint of
     the Shadow reopens in MuJoCo by more than its stiff soft limit lets through (0.19 degrees
     measured): the worm gear allows none (ClosingState.ratchet_reopening)."""
     from taskwrench.simulators.mujoco_exec import closing_diagnosis
 
-    hand, obj, g = _shadow_bottle_grasp(tmp_path)
+    hand, obj, g = shadow_bottle_grasp
     held = {"hold_object_while_closing": True}
     assert (
         0.0
@@ -158,9 +159,9 @@ def test_mujoco_holds_the_shadows_ratchet_on_the_bottle(tmp_path):
     "ratchet under the contact load: 22 degrees with the object held static, 58 at the defaults "
     "(docs/howto/bullet_and_mujoco.md); a fix turns this into a pass",
 )
-def test_bullet_holds_the_shadows_ratchet_on_the_bottle(tmp_path):
+def test_bullet_holds_the_shadows_ratchet_on_the_bottle(shadow_bottle_grasp):
     """The same grasp, the same held object, in Bullet: the ratchet should hold to 1 degree."""
-    hand, obj, g = _shadow_bottle_grasp(tmp_path)
+    hand, obj, g = shadow_bottle_grasp
     request = _core.ExecutionRequest()
     request.hold_object_while_closing = True
     state = _core._closing_state(hand, obj, g.wrist, g.joints, request)

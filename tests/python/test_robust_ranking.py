@@ -254,6 +254,12 @@ def test_robust_q_ranks_a_grasp_that_never_closes_after_one_that_does():
     )
 
 
+@pytest.mark.parametrize("function", ["rank_key", "objective_score"])
+def test_ranking_functions_refuse_an_unknown_objective_by_name(function):
+    with pytest.raises(ValueError, match=r"objective: expected one of coverage, .* got 'nope'"):
+        getattr(_core, function)("nope", 0.5, 1.0, 0.1, 0.1)
+
+
 def test_robust_epsilon_ranks_the_epsilon_pool(barrett, plug):
     """The robust epsilon arm re-ranks the best grasps by epsilon (not by coverage), by the
     native key: robust_epsilon, then robust_fc, then epsilon."""

@@ -208,7 +208,7 @@ def closing_diagnosis(
         "net_force": backend.hand_force(),
         "weight": state.weight,
         "close_slip_distance": state.close_slip_distance,
-        "ratchet_reopening": state.ratchet_reopening,
         "close_slip_angle": state.close_slip_angle,
         "close_duration": state.close_duration,
+        "ratchet_reopening": state.ratchet_reopening,
     }
