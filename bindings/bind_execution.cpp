@@ -220,6 +220,10 @@ the C++ default; :meth:`validate` is the one check (ValueError naming the field)
                    "int >= 1, default 1 (Bullet only): each hand link's capsules, boxes and hulls "
                    "cut into up to this many pieces per long axis, so that a line or face contact "
                    "holds at several points (1: links whole, one point per link).");
+  fields::property(req, "split_impulse", &ExecutionRequest::split_impulse, flag,
+                   "bool, default True (Bullet only, Bullet's default): a joint limit (and the "
+                   "ratchet) violated by more than 0.04 rad loses its position correction; "
+                   "False corrects every violation (the limits then jam the rigid contacts).");
   fields::property(req, "backdrivable", &ExecutionRequest::backdrivable, flag,
                    "bool, default False: the joints do not backdrive (the Barrett's worm gears).");
   fields::property(req, "stop_at_failure", &ExecutionRequest::stop_at_failure, flag,

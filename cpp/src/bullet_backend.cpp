@@ -248,6 +248,7 @@ void configure_world(World& w, const ExecutionRequest& request) {
   info.m_numIterations = request.solver_iterations;
   info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
   info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // determinism
+  info.m_splitImpulse = request.split_impulse ? 1 : 0;  // ExecutionRequest::split_impulse says why
 }
 
 // The hand in the world, per body of its multibody (index k): the grasp value, the start value

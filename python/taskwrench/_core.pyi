@@ -2138,6 +2138,14 @@ class ExecutionRequest:
     def solver_iterations(self, arg1: typing.Any) -> None:
         ...
     @property
+    def split_impulse(self) -> bool:
+        """
+        bool, default True (Bullet only, Bullet's default): a joint limit (and the ratchet) violated by more than 0.04 rad loses its position correction; False corrects every violation (the limits then jam the rigid contacts).
+        """
+    @split_impulse.setter
+    def split_impulse(self, arg1: typing.Any) -> None:
+        ...
+    @property
     def stop_at_failure(self) -> bool:
         """
         bool, default True: stop at the first threshold crossing.

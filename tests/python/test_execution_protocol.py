@@ -246,3 +246,5 @@ def test_the_new_execution_options_refuse_impossible_values_by_name():
             req.validate()
     with pytest.raises(ValueError, match="link_contact_pieces: a Bullet-only"):
         mujoco_requests({"link_contact_pieces": 4})
+    with pytest.raises(ValueError, match="split_impulse: a Bullet-only"):
+        mujoco_requests({"split_impulse": False})

@@ -166,3 +166,18 @@ def test_bullet_holds_the_shadows_ratchet_on_the_bottle(shadow_bottle_grasp):
     request.hold_object_while_closing = True
     state = _core._closing_state(hand, obj, g.wrist, g.joints, request)
     assert state.ratchet_reopening < math.radians(1.0)
+
+
+def test_bullet_jams_when_its_limits_are_all_pulled_back(shadow_bottle_grasp):
+    """split_impulse=False reaches Bullet's solver and pulls back every violated joint limit, the
+    ratchet's too (ExecutionRequest.split_impulse): on the Shadow's bottle grasp the fingers then
+    jam against the rigid contacts, and the largest link force rises many times over (3.2 kN
+    against 240 N measured) instead of the ratchet holding."""
+    hand, obj, g = shadow_bottle_grasp
+    peak = {}
+    for split in (True, False):
+        request = _core.ExecutionRequest()
+        request.split_impulse = split
+        state = _core._closing_state(hand, obj, g.wrist, g.joints, request)
+        peak[split] = max(c.force for c in state.links)
+    assert peak[False] > 5 * peak[True]

@@ -185,6 +185,19 @@ struct ExecutionRequest {
   /// Table 1 tasks (--robust 8, 150 trials) survive settling less often (116 against 125; MuJoCo
   /// 134) and the agreement with MuJoCo on generated meshes does not improve (3/24 against 4/24).
   int link_contact_pieces = 1;
+  /// Bullet only, default true (Bullet's own default). Bullet's multibody joint-limit rows, the
+  /// ratchet's among them, put the position error of a limit violated by more than 0.04 rad
+  /// (btContactSolverInfo::m_splitImpulsePenetrationThreshold) into the split-impulse term,
+  /// which its multibody solver never solves: a limit pushed open past 2.3 degrees is no longer
+  /// pulled back, only kept from opening faster. Its contact rows ignore split impulse and the
+  /// object is the only rigid body, so false changes exactly that: every violated limit is
+  /// pulled back. It does not make Bullet hold the ratchet (measured,
+  /// docs/howto/bullet_and_mujoco.md): the pulled-back fingers jam against the rigid contacts
+  /// (the Shadow's bottle grasp: 3.2 kN against 240 N, and it still reopens 50 degrees), and
+  /// settle survival of the top-5 grasps of the three Table 1 tasks (--robust 8) falls from 125
+  /// to 78 of 150; the agreement with MuJoCo on generated meshes falls too (Barrett 3 to 0 of
+  /// 15 held trials, Shadow 1 of 15 at both).
+  bool split_impulse = true;
   /// False (default): the joints are not backdrivable, like the Barrett's worm gears: a finger
   /// squeezes with its torque limit but does not reopen, and the spread is locked. True: every
   /// joint is a symmetric torque-limited servo (it yields once the load exceeds its limit).

@@ -22,7 +22,7 @@ def _fields(native: Any) -> tuple[str, ...]:
 #: MuJoCo's there, not Bullet's).
 MUJOCO_OWN = _fields(_core.MujocoSettings())
 #: ExecutionRequest fields only the Bullet backend uses.
-BULLET_ONLY = ("object_margin", "link_contact_pieces")
+BULLET_ONLY = ("object_margin", "link_contact_pieces", "split_impulse")
 _PERTURBATION = ("translation", "rotation", "friction_scale")
 
 
