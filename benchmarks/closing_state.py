@@ -1,7 +1,8 @@
 """The end of closing in either simulator, in one shape, for the benchmark scripts: which links
 press on the object (normal force N, contact points), the object's drift while closing, how
-long closing took and how far a ratcheted closing joint stood open past its ratchet. MuJoCo's is ``simulators.mujoco_exec.closing_diagnosis`` (which adds the net
-hand force and the weight), Bullet's ``_core._closing_state``."""
+long closing took and how far a ratcheted closing joint stood open past its ratchet. MuJoCo's is
+``simulators.mujoco_exec.closing_diagnosis`` (which adds the net hand force and the weight),
+Bullet's ``_core._closing_state``."""
 
 from __future__ import annotations
 

@@ -47,11 +47,15 @@ py::object preshapes_to(const std::vector<VectorX>& preshapes) {
   return py::cast(out);
 }
 
-// Binds `f(objective, q, k_m, epsilon, volume, robust_q, robust_q_p10, robust_fc,
-// robust_epsilon)` under `name` with the objective by name (parse_objective's error for a bad
-// one) and the robust scores defaulting to 0.
-template <class F>
-void def_ranking(py::module_& m, const char* name, F f, const char* doc) {
+// The signature of rank_key and objective_score: an objective and a grasp's metrics.
+template <class R>
+using RankingFunction = R (*)(Objective, double, double, double, double, double, double, double,
+                              double);
+
+// Binds a ranking function under `name` with the objective by name (parse_objective's error for
+// a bad one) and the robust scores defaulting to 0.
+template <class R>
+void def_ranking(py::module_& m, const char* name, RankingFunction<R> f, const char* doc) {
   m.def(
       name,
       [f](const std::string& objective, double q, double k_m, double epsilon, double volume,
@@ -391,10 +395,7 @@ The outcome of a native search (the C++ ``taskwrench::PlanResult``).
       .def_readwrite("seed", &PlanResult::seed, "int");
 
   // rank_key and objective_score take the same arguments: a grasp's metrics by name.
-  def_ranking(m, "rank_key", [](Objective o, double q, double k_m, double epsilon, double volume,
-                                double rq, double rq10, double rfc, double reps) {
-    return rank_key(o, q, k_m, epsilon, volume, rq, rq10, rfc, reps);
-  }, R"doc(
+  def_ranking<RankKey>(m, "rank_key", &rank_key, R"doc(
 The planner's ranking key of a grasp: three numbers compared lexicographically, larger is better
 (ties then go to the lower candidate index). The other metrics break ties on the objective; an
 infinite k_m ranks last.
@@ -414,11 +415,7 @@ robust_q and robust_q_p10 rank first by whether any perturbation stays force clo
 (robust_fc > 0): Q needs no closure, and without the gate a grasp that never closes ranked first.
 )doc");
 
-  def_ranking(m, "objective_score", [](Objective o, double q, double k_m, double epsilon,
-                                       double volume, double rq, double rq10, double rfc,
-                                       double reps) {
-    return objective_score(o, q, k_m, epsilon, volume, rq, rq10, rfc, reps);
-  }, R"doc(
+  def_ranking<double>(m, "objective_score", &objective_score, R"doc(
 The objective's value of a grasp (GraspResult.score, larger is better; -k_m for "km"): the
 component of :func:`rank_key` that is the objective's own score (the first; the second for
 robust_q and robust_q_p10, whose first is the closure gate). Arguments as :func:`rank_key`.

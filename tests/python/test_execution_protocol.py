@@ -237,7 +237,8 @@ def test_a_validation_says_how_to_replay_its_runs():
 
 
 def test_the_new_execution_options_refuse_impossible_values_by_name():
-    """equalize_time (s, >= 0, finite) and link_contact_pieces (>= 1; Bullet's only)."""
+    """equalize_time (s, >= 0, finite) and link_contact_pieces (>= 1; Bullet's only); MuJoCo
+    refuses the Bullet-only ones (link_contact_pieces, split_impulse) by name."""
     for name, bad in (("equalize_time", -0.1), ("equalize_time", float("nan")),
                       ("link_contact_pieces", 0)):  # fmt: skip
         req = _core.ExecutionRequest()

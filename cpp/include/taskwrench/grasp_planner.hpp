@@ -209,18 +209,20 @@ inline RankKey rank_key(Objective objective, double q, double k_m, double epsilo
                         double robust_q = 0.0, double robust_q_p10 = 0.0,
                         double robust_fc = 0.0, double robust_epsilon = 0.0) {
   const double small_km = -k_m;  // an infinite k_m ranks last
-  const double closes = robust_fc > 0.0 ? 1.0 : 0.0;  // the closure gate (gated_by_closure)
+  RankKey key{q, small_km, epsilon};
   switch (objective) {
-    case Objective::Coverage: return {q, small_km, epsilon};
-    case Objective::Epsilon: return {epsilon, q, small_km};
-    case Objective::Volume: return {volume, q, epsilon};
-    case Objective::Km: return {small_km, q, epsilon};
-    case Objective::RobustQ: return {closes, robust_q, robust_fc};
-    case Objective::RobustQP10: return {closes, robust_q_p10, robust_q};
-    case Objective::RobustFc: return {robust_fc, robust_q, q};
-    case Objective::RobustEpsilon: return {robust_epsilon, robust_fc, epsilon};
+    case Objective::Coverage: break;
+    case Objective::Epsilon: key = {epsilon, q, small_km}; break;
+    case Objective::Volume: key = {volume, q, epsilon}; break;
+    case Objective::Km: key = {small_km, q, epsilon}; break;
+    case Objective::RobustQ: key = {robust_q, robust_fc, q}; break;
+    case Objective::RobustQP10: key = {robust_q_p10, robust_q, q}; break;
+    case Objective::RobustFc: key = {robust_fc, robust_q, q}; break;
+    case Objective::RobustEpsilon: key = {robust_epsilon, robust_fc, epsilon}; break;
   }
-  return {q, small_km, epsilon};
+  // The closure gate goes first and the key's last component drops off.
+  if (gated_by_closure(objective)) key = {robust_fc > 0.0 ? 1.0 : 0.0, key[0], key[1]};
+  return key;
 }
 
 /// The objective's value of a grasp (GraspResult::score; higher is better, -k_m for Km): the
