@@ -12,7 +12,7 @@ import pytest
 
 from taskwrench import _core
 from taskwrench.assets import asset_path
-from taskwrench.simulators.requests import as_perturbation, mujoco_requests
+from taskwrench.simulators.requests import as_perturbation, execution_request, mujoco_requests
 
 
 class ToyBackend(_core.ExecutionBackend):
@@ -249,3 +249,16 @@ def test_the_new_execution_options_refuse_impossible_values_by_name():
         mujoco_requests({"link_contact_pieces": 4})
     with pytest.raises(ValueError, match="split_impulse: a Bullet-only"):
         mujoco_requests({"split_impulse": False})
+
+
+@pytest.mark.parametrize("bad", ["no", 2, None])
+def test_split_impulse_refuses_a_non_bool_by_name(bad):
+    """The Bullet-only split_impulse is True or False on the native request; through the options
+    a non-bool is refused the same way, and None keeps the default (execution_request's rule)."""
+    with pytest.raises(ValueError, match=r"split_impulse: expected True or False, got"):
+        _core.ExecutionRequest().split_impulse = bad
+    if bad is None:
+        assert execution_request({"split_impulse": None}).split_impulse is True
+    else:
+        with pytest.raises(ValueError, match=r"split_impulse: expected True or False, got"):
+            execution_request({"split_impulse": bad})
