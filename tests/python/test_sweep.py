@@ -782,7 +782,14 @@ def test_progress_lines_and_a_lost_worker_outside_a_terminal(inputs, client, tmp
     assert lines[0] == "0 of 4 units done, 4 to run"
     assert lines[1].startswith("dashboard: ")
     lost = [line for line in lines if " lost; " in line]
-    assert len(lost) == 1, lines
+    # One loss: the killed worker. A second is Dask's own race (dask/distributed#7312: the nanny
+    # restarting the killed worker may close for good and take its new worker with it, seen once
+    # in a CI run); the sweep then says so too and finishes on the one worker left.
+    assert len(lost) in (1, 2), lines
+    assert all(
+        re.fullmatch(r"sweep: worker tcp://\S+ lost; [012] units? resubmitted", line)
+        for line in lost
+    ), lost
     assert re.fullmatch(r"sweep: worker tcp://\S+ lost; [12] units? resubmitted", lost[0])
     progress = [line for line in lines if re.match(r"sweep: \d/4 units done", line)]
     assert [p.split()[1] for p in progress] == ["1/4", "2/4", "3/4", "4/4"]
